@@ -229,7 +229,7 @@ def noise(lang: str = "en"):
     quant = np.diff(rounding)
     series = [
         (tr("white (thermal) noise", "белый (тепловой) шум", lang), white, -0.5),
-        (tr("flicker (pink) noise", "фликкер- (розовый) шум", lang), flick, 0.0),
+        (tr("flicker (pink) noise", "фликкер-шум (розовый)", lang), flick, 0.0),
         (
             tr(
                 "quantization noise (angle read in 1 LSB steps)",

@@ -70,7 +70,7 @@ DEMOS: tuple[Demo, ...] = (
         6,
         "imukit.plots.noise:noise",
         "White, flicker and quantization noise",
-        "Белый, фликкер- и шум квантования",
+        "Белый шум, фликкер-шум и шум квантования",
     ),
     Demo(
         "allan",

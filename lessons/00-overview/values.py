@@ -8,6 +8,7 @@ def compute() -> dict[str, str]:
 
     from imukit import units
     from imukit.sim import simulate, static
+    from imukit.sensors.presets import CHIPS
     from imukit.sim.earth import gravity_at
 
     rec, truth = simulate(static(duration=2.0), "course", rate_hz=100.0, rng=1)
@@ -24,6 +25,7 @@ def compute() -> dict[str, str]:
         "g_ut": f"{units.to_si(1.0, 'G'):.0f}",
         "hpa_pa": f"{units.to_si(1.0, 'hPa'):.0f}",
         "sim_n": f"{len(rec.t)}",
+        "i3g_offset_dps": f"{CHIPS['i3g4250d'].typical['offset_dps']:.0f}",
         "sim_rate": f"{rec.sample_rate:.0f}",
         "true_acc_z": f"{truth.specific_force[0, 2]:.3f}",
         "true_p_hpa": f"{units.from_si(float(truth.pressure[0]), 'hPa'):.2f}",

@@ -9,6 +9,7 @@ def compute() -> dict[str, str]:
     import numpy as np
 
     from imukit import rotations, units
+    from imukit.hw.drivers.adxl345 import LSB_PER_G
     from imukit.sensors.presets import CHIPS
 
     g0 = units.G0
@@ -33,6 +34,8 @@ def compute() -> dict[str, str]:
         "g0": f"{g0:.5f}",
         "adxl344_lsb_mg": f"{units.from_si(adxl_lsb_si, 'mg'):g}",
         "adxl344_lsb_g": f"{adxl.resolution:g}",
+        # the datasheet's typical full-resolution step, 1/256 g: what the driver and exercise 03 use
+        "adxl344_lsb_mg_exact": f"{1000.0 / LSB_PER_G:.1f}",
         "adxl344_lsb_si": f"{adxl_lsb_si:.4f}",
         "adxl344_bits": adxl.bits,
         "adxl344_odr_hz": f"{adxl.odr_max_hz:.0f}",

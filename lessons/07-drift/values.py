@@ -71,9 +71,11 @@ def compute() -> dict[str, str]:
         acc=TriadModel(kind="acc", offset=[b80, 0.0, 0.0]),
         gyr=TriadModel(kind="gyr", unit="rad/s"),
     )
-    rec, truth = simulate(static(duration=SIM_S), board, rate_hz=RATE_HZ, rng=SEED)
+    # one sample more than SIM_S·rate, so that the last sample is at t = SIM_S exactly (the text says 60 s)
+    rec, truth = simulate(static(duration=SIM_S + 1.0 / RATE_HZ), board, rate_hz=RATE_HZ, rng=SEED)
+    assert abs(rec.t[-1] - SIM_S) < 1e-9, rec.t[-1]
     nav = strapdown_recording(rec, q0=truth.q[0], gravity=truth.gravity)
-    out["sim_duration_s"] = f"{SIM_S:.0f}"
+    out["sim_duration_s"] = f"{rec.t[-1]:.0f}"
     out["sim_drift_m"] = f"{float(np.linalg.norm(nav.pos[-1])):.1f}"
     out["sim_formula_m"] = f"{float(offset_drift(b80, rec.t[-1])[1]):.1f}"
 
