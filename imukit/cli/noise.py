@@ -427,11 +427,16 @@ def drift(
                 lang,
             )
         )
-        sv, sp = white_noise_drift(400e-6 * G0, 3600.0)
+        from imukit.sensors.presets import imu
+
+        # the course accelerometer's own density, the figure lesson 7 quotes
+        nd = float(imu("course").acc.noise_density[0])
+        nd_ug = nd / G0 * 1e6
+        sv, sp = white_noise_drift(nd, 3600.0)
         out.print(
             tr(
-                f"White noise of 400 µg/√Hz alone: σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
-                f"Один белый шум 400 мкg/√Гц: σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
+                f"White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
+                f"Один белый шум {nd_ug:.0f} мкg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
                 lang,
             )
         )
