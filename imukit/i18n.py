@@ -1,20 +1,150 @@
-"""Language choice for messages and lessons: Russian or English.
+"""Two languages, one mechanism: a message is a ``Text`` holding English and Russian.
 
-The default comes from the locale variables, in the order POSIX gives them
-precedence (LC_ALL, LC_MESSAGES, LANG); IMUKIT_LANG overrides all of them.
+A ``Text`` carries both templates and their parameters; it is turned into a string
+for one reader only at the edge (the CLI, a figure, a report) with ``render(lang)``.
+``str(text)`` is the English one. Numbers among the parameters are typeset per
+language (a decimal comma in Russian), so a sentence is never patched afterwards::
+
+    Text("{n} of {total} samples dropped ({share:.1f} %)",
+         "отброшено {n} из {total} ({share:.1f} %)", n=3, total=count(10, ...), share=2.5)
+
+The language is resolved once at the edge: the command's ``--lang``, else the locale
+(LC_ALL, LC_MESSAGES, LANG in POSIX order). ``IMUKIT_LANG`` carries it to a child
+process (the exercise checker's pytest); nothing else reads it. See docs/DESIGN.md,
+"Languages".
 """
 
 from __future__ import annotations
 
+import numbers
 import os
+import re
+import string
 
 LANGS = ("en", "ru")
+LANG_ENV = "IMUKIT_LANG"  # only for handing the language to a subprocess
+
+# In Russian text: a decimal comma, and a no-break space between thousands.
+_RU_DIGITS = str.maketrans({".": ",", ",": "\u00a0"})
+_DECIMAL_POINT = re.compile(r"(?<=\d)\.(?=\d)")
+
+
+def number(x: float, lang: str = "en", fmt: str = "g") -> str:
+    """``x`` formatted by ``fmt`` (a format spec) for ``lang``: ``number(1.5, "ru") == "1,5"``."""
+    text = format(x, fmt)
+    return text.translate(_RU_DIGITS) if lang == "ru" else text
+
+
+def plural(n: float, one: str, few: str, many: str) -> str:
+    """The Russian noun form that agrees with ``n``: 1 балл, 2 балла, 5 баллов, 1,5 балла."""
+    if n != int(n):
+        return few  # a fraction takes the genitive singular: 1,5 балла
+    n = abs(int(n))
+    if n % 10 == 1 and n % 100 != 11:
+        return one
+    if 2 <= n % 10 <= 4 and not 12 <= n % 100 <= 14:
+        return few
+    return many
+
+
+class _Formatter(string.Formatter):
+    def __init__(self, lang: str):
+        self.lang = lang
+
+    def format_field(self, value, spec: str) -> str:
+        if isinstance(value, Text):
+            return format(value.render(self.lang), spec)
+        if isinstance(value, numbers.Number) and not isinstance(value, bool):
+            return number(value, self.lang, spec)
+        return format(value, spec)
+
+
+class Text:
+    """A message in English and Russian with its parameters, rendered late.
+
+    ``Text(en, ru, **params)``: the templates use ``str.format`` fields (``{n}``,
+    ``{rms:.2f}``); without parameters they are taken as they are (braces too).
+    A parameter may itself be a ``Text``; it is rendered in the same language.
+    ``ru=None`` means the text reads the same in both (a path, a number).
+    """
+
+    __slots__ = ("en", "ru", "params")
+
+    def __init__(self, en: str, ru: str | None = None, /, **params: object):
+        self.en = en
+        self.ru = en if ru is None else ru
+        self.params = params
+
+    def render(self, lang: str = "en") -> str:
+        """The message for a reader of ``lang`` ("en" or "ru")."""
+        template = self.ru if lang == "ru" else self.en
+        if not self.params:
+            return template
+        return _Formatter(lang).vformat(template, (), self.params)
+
+    def __str__(self) -> str:
+        return self.render("en")
+
+    def __repr__(self) -> str:
+        extra = "".join(f", {k}={v!r}" for k, v in self.params.items())
+        return f"Text({self.en!r}, {self.ru!r}{extra})"
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Text):
+            return NotImplemented
+        return (self.en, self.ru, self.params) == (other.en, other.ru, other.params)
+
+    def __hash__(self) -> int:
+        return hash((self.en, self.ru))
+
+    def __add__(self, other: Text | str) -> Text:
+        """Join two messages: ``prefix + text`` keeps both languages of both."""
+        return Text("{a}{b}", "{a}{b}", a=self, b=other)
+
+    def __radd__(self, other: str) -> Text:
+        return Text("{a}{b}", "{a}{b}", a=other, b=self)
+
+    def to_dict(self) -> dict[str, str]:
+        """``{"en": ..., "ru": ...}``, rendered: how a message is stored in a JSON file."""
+        return {"en": self.render("en"), "ru": self.render("ru")}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, str] | str) -> Text:
+        """Read back ``to_dict()`` (a plain string is English only, as old files stored it)."""
+        if isinstance(d, str):
+            return cls(d)
+        return cls(d["en"], d.get("ru"))
+
+
+def count(n: float, en: tuple[str, str], ru: tuple[str, str, str]) -> Text:
+    """A number and its noun in both languages: ``count(5, ("point", "points"), ("балл", "балла", "баллов"))``."""
+    return Text("{n} " + (en[0] if n == 1 else en[1]), "{n} " + plural(n, *ru), n=n)
+
+
+def join(parts: list[Text | str], sep: str = ", ") -> Text:
+    """Several messages as one: each part rendered in the reader's language."""
+    fields = {f"p{i}": p for i, p in enumerate(parts)}
+    template = sep.replace("{", "{{").replace("}", "}}").join("{" + k + "}" for k in fields)
+    return Text(template, template, **fields)
+
+
+def render(message: Text | str, lang: str) -> str:
+    """A ``Text`` rendered for ``lang``; a plain string as it is."""
+    return message.render(lang) if isinstance(message, Text) else str(message)
+
+
+def tr(en: str, ru: str, lang: str | None = None) -> str:
+    """Pick between two finished strings at the edge: ``Text(en, ru).render(lang)``."""
+    return Text(en, ru).render(resolve_lang(lang))
+
+
+# --------------------------------------------------------------------------- the reader's language
 
 
 def detect_lang(env: dict[str, str] | None = None) -> str:
-    """Return "ru" when the locale is Russian, else "en"."""
+    """The locale's language: "ru" when it is Russian, else "en" (IMUKIT_LANG, set by a parent, first)."""
     env = os.environ if env is None else env
-    forced = env.get("IMUKIT_LANG", "").lower()
+    forced = env.get(LANG_ENV, "").lower()
     if forced in LANGS:
         return forced
     for name in ("LC_ALL", "LC_MESSAGES", "LANG"):
@@ -30,15 +160,43 @@ def resolve_lang(lang: str | None) -> str:
         return detect_lang()
     lang = lang.lower()
     if lang not in LANGS:
-        from imukit.errors import ImukitError
-
-        raise ImukitError(
-            f"unknown language {lang!r}: use 'en' or 'ru'",
-            ru=f"неизвестный язык {lang!r}: укажите 'en' или 'ru'",
-        )
+        raise ValueError(
+            f"unknown language {lang!r}"
+        )  # the CLI checks --lang before (cli/common.py)
     return lang
 
 
-def tr(en: str, ru: str, lang: str | None = None) -> str:
-    """Pick the message in the current language: ``tr("saved", "сохранено")``."""
-    return ru if resolve_lang(lang) == "ru" else en
+# --------------------------------------------------------------------------- figures
+
+
+def tick_formatter(lang: str):
+    """A matplotlib tick formatter for linear axes: the usual ticks, with a decimal comma in Russian."""
+    from matplotlib.ticker import ScalarFormatter
+
+    class _Localized(ScalarFormatter):
+        def __call__(self, x, pos=None):
+            return number_text(super().__call__(x, pos), lang)
+
+        def get_offset(self):
+            return number_text(super().get_offset(), lang)
+
+    return _Localized()
+
+
+def localize_axes(ax, lang: str) -> None:
+    """Give ``ax``'s linear axes Russian decimal commas (log axes have none to change)."""
+    if lang != "ru":
+        return
+    from matplotlib.ticker import ScalarFormatter
+
+    for axis in (ax.xaxis, ax.yaxis):
+        if type(axis.get_major_formatter()) is ScalarFormatter:
+            axis.set_major_formatter(tick_formatter(lang))
+
+
+def number_text(text: str, lang: str) -> str:
+    """A decimal comma between digits of an already formatted number (a tick label, "1.5e-3")."""
+    if lang != "ru":
+        return text
+    comma = "{,}" if text.startswith("$") else ","  # mathtext would put a space after a bare comma
+    return _DECIMAL_POINT.sub(comma, text)

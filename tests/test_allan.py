@@ -362,10 +362,10 @@ def test_every_tau_of_a_long_record_is_refused_with_the_alternative():
 def test_edf_and_chi2_refuse_bad_arguments_in_both_languages():
     with pytest.raises(AnalysisError, match=r"alpha \+ 2d > 1 \(alpha=-4, d=2\)") as exc:
         greenhall_edf(-4, 2, 10, 1000)
-    assert "не сходится" in exc.value.ru
+    assert "не сходится" in exc.value.message("ru")
     with pytest.raises(AnalysisError, match="0 < p < 1, got p = 1.5") as exc:
         chi2_ppf(1.5, 3)
-    assert "вероятность 0 < p < 1" in exc.value.ru
+    assert "вероятность 0 < p < 1" in exc.value.message("ru")
     with pytest.raises(AnalysisError, match="degrees of freedom, got ν = 0") as exc:
         chi2_ppf(0.5, 0)
-    assert "степеней свободы" in exc.value.ru
+    assert "степеней свободы" in exc.value.message("ru")

@@ -213,11 +213,13 @@ def test_realdata_broad_magnet_window_is_no_ellipsoid_and_no_sphere(broad_magnet
         fit_mag(win, "ellipsoid")
     assert "field changes during the record" in str(exc.value)
     assert "away from magnets" in str(exc.value)
-    assert "не ложатся на эллипсоид" in exc.value.ru and "вдали от магнитов" in exc.value.ru
+    assert "не ложатся на эллипсоид" in exc.value.message(
+        "ru"
+    ) and "вдали от магнитов" in exc.value.message("ru")
     win = m[(t >= 25) & (t < 105)][::3]
     with pytest.raises(CalibrationError, match=r"nearly flat \(radius 1\.71e\+05 µT") as exc:
         fit_mag(win, "sphere")
-    assert "--method circle" in str(exc.value) and "почти плоская" in exc.value.ru
+    assert "--method circle" in str(exc.value) and "почти плоская" in exc.value.message("ru")
 
 
 def test_sphere_fit_of_soft_iron_suggests_the_ellipsoid():

@@ -77,75 +77,65 @@ def register_commands(argv: list[str] | None = None) -> None:
             _registered.add(name)
 
 
-def _lang_of(argv: list[str]) -> str:
-    """The language an error should be printed in: ``--lang X`` on the command line, else the locale."""
-    from imukit.i18n import LANGS, detect_lang
-
-    for i, arg in enumerate(argv):
-        value = None
-        if arg == "--lang" and i + 1 < len(argv):
-            value = argv[i + 1]
-        elif arg.startswith("--lang="):
-            value = arg.split("=", 1)[1]
-        if value and value.lower() in LANGS:
-            return value.lower()
-    return detect_lang()
-
-
-def _os_message(exc: OSError) -> tuple[str, str]:
+def _os_message(exc: OSError):
     """A missing file, a folder where a file was expected, no permission: one line each."""
+    from imukit.i18n import Text
+
     name = exc.filename or ""
     if isinstance(exc, FileNotFoundError):
-        return f"{name}: no such file or folder", f"{name}: нет такого файла или папки"
+        return Text("{f}: no such file or folder", "{f}: нет такого файла или папки", f=name)
     if isinstance(exc, PermissionError):
-        return f"{name}: permission denied", f"{name}: нет прав доступа"
+        return Text("{f}: permission denied", "{f}: нет прав доступа", f=name)
     if isinstance(exc, NotADirectoryError):
-        return (
-            f"{name}: a part of this path is a file, not a folder",
-            f"{name}: часть этого пути — файл, а не папка",
+        return Text(
+            "{f}: a part of this path is a file, not a folder",
+            "{f}: часть этого пути — файл, а не папка",
+            f=name,
         )
     if isinstance(exc, IsADirectoryError):
-        return (
-            f"{name}: this is a folder; give a file name",
-            f"{name}: это папка; укажите имя файла",
+        return Text(
+            "{f}: this is a folder; give a file name", "{f}: это папка; укажите имя файла", f=name
         )
-    text = f"{name}: {exc.strerror}" if name and exc.strerror else str(exc)
-    return text, text
+    return Text(f"{name}: {exc.strerror}" if name and exc.strerror else str(exc))
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Entry point: run the app; turn imukit's errors into one line and exit code 1."""
+    """Entry point: run the app; turn imukit's errors into one line and exit code 1.
+
+    The message is printed in the run's language (the command's --lang, else the locale).
+    """
+    from imukit.cli import common
     from imukit.errors import ImukitError
+    from imukit.i18n import Text
 
     args = list(sys.argv[1:] if argv is None else argv)
+    common.start_run()
     try:
         register_commands(args)
         app(args=args, prog_name="imukit", standalone_mode=True)
     except ImukitError as exc:
-        lang = _lang_of(args)
-        _fail(exc.message(lang), lang)
+        _fail(exc.text)
     except KeyboardInterrupt:
-        lang = _lang_of(args)
-        _fail("interrupted" if lang == "en" else "прервано", lang, code=130)
+        _fail(Text("interrupted", "прервано"), code=130)
     except OSError as exc:
-        lang = _lang_of(args)
-        en, ru = _os_message(exc)
-        _fail(ru if lang == "ru" else en, lang)
+        _fail(_os_message(exc))
     except Exception as exc:  # a bug: still one line, the traceback only on request
         if os.environ.get("IMUKIT_DEBUG"):
             raise
-        lang = _lang_of(args)
-        what = f"{exc.__class__.__name__}: {exc}"
         _fail(
-            f"internal error: {what} (set IMUKIT_DEBUG=1 for the traceback, and please report it)"
-            if lang == "en"
-            else f"внутренняя ошибка: {what} (задайте IMUKIT_DEBUG=1, чтобы увидеть трассировку, и сообщите о ней)",
-            lang,
+            Text(
+                "internal error: {what} (set IMUKIT_DEBUG=1 for the traceback, and please report it)",
+                "внутренняя ошибка: {what} (задайте IMUKIT_DEBUG=1, чтобы увидеть трассировку, и сообщите о ней)",
+                what=f"{exc.__class__.__name__}: {exc}",
+            )
         )
 
 
-def _fail(message: str, lang: str = "en", code: int = 1) -> None:
-    label = "ошибка" if lang == "ru" else "error"
-    sys.stderr.write(f"imukit: {label}: {message}\n")
+def _fail(message, code: int = 1) -> None:
+    from imukit.cli.common import run_lang
+    from imukit.i18n import Text
+
+    line = Text("imukit: error: {m}", "imukit: ошибка: {m}", m=message).render(run_lang())
+    sys.stderr.write(line + "\n")
     sys.stderr.flush()
     raise SystemExit(code)

@@ -7,8 +7,44 @@ from pathlib import Path
 
 import typer
 
+_run: dict[str, str] = {}  # the language of this run, once --lang is parsed
+
+
+def _resolve_lang(value: str | None) -> str:
+    """--lang, else the locale: resolved here once; the command and the error printer both use it."""
+    from imukit.i18n import LANGS, Text, resolve_lang
+
+    if value and value.lower() not in LANGS:
+        from imukit.errors import ImukitError
+
+        raise ImukitError(
+            Text(
+                "unknown language {lang!r}: use 'en' or 'ru'",
+                "неизвестный язык {lang!r}: укажите 'en' или 'ru'",
+                lang=value,
+            )
+        )
+    _run["lang"] = resolve_lang(value)
+    return _run["lang"]
+
+
+def start_run() -> None:
+    """Forget the language of a previous run in this process (tests call main() many times)."""
+    _run.clear()
+
+
+def run_lang() -> str:
+    """The reader's language: the command's --lang once parsed, else the locale."""
+    from imukit.i18n import detect_lang
+
+    return _run.get("lang") or detect_lang()
+
+
 LANG_OPTION = typer.Option(
-    None, "--lang", help="Language of text and figures: ru or en (default: from the locale)."
+    None,
+    "--lang",
+    callback=_resolve_lang,
+    help="Language of text and figures: ru or en (default: from the locale).",
 )
 
 

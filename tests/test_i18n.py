@@ -1,0 +1,183 @@
+"""The bilingual text primitive: one Text, rendered late, numbers typeset per language."""
+
+from __future__ import annotations
+
+import pickle
+
+import pytest
+
+from imukit.errors import CalibrationError, DataFormatError, DeviceError, ImukitError
+from imukit.i18n import Text, count, detect_lang, join, number, plural, render
+
+
+@pytest.mark.parametrize(
+    "n, word",
+    [
+        (0, "баллов"),
+        (1, "балл"),
+        (2, "балла"),
+        (4, "балла"),
+        (5, "баллов"),
+        (11, "баллов"),
+        (12, "баллов"),
+        (14, "баллов"),
+        (21, "балл"),
+        (22, "балла"),
+        (25, "баллов"),
+        (111, "баллов"),
+        (112, "баллов"),
+        (1001, "балл"),
+        (1.5, "балла"),
+    ],
+)
+def test_russian_plural(n, word):
+    assert plural(n, "балл", "балла", "баллов") == word
+
+
+def test_number_has_a_decimal_comma_in_russian_only():
+    assert number(1.5, "ru") == "1,5"
+    assert number(1.5, "en") == "1.5"
+    assert number(0.000123, "ru", ".2e") == "1,23e-04"
+    assert number(1234567.891, "ru", ",.1f") == "1\u00a0234\u00a0567,9"
+    assert number(1234567.891, "en", ",.1f") == "1,234,567.9"
+    assert number(5, "ru") == "5"
+
+
+def test_text_formats_parameters_per_language():
+    t = Text(
+        "{n} samples dropped ({share:.1f} %)", "отброшено {n} ({share:.1f} %)", n=5, share=2.25
+    )
+    assert t.render("en") == "5 samples dropped (2.2 %)"
+    assert t.render("ru") == "отброшено 5 (2,2 %)"
+    assert str(t) == t.render("en")
+    assert f"{t}" == t.render("en")
+
+
+def test_numpy_numbers_get_the_comma_too():
+    np = pytest.importorskip("numpy")
+    t = Text("rms {x:.3f}", "СКО {x:.3f}", x=np.float64(0.25), n=np.int64(3))
+    assert t.render("ru") == "СКО 0,250"
+
+
+def test_strings_and_paths_are_not_localized():
+    t = Text("{p}: empty", "{p}: пустой файл", p="data/v1.5.csv")
+    assert t.render("ru") == "data/v1.5.csv: пустой файл"
+
+
+def test_a_text_without_parameters_keeps_its_braces():
+    assert Text("use {{value:KEY}}", "укажите {x}").render("ru") == "укажите {x}"
+
+
+def test_nested_texts_and_joins_render_in_the_same_language():
+    dropped = count(5, ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов"))
+    t = Text("{d} dropped", "отброшено {d}", d=dropped)
+    assert t.render("en") == "5 samples dropped" and t.render("ru") == "отброшено 5 отсчётов"
+    assert count(1, ("point", "points"), ("балл", "балла", "баллов")).render("en") == "1 point"
+    assert count(1.5, ("point", "points"), ("балл", "балла", "баллов")).render("ru") == "1,5 балла"
+    both = join([Text("a", "а"), "b"], " / ")
+    assert both.render("ru") == "а / b" and both.render("en") == "a / b"
+    assert ("x: " + Text("yes", "да")).render("ru") == "x: да"
+    assert (Text("yes", "да") + "!").render("ru") == "да!"
+
+
+def test_russian_missing_means_the_same_text():
+    assert Text("{p}", p="a.csv").render("ru") == "a.csv"
+    assert render("plain", "ru") == "plain"
+
+
+def test_to_dict_and_back_and_old_plain_strings():
+    t = Text("{x:.1f} g", "{x:.1f} g", x=9.81)
+    assert t.to_dict() == {"en": "9.8 g", "ru": "9,8 g"}
+    back = Text.from_dict(t.to_dict())
+    assert back.render("ru") == "9,8 g"
+    assert Text.from_dict("old english").render("ru") == "old english"
+
+
+def test_errors_hold_a_text_and_str_is_english():
+    exc = ImukitError("empty file", ru="пустой файл")
+    assert str(exc) == "empty file" and exc.message("ru") == "пустой файл"
+    assert exc.message("en") == "empty file"
+    exc = CalibrationError(Text("{n} poses; need 6", "поз: {n}; нужно 6", n=4))
+    assert str(exc) == "4 poses; need 6" and exc.message("ru") == "поз: 4; нужно 6"
+    assert isinstance(exc, ValueError)
+    exc = DeviceError("no port", ru="нет порта")
+    assert str(exc) == "no port" and exc.message("ru") == "нет порта"
+    assert ImukitError("english only").message("ru") == "english only"
+    with pytest.raises(TypeError):
+        ImukitError(Text("a", "а"), ru="б")
+
+
+def test_data_format_error_names_the_place_in_both_languages():
+    exc = DataFormatError("time goes back", "a.csv", 3, ru="время не возрастает")
+    assert str(exc) == "a.csv, line 3: time goes back"
+    assert exc.message("ru") == "a.csv, строка 3: время не возрастает"
+    assert exc.path == "a.csv" and exc.line == 3
+    assert str(DataFormatError("bad", "b.csv")) == "b.csv: bad"
+
+
+def test_errors_survive_pickling_as_english():
+    exc = pickle.loads(pickle.dumps(ImukitError("x", ru="икс")))
+    assert str(exc) == "x"
+
+
+def test_locale_detection():
+    assert detect_lang({"LANG": "ru_RU.UTF-8"}) == "ru"
+    assert detect_lang({"LC_ALL": "C", "LANG": "ru_RU.UTF-8"}) == "en"
+    assert detect_lang({"IMUKIT_LANG": "ru", "LANG": "C"}) == "ru"
+    assert detect_lang({}) == "en"
+
+
+def test_tick_formatter_gives_russian_commas():
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from imukit.i18n import localize_axes
+
+    fig, ax = plt.subplots()
+    ax.plot([0, 1], [0, 0.5])
+    localize_axes(ax, "ru")
+    fig.canvas.draw()
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert any("," in s for s in labels) and not any("." in s for s in labels)
+    plt.close(fig)
+
+
+@pytest.mark.parametrize(
+    "args, ru", [(["--lang", "ru"], True), (["--lang", "en"], False), ([], False)]
+)
+def test_cli_prints_the_error_in_the_run_language(run_cli, tmp_path, args, ru):
+    code, _, err = run_cli("info", tmp_path / "none.csv", *args, env={"LANG": "C.UTF-8"})
+    assert code == 1 and err.count("\n") == 1
+    if ru:
+        assert err.startswith("imukit: ошибка: ") and "нет такого файла" in err
+    else:
+        assert err.startswith("imukit: error: ") and "no such file" in err
+
+
+def test_cli_library_error_in_russian_and_the_exception_in_english(run_cli, tmp_path):
+    bad = tmp_path / "back.csv"
+    bad.write_text("t,temp\n0,1\n0,2\n")
+    code, _, err = run_cli("info", bad, "--lang", "ru", env={"LANG": "C.UTF-8"})
+    assert code == 1 and "строка 3" in err
+    code, _, err = run_cli("info", bad, env={"LANG": "C.UTF-8"})
+    assert code == 1 and "line 3" in err and "строка" not in err
+
+    from imukit.recording import load
+
+    with pytest.raises(ImukitError) as exc:
+        load(bad)
+    assert "line 3" in str(exc.value) and not any("а" <= c <= "я" for c in str(exc.value))
+
+
+def test_unknown_language_is_one_bilingual_line(run_cli, tmp_path):
+    code, _, err = run_cli("info", tmp_path / "x.csv", "--lang", "de", env={"LANG": "C.UTF-8"})
+    assert code == 1 and "unknown language 'de'" in err and err.count("\n") == 1
+
+
+def test_the_language_of_one_run_does_not_leak_into_the_next(run_cli, tmp_path):
+    run_cli("info", tmp_path / "none.csv", "--lang", "ru", env={"LANG": "C.UTF-8"})
+    code, _, err = run_cli("info", tmp_path / "none.csv", env={"LANG": "C.UTF-8"})
+    assert "no such file" in err
