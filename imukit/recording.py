@@ -496,6 +496,7 @@ class RecordingWriter:
         self.part = self.path.with_name(self.path.name + ".part")
         opener = gzip.open if kind == "csv.gz" else open
         self._fh = opener(self.part, "wt", encoding="utf-8", newline="\n")
+        self.meta = dict(meta)
         self._fh.write(header_text(self.columns, meta))
         self._pending = 0
         self.flush_every = flush_every
@@ -525,12 +526,31 @@ class RecordingWriter:
         self._fh.flush()
         self._pending = 0
 
-    def close(self) -> Path:
-        """Finish the file and move it into place; returns the final path."""
+    def close(self, meta: dict | None = None) -> Path:
+        """Finish the file and move it into place; returns the final path.
+
+        ``meta``: the metadata as known at the end (a source's drop counts, segments), written
+        over the header's; the rows are copied once, line by line, to put it in front.
+        """
         if not self._fh.closed:
             self._fh.close()
+            if meta is not None and meta != self.meta:
+                self._rewrite_header(meta)
             os.replace(self.part, self.path)
         return self.path
+
+    def _rewrite_header(self, meta: dict) -> None:
+        opener = gzip.open if _kind(self.path) == "csv.gz" else open
+        fresh = self.part.with_name(self.part.name + "2")
+        skip = header_text(self.columns, self.meta).count("\n")
+        with opener(self.part, "rt", encoding="utf-8", newline="\n") as src:
+            with opener(fresh, "wt", encoding="utf-8", newline="\n") as dst:
+                dst.write(header_text(self.columns, meta))
+                for k, row in enumerate(src):
+                    if k >= skip:
+                        dst.write(row)
+        os.replace(fresh, self.part)
+        self.meta = dict(meta)
 
     def __enter__(self) -> RecordingWriter:
         return self

@@ -303,6 +303,6 @@ def test_smbus2_is_not_imported_unless_a_real_bus_is_opened():
     import subprocess
     import sys
 
-    code = "import sys, imukit.hw, imukit.hw.source as s; s.open_source('i2c-sim:bmp280').read(0.1); print('smbus2' in sys.modules)"
+    code = "import sys, imukit.hw, imukit.hw.open as s; s.open_source('i2c-sim:bmp280').read(0.1); print('smbus2' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

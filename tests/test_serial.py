@@ -213,3 +213,85 @@ def test_record_command_keeps_the_file_when_the_board_is_unplugged(board, run_cl
     rec = load(out_file)
     assert len(rec) == 150 and rec.meta["board"] == "test"
     np.testing.assert_allclose(rec.acc[:, 2], 9.80665)
+
+
+def test_a_board_reset_starts_a_segment_and_keeps_every_sample(board):
+    # 400 samples, the board resets (header again, time from 0), 300 more: 700 kept
+    first = [HEADER + "\n"] + [line(i) + "\n" for i in range(400)]
+    second = ["# booting\n", HEADER + "\n"] + [line(i) + "\n" for i in range(300)]
+    board.play(first + second)
+    src = SerialSource(board.path, header_timeout_s=3, stall_timeout_s=1.0)
+    with pytest.raises(DeviceError, match="stopped sending") as err:
+        src.read(60.0)
+    src.close()
+    rec = err.value.recording
+    assert len(rec) == 700
+    assert np.all(np.diff(rec.t) > 0)
+    segs = rec.meta["segments"]
+    assert [s["reason"] for s in segs] == ["start", "reset"] and rec.meta["resets"] == 1
+    k = int(np.searchsorted(rec.t, segs[1]["start_s"]))
+    assert k == 400  # the reset is where the second segment begins
+    np.testing.assert_allclose(np.diff(rec.t[:400]), 0.01, atol=1e-9)
+    np.testing.assert_allclose(np.diff(rec.t[400:]), 0.01, atol=1e-9)
+    assert rec.t[400] - rec.t[399] >= 0.01 - 1e-9  # the reset shows as a gap, never an overlap
+    np.testing.assert_allclose(rec.gyr[400:414, 0], np.radians(np.arange(14) % 7))
+    assert "1 board reset(s), 2 segments" in src.report("en")
+
+
+def test_a_step_back_without_header_needs_the_next_line_to_confirm_it():
+    p = LineParser()
+    p.feed((HEADER + "\n").encode())
+    rows = [line(i) for i in range(100, 110)]
+    rows.append(format_line([500, 0.0, 0.0, 1.0, 0, 0, 0, 25.0]))  # a lone glitch back in time
+    rows += [line(i) for i in range(110, 115)]
+    rows += [line(i) for i in range(0, 5)]  # a reset whose header was lost: confirmed by line 2
+    out = p.feed("".join(r + "\n" for r in rows).encode())
+    p.finish()
+    assert len(out) == 20 and p.stats.resets == 1
+    assert p.stats.time_errors == 1 and p.stats.bad_lines == 1
+    t = np.array([s[0] for s in out])
+    assert np.all(np.diff(t) > 0)
+    assert [s["reason"] for s in p.segments] == ["start", "reset"]
+
+
+def test_a_header_change_keeps_what_was_read_with_the_old_header(board):
+    other = "#imukit 1 t[ms],acc_x[g],acc_y[g],acc_z[g] board=test rate_hz=100"
+    chunks = [HEADER + "\n"] + [line(i) + "\n" for i in range(150)]
+    chunks.append(other + "\n" + "".join(format_line([10 * i, 0, 0, 1]) + "\n" for i in range(50)))
+    board.play(chunks)
+    src = SerialSource(board.path, header_timeout_s=3, stall_timeout_s=3.0)
+    with pytest.raises(DeviceError, match="changed its columns") as err:
+        src.read(60.0)
+    src.close()
+    rec = err.value.recording
+    assert len(rec) == 150 and rec.channels == ["acc", "gyr", "temp"]
+    assert "150 sample(s) read with the old columns are kept" in str(err.value)
+    assert "сохранены" in err.value.message("ru")
+
+
+def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(board, run_cli, tmp_path):
+    from imukit.recording import load
+
+    chunks = [HEADER + "\n"] + [line(i) + "\n" for i in range(200)]
+    chunks += ["12,not,a,number\n", line(9999).split("*")[0] + "*00\n", b"\xff\xfe\n"]
+    chunks += [HEADER + "\n"] + [line(i) + "\n" for i in range(100)]
+    board.play(chunks, then_close=True)
+    out_file = tmp_path / "reset.csv"
+    code, out, err = run_cli(
+        "record",
+        "--source",
+        f"serial:{board.path}",
+        "--seconds",
+        "60",
+        "-o",
+        out_file,
+        "--lang",
+        "en",
+    )
+    assert code == 1 and "300 samples received are saved" in err
+    assert "1 board reset(s)" in err and "1 bad checksum(s)" in err
+    rec = load(out_file)
+    assert len(rec) == 300 and rec.meta["resets"] == 1
+    d = rec.meta["dropped"]
+    assert d["bad_checksums"] == 1 and d["malformed_lines"] == 2 and d["garbage_bytes"] >= 2
+    assert [s["reason"] for s in rec.meta["segments"]] == ["start", "reset"]

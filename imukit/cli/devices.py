@@ -22,8 +22,8 @@ def devices(lang: str = LANG_OPTION) -> None:
     from imukit.cli.common import console
     from imukit.hw.drivers import DRIVERS
     from imukit.hw.i2c import bus_numbers
+    from imukit.hw.open import find_i2c_chips
     from imukit.hw.serial import SKETCH, list_serial_ports
-    from imukit.hw.source import find_i2c_chips
     from imukit.i18n import resolve_lang, tr
 
     lang = resolve_lang(lang)
@@ -124,7 +124,7 @@ def record(
     from imukit.cli.common import console, notice
     from imukit.cli.outputs import check_output, progress
     from imukit.errors import DeviceError, ImukitError
-    from imukit.hw.source import open_source
+    from imukit.hw.open import open_source
     from imukit.i18n import resolve_lang, tr
     from imukit.recording import RecordingWriter
 
@@ -163,7 +163,7 @@ def record(
                 failure = exc
     finally:
         if writer is not None:
-            writer.close()
+            writer.close(meta=src.recording_meta())  # now with the drop counts and segments
         src.close()
     rows = writer.rows if writer is not None else 0
     if failure is not None:
@@ -196,7 +196,7 @@ def record(
             lang,
         )
     )
-    report = src.report()
+    report = src.report(lang)
     if report:
         out.print(report)
 

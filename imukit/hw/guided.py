@@ -162,7 +162,7 @@ def guided_recording(
     ``prompt(text) -> str`` asks and waits (Enter to go on, "q" to stop); ``out(text)`` shows
     progress. Times in seconds. ``source_obj`` (an open Source) replaces ``source`` in tests.
     """
-    from imukit.hw.source import open_source
+    from imukit.hw.open import open_source
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)

@@ -18,10 +18,17 @@ Version 1, ASCII, one record per line, ``\\n`` ends a line (``\\r\\n`` is accept
 - **Other lines starting with** ``#``: messages from the board; the host shows them.
 - The board sends the header when it starts, when it receives a line ``?``, and again at least
   every 5 s, so a host that opens the port mid-stream synchronises without resetting the board.
-  A repeated identical header is ignored; a different one mid-recording is an error.
+  A repeated identical header is ignored. A different one mid-recording ends the recording:
+  the samples parsed with the old header are kept, the host reports the change.
 - Time counts up; a 32-bit ``millis()`` / ``micros()`` counter that wraps is unwrapped by the
-  host. A line whose time does not increase is dropped. The recording's time starts at 0 s at
-  the first sample; the board's first time stamp is kept in the metadata (``t0_device_s``).
+  host (the step across the wrap is a normal sample period). The recording's time starts at
+  0 s at the first sample; the board's first time stamp is kept in the metadata (``t0_device_s``).
+- **A board reset** (time starts again from a small value; the board sends its header on
+  start) begins a new *segment*: every sample is kept, the new segment's time continues
+  after the old one by the time the host waited for it (at least one sample period), so the
+  recording's time still increases and the reset shows as a gap. A time step back without a
+  header first is a reset only when the next line confirms it (continues from the new time);
+  otherwise the one line is dropped as bad. A line repeating the last time stamp is dropped.
 
 :class:`LineParser` is the host side: bytes in, SI samples out, with counters of what it had to
 throw away (:class:`StreamStats`).
@@ -44,6 +51,8 @@ _COLUMN = re.compile(r"^([a-z_]+)\[([^\]]+)\]$")
 _TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
 # a time step backwards larger than half the counter span means the counter wrapped
 _WRAP = {"ms": 2**32 * 1e-3, "us": 2**32 * 1e-6}
+_CONFIRM_S = 10.0
+"""Largest step (s) that still counts as continuing: across a counter wrap, after a reset."""
 
 
 @dataclasses.dataclass
@@ -52,8 +61,12 @@ class StreamStats:
 
     lines_ok: int = 0
     bad_lines: int = 0
-    """Lines dropped: not numbers, wrong field count, wrong checksum, time not increasing."""
+    """Lines dropped, all kinds: malformed, wrong checksum, time not increasing."""
     checksum_errors: int = 0
+    malformed_lines: int = 0
+    """Lines dropped for their form: not numbers, wrong field count, not ASCII, overlong."""
+    time_errors: int = 0
+    """Lines dropped because their time did not increase (a resent line, a glitch)."""
     partial_lines: int = 0
     """Fragments without their start (before the first newline) or cut off at the end."""
     garbage_bytes: int = 0
@@ -62,20 +75,54 @@ class StreamStats:
     """Complete data lines received before any header (their columns were unknown)."""
     headers: int = 0
     wraps: int = 0
+    resets: int = 0
+    """Board resets seen (each starts a new segment)."""
     messages: list[str] = dataclasses.field(default_factory=list)
 
-    def summary(self) -> str:
+    def dropped(self) -> dict:
+        """The drop counters, for a recording's metadata."""
+        return {
+            "garbage_bytes": self.garbage_bytes,
+            "bad_checksums": self.checksum_errors,
+            "malformed_lines": self.malformed_lines,
+            "time_not_increasing": self.time_errors,
+            "partial_lines": self.partial_lines,
+            "lines_before_header": self.before_header,
+        }
+
+    def summary(self, lang: str | None = None) -> str:
         """One line for people: what was received and what was dropped."""
-        parts = [f"{self.lines_ok} samples"]
-        dropped = self.bad_lines + self.partial_lines + self.before_header
-        if dropped or self.garbage_bytes:
+        from imukit.i18n import tr
+
+        parts = [tr(f"{self.lines_ok} samples", f"отсчётов: {self.lines_ok}", lang)]
+        if self.resets:
             parts.append(
-                f"dropped {self.bad_lines} bad line(s) ({self.checksum_errors} checksum), "
-                f"{self.partial_lines} partial line(s), {self.before_header} line(s) before the header, "
-                f"{self.garbage_bytes} garbage byte(s)"
+                tr(
+                    f"{self.resets} board reset(s), {self.resets + 1} segments",
+                    f"перезапусков платы: {self.resets}, сегментов: {self.resets + 1}",
+                    lang,
+                )
+            )
+        if self.bad_lines + self.partial_lines + self.before_header or self.garbage_bytes:
+            parts.append(
+                tr(
+                    f"dropped: {self.garbage_bytes} garbage byte(s), {self.checksum_errors} bad checksum(s), "
+                    f"{self.malformed_lines} malformed line(s), {self.time_errors} line(s) with time not increasing, "
+                    f"{self.partial_lines} partial line(s), {self.before_header} line(s) before the header",
+                    f"отброшено: мусорных байтов {self.garbage_bytes}, неверных контрольных сумм {self.checksum_errors}, "
+                    f"искажённых строк {self.malformed_lines}, строк с невозрастающим временем {self.time_errors}, "
+                    f"обрывков строк {self.partial_lines}, строк до заголовка {self.before_header}",
+                    lang,
+                )
             )
         if self.wraps:
-            parts.append(f"{self.wraps} timer wrap(s) unwrapped")
+            parts.append(
+                tr(
+                    f"{self.wraps} timer wrap(s) unwrapped",
+                    f"переполнений таймера учтено: {self.wraps}",
+                    lang,
+                )
+            )
         return "; ".join(parts)
 
 
@@ -201,29 +248,45 @@ def parse_header(line: str) -> Header:
 class LineParser:
     """Turn a byte stream into samples in SI units; never raises on bad data, counts it.
 
-    ``feed(data)`` returns the complete, valid samples it found, each a tuple
-    ``(t_s, {channel: value})`` with triads as 3-tuples. Bytes of an unfinished last line wait
-    in the buffer for the next ``feed``; ``finish()`` counts what is left as a partial line.
+    ``feed(data, now=None)`` returns the complete, valid samples it found, each a tuple
+    ``(t_s, {channel: value})`` with triads as 3-tuples; ``now`` is the host's clock when the
+    bytes arrived (``time.monotonic()``), used to place a segment after a board reset. Bytes of
+    an unfinished last line wait in the buffer for the next ``feed``; ``finish()`` counts what
+    is left as a partial line. ``segments`` lists where each segment starts (``start_s``, in
+    the parser's time) and why ("start", "reset"). When the board changes its columns,
+    ``changed_header`` holds the new header and the parser stops: what it returned so far
+    belongs to the old columns.
     """
 
     def __init__(self) -> None:
         self.stats = StreamStats()
         self.header: Header | None = None
+        self.changed_header: Header | None = None
+        self.segments: list[dict] = []
         self._buf = bytearray()
         self._synced = False  # False until the first newline: the first fragment may lack its start
         self._last_raw_t: float | None = None
         self._offset = 0.0
         self._last_t: float | None = None
+        self._last_dt: float | None = None
+        self._last_host: float | None = None
+        self._now: float | None = None
+        self._header_since_sample = False
+        self._candidate: tuple[float, dict, float | None] | None = None  # an unconfirmed reset
 
-    def feed(self, data: bytes) -> list[tuple[float, dict]]:
+    def feed(self, data: bytes, now: float | None = None) -> list[tuple[float, dict]]:
         out: list[tuple[float, dict]] = []
+        self._now = now
+        if self.changed_header is not None:
+            return out  # stopped: the rest belongs to another recording
         self._buf.extend(data)
-        while True:
+        while self.changed_header is None:
             nl = self._buf.find(b"\n")
             if nl < 0:
                 if len(self._buf) > MAX_LINE:
                     self.stats.garbage_bytes += len(self._buf)
                     self.stats.bad_lines += 1
+                    self.stats.malformed_lines += 1
                     self._buf.clear()
                     self._synced = False  # the next newline ends a fragment of unknown start
                 break
@@ -237,9 +300,7 @@ class LineParser:
                     self.stats.partial_lines += 1
                     self.stats.garbage_bytes += len(raw)
                     continue
-            sample = self._line(raw)
-            if sample is not None:
-                out.append(sample)
+            out.extend(self._line(raw))
         return out
 
     def finish(self) -> None:
@@ -248,85 +309,117 @@ class LineParser:
             self.stats.partial_lines += 1
             self.stats.garbage_bytes += len(self._buf)
         self._buf.clear()
+        if self._candidate is not None:  # a lone step back that nothing confirmed
+            self._candidate = None
+            self._bad_time()
 
-    def _line(self, raw: bytes) -> tuple[float, dict] | None:
+    def _malformed(self) -> list:
+        self.stats.bad_lines += 1
+        self.stats.malformed_lines += 1
+        return []
+
+    def _bad_time(self) -> None:
+        self.stats.bad_lines += 1
+        self.stats.time_errors += 1
+
+    def _line(self, raw: bytes) -> list[tuple[float, dict]]:
         try:
             text = raw.decode("ascii").strip()
         except UnicodeDecodeError:
             # Noise on the line (wrong baud rate, a glitch): drop the bytes, keep any
             # printable remainder out of the data, since its fields may be shifted.
             self.stats.garbage_bytes += sum(1 for b in raw if b > 127)
-            self.stats.bad_lines += 1
-            return None
-        if not text:
-            return None
+            return self._malformed()
+        if not text or text == "?":
+            return []
         if text.startswith("#"):
             if text.startswith(MAGIC + " "):
                 try:
                     header = parse_header(text)
                 except DeviceError:
-                    self.stats.bad_lines += 1
-                    return None
+                    return self._malformed()
                 if self.header is not None and header.columns != self.header.columns:
-                    raise DeviceError(
-                        "the board changed its columns mid-recording "
-                        f"({','.join(self.header.columns)} -> {','.join(header.columns)}); start a new recording",
-                        ru="плата сменила столбцы посреди записи "
-                        f"({','.join(self.header.columns)} -> {','.join(header.columns)}); начните новую запись",
-                    )
+                    self.changed_header = header
+                    return []
                 self.header = header
                 self.stats.headers += 1
+                self._header_since_sample = True
             else:
                 msg = text.lstrip("#").strip()
                 if msg and len(self.stats.messages) < 100:
                     self.stats.messages.append(msg)
-            return None
-        if text == "?":
-            return None
+            return []
         if self.header is None:
             self.stats.before_header += 1
-            return None
+            return []
         body, star, cs = text.partition("*")
-        if star:
-            if len(cs) != 2 or cs.upper() != checksum(body):
-                self.stats.bad_lines += 1
-                self.stats.checksum_errors += 1
-                return None
+        if star and (len(cs) != 2 or cs.upper() != checksum(body)):
+            self.stats.bad_lines += 1
+            self.stats.checksum_errors += 1
+            return []
         cells = body.split(",")
         if len(cells) != len(self.header.columns):
-            self.stats.bad_lines += 1
-            return None
+            return self._malformed()
         try:
             values = [float(c) for c in cells]
         except ValueError:
-            self.stats.bad_lines += 1
-            return None
+            return self._malformed()
         if any(v != v or v in (float("inf"), float("-inf")) for v in values):
-            self.stats.bad_lines += 1
-            return None
-        t = self._time(values[0])
-        if t is None:
-            self.stats.bad_lines += 1
-            return None
-        self.stats.lines_ok += 1
-        return t, self._channels(values)
+            return self._malformed()
+        return self._timed(values[0], self._channels(values))
 
-    def _time(self, raw_t: float) -> float | None:
-        unit = self.header.units[0]
-        if self._last_raw_t is not None and raw_t < self._last_raw_t:
-            span = _WRAP.get(unit)
-            drop = (self._last_raw_t - raw_t) * _TIME_UNITS[unit]
-            if span is not None and drop > span / 2:
-                self._offset += span
-                self.stats.wraps += 1
+    def _timed(self, raw_t: float, chans: dict) -> list[tuple[float, dict]]:
+        """Place one sample in time: continue, unwrap, start a segment, or drop it."""
+        scale = _TIME_UNITS[self.header.units[0]]
+        out: list[tuple[float, dict]] = []
+        if self._candidate is not None:
+            c_raw, c_chans, c_host = self._candidate
+            self._candidate = None
+            if c_raw < raw_t <= self._last_raw_t and (raw_t - c_raw) * scale <= _CONFIRM_S:
+                # the next line continues from the step back, not from the old time: a restart
+                out.append(self._new_segment(c_raw, c_chans, c_host))
             else:
-                return None
-        t = raw_t * _TIME_UNITS[unit] + self._offset
-        if self._last_t is not None and t <= self._last_t:
-            return None
+                self._bad_time()  # a lone glitch; judge this line against the old segment
+        if self._last_raw_t is None:
+            self.segments.append({"start_s": raw_t * scale, "reason": "start"})
+            return out + [self._accept(raw_t, raw_t * scale, chans)]
+        step = (raw_t - self._last_raw_t) * scale
+        if step > 0:
+            return out + [self._accept(raw_t, raw_t * scale + self._offset, chans)]
+        span = _WRAP.get(self.header.units[0])
+        if span is not None and 0 < step + span <= _CONFIRM_S:
+            self._offset += span  # a 32-bit counter wrapped: one ordinary period later
+            self.stats.wraps += 1
+            return out + [self._accept(raw_t, raw_t * scale + self._offset, chans)]
+        if step == 0:
+            self._bad_time()  # the same stamp again: a resent line
+            return out
+        if self._header_since_sample:
+            return out + [self._new_segment(raw_t, chans, self._now)]
+        self._candidate = (raw_t, chans, self._now)
+        return out
+
+    def _new_segment(self, raw_t: float, chans: dict, host: float | None) -> tuple[float, dict]:
+        """A board reset: the new segment starts after the old one by the host's wait."""
+        scale = _TIME_UNITS[self.header.units[0]]
+        period = self._last_dt or (1.0 / float(self.header.info.get("rate_hz", 0) or 100.0))
+        wait = host - self._last_host if (host is not None and self._last_host is not None) else 0.0
+        start = self._last_t + max(wait, period)
+        self._offset = start - raw_t * scale
+        self.stats.resets += 1
+        self.segments.append({"start_s": start, "reason": "reset", "device_t0_s": raw_t * scale})
+        self._last_dt = None
+        return self._accept(raw_t, start, chans)
+
+    def _accept(self, raw_t: float, t: float, chans: dict) -> tuple[float, dict]:
+        if self._last_t is not None and self.segments[-1]["start_s"] < t:
+            self._last_dt = t - self._last_t
         self._last_raw_t = raw_t
         self._last_t = t
-        return t
+        self._last_host = self._now
+        self._header_since_sample = False
+        self.stats.lines_ok += 1
+        return t, chans
 
     def _channels(self, values: list[float]) -> dict:
         from imukit.units import to_si

@@ -3,8 +3,10 @@
 ``SerialSource(port, baud)`` opens the port with pyserial (``serial_for_url``, so
 ``loop://`` and ``socket://host:port`` work too), asks for the header, parses the lines with
 :class:`imukit.hw.protocol.LineParser` and yields the samples as Recording chunks.
-It resynchronises on garbage and partial lines (counted in ``.stats``), raises DeviceError when
-the board stalls or the port goes away, and always yields what it received before raising.
+It resynchronises on garbage and partial lines (counted in ``.stats``), starts a new segment
+when the board resets (nothing is lost; ``meta["segments"]``), raises DeviceError when the board
+stalls, the port goes away or the board changes its columns, and always yields what it
+received before raising. The recording's metadata carries the drop counts (``meta["dropped"]``).
 """
 
 from __future__ import annotations
@@ -137,48 +139,59 @@ class SerialSource(Source):
         except (serial.SerialException, OSError) as exc:
             self.parser.finish()
             raise DeviceError(
-                f"serial port {self.port} went away (unplugged?) after {self.received + len(self._pending)} sample(s): {exc}",
-                ru=f"порт {self.port} пропал (отключён?) после {self.received + len(self._pending)} отсчётов: {exc}",
+                f"serial port {self.port} went away (unplugged?) after {self.received + len(self._pending)} sample(s) "
+                f"({self.stats.summary('en')}): {exc}",
+                ru=f"порт {self.port} пропал (отключён?) после {self.received + len(self._pending)} отсчётов "
+                f"({self.stats.summary('ru')}): {exc}",
             ) from None
-        return self.parser.feed(data) if data else []
+        return self.parser.feed(data, now=time.monotonic()) if data else []
 
     def _blocks(self):
         self.start()
         last_data = time.monotonic()
         last_yield = time.monotonic()
-        try:
+        last_loop = time.monotonic()
+        while True:
+            if time.monotonic() - last_loop > self.stall_timeout_s:
+                # the consumer paused (a guided prompt): silence from the board is not ours to judge yet
+                last_data = time.monotonic()
             last_loop = time.monotonic()
-            while True:
-                if time.monotonic() - last_loop > self.stall_timeout_s:
-                    # the consumer paused (a guided prompt): silence from the board is not ours to judge yet
-                    last_data = time.monotonic()
-                last_loop = time.monotonic()
-                try:
-                    new = self._read_some()
-                except DeviceError:
-                    if self._pending:
-                        yield self._flush()
-                    raise
-                now = time.monotonic()
-                if new:
-                    self._pending.extend(new)
-                    last_data = now
-                elif now - last_data > self.stall_timeout_s:
-                    if self._pending:
-                        yield self._flush()
-                    raise DeviceError(
-                        f"the board on {self.port} stopped sending: no valid sample for {self.stall_timeout_s:g} s "
-                        f"after {self.received} sample(s) ({self.stats.summary()}); check the cable and the board's power",
-                        ru=f"плата на {self.port} перестала передавать: нет верных отсчётов {self.stall_timeout_s:g} с "
-                        f"после {self.received} отсчётов ({self.stats.summary()}); проверьте кабель и питание платы",
-                    )
-                if self._pending and (
-                    now - last_yield >= self.chunk_s or len(self._pending) >= 200
-                ):
-                    last_yield = now
+            try:
+                new = self._read_some()
+            except DeviceError:
+                if self._pending:
                     yield self._flush()
-        finally:
-            self.meta["stream_stats"] = self.stats.summary()
+                raise
+            now = time.monotonic()
+            changed = self.parser.changed_header
+            if changed is not None:
+                self._pending.extend(new)
+                if self._pending:
+                    yield self._flush()
+                old = ",".join(self.parser.header.columns)
+                raise DeviceError(
+                    f"the board on {self.port} changed its columns mid-recording ({old} -> {','.join(changed.columns)}); "
+                    f"the {self.received} sample(s) read with the old columns are kept ({self.stats.summary('en')}); "
+                    "start a new recording for the new columns",
+                    ru=f"плата на {self.port} сменила столбцы посреди записи ({old} -> {','.join(changed.columns)}); "
+                    f"{self.received} отсчётов со старыми столбцами сохранены ({self.stats.summary('ru')}); "
+                    "для новых столбцов начните новую запись",
+                )
+            if new:
+                self._pending.extend(new)
+                last_data = now
+            elif now - last_data > self.stall_timeout_s:
+                if self._pending:
+                    yield self._flush()
+                raise DeviceError(
+                    f"the board on {self.port} stopped sending: no valid sample for {self.stall_timeout_s:g} s "
+                    f"after {self.received} sample(s) ({self.stats.summary('en')}); check the cable and the board's power",
+                    ru=f"плата на {self.port} перестала передавать: нет верных отсчётов {self.stall_timeout_s:g} с "
+                    f"после {self.received} отсчётов ({self.stats.summary('ru')}); проверьте кабель и питание платы",
+                )
+            if self._pending and (now - last_yield >= self.chunk_s or len(self._pending) >= 200):
+                last_yield = now
+                yield self._flush()
 
     def _flush(self):
         samples, self._pending = self._pending, []
@@ -188,8 +201,22 @@ class SerialSource(Source):
         self.received += len(samples)
         return chunk_from_samples(samples, self.channels, self._t0)
 
-    def report(self) -> str:
-        return f"{self.port}: {self.stats.summary()}"
+    def recording_meta(self) -> dict:
+        """The source's metadata plus what the parser saw: drop counts, resets, segments."""
+        meta = super().recording_meta()
+        st = self.stats
+        meta["dropped"] = st.dropped()
+        meta["resets"] = st.resets
+        t0 = self._t0 or 0.0
+        meta["segments"] = [
+            {**seg, "start_s": round(seg["start_s"] - t0, 9)} for seg in self.parser.segments
+        ]
+        if st.messages:
+            meta["board_messages"] = st.messages[:20]
+        return meta
+
+    def report(self, lang: str | None = None) -> str:
+        return f"{self.port}: {self.stats.summary(lang)}"
 
     def close(self) -> None:
         if self._ser is not None:
