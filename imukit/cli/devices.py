@@ -143,6 +143,8 @@ def record(
     failure: DeviceError | None = None
     try:
         src.start()
+        for en, ru in src.warnings:
+            notice(tr(en, ru, lang))
         with progress(
             TextColumn(tr("recording", "запись", lang) + f" {src.spec}"),
             BarColumn(),

@@ -16,18 +16,6 @@ from imukit.errors import DeviceError, ImukitError
 from imukit.recording import CHANNELS
 
 SIM_BOARDS = ("course", "bno055", "mpu6050", "icm20948")
-# which simulated board feeds an emulated chip
-CHIP_BOARD = {
-    "bmp280": "course",
-    "lps331ap": "course",
-    "adxl344": "course",
-    "adxl345": "course",
-    "i3g4250d": "course",
-    "ak09916": "course",
-    "bno055": "bno055",
-    "mpu6050": "mpu6050",
-    "icm20948": "icm20948",
-}
 
 
 def chunk_from_samples(samples: list, channels: list[str], t0: float = 0.0):
@@ -55,6 +43,8 @@ class Source:
         self.meta: dict = {"source": spec}
         self.notice: str | None = None
         """A one-line notice for people (e.g. the simulator stands in for a missing sensor)."""
+        self.warnings: list[tuple[str, str]] = []
+        """(English, Russian) warnings found on ``start()``, e.g. a rate the chip cannot deliver."""
 
     def start(self) -> None:
         """Open the device and learn the channels (idempotent)."""
@@ -162,19 +152,25 @@ class SimFeed:
     """
 
     def __init__(
-        self, board: str = "course", rate_hz: float = 100.0, seed=None, errors: str = "typical"
+        self,
+        board: str = "course",
+        rate_hz: float = 100.0,
+        seed=None,
+        errors: str = "typical",
+        model=None,
     ):
         import numpy as np
 
         from imukit.sensors.presets import imu
 
-        if board not in SIM_BOARDS:
+        if model is None and board not in SIM_BOARDS:
             raise ImukitError(
                 f"unknown simulated board {board!r}; choose one of {', '.join(SIM_BOARDS)}",
                 ru=f"неизвестная моделируемая плата {board!r}; выберите одну из {', '.join(SIM_BOARDS)}",
             )
-        self.board = board
-        self.imu = imu(board, errors=errors)
+        self.board = board if model is None else model.name
+        self.imu = imu(board, errors=errors) if model is None else model
+        """The board model (``model``: one built from chips, see EmulatedI2CSource)."""
         self.rate_hz = float(rate_hz)
         self.rng = np.random.default_rng(seed)
         self.seed = seed
@@ -294,7 +290,41 @@ class I2CSource(Source):
                     chans.append(c)
         self.channels = [c for c in CHANNELS if c in chans]
         self.meta["chips"] = [d.describe() for d in self.drivers]
+        self.update_rates = {}  # channel -> (Hz, chip): the first chip giving it, as _merge
+        for d in self.drivers:
+            for c, r in d.update_rates().items():
+                self.update_rates.setdefault(c, (float(r), d.chip))
+        self.meta["update_rates_hz"] = {c: round(r, 3) for c, (r, _) in self.update_rates.items()}
+        self._warn_rate()
         self._started = True
+
+    def _warn_rate(self) -> None:
+        """One warning when samples are read faster than a chip refreshes them."""
+        slow = {c: rc for c, rc in self.update_rates.items() if rc[0] < self.rate_hz * 0.999}
+        if not slow:
+            return
+        which = ", ".join(f"{chip} {c} {r:g} Hz" for c, (r, chip) in slow.items())
+        names_ru = {
+            "acc": "ускорение",
+            "gyr": "угловая скорость",
+            "mag": "магнитное поле",
+            "pressure": "давление",
+        }
+        which_ru = ", ".join(
+            f"{chip}: {names_ru.get(c, c)} {r:g} Гц" for c, (r, chip) in slow.items()
+        )
+        lowest = min(r for r, _ in slow.values())
+        repeat = round(100 * (1 - lowest / self.rate_hz))
+        self.warnings.append(
+            (
+                f"--rate {self.rate_hz:g} Hz is faster than the chip updates ({which}): up to {repeat} % of "
+                f"the samples repeat the previous value; the metadata lists the real update rates; "
+                f"use --rate {lowest:g} or lower for new values in every sample",
+                f"--rate {self.rate_hz:g} Гц выше частоты обновления данных микросхемы ({which_ru}): до {repeat} % "
+                f"отсчётов повторяют предыдущее значение; настоящие частоты обновления записаны в метаданных; "
+                f"задайте --rate {lowest:g} или меньше, чтобы каждый отсчёт был новым",
+            )
+        )
 
     def read_once(self) -> dict:
         return _merge([d.read() for d in self.drivers], self.channels)
@@ -352,20 +382,43 @@ class EmulatedI2CSource(I2CSource):
         rate_hz: float = 100.0,
         seed=None,
         errors: str = "typical",
-        board: str | None = None,
         realtime: bool = False,
         settings: dict | None = None,
     ):
         from imukit.hw.emulated import FakeBus, attach_chip
+        from imukit.sensors.build import compose
+        from imukit.sensors.presets import CHIP_SENSORS
 
         names = [c for c, _ in chips]
         bus = FakeBus(name="emulated I2C bus")
         self.fakes = [attach_chip(bus, name, addr) for name, addr in chips]
         super().__init__(bus, chips, rate_hz, spec="i2c-sim:" + "+".join(names), settings=settings)
-        board = board or next((CHIP_BOARD[n] for n in names if CHIP_BOARD[n] != "course"), "course")
-        self.sim = SimFeed(board, rate_hz, seed, errors)
+        # One model per chip, whatever it is paired with: the slots come from the chips on
+        # the bus (the first chip giving a sensor wins, as when reading them).
+        parts: dict[str, str] = {}
+        for n in names:
+            for slot, spec_id in CHIP_SENSORS[n].items():
+                parts.setdefault(slot, spec_id)
+        die = next((n for n in names if n in ("bno055", "mpu6050", "icm20948")), None)
+        model = compose(parts, "+".join(names), errors, thermo_of=die)
+        self.sim = SimFeed(rate_hz=rate_hz, seed=seed, errors=errors, model=model)
         self.realtime = realtime
-        self.meta.update({"board": board, "seed": seed, "errors": errors, "emulated": True})
+        self.meta.update({"board": model.name, "seed": seed, "errors": errors, "emulated": True})
+
+    def start(self) -> None:
+        """Start the drivers, then hold each simulated sensor at its chip's configured rate."""
+        import dataclasses
+
+        if self._started:
+            return
+        super().start()
+        slots = {"acc": "acc", "gyr": "gyr", "mag": "mag", "pressure": "baro"}
+        changes = {}
+        for ch, (rate, _) in self.update_rates.items():
+            model = getattr(self.sim.imu, slots.get(ch, ""), None)
+            if model is not None:
+                changes[slots[ch]] = dataclasses.replace(model, odr_hz=rate)
+        self.sim.imu = dataclasses.replace(self.sim.imu, **changes)
 
     def _blocks(self):
         t_wall = time.monotonic()

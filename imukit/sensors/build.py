@@ -175,16 +175,37 @@ def board(name: str = "course", errors: str = "typical", part_seed: int | None =
             f"unknown board {name!r}; known boards: {', '.join(BOARDS)}",
             ru=f"неизвестная плата {name!r}; известные платы: {', '.join(BOARDS)}",
         )
+    # The ADXL344 of the course board runs at most at 2.75 V; the others at 3 V. The
+    # supply terms are referred to this nominal voltage, so at nominal they add nothing.
+    supply = 2.5 if key == "course" else 3.0
+    return compose(BOARDS[key], key, errors, part_seed, thermo_of=key, supply_v=supply)
+
+
+def compose(
+    parts: dict[str, str],
+    name: str = "custom",
+    errors: str = "typical",
+    part_seed: int | None = None,
+    thermo_of: str | None = None,
+    supply_v: float = 3.0,
+) -> IMUModel:
+    """An IMUModel from chips: ``parts`` maps a slot (acc, gyr, mag, baro) to a CHIPS id.
+
+    The temperature sensor is the barometer's when there is one, else the die sensor of
+    ``thermo_of`` (bno055, mpu6050, icm20948), else none. Each chip has one model whatever it
+    is combined with (the emulated I2C chips are built so).
+    """
     if errors not in ERROR_LEVELS:
         raise ImukitError(
             f"unknown error level {errors!r}; use one of: {', '.join(ERROR_LEVELS)}",
             ru=f"неизвестный уровень погрешностей {errors!r}; укажите один из: {', '.join(ERROR_LEVELS)}",
         )
-    parts = BOARDS[key]
     kw = {}
     for slot in ("acc", "gyr", "mag"):
         if slot in parts:
-            kw[slot] = triad_model(CHIPS[parts[slot]], errors, part_seed)
+            kw[slot] = dataclasses.replace(
+                triad_model(CHIPS[parts[slot]], errors, part_seed), supply_ref=supply_v
+            )
     if "baro" in parts:
         spec = CHIPS[parts["baro"]]
         kw["baro"] = baro_model(spec, errors, part_seed)
@@ -195,13 +216,7 @@ def board(name: str = "course", errors: str = "typical", part_seed: int | None =
             errors,
             part_seed,
         )
-    else:
-        lsb, acc = _THERMO[key]
-        kw["thermo"] = thermo_model(key.upper(), lsb, acc, errors, part_seed)
-    # The ADXL344 of the course board runs at most at 2.75 V; the others at 3 V. The
-    # supply terms are referred to this nominal voltage, so at nominal they add nothing.
-    supply = 2.5 if key == "course" else 3.0
-    for slot in ("acc", "gyr", "mag"):
-        if slot in kw:
-            kw[slot] = dataclasses.replace(kw[slot], supply_ref=supply)
-    return IMUModel(name=key, supply_v=supply, **kw)
+    elif thermo_of in _THERMO:
+        lsb, acc = _THERMO[thermo_of]
+        kw["thermo"] = thermo_model(thermo_of.upper(), lsb, acc, errors, part_seed)
+    return IMUModel(name=name, supply_v=supply_v, **kw)

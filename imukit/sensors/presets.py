@@ -380,6 +380,19 @@ BOARDS: dict[str, dict[str, str]] = {
     "course": {"acc": "adxl344", "gyr": "i3g4250d", "mag": "ak09916c", "baro": "bmp280"},
 }
 
+# The emulated I2C chips (imukit.hw.emulated): which sensor model each one carries.
+CHIP_SENSORS: dict[str, dict[str, str]] = {
+    "bmp280": {"baro": "bmp280"},
+    "lps331ap": {"baro": "lps331ap"},
+    "adxl344": {"acc": "adxl344"},
+    "adxl345": {"acc": "adxl344"},  # no ADXL345 figures here: the ADXL34x family's are the same class
+    "i3g4250d": {"gyr": "i3g4250d"},
+    "ak09916": {"mag": "ak09916c"},
+    "bno055": BOARDS["bno055"],
+    "mpu6050": BOARDS["mpu6050"],
+    "icm20948": BOARDS["icm20948"],
+}
+
 BOARD_TITLES = {
     "bno055": "Bosch BNO055 (accelerometer, gyroscope, magnetometer)",
     "mpu6050": "InvenSense MPU-6050 (accelerometer, gyroscope)",

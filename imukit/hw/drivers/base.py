@@ -134,6 +134,12 @@ class Driver:
         """The configured output data rate, Hz."""
         return float(self.settings.get("rate_hz", 0.0))
 
+    def update_rates(self) -> dict[str, float]:
+        """How often the chip refreshes each sensor channel, Hz, as configured: reading it
+        faster returns the same value again."""
+        rate = self.rate_hz
+        return {c: rate for c in self.channels_present if c != "temp"} if rate > 0 else {}
+
     def describe(self) -> dict:
         """Facts for the recording's metadata: chip, address, configuration, sensitivities."""
         return {
@@ -141,6 +147,7 @@ class Driver:
             "address": f"0x{self.address:02X}",
             "datasheet": self.datasheet,
             **self.settings,
+            "update_rates_hz": {c: round(r, 3) for c, r in self.update_rates().items()},
             **self.scales(),
         }
 

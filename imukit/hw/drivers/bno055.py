@@ -50,6 +50,10 @@ GYR_LSB = 16.0  # LSB per °/s
 MAG_LSB = 16.0  # LSB per µT
 
 
+_GYR_ODR = {523: 2000, 230: 1000, 116: 1000, 47: 400, 23: 200, 12: 100, 64: 200, 32: 100}
+"""Gyroscope bandwidth (Hz) -> output data rate (Hz)."""
+
+
 class BNO055(Driver):
     """BNO055 in AMG mode: acc (m/s²), gyr (rad/s), mag (µT), temp (°C); no on-chip fusion.
 
@@ -107,6 +111,16 @@ class BNO055(Driver):
             "mag": (v[3] / MAG_LSB, v[4] / MAG_LSB, v[5] / MAG_LSB),
             "gyr": (v[6] * k, v[7] * k, v[8] * k),
             "temp": float(t - 256 if t & 0x80 else t),
+        }
+
+    def update_rates(self) -> dict[str, float]:
+        # AMG mode: the accelerometer's data rate is twice its bandwidth, the gyroscope's
+        # follows its bandwidth code (the BMA280/BMG160 inside, datasheet section 3.5)
+        s = self.settings
+        return {
+            "acc": 2.0 * float(s["acc_bw_hz"]),
+            "gyr": float(_GYR_ODR.get(s["gyr_bw_hz"], 100.0)),
+            "mag": float(s["mag_rate_hz"]),
         }
 
     def scales(self) -> dict:

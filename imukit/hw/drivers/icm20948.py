@@ -118,6 +118,12 @@ class ICM20948(Driver):
     def channels_present(self) -> tuple[str, ...]:
         return self.channels if self.settings["mag"] else ("acc", "gyr", "temp")
 
+    def update_rates(self) -> dict[str, float]:
+        rates = {"acc": self.rate_hz, "gyr": self.rate_hz}
+        if self.settings["mag"]:
+            rates["mag"] = self.mag.rate_hz if self.mag is not None else float(self.settings["mag_rate_hz"])
+        return rates
+
     def read(self) -> dict:
         d = self.regs.read_block(ACCEL_XOUT_H, 14)
         v = [s16(d[i + 1], d[i]) for i in range(0, 14, 2)]  # big-endian pairs
