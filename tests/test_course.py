@@ -286,7 +286,7 @@ def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli):
     )
     code, out, _ = run_cli("check", "01")
     limit = per_test_timeout(ex.timeout_s)
-    assert code == 1 and f"took longer than {limit:g} s" in " ".join(out.split())
+    assert code == 1 and f"took more than {limit:g} s of CPU time" in " ".join(out.split())
 
 
 def test_an_import_error_seen_by_two_test_files_is_reported_once():
@@ -343,7 +343,7 @@ def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
         text=True,
         env=env,
     )
-    assert f"took longer than {per_test_timeout(ex.timeout_s):g} s" in run.stdout
+    assert f"took more than {per_test_timeout(ex.timeout_s):g} s of CPU time" in run.stdout
 
 
 def test_init_inside_a_workspace_points_to_it_instead_of_nesting(ws, run_cli):

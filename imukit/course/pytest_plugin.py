@@ -20,6 +20,7 @@ from pathlib import Path
 import pytest
 
 _REPORT_PATH: str | None = None
+SINK = None  # the judge sets a function that takes the report instead of a file
 _TIMEOUT = 20.0
 
 
@@ -82,13 +83,34 @@ def _explain(msg: str) -> str:
     return msg
 
 
+def _where(excinfo) -> str:
+    """Where in the student's files: from the traceback here, or as the sandbox sent it."""
+    w = getattr(excinfo.value, "student_where", "")
+    if w:
+        name, _, line = w.partition(", line ")
+        return _tr(f" (in {name}, line {line})", f" (в {name}, строка {line})")
+    return _student_frame(excinfo)
+
+
 def short_message(excinfo) -> str:
     """One or two lines: what failed, expected against obtained."""
+    from imukit.course.student import CallTimeout, ChildGone
+
     exc = excinfo.value
     text = str(exc).strip()
+    if isinstance(exc, CallTimeout):
+        return _tr(
+            f"{text} took more than {_TIMEOUT:g} s of CPU time: is there an endless loop?",
+            f"{text} занял больше {_TIMEOUT:g} с процессорного времени: нет ли бесконечного цикла?",
+        )
+    if isinstance(exc, ChildGone):
+        return _tr(
+            "the code's process ended or stopped answering (os._exit, a signal, a limit)",
+            "процесс с кодом завершился или перестал отвечать (os._exit, сигнал, лимит)",
+        )
     if isinstance(exc, NotImplementedError):
         what = text or "TODO"
-        return _tr(f"not written yet: {what}", f"ещё не написано: {what}") + _student_frame(excinfo)
+        return _tr(f"not written yet: {what}", f"ещё не написано: {what}") + _where(excinfo)
     if isinstance(exc, _TestTimeout):
         return text
     if isinstance(exc, AssertionError):
@@ -97,18 +119,35 @@ def short_message(excinfo) -> str:
             first = text.splitlines()[0] if text else "assertion failed"
         return first[:400]
     head = f"{type(exc).__name__}: {text.splitlines()[0] if text else ''}".strip().rstrip(":")
-    return _explain(head)[:300] + _student_frame(excinfo)
+    return _explain(head)[:300] + _where(excinfo)
 
 
 class _TestTimeout(Exception):
     pass
 
 
-def _alarm(signum, frame):
+# A test's limit is CPU time (the same on a busy machine as on an idle one); a wall-clock
+# limit this many times longer catches code that waits instead of computing (sleep, input).
+WALL_FACTOR = 10.0
+
+
+def _cpu_alarm(signum, frame):
     raise _TestTimeout(
         _tr(
-            f"took longer than {_TIMEOUT:g} s: is there an endless loop?",
-            f"работает дольше {_TIMEOUT:g} с: нет ли бесконечного цикла?".replace(".", ","),
+            f"took more than {_TIMEOUT:g} s of CPU time: is there an endless loop?",
+            f"занял больше {_TIMEOUT:g} с процессорного времени: нет ли бесконечного цикла?".replace(
+                ".", ","
+            ),
+        )
+    )
+
+
+def _wall_alarm(signum, frame):
+    wall = _TIMEOUT * WALL_FACTOR
+    raise _TestTimeout(
+        _tr(
+            f"still running after {wall:g} s: is the code waiting (sleep, input)?",
+            f"не закончился за {wall:g} с: не ждёт ли код (sleep, input)?".replace(".", ","),
         )
     )
 
@@ -122,16 +161,28 @@ def _can_alarm() -> bool:
 
 
 def _limited():
-    """A generator body for hook wrappers: run the wrapped hook under the time limit."""
+    """A generator body for hook wrappers: run the wrapped hook under the time limit.
+
+    When judging (the student's code runs elsewhere) the limit is the CPU time of the
+    student's process, counted there; here it only starts the test's budget afresh."""
+    from imukit.course import student
+
+    if student._channel is not None:
+        student._channel.budget = _TIMEOUT if _TIMEOUT > 0 else 1e9
+        return (yield)
     if not _can_alarm():
         return (yield)
-    old = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, _TIMEOUT)
+    old_prof = signal.signal(signal.SIGPROF, _cpu_alarm)
+    old_alrm = signal.signal(signal.SIGALRM, _wall_alarm)
+    signal.setitimer(signal.ITIMER_PROF, _TIMEOUT)
+    signal.setitimer(signal.ITIMER_REAL, _TIMEOUT * WALL_FACTOR)
     try:
         return (yield)
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
-        signal.signal(signal.SIGALRM, old)
+        signal.signal(signal.SIGPROF, old_prof)
+        signal.signal(signal.SIGALRM, old_alrm)
 
 
 _EXPLICIT_TIMEOUT = False
@@ -246,6 +297,9 @@ def pytest_collectreport(report):
 
 def pytest_sessionfinish(session, exitstatus):
     payload = {"tests": _STATE.tests, "errors": _STATE.errors, "exitstatus": int(exitstatus)}
+    if SINK is not None:
+        SINK(payload)
+        return
     if _REPORT_PATH:
         tmp = _REPORT_PATH + ".tmp"
         with open(tmp, "w", encoding="utf-8") as fh:

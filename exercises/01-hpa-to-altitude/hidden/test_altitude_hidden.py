@@ -1,9 +1,11 @@
 """Instructor tests of exercise 01."""
 
 import numpy as np
-from altitude import pressure_to_altitude
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+pressure_to_altitude = student("altitude").pressure_to_altitude
 
 
 def test_one_metre_is_about_12_pa_near_sea_level():

@@ -1,9 +1,13 @@
 """Public tests of exercise 01, against the ISA tables (ISO 2533:1975)."""
 
 import numpy as np
-from altitude import hpa_to_pa, pressure_to_altitude
 
 from imukit.course.expect import close, num
+from imukit.course.student import student
+
+altitude = student("altitude")
+hpa_to_pa = altitude.hpa_to_pa
+pressure_to_altitude = altitude.pressure_to_altitude
 
 # Geopotential altitude (m) and pressure (Pa) of the standard atmosphere.
 ISA = [(0.0, 101325.0), (500.0, 95460.8), (1000.0, 89874.6), (2000.0, 79495.2), (5000.0, 54019.9)]

@@ -1,8 +1,9 @@
 """Instructor tests of exercise 02: the integer code agrees with the datasheet's floating-point one."""
 
-from bmp280 import compensate_temperature
-
 from imukit.course.expect import close
+from imukit.course.student import student
+
+compensate_temperature = student("bmp280").compensate_temperature
 
 TRIM = dict(dig_T1=27504, dig_T2=26435, dig_T3=-1000)
 

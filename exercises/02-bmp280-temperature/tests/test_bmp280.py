@@ -1,8 +1,9 @@
 """Public tests of exercise 02, against the worked example of the BMP280 datasheet."""
 
-from bmp280 import compensate_temperature
-
 from imukit.course.expect import close, true
+from imukit.course.student import student
+
+compensate_temperature = student("bmp280").compensate_temperature
 
 # Datasheet table "Compensation formula example": trimming constants and one reading.
 TRIM = dict(dig_T1=27504, dig_T2=26435, dig_T3=-1000)

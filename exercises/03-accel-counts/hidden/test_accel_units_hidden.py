@@ -1,9 +1,13 @@
 """Instructor tests of exercise 03."""
 
 import numpy as np
-from accel_units import counts_to_ms2, ms2_to_mg
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+accel_units = student("accel_units")
+counts_to_ms2 = accel_units.counts_to_ms2
+ms2_to_mg = accel_units.ms2_to_mg
 
 
 def test_other_sensitivity_and_arrays():

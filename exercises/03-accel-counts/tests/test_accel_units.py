@@ -1,9 +1,14 @@
 """Public tests of exercise 03: the ADXL344's 3.9 mg/LSB, and gravity at rest."""
 
 import numpy as np
-from accel_units import counts_to_ms2, magnitude_g, ms2_to_mg
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+accel_units = student("accel_units")
+counts_to_ms2 = accel_units.counts_to_ms2
+magnitude_g = accel_units.magnitude_g
+ms2_to_mg = accel_units.ms2_to_mg
 
 
 def test_one_count():

@@ -1,9 +1,11 @@
 """Instructor tests of exercise 04: the board upside down, units do not matter."""
 
 import numpy as np
-from tilt import roll_pitch
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+roll_pitch = student("tilt").roll_pitch
 
 
 def test_upside_down_is_roll_pi():

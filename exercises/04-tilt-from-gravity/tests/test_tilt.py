@@ -1,9 +1,11 @@
 """Public tests of exercise 04: gravity seen from known attitudes."""
 
 import numpy as np
-from tilt import roll_pitch
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+roll_pitch = student("tilt").roll_pitch
 
 G = 9.80665
 

@@ -1,9 +1,13 @@
 """Instructor tests of exercise 05."""
 
 import numpy as np
-from gyro_angle import counts_to_rads, integrate_angle
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+gyro_angle = student("gyro_angle")
+counts_to_rads = gyro_angle.counts_to_rads
+integrate_angle = gyro_angle.integrate_angle
 
 
 def test_bias_grows_linearly():

@@ -1,9 +1,13 @@
 """Public tests of exercise 05: a turntable at known rates."""
 
 import numpy as np
-from gyro_angle import counts_to_rads, integrate_angle
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+gyro_angle = student("gyro_angle")
+counts_to_rads = gyro_angle.counts_to_rads
+integrate_angle = gyro_angle.integrate_angle
 
 
 def test_full_scale():

@@ -1,10 +1,12 @@
 """Instructor tests of exercise 06: random attitudes, and the field's strength does not matter."""
 
 import numpy as np
-from compass import heading_deg
 from test_compass import angle_diff, reading
 
 from imukit.course.expect import close, num
+from imukit.course.student import student
+
+heading_deg = student("compass").heading_deg
 
 
 def test_random_attitudes():

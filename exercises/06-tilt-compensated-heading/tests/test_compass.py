@@ -1,10 +1,12 @@
 """Public tests of exercise 06: the Earth's field at Petrozavodsk seen from known attitudes."""
 
 import numpy as np
-from compass import heading_deg
 
 from imukit import rotations
 from imukit.course.expect import close
+from imukit.course.student import student
+
+heading_deg = student("compass").heading_deg
 
 G = 9.80665
 # Petrozavodsk: about 53 µT, inclination about 75° (the field dips steeply down).

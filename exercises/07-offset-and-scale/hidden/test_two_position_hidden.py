@@ -1,9 +1,13 @@
 """Instructor tests of exercise 07."""
 
 import numpy as np
-from two_position import correct, offset_and_scale
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+two_position = student("two_position")
+correct = two_position.correct
+offset_and_scale = two_position.offset_and_scale
 
 
 def test_other_g_and_lengths():

@@ -1,9 +1,13 @@
 """Public tests of exercise 07: a noisy axis with the lecture's typical errors."""
 
 import numpy as np
-from two_position import correct, offset_and_scale
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+two_position = student("two_position")
+correct = two_position.correct
+offset_and_scale = two_position.offset_and_scale
 
 G = 9.80665
 Z = 0.080 * G  # an 80 mg zero offset (lecture: typical for MEMS accelerometers)

@@ -1,9 +1,13 @@
 """Instructor tests of exercise 08."""
 
 import numpy as np
-from quantization import quantization_noise_std, quantize
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+quantization = student("quantization")
+quantization_noise_std = quantization.quantization_noise_std
+quantize = quantization.quantize
 
 
 def test_keeps_shape_and_exact_values():

@@ -1,9 +1,13 @@
 """Public tests of exercise 08: a slowly moving signal on a coarse ADC."""
 
 import numpy as np
-from quantization import quantization_noise_std, quantize
 
 from imukit.course.expect import close, num, true
+from imukit.course.student import student
+
+quantization = student("quantization")
+quantization_noise_std = quantization.quantization_noise_std
+quantize = quantization.quantize
 
 LSB = 3.9e-3 * 9.80665  # one ADXL344 count, m/s²
 

@@ -1,9 +1,11 @@
 """Instructor tests of exercise 09."""
 
 import numpy as np
-from allan import allan_deviation
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+allan_deviation = student("allan").allan_deviation
 
 
 def test_alternating_signal():

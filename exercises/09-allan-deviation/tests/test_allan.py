@@ -1,9 +1,11 @@
 """Public tests of exercise 09: white noise and a linear drift, whose Allan deviations are known."""
 
 import numpy as np
-from allan import allan_deviation
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+allan_deviation = student("allan").allan_deviation
 
 
 def within_estimate_uncertainty(ms, adev, expected, n, what_en, what_ru):

@@ -1,9 +1,11 @@
 """Instructor tests of exercise 10."""
 
 import numpy as np
-from drift import integrate
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+integrate = student("drift").integrate
 
 
 def test_initial_position_and_velocity():

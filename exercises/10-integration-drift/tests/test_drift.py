@@ -1,9 +1,13 @@
 """Public tests of exercise 10: motions whose velocity and position are known exactly."""
 
 import numpy as np
-from drift import integrate, position_error
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+drift = student("drift")
+integrate = drift.integrate
+position_error = drift.position_error
 
 G = 9.80665
 

@@ -1,10 +1,14 @@
 """Instructor tests of exercise 11: the fit is exact without noise, and C holds Z."""
 
 import numpy as np
-from six_position import apply_c, fit_c
 from test_six_position import FACES, M, S, Z
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+six_position = student("six_position")
+apply_c = six_position.apply_c
+fit_c = six_position.fit_c
 
 TRUE = np.repeat(FACES, 3, axis=0)
 RAW = TRUE @ np.linalg.inv(M).T * S + Z

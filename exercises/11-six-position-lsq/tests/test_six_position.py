@@ -1,9 +1,14 @@
 """Public tests of exercise 11: an accelerometer with known errors, in six positions."""
 
 import numpy as np
-from six_position import apply_c, design_matrix, fit_c
 
 from imukit.course.expect import close, shape
+from imukit.course.student import student
+
+six_position = student("six_position")
+apply_c = six_position.apply_c
+design_matrix = six_position.design_matrix
+fit_c = six_position.fit_c
 
 G = 9.80665
 Z = np.array([0.06, -0.08, 0.12]) * G  # zero offsets, m/s² (tens of mg, lecture)

@@ -2,11 +2,13 @@
 
 import numpy as np
 import pytest
-from six_recording import calibrate_recording
 
 from imukit.course.expect import close
+from imukit.course.student import student
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, six_position
+
+calibrate_recording = student("six_recording").calibrate_recording
 
 
 def test_holds_during_a_tumble():

@@ -7,11 +7,16 @@ gives the true specific force, which the calibrated readings must match.
 
 import numpy as np
 import pytest
-from six_recording import calibrate_recording, reference_gravity, still_windows
 
 from imukit.course.expect import close, num, true
+from imukit.course.student import student
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, six_position
+
+six_recording = student("six_recording")
+calibrate_recording = six_recording.calibrate_recording
+reference_gravity = six_recording.reference_gravity
+still_windows = six_recording.still_windows
 
 RATE = 100.0
 

@@ -1,10 +1,15 @@
 """Instructor tests of exercise 13: the turn back, and the offset removed before integrating."""
 
 import numpy as np
-from gyro_cal import measured_angle, scale_factor, zero_offset
 from test_gyro_cal import RATE, _rest, table  # noqa: F401 (fixture)
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+gyro_cal = student("gyro_cal")
+measured_angle = gyro_cal.measured_angle
+scale_factor = gyro_cal.scale_factor
+zero_offset = gyro_cal.zero_offset
 
 
 def test_turn_back_gives_the_same_scale(table):  # noqa: F811

@@ -6,11 +6,16 @@ and a scale error of a few %; the simulator knows both, and the true angle.
 
 import numpy as np
 import pytest
-from gyro_cal import measured_angle, scale_factor, zero_offset
 
 from imukit.course.expect import close
+from imukit.course.student import student
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, turntable
+
+gyro_cal = student("gyro_cal")
+measured_angle = gyro_cal.measured_angle
+scale_factor = gyro_cal.scale_factor
+zero_offset = gyro_cal.zero_offset
 
 RATE = 200.0
 

@@ -1,9 +1,13 @@
 """Instructor tests of exercise 14."""
 
 import numpy as np
-from thermal import compensate, fit_offset_model
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+thermal = student("thermal")
+compensate = thermal.compensate
+fit_offset_model = thermal.fit_offset_model
 
 
 def test_exact_line():

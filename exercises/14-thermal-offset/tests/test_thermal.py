@@ -1,9 +1,13 @@
 """Public tests of exercise 14: a chamber sweep from −10 to 60 °C with known offset drift."""
 
 import numpy as np
-from thermal import compensate, fit_offset_model
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+thermal = student("thermal")
+compensate = thermal.compensate
+fit_offset_model = thermal.fit_offset_model
 
 DPS = np.pi / 180
 B0 = 1.2 * DPS  # rad/s at 25 °C (lecture: ~1 °/s)

@@ -1,9 +1,13 @@
 """Instructor tests of exercise 15."""
 
 import numpy as np
-from hard_iron import fit_circle, remove_hard_iron
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+hard_iron = student("hard_iron")
+fit_circle = hard_iron.fit_circle
+remove_hard_iron = hard_iron.remove_hard_iron
 
 
 def test_exact_circle():

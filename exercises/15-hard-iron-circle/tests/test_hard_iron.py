@@ -1,9 +1,13 @@
 """Public tests of exercise 15: a level turn at Petrozavodsk with a magnet on the board."""
 
 import numpy as np
-from hard_iron import fit_circle, remove_hard_iron
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+hard_iron = student("hard_iron")
+fit_circle = hard_iron.fit_circle
+remove_hard_iron = hard_iron.remove_hard_iron
 
 BH = 53.0 * np.cos(np.radians(75.0))  # µT, horizontal part of the Earth's field (~14 µT)
 HARD = np.array([-20.0, 35.0])  # µT, larger than the field itself

@@ -1,9 +1,13 @@
 """Instructor tests of exercise 16: an exact, noise-free ellipsoid."""
 
 import numpy as np
-from ellipsoid import calibrate, fit_ellipsoid
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+ellipsoid = student("ellipsoid")
+calibrate = ellipsoid.calibrate
+fit_ellipsoid = ellipsoid.fit_ellipsoid
 
 
 def test_exact_ellipsoid():

@@ -6,11 +6,15 @@ simulator gives the true field in the body frame, whose strength is the Earth's.
 
 import numpy as np
 import pytest
-from ellipsoid import calibrate, fit_ellipsoid
 
 from imukit.course.expect import close, num, shape, true
+from imukit.course.student import student
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, tumble
+
+ellipsoid = student("ellipsoid")
+calibrate = ellipsoid.calibrate
+fit_ellipsoid = ellipsoid.fit_ellipsoid
 
 
 @pytest.fixture(scope="module")

@@ -1,9 +1,11 @@
 """Instructor tests of exercise 17."""
 
 import numpy as np
-from complementary import complementary_filter
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+complementary_filter = student("complementary").complementary_filter
 
 
 def test_start_value_and_length():

@@ -1,9 +1,13 @@
 """Public tests of exercise 17: a pendulum-like tilt, seen by a biased gyro and a noisy accelerometer."""
 
 import numpy as np
-from complementary import complementary_filter, complementary_step
 
 from imukit.course.expect import close, num, true
+from imukit.course.student import student
+
+complementary = student("complementary")
+complementary_filter = complementary.complementary_filter
+complementary_step = complementary.complementary_step
 
 DT = 0.01
 

@@ -1,10 +1,12 @@
 """Instructor tests of exercise 18: against imukit's own integration (one convention), and unit norm."""
 
 import numpy as np
-from quat_step import gyro_step
 
 from imukit import rotations
 from imukit.course.expect import close
+from imukit.course.student import student
+
+gyro_step = student("quat_step").gyro_step
 
 
 def test_same_as_the_library_for_a_tumble():

@@ -1,9 +1,13 @@
 """Public tests of exercise 18: turns whose end attitude is known exactly."""
 
 import numpy as np
-from quat_step import gyro_step, quat_multiply
 
 from imukit.course.expect import close
+from imukit.course.student import student
+
+quat_step = student("quat_step")
+gyro_step = quat_step.gyro_step
+quat_multiply = quat_step.quat_multiply
 
 I = np.array([1.0, 0.0, 0.0, 0.0])  # noqa: E741
 

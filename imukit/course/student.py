@@ -1,0 +1,232 @@
+"""The student's code as exercise tests see it: ``roll_pitch = student("tilt").roll_pitch``.
+
+A test calls the student's functions through these proxies and judges what they return
+with :mod:`imukit.course.expect`, exactly as if it had imported them. Where the call runs
+depends on who runs the test:
+
+- at home (plain ``pytest``, ``imukit check``) the module is imported here and called
+  here, its arguments and its result passed through the same plain-data round trip
+  (:mod:`imukit.course.wire`) that grading uses, so a result that could not be graded
+  fails at home too;
+- when grading, the test runs in the judge, a process that never imports the student's
+  code: each call is sent, as data, to the student's sandboxed process, and its result
+  (or its exception, as type and message) comes back as data.
+
+The student's module is imported when the test module is (``student("tilt")``), so a
+syntax error is a collection error in both cases.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+
+from imukit.course import wire
+
+_channel = None  # set by the judge: a Remote; None means the calls run here
+
+
+class CallTimeout(Exception):
+    """A call that used up the test's CPU time (raised where the student's code ran)."""
+
+
+class Remote:
+    """The judge's side of the connection to one sandboxed student process."""
+
+    def __init__(self, sock, wall_factor: float = 10.0) -> None:
+        self.sock = sock
+        self.budget = 20.0  # CPU seconds the current test may still use in the student's code
+        self.wall_factor = wall_factor
+        self.calls = 0
+        self.cpu = 0.0
+        self.dead = False
+
+    def request(self, op: dict, args=None):
+        if self.dead:
+            raise ChildGone(self.dead)
+        payload = wire.encode({"op": {**op, "cpu": self.budget}, "args": args})
+        self.sock.settimeout(max(5.0, self.budget * self.wall_factor + 5.0))
+        try:
+            wire.send(self.sock, payload)
+            reply = wire.decode(wire.recv(self.sock))
+        except TimeoutError:
+            self.dead = "wall"
+            raise ChildGone("wall") from None
+        except (EOFError, OSError, wire.WireError) as exc:
+            self.dead = "gone" if not isinstance(exc, wire.WireError) else f"bad: {exc}"
+            raise ChildGone(self.dead) from None
+        if not isinstance(reply, dict):
+            raise ChildGone("bad reply")
+        self.calls += 1
+        used = reply.get("cpu", 0.0)
+        if isinstance(used, (int, float)):
+            self.budget = max(0.0, self.budget - float(used))
+            self.cpu += float(used)
+        return reply
+
+
+class ChildGone(Exception):
+    """The student's process ended (or stopped answering) while a test needed it."""
+
+    def __init__(self, why) -> None:
+        super().__init__(str(why))
+        self.why = str(why)
+
+
+def _answer(reply: dict, where_call: str):
+    kind = reply.get("kind")
+    if kind == "ok":
+        return reply.get("value")
+    if kind == "raised" and isinstance(reply.get("value"), dict):
+        wire.raise_remote(reply["value"])
+    if kind == "timeout":
+        raise CallTimeout(where_call)
+    raise ChildGone(f"unexpected reply to {where_call}")
+
+
+def _roundtrip(value):
+    return wire.decode(wire.encode(value))
+
+
+class Function:
+    """One function of the student's module; calling it runs the student's code (see above)."""
+
+    def __init__(self, module: Module, name: str) -> None:
+        self._module = module
+        self._name = name
+        self.__name__ = name
+
+    def __repr__(self) -> str:
+        return f"<student function {self._module._name}.{self._name}>"
+
+    def __call__(self, *args, **kwargs):
+        if _channel is not None:
+            reply = _channel.request(
+                {"call": self._name, "module": self._module._name},
+                {"args": list(args), "kwargs": kwargs},
+            )
+            return _answer(reply, f"{self._module._name}.{self._name}")
+        fn = getattr(self._module._load(), self._name)
+        a = _roundtrip({"args": list(args), "kwargs": kwargs})
+        return _roundtrip(fn(*a["args"], **a["kwargs"]))
+
+
+class Module:
+    """A student's module by name; its attributes are :class:`Function` proxies."""
+
+    def __init__(self, name: str) -> None:
+        self._name = name
+        self._real = None
+        self._functions: dict[str, Function] = {}
+        if _channel is not None:
+            reply = _channel.request({"import": name})
+            if reply.get("kind") == "raised" and isinstance(reply.get("value"), dict):
+                # A collection error: its message carries the place, as at home.
+                err = dict(reply["value"])
+                if err.get("where") and err.get("type") != "SyntaxError":
+                    err["message"] = f"{err.get('message', '')} ({err['where']})"
+                    err["where"] = ""
+                wire.raise_remote(err)
+            _answer(reply, name)
+        else:
+            self._load()
+
+    def _load(self):
+        if self._real is None:
+            self._real = importlib.import_module(self._name)
+        return self._real
+
+    def __getattr__(self, name: str) -> Function:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if name not in self._functions:
+            if _channel is None and not callable(getattr(self._load(), name)):
+                raise AttributeError(f"{self._name}.{name} is not a function")
+            self._functions[name] = Function(self, name)
+        return self._functions[name]
+
+
+def student(name: str) -> Module:
+    """The student's module ``name`` (a file of the exercise, without ``.py``)."""
+    return Module(name)
+
+
+def serve(sock, modules: list[str], cpu_timer) -> None:
+    """The student's side (runs in the sandbox): answer the judge's imports and calls.
+
+    ``cpu_timer(seconds)`` arms the CPU-time limit of one call (0 disarms it).
+    """
+    import sys
+    import traceback
+
+    loaded: dict = {}
+
+    def where(exc: BaseException) -> str:
+        for frame in reversed(traceback.extract_tb(exc.__traceback__)):
+            name = frame.filename.rsplit("/", 1)[-1]
+            if any(name == f"{m}.py" for m in modules):
+                return f"{name}, line {frame.lineno}"
+        if isinstance(exc, SyntaxError) and exc.filename:
+            return f"{exc.filename.rsplit('/', 1)[-1]}, line {exc.lineno}"
+        return ""
+
+    while True:
+        try:
+            msg = wire.decode(wire.recv(sock))
+        except (EOFError, OSError, wire.WireError):
+            return
+        op = msg.get("op", {}) if isinstance(msg, dict) else {}
+        budget = op.get("cpu", 0.0) if isinstance(op, dict) else 0.0
+        t0 = time.process_time()
+        try:
+            if not isinstance(budget, (int, float)) or budget <= 0.001:
+                raise CallTimeout("no CPU time left in this test")
+            if "import" in op:
+                name = op["import"]
+                if name not in modules:
+                    raise ImportError(f"no module named {name!r} in this exercise")
+                cpu_timer(float(budget))
+                loaded[name] = importlib.import_module(name)
+                cpu_timer(0)
+                reply = {"kind": "ok", "value": None}
+            elif "call" in op:
+                mod = loaded.get(op.get("module"))
+                if mod is None:
+                    raise ImportError(f"{op.get('module')!r} was not imported")
+                fn = getattr(mod, str(op["call"]))
+                a = msg.get("args") or {}
+                cpu_timer(float(budget))
+                value = fn(*a.get("args", ()), **a.get("kwargs", {}))
+                cpu_timer(0)
+                reply = {"kind": "ok", "value": value}
+            elif op.get("bye"):
+                return
+            else:
+                reply = {"kind": "error", "value": "unknown request"}
+        except CallTimeout:
+            cpu_timer(0)
+            reply = {"kind": "timeout", "value": None}
+        except BaseException as exc:  # noqa: BLE001 - the student's exception is data
+            cpu_timer(0)
+            if isinstance(exc, CallTimeout):
+                reply = {"kind": "timeout", "value": None}
+            else:
+                reply = {"kind": "raised", "value": wire.exception_data(exc, where(exc))}
+        reply["cpu"] = time.process_time() - t0
+        try:
+            data = wire.encode(reply)
+        except Exception as exc:  # noqa: BLE001 - a result that cannot be data
+            data = wire.encode(
+                {
+                    "kind": "raised",
+                    "value": wire.exception_data(
+                        TypeError(f"the result cannot be graded: {exc}"), ""
+                    ),
+                    "cpu": reply["cpu"],
+                }
+            )
+        try:
+            wire.send(sock, data)
+        except OSError:
+            return
+        sys.stdout.flush()
