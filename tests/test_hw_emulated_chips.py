@@ -40,7 +40,8 @@ def test_the_lps331ap_updates_at_its_configured_rate_and_says_so():
     assert rec.meta["update_rates_hz"]["pressure"] == 25.0
     lps = next(c for c in rec.meta["chips"] if c["chip"] == "lps331ap")
     assert lps["rate_hz"] == 25.0 and lps["update_rates_hz"] == {"pressure": 25.0}
-    (en, ru), *rest = src.warnings
+    (warning, *rest) = src.warnings
+    en, ru = warning.render("en"), warning.render("ru")
     assert not rest and "lps331ap pressure 25 Hz" in en and "75 %" in en
     assert "lps331ap: давление 25 Гц" in ru
 
@@ -51,7 +52,7 @@ def test_the_ak09916_at_1_khz_repeats_nine_in_ten_samples_with_a_warning():
     repeats = np.all(np.diff(rec.mag, axis=0) == 0, axis=1).mean()
     assert repeats == pytest.approx(0.9, abs=0.01)
     assert rec.meta["update_rates_hz"] == {"mag": 100.0}
-    assert len(src.warnings) == 1 and "--rate 100 or lower" in src.warnings[0][0]
+    assert len(src.warnings) == 1 and "--rate 100 or lower" in str(src.warnings[0])
     quiet = open_source("i2c-sim:ak09916", rate_hz=100, seed=1)
     rec = quiet.read(1.0)
     assert not quiet.warnings

@@ -235,7 +235,7 @@ def test_a_board_reset_starts_a_segment_and_keeps_every_sample(board):
     np.testing.assert_allclose(np.diff(rec.t[400:]), 0.01, atol=1e-9)
     assert rec.t[400] - rec.t[399] >= 0.01 - 1e-9  # the reset shows as a gap, never an overlap
     np.testing.assert_allclose(rec.gyr[400:414, 0], np.radians(np.arange(14) % 7))
-    assert "1 board reset(s), 2 segments" in src.report("en")
+    assert "1 board reset(s), 2 segments" in str(src.report())
 
 
 def test_a_step_back_without_header_needs_the_next_line_to_confirm_it():

@@ -125,7 +125,7 @@ def record(
     from imukit.cli.outputs import check_output, progress
     from imukit.errors import DeviceError, ImukitError
     from imukit.hw.open import open_source
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import render, resolve_lang, tr
     from imukit.recording import RecordingWriter
 
     lang = resolve_lang(lang)
@@ -143,8 +143,8 @@ def record(
     failure: DeviceError | None = None
     try:
         src.start()
-        for en, ru in src.warnings:
-            notice(tr(en, ru, lang))
+        for warning in src.warnings:
+            notice(render(warning, lang))
         with progress(
             TextColumn(tr("recording", "запись", lang) + f" {src.spec}"),
             BarColumn(),
@@ -198,9 +198,9 @@ def record(
             lang,
         )
     )
-    report = src.report(lang)
+    report = src.report()
     if report:
-        out.print(report)
+        out.print(render(report, lang))
 
 
 def import_phone(

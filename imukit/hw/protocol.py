@@ -90,40 +90,39 @@ class StreamStats:
             "lines_before_header": self.before_header,
         }
 
-    def summary(self, lang: str | None = None) -> str:
-        """One line for people: what was received and what was dropped."""
-        from imukit.i18n import tr
+    def summary(self):
+        """One line for people (a bilingual ``Text``): what was received and what was dropped."""
+        from imukit.i18n import Text, join
 
-        parts = [tr(f"{self.lines_ok} samples", f"отсчётов: {self.lines_ok}", lang)]
+        parts = [Text("{n} samples", "отсчётов: {n}", n=self.lines_ok)]
         if self.resets:
             parts.append(
-                tr(
-                    f"{self.resets} board reset(s), {self.resets + 1} segments",
-                    f"перезапусков платы: {self.resets}, сегментов: {self.resets + 1}",
-                    lang,
+                Text(
+                    "{r} board reset(s), {s} segments",
+                    "перезапусков платы: {r}, сегментов: {s}",
+                    r=self.resets,
+                    s=self.resets + 1,
                 )
             )
         if self.bad_lines + self.partial_lines + self.before_header or self.garbage_bytes:
             parts.append(
-                tr(
-                    f"dropped: {self.garbage_bytes} garbage byte(s), {self.checksum_errors} bad checksum(s), "
-                    f"{self.malformed_lines} malformed line(s), {self.time_errors} line(s) with time not increasing, "
-                    f"{self.partial_lines} partial line(s), {self.before_header} line(s) before the header",
-                    f"отброшено: мусорных байтов {self.garbage_bytes}, неверных контрольных сумм {self.checksum_errors}, "
-                    f"искажённых строк {self.malformed_lines}, строк с невозрастающим временем {self.time_errors}, "
-                    f"обрывков строк {self.partial_lines}, строк до заголовка {self.before_header}",
-                    lang,
+                Text(
+                    "dropped: {garbage_bytes} garbage byte(s), {bad_checksums} bad checksum(s), "
+                    "{malformed_lines} malformed line(s), {time_not_increasing} line(s) with time not increasing, "
+                    "{partial_lines} partial line(s), {lines_before_header} line(s) before the header",
+                    "отброшено: мусорных байтов {garbage_bytes}, неверных контрольных сумм {bad_checksums}, "
+                    "искажённых строк {malformed_lines}, строк с невозрастающим временем {time_not_increasing}, "
+                    "обрывков строк {partial_lines}, строк до заголовка {lines_before_header}",
+                    **self.dropped(),
                 )
             )
         if self.wraps:
             parts.append(
-                tr(
-                    f"{self.wraps} timer wrap(s) unwrapped",
-                    f"переполнений таймера учтено: {self.wraps}",
-                    lang,
+                Text(
+                    "{w} timer wrap(s) unwrapped", "переполнений таймера учтено: {w}", w=self.wraps
                 )
             )
-        return "; ".join(parts)
+        return join(parts, "; ")
 
 
 @dataclasses.dataclass(frozen=True)

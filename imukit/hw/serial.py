@@ -17,6 +17,7 @@ from pathlib import Path
 from imukit.errors import DeviceError
 from imukit.hw.protocol import LineParser, StreamStats
 from imukit.hw.source import Source, chunk_from_samples
+from imukit.i18n import Text
 
 DEFAULT_BAUD = 115200
 SKETCH = Path(__file__).parent / "arduino" / "imukit_stream" / "imukit_stream.ino"
@@ -139,10 +140,14 @@ class SerialSource(Source):
         except (serial.SerialException, OSError) as exc:
             self.parser.finish()
             raise DeviceError(
-                f"serial port {self.port} went away (unplugged?) after {self.received + len(self._pending)} sample(s) "
-                f"({self.stats.summary('en')}): {exc}",
-                ru=f"порт {self.port} пропал (отключён?) после {self.received + len(self._pending)} отсчётов "
-                f"({self.stats.summary('ru')}): {exc}",
+                Text(
+                    "serial port {port} went away (unplugged?) after {n} sample(s) ({summary}): {exc}",
+                    "порт {port} пропал (отключён?) после {n} отсчётов ({summary}): {exc}",
+                    port=self.port,
+                    n=self.received + len(self._pending),
+                    summary=self.stats.summary(),
+                    exc=str(exc),
+                )
             ) from None
         return self.parser.feed(data, now=time.monotonic()) if data else []
 
@@ -170,12 +175,18 @@ class SerialSource(Source):
                     yield self._flush()
                 old = ",".join(self.parser.header.columns)
                 raise DeviceError(
-                    f"the board on {self.port} changed its columns mid-recording ({old} -> {','.join(changed.columns)}); "
-                    f"the {self.received} sample(s) read with the old columns are kept ({self.stats.summary('en')}); "
-                    "start a new recording for the new columns",
-                    ru=f"плата на {self.port} сменила столбцы посреди записи ({old} -> {','.join(changed.columns)}); "
-                    f"{self.received} отсчётов со старыми столбцами сохранены ({self.stats.summary('ru')}); "
-                    "для новых столбцов начните новую запись",
+                    Text(
+                        "the board on {port} changed its columns mid-recording ({old} -> {new}); the {n} "
+                        "sample(s) read with the old columns are kept ({summary}); start a new recording "
+                        "for the new columns",
+                        "плата на {port} сменила столбцы посреди записи ({old} -> {new}); {n} отсчётов со "
+                        "старыми столбцами сохранены ({summary}); для новых столбцов начните новую запись",
+                        port=self.port,
+                        old=old,
+                        new=",".join(changed.columns),
+                        n=self.received,
+                        summary=self.stats.summary(),
+                    )
                 )
             if new:
                 self._pending.extend(new)
@@ -184,10 +195,16 @@ class SerialSource(Source):
                 if self._pending:
                     yield self._flush()
                 raise DeviceError(
-                    f"the board on {self.port} stopped sending: no valid sample for {self.stall_timeout_s:g} s "
-                    f"after {self.received} sample(s) ({self.stats.summary('en')}); check the cable and the board's power",
-                    ru=f"плата на {self.port} перестала передавать: нет верных отсчётов {self.stall_timeout_s:g} с "
-                    f"после {self.received} отсчётов ({self.stats.summary('ru')}); проверьте кабель и питание платы",
+                    Text(
+                        "the board on {port} stopped sending: no valid sample for {wait:g} s after {n} "
+                        "sample(s) ({summary}); check the cable and the board's power",
+                        "плата на {port} перестала передавать: нет верных отсчётов {wait:g} с после {n} "
+                        "отсчётов ({summary}); проверьте кабель и питание платы",
+                        port=self.port,
+                        wait=self.stall_timeout_s,
+                        n=self.received,
+                        summary=self.stats.summary(),
+                    )
                 )
             if self._pending and (now - last_yield >= self.chunk_s or len(self._pending) >= 200):
                 last_yield = now
@@ -215,8 +232,8 @@ class SerialSource(Source):
             meta["board_messages"] = st.messages[:20]
         return meta
 
-    def report(self, lang: str | None = None) -> str:
-        return f"{self.port}: {self.stats.summary(lang)}"
+    def report(self):
+        return self.port + ": " + self.stats.summary()
 
     def close(self) -> None:
         if self._ser is not None:

@@ -43,8 +43,8 @@ class Source:
         self.meta: dict = {"source": spec}
         self.notice: str | None = None
         """A one-line notice for people (e.g. the simulator stands in for a missing sensor)."""
-        self.warnings: list[tuple[str, str]] = []
-        """(English, Russian) warnings found on ``start()``, e.g. a rate the chip cannot deliver."""
+        self.warnings: list = []
+        """Warnings (``Text``) found on ``start()``, e.g. a rate the chip cannot deliver."""
 
     def start(self) -> None:
         """Open the device and learn the channels (idempotent)."""
@@ -90,8 +90,8 @@ class Source:
         meta["simulated"] = self.simulated
         return meta
 
-    def report(self, lang: str | None = None) -> str:
-        """One line about what was received and dropped."""
+    def report(self):
+        """One line about what was received and dropped (a ``Text``, or "" when nothing to say)."""
         return ""
 
     def close(self) -> None:
@@ -300,29 +300,42 @@ class I2CSource(Source):
 
     def _warn_rate(self) -> None:
         """One warning when samples are read faster than a chip refreshes them."""
+        from imukit.i18n import Text, join
+
         slow = {c: rc for c, rc in self.update_rates.items() if rc[0] < self.rate_hz * 0.999}
         if not slow:
             return
-        which = ", ".join(f"{chip} {c} {r:g} Hz" for c, (r, chip) in slow.items())
-        names_ru = {
-            "acc": "ускорение",
-            "gyr": "угловая скорость",
-            "mag": "магнитное поле",
-            "pressure": "давление",
+        names = {
+            "acc": ("acceleration", "ускорение"),
+            "gyr": ("angular rate", "угловая скорость"),
+            "mag": ("magnetic field", "магнитное поле"),
+            "pressure": ("pressure", "давление"),
         }
-        which_ru = ", ".join(
-            f"{chip}: {names_ru.get(c, c)} {r:g} Гц" for c, (r, chip) in slow.items()
+        which = join(
+            [
+                Text(
+                    "{chip} {what} {r:g} Hz",
+                    "{chip}: {what} {r:g} Гц",
+                    chip=chip,
+                    r=r,
+                    what=Text(*names.get(c, (c, c))),
+                )
+                for c, (r, chip) in slow.items()
+            ]
         )
         lowest = min(r for r, _ in slow.values())
-        repeat = round(100 * (1 - lowest / self.rate_hz))
         self.warnings.append(
-            (
-                f"--rate {self.rate_hz:g} Hz is faster than the chip updates ({which}): up to {repeat} % of "
-                f"the samples repeat the previous value; the metadata lists the real update rates; "
-                f"use --rate {lowest:g} or lower for new values in every sample",
-                f"--rate {self.rate_hz:g} Гц выше частоты обновления данных микросхемы ({which_ru}): до {repeat} % "
-                f"отсчётов повторяют предыдущее значение; настоящие частоты обновления записаны в метаданных; "
-                f"задайте --rate {lowest:g} или меньше, чтобы каждый отсчёт был новым",
+            Text(
+                "--rate {rate:g} Hz is faster than the chip updates ({which}): up to {repeat} % of the "
+                "samples repeat the previous value; the metadata lists the real update rates; use "
+                "--rate {lowest:g} or lower for a new value in every sample",
+                "--rate {rate:g} Гц выше частоты обновления данных микросхемы ({which}): до {repeat} % "
+                "отсчётов повторяют предыдущее значение; настоящие частоты обновления записаны в "
+                "метаданных; задайте --rate {lowest:g} или меньше, чтобы каждый отсчёт был новым",
+                rate=self.rate_hz,
+                which=which,
+                repeat=round(100 * (1 - lowest / self.rate_hz)),
+                lowest=lowest,
             )
         )
 
@@ -351,16 +364,17 @@ class I2CSource(Source):
                 yield chunk_from_samples(pending, self.channels)
                 pending = []
 
-    def report(self, lang: str | None = None) -> str:
-        from imukit.i18n import tr
+    def report(self):
+        from imukit.i18n import Text
 
         retried = sum(d.regs.retried for d in self.drivers)
         if not retried:
             return ""
-        return tr(
-            f"{len(self.drivers)} chip(s); {retried} bus transfer(s) needed a retry",
-            f"микросхем: {len(self.drivers)}; повторов обмена по шине: {retried}",
-            lang,
+        return Text(
+            "{n} chip(s); {r} bus transfer(s) needed a retry",
+            "микросхем: {n}; повторов обмена по шине: {r}",
+            n=len(self.drivers),
+            r=retried,
         )
 
     def close(self) -> None:

@@ -121,7 +121,9 @@ class ICM20948(Driver):
     def update_rates(self) -> dict[str, float]:
         rates = {"acc": self.rate_hz, "gyr": self.rate_hz}
         if self.settings["mag"]:
-            rates["mag"] = self.mag.rate_hz if self.mag is not None else float(self.settings["mag_rate_hz"])
+            rates["mag"] = (
+                self.mag.rate_hz if self.mag is not None else float(self.settings["mag_rate_hz"])
+            )
         return rates
 
     def read(self) -> dict:
