@@ -1,25 +1,33 @@
-"""Phone exports into a Recording: phyphox and Sensor Logger, CSV or zip, converted to SI.
+"""Phone exports into a Recording: phyphox and Sensor Logger, a zip, a folder or one CSV, in SI.
 
-- **phyphox** ("Export data" as CSV, one file per sensor in a zip, or one CSV): columns like
-  ``"Time (s)"``, ``"Acceleration x (m/s^2)"``, ``"Gyroscope x (rad/s)"``, ``"Magnetic field x (µT)"``,
-  ``"Pressure (hPa)"``; comma, tab or semicolon separated (with a decimal comma after semicolons).
-  "Linear Acceleration" (the "Acceleration without g" experiment) is not a specific force
-  and is refused: record with "Acceleration (with g)".
-- **Sensor Logger** (zip of CSVs, or one of its CSVs with its original name): files
-  ``TotalAcceleration.csv`` (with gravity), ``Accelerometer.csv`` (gravity removed) +
-  ``Gravity.csv``, ``Gyroscope.csv``, ``Magnetometer.csv``, ``Barometer.csv`` (pressure in
-  mbar); columns ``time`` (ns since the epoch), ``seconds_elapsed``, ``x``, ``y``, ``z`` in
-  m/s², rad/s, µT (units from the app's UNITS.md). iOS reports acceleration with the opposite
-  sign to Android (COORDINATES.md); imukit turns it into specific force (z up reads +g).
+- **phyphox** ("Export data" as CSV: comma, tab or semicolon; decimal point or comma; one
+  file per sensor in a zip or folder, or one CSV). Two header styles: the experiment's
+  ``"Time (s)","Acceleration x (m/s^2)",...`` (``Gyroscope x (rad/s)``, ``Magnetic field x
+  (µT)``, ``Pressure (hPa)``), and per-sensor files ``Accelerometer.csv``, ``Gyroscope.csv``,
+  ``Magnetometer.csv`` with ``"Time (s)","X (m/s^2)",...``, where the file name says which
+  sensor. phyphox gives acceleration as specific force in m/s² on iOS and Android alike
+  (screen up reads z = +g). "Linear Acceleration" (gravity removed) is not what an
+  accelerometer measures and is left out. ``meta/device.csv`` names the phone.
+- **Sensor Logger** (zip, folder or one of its CSVs under its original name): ``time`` (ns
+  since the epoch), ``seconds_elapsed``, ``x``, ``y``, ``z`` in m/s², rad/s, µT, pressure in
+  mbar (the app's UNITS.md). ``TotalAcceleration.csv`` has gravity (Android);
+  ``Accelerometer.csv`` has it removed, ``Gravity.csv`` holds it. iOS reports acceleration
+  and gravity with the opposite sign to Android and its uncalibrated accelerometer in g,
+  unless the recording was made with "Standardise Units & Frames" (``standardisation`` true
+  in ``Metadata.csv``: already in Android's convention). The platform is the metadata's
+  ``platform`` field. Renamed headers are read when the axes are still recognisable
+  (``X``, ``acc_x``, ``x (m/s^2)``).
 
-The sensors run at different rates; the channels are interpolated onto the accelerometer's
-time stamps (or the fastest triad's) over the time they overlap; metadata says so.
+The sensors run at different rates: the channels are interpolated onto one sensor's time
+stamps (the accelerometer's, else the fastest triad's) where all of them have data. A gap in
+any sensor (longer than a few of its sample periods) stays a gap: no sample is invented across
+it. Every choice (a sensor left out and why, repaired stamps, gaps) is a note in
+``meta["notes"]`` (English and Russian).
 """
 
 from __future__ import annotations
 
 import csv
-import io
 import os
 import re
 import zipfile
@@ -28,30 +36,14 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
+from imukit.i18n import Text
 from imukit.recording import Recording
+from imukit.units import G0
 
-_PHYPHOX = {
-    "acc": re.compile(r"^acceleration ([xyz]) \((.+)\)$"),
-    "linacc": re.compile(r"^linear acceleration ([xyz]) \((.+)\)$"),
-    "gyr": re.compile(r"^gyroscope ([xyz]) \((.+)\)$"),
-    "mag": re.compile(r"^magnetic field ([xyz]) \((.+)\)$"),
-    "pressure": re.compile(r"^pressure \((.+)\)$"),
-    "t": re.compile(r"^time \((.+)\)$"),
-}
-_UNIT_FIX = {
-    "m/s^2": "m/s^2",
-    "m/s²": "m/s^2",
-    "µt": "uT",
-    "μt": "uT",
-    "ut": "uT",
-    "hpa": "hPa",
-    "rad/s": "rad/s",
-    "s": "s",
-    "mbar": "mbar",
-    "pa": "Pa",
-    "kpa": "kPa",
-}
+GAP_PERIODS = 5.0
+"""A step longer than this many median sample periods (and than 50 ms) is a gap."""
 
+# Sensor Logger file stems (lower case, no spaces/underscores) -> role
 SENSOR_LOGGER_FILES = {
     "totalacceleration": "total",
     "accelerometer": "linear",
@@ -63,17 +55,64 @@ SENSOR_LOGGER_FILES = {
     "gyroscopeuncalibrated": "gyr_uncal",
     "magnetometeruncalibrated": "mag_uncal",
 }
+# files that hold no inertial data, for the refusal of a non-inertial export
+_OTHER_FILES = {
+    "location": ("location", "местоположения"),
+    "orientation": ("orientation (the phone's own fusion)", "ориентации (расчёт самого телефона)"),
+    "compass": ("compass", "компаса"),
+    "battery": ("battery", "батареи"),
+    "light": ("light", "освещённости"),
+    "microphone": ("microphone", "микрофона"),
+    "pedometer": ("pedometer", "шагомера"),
+    "heartrate": ("heart rate", "пульса"),
+    "annotation": ("annotation", "пометок"),
+    "proximity": ("proximity", "датчика приближения"),
+}
+# phyphox per-sensor file stems -> channel
+_PHYPHOX_FILES = {
+    "accelerometer": "acc",
+    "acceleration": "acc",
+    "linear accelerometer": "linacc",
+    "linear acceleration": "linacc",
+    "gyroscope": "gyr",
+    "magnetometer": "mag",
+    "magnetic field": "mag",
+    "pressure": "pressure",
+    "barometer": "pressure",
+}
+_PHYPHOX_COLUMN = re.compile(
+    r"^(?:(linear acceleration|acceleration|gyroscope|magnetic field) )?([xyz]) \((.+)\)$"
+)
+_UNIT_FIX = {
+    "m/s^2": "m/s^2",
+    "m/s²": "m/s^2",
+    "m/s2": "m/s^2",
+    "µt": "uT",
+    "μt": "uT",
+    "ut": "uT",
+    "hpa": "hPa",
+    "rad/s": "rad/s",
+    "s": "s",
+    "mbar": "mbar",
+    "pa": "Pa",
+    "kpa": "kPa",
+}
+_ROLE_NAMES = {
+    "acc": ("accelerometer", "акселерометр"),
+    "gyr": ("gyroscope", "гироскоп"),
+    "mag": ("magnetometer", "магнитометр"),
+    "pressure": ("barometer", "барометр"),
+}
 
 
 def load_phone(
     path: str | os.PathLike, platform: str | None = None, uncalibrated: bool = False
 ) -> Recording:
-    """Read a phyphox or Sensor Logger export (``.csv`` or ``.zip``) into a Recording (SI).
+    """Read a phyphox or Sensor Logger export (a ``.zip``, a folder, or one ``.csv``) in SI.
 
-    ``platform`` ("android" | "ios") matters only for Sensor Logger files without
-    TotalAcceleration.csv and without a Metadata.csv naming the platform.
-    ``uncalibrated``: use Sensor Logger's *Uncalibrated gyroscope and magnetometer files
-    (raw: what a calibration needs), when present.
+    ``platform`` ("android" | "ios") is needed only for Sensor Logger acceleration rebuilt
+    from Accelerometer.csv + Gravity.csv when no Metadata.csv names the platform.
+    ``uncalibrated``: use Sensor Logger's *Uncalibrated files (raw: what a calibration needs).
     """
     path = Path(path)
     if platform is not None and platform.lower() not in ("android", "ios"):
@@ -83,42 +122,65 @@ def load_phone(
         )
     if not path.exists():
         raise DataFormatError(
-            "no such file; check the path", path=path, ru="нет такого файла; проверьте путь"
+            "no such file or folder; check the path",
+            path=path,
+            ru="нет такого файла или папки; проверьте путь",
         )
     files = _read_files(path)
     if not files:
-        raise DataFormatError("no CSV files inside", path=path, ru="внутри нет CSV-файлов")
+        raise DataFormatError(
+            "no CSV files inside; export CSV from the app",
+            path=path,
+            ru="внутри нет CSV-файлов; экспортируйте CSV из приложения",
+        )
     if any(_is_phyphox(text) for text in files.values()):
         rec = _phyphox(files, path)
-    elif any(_is_sensor_logger(text) for text in files.values()):
+    elif any(_is_sensor_logger(name, text) for name, text in files.items()):
         rec = _sensor_logger(files, path, platform, uncalibrated)
     else:
-        first = next(iter(files.values())).splitlines()[:1]
+        name, text = next(iter(files.items()))
+        first = text.strip().splitlines()[0][:60] if text.strip() else ""
         raise DataFormatError(
-            f"neither a phyphox nor a Sensor Logger export (first line: {first[0][:60] if first else ''!r}); "
-            "export CSV from the app, or convert the file to the imukit CSV (see `imukit info --help`)",
+            f"neither a phyphox nor a Sensor Logger export ({name}, first line {first!r}); export CSV from "
+            "the app, or read the file as a plain CSV recording (`imukit info FILE`)",
             path=path,
-            ru=f"это не экспорт phyphox и не Sensor Logger (первая строка: {first[0][:60] if first else ''!r}); "
-            "экспортируйте CSV из приложения или преобразуйте файл в CSV imukit (см. `imukit info --help`)",
+            ru=f"это не экспорт phyphox и не Sensor Logger ({name}, первая строка {first!r}); экспортируйте "
+            "CSV из приложения или читайте файл как обычную CSV-запись (`imukit info ФАЙЛ`)",
         )
     rec.meta["path"] = str(path)
     return rec.validate()
 
 
-def _read_files(path: Path) -> dict[str, str]:
-    def decode(raw: bytes, name: str) -> str:
-        try:
-            return raw.decode("utf-8-sig")
-        except UnicodeDecodeError:
-            return raw.decode("latin-1")
+# --- reading the files ----------------------------------------------------------------------
 
+
+def _decode(raw: bytes) -> str:
+    """Text of a CSV: UTF-8 (with or without BOM), UTF-16 (Excel's "Unicode text"), or cp1251."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        return raw.decode("utf-16")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return raw.decode("cp1251", errors="replace")  # a Russian Windows spreadsheet's default
+
+
+def _read_files(path: Path) -> dict[str, str]:
+    """{relative name: text} of every CSV in a zip, a folder, or the one file."""
+    if path.is_dir():
+        return {
+            p.relative_to(path).as_posix(): _decode(p.read_bytes())
+            for p in sorted(path.rglob("*"))
+            if p.is_file()
+            and p.suffix.lower() in (".csv", ".tsv", ".txt")
+            and "__MACOSX" not in p.parts
+        }
     if path.suffix.lower() == ".zip":
         try:
             with zipfile.ZipFile(path) as z:
                 return {
-                    n: decode(z.read(n), n)
+                    n: _decode(z.read(n))
                     for n in z.namelist()
-                    if n.lower().endswith(".csv") and not n.startswith("__MACOSX")
+                    if n.lower().endswith((".csv", ".tsv", ".txt")) and "__MACOSX" not in n
                 }
         except zipfile.BadZipFile:
             raise DataFormatError(
@@ -127,179 +189,333 @@ def _read_files(path: Path) -> dict[str, str]:
                 ru="zip-файл не читается (недокачан?)",
             ) from None
     if path.suffix.lower() in (".csv", ".txt", ".tsv"):
-        return {path.name: decode(path.read_bytes(), path.name)}
+        return {path.name: _decode(path.read_bytes())}
     raise DataFormatError(
-        "a phone export is a .csv or a .zip", path=path, ru="экспорт с телефона — это .csv или .zip"
+        "a phone export is a .zip, a folder or a .csv; export CSV from the app (not Excel .xls)",
+        path=path,
+        ru="экспорт с телефона — это .zip, папка или .csv; экспортируйте из приложения CSV (не Excel .xls)",
     )
 
 
-# --- phyphox ------------------------------------------------------------------------------
+def _stem(name: str) -> str:
+    return Path(name).stem.lower().strip()
 
 
-def _is_phyphox(text: str) -> bool:
-    head = text.splitlines()[0].lower() if text.strip() else ""
-    return "time (s)" in head
+_DECIMAL_COMMA = re.compile(r"^[+-]?\d+,\d+(?:[eE][+-]?\d+)?$")
 
 
-def _split(text: str) -> tuple[list[str], list[list[str]], bool]:
+def _table(text: str, name: str, path: Path) -> tuple[list[str], np.ndarray]:
+    """Header cells and an (n, ncol) float array; empty or missing cells are NaN.
+
+    The separator is the header's (tab, semicolon or comma); a decimal comma is recognised
+    when the separator is not a comma (phyphox's "decimal comma" exports, a spreadsheet
+    saved in a Russian or German locale).
+    """
     lines = [ln for ln in text.splitlines() if ln.strip()]
+    if not lines:
+        raise DataFormatError(f"{name}: empty file", path=path, ru=f"{name}: пустой файл")
     first = lines[0]
     delim = "\t" if "\t" in first else (";" if ";" in first else ",")
-    decimal_comma = delim == ";"
-    rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delim))
-    return [h.strip() for h in rows[0]], rows[1:], decimal_comma
-
-
-def _numbers(
-    rows: list[list[str]], ncol: int, decimal_comma: bool, name: str, path: Path
-) -> np.ndarray:
-    out = np.full((len(rows), ncol), np.nan)
-    for i, r in enumerate(rows):
-        for j in range(min(ncol, len(r))):
-            cell = r[j].strip().strip('"')
-            if decimal_comma:
+    rows = list(csv.reader(lines, delimiter=delim))
+    header = [h.strip().strip('"').strip() for h in rows[0]]
+    while header and not header[-1]:
+        header.pop()  # a spreadsheet's trailing separator
+    body = rows[1:]
+    comma = delim != "," and any(
+        _DECIMAL_COMMA.match(c.strip()) for r in body[:50] for c in r[: len(header)]
+    )
+    out = np.full((len(body), len(header)), np.nan)
+    for i, r in enumerate(body):
+        for j in range(min(len(header), len(r))):
+            cell = r[j].strip().strip('"').strip()
+            if comma:
                 cell = cell.replace(",", ".")
-            if cell in ("", "NaN", "nan", "null"):
+            if cell in ("", "NaN", "nan", "null", "None"):
                 continue
             try:
                 out[i, j] = float(cell)
             except ValueError:
-                raise DataFormatError(
-                    f"{name}: not a number in column {j + 1}: {cell[:30]!r}",
-                    path=path,
-                    line=i + 2,
-                    ru=f"{name}: в столбце {j + 1} не число: {cell[:30]!r}",
-                ) from None
-    return out
+                out[i, j] = np.nan
+                if j < len(header) and _numeric_column(header[j]):
+                    raise DataFormatError(
+                        f"{name}: column {header[j]!r} holds {cell[:30]!r}, not a number; re-export "
+                        "the file from the app",
+                        path=path,
+                        line=i + 2,
+                        ru=f"{name}: в столбце {header[j]!r} стоит {cell[:30]!r}, а не число; "
+                        "экспортируйте файл из приложения заново",
+                    ) from None
+    return header, out
 
 
-def _unit(u: str) -> str:
-    return _UNIT_FIX.get(u.strip().lower(), u.strip())
+def _numeric_column(h: str) -> bool:
+    """Columns that must hold numbers (text columns of other apps are left alone)."""
+    low = h.lower()
+    return bool(_axis(low) or _time_kind(low))
+
+
+def _axis(h: str) -> str | None:
+    """x, y or z for an axis column under any common naming: x, X, acc_x, "x (m/s^2)", X-axis."""
+    h = re.sub(r"\s*[\(\[].*?[\)\]]\s*", "", h.lower()).strip()  # units in brackets
+    h = re.sub(r"[-_ ]?axis$", "", h)
+    m = re.fullmatch(r"(?:[a-z]+[ _.-]?)?([xyz])", h)
+    return m.group(1) if m else None
+
+
+def _time_kind(h: str) -> str | None:
+    """'elapsed' (seconds from the start), 'epoch_ns' (Sensor Logger's time) or None."""
+    h = re.sub(r"\s*[\(\[].*?[\)\]]\s*", "", h.lower()).strip().replace(" ", "_")
+    if h in ("seconds_elapsed", "elapsed", "elapsed_s", "t", "t_s", "seconds"):
+        return "elapsed"
+    if h in ("time", "timestamp", "time_ns", "timestamp_ns"):
+        return "epoch_ns"
+    return None
+
+
+# --- phyphox ----------------------------------------------------------------------------------
+
+
+def _is_phyphox(text: str) -> bool:
+    head = text.strip().splitlines()[0].lower() if text.strip() else ""
+    return "time (s)" in head
+
+
+def _phyphox_device(files: dict[str, str]) -> tuple[str | None, str | None]:
+    """(device model, platform) from meta/device.csv's property/value pairs."""
+    for name, text in files.items():
+        if _stem(name) == "device" and "meta" in name.lower():
+            lines = [ln for ln in text.splitlines() if ln.strip()]
+            delim = "\t" if "\t" in lines[0] else (";" if ";" in lines[0] else ",")
+            props = {}
+            for row in csv.reader(lines[1:], delimiter=delim):
+                if len(row) >= 2:
+                    props[row[0].strip().strip('"')] = row[1].strip().strip('"')
+            brand = props.get("deviceBrand", "")
+            model = props.get("deviceModel") or None
+            if brand.lower() == "apple":
+                return model, "ios"
+            return model, ("android" if props.get("deviceBaseOS") is not None or brand else None)
+    return None, None
 
 
 def _phyphox(files: dict[str, str], path: Path) -> Recording:
     from imukit.units import to_si
 
     series: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    linear_only = False
+    used: dict[str, str] = {}
+    notes: list[Text] = []
+    linear = []
     for name, text in files.items():
         if not _is_phyphox(text):
             continue  # meta/device.csv, meta/time.csv
-        header, rows, dc = _split(text)
-        data = _numbers(rows, len(header), dc, name, path)
+        header, data = _table(text, name, path)
         lower = [h.lower() for h in header]
-        t_col = next((j for j, h in enumerate(lower) if _PHYPHOX["t"].match(h)), None)
-        if t_col is None:
+        if not lower or not re.match(r"^time \((.+)\)$", lower[0]):
             continue
-        t = data[:, t_col] * to_si(1.0, _unit(_PHYPHOX["t"].match(lower[t_col]).group(1)))
-        for ch in ("acc", "linacc", "gyr", "mag"):
-            cols, units = {}, {}
-            for j, h in enumerate(lower):
-                m = _PHYPHOX[ch].match(h)
-                if m:
-                    cols[m.group(1)] = j
-                    units[m.group(1)] = _unit(header[j][header[j].rfind("(") + 1 : -1])
-            if len(cols) == 3:
-                if ch == "linacc":
-                    linear_only = True
-                    continue
-                v = np.column_stack([data[:, cols[a]] * to_si(1.0, units[a]) for a in "xyz"])
-                series.setdefault(ch, (t, v))
-        for j, h in enumerate(lower):
-            m = _PHYPHOX["pressure"].match(h)
-            if m:
-                series.setdefault(
-                    "pressure",
-                    (t, data[:, j] * to_si(1.0, _unit(header[j][header[j].rfind("(") + 1 : -1]))),
-                )
-    if "acc" not in series and linear_only and not series:
-        raise DataFormatError(
-            "this phyphox export has only linear acceleration (gravity removed), which is not what an accelerometer "
-            'measures; record with the experiment "Acceleration (with g)"',
-            path=path,
-            ru="в этом экспорте phyphox только линейное ускорение (без g), а акселерометр измеряет другое; "
-            "запишите эксперимент «Ускорение (с g)»",
+        t = data[:, 0] * to_si(1.0, _unit(re.match(r"^time \((.+)\)$", lower[0]).group(1)))
+        file_role = _PHYPHOX_FILES.get(_stem(name))
+        triads: dict[str, dict[str, tuple[int, str]]] = {}
+        for j, h in enumerate(lower[1:], start=1):
+            m = _PHYPHOX_COLUMN.match(h)
+            if not m:
+                if h.startswith("pressure ("):
+                    unit = _unit(header[j][header[j].rfind("(") + 1 : -1])
+                    series.setdefault("pressure", (t, data[:, j] * to_si(1.0, unit)))
+                    used.setdefault("pressure", name)
+                continue
+            word, ax, unit = m.groups()
+            role = (
+                {
+                    "acceleration": "acc",
+                    "linear acceleration": "linacc",
+                    "gyroscope": "gyr",
+                    "magnetic field": "mag",
+                }.get(word)
+                or file_role
+                or _role_from_unit(_unit(unit))
+            )
+            if role is None:
+                continue
+            triads.setdefault(role, {})[ax] = (j, _unit(header[j][header[j].rfind("(") + 1 : -1]))
+        for role, cols in triads.items():
+            if set(cols) != {"x", "y", "z"}:
+                continue
+            v = np.column_stack([data[:, cols[a][0]] * to_si(1.0, cols[a][1]) for a in "xyz"])
+            if role == "acc" and file_role is None and _gravity_free(v):
+                role = "linacc"  # a renamed file: its size says gravity is removed
+            if role == "linacc":
+                linear.append(name)
+                continue
+            if role in series:
+                continue
+            series[role] = (t, v)
+            used[role] = name
+    if linear:
+        notes.append(
+            Text(
+                "{files}: linear acceleration (gravity removed) is not what an accelerometer measures; left out "
+                '(record with "Acceleration (with g)")',
+                "{files}: линейное ускорение (без g) — не то, что измеряет акселерометр; не использовано "
+                "(запишите эксперимент «Ускорение (с g)»)",
+                files=", ".join(linear),
+            )
         )
     if not series:
-        raise DataFormatError(
-            "no accelerometer, gyroscope, magnetometer or pressure columns found",
-            path=path,
-            ru="не найдено столбцов акселерометра, гироскопа, магнитометра или давления",
-        )
-    return _merge(series, {"source": "phone:phyphox", "app": "phyphox"}, path)
+        if linear:
+            raise DataFormatError(
+                "this phyphox export has only linear acceleration (gravity removed), which is not what an "
+                'accelerometer measures; record with the experiment "Acceleration (with g)"',
+                path=path,
+                ru="в этом экспорте phyphox только линейное ускорение (без g), а акселерометр измеряет другое; "
+                "запишите эксперимент «Ускорение (с g)»",
+            )
+        _refuse_non_inertial(files, path)
+    device, platform = _phyphox_device(files)
+    meta = {"source": "phone:phyphox", "app": "phyphox", "device": device, "platform": platform}
+    return _merge(series, meta, path, notes, used)
 
 
-# --- Sensor Logger ------------------------------------------------------------------------
+def _unit(u: str) -> str:
+    return _UNIT_FIX.get(u.strip().lower(), u.strip())
 
 
-def _is_sensor_logger(text: str) -> bool:
-    head = text.splitlines()[0].lower().replace('"', "") if text.strip() else ""
-    cols = [c.strip() for c in head.split(",")]
-    return "seconds_elapsed" in cols or (
-        "time" in cols and "x" in cols and "y" in cols and "z" in cols
-    )
+def _role_from_unit(unit: str) -> str | None:
+    from imukit.units import quantity
+
+    try:
+        q = quantity(unit)
+    except Exception:
+        return None
+    return {"acceleration": "acc", "angular_rate": "gyr", "magnetic_field": "mag"}.get(q)
 
 
-def _sl_table(text: str, name: str, path: Path) -> dict[str, np.ndarray]:
-    header, rows, _ = _split(text)
-    data = _numbers(rows, len(header), False, name, path)
-    cols = {h.lower().strip('"'): data[:, j] for j, h in enumerate(header)}
-    if "seconds_elapsed" in cols:
-        t = cols["seconds_elapsed"]
-    elif "time" in cols:
-        t = (cols["time"] - cols["time"][0]) * 1e-9  # ns since the epoch
+def _gravity_free(v: np.ndarray) -> bool:
+    """True when the median size is far below g: gravity has been taken out."""
+    size = np.linalg.norm(v, axis=1)
+    size = size[np.isfinite(size)]
+    return bool(len(size)) and float(np.median(size)) < 0.5 * G0
+
+
+# --- Sensor Logger --------------------------------------------------------------------------
+
+
+def _is_sensor_logger(name: str, text: str) -> bool:
+    stem = _stem(name).replace("_", "").replace(" ", "")
+    head = text.strip().splitlines()[0].lower().replace('"', "") if text.strip() else ""
+    if stem == "metadata" and "platform" in head:
+        return True
+    cols = [c.strip() for c in re.split(r"[,;\t]", head)]
+    if "seconds_elapsed" in cols or ("time" in cols and {"x", "y", "z"} <= set(cols)):
+        return True
+    return stem in SENSOR_LOGGER_FILES and sum(1 for c in cols if _axis(c)) >= 3
+
+
+def _metadata(files: dict[str, str]) -> dict[str, str]:
+    """Metadata.csv as {column: value} (its first data row)."""
+    for name, text in files.items():
+        if _stem(name) == "metadata":
+            lines = [ln for ln in text.splitlines() if ln.strip()]
+            if len(lines) < 2:
+                return {}
+            delim = "\t" if "\t" in lines[0] else (";" if ";" in lines[0] else ",")
+            head, row = list(csv.reader(lines[:2], delimiter=delim))
+            return {h.strip().lower(): v.strip() for h, v in zip(head, row, strict=False)}
+    return {}
+
+
+def _sl_table(text: str, name: str, path: Path) -> dict[str, np.ndarray] | None:
+    """{"_t": seconds, "x", "y", "z" (and other numeric columns by name)}; None for no axes."""
+    header, data = _table(text, name, path)
+    cols: dict[str, np.ndarray] = {}
+    t_elapsed = t_epoch = None
+    for j, h in enumerate(header):
+        kind = _time_kind(h)
+        if kind == "elapsed" and t_elapsed is None:
+            t_elapsed = data[:, j]
+        elif kind == "epoch_ns" and t_epoch is None:
+            t_epoch = data[:, j]
+        ax = _axis(h)
+        if ax and ax not in cols:
+            cols[ax] = data[:, j]
+        cols.setdefault(h.strip().lower(), data[:, j])
+    if t_elapsed is not None and np.isfinite(t_elapsed).any():
+        cols["_t"] = t_elapsed  # seconds since the start: survives a spreadsheet's rounding
+    elif t_epoch is not None and np.isfinite(t_epoch).any():
+        cols["_t"] = (t_epoch - np.nanmin(t_epoch)) * 1e-9
     else:
         raise DataFormatError(
-            f"{name}: no time or seconds_elapsed column",
+            f"{name}: no time column (seconds_elapsed or time) among {', '.join(header)}; rename it back",
             path=path,
-            ru=f"{name}: нет столбца time или seconds_elapsed",
+            ru=f"{name}: нет столбца времени (seconds_elapsed или time) среди {', '.join(header)}; "
+            "верните ему прежнее имя",
         )
-    cols["_t"] = t
     return cols
-
-
-def _platform(files: dict[str, str]) -> str | None:
-    for name, text in files.items():
-        if Path(name).stem.lower() == "metadata":
-            low = text.lower()
-            if "ios" in low or "iphone" in low:
-                return "ios"
-            if "android" in low:
-                return "android"
-    return None
 
 
 def _sensor_logger(
     files: dict[str, str], path: Path, platform: str | None, uncalibrated: bool
 ) -> Recording:
     tables: dict[str, dict[str, np.ndarray]] = {}
+    names: dict[str, str] = {}
+    notes: list[Text] = []
     for name, text in files.items():
-        key = SENSOR_LOGGER_FILES.get(Path(name).stem.lower().replace("_", "").replace(" ", ""))
-        if key and _is_sensor_logger(text):
-            tables[key] = _sl_table(text, name, path)
+        role = SENSOR_LOGGER_FILES.get(_stem(name).replace("_", "").replace(" ", ""))
+        if role is None or not text.strip():
+            continue
+        tb = _sl_table(text, name, path)
+        if role == "baro":
+            if "pressure" not in tb:
+                raise DataFormatError(
+                    f"{name}: no pressure column; rename it back to pressure",
+                    path=path,
+                    ru=f"{name}: нет столбца pressure; верните ему прежнее имя",
+                )
+        elif not {"x", "y", "z"} <= set(tb):
+            found = ", ".join(k for k in tb if not k.startswith("_"))
+            raise DataFormatError(
+                f"{name}: the x, y, z columns are not recognisable (found {found}); name them x, y, z "
+                "(or acc_x, X (m/s^2), ...) as Sensor Logger wrote them",
+                path=path,
+                ru=f"{name}: не распознаются столбцы x, y, z (есть {found}); назовите их x, y, z "
+                "(или acc_x, X (m/s^2), ...), как их записал Sensor Logger",
+            )
+        tables[role] = tb
+        names[role] = name
     if not tables:
+        if _metadata(files) or any(_stem(n) in _OTHER_FILES for n in files):
+            _refuse_non_inertial(files, path)
         raise DataFormatError(
-            "a Sensor Logger CSV is recognised by its file name (TotalAcceleration.csv, Gyroscope.csv, Magnetometer.csv, "
-            "Barometer.csv, ...); keep the original names or import the whole zip",
+            "a Sensor Logger CSV is recognised by its file name (TotalAcceleration.csv, Gyroscope.csv, "
+            "Magnetometer.csv, Barometer.csv, ...); keep the original names or import the whole zip",
             path=path,
-            ru="CSV из Sensor Logger распознаётся по имени файла (TotalAcceleration.csv, Gyroscope.csv, Magnetometer.csv, "
-            "Barometer.csv, ...); сохраните исходные имена или импортируйте весь zip",
+            ru="CSV из Sensor Logger распознаётся по имени файла (TotalAcceleration.csv, Gyroscope.csv, "
+            "Magnetometer.csv, Barometer.csv, ...); сохраните исходные имена или импортируйте весь zip",
         )
-    platform = (platform or _platform(files) or "").lower() or None
-    if platform not in (None, "android", "ios"):
-        raise DataFormatError(
-            f"platform {platform!r}: use android or ios",
-            path=path,
-            ru=f"платформа {platform!r}: используйте android или ios",
-        )
+    meta_row = _metadata(files)
+    named = meta_row.get("platform", "").strip().lower()
+    if platform is None and named in ("ios", "android"):
+        platform = named
+    platform = platform.lower() if platform else None
+    standard = meta_row.get("standardisation", "").strip().lower() == "true"
+    # iOS, not standardised: acceleration and gravity have the opposite sign to Android's,
+    # the uncalibrated accelerometer is in g (UNITS.md, COORDINATES.md)
+    ios_raw = platform == "ios" and not standard
 
     def xyz(tb):
         return np.column_stack([tb["x"], tb["y"], tb["z"]])
 
     series: dict[str, tuple[np.ndarray, np.ndarray]] = {}
-    if "total" in tables:
-        series["acc"] = (tables["total"]["_t"], xyz(tables["total"]))  # Android's raw accelerometer
-    elif "linear" in tables and "gravity" in tables:
+    used: dict[str, str] = {}
+    acc_from = _pick_acc(tables, uncalibrated, platform)
+    if acc_from == "acc_uncal":
+        tb = tables["acc_uncal"]
+        a = xyz(tb) * (-G0 if ios_raw else 1.0)
+        series["acc"] = (tb["_t"], a)
+        used["acc"] = names["acc_uncal"]
+    elif acc_from == "total":
+        series["acc"] = (tables["total"]["_t"], xyz(tables["total"]))
+        used["acc"] = names["total"]
+    elif acc_from == "linear+gravity":
         if platform is None:
             raise DataFormatError(
                 "Accelerometer.csv + Gravity.csv without a platform: say --platform ios or --platform android "
@@ -309,56 +525,167 @@ def _sensor_logger(
                 "(iOS даёт ускорение с обратным знаком)",
             )
         lin, grav = tables["linear"], tables["gravity"]
-        g_on_lin = np.column_stack([np.interp(lin["_t"], grav["_t"], grav[a]) for a in "xyz"])
+        g_on_lin = np.column_stack([_interp_within(lin["_t"], grav["_t"], grav[a]) for a in "xyz"])
         total = xyz(lin) + g_on_lin
-        series["acc"] = (lin["_t"], -total if platform == "ios" else total)
+        series["acc"] = (lin["_t"], -total if ios_raw else total)
+        used["acc"] = f"{names['linear']} + {names['gravity']}"
+        notes.append(
+            Text(
+                "acceleration rebuilt as {a} + {g} ({how})",
+                "ускорение восстановлено как {a} + {g} ({how})",
+                a=names["linear"],
+                g=names["gravity"],
+                how=Text("iOS sign turned to specific force", "знак iOS приведён к удельной силе")
+                if ios_raw
+                else Text("Android convention", "соглашение Android"),
+            )
+        )
+    elif acc_from == "linear-with-g":
+        lin = tables["linear"]
+        series["acc"] = (lin["_t"], -xyz(lin) if ios_raw else xyz(lin))
+        used["acc"] = names["linear"]
     elif "linear" in tables:
-        raise DataFormatError(
-            "Accelerometer.csv has gravity removed; export TotalAcceleration (Android) or Gravity too, so the "
-            "accelerometer's specific force can be rebuilt",
-            path=path,
-            ru="в Accelerometer.csv вычтена сила тяжести; экспортируйте TotalAcceleration (Android) или ещё Gravity, чтобы "
-            "восстановить удельную силу акселерометра",
+        notes.append(
+            Text(
+                "{f} left out: it is user acceleration with gravity removed, not what an accelerometer "
+                "measures, and there is no TotalAcceleration.csv or Gravity.csv to rebuild it",
+                "{f} не использован: это ускорение пользователя без силы тяжести, а не то, что измеряет "
+                "акселерометр, и нет TotalAcceleration.csv или Gravity.csv, чтобы его восстановить",
+                f=names["linear"],
+            )
         )
     for ch in ("gyr", "mag"):
         key = f"{ch}_uncal" if uncalibrated and f"{ch}_uncal" in tables else ch
+        if key not in tables and f"{ch}_uncal" in tables:
+            key = f"{ch}_uncal"
         if key in tables:
             series[ch] = (tables[key]["_t"], xyz(tables[key]))
-    if "baro" in tables and "pressure" in tables["baro"]:
-        series["pressure"] = (
-            tables["baro"]["_t"],
-            tables["baro"]["pressure"] * 100.0,
-        )  # mbar -> Pa
+            used[ch] = names[key]
+    if "baro" in tables:
+        series["pressure"] = (tables["baro"]["_t"], tables["baro"]["pressure"] * 100.0)  # mbar
+        used["pressure"] = names["baro"]
     if not series:
-        raise DataFormatError(
-            "no accelerometer, gyroscope, magnetometer or barometer data found",
-            path=path,
-            ru="не найдено данных акселерометра, гироскопа, магнитометра или барометра",
-        )
+        if "linear" in tables:
+            raise DataFormatError(
+                "Accelerometer.csv has gravity removed and nothing else is inertial here; export "
+                "TotalAcceleration (Android) or Gravity too, so the accelerometer's specific force can be rebuilt",
+                path=path,
+                ru="в Accelerometer.csv вычтена сила тяжести, а других инерциальных данных нет; экспортируйте "
+                "TotalAcceleration (Android) или ещё Gravity, чтобы восстановить удельную силу акселерометра",
+            )
+        _refuse_non_inertial(files, path)
     meta = {
         "source": "phone:sensorlogger",
         "app": "Sensor Logger",
+        "app_version": meta_row.get("appversion") or None,
+        "device": meta_row.get("device name") or None,
         "platform": platform,
+        "standardisation": standard,
         "uncalibrated": uncalibrated,
     }
-    return _merge(series, meta, path)
+    return _merge(series, meta, path, notes, used)
 
 
-# --- common -------------------------------------------------------------------------------
+def _pick_acc(tables: dict, uncalibrated: bool, platform: str | None) -> str | None:
+    """Where the accelerometer's specific force comes from."""
+    if uncalibrated and "acc_uncal" in tables:
+        return "acc_uncal"
+    if "total" in tables:
+        return "total"
+    if "linear" in tables and "gravity" in tables:
+        return "linear+gravity"
+    if "linear" in tables:
+        lin = tables["linear"]
+        v = np.column_stack([lin["x"], lin["y"], lin["z"]])
+        if not _gravity_free(v):
+            return "linear-with-g"  # some versions wrote the total into Accelerometer.csv
+    if "acc_uncal" in tables:
+        return "acc_uncal"
+    return None
 
 
-def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _refuse_non_inertial(files: dict[str, str], path: Path):
+    kinds = []
+    for name in files:
+        k = _OTHER_FILES.get(_stem(name).replace("_", "").replace(" ", ""))
+        if k and k not in kinds:
+            kinds.append(k)
+    if kinds:
+        raise DataFormatError(
+            f"this export holds only {', '.join(k[0] for k in kinds)} data: no accelerometer, gyroscope, "
+            "magnetometer or barometer to import; enable those sensors in the app and record again",
+            path=path,
+            ru=f"в этом экспорте только данные {', '.join(k[1] for k in kinds)}: нет акселерометра, гироскопа, "
+            "магнитометра или барометра; включите эти датчики в приложении и запишите заново",
+        )
+    raise DataFormatError(
+        "no accelerometer, gyroscope, magnetometer or barometer data found",
+        path=path,
+        ru="не найдено данных акселерометра, гироскопа, магнитометра или барометра",
+    )
+
+
+# --- one time base ----------------------------------------------------------------------------
+
+
+def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int]:
+    """Finite rows in time order; (t, v, rows without numbers, repeated stamps dropped)."""
     ok = np.isfinite(t) & (np.isfinite(v).all(axis=1) if v.ndim == 2 else np.isfinite(v))
+    bad = int((~ok).sum())
     t, v = t[ok], v[ok]
     order = np.argsort(t, kind="stable")
     t, v = t[order], v[order]
-    keep = np.concatenate([[True], np.diff(t) > 0])  # phones repeat time stamps now and then
-    return t[keep], v[keep]
+    keep = np.concatenate([[True], np.diff(t) > 0])  # phones repeat a stamp now and then
+    return t[keep], v[keep], bad, int((~keep).sum())
 
 
-def _merge(series: dict, meta: dict, path: Path) -> Recording:
-    series = {k: _clean(*tv) for k, tv in series.items()}
-    series = {k: tv for k, tv in series.items() if len(tv[0]) >= 2}
+def _gap_limit(t: np.ndarray) -> float:
+    return max(GAP_PERIODS * float(np.median(np.diff(t))), 0.05)
+
+
+def _gaps(t: np.ndarray) -> list[tuple[float, float]]:
+    """(last stamp before, first stamp after) of every gap in ``t``."""
+    if len(t) < 2:
+        return []
+    d = np.diff(t)
+    idx = np.flatnonzero(d > _gap_limit(t))
+    return [(float(t[i]), float(t[i + 1])) for i in idx]
+
+
+def _interp_within(t: np.ndarray, tk: np.ndarray, vk: np.ndarray) -> np.ndarray:
+    """Linear interpolation, NaN where ``t`` falls in a gap of ``tk`` or outside it."""
+    out = np.interp(t, tk, vk)
+    out[(t < tk[0]) | (t > tk[-1])] = np.nan
+    for a, b in _gaps(tk):
+        out[(t > a) & (t < b)] = np.nan
+    return out
+
+
+def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) -> Recording:
+    cleaned = {}
+    for k, (t, v) in series.items():
+        t, v, bad, dup = _clean(np.asarray(t, float), np.asarray(v, float))
+        if dup:
+            notes.append(
+                Text(
+                    "{f}: {n} repeated time stamp(s) dropped (the phone sent the same stamp twice)",
+                    "{f}: отброшено повторов отметок времени: {n} (телефон прислал одну отметку дважды)",
+                    f=used[k],
+                    n=dup,
+                )
+            )
+        if bad:
+            notes.append(
+                Text(
+                    "{f}: {n} row(s) without a complete value left out",
+                    "{f}: пропущено строк без полного значения: {n}",
+                    f=used[k],
+                    n=bad,
+                )
+            )
+        if len(t) >= 2:
+            cleaned[k] = (t, v)
+    series = cleaned
     if not series:
         raise DataFormatError(
             "fewer than two valid samples in every sensor",
@@ -372,30 +699,90 @@ def _merge(series: dict, meta: dict, path: Path) -> Recording:
         else max((k for k in series if k != "pressure"), key=lambda k: rates[k], default="pressure")
     )
     t = series[base][0]
-    lo = max(tv[0][0] for tv in series.values())
-    hi = min(tv[0][-1] for tv in series.values())
-    t = t[(t >= lo) & (t <= hi)]
-    if len(t) < 2:
+    kw = {}
+    keep = np.ones(len(t), bool)
+    for k, (tk, vk) in series.items():
+        if k == base:
+            kw[k] = vk
+            continue
+        cols = vk if vk.ndim == 2 else vk[:, None]
+        vals = np.column_stack([_interp_within(t, tk, cols[:, j]) for j in range(cols.shape[1])])
+        kw[k] = vals if vk.ndim == 2 else vals[:, 0]
+        keep &= np.isfinite(vals).all(axis=1)
+    if not keep.any():
         raise DataFormatError(
             "the sensors' time spans do not overlap",
             path=path,
             ru="интервалы времени датчиков не пересекаются",
         )
-    kw = {}
-    for k, (tk, vk) in series.items():
-        if k == base:
-            kw[k] = vk[np.searchsorted(tk, t)]
-        elif vk.ndim == 2:
-            kw[k] = np.column_stack([np.interp(t, tk, vk[:, j]) for j in range(3)])
-        else:
-            kw[k] = np.interp(t, tk, vk)
+    t_all, t = t, t[keep]
+    kw = {k: v[keep] for k, v in kw.items()}
     t0 = float(t[0])
+    gaps = []
+    for k, (tk, _) in series.items():
+        for a, b in _gaps(tk):
+            n_out = int(((t_all > a) & (t_all < b)).sum()) if k != base else 0
+            a, b = a - t0, b - t0
+            gaps.append({"sensor": k, "from_s": a, "to_s": b})
+            more = Text(
+                "; the {n} {base} sample(s) in it are left out",
+                "; {n} отсчётов канала {base} в нём не вошли",
+                n=n_out,
+                base=base,
+            )
+            notes.append(
+                Text(
+                    "{f}: no data for {d:.1f} s ({a:.2f}–{b:.2f} s): kept as a gap, nothing filled in{more}",
+                    "{f}: нет данных {d:.1f} с ({a:.2f}–{b:.2f} с): оставлено разрывом, ничего не досчитано{more}",
+                    f=used[k],
+                    d=b - a,
+                    a=a,
+                    b=b,
+                    more=more if n_out else "",
+                )
+            )
+    notes.extend(_plausibility(kw, used))
     meta = {
-        **meta,
+        **{k: v for k, v in meta.items() if v is not None},
         "sample_rate_hz": round(rates[base], 3),
         "time_base": base,
         "sensor_rates_hz": {k: round(r, 3) for k, r in rates.items()},
         "resampled": sorted(k for k in series if k != base),
+        "files": used,
         "t0_s": t0,
+        "gaps": gaps,
+        "notes": [n.to_dict() for n in notes],
     }
     return Recording(t - t0, meta=meta, **kw)
+
+
+def _plausibility(kw: dict, used: dict) -> list[Text]:
+    """Notes when a size is far from what the Earth gives (kept as recorded: a note, not a fix)."""
+    notes = []
+    if "acc" in kw:
+        a = float(np.median(np.linalg.norm(kw["acc"], axis=1)))
+        if not 0.7 * G0 <= a <= 1.3 * G0:
+            notes.append(
+                Text(
+                    "{f}: the acceleration's median size is {a:.2f} m/s², far from g = 9.81: is gravity "
+                    "included (a specific force)?",
+                    "{f}: медианная величина ускорения {a:.2f} м/с², далеко от g = 9,81: входит ли в "
+                    "неё сила тяжести (удельная сила)?",
+                    f=used["acc"],
+                    a=a,
+                )
+            )
+    if "mag" in kw:
+        m = float(np.median(np.linalg.norm(kw["mag"], axis=1)))
+        if not 20.0 <= m <= 70.0:
+            notes.append(
+                Text(
+                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT: "
+                    "steel or a magnet nearby, or the phone's compass calibration is off",
+                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл: рядом "
+                    "сталь или магнит, или у телефона сбита калибровка компаса",
+                    f=used["mag"],
+                    m=m,
+                )
+            )
+    return notes

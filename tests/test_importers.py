@@ -196,3 +196,52 @@ def test_unknown_files_are_refused_with_a_hint(tmp_path):
     bad.write_bytes(b"PK\x03\x04 not really")
     with pytest.raises(DataFormatError, match="zip"):
         load_phone(bad)
+
+
+def _phyphox_sensor_file(unit: str, t: np.ndarray, v: np.ndarray, delim=";", comma=False) -> str:
+    # the layout of phyphox's per-sensor export files (seen in a real iPhone export):
+    # "Time (s)";"X (m/s^2)";"Y (m/s^2)";"Z (m/s^2)" and numbers like 1.420416665E-3
+    head = delim.join(f'"{h}"' for h in ["Time (s)"] + [f"{a} ({unit})" for a in "XYZ"])
+    rows = []
+    for ti, vi in zip(t, v, strict=True):
+        cells = [f"{x:.9E}" for x in (ti, *vi)]
+        rows.append(delim.join(c.replace(".", ",") if comma else c for c in cells))
+    return "\n".join([head, *rows]) + "\n"
+
+
+@pytest.mark.parametrize("delim, comma", [(";", False), ("\t", True), (",", False)])
+def test_phyphox_per_sensor_files_take_the_sensor_from_the_file_name(tmp_path, delim, comma):
+    t = _t(100.0)
+    acc = np.column_stack([0 * t + 0.3, 0 * t - 0.2, 0 * t + 9.79])
+    gyr = np.column_stack([0 * t + 0.01, 0 * t, 0 * t - 0.02])
+    mag = np.column_stack([0 * t + 20.0, 0 * t - 5.0, 0 * t - 42.0])
+    folder = tmp_path / "phyphox"
+    folder.mkdir()
+    (folder / "Accelerometer.csv").write_text(_phyphox_sensor_file("m/s^2", t, acc, delim, comma))
+    (folder / "Linear Accelerometer.csv").write_text(
+        _phyphox_sensor_file("m/s^2", t, acc * 0, delim, comma)
+    )
+    (folder / "Gyroscope.csv").write_text(_phyphox_sensor_file("rad/s", t, gyr, delim, comma))
+    (folder / "Magnetometer.csv").write_text(_phyphox_sensor_file("µT", t, mag, delim, comma))
+    (folder / "meta").mkdir()
+    (folder / "meta" / "device.csv").write_text(
+        '"property";"value"\n"deviceModel";"iPhone13,4"\n"deviceBrand";"Apple"\n'
+    )
+    rec = load_phone(folder)
+    assert rec.channels == ["acc", "gyr", "mag"] and rec.meta["platform"] == "ios"
+    np.testing.assert_allclose(rec.acc, acc, rtol=1e-8)  # phyphox gives specific force on iOS too
+    np.testing.assert_allclose(rec.gyr, gyr, rtol=1e-8)
+    np.testing.assert_allclose(rec.mag, mag, rtol=1e-8)
+    notes = " ".join(n["en"] for n in rec.meta["notes"])
+    assert "Linear Accelerometer.csv: linear acceleration (gravity removed)" in notes
+
+
+def test_a_renamed_phyphox_file_is_told_apart_by_its_physics(tmp_path):
+    t = _t(100.0)
+    with_g = np.column_stack([0 * t, 0 * t, 0 * t + 9.8])
+    path = tmp_path / "Unbenannt.csv"
+    path.write_text(_phyphox_sensor_file("m/s^2", t, with_g))
+    assert load_phone(path).channels == ["acc"]
+    path.write_text(_phyphox_sensor_file("m/s^2", t, with_g * 0.01))
+    with pytest.raises(DataFormatError, match="with g"):
+        load_phone(path)

@@ -204,42 +204,61 @@ def record(
 
 
 def import_phone(
-    file: Path = typer.Argument(..., help="A phyphox or Sensor Logger export: .csv or .zip."),
+    file: Path = typer.Argument(
+        ..., help="A phyphox or Sensor Logger export: a .zip, its unpacked folder, or one .csv."
+    ),
     output: Path = typer.Option(
         ..., "-o", "--output", help="The imukit recording to write: .csv, .csv.gz or .npz."
     ),
     platform: str = typer.Option(
         None,
         "--platform",
-        help="android or ios (only needed for Sensor Logger files that do not say).",
+        help="android or ios (only for Sensor Logger acceleration rebuilt from Accelerometer + Gravity without a Metadata.csv).",
     ),
     uncalibrated: bool = typer.Option(
         False,
         "--uncalibrated",
-        help="Sensor Logger: use the raw (uncalibrated) gyroscope and magnetometer files.",
+        help="Sensor Logger: use the raw (uncalibrated) accelerometer, gyroscope and magnetometer files.",
     ),
     lang: str = LANG_OPTION,
 ) -> None:
     """Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.
 
+    Every choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps.
+
     Example: imukit import phyphox_export.zip -o phone.csv
     """
-    from imukit.cli.common import console
+    from imukit.cli.common import console, notice
     from imukit.cli.outputs import check_output
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import Text, resolve_lang
     from imukit.importers import load_phone
 
     lang = resolve_lang(lang)
     check_output(output, (".csv", ".csv.gz", ".npz"))
     rec = load_phone(file, platform=platform, uncalibrated=uncalibrated)
     rec.save(output)
-    rates = ", ".join(f"{k} {v:g} Hz" for k, v in rec.meta["sensor_rates_hz"].items())
+    for note in rec.meta.get("notes", []):
+        notice(Text.from_dict(note).render(lang))
+    m = rec.meta
+    rates = ", ".join(
+        Text("{k} {v:g} Hz", "{k} {v:g} Гц", k=k, v=v).render(lang)
+        for k, v in m["sensor_rates_hz"].items()
+    )
+    where = ", ".join(x for x in (m.get("device"), m.get("platform")) if x)
     console().print(
-        tr(
-            f"{rec.meta['app']}: {len(rec)} samples, {rec.duration:.2f} s ({rates}; resampled onto the {rec.meta['time_base']} time stamps) -> {output}",
-            f"{rec.meta['app']}: {len(rec)} отсчётов, {rec.duration:.2f} с ({rates}; приведено к отсчётам времени {rec.meta['time_base']}) -> {output}",
-            lang,
-        )
+        Text(
+            "{app}{where}: {n} samples, {d:.2f} s ({rates}; onto the {base} time stamps) -> {out}",
+            "{app}{where}: {n} отсчётов, {d:.2f} с ({rates}; на отметках времени {base}) -> {out}",
+            app=m["app"],
+            where=f" ({where})" if where else "",
+            n=len(rec),
+            d=rec.duration,
+            rates=rates,
+            base=m["time_base"],
+            out=str(output),
+        ).render(lang),
+        highlight=False,
+        soft_wrap=True,
     )
 
 

@@ -1,0 +1,233 @@
+"""Phone import on real exports (tests/data/phones, see each SOURCE.txt) and on copies of them
+changed the way users change them: renamed headers, spreadsheet re-saves, a folder or a zip,
+a file left out, a hole cut. The physics is checked against the Earth: |acc| ~ g at rest,
+screen up reads a_z = +g (specific force), the gyroscope ~ 0 at rest."""
+
+from __future__ import annotations
+
+import shutil
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from imukit.errors import DataFormatError
+from imukit.importers import load_phone
+from imukit.units import G0
+
+DATA = Path(__file__).parent / "data" / "phones"
+ANDROID = DATA / "samsung_a520f_sensorlogger"
+IPHONE = DATA / "iphone12pro_sensorlogger"
+
+
+def _copy(src: Path, dst: Path, drop=(), only=None) -> Path:
+    dst.mkdir(parents=True, exist_ok=True)
+    for f in src.glob("*.csv"):
+        if f.name in drop or (only is not None and f.name not in only):
+            continue
+        shutil.copy(f, dst / f.name)
+    return dst
+
+
+def _notes(rec) -> str:
+    return " | ".join(n["en"] for n in rec.meta["notes"])
+
+
+def _csv_rows(path: Path):
+    lines = path.read_text().splitlines()
+    return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
+
+
+def test_a_real_android_export_reads_with_the_earths_physics():
+    rec = load_phone(ANDROID)
+    assert rec.channels == ["acc", "gyr", "mag"]
+    assert rec.meta["platform"] == "android" and rec.meta["device"] == "SM-A520F"
+    assert rec.meta["files"]["acc"] == "TotalAcceleration.csv"
+    size = np.linalg.norm(rec.acc, axis=1)
+    # at rest: |a| = g within the phone's own accuracy (this one reads 1 % low)
+    assert abs(size.mean() - G0) < 0.03 * G0 and size.std() < 0.05
+    # screen up: the specific force points out of the screen, +z
+    assert rec.acc[:, 2].mean() > 0.99 * size.mean()
+    assert np.abs(rec.gyr.mean(axis=0)).max() < 0.01  # rad/s, at rest
+    assert rec.meta["sample_rate_hz"] == pytest.approx(50.0, rel=0.01)
+    # this phone's calibrated field is ~13 µT, not the Earth's: said, not hidden or changed
+    assert "outside the Earth's 20–70 µT" in _notes(rec)
+    np.testing.assert_allclose(np.linalg.norm(rec.mag, axis=1).mean(), 13.1, atol=0.3)
+
+
+def test_a_zip_and_its_folder_import_the_same(tmp_path):
+    z = tmp_path / "export.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        for f in ANDROID.glob("*.csv"):
+            zf.write(f, f"2023-03-17_15-50-47/{f.name}")  # the app zips a folder
+    a, b = load_phone(ANDROID), load_phone(z)
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.acc, b.acc)
+    np.testing.assert_array_equal(a.mag, b.mag)
+
+
+def test_accelerometer_plus_gravity_rebuilds_the_total_acceleration(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x", drop={"TotalAcceleration.csv"})
+    rec = load_phone(folder)
+    ref = load_phone(ANDROID)
+    k = np.searchsorted(rec.t + rec.meta["t0_s"], ref.t + ref.meta["t0_s"])
+    assert "rebuilt" in _notes(rec)
+    # Android's gravity + user acceleration is its raw accelerometer, within its fusion's lag
+    np.testing.assert_allclose(rec.acc[k], ref.acc, atol=0.06)
+
+
+def test_a_gravity_free_accelerometer_is_left_out_and_the_rest_kept(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x", drop={"TotalAcceleration.csv", "Gravity.csv"})
+    rec = load_phone(folder)
+    assert rec.channels == ["gyr", "mag"]
+    assert "Accelerometer.csv left out: it is user acceleration with gravity removed" in _notes(rec)
+    alone = _copy(ANDROID, tmp_path / "y", only={"Accelerometer.csv", "Metadata.csv"})
+    with pytest.raises(DataFormatError, match="gravity removed"):
+        load_phone(alone)
+
+
+def _ios_copy(tmp_path: Path, name: str, standardised: bool | None) -> Path:
+    """The Android rest data as iOS Sensor Logger writes them: without "Standardise Units &
+    Frames" acceleration and gravity have the opposite sign (COORDINATES.md); with it, iOS
+    values are already in Android's convention."""
+    folder = _copy(
+        ANDROID, tmp_path / name, only={"Accelerometer.csv", "Gravity.csv", "Gyroscope.csv"}
+    )
+    if standardised is not True:
+        for f in ("Accelerometer.csv", "Gravity.csv"):
+            head, rows = _csv_rows(folder / f)
+            out = [",".join(head)] + [
+                ",".join(r[:2] + [str(-float(v)) for v in r[2:]]) for r in rows
+            ]
+            (folder / f).write_text("\n".join(out) + "\n")
+    cols = "version,device name,recording time,platform,appVersion"
+    vals = "3,iPhone 12 Pro,2023-03-23_07-50-30,ios,1.13"
+    if standardised is not None:
+        cols += ",standardisation"
+        vals += f",{str(standardised).lower()}"
+    (folder / "Metadata.csv").write_text(f"{cols}\n{vals}\n")
+    return folder
+
+
+@pytest.mark.parametrize("standardised", [None, False, True])
+def test_ios_signs_become_specific_force_once(tmp_path, standardised):
+    rec = load_phone(_ios_copy(tmp_path, "ios", standardised))
+    assert rec.meta["platform"] == "ios"
+    size = np.linalg.norm(rec.acc, axis=1)
+    assert abs(size.mean() - G0) < 0.03 * G0
+    assert rec.acc[:, 2].mean() > 0.99 * size.mean()  # screen up: +g, never flipped twice
+
+
+def test_the_platform_is_the_metadata_field_not_a_substring(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x", drop={"TotalAcceleration.csv"})
+    meta = (folder / "Metadata.csv").read_text().replace("SM-A520F", "Dionisios")
+    (folder / "Metadata.csv").write_text(meta)
+    rec = load_phone(folder)
+    assert rec.meta["platform"] == "android" and rec.meta["device"] == "Dionisios"
+    assert rec.acc[:, 2].mean() > 9.6
+
+
+@pytest.mark.parametrize(
+    "header",
+    [
+        "Time,Seconds Elapsed,Z,Y,X",
+        "timestamp,seconds_elapsed,gyr_z,gyr_y,gyr_x",
+        '"time","seconds_elapsed","z (rad/s)","y (rad/s)","x (rad/s)"',
+    ],
+)
+def test_renamed_headers_are_read(tmp_path, header):
+    folder = _copy(ANDROID, tmp_path / "x")
+    lines = (folder / "Gyroscope.csv").read_text().splitlines()
+    (folder / "Gyroscope.csv").write_text("\n".join([header] + lines[1:]) + "\n")
+    np.testing.assert_array_equal(load_phone(folder).gyr, load_phone(ANDROID).gyr)
+
+
+def test_unrecognisable_headers_say_which_file_and_what_to_do(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x")
+    lines = (folder / "Gyroscope.csv").read_text().splitlines()
+    (folder / "Gyroscope.csv").write_text(
+        "\n".join(["time,seconds_elapsed,a,b,c"] + lines[1:]) + "\n"
+    )
+    with pytest.raises(
+        DataFormatError, match=r"Gyroscope.csv: the x, y, z columns are not recognisable"
+    ):
+        load_phone(folder)
+
+
+@pytest.mark.parametrize(
+    "encoding, sep, comma, newline",
+    [
+        ("cp1251", ";", True, "\r\n"),  # Excel / LibreOffice in a Russian locale
+        ("utf-8-sig", ";", True, "\r\n"),  # the same with a BOM
+        ("utf-16", "\t", False, "\r\n"),  # Excel's "Unicode text"
+        ("utf-8", "\t", True, "\n"),  # phyphox-style tab + decimal comma
+    ],
+)
+def test_spreadsheet_re_saves_read_the_same(tmp_path, encoding, sep, comma, newline):
+    folder = _copy(ANDROID, tmp_path / "x")
+    for f in folder.glob("*.csv"):
+        head, rows = _csv_rows(f)
+        if f.name == "Metadata.csv":
+            continue
+        cells = [[c.replace(".", ",") if comma else c for c in r] for r in rows]
+        text = newline.join([sep.join(head)] + [sep.join(r) for r in cells]) + newline
+        f.write_bytes(text.encode(encoding))
+    a, b = load_phone(folder), load_phone(ANDROID)
+    np.testing.assert_allclose(a.acc, b.acc, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.mag, b.mag, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(a.t, b.t, rtol=0, atol=1e-9)
+
+
+def test_a_hole_in_one_sensor_stays_a_hole(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x")
+    head, rows = _csv_rows(folder / "Gyroscope.csv")
+    kept = [r for r in rows if not 0.6 < float(r[1]) < 0.9]  # cut 0.3 s (15 periods)
+    (folder / "Gyroscope.csv").write_text(
+        "\n".join([",".join(head)] + [",".join(r) for r in kept]) + "\n"
+    )
+    rec = load_phone(folder)
+    t = rec.t + rec.meta["t0_s"]
+    (gap,) = rec.meta["gaps"]
+    assert gap["sensor"] == "gyr"
+    a, b = gap["from_s"] + rec.meta["t0_s"], gap["to_s"] + rec.meta["t0_s"]
+    assert a < 0.6 < 0.9 < b and not ((t > a) & (t < b)).any()  # no invented samples
+    full = load_phone(ANDROID)
+    n_hole = int(((full.t + full.meta["t0_s"] > a) & (full.t + full.meta["t0_s"] < b)).sum())
+    assert len(rec) == len(full) - n_hole
+    assert f"the {n_hole} acc sample(s) in it are left out" in _notes(rec)
+
+
+def test_repeated_stamps_are_dropped_with_a_count(tmp_path):
+    folder = _copy(ANDROID, tmp_path / "x")
+    lines = (folder / "Magnetometer.csv").read_text().splitlines()
+    (folder / "Magnetometer.csv").write_text(
+        "\n".join(lines[:10] + lines[9:14] + lines[14:]) + "\n"
+    )
+    rec = load_phone(folder)
+    assert "Magnetometer.csv: 1 repeated time stamp(s) dropped" in _notes(rec)
+
+
+def test_a_real_iphone_barometer_imports_alone():
+    rec = load_phone(IPHONE)
+    assert rec.channels == ["pressure"] and rec.meta["platform"] == "ios"
+    assert rec.meta["device"] == "iPhone 12 Pro" and len(rec) == 31
+    np.testing.assert_allclose(rec.pressure.mean(), 95128.5, atol=5.0)  # Zurich, ~530 m
+
+
+def test_a_location_only_export_is_refused_as_such(tmp_path, run_cli):
+    folder = _copy(IPHONE, tmp_path / "gps", only={"Location.csv", "Metadata.csv"})
+    with pytest.raises(DataFormatError, match="holds only location data"):
+        load_phone(folder)
+    for lang, text in (("en", "holds only location data"), ("ru", "только данные местоположения")):
+        code, out, err = run_cli("import", folder, "-o", tmp_path / "p.csv", "--lang", lang)
+        assert code == 1 and text in err and "Traceback" not in err
+        assert len(err.strip().splitlines()) == 1
+
+
+def test_the_import_command_prints_its_notes_in_the_users_language(tmp_path, run_cli):
+    folder = _copy(ANDROID, tmp_path / "x", drop={"TotalAcceleration.csv", "Gravity.csv"})
+    code, out, err = run_cli("import", folder, "-o", tmp_path / "p.csv", "--lang", "ru")
+    assert code == 0, err
+    assert "ускорение пользователя без силы тяжести" in err
+    assert "SM-A520F, android" in out
