@@ -227,10 +227,7 @@ def test_a_board_reset_starts_a_segment_and_keeps_every_sample(board):
     rec = err.value.recording
     assert len(rec) == 700
     assert np.all(np.diff(rec.t) > 0)
-    segs = rec.meta["segments"]
-    assert [s["reason"] for s in segs] == ["start", "reset"] and rec.meta["resets"] == 1
-    k = int(np.searchsorted(rec.t, segs[1]["start_s"]))
-    assert k == 400  # the reset is where the second segment begins
+    assert rec.meta["resets"] == [400]  # the reset is where the second segment begins
     np.testing.assert_allclose(np.diff(rec.t[:400]), 0.01, atol=1e-9)
     np.testing.assert_allclose(np.diff(rec.t[400:]), 0.01, atol=1e-9)
     assert rec.t[400] - rec.t[399] >= 0.01 - 1e-9  # the reset shows as a gap, never an overlap
@@ -291,7 +288,6 @@ def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(board, r
     assert code == 1 and "300 samples received are saved" in err
     assert "1 board reset(s)" in err and "1 bad checksum(s)" in err
     rec = load(out_file)
-    assert len(rec) == 300 and rec.meta["resets"] == 1
+    assert len(rec) == 300 and rec.meta["resets"] == [200]
     d = rec.meta["dropped"]
     assert d["bad_checksums"] == 1 and d["malformed_lines"] == 2 and d["garbage_bytes"] >= 2
-    assert [s["reason"] for s in rec.meta["segments"]] == ["start", "reset"]

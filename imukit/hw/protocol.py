@@ -252,7 +252,7 @@ class LineParser:
     bytes arrived (``time.monotonic()``), used to place a segment after a board reset. Bytes of
     an unfinished last line wait in the buffer for the next ``feed``; ``finish()`` counts what
     is left as a partial line. ``segments`` lists where each segment starts (``start_s``, in
-    the parser's time) and why ("start", "reset"). When the board changes its columns,
+    the parser's time; ``index``, the sample's number) and why ("start", "reset"). When the board changes its columns,
     ``changed_header`` holds the new header and the parser stops: what it returned so far
     belongs to the old columns.
     """
@@ -380,7 +380,7 @@ class LineParser:
             else:
                 self._bad_time()  # a lone glitch; judge this line against the old segment
         if self._last_raw_t is None:
-            self.segments.append({"start_s": raw_t * scale, "reason": "start"})
+            self.segments.append({"start_s": raw_t * scale, "reason": "start", "index": 0})
             return out + [self._accept(raw_t, raw_t * scale, chans)]
         step = (raw_t - self._last_raw_t) * scale
         if step > 0:
@@ -406,7 +406,14 @@ class LineParser:
         start = self._last_t + max(wait, period)
         self._offset = start - raw_t * scale
         self.stats.resets += 1
-        self.segments.append({"start_s": start, "reason": "reset", "device_t0_s": raw_t * scale})
+        self.segments.append(
+            {
+                "start_s": start,
+                "reason": "reset",
+                "device_t0_s": raw_t * scale,
+                "index": self.stats.lines_ok,
+            }
+        )
         self._last_dt = None
         return self._accept(raw_t, start, chans)
 

@@ -4,9 +4,10 @@
 ``loop://`` and ``socket://host:port`` work too), asks for the header, parses the lines with
 :class:`imukit.hw.protocol.LineParser` and yields the samples as Recording chunks.
 It resynchronises on garbage and partial lines (counted in ``.stats``), starts a new segment
-when the board resets (nothing is lost; ``meta["segments"]``), raises DeviceError when the board
-stalls, the port goes away or the board changes its columns, and always yields what it
-received before raising. The recording's metadata carries the drop counts (``meta["dropped"]``).
+when the board resets (nothing is lost; ``meta["resets"]`` holds where each one starts),
+raises DeviceError when the board stalls, the port goes away or the board changes its
+columns, and always yields what it received before raising. The recording's metadata
+carries the drop counts (``meta["dropped"]``).
 """
 
 from __future__ import annotations
@@ -223,11 +224,8 @@ class SerialSource(Source):
         meta = super().recording_meta()
         st = self.stats
         meta["dropped"] = st.dropped()
-        meta["resets"] = st.resets
-        t0 = self._t0 or 0.0
-        meta["segments"] = [
-            {**seg, "start_s": round(seg["start_s"] - t0, 9)} for seg in self.parser.segments
-        ]
+        # where each reset's segment starts, as sample indices (Recording.segments() reads them)
+        meta["resets"] = [seg["index"] for seg in self.parser.segments if seg["reason"] == "reset"]
         if st.messages:
             meta["board_messages"] = st.messages[:20]
         return meta
