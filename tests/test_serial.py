@@ -266,7 +266,21 @@ def test_a_header_change_keeps_what_was_read_with_the_old_header(board):
     assert "сохранены" in err.value.message("ru")
 
 
-def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(board, run_cli, tmp_path):
+@pytest.mark.parametrize(
+    "lang, saved, reset, checksum",
+    [
+        ("en", "300 samples received are saved", "1 board reset(s)", "1 bad checksum(s)"),
+        (
+            "ru",
+            "полученные 300 отсчётов сохранены",
+            "перезапусков платы: 1",
+            "неверных контрольных сумм 1",
+        ),
+    ],
+)
+def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(
+    board, run_cli, tmp_path, lang, saved, reset, checksum
+):
     from imukit.recording import load
 
     chunks = [HEADER + "\n"] + [line(i) + "\n" for i in range(200)]
@@ -283,10 +297,9 @@ def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(board, r
         "-o",
         out_file,
         "--lang",
-        "en",
+        lang,
     )
-    assert code == 1 and "300 samples received are saved" in err
-    assert "1 board reset(s)" in err and "1 bad checksum(s)" in err
+    assert code == 1 and saved in err and reset in err and checksum in err
     rec = load(out_file)
     assert len(rec) == 300 and rec.meta["resets"] == [200]
     d = rec.meta["dropped"]

@@ -125,7 +125,7 @@ def record(
     from imukit.cli.outputs import check_output, progress
     from imukit.errors import DeviceError, ImukitError
     from imukit.hw.open import open_source
-    from imukit.i18n import render, resolve_lang, tr
+    from imukit.i18n import Text, render, resolve_lang, tr
     from imukit.recording import RecordingWriter
 
     lang = resolve_lang(lang)
@@ -171,32 +171,37 @@ def record(
     if failure is not None:
         if rows:
             raise DeviceError(
-                f"{failure}; "
-                + tr(
-                    f"the {rows} samples received are saved in {output}",
-                    f"полученные {rows} отсчётов сохранены в {output}",
-                    lang,
+                Text(
+                    "{err}; the {n} samples received are saved in {out}",
+                    "{err}; полученные {n} отсчётов сохранены в {out}",
+                    err=failure.text,
+                    n=rows,
+                    out=str(output),
                 )
             )
         raise failure
     if writer is None:
         raise DeviceError(
-            tr(
-                f"{src.spec}: no samples received",
-                f"{src.spec}: не получено ни одного отсчёта",
-                lang,
+            Text(
+                "{spec}: no samples received",
+                "{spec}: не получено ни одного отсчёта",
+                spec=src.spec,
             )
         )
     out = console()
     if stopped:
         out.print(tr("stopped by Ctrl-C.", "остановлено по Ctrl-C.", lang))
-    chans = ", ".join(writer.channels)
     out.print(
-        tr(
-            f"saved {rows} samples ({last_t:.2f} s; {chans}) to {output}",
-            f"сохранено {rows} отсчётов ({last_t:.2f} с; {chans}) в {output}",
-            lang,
-        )
+        Text(
+            "saved {n} samples ({d:.2f} s; {chans}) to {out}",
+            "сохранено {n} отсчётов ({d:.2f} с; {chans}) в {out}",
+            n=rows,
+            d=last_t,
+            chans=", ".join(writer.channels),
+            out=str(output),
+        ).render(lang),
+        highlight=False,
+        soft_wrap=True,
     )
     report = src.report()
     if report:
