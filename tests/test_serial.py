@@ -304,3 +304,16 @@ def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(
     assert len(rec) == 300 and rec.meta["resets"] == [200]
     d = rec.meta["dropped"]
     assert d["bad_checksums"] == 1 and d["malformed_lines"] == 2 and d["garbage_bytes"] >= 2
+
+
+def test_the_serial_source_and_the_source_base_do_not_import_each_other():
+    import ast
+    from pathlib import Path
+
+    import imukit.hw.source as base
+
+    tree = ast.parse(Path(base.__file__).read_text())
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module} | {
+        a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names
+    }
+    assert not {"imukit.hw.serial", "imukit.hw.open"} & imported
