@@ -9,10 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import gzip
-import io
 import json
 import os
-import zlib
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -89,15 +87,38 @@ class Recording:
 
     @property
     def sample_rate(self) -> float:
-        """Samples per second: the metadata's ``sample_rate_hz``, else 1 / median(Δt)."""
+        """Samples per second: the metadata's ``sample_rate_hz``, else the mean rate inside
+        the segments (the one policy, imukit/io/timebase.py)."""
         if "sample_rate_hz" in self.meta:
             return float(self.meta["sample_rate_hz"])
-        if len(self.t) < 2:
+        if len(self.t) < 2 or not self.t[-1] > self.t[0]:
             raise DataFormatError(
                 "a recording of fewer than two samples has no sample rate",
                 ru="у записи короче двух отсчётов нет частоты дискретизации",
             )
-        return float(1.0 / np.median(np.diff(self.t)))
+        from imukit.io import timebase
+
+        return float(timebase.mean_rate(self.t, self.segments()))
+
+    def segments(self):
+        """The stretches without a gap or a reset, as timebase.Segment (start, stop, t0, t1, reason).
+
+        Gaps are found from ``t``; resets (a board restarted, time shifted to follow on) are
+        the sample indices in ``meta["resets"]``.
+        """
+        from imukit.io import timebase
+
+        key = (id(self.t), len(self.t), tuple(self.meta.get("resets", ())))
+        cached = self.__dict__.get("_segments")
+        if cached is None or cached[0] != key:
+            cached = (key, timebase.segments(self.t, self.meta.get("resets", ())))
+            self.__dict__["_segments"] = cached
+        return cached[1]
+
+    def segment(self, k: int) -> Recording:
+        """Segment ``k`` (0-based) as a Recording of its own."""
+        s = self.segments()[k]
+        return self.select(slice(s.start, s.stop))
 
     @property
     def dt(self) -> float:
@@ -151,7 +172,13 @@ class Recording:
     def select(self, index) -> Recording:
         """A new Recording of the samples picked by ``index`` (slice, mask or indices)."""
         kw = {c: getattr(self, c)[index] for c in self.channels}
-        return Recording(self.t[index], meta=dict(self.meta), **kw)
+        meta = dict(self.meta)
+        if meta.get("resets"):
+            # a reset stays where its sample went (picks are in time order)
+            kept = np.arange(len(self.t))[index]
+            where = np.searchsorted(kept, np.asarray(meta["resets"], int))
+            meta["resets"] = sorted({int(w) for w in where if 0 < w < len(kept)})
+        return Recording(self.t[index], meta=meta, **kw)
 
     def between(self, t0: float | None = None, t1: float | None = None) -> Recording:
         """Samples with t0 <= t < t1 (seconds, either may be None)."""
@@ -199,9 +226,9 @@ class Recording:
         return path
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> Recording:
-        """Read a recording file; any problem raises DataFormatError naming file and line."""
-        return load(path)
+    def load(cls, path: str | os.PathLike, **options) -> Recording:
+        """Read a recording file (imukit.io.load); problems raise DataFormatError naming file and line."""
+        return load(path, **options)
 
 
 def header_text(columns: Iterable[str], meta: dict) -> str:
@@ -226,250 +253,11 @@ def _kind(path: Path) -> str:
     )
 
 
-def load(path: str | os.PathLike) -> Recording:
-    """Read ``.csv``, ``.csv.gz`` or ``.npz``; see the module docstring for the contract."""
-    path = Path(path)
-    if not path.exists():
-        raise DataFormatError(
-            "no such file; check the path", ru="нет такого файла; проверьте путь", path=path
-        )
-    if path.is_dir():
-        raise DataFormatError(
-            "this is a folder, not a recording file", ru="это папка, а не файл записи", path=path
-        )
-    kind = _kind(path)
-    if kind == "npz":
-        rec = _load_npz(path)
-    else:
-        rec = _parse_csv(_read_text(path, kind), path)
-    rec.meta["path"] = str(path)
-    return rec.validate()
+def load(path: str | os.PathLike, **options) -> Recording:
+    """Read a recording; the input layer's :func:`imukit.io.load` (options: even_time, ...)."""
+    from imukit.io.reader import load as read
 
-
-def _read_text(path: Path, kind: str) -> str:
-    try:
-        if kind == "csv.gz":
-            with gzip.open(path, "rb") as fh:
-                raw = fh.read()
-        else:
-            raw = path.read_bytes()
-    except (EOFError, gzip.BadGzipFile, zlib.error, OSError) as exc:
-        raise DataFormatError(
-            f"the gzip data is broken or truncated ({exc}); record it again or re-download",
-            ru=f"данные gzip повреждены или обрезаны ({exc}); запишите или скачайте файл заново",
-            path=path,
-        ) from None
-    if b"\x00" in raw:
-        raise DataFormatError(
-            "binary data, not a CSV text file",
-            ru="двоичные данные, а не текстовый CSV-файл",
-            path=path,
-        )
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[: exc.start].count(b"\n") + 1
-        raise DataFormatError(
-            "not UTF-8 text (binary garbage?)",
-            ru="это не текст UTF-8 (двоичный мусор?)",
-            path=path,
-            line=line,
-        ) from None
-
-
-def _parse_csv(text: str, path: Path) -> Recording:
-    lines = text.splitlines()
-    if not any(line.strip() for line in lines):
-        raise DataFormatError("the file is empty", ru="файл пуст", path=path)
-    meta: dict = {}
-    i = 0
-    # Comment lines: the magic line, one line of JSON metadata, other comments are ignored.
-    while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
-        body = lines[i][1:].strip()
-        if body.startswith("{"):
-            try:
-                meta = json.loads(body)
-            except json.JSONDecodeError as exc:
-                raise DataFormatError(
-                    f"the metadata line is not valid JSON ({exc.msg})",
-                    ru=f"строка метаданных — некорректный JSON ({exc.msg})",
-                    path=path,
-                    line=i + 1,
-                ) from None
-            if not isinstance(meta, dict):
-                raise DataFormatError(
-                    "the metadata line must be a JSON object",
-                    ru="строка метаданных должна быть объектом JSON",
-                    path=path,
-                    line=i + 1,
-                )
-        i += 1
-    if i >= len(lines):
-        raise DataFormatError(
-            "no column header line (t,acc_x,...) and no data",
-            ru="нет строки заголовка столбцов (t,acc_x,...) и нет данных",
-            path=path,
-        )
-    header_line = i + 1
-    columns = [c.strip() for c in lines[i].split(",")]
-    _check_columns(columns, path, header_line)
-    body_lines = lines[i + 1 :]
-    data = _parse_rows(body_lines, len(columns), path, header_line + 1)
-    return _from_columns(columns, data, meta, path, header_line + 1)
-
-
-def _check_columns(columns: list[str], path: Path, line: int) -> None:
-    if all(_is_number(c) for c in columns):
-        raise DataFormatError(
-            "no column header line: the first line is numbers; add t,acc_x,... first",
-            ru="нет строки заголовка столбцов: первая строка состоит из чисел; добавьте перед ней t,acc_x,...",
-            path=path,
-            line=line,
-        )
-    unknown = [c for c in columns if c not in ALL_COLUMNS]
-    if unknown:
-        raise DataFormatError(
-            f"unknown column(s) {', '.join(unknown)}; allowed: {', '.join(ALL_COLUMNS)}",
-            ru=f"неизвестные столбцы {', '.join(unknown)}; допустимы: {', '.join(ALL_COLUMNS)}",
-            path=path,
-            line=line,
-        )
-    dup = sorted({c for c in columns if columns.count(c) > 1})
-    if dup:
-        raise DataFormatError(
-            f"column(s) repeated: {', '.join(dup)}",
-            ru=f"повторяются столбцы: {', '.join(dup)}",
-            path=path,
-            line=line,
-        )
-    if "t" not in columns:
-        raise DataFormatError(
-            "the column t (time, s) is missing", ru="нет столбца t (время, с)", path=path, line=line
-        )
-    for ch in TRIADS:
-        present = [c for c in channel_columns(ch) if c in columns]
-        if present and len(present) != 3:
-            missing = [c for c in channel_columns(ch) if c not in columns]
-            raise DataFormatError(
-                f"channel {ch} is missing column(s) {', '.join(missing)}",
-                ru=f"в канале {ch} не хватает столбцов {', '.join(missing)}",
-                path=path,
-                line=line,
-            )
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-def _parse_rows(rows: list[str], ncol: int, path: Path, first_line: int) -> np.ndarray:
-    # Fast path: numpy parses the whole block; only on failure do we walk the lines
-    # to name the first bad one.
-    content = [r for r in rows if r.strip() and not r.startswith("#")]
-    if not content:
-        raise DataFormatError(
-            "there are no data rows after the header",
-            ru="после заголовка нет строк с данными",
-            path=path,
-            line=first_line,
-        )
-    try:
-        data = np.loadtxt(io.StringIO("\n".join(content)), delimiter=",", ndmin=2, dtype=float)
-        if data.shape[1] == ncol:
-            return data
-    except ValueError:
-        pass
-    for k, row in enumerate(rows):
-        if not row.strip() or row.startswith("#"):
-            continue
-        cells = row.split(",")
-        if len(cells) != ncol:
-            raise DataFormatError(
-                f"{len(cells)} values where the header has {ncol} columns (truncated line?)",
-                ru=f"значений {len(cells)}, а в заголовке {ncol} столбцов (строка обрезана?)",
-                path=path,
-                line=first_line + k,
-            )
-        for j, cell in enumerate(cells):
-            try:
-                float(cell)
-            except ValueError:
-                raise DataFormatError(
-                    f"not a number in column {j + 1}: {cell.strip()[:30]!r}",
-                    ru=f"не число в столбце {j + 1}: {cell.strip()[:30]!r}",
-                    path=path,
-                    line=first_line + k,
-                ) from None
-    raise DataFormatError(
-        "the data rows could not be read as numbers",
-        ru="строки данных не читаются как числа",
-        path=path,
-        line=first_line,
-    )
-
-
-def _from_columns(
-    columns: list[str], data: np.ndarray, meta: dict, path: Path, first_line: int
-) -> Recording:
-    bad = ~np.isfinite(data)
-    if bad.any():
-        r, c = np.argwhere(bad)[0]
-        raise DataFormatError(
-            f"{columns[c]} is NaN or infinite",
-            ru=f"{columns[c]} — NaN или бесконечность",
-            path=path,
-            line=first_line + int(r),
-        )
-    t = data[:, columns.index("t")]
-    step = np.diff(t)
-    if (step <= 0).any():
-        r = int(np.argmax(step <= 0)) + 1
-        raise DataFormatError(
-            f"time does not increase (t = {t[r]:g} s after {t[r - 1]:g} s)",
-            ru=f"время не возрастает (t = {t[r]:g} с после {t[r - 1]:g} с)",
-            path=path,
-            line=first_line + r,
-        )
-    kw = {}
-    for ch in CHANNELS:
-        cols = channel_columns(ch)
-        if cols[0] in columns:
-            idx = [columns.index(c) for c in cols]
-            kw[ch] = data[:, idx] if ch in TRIADS else data[:, idx[0]]
-    return Recording(t, meta=meta, **kw)
-
-
-def _load_npz(path: Path) -> Recording:
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            files = set(z.files)
-            if "t" not in files:
-                raise DataFormatError(
-                    "the array t (time, s) is missing", ru="нет массива t (время, с)", path=path
-                )
-            unknown = files - set(CHANNELS) - {"t", "meta"}
-            if unknown:
-                raise DataFormatError(
-                    f"unknown array(s) {', '.join(sorted(unknown))}",
-                    ru=f"неизвестные массивы {', '.join(sorted(unknown))}",
-                    path=path,
-                )
-            meta = json.loads(str(z["meta"])) if "meta" in files else {}
-            kw = {c: z[c] for c in CHANNELS if c in files}
-            t = z["t"]
-    except DataFormatError:
-        raise
-    except Exception as exc:  # zipfile, pickle refusal, truncated archive, bad JSON
-        raise DataFormatError(
-            f"not a readable .npz recording ({exc.__class__.__name__}: {exc})",
-            ru=f"это не читаемая запись .npz ({exc.__class__.__name__}: {exc})",
-            path=path,
-        ) from None
-    return Recording(t, meta=meta, **kw)
+    return read(path, **options)
 
 
 class RecordingWriter:

@@ -50,6 +50,7 @@ _FACTORS: dict[str, tuple[str, float]] = {
     "s": ("time", 1.0),
     "ms": ("time", 1e-3),
     "us": ("time", 1e-6),
+    "ns": ("time", 1e-9),
     "min": ("time", 60.0),
     "h": ("time", HOUR),
     # length (SI: m)

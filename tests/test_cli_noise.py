@@ -83,7 +83,7 @@ def test_allan_on_the_real_mpu6050_plain_csv(run_cli, realdata):
     f = realdata / "sunsided_mpu6050_hmc5883l" / "static_10min_z_up_mpu6050.csv.gz"
     code, out, err = run_cli("allan", f, "--channel", "acc", "--lang", "en")
     assert code == 0, err
-    assert "evenly at the mean rate" in err  # says it replaced the bursty host time stamps
+    assert "the rate is their mean" in err  # says the host stamps are bursty
     row = next(line for line in out.splitlines() if "white noise density" in line)
     vals = [
         float(tok)
@@ -112,8 +112,12 @@ def test_allan_gap_in_time(run_cli, tmp_path):
     t = np.arange(5000) / RATE
     t[2500:] += 3.0
     f = write(tmp_path, "gap.csv", t, gyr=np.random.default_rng(0).normal(size=(5000, 3)))
-    code, _, err = run_cli("allan", f)
-    assert code == 1 and "time jumps by 3.01 s" in err and "separately" in err
+    code, _, err = run_cli("allan", f, "--lang", "en")
+    # the gap is reported and kept; the analysis uses one segment and says which
+    assert code == 0, err
+    assert "24.990–28.000 s (3.01 s)" in err and "using segment 1 of 2 (the longest)" in err
+    code, _, err = run_cli("allan", f, "--segment", "3")
+    assert code == 1 and "--segment 3" in err and len(err.strip().splitlines()) == 2
 
 
 def test_allan_constant_signal(run_cli, tmp_path):

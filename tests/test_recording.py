@@ -95,18 +95,22 @@ HEADER = f"{MAGIC}\n# {{}}\n"
 
 BAD = {
     "empty": ("", "empty"),
-    "only-comments": (f"{MAGIC}\n# {{}}\n", "no column header"),
-    "no-header": ("0.0,1,2,3\n0.1,1,2,3\n", "no column header"),
-    "unknown-column": (HEADER + "t,acc_x,acc_y,acc_z,speed\n0,1,2,3,4\n", "unknown column.*speed"),
-    "missing-column": (HEADER + "t,acc_x,acc_y\n0,1,2\n", "missing column.*acc_z"),
-    "missing-time": (HEADER + "acc_x,acc_y,acc_z\n1,2,3\n", "column t"),
+    "only-comments": (f"{MAGIC}\n# {{}}\n", "only comment lines"),
+    "no-header": ("0.0,1,2,3\n0.1,1,2,3\n", "no header line: line 1 is numbers"),
+    "missing-column": (HEADER + "t,acc_x,acc_y\n0,1,2\n", "line 3.*acc channel has no z column"),
+    "missing-time": (HEADER + "acc_x,acc_y,acc_z\n1,2,3\n", "line 3.*no time column"),
     "non-numeric": (HEADER + "t,temp\n0,20\n0.1,warm\n", r"line 5.*not a number.*warm"),
     "short-row": (HEADER + "t,temp\n0,20\n0.1\n", r"line 5.*1 values where the header has 2"),
-    "nan": (HEADER + "t,temp\n0,20\n0.1,nan\n", r"line 5.*temp is NaN"),
-    "inf": (HEADER + "t,temp\n0,20\n0.1,inf\n", r"line 5.*temp is NaN or infinite"),
+    "nan": (
+        HEADER + "t,temp\n0,20\n0.1,nan\n",
+        r"line 5.*NaN or infinite value 'nan' in column temp",
+    ),
+    "inf": (
+        HEADER + "t,temp\n0,20\n0.1,inf\n",
+        r"line 5.*NaN or infinite value 'inf' in column temp",
+    ),
     "time-back": (HEADER + "t,temp\n0,20\n0.2,20\n0.1,20\n", r"line 6.*time does not increase"),
     "time-repeat": (HEADER + "t,temp\n0,20\n0,20\n", r"line 5.*time does not increase"),
-    "bad-json": (f"{MAGIC}\n# {{not json\nt,temp\n0,1\n", r"line 2.*not valid JSON"),
     "no-rows": (HEADER + "t,temp\n", "no data rows"),
 }
 
@@ -128,11 +132,26 @@ def test_binary_garbage(tmp_path):
         load(path)
 
 
-def test_invalid_utf8(tmp_path):
+def test_invalid_utf8_is_read_as_cp1251_and_the_bad_cell_named(tmp_path):
     path = tmp_path / "latin.csv"
     path.write_bytes(b"t,temp\n0,20\n\xff\xfe,1\n")
-    with pytest.raises(DataFormatError, match="line 3.*not UTF-8"):
+    with pytest.raises(DataFormatError, match="line 3.*not a number in column t"):
         load(path)
+
+
+def test_an_unknown_column_is_ignored_and_named(tmp_path):
+    path = tmp_path / "speed.csv"
+    path.write_text(HEADER + "t,acc_x,acc_y,acc_z,speed\n0,1,2,3,4\n0.1,1,2,3,4\n")
+    rec = load(path)
+    assert rec.channels == ["acc"] and rec.meta["read"]["ignored_columns"] == ["speed"]
+    assert any("speed" in en for en, _ in rec.meta["read"]["notes"])
+
+
+def test_broken_metadata_json_is_a_note_not_a_refusal(tmp_path):
+    path = tmp_path / "bad-json.csv"
+    path.write_text(f"{MAGIC}\n# {{not json\nt,temp\n0,1\n0.1,1\n")
+    rec = load(path)
+    assert any("not valid JSON" in en for en, _ in rec.meta["read"]["notes"])
 
 
 def test_truncated_gzip(tmp_path):
@@ -145,11 +164,10 @@ def test_truncated_gzip(tmp_path):
         load(path)
 
 
-def test_not_gzip_at_all(tmp_path):
+def test_a_csv_named_gz_is_read_by_its_content(tmp_path):
     path = tmp_path / "plain.csv.gz"
-    path.write_text("t,temp\n0,1\n")
-    with pytest.raises(DataFormatError, match="gzip"):
-        load(path)
+    path.write_text("t,temp\n0,1\n0.1,2\n")
+    assert load(path).temp.tolist() == [1.0, 2.0]
 
 
 def test_broken_npz(tmp_path):
@@ -162,10 +180,9 @@ def test_broken_npz(tmp_path):
 def test_missing_file_and_unknown_suffix(tmp_path):
     with pytest.raises(DataFormatError, match="no such file"):
         load(tmp_path / "nothing.csv")
-    other = tmp_path / "data.txt"
-    other.write_text("t\n0\n")
-    with pytest.raises(DataFormatError, match="unknown file type"):
-        load(other)
+    other = tmp_path / "data.txt"  # any name: the content decides
+    other.write_text("t\tacc_x\tacc_y\tacc_z\n0\t0\t0\t9.8\n0.1\t0\t0\t9.8\n")
+    assert load(other).acc.shape == (2, 3)
 
 
 def test_header_without_magic_line_is_accepted(tmp_path):

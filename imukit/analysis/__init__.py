@@ -2,6 +2,6 @@
 
 Modules: ``allan`` (allan_deviation, allan_recording, AllanResult), ``noise`` (identify_noise,
 NoiseTerms, kalibr_yaml), ``edf`` and ``stats`` (confidence intervals without scipy),
-``drift`` (strapdown, analytic growth, zupt), ``baro`` (pressure ↔ altitude), ``plaincsv``
-(unit-suffixed CSV logs). Import the module you need; this package imports nothing.
+``drift`` (strapdown, analytic growth, zupt), ``baro`` (pressure ↔ altitude).
+Import the module you need; this package imports nothing.
 """

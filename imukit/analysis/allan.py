@@ -365,23 +365,25 @@ def allan_deviation(
     )
 
 
-def check_uniform_time(t: np.ndarray, rate_hz: float, tolerance: float = 0.5) -> None:
-    """Raise AnalysisError when the time steps leave a gap (a step > (1 + tolerance)/rate)."""
+def check_uniform_time(t: np.ndarray, rate_hz: float | None = None) -> None:
+    """Raise AnalysisError when the samples have a gap (the input layer's gap policy).
+
+    Jitter and bursty host stamps are fine: the Allan deviation counts samples, it does
+    not read their stamps. ``rate_hz`` is kept for callers; the gap test uses the stamps.
+    """
+    from imukit.io import timebase
+
     t = np.asarray(t, dtype=float)
-    if len(t) < 2:
-        return
-    step = np.diff(t)
-    nominal = 1.0 / rate_hz
-    bad = step > (1.0 + tolerance) * nominal
-    if bad.any():
-        i = int(np.argmax(bad))
+    gaps = timebase.find_gaps(t) if len(t) > 2 else []
+    if gaps:
+        g = gaps[0]
         raise AnalysisError(
-            f"time jumps by {step[i]:.6g} s at t = {t[i]:.6g} s (sample {i + 1}) where the sample period is {nominal:.6g} s; "
-            f"{int(bad.sum())} gap(s) in all. The Allan deviation needs evenly spaced samples: analyse the parts between "
-            "gaps separately (Recording.between) or re-record without dropped samples",
-            ru=f"время скачет на {step[i]:.6g} с при t = {t[i]:.6g} с (отсчёт {i + 1}), а период отсчётов {nominal:.6g} с; "
-            f"всего пропусков: {int(bad.sum())}. Девиации Аллана нужны равномерные отсчёты: анализируйте участки между "
-            "пропусками по отдельности (Recording.between) или запишите заново без потерь",
+            f"time jumps by {g.duration:.6g} s at t = {g.t0:.6g} s (sample {g.index}); "
+            f"{len(gaps)} gap(s) in all. The Allan deviation needs samples without gaps: analyse one "
+            "segment (imukit allan --segment N, Recording.segment) or re-record without dropped samples",
+            ru=f"время скачет на {g.duration:.6g} с при t = {g.t0:.6g} с (отсчёт {g.index}); "
+            f"всего пропусков: {len(gaps)}. Девиации Аллана нужны отсчёты без пропусков: анализируйте один "
+            "участок (imukit allan --segment N, Recording.segment) или запишите заново без потерь",
         )
 
 

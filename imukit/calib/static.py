@@ -15,6 +15,7 @@ import dataclasses
 import numpy as np
 
 from imukit.errors import CalibrationError
+from imukit.io import timebase
 
 # Absolute floors of the noise variance per axis, so a quantised, noiseless-looking channel
 # (every sample the same code) does not make every window "moving".
@@ -62,13 +63,13 @@ class Pose:
 
 
 def mean_rate(t: np.ndarray) -> float:
-    """Samples per second from the whole span (robust to bursty host timestamps)."""
+    """Samples per second: the input layer's one policy (the mean rate inside the segments)."""
     if len(t) < 2 or t[-1] <= t[0]:
         raise CalibrationError(
             "the recording is too short to find still segments; record at least a few seconds",
             ru="запись слишком коротка, чтобы найти участки покоя; запишите хотя бы несколько секунд",
         )
-    return (len(t) - 1) / float(t[-1] - t[0])
+    return timebase.mean_rate(t)
 
 
 def moving_variance(x: np.ndarray, w: int) -> np.ndarray:

@@ -10,7 +10,15 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION, console, load_recording, notice
+from imukit.cli.common import (
+    EVEN_TIME_OPTION,
+    LANG_OPTION,
+    SEGMENT_OPTION,
+    SKIP_BAD_OPTION,
+    console,
+    load_recording,
+    notice,
+)
 from imukit.cli.outputs import check_output
 
 calibrate_app = typer.Typer(
@@ -37,8 +45,11 @@ def _tr(lang: str, en: str, ru: str) -> str:
     return ru if lang == "ru" else en
 
 
-def _recording(file: Path | None, source: str | None, kind: str, lang: str, **guided):
-    """The recording to calibrate: the file, or a guided capture from --source."""
+def _recording(
+    file: Path | None, source: str | None, kind: str, lang: str, read: dict | None = None, **guided
+):
+    """The recording to calibrate: the file (``read``: load_recording's options), or a guided
+    capture from --source."""
     from imukit.errors import ImukitError
 
     if (file is None) == (source is None):
@@ -50,7 +61,7 @@ def _recording(file: Path | None, source: str | None, kind: str, lang: str, **gu
             )
         )
     if file is not None:
-        return load_recording(file)
+        return load_recording(file, lang, **(read or {}))
     try:
         from imukit.hw.guided import guided_recording
     except ImportError:
@@ -168,6 +179,9 @@ def accel(
     source: str = SOURCE_OPT,
     plot: bool = PLOT_OPT,
     save: Path = SAVE_OPT,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Accelerometer: offset, scale and misalignment from still poses (six faces, or many arbitrary ones).
@@ -190,7 +204,13 @@ def accel(
                 "укажите --gravity или --latitude, но не оба",
             )
         )
-    rec = _recording(file, source, "accel", lang)
+    rec = _recording(
+        file,
+        source,
+        "accel",
+        lang,
+        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
+    )
     rec.require("acc")
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
@@ -237,6 +257,9 @@ def gyro(
     source: str = SOURCE_OPT,
     plot: bool = PLOT_OPT,
     save: Path = SAVE_OPT,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Gyroscope: offset from still segments, scale and cross-axis from turns by a known angle.
@@ -255,7 +278,12 @@ def gyro(
     if source is not None and angle is None:
         angle = 90.0  # the guided capture turns by 90° about each axis
     rec = _recording(
-        file, source, "gyro", lang, **({"angle_deg": angle} if source is not None else {})
+        file,
+        source,
+        "gyro",
+        lang,
+        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment, continuous=True),
+        **({"angle_deg": angle} if source is not None else {}),
     )
     rec.require("gyr")
     cal = fit_gyro(rec, angle_deg=angle)
@@ -301,6 +329,9 @@ def mag(
     source: str = SOURCE_OPT,
     plot: bool = PLOT_OPT,
     save: Path = SAVE_OPT,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Magnetometer: hard iron (offset) and soft iron (matrix) from a recording while rotating.
@@ -314,7 +345,13 @@ def mag(
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
-    rec = _recording(file, source, "mag", lang)
+    rec = _recording(
+        file,
+        source,
+        "mag",
+        lang,
+        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
+    )
     rec.require("mag")
     cal = fit_mag(rec.mag, method=method, field_ut=field)
     _report(cal, lang)
@@ -361,6 +398,9 @@ def thermal(
     gravity: float = typer.Option(None, "--gravity", help="Local gravity, m/s² (for acc)."),
     plot: bool = PLOT_OPT,
     save: Path = SAVE_OPT,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Temperature: offset and sensitivity against temperature (polynomials), from a thermal ramp.
@@ -376,7 +416,9 @@ def thermal(
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
-    rec = load_recording(file)
+    rec = load_recording(
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+    )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
     con = console()
     lo, hi = cal.temp_range
@@ -418,6 +460,9 @@ def apply(
     output: Path = typer.Option(
         ..., "-o", "--output", help="Calibrated recording to write (.csv, .csv.gz, .npz)."
     ),
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Apply calibration files to a recording (thermal corrections first, then triads).
@@ -448,7 +493,9 @@ def apply(
             )
         )
     cals = [load_calibration(p) for p in cal_paths]
-    rec = load_recording(inp)
+    rec = load_recording(
+        inp, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+    )
     sensors = [c.sensor for c in cals if c.kind == "triad"]
     dup = {s for s in sensors if sensors.count(s) > 1}
     if dup:

@@ -55,11 +55,52 @@ def console(stderr: bool = False):
     return Console(stderr=stderr, highlight=False)
 
 
-def load_recording(path: Path):
-    """Open a recording file, with the library's clear errors."""
-    from imukit.recording import load
+EVEN_TIME_OPTION = typer.Option(
+    False,
+    "--even-time",
+    help="Place the samples evenly within each segment (for logs stamped with host receive "
+    "times); gaps keep their length.",
+)
+SEGMENT_OPTION = typer.Option(
+    None,
+    "--segment",
+    min=1,
+    help="Work on segment N (1, 2, ...) of a recording with gaps or resets (default: the longest "
+    "where the command needs continuous data).",
+)
+SKIP_BAD_OPTION = typer.Option(
+    False,
+    "--skip-bad-lines",
+    help="Leave out data lines that cannot be read (they are counted) instead of refusing the file.",
+)
 
-    return load(path)
+
+def load_recording(
+    path: Path,
+    lang: str | None = None,
+    *,
+    even_time: bool = False,
+    skip_bad_lines: bool = False,
+    segment: int | None = None,
+    continuous: bool = False,
+):
+    """Open a recording with the input layer and print its notes (one line each, on stderr).
+
+    ``continuous``: the command needs data without gaps, so it works on one segment
+    (``segment``, 1-based, or the longest) and says which; ``segment`` alone picks one too.
+    """
+    from imukit.i18n import tr
+    from imukit.io.reader import choose_segment, load, notes
+
+    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines)
+    name = Path(path).name
+    for en, ru in notes(rec):
+        notice(f"{name}: {tr(en, ru, lang)}")
+    if continuous or segment is not None:
+        rec, note = choose_segment(rec, segment)
+        if note:
+            notice(f"{name}: {tr(*note, lang)}")
+    return rec
 
 
 def notice(message: str) -> None:

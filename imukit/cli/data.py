@@ -10,7 +10,15 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION, console, load_recording, notice
+from imukit.cli.common import (
+    EVEN_TIME_OPTION,
+    LANG_OPTION,
+    SEGMENT_OPTION,
+    SKIP_BAD_OPTION,
+    console,
+    load_recording,
+    notice,
+)
 
 # Rows written per progress step when saving a long simulation.
 _WRITE_BLOCK = 20_000
@@ -180,6 +188,9 @@ def _simulate_with_progress(simulate, m, board, rate, duration, seed, output, la
 
 def info(
     file: Path = typer.Argument(..., help="A recording: .csv, .csv.gz or .npz."),
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Show what a recording holds: channels, rate, duration and statistics in display units.
@@ -193,7 +204,9 @@ def info(
     from imukit.units import DISPLAY_UNITS, from_si, pretty
 
     lang = resolve_lang(lang)
-    rec = load_recording(file)
+    rec = load_recording(
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+    )
     c = console()
     c.print(f"[bold]{file}[/bold]")
     source = rec.meta.get("source", tr("unknown", "неизвестен", lang))
@@ -248,6 +261,9 @@ def plot(
     save: Path = typer.Option(
         None, "--save", help="Save the figure (.png, .svg, .pdf) instead of showing it."
     ),
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Draw every channel of a recording against time (saves a PNG when there is no screen).
@@ -262,7 +278,9 @@ def plot(
     lang = resolve_lang(lang)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
-    rec = load_recording(file)
+    rec = load_recording(
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+    )
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
     path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png")
     if path is not None:

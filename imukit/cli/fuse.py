@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION
+from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
 
 
 def fuse(
@@ -43,6 +43,9 @@ def fuse(
     save: Path = typer.Option(
         None, "--save", help="Save the plot to a .png/.svg/.pdf file (implies --plot)."
     ),
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Estimate orientation (roll, pitch, yaw) from gyro + acc (+ mag) with a fusion filter.
@@ -79,7 +82,14 @@ def fuse(
     if file.startswith("sim") and not Path(file).exists():
         rec = _simulated(file, lang)
     else:
-        rec = load_recording(Path(file))
+        rec = load_recording(
+            Path(file),
+            lang,
+            even_time=even_time,
+            skip_bad_lines=skip_bad_lines,
+            segment=segment,
+            continuous=True,
+        )
     missing = [c for c in ("gyr", "acc") if c not in rec.channels]
     if missing:
         raise ImukitError(

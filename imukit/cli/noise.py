@@ -6,37 +6,21 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION
-
-FORMAT_OPTION = typer.Option(
-    "auto",
-    "--format",
-    help="Input format: auto, imukit (the recording CSV/NPZ) or plain (a CSV whose columns carry units, "
-    "e.g. t_s,acc_x_g,gyr_x_dps,mag_x_gauss,temp_degC).",
-)
-EVEN_OPTION = typer.Option(
-    False,
-    "--even-time",
-    help="Place the samples evenly at the mean rate (for logs stamped with host receive times). "
-    "Plain CSVs with bursty time stamps get this automatically.",
-)
+from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
 
 
-def _load(file: Path, fmt: str, even: bool, lang: str):
-    from imukit.analysis.plaincsv import load_any
-    from imukit.cli.common import notice
-    from imukit.i18n import tr
+def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool):
+    """The recording, one segment of it: these analyses need continuous data."""
+    from imukit.cli.common import load_recording
 
-    rec = load_any(file, fmt=fmt, even=True if even else None)
-    if "timestamps" in rec.meta:
-        notice(
-            tr(
-                f"{file.name}: {rec.meta['timestamps']}",
-                f"{file.name}: отсчёты размещены равномерно со средней частотой {rec.sample_rate:.4g} Гц",
-                lang,
-            )
-        )
-    return rec
+    return load_recording(
+        file,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        segment=segment,
+        continuous=True,
+    )
 
 
 _KIND_RU = {
@@ -73,8 +57,9 @@ def allan(
         "--taus",
         help="τ grid: octave, decade, log, all, or τ values in s separated by commas (1,10,100).",
     ),
-    fmt: str = FORMAT_OPTION,
-    even_time: bool = EVEN_OPTION,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     curve: bool = typer.Option(
         False, "--curve", help="Also print σ(τ) with its confidence interval per axis."
     ),
@@ -143,7 +128,7 @@ def allan(
                     lang,
                 )
             )
-    rec = _load(file, fmt, even_time, lang)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines)
     out = console()
     from imukit.cli.outputs import progress
 
@@ -361,8 +346,9 @@ def drift(
     offset_mg: float = typer.Option(
         80.0, "--offset-mg", help="Offset for the table printed without a file, mg."
     ),
-    fmt: str = FORMAT_OPTION,
-    even_time: bool = EVEN_OPTION,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw position against time and the track."),
     save: Path = typer.Option(
         None, "--save", help="Save the figure (.png, .svg, .pdf); implies --plot."
@@ -441,7 +427,7 @@ def drift(
             )
         )
         return
-    rec = _load(file, fmt, even_time, lang)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines)
     if rec.acc is None:
         raise AnalysisError(
             tr(
@@ -558,8 +544,9 @@ def altitude(
         "--use-temp",
         help="Use the recording's temperature in the hypsometric formula instead of the ISA one.",
     ),
-    fmt: str = FORMAT_OPTION,
-    even_time: bool = EVEN_OPTION,
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw pressure and height against time."),
     save: Path = typer.Option(
         None, "--save", help="Save the figure (.png, .svg, .pdf); implies --plot."
@@ -615,7 +602,7 @@ def altitude(
                 )
             )
         return
-    rec = _load(file, fmt, even_time, lang)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines)
     if rec.pressure is None:
         raise AnalysisError(
             tr(

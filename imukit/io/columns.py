@@ -1,0 +1,187 @@
+"""What a column header means: the one table of quantity names, axes and unit spellings.
+
+``parse_column("Gyroscope X (deg/s)")`` is ``Column("gyr", "x", "deg/s")``; so are
+``gyr_x_dps``, ``gyro_x [°/s]`` and ``Угловая скорость X, °/с``. Units are the keys of
+:mod:`imukit.units` (converted to SI there); names here are only spellings.
+Pure standard library: the phone importers and the dialect reader both use it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+# Spelling of a quantity (lower case; words joined by one space) -> channel.
+QUANTITY_NAMES: dict[str, str] = {
+    **dict.fromkeys(("t", "time", "timestamp", "time stamp", "seconds elapsed", "elapsed"), "t"),
+    **dict.fromkeys(("время", "отметка времени", "метка времени"), "t"),
+    **dict.fromkeys(("acc", "accel", "accelerometer", "acceleration", "a"), "acc"),
+    **dict.fromkeys(("total acceleration", "specific force"), "acc"),
+    **dict.fromkeys(("ускорение", "акселерометр"), "acc"),
+    **dict.fromkeys(("gyr", "gyro", "gyroscope", "angular velocity", "angular rate"), "gyr"),
+    **dict.fromkeys(("rotation rate", "rate of turn", "omega", "w"), "gyr"),
+    **dict.fromkeys(("гироскоп", "угловая скорость"), "gyr"),
+    **dict.fromkeys(("mag", "magn", "magnetometer", "magnetic field", "compass", "b"), "mag"),
+    **dict.fromkeys(("магнитометр", "магнитное поле", "индукция"), "mag"),
+    **dict.fromkeys(("pressure", "press", "baro", "barometer", "p"), "pressure"),
+    **dict.fromkeys(("давление", "барометр"), "pressure"),
+    **dict.fromkeys(("temp", "temperature", "температура"), "temp"),
+}
+
+# Spelling of a unit (lower case, spaces removed) -> unit key of imukit.units.
+UNIT_NAMES: dict[str, str] = {
+    **dict.fromkeys(("s", "sec", "secs", "seconds", "с", "сек"), "s"),
+    **dict.fromkeys(("ms", "мс"), "ms"),
+    **dict.fromkeys(("us", "µs", "μs", "мкс"), "us"),
+    **dict.fromkeys(("ns", "нс"), "ns"),
+    **dict.fromkeys(("m/s^2", "m/s2", "m/s²", "m_s2", "m_s^2", "mps2", "ms2", "ms^-2"), "m/s^2"),
+    **dict.fromkeys(("m*s^-2", "м/с^2", "м/с2", "м/с²", "м/с*с"), "m/s^2"),
+    **dict.fromkeys(("g", "g0", "gee", "ед.g"), "g"),
+    **dict.fromkeys(("mg", "милли-g"), "mg"),
+    **dict.fromkeys(
+        ("deg/s", "dps", "degs", "deg_s", "°/s", "º/s", "°/с", "º/с", "град/с"), "deg/s"
+    ),
+    **dict.fromkeys(("degree/s", "degrees/s", "deg/sec", "°/sec"), "deg/s"),
+    **dict.fromkeys(("rad/s", "rads", "rad_s", "rps", "rad/sec", "рад/с"), "rad/s"),
+    **dict.fromkeys(("ut", "µt", "μt", "microtesla", "мктл", "мкт"), "uT"),
+    **dict.fromkeys(("nt", "нтл"), "nT"),
+    **dict.fromkeys(("mt", "мтл"), "mT"),
+    **dict.fromkeys(("gauss", "gs", "ga", "гс", "гаусс"), "G"),
+    **dict.fromkeys(("mgauss", "mgs", "mga", "мгс"), "mG"),
+    **dict.fromkeys(("pa", "па"), "Pa"),
+    **dict.fromkeys(("hpa", "гпа"), "hPa"),
+    **dict.fromkeys(("mbar", "mb", "мбар"), "mbar"),
+    **dict.fromkeys(("kpa", "кпа"), "kPa"),
+    **dict.fromkeys(("mmhg", "мм рт.ст.", "ммрт.ст.", "мм.рт.ст."), "mmHg"),
+    **dict.fromkeys(("c", "°c", "ºc", "degc", "deg_c", "celsius", "°с", "ºс", "град.c"), "C"),
+    "k": "K",
+}
+
+# The quantity of each unit key, to refuse a name and a unit that disagree (acc in °/s).
+_QUANTITY_OF_UNIT = {
+    "s": "t", "ms": "t", "us": "t", "ns": "t",
+    "m/s^2": "acc", "g": "acc", "mg": "acc",
+    "deg/s": "gyr", "rad/s": "gyr",
+    "uT": "mag", "nT": "mag", "mT": "mag", "G": "mag", "mG": "mag",
+    "Pa": "pressure", "hPa": "pressure", "mbar": "pressure", "kPa": "pressure", "mmHg": "pressure",
+    "C": "temp", "K": "temp",
+}  # fmt: skip
+
+# The unit a column carries when its name says none (the imukit CSV: SI).
+DEFAULT_UNITS = {
+    "t": "s",
+    "acc": "m/s^2",
+    "gyr": "rad/s",
+    "mag": "uT",
+    "pressure": "Pa",
+    "temp": "C",
+}
+TRIADS = ("acc", "gyr", "mag")
+# The imukit CSV's own names: the only ones whose missing unit means SI, not "unknown".
+CANONICAL = {"t", "pressure", "temp"} | {f"{c}_{a}" for c in TRIADS for a in "xyz"}
+CHANNELS = ("t",) + TRIADS + ("pressure", "temp")
+
+# Cyrillic letters that look like the axis letters (х, у in a Russian header).
+_AXIS = {"x": "x", "y": "y", "z": "z", "х": "x", "у": "y"}
+_BRACKETS = re.compile(r"^(.*?)\s*[\(\[\{]\s*([^\)\]\}]*?)\s*[\)\]\}]\s*$")
+
+
+@dataclass(frozen=True)
+class Column:
+    """One understood column: channel (t, acc, gyr, mag, pressure, temp), axis or None, unit key."""
+
+    channel: str
+    axis: str | None
+    unit: str | None  # None: the name carries no unit (see DEFAULT_UNITS)
+
+
+def unit_key(text: str) -> str | None:
+    """The unit key of a spelling (``"°/с"`` -> ``"deg/s"``), or None when unknown."""
+    s = text.strip().lower().replace(" ", "").replace("μ", "µ")
+    return UNIT_NAMES.get(s) or UNIT_NAMES.get(s.replace("_", "/"))
+
+
+def _name_part(text: str) -> tuple[str | None, str | None]:
+    """(channel, axis) of a name without its unit: 'Gyroscope X' -> ('gyr', 'x')."""
+    words = [w for w in re.split(r"[\s_.\-:]+", text.strip().lower().replace("ё", "е")) if w]
+    if not words:
+        return None, None
+    axis = None
+    if words[-1] in _AXIS and len(words) > 1:
+        axis = _AXIS[words.pop()]
+    elif len(words) == 1 and len(words[0]) >= 2 and words[0][-1] in _AXIS:
+        # acc_x written accx / ax / gx / mx
+        stem = words[0][:-1]
+        if stem in QUANTITY_NAMES or stem in ("g", "m"):
+            words, axis = [stem], _AXIS[words[0][-1]]
+    name = " ".join(words)
+    channel = QUANTITY_NAMES.get(name)
+    if channel is None and axis is not None and name in ("g", "m"):
+        channel = {"g": "gyr", "m": "mag"}[name]
+    if channel is None:
+        return None, None
+    if (channel in TRIADS) != (axis is not None):
+        return None, None
+    return channel, axis
+
+
+def parse_column(cell: str) -> Column | None:
+    """What a header cell names, or None when it is not a sensor or time column.
+
+    Units in brackets (``Time (s)``, ``acc_x [m/s^2]``), after a comma (``Время, с``) or as
+    the last words of a snake_case name (``gyr_x_rad_s``, ``t_ms``). A unit that does not
+    fit the quantity (``acc_x (deg/s)``) makes the column unknown, not silently wrong.
+    """
+    text = cell.strip().strip('"').strip("'").strip()
+    if not text:
+        return None
+    unit_text = None
+    m = _BRACKETS.match(text)
+    if m:
+        text, unit_text = m.group(1), m.group(2)
+    elif "," in text:
+        text, unit_text = (p.strip() for p in text.rsplit(",", 1))
+    if unit_text is not None:
+        unit = unit_key(unit_text)
+        channel, axis = _name_part(text)
+        if unit is None or channel is None:
+            return None
+        return _checked(channel, axis, unit)
+    channel, axis = _name_part(text)
+    if channel is not None:
+        implied = "s" if channel == "t" and "second" in text.lower() else None  # seconds_elapsed
+        return Column(channel, axis, implied)
+    # snake_case with the unit as the last one or two words: gyr_x_rad_s, acc_x_m_s2, t_s
+    words = text.split("_")
+    for k in (1, 2, 3):
+        if len(words) <= k:
+            break
+        unit = unit_key("_".join(words[-k:]))
+        if unit is None:
+            continue
+        stem = "_".join(words[:-k])
+        channel, axis = _name_part(stem)
+        if channel is None:
+            continue
+        if channel == "mag" and unit == "g":  # mag_x_g: gauss, not gravities
+            unit = "G"
+        col = _checked(channel, axis, unit)
+        if col is not None:
+            return col
+    return None
+
+
+def _checked(channel: str, axis: str | None, unit: str) -> Column | None:
+    if channel == "mag" and unit == "g":
+        unit = "G"
+    if channel == "t" and unit == "C":  # 'T, C' is a temperature in a Russian header
+        return Column("temp", None, unit)
+    if _QUANTITY_OF_UNIT.get(unit) != channel:
+        return None
+    return Column(channel, axis, unit)
+
+
+def is_unit_cell(cell: str) -> bool:
+    """True when a cell of a units row is a unit spelling (``(m/s^2)``, ``[g]``, ``°/с``)."""
+    text = cell.strip().strip('"').strip().strip("()[]").strip()
+    return unit_key(text) is not None

@@ -1,0 +1,276 @@
+"""Sniff how a CSV was written, from its first bytes: encoding, separator, decimal mark,
+quotes, comment lines, the header, a units row, imukit's metadata line.
+
+What spreadsheets do to a file is undone here: Excel and LibreOffice in a Russian locale
+write ``;`` and decimal commas, cp1251 or UTF-8 with a BOM, CRLF, quote cells, and quote
+(or split into cells) the comment lines. Pure standard library; the reading is in load.py.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+from dataclasses import dataclass, field
+
+from imukit.errors import DataFormatError
+from imukit.io.columns import Column, is_unit_cell, parse_column
+
+MAGIC = "imukit-recording"
+SEPARATORS = (";", "\t", ",")  # in this order: a ';' file with decimal commas has ',' too
+HEAD_BYTES = 256 * 1024
+_NUMBER = re.compile(r'^\s*"?\s*[-+]?(\d+([.,]\d*)?|[.,]\d+)([eE][-+]?\d+)?\s*"?\s*$')
+_DECIMAL_COMMA = re.compile(r'^\s*"?\s*[-+]?\d*,\d+([eE][-+]?\d+)?\s*"?\s*$')
+_SEP_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", None: "spaces"}
+_SEP_NAMES_RU = {",": "запятая", ";": "точка с запятой", "\t": "табуляция", None: "пробелы"}
+
+
+@dataclass
+class Dialect:
+    """How one file is written; line numbers count from 1 like an editor's."""
+
+    encoding: str  # a Python codec name: utf-8, utf-8-sig, cp1251
+    sep: str | None  # ',', ';', '\t' or None (runs of spaces)
+    decimal: str  # '.' or ','
+    quoted: bool  # some data cells are in double quotes
+    header_line: int
+    data_line: int  # the first line after the header (and the units row)
+    data_offset: int  # byte offset of data_line in the (decompressed) file
+    names: list[str]  # the header cells
+    columns: list[Column | None]  # what each header cell means
+    units_row: bool = False
+    meta: dict = field(default_factory=dict)
+    imukit: bool = False  # the file starts with the imukit magic line
+    notes: list[tuple[str, str]] = field(default_factory=list)
+
+    def describe(self) -> tuple[str, str]:
+        """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
+        en = [f"{_SEP_NAMES[self.sep]}-separated"]
+        ru = [f"разделитель — {_SEP_NAMES_RU[self.sep]}"]
+        if self.decimal == ",":
+            en.append("decimal comma")
+            ru.append("десятичная запятая")
+        en.append(self.encoding.replace("utf-8-sig", "UTF-8 with BOM").replace("utf-8", "UTF-8"))
+        ru.append(self.encoding.replace("utf-8-sig", "UTF-8 с BOM").replace("utf-8", "UTF-8"))
+        if self.units_row:
+            en.append("units row")
+            ru.append("строка единиц")
+        return ", ".join(en), ", ".join(ru)
+
+
+def decode_head(raw: bytes, path) -> tuple[str, str, int]:
+    """(text of the whole lines in ``raw``, codec, BOM length)."""
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise DataFormatError(
+            "UTF-16 text (Excel's 'Unicode text'); save it as 'CSV UTF-8' or 'CSV (comma delimited)'",
+            ru="текст в UTF-16 («Текст Юникод» в Excel); сохраните файл как «CSV UTF-8» или «CSV (разделители — запятые)»",
+            path=path,
+        )
+    bom = 3 if raw.startswith(b"\xef\xbb\xbf") else 0
+    body = raw[bom:]
+    cut = body.rfind(b"\n")
+    if cut >= 0 and len(raw) >= HEAD_BYTES:
+        body = body[: cut + 1]  # do not split a character at the end of the sample
+    if b"\x00" in body:
+        raise DataFormatError(
+            "binary data, not a CSV text file; give a recording (.csv, .csv.gz, .npz) or a CSV export",
+            ru="двоичные данные, а не текстовый CSV; укажите запись (.csv, .csv.gz, .npz) или CSV-экспорт",
+            path=path,
+        )
+    for codec in ("utf-8", "cp1251"):
+        try:
+            return body.decode(codec), ("utf-8-sig" if bom and codec == "utf-8" else codec), bom
+        except UnicodeDecodeError as exc:
+            bad_line = body[: exc.start].count(b"\n") + 1
+    raise DataFormatError(
+        "not text in UTF-8 or cp1251; save the file as CSV UTF-8",
+        ru="это не текст в UTF-8 или cp1251; сохраните файл как CSV UTF-8",
+        path=path,
+        line=bad_line,
+    )
+
+
+def split(line: str, sep: str | None) -> list[str]:
+    """The cells of one line, quotes removed (a quoted cell may hold the separator)."""
+    if sep is None:
+        return line.split()
+    if '"' not in line:
+        return line.split(sep)
+    return next(csv.reader([line], delimiter=sep, quotechar='"'), [])
+
+
+def is_comment(line: str) -> bool:
+    """'#', '//' or '%' first, also when a spreadsheet quoted the line: '"# note";;'."""
+    s = line.lstrip().lstrip("\"'").lstrip()
+    return s.startswith(("#", "//", "%"))
+
+
+def is_number(cell: str, decimal: str = ".") -> bool:
+    s = cell.strip()
+    if decimal == ",":
+        s = s.replace(",", ".")
+    try:
+        float(s.strip('"'))
+    except ValueError:
+        return False
+    return True
+
+
+def sniff(raw: bytes, path) -> Dialect:
+    """Find the dialect from the first HEAD_BYTES of a file (decompressed)."""
+    text, encoding, bom = decode_head(raw, path)
+    lines = text.split("\n")
+    if len(raw) >= HEAD_BYTES and len(lines) > 1:
+        lines = lines[:-1]  # the last one may be cut
+    lines = [ln.rstrip("\r") for ln in lines]
+    if not any(ln.strip() for ln in lines):
+        raise DataFormatError("the file is empty", ru="файл пуст", path=path)
+    comments = [i for i, ln in enumerate(lines) if is_comment(ln)]
+    content = [i for i, ln in enumerate(lines) if ln.strip() and not is_comment(ln)]
+    if not content:
+        raise DataFormatError(
+            "only comment lines, no header and no data",
+            ru="в файле только строки комментариев, нет ни заголовка, ни данных",
+            path=path,
+        )
+    found = None
+    for i in content[:40]:
+        hit = _try_header(lines, content, i)
+        if hit:
+            found = hit
+            break
+    if found is None:
+        _refuse_layout(lines, content, path)
+    hi, sep, names, cols, units_row, data_i = found
+    sample = [split(lines[j], sep) for j in content if j >= data_i][:50]
+    cells = [c for row in sample for c in row]
+    decimal = "."
+    if any(_DECIMAL_COMMA.match(c) for c in cells) and not any(
+        re.match(r"^\s*-?\d+\.\d+", c) for c in cells
+    ):
+        decimal = ","
+    quoted = any('"' in lines[j] for j in content if j >= data_i)
+    d = Dialect(
+        encoding=encoding,
+        sep=sep,
+        decimal=decimal,
+        quoted=quoted,
+        header_line=hi + 1,
+        data_line=data_i + 1,
+        data_offset=bom
+        + sum(len(ln.encode(encoding.replace("-sig", ""))) + 1 for ln in text.split("\n")[:data_i]),
+        names=names,
+        columns=cols,
+        units_row=units_row,
+    )
+    _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
+    return d
+
+
+def _try_header(lines, content, i):
+    """(header index, sep, names, columns, units row?, first data index) or None."""
+    rest = [j for j in content if j > i][:20]
+    for sep in SEPARATORS + (None,):
+        names = split(lines[i], sep)
+        if len(names) < 2 or all(is_number(c) or not c.strip() for c in names):
+            continue
+        cols = [parse_column(n) for n in names]
+        data_i = rest[0] if rest else i + 1
+        units_row = False
+        if rest and _is_units_row(split(lines[rest[0]], sep)):
+            units = split(lines[rest[0]], sep)
+            cols = [
+                _with_unit(n, u, c)
+                for n, u, c in zip(names, units + [""] * len(names), cols, strict=False)
+            ]
+            units_row = True
+            data_i = rest[1] if len(rest) > 1 else rest[0] + 1
+        if not any(c is not None for c in cols):
+            continue
+        body = [split(lines[j], sep) for j in rest if j >= data_i]
+        width = len(names) - _trailing_empty(names)
+        if body and 2 * sum(len(b) >= width for b in body) < len(body):
+            continue
+        if body and not any(
+            is_number(b[k], ",") for b in body for k, c in enumerate(cols) if c and k < len(b)
+        ):
+            continue
+        return i, sep, [n.strip() for n in names], cols, units_row, data_i
+    return None
+
+
+def _trailing_empty(names: list[str]) -> int:
+    k = 0
+    for n in reversed(names):
+        if n.strip():
+            break
+        k += 1
+    return k
+
+
+def _is_units_row(cells: list[str]) -> bool:
+    filled = [c for c in cells if c.strip()]
+    return (
+        bool(filled)
+        and not any(is_number(c, ",") for c in filled)
+        and (sum(is_unit_cell(c) for c in filled) >= max(1, len(filled) // 2))
+    )
+
+
+def _with_unit(name: str, unit: str, col: Column | None) -> Column | None:
+    if col is not None and col.unit is not None:
+        return col
+    u = unit.strip().strip('"').strip().strip("()[]")
+    if not u:
+        return col
+    return parse_column(f"{name.strip()} ({u})") or col
+
+
+def _read_comments(d: Dialect, comment_lines: list[str], sep, path) -> None:
+    """The imukit magic and its one line of JSON metadata, also after a spreadsheet split it."""
+    for line in comment_lines:
+        body = line
+        if line.lstrip().startswith(('"', "'")) and sep is not None:
+            cells = split(line, sep)
+            while cells and not cells[-1].strip():
+                cells.pop()
+            body = ",".join(cells)  # the cells a spreadsheet split at commas, joined again
+        body = body.strip().rstrip(";\t").strip().lstrip("#").strip()
+        if body.startswith(MAGIC):
+            d.imukit = True
+        elif body.startswith("{"):
+            try:
+                meta = json.loads(body)
+            except json.JSONDecodeError:
+                d.notes.append(
+                    (
+                        "the metadata comment line is not valid JSON: ignored",
+                        "строка метаданных в комментарии — некорректный JSON: пропущена",
+                    )
+                )
+                continue
+            if isinstance(meta, dict):
+                d.meta = meta
+
+
+def _refuse_layout(lines, content, path) -> None:
+    first = lines[content[0]]
+    best = max(SEPARATORS, key=lambda s: len(split(first, s)))
+    cells = [c.strip() for c in split(first, best)]
+    shown = ", ".join(repr(c) for c in cells[:8]) + (", …" if len(cells) > 8 else "")
+    if all(is_number(c, ",") or not c for c in cells) or all(is_number(c) for c in first.split()):
+        raise DataFormatError(
+            f"no header line: line {content[0] + 1} is numbers; add a header naming each column with its unit, "
+            "e.g. t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
+            ru=f"нет строки заголовка: строка {content[0] + 1} — числа; добавьте заголовок, где у каждого столбца "
+            "есть имя и единицы, например t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
+            path=path,
+        )
+    raise DataFormatError(
+        f"no column imukit knows in the header (found {shown}); name the columns with their units, "
+        "e.g. 'Time (s)', 'Accelerometer X (g)', 'Gyroscope X (deg/s)', or t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT",
+        ru=f"в заголовке нет столбцов, известных imukit (найдены: {shown}); назовите столбцы с единицами, "
+        "например «Время, с», «Ускорение X, м/с²», «Угловая скорость X, °/с» или t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT",
+        path=path,
+        line=content[0] + 1,
+    )

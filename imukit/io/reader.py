@@ -1,0 +1,605 @@
+"""``load(path) -> Recording``: the one reader of recordings, whoever wrote them.
+
+- ``.npz``: the imukit arrays. Anything else is text (``.gz`` decompressed on the fly):
+  the imukit CSV, or a CSV whose header names its quantities and units (see columns.py),
+  in any dialect dialect.py recognises. Values are converted to SI; columns imukit does
+  not use are ignored and named in one note.
+- Large files are read in chunks of CHUNK_BYTES, each parsed by numpy's C reader
+  (``np.loadtxt``) into per-channel blocks: memory ≈ the final arrays × 1.25 + a chunk.
+  A chunk the C reader refuses is walked line by line to name the bad line.
+- Time: stamps repaired, gaps found, segments made by timebase.py; every such decision
+  is one note in ``meta["read"]["notes"]`` (pairs en, ru) for the command to print.
+"""
+
+from __future__ import annotations
+
+import bisect
+import gzip
+import io
+import json
+import math
+import os
+import re
+import sys
+import time
+import zlib
+from pathlib import Path
+
+import numpy as np
+
+from imukit.errors import DataFormatError
+from imukit.io import timebase
+from imukit.io.columns import CANONICAL, DEFAULT_UNITS, TRIADS
+from imukit.io.dialect import HEAD_BYTES, Dialect, is_comment, sniff, split
+from imukit.recording import CHANNELS, Recording
+from imukit.units import to_si
+
+CHUNK_BYTES = 8 << 20
+EPOCH_S = 1e6
+"""A first time stamp beyond this many seconds is a clock origin (Unix time), not uptime."""
+_QUOTED_DECIMAL = re.compile(r'"([-+]?\d*),(\d*(?:[eE][-+]?\d+)?)"')
+
+
+def load(
+    path: str | os.PathLike,
+    *,
+    even_time: bool = False,
+    skip_bad_lines: bool = False,
+    progress: bool | None = None,
+) -> Recording:
+    """Read a recording file into a Recording in SI units; see the module docstring.
+
+    ``even_time``: place each segment's samples evenly (timebase.even_time).
+    ``skip_bad_lines``: leave out unreadable data lines (counted in a note) instead of refusing.
+    ``progress``: show progress on stderr (None: on a terminal, or when the read is slow).
+    Every refusal is a DataFormatError naming the file and the line.
+    """
+    path = Path(path)
+    if not path.exists():
+        raise DataFormatError(
+            "no such file; check the path", ru="нет такого файла; проверьте путь", path=path
+        )
+    if path.is_dir():
+        raise DataFormatError(
+            "this is a folder, not a recording file; give one file",
+            ru="это папка, а не файл записи; укажите один файл",
+            path=path,
+        )
+    if path.name.lower().endswith(".npz"):
+        rec = _load_npz(path)
+        notes = []
+        line_of = None
+    else:
+        rec, notes, line_of = _read_csv(path, skip_bad_lines, progress)
+    _check_time(rec, path, notes, line_of)
+    if even_time:
+        rec = _even(rec, notes)
+    rec.meta["path"] = str(path)
+    rec.meta["read"] = {**rec.meta.get("read", {}), "notes": notes}
+    return rec.validate()
+
+
+def notes(rec: Recording) -> list[tuple[str, str]]:
+    """The reader's notes on a loaded recording, as (en, ru) pairs."""
+    return [tuple(n) for n in rec.meta.get("read", {}).get("notes", [])]
+
+
+# --- the time base --------------------------------------------------------------------------
+
+
+def _check_time(rec: Recording, path: Path, notes: list, line_of=None) -> None:
+    """Repair the stamps, find resets and gaps, and say so (in place)."""
+    try:
+        t, moved, resets = timebase.repair(rec.t)
+    except timebase.TimeOrderError as exc:
+        where = line_of(exc.index) if line_of else None
+        sample = "" if where else f" (sample {exc.index})"
+        raise DataFormatError(
+            f"time does not increase{sample}: t = {exc.t_here:g} s after {exc.t_prev:g} s, and the stamps are too "
+            "disordered to repair; sort the rows by time, or use --even-time to ignore the stamps",
+            ru=f"время не возрастает{sample.replace('sample', 'отсчёт')}: t = {exc.t_here:g} с после {exc.t_prev:g} с, "
+            "а метки времени слишком перепутаны, чтобы их исправить; отсортируйте строки по времени "
+            "или задайте --even-time, чтобы не использовать метки",
+            path=path,
+            line=where,
+        ) from None
+    if moved or resets:
+        rec.t = t
+    old = [int(i) for i in rec.meta.get("resets", [])]
+    rec.meta["resets"] = sorted(set(old) | set(resets))
+    if not rec.meta["resets"]:
+        del rec.meta["resets"]
+    segs = rec.segments()
+    rate = timebase.mean_rate(rec.t, segs)
+    if moved:
+        notes.append(
+            (
+                f"{moved} repeated or out-of-order time stamps repaired (moved between their neighbours; "
+                f"the rest are regular at {rate:.4g} Hz)",
+                f"исправлено {moved} повторяющихся или перепутанных меток времени (поставлены между соседними; "
+                f"остальные идут равномерно, {rate:.4g} Гц)",
+            )
+        )
+    for i in resets:
+        where = line_of(i) if line_of else None
+        at, at_ru = (
+            (f"line {where}", f"строке {where}") if where else (f"sample {i}", f"отсчёте {i}")
+        )
+        notes.append(
+            (
+                f"time restarts at {at} (a board reset?): a new segment starts there, "
+                "its stamps shifted to follow on; no sample is lost",
+                f"время начинается заново в {at_ru} (перезапуск платы?): там начинается новый участок, "
+                "его метки сдвинуты вслед за предыдущими; ни один отсчёт не потерян",
+            )
+        )
+    gaps = [s for s in segs if s.reason == "gap"]
+    if gaps:
+        shown = gaps[:5]
+        prev = {s.start: segs[k - 1] for k, s in enumerate(segs) if k}
+        en = ", ".join(
+            f"{prev[s.start].t1:.3f}–{s.t0:.3f} s ({s.t0 - prev[s.start].t1:.3g} s)" for s in shown
+        )
+        ru = ", ".join(
+            f"{prev[s.start].t1:.3f}–{s.t0:.3f} с ({s.t0 - prev[s.start].t1:.3g} с)".replace(
+                ".", ","
+            )
+            for s in shown
+        )
+        more = f" and {len(gaps) - 5} more" if len(gaps) > 5 else ""
+        more_ru = f" и ещё {len(gaps) - 5}" if len(gaps) > 5 else ""
+        notes.append(
+            (
+                f"{len(gaps)} gap(s) in the time stamps, kept as gaps (not filled): {en}{more}; "
+                f"{len(segs)} segments",
+                f"пропуски в метках времени ({len(gaps)}), оставлены пропусками (не заполнены): {ru}{more_ru}; "
+                f"участков: {len(segs)}",
+            )
+        )
+    d = np.diff(rec.t)
+    if len(d) > 16 and "sample_rate_hz" not in rec.meta and np.median(d) < 0.5 / rate:
+        notes.append(
+            (
+                f"the time stamps come in bursts (a host stamping on receipt?); the rate is their mean, "
+                f"{rate:.4g} Hz; --even-time places the samples evenly",
+                f"метки времени идут пачками (их ставит компьютер при приёме?); частота — средняя, "
+                f"{rate:.4g} Гц; --even-time разместит отсчёты равномерно",
+            )
+        )
+
+
+def _even(rec: Recording, notes: list) -> Recording:
+    segs = rec.segments()
+    t = timebase.even_time(rec.t, segs)
+    rec.t = t
+    rate = timebase.mean_rate(t, segs)
+    rec.meta["timestamps"] = f"evenly placed within each of {len(segs)} segment(s) (--even-time)"
+    notes.append(
+        (
+            f"samples placed evenly within each of {len(segs)} segment(s) (--even-time), {rate:.5g} Hz",
+            f"отсчёты размещены равномерно внутри каждого из участков ({len(segs)}) (--even-time), {rate:.5g} Гц",
+        )
+    )
+    return rec
+
+
+def even_time(rec: Recording) -> Recording:
+    """A copy of ``rec`` with each segment's samples placed evenly (for any Recording)."""
+    out = rec.replace(t=timebase.even_time(rec.t, rec.segments()))
+    out.meta["timestamps"] = "evenly placed within each segment (--even-time)"
+    return out
+
+
+def choose_segment(
+    rec: Recording, number: int | None = None
+) -> tuple[Recording, tuple[str, str] | None]:
+    """The segment a command that needs continuous data works on, and a note saying which.
+
+    ``number``: 1-based (``--segment N``); None: the longest. A recording of one segment
+    comes back as it is, with no note.
+    """
+    segs = rec.segments()
+    if len(segs) <= 1 and number in (None, 1):
+        return rec, None
+    if number is not None and not 1 <= number <= len(segs):
+        raise DataFormatError(
+            f"--segment {number}: this recording has {len(segs)} segment(s); choose 1 to {len(segs)}",
+            ru=f"--segment {number}: в этой записи участков: {len(segs)}; выберите от 1 до {len(segs)}",
+            path=rec.meta.get("path"),
+        )
+    k = (max(range(len(segs)), key=lambda i: len(segs[i])) + 1) if number is None else number
+    s = segs[k - 1]
+    why, why_ru = ("the longest", "самый длинный") if number is None else ("--segment", "--segment")
+    note = (
+        f"using segment {k} of {len(segs)} ({why}): {s.t0:.3f}–{s.t1:.3f} s, {len(s)} samples; "
+        "choose another with --segment N",
+        f"используется участок {k} из {len(segs)} ({why_ru}): {s.t0:.3f}–{s.t1:.3f} с, отсчётов: {len(s)}; "
+        "другой — через --segment N".replace(".", ",", 2),
+    )
+    return rec.segment(k - 1), note
+
+
+# --- CSV ------------------------------------------------------------------------------------
+
+
+def _open_binary(path: Path):
+    raw = open(path, "rb")
+    if raw.read(2) == b"\x1f\x8b":
+        raw.seek(0)
+        return gzip.GzipFile(fileobj=raw, mode="rb"), raw
+    raw.seek(0)
+    return raw, raw
+
+
+def read_csv(
+    path: str | os.PathLike, *, skip_bad_lines: bool = False, progress: bool | None = None
+) -> tuple[Recording, list]:
+    """Read a text recording (any dialect) into a Recording (SI) and the reader's notes.
+
+    The time stamps are as in the file (not yet repaired); :func:`load` does the rest.
+    """
+    rec, notes, _ = _read_csv(Path(path), skip_bad_lines, progress)
+    return rec, notes
+
+
+def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None):
+    fh, raw = _open_binary(path)
+    with raw:
+        try:
+            head = fh.read(HEAD_BYTES)
+            d = sniff(head, path)
+            plan, ignored, notes = _plan(d, path)
+            fh.seek(0)
+            return _read_rows(fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress)
+        except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
+            raise DataFormatError(
+                f"the gzip data is broken or truncated ({exc}); record it again or re-download",
+                ru=f"данные gzip повреждены или обрезаны ({exc}); запишите или скачайте файл заново",
+                path=path,
+            ) from None
+
+
+def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
+    """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes."""
+    found: dict[str, dict] = {}
+    ignored, unitless = [], []
+    for j, (name, col) in enumerate(zip(d.names, d.columns, strict=True)):
+        if not name:
+            continue
+        if col is None:
+            ignored.append(name)
+            continue
+        unit = col.unit
+        if unit is None:
+            if name.strip().lower() not in CANONICAL and not (col.channel == "t" and d.imukit):
+                unitless.append(name)
+                continue
+            unit = DEFAULT_UNITS[col.channel]
+        slot = found.setdefault(col.channel, {})
+        if col.axis in slot:
+            ignored.append(name)  # a second copy of the same quantity: the first one is used
+            continue
+        slot[col.axis] = (j, unit)
+    line = d.header_line
+    if "t" not in found:
+        have = ", ".join(n for n in d.names if n) or "none"
+        raise DataFormatError(
+            f"no time column in the header (found: {have[:200]}); add one named like t_s, 'Time (s)' or 'Время, с'",
+            ru=f"в заголовке нет столбца времени (есть: {have[:200]}); добавьте столбец с именем вроде t_s, "
+            "«Time (s)» или «Время, с»",
+            path=path,
+            line=line,
+        )
+    plan = {"t": [found.pop("t")[None]]}
+    for ch in CHANNELS:
+        if ch not in found:
+            continue
+        slot = found[ch]
+        if ch in TRIADS:
+            missing = [a for a in "xyz" if a not in slot]
+            if missing:
+                raise DataFormatError(
+                    f"the {ch} channel has no {', '.join(missing)} column; a triad needs x, y and z",
+                    ru=f"у канала {ch} нет столбца {', '.join(missing)}; тройке нужны x, y и z",
+                    path=path,
+                    line=line,
+                )
+            plan[ch] = [slot[a] for a in "xyz"]
+        else:
+            plan[ch] = [slot[None]]
+    if len(plan) == 1:
+        hint = f" (not understood: {', '.join(ignored)})" if ignored else ""
+        hint_ru = f" (не распознаны: {', '.join(ignored)})" if ignored else ""
+        if unitless:
+            hint += (
+                f" (without units: {', '.join(unitless)}; write the unit, e.g. '{unitless[0]} (g)')"
+            )
+            hint_ru += f" (без единиц: {', '.join(unitless)}; укажите единицы, например «{unitless[0]} (g)»)"
+        raise DataFormatError(
+            f"no sensor column understood{hint}; name the columns with their units, e.g. "
+            "acc_x_g, gyr_x_dps, mag_x_uT, 'Accelerometer X (m/s^2)', 'Gyroscope X (deg/s)'",
+            ru=f"ни один столбец датчиков не распознан{hint_ru}; назовите столбцы с единицами, например "
+            "acc_x_g, gyr_x_dps, mag_x_uT, «Ускорение X, м/с²», «Угловая скорость X, °/с»",
+            path=path,
+            line=line,
+        )
+    notes = list(d.notes)
+    skipped = ignored + [f"{n} (no unit)" for n in unitless]
+    if skipped:
+        notes.append(
+            (
+                f"columns not used: {', '.join(skipped)}",
+                f"не используются столбцы: {', '.join(s.replace('(no unit)', '(нет единиц)') for s in skipped)}",
+            )
+        )
+    return plan, ignored + unitless, notes
+
+
+class _Progress:
+    """Progress on stderr: on a terminal after 1 s; elsewhere one line every 10 s after 5 s."""
+
+    def __init__(self, path: Path, total: int, enabled: bool | None):
+        self.path, self.total, self.enabled = path, max(total, 1), enabled
+        self.start = self.last = time.monotonic()
+        self.tty = sys.stderr.isatty()
+        self.shown = False
+
+    def update(self, done: int) -> None:
+        if self.enabled is False:
+            return
+        now = time.monotonic()
+        first, every = (1.0, 0.5) if (self.tty or self.enabled) else (5.0, 10.0)
+        if now - self.start < first or now - self.last < every:
+            return
+        self.last = now
+        pct = 100.0 * min(done, self.total) / self.total
+        text = (
+            f"reading {self.path.name}: {pct:.0f} % ({done / 1e6:.0f} of {self.total / 1e6:.0f} MB)"
+        )
+        sys.stderr.write(("\r" + text) if self.tty else (text + "\n"))
+        sys.stderr.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown and self.tty:
+            sys.stderr.write("\r" + " " * 70 + "\r")
+            sys.stderr.flush()
+
+
+def _chunks(fh, offset: int, first_line: int):
+    """(bytes of whole lines, the file line number of the first) from byte ``offset`` on."""
+    skip = offset
+    while skip > 0:
+        got = fh.read(min(skip, CHUNK_BYTES))
+        if not got:
+            return
+        skip -= len(got)
+    rest, line = b"", first_line
+    while True:
+        block = fh.read(CHUNK_BYTES)
+        if not block:
+            if rest.strip():
+                yield rest, line
+            return
+        buf = rest + block if rest else block
+        cut = buf.rfind(b"\n")
+        if cut < 0:
+            rest = buf
+            continue
+        chunk, rest = buf[: cut + 1], buf[cut + 1 :]
+        yield chunk, line
+        line += chunk.count(b"\n")
+
+
+class _Bad(Exception):
+    def __init__(self, en: str, ru: str):
+        self.en, self.ru = en, ru
+
+
+def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress):
+    usecols = sorted({j for cols in plan.values() for j, _ in cols})
+    pos = {j: k for k, j in enumerate(usecols)}
+    ncells = max(usecols) + 1
+    codec = d.encoding.replace("-sig", "")
+    parts: dict[str, list] = {ch: [] for ch in plan}
+    t_raw0 = None
+    n_rows = 0
+    index: list[tuple[int, int, np.ndarray | None]] = []  # (first sample, first line, lines)
+    bad_lines: list[int] = []
+    header_resets: list[int] = []
+    header_cells = [c.strip() for c in d.names]
+    meter = _Progress(path, os.fstat(raw.fileno()).st_size, progress)
+    for chunk, line0 in _chunks(fh, d.data_offset, d.data_line):
+        text = chunk.decode(codec, errors="replace")
+        if d.decimal == ",":
+            text = _QUOTED_DECIMAL.sub(r"\1.\2", text) if d.sep == "," else text.replace(",", ".")
+        arr, lines = _parse_fast(text, d, usecols, ncells)
+        if arr is None:
+            arr, lines, resets_here = _parse_slow(
+                text, line0, d, usecols, ncells, header_cells, path, skip_bad, bad_lines
+            )
+            header_resets += [n_rows + r for r in resets_here]
+        if len(arr) == 0:
+            continue
+        if t_raw0 is None:
+            t_raw0 = float(arr[0, pos[plan["t"][0][0]]])
+        index.append((n_rows, line0, lines))
+        for ch, cols in plan.items():
+            if ch == "t":
+                j, unit = cols[0]
+                block = arr[:, pos[j]] - t_raw0
+                block *= to_si(1.0, unit)
+            elif len(cols) == 3:
+                block = arr[:, [pos[j] for j, _ in cols]]
+                unit = cols[0][1]
+                if len({u for _, u in cols}) == 1 and unit != "K":
+                    block *= to_si(1.0, unit)
+                else:
+                    block = np.column_stack([to_si(arr[:, pos[j]], u) for j, u in cols])
+            else:
+                j, unit = cols[0]
+                block = np.asarray(to_si(arr[:, pos[j]], unit), float)
+            parts[ch].append(block)
+        n_rows += len(arr)
+        del arr
+        meter.update(raw.tell())
+    meter.close()
+    if n_rows == 0:
+        raise DataFormatError(
+            "there are no data rows after the header",
+            ru="после заголовка нет строк с данными",
+            path=path,
+            line=d.header_line,
+        )
+    out = {}
+    for ch in list(parts):
+        out[ch] = np.concatenate(parts[ch]) if len(parts[ch]) > 1 else parts[ch][0]
+        parts[ch].clear()  # free the blocks before the next channel is joined
+    t = out.pop("t")
+    t0 = to_si(t_raw0, plan["t"][0][1])
+    meta = dict(d.meta) if d.meta else {}
+    if abs(t0) >= EPOCH_S:
+        meta["time_origin_s"] = t0  # Unix time of the first sample: t counts from it
+    elif t0 != 0.0:
+        t += t0
+    if not d.imukit:
+        meta.setdefault("source", f"CSV {path.name}")
+    dialect_en, dialect_ru = d.describe()
+    meta["read"] = {"dialect": dialect_en, "dialect_ru": dialect_ru}
+    if ignored:
+        meta["read"]["ignored_columns"] = ignored
+    if bad_lines:
+        meta["read"]["skipped_lines"] = len(bad_lines)
+        shown = ", ".join(map(str, bad_lines[:10])) + (", …" if len(bad_lines) > 10 else "")
+        notes.append(
+            (
+                f"{len(bad_lines)} unreadable line(s) skipped (--skip-bad-lines): {shown}",
+                f"пропущено нечитаемых строк: {len(bad_lines)} (--skip-bad-lines): {shown}",
+            )
+        )
+    if header_resets:
+        meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
+    return Recording(t, meta=meta, **out), notes, _line_lookup(index)
+
+
+def _line_lookup(index):
+    starts = [s for s, _, _ in index]
+
+    def line_of(sample: int) -> int | None:
+        k = bisect.bisect_right(starts, sample) - 1
+        if k < 0:
+            return None
+        first, line0, lines = index[k]
+        return int(lines[sample - first]) if lines is not None else line0 + sample - first
+
+    return line_of
+
+
+def _parse_fast(text: str, d: Dialect, usecols, ncells):
+    """numpy's C reader on a chunk; (None, None) when it refuses or finds NaN/inf."""
+    try:
+        arr = np.loadtxt(
+            io.StringIO(text),
+            delimiter=d.sep,
+            usecols=usecols,
+            comments="#",
+            quotechar='"' if d.quoted else None,
+            dtype=float,
+            ndmin=2,
+        )
+    except (ValueError, IndexError):
+        return None, None
+    if not np.isfinite(arr).all():
+        return None, None
+    n_lines = text.count("\n") + (0 if text.endswith("\n") else 1)
+    if len(arr) != n_lines:  # comment or blank lines inside: number the rows one by one
+        lines = [k for k, ln in enumerate(text.split("\n")) if ln.strip() and not is_comment(ln)]
+        if len(lines) != len(arr):
+            return None, None
+        return arr, lines
+    return arr, None
+
+
+def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, skip_bad, bad_lines):
+    """Line by line: name the first bad line (or skip it), and spot a repeated header."""
+    rows, lines, resets = [], [], []
+    names = {c: k for k, c in enumerate(header_cells)}
+    for k, ln in enumerate(text.split("\n")):
+        ln = ln.rstrip("\r")
+        if not ln.strip() or is_comment(ln):
+            continue
+        cells = split(ln, d.sep)
+        if [c.strip() for c in cells] == header_cells:
+            resets.append(len(rows))  # the header again: the logger restarted
+            continue
+        try:
+            if len(cells) < ncells:
+                raise _Bad(
+                    f"{len(cells)} values where the header has {len(header_cells)} columns (a truncated line?)",
+                    f"значений {len(cells)}, а в заголовке {len(header_cells)} столбцов (строка обрезана?)",
+                )
+            row = []
+            for j in usecols:
+                cell = cells[j].strip().strip('"').strip()
+                try:
+                    v = float(cell)
+                except ValueError:
+                    raise _Bad(
+                        f"not a number in column {header_cells[j] or j + 1}: {cell[:30]!r}",
+                        f"не число в столбце {header_cells[j] or j + 1}: {cell[:30]!r}",
+                    ) from None
+                if not math.isfinite(v):
+                    raise _Bad(
+                        f"NaN or infinite value {cell!r} in column {header_cells[j] or j + 1}",
+                        f"NaN или бесконечность {cell!r} в столбце {header_cells[j] or j + 1}",
+                    )
+                row.append(v)
+        except _Bad as bad:
+            if skip_bad:
+                bad_lines.append(line0 + k)
+                continue
+            raise DataFormatError(
+                f"{bad.en}; fix or delete the line, or read the rest with --skip-bad-lines",
+                ru=f"{bad.ru}; исправьте или удалите строку либо прочтите остальное с --skip-bad-lines",
+                path=path,
+                line=line0 + k,
+            ) from None
+        rows.append(row)
+        lines.append(line0 + k)
+    del names
+    arr = np.array(rows, dtype=float).reshape(len(rows), len(usecols))
+    return arr, np.array(lines, dtype=np.int64), resets
+
+
+# --- NPZ ------------------------------------------------------------------------------------
+
+
+def _load_npz(path: Path) -> Recording:
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            files = set(z.files)
+            if "t" not in files:
+                raise DataFormatError(
+                    "the array t (time, s) is missing", ru="нет массива t (время, с)", path=path
+                )
+            unknown = files - set(CHANNELS) - {"t", "meta"}
+            if unknown:
+                raise DataFormatError(
+                    f"unknown array(s) {', '.join(sorted(unknown))}; an imukit .npz holds t, "
+                    f"{', '.join(CHANNELS)} and meta",
+                    ru=f"неизвестные массивы {', '.join(sorted(unknown))}; в .npz imukit есть только t, "
+                    f"{', '.join(CHANNELS)} и meta",
+                    path=path,
+                )
+            meta = json.loads(str(z["meta"])) if "meta" in files else {}
+            kw = {c: z[c] for c in CHANNELS if c in files}
+            t = z["t"]
+    except DataFormatError:
+        raise
+    except Exception as exc:  # zipfile, pickle refusal, truncated archive, bad JSON
+        raise DataFormatError(
+            f"not a readable .npz recording ({exc.__class__.__name__}: {exc})",
+            ru=f"это не читаемая запись .npz ({exc.__class__.__name__}: {exc})",
+            path=path,
+        ) from None
+    return Recording(t, meta=meta, **kw)

@@ -1,0 +1,226 @@
+"""Time stamps as loggers write them: the one sample-rate policy, repair, gaps, segments.
+
+- **Rate**: the metadata's ``sample_rate_hz`` when the writer knew it (simulator, serial
+  header); else the mean rate inside the segments, ``Σ(nᵢ − 1) / Σ spanᵢ``. The mean, not
+  1/median(Δt): a host stamping on receipt writes bursts (median Δt far below the true
+  period) and jitter, and both average out; gaps are left out so they do not lower it.
+- **Repair**: repeated or slightly out-of-order stamps (a host stamping on receipt) are
+  moved between their neighbours when the rest of the stamps are regular; a clock that
+  restarts (a board reset) starts a new segment and the later stamps are shifted to follow
+  on, so every sample is kept and time still increases.
+- **Gaps**: a step longer than a few periods whose samples are really missing (the
+  neighbouring stamps do not catch up, as they do after a burst) ends a segment; it is
+  reported and kept, never filled.
+- **Even time** (``--even-time``): each segment's samples placed evenly between its first
+  and last stamp; gaps keep their length.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+GAP_PERIODS = 5.0
+"""A step longer than this many sample periods may be a gap (then the stamps after decide)."""
+WINDOW = 256
+"""Samples either side of a step that decide whether the stamps after it stay late."""
+RESET_PERIODS = 5.0
+"""Time going back by more than this many periods, and staying back, is a clock restart."""
+MAX_REPAIR_FRACTION = 0.25
+"""More bad stamps than this fraction of the samples: the stamps are not usable as they are."""
+
+
+@dataclass(frozen=True)
+class Gap:
+    """Samples missing between ``t0`` (the last stamp before) and ``t1`` (the first after)."""
+
+    index: int  # the first sample after the gap
+    t0: float
+    t1: float
+    missing: int  # about how many samples would fit in it
+
+    @property
+    def duration(self) -> float:
+        return self.t1 - self.t0
+
+
+@dataclass(frozen=True)
+class Segment:
+    """Samples ``start:stop`` recorded without a gap or a reset; ``reason`` says why it starts."""
+
+    start: int
+    stop: int
+    t0: float
+    t1: float
+    reason: str  # "start", "gap" or "reset"
+
+    def __len__(self) -> int:
+        return self.stop - self.start
+
+    @property
+    def duration(self) -> float:
+        return self.t1 - self.t0
+
+
+class TimeOrderError(ValueError):
+    """The stamps cannot be repaired; ``index`` is the first sample where time goes wrong."""
+
+    def __init__(self, index: int, count: int, t_prev: float, t_here: float):
+        super().__init__(index)
+        self.index, self.count, self.t_prev, self.t_here = index, count, t_prev, t_here
+
+
+def period(t: np.ndarray) -> float:
+    """A robust sample period: the median of the mean steps over blocks of 64 samples.
+
+    Block means average out bursts and jitter; the median ignores the few blocks with a gap.
+    """
+    d = np.diff(np.asarray(t, float))
+    if len(d) == 0:
+        return 0.0
+    block = int(min(64, max(1, len(d) // 8)))
+    k = len(d) // block
+    p = float(np.median(d[: k * block].reshape(k, block).mean(axis=1)))
+    if not p > 0:  # mostly repeated stamps: the positive steps only
+        pos = d[d > 0]
+        p = float(np.median(pos)) if len(pos) else 0.0
+    return p
+
+
+def repair(t: np.ndarray) -> tuple[np.ndarray, int, list[int]]:
+    """Make time strictly increase: (new t, stamps moved, indices where a reset starts a segment).
+
+    Returns ``t`` itself when nothing needs repair. Raises TimeOrderError when the stamps
+    are too disordered to repair (more than a quarter bad, or still out of order after).
+    """
+    t = np.asarray(t, float)
+    d = np.diff(t)
+    if len(d) == 0 or (d > 0).all():
+        return t, 0, []
+    t = t.copy()
+    p = period(t)
+    resets = []
+    # A restart: a large step back, and the next stamp is low too (not one stray stamp).
+    for k in np.flatnonzero(d < -RESET_PERIODS * p):
+        k = int(k)
+        before = t[k - 1] if k > 0 else t[k]
+        after_next = t[k + 2] if k + 2 < len(t) else t[k + 1] + p
+        if t[k + 1] < before and after_next < t[k]:
+            t[k + 1 :] += t[k] - t[k + 1] + p
+            resets.append(k + 1)
+    moved = np.zeros(len(t), bool)
+    for _ in range(4):
+        d = np.diff(t)
+        steps = np.flatnonzero(d <= 0)
+        if len(steps) == 0:
+            break
+        bad = np.zeros(len(t), bool)
+        # a repeat: the later copy is wrong; a step back: the stamp that is out of line
+        lo = steps[d[steps] < 0]
+        high = (lo > 0) & (t[np.minimum(lo + 1, len(t) - 1)] > t[np.maximum(lo - 1, 0)])
+        bad[steps[d[steps] == 0] + 1] = True
+        bad[lo[high]] = True
+        bad[lo[~high] + 1] = True
+        moved |= bad
+        if moved.sum() > MAX_REPAIR_FRACTION * len(t):
+            break
+        good = np.flatnonzero(~bad)
+        if len(good) < 2:
+            break
+        idx = np.flatnonzero(bad)
+        # the last samples have no good stamp after them: continue at the period
+        inside = idx <= good[-1]
+        t[idx[inside]] = np.interp(idx[inside], good, t[good])
+        tail = idx[~inside]
+        t[tail] = t[good[-1]] + (tail - good[-1]) * p
+    d = np.diff(t)
+    n_moved = int(moved.sum())
+    if (d <= 0).any() or n_moved > MAX_REPAIR_FRACTION * len(t):
+        k = int(np.argmax(d <= 0)) if (d <= 0).any() else int(np.argmax(moved))
+        raise TimeOrderError(k + 1, n_moved, float(t[k]), float(t[min(k + 1, len(t) - 1)]))
+    return t, n_moved, resets
+
+
+def find_gaps(t: np.ndarray, p: float | None = None) -> list[Gap]:
+    """The real gaps of a strictly increasing ``t`` (see the module docstring).
+
+    A step longer than GAP_PERIODS periods is a gap when the stamps after it stay late:
+    the median of ``t - i·p`` over the WINDOW samples after the step exceeds the median
+    over the WINDOW before by at least GAP_PERIODS − 1 periods (and by twice the usual
+    burst pause, for a host that stamps in bursts). A pause that the next stamps catch
+    up on is a burst, not a gap.
+    """
+    t = np.asarray(t, float)
+    n = len(t)
+    if n < 3:
+        return []
+    p = period(t) if p is None else p
+    if not p > 0:
+        return []
+    d = np.diff(t)
+    cand = np.flatnonzero(d > GAP_PERIODS * p)
+    if len(cand) == 0:
+        return []
+    burst = float(np.percentile(d, 99)) / p
+    need = max(GAP_PERIODS - 1.0, 2.0 * burst)
+    r = (t - t[0]) / p - np.arange(n)  # lateness, in periods
+    keep = cand[_lateness(r, cand, d[cand] / p) >= need]
+    if 1 < len(keep) <= 200:
+        # Largest first, each accepted gap taken out of the lateness, so that a small step
+        # next to a big gap is not counted as one for the big gap's sake.
+        accepted = []
+        for k in sorted(keep, key=lambda k: -d[k]):
+            if _lateness(r, np.array([k]), np.array([d[k] / p]))[0] >= need:
+                accepted.append(k)
+                r[k + 1 :] -= d[k] / p - 1
+        keep = np.sort(np.array(accepted, dtype=np.int64))
+    return [Gap(int(k) + 1, float(t[k]), float(t[k + 1]), int(round(d[k] / p)) - 1) for k in keep]
+
+
+def _lateness(r: np.ndarray, cand: np.ndarray, steps: np.ndarray) -> np.ndarray:
+    """How many periods the stamps after each candidate step stay later than those before."""
+    n = len(r)
+    off = np.arange(WINDOW)
+    before = np.clip(cand[:, None] - off[None, :], 0, n - 1)
+    after = np.clip(cand[:, None] + 1 + off[None, :], 0, n - 1)
+    late = np.median(r[after], axis=1) - np.median(r[before], axis=1)
+    return np.minimum(late, steps - 1)  # a step cannot be late by more than itself
+
+
+def segments(t: np.ndarray, resets=(), gaps: list[Gap] | None = None) -> list[Segment]:
+    """The segments between gaps and resets (``resets``: indices where one starts)."""
+    t = np.asarray(t, float)
+    n = len(t)
+    if n == 0:
+        return []
+    gaps = find_gaps(t) if gaps is None else gaps
+    starts = {0: "start"}
+    for g in gaps:
+        starts[g.index] = "gap"
+    for i in resets:
+        if 0 < int(i) < n:
+            starts[int(i)] = "reset"
+    order = sorted(starts)
+    out = []
+    for a, b in zip(order, order[1:] + [n], strict=True):
+        out.append(Segment(a, b, float(t[a]), float(t[b - 1]), starts[a]))
+    return out
+
+
+def mean_rate(t: np.ndarray, segs: list[Segment] | None = None) -> float:
+    """Samples per second inside the segments: Σ(nᵢ − 1) / Σ spanᵢ; 0 when it has none."""
+    t = np.asarray(t, float)
+    segs = segments(t) if segs is None else segs
+    steps = sum(len(s) - 1 for s in segs if len(s) > 1)
+    span = sum(s.duration for s in segs if len(s) > 1)
+    return steps / span if span > 0 else 0.0
+
+
+def even_time(t: np.ndarray, segs: list[Segment]) -> np.ndarray:
+    """Each segment's samples placed evenly between its first and last stamp."""
+    out = np.array(t, float)
+    for s in segs:
+        if len(s) > 1:
+            out[s.start : s.stop] = np.linspace(s.t0, s.t1, len(s))
+    return out
