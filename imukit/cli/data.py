@@ -221,6 +221,27 @@ def info(
     )
     if "motion" in rec.meta:
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
+    read = rec.meta.get("read", {})
+    if "dialect" in read:
+        c.print(
+            tr(f"file: {read['dialect']}", f"файл: {read.get('dialect_ru', read['dialect'])}", lang)
+        )
+    segs = rec.segments()
+    if len(segs) > 1:
+        why = {"start": ("start", "начало"), "gap": ("after a gap", "после пропуска"),
+               "reset": ("after a reset", "после перезапуска")}  # fmt: skip
+        for k, sg in enumerate(segs[:10], 1):
+            c.print(
+                tr(
+                    f"segment {k}: {sg.t0:.3f}–{sg.t1:.3f} s, {len(sg)} samples ({why[sg.reason][0]})",
+                    f"участок {k}: {sg.t0:.3f}–{sg.t1:.3f} с, отсчётов: {len(sg)} ({why[sg.reason][1]})",
+                    lang,
+                )
+            )
+        if len(segs) > 10:
+            c.print(
+                tr(f"… {len(segs) - 10} more segments", f"… и ещё участков: {len(segs) - 10}", lang)
+            )
     table = Table(show_header=True, header_style="bold")
     for col in (
         tr("column", "столбец", lang),

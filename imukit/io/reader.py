@@ -4,7 +4,7 @@
   the imukit CSV, or a CSV whose header names its quantities and units (see columns.py),
   in any dialect dialect.py recognises. Values are converted to SI; columns imukit does
   not use are ignored and named in one note.
-- Large files are read in chunks of CHUNK_BYTES, each parsed by numpy's C reader
+- Large files are read in chunks of CHUNK_BYTES (2 MB), each parsed by numpy's C reader
   (``np.loadtxt``) into per-channel blocks: memory ≈ the final arrays × 1.25 + a chunk.
   A chunk the C reader refuses is walked line by line to name the bad line.
 - Time: stamps repaired, gaps found, segments made by timebase.py; every such decision
@@ -34,10 +34,10 @@ from imukit.io.dialect import HEAD_BYTES, Dialect, is_comment, sniff, split
 from imukit.recording import CHANNELS, Recording
 from imukit.units import to_si
 
-CHUNK_BYTES = 8 << 20
+CHUNK_BYTES = 2 << 20
 EPOCH_S = 1e6
 """A first time stamp beyond this many seconds is a clock origin (Unix time), not uptime."""
-_QUOTED_DECIMAL = re.compile(r'"([-+]?\d*),(\d*(?:[eE][-+]?\d+)?)"')
+_QUOTED_DECIMAL = re.compile(r'"([-+]?\d+),(\d+(?:[eE][-+]?\d+)?)"')
 
 
 def load(

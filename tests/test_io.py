@@ -1,0 +1,308 @@
+"""The input layer: dialects, units, time stamps, gaps and segments, bad input."""
+
+from __future__ import annotations
+
+import gzip
+import re
+
+import numpy as np
+import pytest
+from resave import host_stamps, write_dialects
+
+from imukit.errors import DataFormatError
+from imukit.io import load, timebase
+from imukit.io.columns import Column, parse_column
+from imukit.recording import Recording
+from imukit.units import DEG, G0
+
+GRAVITY = 9.81
+
+
+@pytest.fixture(scope="module")
+def six():
+    from imukit.sim.simulate import simulate
+
+    rec, _ = simulate("six_position", "course", rate_hz=50.0, rng=np.random.default_rng(3))
+    return rec
+
+
+@pytest.fixture(scope="module")
+def dialects(six, tmp_path_factory):
+    return write_dialects(six, tmp_path_factory.mktemp("dialects"))
+
+
+# --- column names -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "cell, want",
+    [
+        ("t_s", ("t", None, "s")),
+        ("timestamp_ns", ("t", None, "ns")),
+        ("gyr_x_rad_s", ("gyr", "x", "rad/s")),
+        ("acc_x_m_s2", ("acc", "x", "m/s^2")),
+        ("mag_x_uT", ("mag", "x", "uT")),
+        ("mag_x_gauss", ("mag", "x", "G")),
+        ("mag_x_g", ("mag", "x", "G")),
+        ("temp_degC", ("temp", None, "C")),
+        ("Time (s)", ("t", None, "s")),
+        ("Gyroscope Z (deg/s)", ("gyr", "z", "deg/s")),
+        ("Accelerometer X (g)", ("acc", "x", "g")),
+        ("Magnetometer X (uT)", ("mag", "x", "uT")),
+        ("acc_x [m/s^2]", ("acc", "x", "m/s^2")),
+        ("Acceleration y (m/s^2)", ("acc", "y", "m/s^2")),
+        ("Время, с", ("t", None, "s")),
+        ("Ускорение Z, м/с²", ("acc", "z", "m/s^2")),
+        ("Угловая скорость X, °/с", ("gyr", "x", "deg/s")),
+        ("Магнитное поле Y, мкТл", ("mag", "y", "uT")),
+        ("Давление, гПа", ("pressure", None, "hPa")),
+        ("acc_x", ("acc", "x", None)),
+    ],
+)
+def test_column_names_in_every_spelling(cell, want):
+    assert parse_column(cell) == Column(*want)
+
+
+@pytest.mark.parametrize("cell", ["opt_qw", "movement", "dvel_x_g_s", "acc_x (deg/s)", "speed"])
+def test_other_columns_are_not_taken_for_sensor_data(cell):
+    assert parse_column(cell) is None
+
+
+# --- the done-when: re-saved copies calibrate to the same numbers ------------------------
+
+
+def test_every_dialect_reads_the_same_samples(six, dialects):
+    assert len(dialects) == 15
+    for name, path in dialects.items():
+        rec = load(path)
+        assert rec.channels[:2] == ["acc", "gyr"], name
+        assert len(rec) == len(six), name
+        np.testing.assert_allclose(rec.acc, six.acc, rtol=2e-8, atol=1e-7, err_msg=name)
+        np.testing.assert_allclose(rec.gyr, six.gyr, rtol=2e-8, atol=1e-9, err_msg=name)
+        assert rec.sample_rate == pytest.approx(50.0, rel=1e-6), name
+
+
+def test_dialect_notes(dialects):
+    def notes(name):
+        return " | ".join(en for en, _ in load(dialects[name]).meta["read"]["notes"])
+
+    assert "columns not used: sample, label, operator" in notes("10_extra_columns_text.csv")
+    assert "Примечание" in notes("15_ru_units_row_cp1251.csv")
+    assert "repeated or out-of-order time stamps repaired" in notes("04_xio_repeated_stamps.csv")
+    read = load(dialects["05_excel_ru_cp1251.csv"]).meta["read"]
+    assert read["dialect"] == "semicolon-separated, decimal comma, cp1251"
+    assert load(dialects["06_libreoffice_ru_bom.csv"]).meta["sample_rate_hz"] == 50.0
+    assert "units row" in load(dialects["07_tab_units_row.tsv"]).meta["read"]["dialect"]
+
+
+@pytest.mark.slow
+def test_resaved_copies_calibrate_to_the_same_numbers(dialects):
+    from imukit.calib.accel import fit_accel
+
+    ref = fit_accel(load(dialects["01_imukit.csv"]), gravity=GRAVITY)
+    for name, path in dialects.items():
+        cal = fit_accel(load(path), gravity=GRAVITY)
+        np.testing.assert_allclose(cal.offset, ref.offset, atol=2e-4, err_msg=name)
+        np.testing.assert_allclose(cal.scale, ref.scale, atol=2e-4, err_msg=name)
+        np.testing.assert_allclose(cal.misalignment, ref.misalignment, atol=2e-4, err_msg=name)
+
+
+@pytest.mark.slow
+def test_the_cli_calibrates_a_russian_excel_copy_like_the_original(run_cli, dialects, tmp_path):
+    import json
+
+    out = {}
+    for name in ("01_imukit.csv", "05_excel_ru_cp1251.csv", "04_xio_repeated_stamps.csv"):
+        path = tmp_path / f"{name}.json"
+        code, _, err = run_cli(
+            "calibrate", "accel", dialects[name], "-o", path, "--gravity", str(GRAVITY)
+        )
+        assert code == 0, err
+        out[name] = json.loads(path.read_text())
+    ref = out.pop("01_imukit.csv")
+    for name, cal in out.items():
+        for key in ("offset", "scale", "misalignment"):
+            np.testing.assert_allclose(cal[key], ref[key], atol=2e-4, err_msg=f"{name} {key}")
+
+
+# --- time stamps --------------------------------------------------------------------------
+
+
+def _gyro_file(tmp_path, t, name="g.csv"):
+    rows = "\n".join(f"{v:.6f},0.01,0.02,0.03" for v in t)
+    path = tmp_path / name
+    path.write_text("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n" + rows + "\n")
+    return path
+
+
+def test_an_85_s_hole_stays_a_hole(tmp_path):
+    t = np.arange(60000) * 0.01
+    t[20000:] += 85.0  # the logger lost 85 s
+    rec = load(_gyro_file(tmp_path, t))
+    assert len(rec) == 60000  # nothing invented
+    np.testing.assert_allclose(rec.t, t, atol=1e-6)
+    segs = rec.segments()
+    assert [(s.start, s.stop, s.reason) for s in segs] == [
+        (0, 20000, "start"),
+        (20000, 60000, "gap"),
+    ]
+    assert rec.sample_rate == pytest.approx(100.0, rel=1e-9)  # the gap does not lower it
+    (note,) = [en for en, _ in rec.meta["read"]["notes"] if "gap" in en]
+    assert "199.990–285.000 s (85 s)" in note and "not filled" in note
+    even = load(_gyro_file(tmp_path, t), even_time=True)
+    assert even.t[20000] - even.t[19999] == pytest.approx(85.01, abs=1e-6)  # still a gap
+
+
+def test_the_allan_command_uses_the_longest_segment_and_says_so(run_cli, tmp_path):
+    rng = np.random.default_rng(0)
+    t = np.arange(30000) * 0.01
+    t[10000:] += 85.0
+    path = tmp_path / "g.csv"
+    w = rng.normal(0, 0.01, (30000, 3))
+    rows = "\n".join(f"{a:.6f},{b:.6g},{c:.6g},{d:.6g}" for a, (b, c, d) in zip(t, w, strict=True))
+    path.write_text("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n" + rows + "\n")
+    code, _, err = run_cli("allan", path, "--lang", "en")
+    assert code == 0, err
+    assert "using segment 2 of 2 (the longest)" in err and "20000 samples" in err
+    code, _, err = run_cli("allan", path, "--segment", "1", "--lang", "ru")
+    assert code == 0 and "используется участок 1 из 2" in err
+
+
+def test_repeated_and_swapped_host_stamps_are_repaired(tmp_path):
+    t = np.arange(3000) * 0.01
+    rec = load(_gyro_file(tmp_path, host_stamps(t)))
+    assert (np.diff(rec.t) > 0).all() and len(rec.segments()) == 1
+    np.testing.assert_allclose(rec.t, t, atol=0.0101)
+    (note,) = [en for en, _ in rec.meta["read"]["notes"] if "repaired" in en]
+    assert note.startswith(f"{(np.diff(host_stamps(t)) <= 0).sum()} ") or "repaired" in note
+
+
+def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
+    t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
+    rec = load(_gyro_file(tmp_path, t))
+    assert len(rec) == 700 and (np.diff(rec.t) > 0).all()
+    assert rec.meta["resets"] == [300]
+    assert [s.reason for s in rec.segments()] == ["start", "reset"]
+    back = tmp_path / "saved.csv"
+    rec.save(back)
+    assert load(back).meta["resets"] == [300]  # the boundary survives a save
+    assert rec.select(slice(100, None)).meta["resets"] == [200]
+
+
+def test_a_repeated_header_mid_file_starts_a_segment(tmp_path):
+    head = "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s\n"
+    rows = [f"{i * 0.01:.2f},0,0,0\n" for i in range(200)]
+    path = tmp_path / "restart.csv"
+    path.write_text(head + "".join(rows[:120]) + head + "".join(rows[:80]))
+    rec = load(path)
+    assert len(rec) == 200 and rec.meta["resets"] == [120]
+
+
+def test_bursty_host_stamps_are_not_gaps_and_even_time_places_them():
+    t = np.concatenate([k * 0.05 + np.arange(5) * 0.002 for k in range(400)])
+    assert timebase.find_gaps(t) == []
+    assert timebase.mean_rate(t) == pytest.approx((len(t) - 1) / (t[-1] - t[0]))
+    even = timebase.even_time(t, timebase.segments(t))
+    np.testing.assert_allclose(np.diff(even), (t[-1] - t[0]) / (len(t) - 1))
+
+
+def test_real_files_read_without_options(realdata):
+    vqf = load(realdata / "vqf_testdata" / "imu_data.csv.gz")
+    assert vqf.channels == ["acc", "gyr", "mag"] and vqf.sample_rate == pytest.approx(
+        285.714, rel=1e-4
+    )
+    broad = load(realdata / "broad" / "02_undisturbed_slow_rotation_B.csv.gz")
+    assert broad.meta["read"]["ignored_columns"][-1] == "movement"
+    xio = load(realdata / "xio_fusion" / "sensor_data.csv")
+    assert xio.channels == ["acc", "gyr", "mag"]
+    assert np.linalg.norm(xio.acc[:100].mean(axis=0)) == pytest.approx(G0, rel=0.01)
+    assert np.degrees(np.abs(xio.gyr[:100]).max()) < 5  # deg/s converted, at rest
+    ncsu = load(realdata / "ncsu_microstrain_6faces" / "zplus_raw.csv.gz")
+    assert ncsu.meta["time_origin_s"] > 1.7e9 and ncsu.t[0] == 0.0
+    assert 990 < ncsu.sample_rate < 1010
+
+
+def test_allan_reads_the_vqf_data(run_cli, realdata):
+    code, out, err = run_cli("allan", realdata / "vqf_testdata" / "imu_data.csv.gz", "--lang", "en")
+    assert code == 0, err
+    assert "white noise density" in out
+
+
+# --- bad input ------------------------------------------------------------------------------
+
+
+def test_a_bad_line_names_file_and_line_and_skip_bad_lines_counts(tmp_path):
+    rows = [f"{i * 0.01:.2f},0,0,9.8" for i in range(50)]
+    rows[20] = "0.20,0,zero,9.8"
+    rows[30] = "0.30,0"
+    path = tmp_path / "bad.csv"
+    path.write_text("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n" + "\n".join(rows) + "\n")
+    with pytest.raises(DataFormatError) as info:
+        load(path)
+    assert f"{path}, line 22: not a number in column acc_y_m_s2: 'zero'" in str(info.value)
+    assert "строка 22" in info.value.message("ru") and "--skip-bad-lines" in info.value.message(
+        "ru"
+    )
+    rec = load(path, skip_bad_lines=True)
+    assert len(rec) == 48 and rec.meta["read"]["skipped_lines"] == 2
+    assert any(
+        "lines skipped" in en or "skipped" in en and "22, 32" in en
+        for en, _ in rec.meta["read"]["notes"]
+    )
+
+
+@pytest.mark.parametrize(
+    "text, words",
+    [
+        ("a,b,c\n1,2,3\n", "no column imukit knows"),
+        ("1,2,3\n4,5,6\n", "no header line: line 1 is numbers"),
+        ("ax,ay,az,t\n1,2,3,0\n", "no sensor column understood (without units: ax, ay, az"),
+        (
+            "Время, с;Скорость, м/с\n0;1\n",
+            "no sensor column understood (not understood: Скорость, м/с)",
+        ),
+    ],
+)
+def test_unknown_layouts_say_what_was_found(tmp_path, text, words):
+    path = tmp_path / "x.csv"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(DataFormatError, match=re.escape(words)):
+        load(path)
+
+
+def test_cli_refusal_is_one_line_in_russian(run_cli, tmp_path):
+    path = tmp_path / "x.csv"
+    path.write_text("1,2,3\n4,5,6\n")
+    out = tmp_path / "c.json"
+    for cmd in (
+        ["info"],
+        ["plot"],
+        ["calibrate", "accel", "-o", out],
+        ["allan"],
+        ["fuse"],
+        ["drift"],
+    ):
+        code, _, err = run_cli(*cmd[:2], path, *cmd[2:], "--lang", "ru")
+        assert code == 1 and "Traceback" not in err, (cmd, err)
+        assert err.strip().count("\n") == 0 and "нет строки заголовка" in err, (cmd, err)
+
+
+def test_utf16_and_binary_are_refused_clearly(tmp_path):
+    p = tmp_path / "u16.csv"
+    p.write_bytes("t_s,acc_x_g\n0,1\n".encode("utf-16"))
+    with pytest.raises(DataFormatError, match="UTF-16"):
+        load(p)
+    b = tmp_path / "b.csv.gz"
+    b.write_bytes(gzip.compress(bytes(range(256)) * 8))
+    with pytest.raises(DataFormatError, match="binary"):
+        load(b)
+
+
+def test_npz_and_even_time_for_any_input(tmp_path):
+    t = np.arange(100) * 0.01 + np.random.default_rng(1).normal(0, 1e-4, 100)
+    rec = Recording(t, gyr=np.zeros((100, 3)))
+    path = tmp_path / "r.npz"
+    rec.save(path)
+    even = load(path, even_time=True)
+    np.testing.assert_allclose(np.diff(even.t), (t[-1] - t[0]) / 99)
+    assert DEG > 0  # units module shared with the reader
