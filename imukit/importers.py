@@ -28,6 +28,7 @@ it. Every choice (a sensor left out and why, repaired stamps, gaps) is a note in
 from __future__ import annotations
 
 import csv
+import io
 import os
 import re
 import zipfile
@@ -139,7 +140,7 @@ def load_phone(
         rec = _sensor_logger(files, path, platform, uncalibrated)
     else:
         name, text = next(iter(files.items()))
-        first = text.strip().splitlines()[0][:60] if text.strip() else ""
+        first = _head(text)[:60]
         raise DataFormatError(
             f"neither a phyphox nor a Sensor Logger export ({name}, first line {first!r}); export CSV from "
             "the app, or read the file as a plain CSV recording (`imukit info FILE`)",
@@ -197,6 +198,19 @@ def _read_files(path: Path) -> dict[str, str]:
     )
 
 
+def _head(text: str) -> str:
+    """The first non-empty line, without splitting the whole text."""
+    start = 0
+    while start < len(text):
+        end = text.find("\n", start)
+        end = len(text) if end < 0 else end
+        line = text[start:end].strip()
+        if line:
+            return line
+        start = end + 1
+    return ""
+
+
 def _stem(name: str) -> str:
     return Path(name).stem.lower().strip()
 
@@ -216,14 +230,17 @@ def _table(text: str, name: str, path: Path) -> tuple[list[str], np.ndarray]:
         raise DataFormatError(f"{name}: empty file", path=path, ru=f"{name}: пустой файл")
     first = lines[0]
     delim = "\t" if "\t" in first else (";" if ";" in first else ",")
-    rows = list(csv.reader(lines, delimiter=delim))
-    header = [h.strip().strip('"').strip() for h in rows[0]]
+    head_rows = list(csv.reader(lines[:51], delimiter=delim))
+    header = [h.strip().strip('"').strip() for h in head_rows[0]]
     while header and not header[-1]:
         header.pop()  # a spreadsheet's trailing separator
-    body = rows[1:]
     comma = delim != "," and any(
-        _DECIMAL_COMMA.match(c.strip()) for r in body[:50] for c in r[: len(header)]
+        _DECIMAL_COMMA.match(c.strip()) for r in head_rows[1:] for c in r[: len(header)]
     )
+    fast = _fast_numbers(lines[1:], delim, comma, len(header))
+    if fast is not None:
+        return header, fast
+    body = list(csv.reader(lines[1:], delimiter=delim))
     out = np.full((len(body), len(header)), np.nan)
     for i, r in enumerate(body):
         for j in range(min(len(header), len(r))):
@@ -246,6 +263,23 @@ def _table(text: str, name: str, path: Path) -> tuple[list[str], np.ndarray]:
                         "экспортируйте файл из приложения заново",
                     ) from None
     return header, out
+
+
+def _fast_numbers(lines: list[str], delim: str, comma: bool, ncol: int) -> np.ndarray | None:
+    """numpy's C reader for the common case (every cell a number); None sends the caller to
+    the cell-by-cell reader, which handles empty cells and text and names the bad line."""
+    if not lines or not ncol:
+        return None
+    text = "\n".join(lines)
+    if '"' in text:
+        text = text.replace('"', "")
+    if comma:
+        text = text.replace(",", ".")
+    try:
+        out = np.loadtxt(io.StringIO(text), delimiter=delim, ndmin=2, usecols=range(ncol), dtype=float)
+    except (ValueError, IndexError):
+        return None
+    return out if out.shape == (len(lines), ncol) else None
 
 
 def _numeric_column(h: str) -> bool:
@@ -276,7 +310,7 @@ def _time_kind(h: str) -> str | None:
 
 
 def _is_phyphox(text: str) -> bool:
-    head = text.strip().splitlines()[0].lower() if text.strip() else ""
+    head = _head(text).lower()
     return "time (s)" in head
 
 
@@ -401,7 +435,7 @@ def _gravity_free(v: np.ndarray) -> bool:
 
 def _is_sensor_logger(name: str, text: str) -> bool:
     stem = _stem(name).replace("_", "").replace(" ", "")
-    head = text.strip().splitlines()[0].lower().replace('"', "") if text.strip() else ""
+    head = _head(text).lower().replace('"', "")
     if stem == "metadata" and "platform" in head:
         return True
     cols = [c.strip() for c in re.split(r"[,;\t]", head)]
