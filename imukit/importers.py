@@ -276,7 +276,9 @@ def _fast_numbers(lines: list[str], delim: str, comma: bool, ncol: int) -> np.nd
     if comma:
         text = text.replace(",", ".")
     try:
-        out = np.loadtxt(io.StringIO(text), delimiter=delim, ndmin=2, usecols=range(ncol), dtype=float)
+        out = np.loadtxt(
+            io.StringIO(text), delimiter=delim, ndmin=2, usecols=range(ncol), dtype=float
+        )
     except (ValueError, IndexError):
         return None
     return out if out.shape == (len(lines), ncol) else None
@@ -542,10 +544,26 @@ def _sensor_logger(
     used: dict[str, str] = {}
     acc_from = _pick_acc(tables, uncalibrated, platform)
     if acc_from == "acc_uncal":
+        if platform is None:
+            raise DataFormatError(
+                "AccelerometerUncalibrated.csv without a platform: say --platform ios or --platform android "
+                "(iOS writes it in g with the opposite sign)",
+                path=path,
+                ru="AccelerometerUncalibrated.csv без платформы: укажите --platform ios или --platform android "
+                "(iOS пишет его в g и с обратным знаком)",
+            )
         tb = tables["acc_uncal"]
         a = xyz(tb) * (-G0 if ios_raw else 1.0)
         series["acc"] = (tb["_t"], a)
         used["acc"] = names["acc_uncal"]
+        if not uncalibrated:
+            notes.append(
+                Text(
+                    "acceleration from {f}: there is no TotalAcceleration.csv or Gravity.csv",
+                    "ускорение взято из {f}: нет TotalAcceleration.csv или Gravity.csv",
+                    f=names["acc_uncal"],
+                )
+            )
     elif acc_from == "total":
         series["acc"] = (tables["total"]["_t"], xyz(tables["total"]))
         used["acc"] = names["total"]

@@ -231,3 +231,16 @@ def test_the_import_command_prints_its_notes_in_the_users_language(tmp_path, run
     assert code == 0, err
     assert "ускорение пользователя без силы тяжести" in err
     assert "SM-A520F, android" in out
+
+
+def test_the_ios_uncalibrated_accelerometer_is_in_g_with_the_opposite_sign(tmp_path):
+    # iOS without "Standardise Units & Frames" writes AccelerometerUncalibrated in g, inertial sign
+    folder = _copy(ANDROID, tmp_path / "x", only={"TotalAcceleration.csv", "Gyroscope.csv"})
+    head, rows = _csv_rows(folder / "TotalAcceleration.csv")
+    out = [",".join(head)] + [",".join(r[:2] + [str(-float(v) / G0) for v in r[2:]]) for r in rows]
+    (folder / "AccelerometerUncalibrated.csv").write_text("\n".join(out) + "\n")
+    (folder / "TotalAcceleration.csv").unlink()
+    with pytest.raises(DataFormatError, match="--platform"):
+        load_phone(folder)
+    rec = load_phone(folder, platform="ios", uncalibrated=True)
+    np.testing.assert_allclose(rec.acc, load_phone(ANDROID).acc, atol=1e-9)
