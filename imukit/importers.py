@@ -41,9 +41,6 @@ from imukit.i18n import Text
 from imukit.recording import Recording
 from imukit.units import G0
 
-GAP_PERIODS = 5.0
-"""A step longer than this many median sample periods (and than 50 ms) is a gap."""
-
 # Sensor Logger file stems (lower case, no spaces/underscores) -> role
 SENSOR_LOGGER_FILES = {
     "totalacceleration": "total",
@@ -84,20 +81,6 @@ _PHYPHOX_FILES = {
 _PHYPHOX_COLUMN = re.compile(
     r"^(?:(linear acceleration|acceleration|gyroscope|magnetic field) )?([xyz]) \((.+)\)$"
 )
-_UNIT_FIX = {
-    "m/s^2": "m/s^2",
-    "m/s²": "m/s^2",
-    "m/s2": "m/s^2",
-    "µt": "uT",
-    "μt": "uT",
-    "ut": "uT",
-    "hpa": "hPa",
-    "rad/s": "rad/s",
-    "s": "s",
-    "mbar": "mbar",
-    "pa": "Pa",
-    "kpa": "kPa",
-}
 _ROLE_NAMES = {
     "acc": ("accelerometer", "акселерометр"),
     "gyr": ("gyroscope", "гироскоп"),
@@ -412,7 +395,10 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
 
 
 def _unit(u: str) -> str:
-    return _UNIT_FIX.get(u.strip().lower(), u.strip())
+    """A unit spelling as phyphox writes it ("m/s^2", "µT") -> its key in imukit.units."""
+    from imukit.io.columns import unit_key
+
+    return unit_key(u) or u.strip()
 
 
 def _role_from_unit(unit: str) -> str | None:
@@ -680,28 +666,35 @@ def _refuse_non_inertial(files: dict[str, str], path: Path):
 # --- one time base ----------------------------------------------------------------------------
 
 
-def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int]:
-    """Finite rows in time order; (t, v, rows without numbers, repeated stamps dropped)."""
+def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, int, int]:
+    """Finite rows, time strictly increasing: (t, v, rows left out, stamps moved, stamps dropped).
+
+    Repeated or slightly out-of-order stamps are moved between their neighbours (the input
+    layer's repair: every sample kept); stamps too disordered for that are sorted and the
+    repeats dropped.
+    """
+    from imukit.io import timebase
+
     ok = np.isfinite(t) & (np.isfinite(v).all(axis=1) if v.ndim == 2 else np.isfinite(v))
     bad = int((~ok).sum())
     t, v = t[ok], v[ok]
+    try:
+        fixed, moved, resets = timebase.repair(t)
+    except timebase.TimeOrderError:
+        resets = [0]
+    if not resets:
+        return fixed, v, bad, moved, 0
     order = np.argsort(t, kind="stable")
     t, v = t[order], v[order]
-    keep = np.concatenate([[True], np.diff(t) > 0])  # phones repeat a stamp now and then
-    return t[keep], v[keep], bad, int((~keep).sum())
-
-
-def _gap_limit(t: np.ndarray) -> float:
-    return max(GAP_PERIODS * float(np.median(np.diff(t))), 0.05)
+    keep = np.concatenate([[True], np.diff(t) > 0])
+    return t[keep], v[keep], bad, 0, int((~keep).sum())
 
 
 def _gaps(t: np.ndarray) -> list[tuple[float, float]]:
-    """(last stamp before, first stamp after) of every gap in ``t``."""
-    if len(t) < 2:
-        return []
-    d = np.diff(t)
-    idx = np.flatnonzero(d > _gap_limit(t))
-    return [(float(t[i]), float(t[i + 1])) for i in idx]
+    """(last stamp before, first stamp after) of every gap in ``t`` (the input layer's rule)."""
+    from imukit.io import timebase
+
+    return [(g.t0, g.t1) for g in timebase.find_gaps(t)]
 
 
 def _interp_within(t: np.ndarray, tk: np.ndarray, vk: np.ndarray) -> np.ndarray:
@@ -716,7 +709,16 @@ def _interp_within(t: np.ndarray, tk: np.ndarray, vk: np.ndarray) -> np.ndarray:
 def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) -> Recording:
     cleaned = {}
     for k, (t, v) in series.items():
-        t, v, bad, dup = _clean(np.asarray(t, float), np.asarray(v, float))
+        t, v, bad, moved, dup = _clean(np.asarray(t, float), np.asarray(v, float))
+        if moved:
+            notes.append(
+                Text(
+                    "{f}: {n} repeated or out-of-order time stamp(s) moved between their neighbours",
+                    "{f}: повторов и перестановок отметок времени исправлено: {n} (поставлены между соседними)",
+                    f=used[k],
+                    n=moved,
+                )
+            )
         if dup:
             notes.append(
                 Text(
@@ -744,7 +746,9 @@ def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) 
             path=path,
             ru="у каждого датчика меньше двух верных отсчётов",
         )
-    rates = {k: float(1.0 / np.median(np.diff(t))) for k, (t, _) in series.items()}
+    from imukit.io import timebase
+
+    rates = {k: timebase.mean_rate(t) for k, (t, _) in series.items()}
     base = (
         "acc"
         if "acc" in series

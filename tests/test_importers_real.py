@@ -50,7 +50,7 @@ def test_a_real_android_export_reads_with_the_earths_physics():
     # screen up: the specific force points out of the screen, +z
     assert rec.acc[:, 2].mean() > 0.99 * size.mean()
     assert np.abs(rec.gyr.mean(axis=0)).max() < 0.01  # rad/s, at rest
-    assert rec.meta["sample_rate_hz"] == pytest.approx(50.0, rel=0.01)
+    assert rec.meta["sample_rate_hz"] == pytest.approx(50.0, rel=0.02)  # the mean rate: 49.4 Hz
     # this phone's calibrated field is ~13 µT, not the Earth's: said, not hidden or changed
     assert "outside the Earth's 20–70 µT" in _notes(rec)
     np.testing.assert_allclose(np.linalg.norm(rec.mag, axis=1).mean(), 13.1, atol=0.3)
@@ -179,10 +179,29 @@ def test_spreadsheet_re_saves_read_the_same(tmp_path, encoding, sep, comma, newl
     np.testing.assert_allclose(a.t, b.t, rtol=0, atol=1e-9)
 
 
+def _longer(folder: Path, times: int = 10) -> None:
+    """Each sensor file's real rows played ``times`` times in a row, time continuing (the
+    truncated export is ~1 s; a gap is judged against the stamps around it)."""
+    for f in folder.glob("*.csv"):
+        if f.name == "Metadata.csv":
+            continue
+        head, rows = _csv_rows(f)
+        el = np.array([float(r[1]) for r in rows])
+        span = el[-1] - el[0] + float(np.median(np.diff(el)))
+        out = [",".join(head)]
+        for k in range(times):
+            for r in rows:
+                t_ns = int(r[0]) + int(round(k * span * 1e9))
+                out.append(",".join([str(t_ns), repr(float(float(r[1]) + k * span))] + r[2:]))
+        f.write_text("\n".join(out) + "\n")
+
+
 def test_a_hole_in_one_sensor_stays_a_hole(tmp_path):
     folder = _copy(ANDROID, tmp_path / "x")
+    _longer(folder)
+    full = load_phone(folder)
     head, rows = _csv_rows(folder / "Gyroscope.csv")
-    kept = [r for r in rows if not 0.6 < float(r[1]) < 0.9]  # cut 0.3 s (15 periods)
+    kept = [r for r in rows if not 3.0 < float(r[1]) < 4.0]  # cut 1 s (50 periods)
     (folder / "Gyroscope.csv").write_text(
         "\n".join([",".join(head)] + [",".join(r) for r in kept]) + "\n"
     )
@@ -191,21 +210,22 @@ def test_a_hole_in_one_sensor_stays_a_hole(tmp_path):
     (gap,) = rec.meta["gaps"]
     assert gap["sensor"] == "gyr"
     a, b = gap["from_s"] + rec.meta["t0_s"], gap["to_s"] + rec.meta["t0_s"]
-    assert a < 0.6 < 0.9 < b and not ((t > a) & (t < b)).any()  # no invented samples
-    full = load_phone(ANDROID)
-    n_hole = int(((full.t + full.meta["t0_s"] > a) & (full.t + full.meta["t0_s"] < b)).sum())
-    assert len(rec) == len(full) - n_hole
+    assert a < 3.0 < 4.0 < b and not ((t > a) & (t < b)).any()  # no invented samples
+    t_full = full.t + full.meta["t0_s"]
+    n_hole = int(((t_full > a) & (t_full < b)).sum())
+    assert n_hole > 40 and len(rec) == len(full) - n_hole  # the rest all kept
     assert f"the {n_hole} acc sample(s) in it are left out" in _notes(rec)
 
 
-def test_repeated_stamps_are_dropped_with_a_count(tmp_path):
+def test_repeated_stamps_are_repaired_with_a_count(tmp_path):
     folder = _copy(ANDROID, tmp_path / "x")
     lines = (folder / "Magnetometer.csv").read_text().splitlines()
     (folder / "Magnetometer.csv").write_text(
         "\n".join(lines[:10] + lines[9:14] + lines[14:]) + "\n"
     )
     rec = load_phone(folder)
-    assert "Magnetometer.csv: 1 repeated time stamp(s) dropped" in _notes(rec)
+    # the input layer's repair: the repeated stamp moves between its neighbours, kept
+    assert "Magnetometer.csv: 1 repeated or out-of-order time stamp(s) moved" in _notes(rec)
 
 
 def test_a_real_iphone_barometer_imports_alone():
