@@ -212,7 +212,7 @@ class Recording:
         path = Path(path)
         kind = _kind(path)
         tmp = path.with_name(path.name + ".part")
-        meta = {k: v for k, v in self.meta.items() if k != "path"}
+        meta = {k: v for k, v in self.meta.items() if k not in ("path", "read")}  # where and how it was read
         if kind == "npz":
             arrays = {c: getattr(self, c) for c in self.channels}
             with open(tmp, "wb") as fh:
