@@ -72,7 +72,12 @@ def _recording(
                 "пошаговая запись (imukit.hw.guided) недоступна в этой установке; запишите файл командой `imukit record` и передайте его",
             )
         )
-    return guided_recording(kind, source, lang, **guided)
+    rec = guided_recording(kind, source, lang, **guided)
+    if (read or {}).get("even_time"):
+        from imukit.io import even_time
+
+        rec = even_time(rec)
+    return rec
 
 
 _UNITS = {"m/s^2": ("m/s²", "м/с²"), "rad/s": ("rad/s", "рад/с"), "uT": ("µT", "мкТл")}

@@ -81,6 +81,10 @@ def fuse(
 
     if file.startswith("sim") and not Path(file).exists():
         rec = _simulated(file, lang)
+        if even_time:
+            from imukit.io import even_time as place_evenly
+
+            rec = place_evenly(rec)
     else:
         rec = load_recording(
             Path(file),

@@ -5,7 +5,8 @@
   in any dialect dialect.py recognises. Values are converted to SI; columns imukit does
   not use are ignored and named in one note.
 - Large files are read in chunks of CHUNK_BYTES (2 MB), each parsed by numpy's C reader
-  (``np.loadtxt``) into per-channel blocks: memory ≈ the final arrays × 1.25 + a chunk.
+  (``np.loadtxt``) straight into the final per-channel arrays, sized from the rows per byte
+  so far and grown in place: memory ≈ the final arrays × 1.05 + a chunk.
   A chunk the C reader refuses is walked line by line to name the bad line.
 - Time: stamps repaired, gaps found, segments made by timebase.py; every such decision
   is one note in ``meta["read"]["notes"]`` (pairs en, ru) for the command to print.
@@ -401,7 +402,8 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     pos = {j: k for k, j in enumerate(usecols)}
     ncells = max(usecols) + 1
     codec = d.encoding.replace("-sig", "")
-    parts: dict[str, list] = {ch: [] for ch in plan}
+    out: dict[str, np.ndarray] = {}  # the final arrays, grown in place (see _grow)
+    file_size = os.fstat(raw.fileno()).st_size
     t_raw0 = None
     n_rows = 0
     index: list[tuple[int, int, np.ndarray | None]] = []  # (first sample, first line, lines)
@@ -423,23 +425,26 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
             continue
         if t_raw0 is None:
             t_raw0 = float(arr[0, pos[plan["t"][0][0]]])
+        k = len(arr)
+        if not out or n_rows + k > len(out["t"]):
+            # rows per byte of the file so far, for the whole file, plus 5 %
+            want = int((n_rows + k) * file_size / max(raw.tell(), 1) * 1.05) + k
+            _grow(out, plan, max(want, int(1.25 * len(out["t"])) if out else want))
         index.append((n_rows, line0, lines))
+        rows = slice(n_rows, n_rows + k)
         for ch, cols in plan.items():
+            dest = out[ch][rows]
             if ch == "t":
                 j, unit = cols[0]
-                block = arr[:, pos[j]] - t_raw0
-                block *= to_si(1.0, unit)
+                np.subtract(arr[:, pos[j]], t_raw0, out=dest)
+                dest *= to_si(1.0, unit)
             elif len(cols) == 3:
-                block = arr[:, [pos[j] for j, _ in cols]]
-                unit = cols[0][1]
-                if len({u for _, u in cols}) == 1 and unit != "K":
-                    block *= to_si(1.0, unit)
-                else:
-                    block = np.column_stack([to_si(arr[:, pos[j]], u) for j, u in cols])
+                for a, (j, unit) in enumerate(cols):
+                    dest[:, a] = to_si(arr[:, pos[j]], unit)
             else:
                 j, unit = cols[0]
-                block = np.asarray(to_si(arr[:, pos[j]], unit), float)
-            parts[ch].append(block)
+                dest[:] = to_si(arr[:, pos[j]], unit)
+            del dest
         n_rows += len(arr)
         del arr
         meter.update(raw.tell())
@@ -451,10 +456,7 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
             path=path,
             line=d.header_line,
         )
-    out = {}
-    for ch in list(parts):
-        out[ch] = np.concatenate(parts[ch]) if len(parts[ch]) > 1 else parts[ch][0]
-        parts[ch].clear()  # free the blocks before the next channel is joined
+    _grow(out, plan, n_rows)  # give back what the estimate had over
     t = out.pop("t")
     t0 = to_si(t_raw0, plan["t"][0][1])
     meta = dict(d.meta) if d.meta else {}
@@ -480,6 +482,20 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     if header_resets:
         meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
     return Recording(t, meta=meta, **out), notes, _line_lookup(index)
+
+
+def _grow(out: dict, plan: dict, rows: int) -> None:
+    """Make every channel's array ``rows`` long, keeping what it holds.
+
+    ``ndarray.resize`` reallocates in place (mremap for large arrays): no second copy, so
+    the peak stays near the final size, unlike joining blocks at the end.
+    """
+    for ch in plan:
+        shape = (rows, 3) if len(plan[ch]) == 3 else (rows,)
+        if ch not in out:
+            out[ch] = np.empty(shape)
+        else:
+            out[ch].resize(shape, refcheck=False)
 
 
 def _line_lookup(index):
