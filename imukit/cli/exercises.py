@@ -569,11 +569,17 @@ def register(app: typer.Typer) -> None:
         jobs: int = typer.Option(
             0, "--jobs", "-j", help="Parallel runs (default: the number of CPUs)."
         ),
+        mutants: bool = typer.Option(
+            False,
+            "--mutants",
+            help="Also prove that every plausible wrong solution (mutants.toml) fails both the "
+            "public and the instructor tests.",
+        ),
         lang: str = LANG_OPTION,
     ) -> None:
         """Prove every exercise: starters fail, solutions pass public and instructor tests, hints, TODOs.
 
-        Example: imukit dev check
+        Example: imukit dev check --mutants
         """
         from imukit.course.dev import dev_check
         from imukit.i18n import tr
@@ -581,6 +587,21 @@ def register(app: typer.Typer) -> None:
         lang = _lang(lang)
         problems, n = dev_check(only=only, jobs=jobs or None, progress=True, lang=lang)
         con = console()
+        if mutants:
+            from imukit.course.mutants import check_mutants
+
+            verdicts, found = check_mutants(only=only, jobs=jobs or None)
+            problems += found
+            caught = sum(v.caught for v in verdicts)
+            con.print(
+                tr(
+                    f"{caught} of {_count(len(verdicts), 'mutant')} fail both the public and the "
+                    "instructor tests.",
+                    f"Правдоподобных ошибочных решений: {len(verdicts)}; не проходят ни открытые, "
+                    f"ни закрытые тесты: {caught}.",
+                    lang,
+                )
+            )
         for p in problems:
             con.print("  ✗ " + p, markup=False)
         if problems:

@@ -47,3 +47,13 @@ def test_below_sea_level_is_negative():
 def test_list_input():
     got = pressure_to_altitude([101325.0, 89874.6])
     close(("altitude of a list", "высоты для списка"), np.asarray(got), [0.0, 1000.0], 1.0, "m")
+
+
+def test_hpa_to_pa_on_other_values():
+    close(
+        ("850 hPa and 1013.25 hPa in Pa", "850 гПа и 1013,25 гПа в Па"),
+        student("altitude").hpa_to_pa([850.0, 1013.25]),
+        [85000.0, 101325.0],
+        1e-9,
+        "Pa",
+    )

@@ -23,7 +23,12 @@ def test_datasheet_example_temperature():
 
 def test_datasheet_example_t_fine():
     _, t_fine = compensate_temperature(ADC_T, **TRIM)
-    close(("t_fine of the datasheet example", "t_fine из примера в техническом описании"), t_fine, 128422, 0.5)
+    close(
+        ("t_fine of the datasheet example", "t_fine из примера в техническом описании"),
+        t_fine,
+        128422,
+        0.5,
+    )
     true(
         ("t_fine is an integer", "t_fine должно быть целым"),
         isinstance(t_fine, int),

@@ -25,3 +25,24 @@ def test_round_trip():
         1e-9,
         "mg",
     )
+
+
+def test_magnitude_of_each_row():
+    acc = np.array([[3.0, 4.0, 0.0], [0.0, 0.0, -9.80665], [1.0, 2.0, 2.0]])
+    close(
+        ("|a| of each of 3 rows", "|a| каждой из 3 строк"),
+        accel_units.magnitude_g(acc),
+        np.array([5.0, 9.80665, 3.0]) / 9.80665,
+        1e-9,
+        "g",
+    )
+
+
+def test_other_step_in_mg():
+    close(
+        ("−50 counts at 7.8 mg/LSB", "−50 отсчётов при 7,8 mg/LSB"),
+        ms2_to_mg(counts_to_ms2(-50, 7.8)),
+        -390.0,
+        1e-9,
+        "mg",
+    )

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from imukit.course.expect import close, shape
+from imukit.course.expect import close, num, shape
 from imukit.course.student import student
 
 accel_units = student("accel_units")
@@ -37,3 +37,15 @@ def test_magnitude_of_a_tilted_board_at_rest():
     got = magnitude_g(acc)
     shape(("magnitude_g of (7, 3)", "magnitude_g для массива (7, 3)"), got, (7,))
     close(("|a| at rest", "|a| в покое"), got, np.ones(7), 1e-9, "g")
+
+
+def test_other_ranges_use_their_own_step():
+    # Outside full resolution, the ADXL344 at ±16 g steps 31.2 mg per count; ±2 g: 3.9 mg.
+    for step in (31.2, 7.8, 3.9):
+        close(
+            (f"100 counts at {step} mg/LSB", f"100 отсчётов при {num(step)} mg/LSB"),
+            counts_to_ms2(100, mg_per_lsb=step),
+            100 * step * 1e-3 * 9.80665,
+            1e-9,
+            "m/s²",
+        )

@@ -27,3 +27,28 @@ def test_units_do_not_matter():
         1e-12,
         "rad",
     )
+
+
+def test_rolled_and_pitched_together():
+    # roll 40°, pitch −25°: specific force g·(−sin θ, sin φ cos θ, cos φ cos θ)
+    r, p = np.radians(40.0), np.radians(-25.0)
+    f = 9.80665 * np.array([-np.sin(p), np.sin(r) * np.cos(p), np.cos(r) * np.cos(p)])
+    close(
+        ("roll and pitch at 40°, −25°", "крен и тангаж при 40° и −25°"),
+        roll_pitch(f),
+        [r, p],
+        1e-9,
+        "rad",
+    )
+
+
+def test_nose_up_is_positive_pitch():
+    # nose up by 10°: gravity leans towards −x in the body frame
+    p = np.radians(10.0)
+    close(
+        ("pitch with the nose 10° up", "тангаж при носе, поднятом на 10°"),
+        roll_pitch([-9.80665 * np.sin(p), 0.0, 9.80665 * np.cos(p)])[1],
+        p,
+        1e-9,
+        "rad",
+    )

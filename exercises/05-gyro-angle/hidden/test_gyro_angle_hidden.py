@@ -30,3 +30,16 @@ def test_other_sensitivity():
         1e-12,
         "rad/s",
     )
+
+
+def test_ramp_needs_the_trapezoid():
+    # rate = t (rad/s per s): angle t²/2 exactly by the trapezoid; a rectangle rule is off by t·dt/2
+    dt = 0.1
+    t = np.arange(0, 2.0 + dt / 2, dt)
+    close(
+        ("angle of a ramp in rate", "угол при линейно растущей скорости"),
+        integrate_angle(t, dt),
+        t**2 / 2,
+        1e-9,
+        "rad",
+    )

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from imukit.course.expect import close, shape
+from imukit.course.expect import close, num, shape
 from imukit.course.student import student
 
 gyro_angle = student("gyro_angle")
@@ -40,3 +40,15 @@ def test_oscillating_table():
         1e-3,
         "rad",
     )
+
+
+def test_other_ranges_use_their_own_step():
+    # the I3G4250D's other ranges: ±500 °/s reads 17.5 mdps per count, ±2000 °/s 70 mdps
+    for step in (17.5, 70.0):
+        close(
+            (f"1000 counts at {step} mdps/LSB", f"1000 отсчётов при {num(step)} mdps/LSB"),
+            counts_to_rads(1000, mdps_per_lsb=step),
+            np.radians(step),
+            1e-12,
+            "rad/s",
+        )

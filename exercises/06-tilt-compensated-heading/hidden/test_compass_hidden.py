@@ -34,3 +34,15 @@ def test_field_units_do_not_matter():
         0.01,
         "°",
     )
+
+
+def test_headings_are_in_0_to_360():
+    for h in (200.0, 270.0, 359.0):
+        got = heading_deg(*reading(h, 5.0, -5.0))
+        close(
+            (f"heading {h:.0f}° written in [0, 360)", f"курс {h:.0f}° в диапазоне [0, 360)"),
+            got,
+            h,
+            0.01,
+            "°",
+        )

@@ -52,3 +52,16 @@ def test_perfect_sensor():
     z, s = offset_and_scale([G, G], [-G, -G])
     close(("offset of a perfect axis", "смещение идеальной оси"), z, 0.0, 1e-12, "m/s²")
     close(("scale of a perfect axis", "масштаб идеальной оси"), s, 1.0, 1e-12)
+
+
+def test_local_gravity_is_used():
+    # In Petrozavodsk g = 9.8206 m/s², not the standard 9.80665: a perfect axis reads ±9.8206.
+    g = 9.8206
+    z, s = offset_and_scale([g], [-g], g=g)
+    close(
+        ("scale of a perfect axis at g = 9.8206", "масштаб идеальной оси при g = 9,8206"),
+        s,
+        1.0,
+        1e-12,
+    )
+    close(("offset", "смещение"), z, 0.0, 1e-12, "m/s²")

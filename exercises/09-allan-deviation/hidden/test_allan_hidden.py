@@ -1,6 +1,7 @@
 """Instructor tests of exercise 09."""
 
 import numpy as np
+import pytest
 
 from imukit.course.expect import close
 from imukit.course.student import student
@@ -32,3 +33,15 @@ def test_leftover_samples_are_dropped():
         [0.0],
         1e-12,
     )
+
+
+def test_two_clusters_and_other_rate():
+    x = np.concatenate([np.full(30, 2.0), np.full(30, -1.0)])
+    taus, adev = allan_deviation(x, 4.0, [30])
+    close(("τ at 4 Hz, m = 30", "τ при 4 Гц и m = 30"), taus, [7.5], 1e-12, "s")
+    close(("σ of two clusters", "σ двух кластеров"), adev, [3 / np.sqrt(2)], 1e-12)
+
+
+def test_one_cluster_is_refused():
+    with pytest.raises(ValueError):
+        allan_deviation(np.ones(10), 1.0, [6])

@@ -1,6 +1,7 @@
 """Public tests of exercise 09: white noise and a linear drift, whose Allan deviations are known."""
 
 import numpy as np
+import pytest
 
 from imukit.course.expect import close, shape
 from imukit.course.student import student
@@ -68,3 +69,16 @@ def test_static_dataset_follows_its_noise_density():
         "the static gyro x at m = {m}",
         "гироскопа x статической записи при m = {m}",
     )
+
+
+def test_largest_cluster_size_uses_two_clusters():
+    # m = N // 2 leaves exactly two clusters: σ = |ȳ₂ − ȳ₁| / √2.
+    x = np.concatenate([np.zeros(50), np.ones(50), [7.0]])  # 101 samples; the last is left over
+    _, adev = allan_deviation(x, 10.0, [50])
+    close(("σ at m = N // 2", "σ при m = N // 2"), adev, [1 / np.sqrt(2)], 1e-12, "rad/s")
+
+
+def test_too_large_a_cluster_is_refused():
+    # One cluster has no neighbour to differ from: the docstring asks for a ValueError.
+    with pytest.raises(ValueError):
+        allan_deviation(np.zeros(100), 10.0, [51])

@@ -38,3 +38,21 @@ def test_white_noise_random_walk_grows_like_sqrt_t():
         0.25 * sigma * np.sqrt(n * dt * dt),
         "m/s",
     )
+
+
+def test_ramp_in_acceleration_needs_the_trapezoid():
+    # a = t: v = t²/2 exactly by the trapezoid (a rectangle rule is off by t·dt/2)
+    dt = 0.05
+    t = np.arange(0, 3.0 + dt / 2, dt)
+    vel, _ = integrate(t, dt)
+    close(("velocity of a ramp", "скорость при линейном ускорении"), vel, t**2 / 2, 1e-9, "m/s")
+
+
+def test_position_error_on_other_values():
+    close(
+        ("b·t²/2 for 0.02 m/s² over 10 s and 100 s", "b·t²/2 для 0,02 м/с² за 10 с и 100 с"),
+        student("drift").position_error(0.02, np.array([10.0, 100.0])),
+        [1.0, 100.0],
+        1e-9,
+        "m",
+    )

@@ -63,3 +63,14 @@ def test_bias_drift_matches_the_formula():
         1e-3,
         "m",
     )
+
+
+def test_start_position_and_velocity():
+    # standing still at 5 m, then a constant 2 m/s²: s = s0 + v0·t + a·t²/2
+    dt = 0.01
+    t = np.arange(0, 1.0 + dt / 2, dt)
+    vel, pos = integrate(np.full(t.size, 2.0), dt, v0=-1.0, s0=5.0)
+    close(
+        ("velocity from v0 = −1 m/s", "скорость при v0 = −1 м/с"), vel, -1.0 + 2.0 * t, 1e-9, "m/s"
+    )
+    close(("position from s0 = 5 m", "координата при s0 = 5 м"), pos, 5.0 - t + t**2, 1e-9, "m")

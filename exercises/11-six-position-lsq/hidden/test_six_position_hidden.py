@@ -34,3 +34,26 @@ def test_offset_maps_to_zero():
         1e-9,
         "m/s²",
     )
+
+
+def test_c_is_laid_out_as_in_the_lecture():
+    # Ã = [a, 1]·C: the rows of C multiply x, y, z and the last row is what a zero reading becomes.
+    c = np.asarray(fit_c(RAW, TRUE))
+    close(("shape of C", "размер C"), c.shape, (4, 3), 0)
+    close(
+        (
+            "last row of C: a zero raw reading, calibrated",
+            "последняя строка C: калиброванный нулевой отсчёт",
+        ),
+        c[3],
+        apply_c(c, np.zeros((1, 3)))[0],
+        1e-9,
+        "m/s²",
+    )
+    close(
+        ("C against [a, 1]·C = Ã", "C относительно [a, 1]·C = Ã"),
+        np.column_stack([RAW, np.ones(len(RAW))]) @ c,
+        TRUE,
+        1e-9,
+        "m/s²",
+    )

@@ -41,3 +41,12 @@ def test_missing_face_is_refused():
     )
     with pytest.raises(ValueError):
         calibrate_recording(rec.acc, 100.0)
+
+
+def test_other_gravity_is_used():
+    rec, truth = simulate(
+        six_position(dwell=3.0, transition=1.5), imu("course"), rate_hz=100.0, rng=7
+    )
+    c_std = calibrate_recording(rec.acc, 100.0)
+    c_moon = calibrate_recording(rec.acc, 100.0, g=1.62)
+    close(("C scales with g", "C пропорциональна g"), c_moon, c_std * 1.62 / 9.80665, 1e-9)

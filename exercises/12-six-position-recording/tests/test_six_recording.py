@@ -87,3 +87,23 @@ def test_calibrated_rests_match_the_truth(session):
             raw_err > 0.1,
             (f"raw error {raw_err:.3f} m/s²", f"ошибка сырых данных {num(raw_err, '.3f')} м/с²"),
         )
+
+
+def test_a_missing_face_is_refused():
+    # Five faces only: the fit would be underdetermined; the docstring asks for a ValueError.
+    rec, _ = simulate(
+        six_position(dwell=3.0, transition=1.5, faces=["+z", "-z", "+x", "-x", "-y"]),
+        imu("course"),
+        rate_hz=RATE,
+        rng=3,
+    )
+    with pytest.raises(ValueError):
+        calibrate_recording(rec.acc, RATE)
+
+
+def test_local_gravity_sets_the_scale(session):
+    # The same recording calibrated against a g 1 % larger gives readings 1 % larger.
+    rec, _, g = session
+    c1 = calibrate_recording(rec.acc, RATE, g=g)
+    c2 = calibrate_recording(rec.acc, RATE, g=1.01 * g)
+    close(("C for 1.01·g over C for g", "C для 1,01·g к C для g"), c2, 1.01 * c1, 1e-9 * g)

@@ -24,3 +24,10 @@ def test_compensate_other_reference():
         [2.0, 2.0],
         1e-12,
     )
+
+
+def test_fit_other_reference():
+    t = np.linspace(-5, 45, 11)
+    b0, k = fit_offset_model(t, 0.5 + 0.01 * (t - 10.0), t_ref=10.0)
+    close(("offset at 10 °C", "смещение при 10 °C"), b0, 0.5, 1e-12)
+    close(("slope", "наклон"), k, 0.01, 1e-12)

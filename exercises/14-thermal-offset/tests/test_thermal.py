@@ -68,3 +68,17 @@ def test_reference_temperature():
     b0, k = fit_offset_model([0.0, 10.0], [1.0, 2.0], t_ref=0.0)
     close(("offset at 0 °C", "смещение при 0 °C"), b0, 1.0, 1e-9)
     close(("slope", "наклон"), k, 0.1, 1e-9, "per °C")
+
+
+def test_compensation_uses_its_reference_temperature():
+    # a model fitted about 20 °C must be applied about 20 °C
+    temp = np.array([0.0, 20.0, 40.0])
+    rate = 1.0 + 0.1 * (temp - 20.0)
+    b0, k = fit_offset_model(temp, rate, t_ref=20.0)
+    close(("offset at 20 °C", "смещение при 20 °C"), b0, 1.0, 1e-9)
+    close(
+        ("compensated about 20 °C", "компенсация относительно 20 °C"),
+        compensate(rate, temp, b0, k, t_ref=20.0),
+        np.zeros(3),
+        1e-9,
+    )

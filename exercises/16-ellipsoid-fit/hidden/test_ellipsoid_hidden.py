@@ -29,3 +29,18 @@ def test_exact_ellipsoid():
         u,
         1e-6,
     )
+
+
+def test_calibrated_to_the_local_field():
+    rng = np.random.default_rng(161)
+    u = rng.normal(size=(300, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    m = u * np.array([40.0, 55.0, 50.0]) + np.array([-3.0, 8.0, 1.0])
+    c, w = fit_ellipsoid(m)
+    close(
+        ("|calibrated| at a 51.5 µT field", "|после калибровки| при поле 51,5 мкТл"),
+        np.linalg.norm(calibrate(m, c, w, 51.5), axis=1),
+        np.full(300, 51.5),
+        1e-6,
+        "µT",
+    )

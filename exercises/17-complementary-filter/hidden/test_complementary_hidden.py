@@ -23,3 +23,20 @@ def test_converges_to_the_accelerometer_with_time_constant_tau():
         2e-3,
         "rad",
     )
+
+
+def test_ramp_in_rate_with_other_tau():
+    dt, tau = 0.02, 1.5
+    rate = np.linspace(-1.0, 2.0, 120)
+    acc = np.sin(np.linspace(0, 3, 120))
+    a = tau / (tau + dt)
+    want = [acc[0]]
+    for k in range(1, 120):
+        want.append(a * (want[-1] + rate[k] * dt) + (1 - a) * acc[k])
+    close(
+        ("filter on a ramp in rate, τ = 1.5 s", "фильтр при линейно растущей скорости, τ = 1,5 с"),
+        complementary_filter(rate, acc, dt, tau=tau),
+        want,
+        1e-12,
+        "rad",
+    )

@@ -64,3 +64,38 @@ def test_better_than_either_sensor():
         ),
     )
     close(("rms error of the filter", "СКО ошибки фильтра"), err, 0.0, 0.03, "rad")
+
+
+def step_by_step(rate, acc_angle, dt, tau, angle0):
+    """The recursion written out, one sample at a time (the lesson's equation)."""
+    a = tau / (tau + dt)
+    out = [angle0]
+    for k in range(1, len(rate)):
+        out.append(a * (out[-1] + rate[k] * dt) + (1 - a) * acc_angle[k])
+    return np.array(out)
+
+
+def test_varying_input_uses_each_samples_rate():
+    # a rate that changes every sample: step k must use rate[k] (not rate[k − 1])
+    rng = np.random.default_rng(170)
+    rate, acc = rng.normal(0, 1.0, 50), rng.normal(0, 0.1, 50)
+    close(
+        ("filter on varying input", "фильтр на меняющихся данных"),
+        complementary_filter(rate, acc, DT, tau=0.3, angle0=0.2),
+        step_by_step(rate, acc, DT, 0.3, 0.2),
+        1e-12,
+        "rad",
+    )
+
+
+def test_start_angle_and_time_constant_are_used():
+    rate, acc = np.zeros(200), np.full(200, 1.0)
+    out = complementary_filter(rate, acc, DT, tau=2.0, angle0=-0.5)
+    close(("first angle is angle0", "первый угол равен angle0"), out[0], -0.5, 1e-12, "rad")
+    close(
+        ("angle after 2 s with τ = 2 s", "угол через 2 с при τ = 2 с"),
+        out[-1],
+        step_by_step(rate, acc, DT, 2.0, -0.5)[-1],
+        1e-12,
+        "rad",
+    )

@@ -27,3 +27,8 @@ def test_same_as_the_library_for_a_tumble():
         "°",
     )
     close("|q|", np.linalg.norm(q), 1.0, 1e-12)
+
+
+def test_norm_is_restored():
+    q = np.array([2.0, 0.0, 0.0, 0.0])
+    close("|q|", np.linalg.norm(gyro_step(q, [1.0, 2.0, 3.0], 0.001)), 1.0, 1e-12)

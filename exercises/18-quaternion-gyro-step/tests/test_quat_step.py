@@ -74,3 +74,15 @@ def test_zero_rate_keeps_the_attitude():
         q,
         1e-12,
     )
+
+
+def test_result_is_a_unit_quaternion():
+    # rounding lets |q| creep away from 1; the docstring asks gyro_step to normalise
+    q = np.array([1.0, 0.2, -0.1, 0.05]) * 1.3  # |q| ≠ 1 on purpose
+    for omega in ([0.3, -0.2, 1.0], [0.0, 0.0, 0.0]):
+        close(
+            (f"|q| after a step at ω = {omega}", f"|q| после шага при ω = {omega}"),
+            np.linalg.norm(gyro_step(q, omega, 0.01)),
+            1.0,
+            1e-12,
+        )

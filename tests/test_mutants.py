@@ -1,0 +1,80 @@
+"""dev check --mutants: every plausible wrong solution fails both the public and the instructor tests."""
+
+import dataclasses
+import shutil
+
+import pytest
+
+from imukit.course.manifest import get_exercise, list_exercises
+from imukit.course.mutants import Mutant, check_mutants, judge, load_mutants
+
+# The kinds of mistake the course's mutant set must cover (issue: exercises whose public tests
+# catch wrong answers).
+REQUIRED = {
+    "03": "ignored-step",
+    "05": "ignored-step",
+    "07": "ignored-g",
+    "09": "one-cluster-too-few",
+    "10": "ignored-s0",
+    "12": "no-missing-face-error",
+    "14": "ignored-t-ref-compensate",
+    "17": "one-sample-lag",
+    "18": "no-normalisation",
+}
+
+
+def test_every_exercise_has_mutants_that_apply_to_its_solution():
+    names = {}
+    for ex in list_exercises():
+        found, problems = load_mutants(ex)
+        assert not problems, problems
+        assert len(found) >= 2, ex.id
+        names[ex.id[:2]] = {m.name for m in found}
+    for num, name in REQUIRED.items():
+        assert name in names[num], (num, name)
+    kinds = {m.kind for ex in list_exercises() for m in load_mutants(ex)[0]}
+    for kind in (
+        "off-by-one",
+        "one-sample lag",
+        "ignored parameter",
+        "wrong sign",
+        "degrees for radians",
+        "left rectangle for trapezoid",
+        "missing normalisation",
+    ):
+        assert kind in kinds, kind
+
+
+def test_a_mutant_that_changes_nothing_survives_and_is_reported():
+    # the check itself must be able to fail: a "mutant" equal to the solution passes every test
+    ex = get_exercise("17")
+    m = Mutant(
+        ex,
+        "identity",
+        "none",
+        "no change",
+        "без изменений",
+        "import numpy as np",
+        "import numpy as np",
+    )
+    v = judge(m)
+    assert not v.public_fails and not v.hidden_fails and not v.caught
+
+
+def test_a_stale_mutant_is_reported(tmp_path):
+    ex = get_exercise("08")
+    copy = tmp_path / ex.id
+    shutil.copytree(ex.path, copy)
+    (copy / "mutants.toml").write_text(
+        '[[mutant]]\nname = "gone"\nkind = "x"\nen = "x"\nru = "x"\nold = "no such text"\nnew = ""\n',
+        encoding="utf-8",
+    )
+    found, problems = load_mutants(dataclasses.replace(ex, path=copy))
+    assert not found and "occurs 0 times" in problems[0]
+
+
+@pytest.mark.slow
+def test_every_mutant_fails_public_and_instructor_tests():
+    verdicts, problems = check_mutants(jobs=2)
+    assert not problems, "\n".join(problems)
+    assert len(verdicts) >= 50 and all(v.caught for v in verdicts)
