@@ -117,7 +117,8 @@ def test_fail_hint_solve_pass_solution(ws, run_cli):
     rec = json.loads((ws / ".imukit" / "progress.json").read_text())["exercises"][
         "01-hpa-to-altitude"
     ]
-    assert rec["status"] == "passed" and rec["hints"] == 2 and rec["checks"] == 2
+    # two checks by the student, two by the solution gate (which runs the check itself)
+    assert rec["status"] == "passed" and rec["hints"] == 2 and rec["checks"] == 4
 
 
 def test_failure_message_says_expected_and_got_with_units(ws, run_cli):
@@ -244,15 +245,37 @@ def test_lang_option_also_sets_the_language_of_errors(ws, run_cli):
     assert code == 1 and "упражнения '99' нет" in err
 
 
-def test_solution_stays_open_after_a_reset_which_shows_the_exercise_as_new(ws, run_cli):
+def test_solution_gate_rechecks_the_code_and_does_not_trust_progress_json(ws, run_cli):
+    # a hand-edited progress.json claiming a pass does not open the solution
+    path = ws / ".imukit" / "progress.json"
+    data = json.loads(path.read_text())
+    data["exercises"]["01-hpa-to-altitude"] = {"status": "passed", "first_passed": "2026-01-01"}
+    path.write_text(json.dumps(data))
+    code, _, err = run_cli("solution", "01")
+    assert code == 1 and "does not pass its checks now" in err
+    # after a pass and a reset, the code is the starter again: closed until it passes again
     solve(ws, "01")
-    assert run_cli("check", "01")[0] == 0
+    assert run_cli("solution", "01")[0] == 0
     assert run_cli("reset", "01")[0] == 0
     assert progress.status_of(ws, "01-hpa-to-altitude") == "new"
-    code, out, _ = run_cli("solution", "01")
-    assert code == 0 and "pressure_to_altitude" in out
-    run_cli("check", "01")  # the starter fails again
-    assert run_cli("solution", "01")[0] == 0
+    code, _, err = run_cli("solution", "01")
+    assert code == 1 and ".imukit/backup/" in err
+
+
+def test_solution_wraps_long_lines_instead_of_cutting_them(ws, run_cli):
+    solve(ws, "16")
+    code, out, _ = run_cli("solution", "16")
+    sol = (get_exercise("16").solution_dir() / "ellipsoid.py").read_text()
+    longest = max(sol.splitlines(), key=len)
+    assert code == 0 and len(longest) > 80 and longest in out
+
+
+def test_exercises_lists_ids_a_student_can_type(ws, run_cli):
+    code, out, _ = run_cli("exercises")
+    assert code == 0
+    for n in range(1, 19):
+        assert f"│ {n:02d} │" in out
+    assert "…" not in out
 
 
 def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):

@@ -183,19 +183,17 @@ def register(app: typer.Typer) -> None:
         ws = find_workspace()
         done = load_progress(ws)["exercises"] if ws else {}
         table = Table(title=tr("Exercises", "Упражнения", lang))
-        for col in (
-            "ID",
-            tr("Lesson", "Урок", lang),
-            tr("Points", "Баллы", lang),
-            tr("Title", "Название", lang),
-        ):
-            table.add_column(col)
+        # the number is what a student types (imukit check 02); it never wraps or gets cut
+        table.add_column("ID", no_wrap=True)
+        for col in (tr("Lesson", "Урок", lang), tr("Points", "Баллы", lang)):
+            table.add_column(col, no_wrap=True)
+        table.add_column(tr("Title", "Название", lang))
         if ws:
             table.add_column(tr("Status", "Статус", lang))
             table.add_column(tr("Hints", "Подсказки", lang))
         total = got = 0.0
         for ex in list_exercises():
-            row = [ex.id, str(ex.lesson), f"{ex.points:g}", ex.title(lang)]
+            row = [f"{ex.order:02d}", str(ex.lesson), f"{ex.points:g}", ex.title(lang)]
             if ws:
                 rec = done.get(ex.id, {})
                 st = rec.get("status", "new")
@@ -452,16 +450,21 @@ def register(app: typer.Typer) -> None:
 
     @app.command("solution")
     def solution_cmd(
-        exercise: str = typer.Argument(..., help="Exercise id or number."), lang: str = LANG_OPTION
+        exercise: str = typer.Argument(..., help="Exercise id or number."),
+        plain: bool = typer.Option(
+            False, "--plain", help="The file as it is: no colours, no line numbers, no pager."
+        ),
+        lang: str = LANG_OPTION,
     ) -> None:
-        """Show the reference solution of an exercise you have already solved.
+        """Show the reference solution of an exercise your code solves.
 
         Example: imukit solution 01
         """
-        from rich.syntax import Syntax
+        import sys
 
+        from imukit.course.checker import check_exercise
         from imukit.course.manifest import get_exercise
-        from imukit.course.progress import ever_passed
+        from imukit.course.render import show
         from imukit.course.workspace import require_workspace
         from imukit.errors import CourseError
         from imukit.i18n import tr
@@ -469,24 +472,34 @@ def register(app: typer.Typer) -> None:
         lang = _lang(lang)
         ws = require_workspace()
         ex = get_exercise(exercise)
-        if not ever_passed(ws, ex.id):
+        # The gate is the check itself, run now: progress.json is the student's own file.
+        if not check_exercise(ws, ex, lang).ok:
             raise CourseError(
                 tr(
-                    f"{ex.id} is not solved yet; the solution opens once 'imukit check {ex.order:02d}' passes",
-                    f"{ex.id} ещё не решено; решение откроется, когда пройдёт 'imukit check {ex.order:02d}'",
+                    f"{ex.id}: your code does not pass its checks now; the solution opens once "
+                    f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
+                    "in .imukit/backup/)",
+                    f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
+                    f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
+                    "лежит в .imukit/backup/)",
                     lang,
                 )
             )
+        files = [
+            (name, (ex.solution_dir() / name).read_text(encoding="utf-8")) for name in ex.files
+        ]
+        if plain or not sys.stdout.isatty():
+            show("".join(f"# ===== {name} =====\n{text}" for name, text in files), pager=False)
+            return
+        from rich.syntax import Syntax
+
         con = console()
-        for name in ex.files:
-            con.rule(name)
-            con.print(
-                Syntax(
-                    (ex.solution_dir() / name).read_text(encoding="utf-8"),
-                    "python",
-                    line_numbers=True,
-                )
-            )
+        with con.capture() as captured:
+            for name, text in files:
+                con.rule(name)
+                # wrap long lines to the terminal instead of cutting them
+                con.print(Syntax(text, "python", line_numbers=True, word_wrap=True))
+        show(captured.get(), pager=True)
 
     @app.command("grade")
     def grade_cmd(
