@@ -9,8 +9,9 @@ from imukit.course.student import student
 heading_deg = student("compass").heading_deg
 
 G = 9.80665
-# Petrozavodsk: about 53 µT, inclination about 75° (the field dips steeply down).
-B, INC = 53.0, np.radians(75.0)
+# Petrozavodsk, as in lessons 4 and 11 (imukit.sim.earth.Earth): 55 µT, inclination 74.5° (the field
+# dips steeply down).
+B, INC = 55.0, np.radians(74.5)
 FIELD_ENU = B * np.array([0.0, np.cos(INC), -np.sin(INC)])  # east, north, up
 GRAVITY_ENU = np.array([0.0, 0.0, G])  # specific force at rest
 

@@ -9,7 +9,9 @@ hard_iron = student("hard_iron")
 fit_circle = hard_iron.fit_circle
 remove_hard_iron = hard_iron.remove_hard_iron
 
-BH = 53.0 * np.cos(np.radians(75.0))  # µT, horizontal part of the Earth's field (~14 µT)
+BH = 55.0 * np.cos(
+    np.radians(74.5)
+)  # µT, horizontal part of the Earth's field (14.7 µT, lessons 4 and 11)
 HARD = np.array([-20.0, 35.0])  # µT, larger than the field itself
 SIGMA = 0.3  # µT
 
