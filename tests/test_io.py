@@ -306,3 +306,16 @@ def test_npz_and_even_time_for_any_input(tmp_path):
     even = load(path, even_time=True)
     np.testing.assert_allclose(np.diff(even.t), (t[-1] - t[0]) / 99)
     assert DEG > 0  # units module shared with the reader
+
+
+def test_the_plot_draws_no_line_across_a_gap():
+    from imukit.plots.sensors import recording_figure
+
+    t = (
+        np.r_[np.arange(100), np.arange(100) + 185.0] * 0.01
+        + np.r_[np.zeros(100), np.full(100, 85)]
+    )
+    rec = Recording(t, gyr=np.ones((200, 3)))
+    line = recording_figure(rec).axes[0].lines[0]
+    x = np.asarray(line.get_xdata(), float)
+    assert np.isnan(x).sum() == 1 and np.isnan(x[100])

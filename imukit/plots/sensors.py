@@ -41,10 +41,14 @@ def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
     fig, axes = plt.subplots(len(chans), 1, sharex=True, figsize=(9, 1.9 + 1.7 * len(chans)))
     axes = np.atleast_1d(axes)
     step = max(1, len(rec) // _MAX_POINTS)
-    t = rec.t[::step]
+    # a NaN after each segment's last sample, so no line is drawn across a gap or a reset
+    picks = np.arange(0, len(rec), step)
+    ends = np.searchsorted(picks, [s.start for s in rec.segments()[1:]])
+    t = np.insert(rec.t[picks], ends, np.nan)
     for ax, ch in zip(axes, chans, strict=True):
         unit = DISPLAY_UNITS[ch]
-        v = from_si(getattr(rec, ch)[::step], unit)
+        v = from_si(getattr(rec, ch)[picks], unit)
+        v = np.insert(v, ends, np.nan, axis=0)
         if v.ndim == 2:
             for k, axis in enumerate("xyz"):
                 ax.plot(t, v[:, k], lw=0.8, label=axis)
