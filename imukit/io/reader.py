@@ -72,7 +72,7 @@ def load(
         line_of = None
     else:
         rec, notes, line_of = _read_csv(path, skip_bad_lines, progress)
-    _check_time(rec, path, notes, line_of)
+    _check_time(rec, path, notes, line_of, bursts_note=not even_time)
     if even_time:
         rec = _even(rec, notes)
     rec.meta["path"] = str(path)
@@ -88,7 +88,9 @@ def notes(rec: Recording) -> list[tuple[str, str]]:
 # --- the time base --------------------------------------------------------------------------
 
 
-def _check_time(rec: Recording, path: Path, notes: list, line_of=None) -> None:
+def _check_time(
+    rec: Recording, path: Path, notes: list, line_of=None, bursts_note: bool = True
+) -> None:
     """Repair the stamps, find resets and gaps, and say so (in place)."""
     try:
         t, moved, resets = timebase.repair(rec.t)
@@ -158,7 +160,12 @@ def _check_time(rec: Recording, path: Path, notes: list, line_of=None) -> None:
             )
         )
     d = np.diff(rec.t)
-    if len(d) > 16 and "sample_rate_hz" not in rec.meta and np.median(d) < 0.5 / rate:
+    if (
+        bursts_note
+        and len(d) > 16
+        and "sample_rate_hz" not in rec.meta
+        and np.median(d) < 0.5 / rate
+    ):
         notes.append(
             (
                 f"the time stamps come in bursts (a host stamping on receipt?); the rate is their mean, "
