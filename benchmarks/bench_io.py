@@ -29,7 +29,7 @@ import json, sys, time
 import numpy as np
 import imukit.io, imukit.io.reader, imukit.recording
 kind, path = sys.argv[1], sys.argv[2]
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 if kind == "baseline":
     n = 0
 elif kind == "loadtxt":
@@ -38,10 +38,10 @@ elif kind == "loadtxt":
 elif kind in ("imukit_csv", "imukit_npz"):
     r = imukit.io.load(path, progress=False)
     n = sum(getattr(r, c).size for c in r.channels) + r.t.size
-dt = time.perf_counter() - t0
+dt, cpu = time.perf_counter() - t0, time.process_time() - c0
 # VmHWM: this process's own peak (ru_maxrss would keep the parent's peak across exec)
 hwm = next(int(l.split()[1]) for l in open("/proc/self/status") if l.startswith("VmHWM"))
-print(json.dumps({"s": dt, "rss_mb": hwm / 1024, "values": n}))
+print(json.dumps({"s": dt, "cpu": cpu, "rss_mb": hwm / 1024, "values": n}))
 """
 
 
@@ -119,28 +119,43 @@ def main() -> None:
     args = ap.parse_args()
     t0 = time.perf_counter()
     csv, npz = make_files(args.dir, args.rows)
-    print(f"files ready in {time.perf_counter() - t0:.0f} s: {csv} ({csv.stat().st_size / 1e6:.0f} MB), "
-          f"{npz} ({npz.stat().st_size / 1e6:.0f} MB)", file=sys.stderr)
+    print(
+        f"files ready in {time.perf_counter() - t0:.0f} s: {csv} ({csv.stat().st_size / 1e6:.0f} MB), "
+        f"{npz} ({npz.stat().st_size / 1e6:.0f} MB)",
+        file=sys.stderr,
+    )
     final_mb = args.rows * COLUMNS * 8 / 2**20
     base = min((probe("baseline", csv) for _ in range(2)), key=lambda r: r["rss_mb"])
     rows = []
     for kind, path in (("loadtxt", csv), ("imukit_csv", csv), ("imukit_npz", npz)):
         runs = [probe(kind, path) for _ in range(args.repeat)]
         best = min(r["s"] for r in runs)
+        cpu = min(r["cpu"] for r in runs)
         rss = max(r["rss_mb"] for r in runs)
-        rows.append((kind, best, rss, (rss - base["rss_mb"]) / final_mb))
-        print(f"{kind}: {best:.1f} s, {rss:.0f} MB", file=sys.stderr)
-    loadtxt_s = rows[0][1]
+        rows.append((kind, best, cpu, rss, (rss - base["rss_mb"]) / final_mb))
+        print(f"{kind}: {best:.1f} s wall, {cpu:.1f} s CPU, {rss:.0f} MB", file=sys.stderr)
+    loadtxt_s, loadtxt_cpu = rows[0][1], rows[0][2]
     print(f"Machine: {machine()}\n")
-    print(f"File: {args.rows} rows × {COLUMNS} columns, CSV {csv.stat().st_size / 1e6:.0f} MB, "
-          f"NPZ {npz.stat().st_size / 1e6:.0f} MB; final float64 arrays {final_mb:.0f} MiB; "
-          f"baseline process (numpy + imukit imported) {base['rss_mb']:.0f} MiB.\n")
-    print("| reader | time, s (best of %d) | × np.loadtxt | peak RSS, MiB | (peak − baseline) / arrays |" % args.repeat)
-    print("|---|---|---|---|---|")
-    names = {"loadtxt": "`np.loadtxt` (whole file)", "imukit_csv": "`imukit.io.load` CSV",
-             "imukit_npz": "`imukit.io.load` NPZ"}
-    for kind, s, rss, ratio in rows:
-        print(f"| {names[kind]} | {s:.1f} | {s / loadtxt_s:.2f} | {rss:.0f} | {ratio:.2f} |")
+    print(
+        f"File: {args.rows} rows × {COLUMNS} columns, CSV {csv.stat().st_size / 1e6:.0f} MB, "
+        f"NPZ {npz.stat().st_size / 1e6:.0f} MB; final float64 arrays {final_mb:.0f} MiB; "
+        f"baseline process (numpy + imukit imported) {base['rss_mb']:.0f} MiB.\n"
+    )
+    print(
+        f"| reader | wall, s (best of {args.repeat}) | CPU, s | CPU × np.loadtxt | peak RSS, MiB "
+        "| (peak − baseline) / arrays |"
+    )
+    print("|---|---|---|---|---|---|")
+    names = {
+        "loadtxt": "`np.loadtxt` (whole file)",
+        "imukit_csv": "`imukit.io.load` CSV",
+        "imukit_npz": "`imukit.io.load` NPZ",
+    }
+    for kind, s, cpu, rss, ratio in rows:
+        print(
+            f"| {names[kind]} | {s:.1f} | {cpu:.1f} | {cpu / loadtxt_cpu:.2f} | {rss:.0f} | {ratio:.2f} |"
+        )
+    del loadtxt_s
 
 
 if __name__ == "__main__":
