@@ -366,7 +366,8 @@ _GENERIC = {
 _RU_UNIT_TOKENS = (
     ("Hz", "Гц"),
     ("µT", "мкТл"),
-    ("µg", "мкg"),
+    ("µg", "мкг"),
+    ("mg", "мг"),
     ("Pa", "Па"),
     ("m/s", "м/с"),
     ("/s", "/с"),
@@ -377,7 +378,7 @@ _RU_UNIT_TOKENS = (
 
 
 def unit_text(unit: str, lang: str = "en") -> str:
-    """A display unit (°/√h, m/s/√h, µg/√Hz, ...) as written in ``lang`` (°/√ч, м/с/√ч, мкg/√Гц)."""
+    """A display unit (°/√h, m/s/√h, µg/√Hz, ...) as written in ``lang`` (°/√ч, м/с/√ч, мкг/√Гц)."""
     if lang != "ru":
         return unit
     for en, ru in _RU_UNIT_TOKENS:

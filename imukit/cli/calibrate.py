@@ -11,11 +11,15 @@ from pathlib import Path
 import typer
 
 from imukit.cli.common import (
+    DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
     SEGMENT_OPTION,
+    SIZE_OPTION,
     SKIP_BAD_OPTION,
+    STYLE_OPTION,
     console,
+    figure_style,
     load_recording,
     notice,
 )
@@ -163,7 +167,7 @@ def _plot(draw, save: Path | None, default: str, lang: str) -> None:
     from imukit.plots.common import finish
 
     fig = draw()
-    out = finish(fig, save, default_name=default)
+    out = finish(fig, save, default_name=default, lang=lang)
     if out is not None:
         console().print(_tr(lang, f"figure: {out}", f"рисунок: {out}"))
 
@@ -188,6 +192,9 @@ def accel(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Accelerometer: offset, scale and misalignment from still poses (six faces, or many arbitrary ones).
 
@@ -198,6 +205,7 @@ def accel(
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -266,6 +274,9 @@ def gyro(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Gyroscope: offset from still segments, scale and cross-axis from turns by a known angle.
 
@@ -277,6 +288,7 @@ def gyro(
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -338,6 +350,9 @@ def mag(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Magnetometer: hard iron (offset) and soft iron (matrix) from a recording while rotating.
 
@@ -347,6 +362,7 @@ def mag(
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -407,6 +423,9 @@ def thermal(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Temperature: offset and sensitivity against temperature (polynomials), from a thermal ramp.
 
@@ -418,6 +437,7 @@ def thermal(
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))

@@ -47,6 +47,28 @@ LANG_OPTION = typer.Option(
     help="Language of text and figures: ru or en (default: from the locale).",
 )
 
+SIZE_OPTION = typer.Option(
+    None,
+    "--size",
+    metavar="WxH",
+    help="Figure size: inches (13.3x7.5, a 16:9 slide) or pixels (1920x1080px).",
+)
+DPI_OPTION = typer.Option(
+    None, "--dpi", help="Resolution of a saved .png, dots per inch (default 150; paper 300)."
+)
+STYLE_OPTION = typer.Option(
+    "projection",
+    "--style",
+    help="projection (slides: large text, thick lines) or paper (handouts).",
+)
+
+
+def figure_style(style: str | None, size: str | None, dpi: int | None) -> None:
+    """Check and choose the look of the figures this command draws (imukit.plots.style)."""
+    from imukit.plots.style import configure
+
+    configure(style, size, dpi)
+
 
 def console(stderr: bool = False):
     """A rich console (imported lazily; rich comes with typer)."""

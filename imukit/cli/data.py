@@ -11,11 +11,15 @@ from pathlib import Path
 import typer
 
 from imukit.cli.common import (
+    DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
     SEGMENT_OPTION,
+    SIZE_OPTION,
     SKIP_BAD_OPTION,
+    STYLE_OPTION,
     console,
+    figure_style,
     load_recording,
     notice,
 )
@@ -286,6 +290,9 @@ def plot(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Draw every channel of a recording against time (saves a PNG when there is no screen).
 
@@ -297,13 +304,14 @@ def plot(
     from imukit.plots.sensors import recording_figure
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     rec = load_recording(
         file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
     )
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
-    path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png")
+    path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png", lang=lang)
     if path is not None:
         console().print(tr(f"saved the figure to {path}", f"рисунок сохранён в {path}", lang))
 

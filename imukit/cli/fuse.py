@@ -6,7 +6,16 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
+from imukit.cli.common import (
+    DPI_OPTION,
+    EVEN_TIME_OPTION,
+    LANG_OPTION,
+    SEGMENT_OPTION,
+    SIZE_OPTION,
+    SKIP_BAD_OPTION,
+    STYLE_OPTION,
+    figure_style,
+)
 
 
 def fuse(
@@ -47,6 +56,9 @@ def fuse(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Estimate orientation (roll, pitch, yaw) from gyro + acc (+ mag) with a fusion filter.
 
@@ -60,6 +72,7 @@ def fuse(
     from imukit.i18n import resolve_lang, tr
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     if output is not None:
         check_output(output, (".csv",))
     if save is not None:
@@ -156,7 +169,7 @@ def fuse(
         from imukit.plots.fusion import orientation_figure
 
         fig = orientation_figure(o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}")
-        path = finish(fig, save, default_name="orientation.png")
+        path = finish(fig, save, default_name="orientation.png", lang=lang)
         if path is not None:
             console().print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION
+from imukit.cli.common import DPI_OPTION, LANG_OPTION, SIZE_OPTION, STYLE_OPTION, figure_style
 from imukit.cli.faststart import FastStartCommand
 
 
@@ -25,6 +25,11 @@ def lesson(
     demo: bool = typer.Option(
         False, "--demo", help="Draw the lesson's demo figure(s) instead of the text."
     ),
+    html: str = typer.Option(  # str, not Path: a Path option would import pydantic
+        None,
+        "--html",
+        help="Write the lesson as one self-contained web page (figures embedded), e.g. for Moodle.",
+    ),
 ) -> None:
     """Read a lesson in the terminal, or list the lessons.
 
@@ -38,6 +43,9 @@ def lesson(
         _list_lessons(list_lessons(), lang, plain)
         return
     found = _find(key, lang)
+    if html is not None:
+        _write_html(found, Path(html), lang)
+        return
     if demo:
         from imukit.plots.registry import for_lesson
 
@@ -58,6 +66,22 @@ def lesson(
     from imukit.course.render import render, show
 
     show(render(found, lang, plain=plain), pager=not no_pager)
+
+
+def _write_html(found, path: Path, lang: str) -> None:
+    """The lesson as one HTML page at ``path`` (written whole, then renamed into place)."""
+    import os
+
+    from imukit.cli.common import notice
+    from imukit.cli.outputs import check_output
+    from imukit.course.html import lesson_html
+
+    check_output(path, (".html", ".htm"))
+    page = lesson_html(found, lang)
+    part = path.with_name(path.name + ".part")
+    part.write_text(page, encoding="utf-8")
+    os.replace(part, path)
+    notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
 
 
 def _find(key: str, lang: str):
@@ -144,15 +168,40 @@ def demo_cmd(
     save: str = typer.Option(
         None, "--save", help="Write the figure to FILE.png, .svg or .pdf instead of showing it."
     ),
+    all_: bool = typer.Option(
+        False, "--all", help="Draw every demo into --save-dir, with a contact sheet index.html."
+    ),
+    save_dir: str = typer.Option(
+        None, "--save-dir", help="The folder for --all (created if missing)."
+    ),
+    fmt: str = typer.Option("png", "--format", help="File type for --all: png, svg or pdf."),
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Draw a demo figure for the lecture hall, or list the demos.
 
     Example: imukit demo altitude --save altitude.png --lang ru
+    Every figure for slides: imukit demo --all --save-dir slides/ --lang ru
     """
     from imukit.i18n import resolve_lang
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
+    if all_ or save_dir is not None:
+        if name is not None or save is not None:
+            from imukit.errors import CourseError
+
+            raise CourseError(
+                _tr(
+                    lang,
+                    "--all draws every demo: give --save-dir, not a demo name or --save",
+                    "--all рисует все демонстрации: укажите --save-dir, а не имя демонстрации или --save",
+                )
+            )
+        _draw_all(Path(save_dir or "slides"), fmt, lang)
+        return
     if name is None:
         from imukit.course.render import _plain_table
         from imukit.plots.registry import DEMOS
@@ -167,8 +216,8 @@ def demo_cmd(
 
         hint = _tr(
             lang,
-            "Draw one: imukit demo drift  (or --save drift.png)\n",
-            "Нарисовать: imukit demo drift  (или --save drift.png)\n",
+            "Draw one: imukit demo drift  (or --save drift.png); all: imukit demo --all --save-dir slides/\n",
+            "Нарисовать: imukit demo drift  (или --save drift.png); все: imukit demo --all --save-dir slides/\n",
         )
         show("\n".join(_plain_table([header, *rows], indent="")) + "\n\n" + hint, pager=False)
         return
@@ -178,6 +227,50 @@ def demo_cmd(
         save = Path(save)
         check_output_suffix(save, (".png", ".svg", ".pdf"))
     _draw(name, save, lang, default_name=f"{name}.png")
+
+
+def _draw_all(folder: Path, fmt: str, lang: str) -> None:
+    """Every demo into ``folder`` as NAME.FMT, then the contact sheet index.html."""
+    from imukit.cli.common import notice
+    from imukit.errors import CourseError
+
+    fmt = fmt.lower().lstrip(".")
+    if fmt not in ("png", "svg", "pdf"):
+        raise CourseError(
+            _tr(
+                lang,
+                f"--format {fmt!r}: use png, svg or pdf",
+                f"--format {fmt!r}: укажите png, svg или pdf",
+            )
+        )
+    if folder.exists() and not folder.is_dir():
+        raise CourseError(
+            _tr(
+                lang,
+                f"{folder}: this is a file; --save-dir needs a folder",
+                f"{folder}: это файл; для --save-dir нужна папка",
+            )
+        )
+    folder.mkdir(parents=True, exist_ok=True)
+    from imukit.course.html import contact_sheet
+    from imukit.plots.common import finish
+    from imukit.plots.registry import DEMOS, draw
+
+    files = []
+    for d in DEMOS:
+        path = folder / f"{d.name}.{fmt}"
+        finish(draw(d.name, lang=lang), path, lang=lang)
+        files.append((d, path.name))
+        notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
+    index = folder / "index.html"
+    index.write_text(contact_sheet(files, lang), encoding="utf-8")
+    notice(
+        _tr(
+            lang,
+            f"{len(files)} figures and the contact sheet {index}",
+            f"рисунков: {len(files)}, обзорная страница {index}",
+        )
+    )
 
 
 def _draw(name: str, save, lang: str, default_name: str) -> None:
@@ -213,7 +306,7 @@ def _draw(name: str, save, lang: str, default_name: str) -> None:
                 f"демонстрации {name!r} нужен модуль {exc.name}, которого нет в этой установке; переустановите imukit",
             )
         ) from None
-    path = finish(fig, save, default_name=default_name)
+    path = finish(fig, save, default_name=default_name, lang=lang)
     if path is not None:
         notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
 

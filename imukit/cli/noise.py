@@ -6,7 +6,16 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
+from imukit.cli.common import (
+    DPI_OPTION,
+    EVEN_TIME_OPTION,
+    LANG_OPTION,
+    SEGMENT_OPTION,
+    SIZE_OPTION,
+    SKIP_BAD_OPTION,
+    STYLE_OPTION,
+    figure_style,
+)
 
 
 def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool):
@@ -76,6 +85,9 @@ def allan(
         None, "--kalibr", help="Write the noise fields of Kalibr's imu.yaml (needs acc and gyr)."
     ),
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Allan deviation of a still recording and its noise terms (IEEE Std 952), per axis.
 
@@ -102,6 +114,7 @@ def allan(
     from imukit.i18n import resolve_lang, tr
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     if channel not in ("gyr", "acc", "mag", "pressure"):
         raise AnalysisError(
             tr(
@@ -268,7 +281,7 @@ def allan(
         from imukit.plots.noise import allan_figure
 
         fig = allan_figure(result, terms, lang, title=f"{file.name}: {channel}")
-        path = finish(fig, save, default_name="allan.png")
+        path = finish(fig, save, default_name="allan.png", lang=lang)
         if path is not None:
             out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 
@@ -354,6 +367,9 @@ def drift(
         None, "--save", help="Save the figure (.png, .svg, .pdf); implies --plot."
     ),
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Double-integrate a recording (strapdown, ENU, gravity removed) and show how far it drifts.
 
@@ -379,6 +395,7 @@ def drift(
     from imukit.units import G0
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     out = console()
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -519,7 +536,7 @@ def drift(
         from imukit.plots.noise import drift_figure
 
         fig = drift_figure(nav, lang, title=file.name, zupt_nav=corrected)
-        path = finish(fig, save, default_name="drift.png")
+        path = finish(fig, save, default_name="drift.png", lang=lang)
         if path is not None:
             out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 
@@ -552,6 +569,9 @@ def altitude(
         None, "--save", help="Save the figure (.png, .svg, .pdf); implies --plot."
     ),
     lang: str = LANG_OPTION,
+    size: str = SIZE_OPTION,
+    dpi: int = DPI_OPTION,
+    style: str = STYLE_OPTION,
 ) -> None:
     """Height from a barometer: the international barometric formula (or hypsometric, with temperature).
 
@@ -574,6 +594,7 @@ def altitude(
     from imukit.i18n import resolve_lang, tr
 
     lang = resolve_lang(lang)
+    figure_style(style, size, dpi)
     out = console()
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -681,7 +702,7 @@ def altitude(
             title=file.name,
             smooth=smooth,
         )
-        path = finish(fig, save, default_name="altitude.png")
+        path = finish(fig, save, default_name="altitude.png", lang=lang)
         if path is not None:
             out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 

@@ -23,67 +23,113 @@ def _shade_still(ax, rec, segments) -> None:
         ax.axvspan(rec.t[s.i0], rec.t[s.i1 - 1], color="0.9", lw=0)
 
 
+def _face(mean) -> str:
+    """The face a still segment rests on, from its mean specific force: "+x", "−z", ..."""
+    k = int(np.argmax(np.abs(mean)))
+    return ("+" if mean[k] > 0 else "−") + "xyz"[k]
+
+
+def _bars(ax, labels, values, color, lang: str, digits: int) -> None:
+    """Bars with their value written on each: a tiny bar must not read as missing data."""
+    from imukit.i18n import number
+
+    k = np.arange(len(values))
+    ax.bar(k, values, 0.6, color=color)
+    ax.axhline(0, color="k", lw=1.0)
+    ax.set_xticks(k, labels)
+    span = max(float(np.max(np.abs(values))), 1e-12)
+    ax.set_ylim(-1.35 * span, 1.35 * span)
+    for x, v in zip(k, values, strict=True):
+        ax.text(
+            x,
+            v + (0.05 if v >= 0 else -0.05) * span,
+            number(v, lang, f".{digits}f"),
+            ha="center",
+            va="bottom" if v >= 0 else "top",
+        )
+
+
 def plot_accel(rec, cal, lang: str = "en"):
-    """Accelerometer: the recording with its still segments, and |a| − g per pose before/after (mg)."""
+    """Accelerometer: the recording with its still segments, and |a| − g on each face before
+    and after (mg), each on its own scale with the values written on the bars."""
     from imukit.calib.static import detect_static
+    from imukit.i18n import number
+    from imukit.plots import style
 
     plt = pyplot()
     g = cal.fit.get("gravity", 9.80665)
     segs = detect_static(rec, min_duration_s=0.5, k=cal.fit.get("k", 4.0))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 2]})
+    fig = plt.figure(figsize=(13.33, 7.5))
+    gs = fig.add_gridspec(2, 2, height_ratios=[1, 1.2])
+    ax1 = fig.add_subplot(gs[0, :])
+    ax2, ax3 = fig.add_subplot(gs[1, 0]), fig.add_subplot(gs[1, 1])
     _shade_still(ax1, rec, segs)
-    for j, c in enumerate("xyz"):
-        ax1.plot(rec.t, rec.acc[:, j], lw=0.8, label=f"a_{c}")
+    for j in range(3):
+        ax1.plot(rec.t, rec.acc[:, j], color=style.AXIS_COLORS[j])
     ax1.set_xlabel(_tr(lang, "time, s", "время, с"))
-    ax1.set_ylabel(_tr(lang, "raw acceleration, m/s²", "сырое ускорение, м/с²"))
+    ax1.set_ylabel(_tr(lang, "raw, m/s²", "сырые, м/с²"))
     ax1.set_title(
-        _tr(
-            lang,
-            "Still segments (grey) found in the recording",
-            "Найденные неподвижные участки (серые)",
-        )
+        _tr(lang, "Still segments (grey) in the recording", "Неподвижные участки (серые) в записи"),
+        loc="left",
     )
-    ax1.legend(loc="upper right", fontsize=8)
+    ax1.grid(True)
     means = np.array([s.acc for s in segs])
     before = (np.linalg.norm(means, axis=1) - g) / MG
     after = (np.linalg.norm(cal.apply(means), axis=1) - g) / MG
-    k = np.arange(len(segs))
-    ax2.bar(k - 0.2, before, 0.4, label=_tr(lang, "before", "до"), color="tab:red")
-    ax2.bar(k + 0.2, after, 0.4, label=_tr(lang, "after", "после"), color="tab:green")
-    ax2.axhline(0, color="k", lw=0.6)
-    ax2.set_xlabel(_tr(lang, "still segment", "неподвижный участок"))
-    ax2.set_ylabel("|a| − g, mg" if lang != "ru" else "|a| − g, мg")
+    faces = [_face(m) for m in means]
+    mg = _tr(lang, "mg", "мг")
+    _bars(ax2, faces, before, style.PALETTE[1], lang, 1)
+    _bars(ax3, faces, after, style.PALETTE[2], lang, 2 if np.abs(after).max() >= 0.1 else 3)
     method = method_name(cal.fit.get("method", ""), lang)
+    rms_b = float(np.sqrt(np.mean(before**2)))
     rms = float(np.sqrt(np.mean(after**2)))
     ax2.set_title(
         _tr(
             lang,
-            f"|a| − g per pose ({method}); after: RMS {rms:.3f} mg",
-            f"|a| − g по положениям ({method}); после: СКО {rms:.3f} мg",
-        )
+            f"before: RMS {number(rms_b, lang, '.1f')} mg",
+            f"до: СКО {number(rms_b, lang, '.1f')} мг",
+        ),
+        loc="left",
     )
-    ax2.legend(fontsize=8)
-    fig.suptitle(_tr(lang, "Accelerometer calibration", "Калибровка акселерометра"))
+    ax3.set_title(
+        _tr(
+            lang,
+            f"after: RMS {number(rms, lang, '.3f')} mg",
+            f"после: СКО {number(rms, lang, '.3f')} мг",
+        ),
+        loc="left",
+    )
+    ax2.set_ylabel(f"|a| − g, {mg}")
+    for ax in (ax2, ax3):
+        ax.set_xlabel(_tr(lang, "face up", "грань вверх"))
+        ax.grid(True, axis="y")
+    lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
+    style.top_legend(
+        fig,
+        lines,
+        ["x", "y", "z"],
+        title=_tr(lang, "Accelerometer calibration", "Калибровка акселерометра") + f" ({method})",
+    )
     fig.tight_layout()
     return fig
 
 
 def plot_gyro(rec, cal, lang: str = "en"):
-    """Gyroscope: rates with still segments, and each turn's angle before/after against the stated one."""
+    """Gyroscope: rates with still segments, and each turn's angle error before/after."""
     from imukit.calib.static import detect_static
+    from imukit.i18n import number
+    from imukit.plots import style
 
     plt = pyplot()
     segs = detect_static(rec)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [3, 2]})
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [1, 1]})
     _shade_still(ax1, rec, segs)
-    for j, c in enumerate("xyz"):
-        ax1.plot(rec.t, np.degrees(rec.gyr[:, j]), lw=0.8, label=f"ω_{c}")
+    for j in range(3):
+        ax1.plot(rec.t, np.degrees(rec.gyr[:, j]), color=style.AXIS_COLORS[j])
     ax1.set_xlabel(_tr(lang, "time, s", "время, с"))
     ax1.set_ylabel(_tr(lang, "raw rate, °/s", "сырая угловая скорость, °/с"))
-    ax1.set_title(
-        _tr(lang, "Still segments (grey) and turns", "Неподвижные участки (серые) и повороты")
-    )
-    ax1.legend(loc="upper right", fontsize=8)
+    ax1.set_title(_tr(lang, "Still (grey) and turns", "Покой (серые) и повороты"), loc="left")
+    ax1.grid(True)
     turns = cal.fit.get("turns", [])
     if turns:
         stated = cal.fit["angle_deg"]
@@ -95,97 +141,194 @@ def plot_gyro(rec, cal, lang: str = "en"):
             w = cal.apply(rec.gyr[sel], accel=None if rec.acc is None else rec.acc[sel])
             th = ((w[1:] + w[:-1]) * 0.5 * np.diff(rec.t[sel])[:, None]).sum(axis=0)
             after.append(np.degrees(np.linalg.norm(th)) - stated)
-        ax2.bar(k - 0.2, raw, 0.4, color="tab:red", label=_tr(lang, "raw", "сырые"))
+        ax2.bar(k - 0.2, raw, 0.4, color=style.PALETTE[1], label=_tr(lang, "raw", "сырые"))
         ax2.bar(
             k + 0.2,
             after,
             0.4,
-            color="tab:green",
+            color=style.PALETTE[2],
             label=_tr(lang, "calibrated", "после калибровки"),
         )
+        span = max(float(np.abs(raw).max()), 1e-9)
+        for x, v in zip(k, after, strict=True):  # too small to see: written in a row below
+            ax2.text(
+                x,
+                -1.4 * span,
+                number(v, lang, ".2f"),
+                ha="center",
+                va="bottom",
+                color=style.PALETTE[2],
+            )
         ax2.set_xticks(k, [t["axis"] for t in turns])
-        ax2.axhline(0, color="k", lw=0.6)
-        ax2.set_ylabel(_tr(lang, f"θ_M − θ_A ({stated:g}°), °", f"θ_M − θ_A ({stated:g}°), °"))
-        ax2.legend(fontsize=8)
+        ax2.axhline(0, color="k", lw=1.0)
+        ax2.set_ylim(-1.5 * span, 1.9 * span)  # room for the legend above the bars
+        stated_txt = number(stated, lang)
+        ax2.set_ylabel(
+            _tr(
+                lang,
+                f"measured − actual ({stated_txt}°), °",
+                f"измеренный − истинный ({stated_txt}°), °",
+            )
+        )
+        ax2.legend(loc="upper right")
+        ax2.grid(True, axis="y")
     ax2.set_xlabel(_tr(lang, "turn (axis)", "поворот (ось)"))
-    ax2.set_title(_tr(lang, "Measured minus actual angle", "Измеренный минус реальный угол"))
-    fig.suptitle(_tr(lang, "Gyroscope calibration", "Калибровка гироскопа"))
+    ax2.set_title(_tr(lang, "Angle error per turn", "Ошибка угла поворота"), loc="left")
+    lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
+    style.top_legend(
+        fig,
+        lines,
+        ["x", "y", "z"],
+        title=_tr(lang, "Gyroscope calibration", "Калибровка гироскопа"),
+    )
     fig.tight_layout()
     return fig
 
 
 def plot_mag(m: np.ndarray, cal, lang: str = "en"):
     """Magnetometer: three projections of the raw samples (ellipsoid) and the calibrated ones (sphere)."""
+    from imukit.i18n import number
+    from imukit.plots import style
+
     plt = pyplot()
     after = cal.apply(m)
     B = cal.fit.get("field_ut", float(np.linalg.norm(after, axis=1).mean()))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.5))
+    fig, axes = plt.subplots(1, 3, figsize=(13.33, 6.0))
     circle = np.linspace(0, 2 * np.pi, 200)
+    ut = _tr(lang, "µT", "мкТл")
+    raw_c, cal_c = style.PALETTE[1], style.PALETTE[2]
     for ax, (i, j) in zip(axes, [(0, 1), (0, 2), (1, 2)], strict=True):
-        ax.plot(m[:, i], m[:, j], ".", ms=1.5, color="tab:red", label=_tr(lang, "raw", "сырые"))
-        ax.plot(
-            after[:, i],
-            after[:, j],
-            ".",
-            ms=1.5,
-            color="tab:green",
-            label=_tr(lang, "calibrated", "после калибровки"),
-        )
-        ax.plot(
-            B * np.cos(circle),
-            B * np.sin(circle),
-            "k--",
-            lw=0.8,
-            label=f"|B| = {B:.1f} " + _tr(lang, "µT", "мкТл"),
-        )
-        ax.plot(*cal.offset[[i, j]], "r+", ms=12)
+        ax.plot(m[:, i], m[:, j], ".", ms=3, color=raw_c)
+        ax.plot(after[:, i], after[:, j], ".", ms=3, color=cal_c)
+        ax.plot(B * np.cos(circle), B * np.sin(circle), "k--", lw=2)
+        ax.plot(*cal.offset[[i, j]], "+", color="k", ms=16, mew=3)
         ax.set_aspect("equal")
-        ax.set_xlabel(f"m_{'xyz'[i]}, " + _tr(lang, "µT", "мкТл"))
-        ax.set_ylabel(f"m_{'xyz'[j]}, " + _tr(lang, "µT", "мкТл"))
-    axes[0].legend(fontsize=8, loc="upper left", markerscale=5)
+        ax.set_xlabel(f"{'xyz'[i]}, {ut}")
+        ax.set_ylabel(f"{'xyz'[j]}, {ut}")
+        ax.grid(True)
     b, a = cal.fit.get("norm_before", {}), cal.fit.get("norm_after", {})
-    fig.suptitle(
-        _tr(
+    method = method_name(cal.fit.get("method", ""), lang)
+    spread_b = number(100 * b.get("spread", 0), lang, ".1f")
+    spread_a = number(100 * a.get("spread", 0), lang, ".2f")
+    handles = [
+        plt.Line2D([], [], ls="none", marker="o", color=raw_c),
+        plt.Line2D([], [], ls="none", marker="o", color=cal_c),
+        plt.Line2D([], [], ls="--", color="k"),
+        plt.Line2D([], [], ls="none", marker="+", color="k", ms=14, mew=3),
+    ]
+    labels = [
+        _tr(lang, "raw", "сырые"),
+        _tr(lang, "calibrated", "после калибровки"),
+        f"|B| = {number(B, lang, '.1f')} {ut}",
+        _tr(lang, "hard-iron offset", "смещение (жёсткое железо)"),
+    ]
+    style.top_legend(
+        fig,
+        handles,
+        labels,
+        title=_tr(
             lang,
-            f"Magnetometer, {cal.fit.get('method', '')}: |m| spread {100 * b.get('spread', 0):.1f} % → {100 * a.get('spread', 0):.2f} %",
-            f"Магнитометр, {method_name(cal.fit.get('method', ''), 'ru')}: разброс |m| {100 * b.get('spread', 0):.1f} % → {100 * a.get('spread', 0):.2f} %",
-        )
+            f"Magnetometer, {method}: |m| spread {spread_b} % → {spread_a} %",
+            f"Магнитометр, {method}: разброс |m| {spread_b} % → {spread_a} %",
+        ),
     )
     fig.tight_layout()
     return fig
 
 
+_SENSOR_NAMES = {
+    "acc": ("accelerometer", "акселерометра"),
+    "gyr": ("gyroscope", "гироскопа"),
+    "mag": ("magnetometer", "магнитометра"),
+}
+
+
+def thermal_points(rec, sensor: str):
+    """What a recording measured, dwell by dwell, to set beside the fitted thermal curves.
+
+    Returns (T_off, off, T_gain, gain): T (°C, per point) and, per axis, the offset (sensor
+    units) and the gain (relative, unnormalized) measured from pairs of consecutive dwells
+    with that axis up and down ((m₊ + m₋)/2 and (m₊ − m₋)/2, which cancel the other axes'
+    cross terms). For a gyroscope every dwell's mean is an offset and there are no gains.
+    Lists per axis; an axis never turned up and down has none.
+    """
+    from imukit.calib.static import detect_static
+
+    segs = detect_static(rec, min_duration_s=2.0)
+    x = getattr(rec, sensor)
+    means = [(float(rec.temp[s.i0 : s.i1].mean()), x[s.i0 : s.i1].mean(axis=0)) for s in segs]
+    T_off, off, T_gain, gain = ([[], [], []] for _ in range(4))
+    if sensor != "acc":
+        for T, m in means:
+            for j in range(3):
+                T_off[j].append(T)
+                off[j].append(m[j])
+        return T_off, off, T_gain, gain
+    for (T1, m1), (T2, m2) in zip(means[:-1], means[1:], strict=True):
+        j1, j2 = int(np.argmax(np.abs(m1))), int(np.argmax(np.abs(m2)))
+        if j1 != j2 or np.sign(m1[j1]) == np.sign(m2[j2]) or abs(T1 - T2) > 3.0:
+            continue
+        up, down = (m1, m2) if m1[j1] > 0 else (m2, m1)
+        T_off[j1].append((T1 + T2) / 2)
+        off[j1].append((up[j1] + down[j1]) / 2)
+        T_gain[j1].append((T1 + T2) / 2)
+        gain[j1].append((up[j1] - down[j1]) / 2)
+    return T_off, off, T_gain, gain
+
+
 def plot_thermal(rec, cal, lang: str = "en"):
-    """Thermal model: offset change and sensitivity change against temperature, per axis."""
+    """Thermal model: offset change and sensitivity change against temperature, per axis:
+    the fitted curves and, as dots, what each pair of dwells measured."""
+    from imukit.i18n import number
+    from imukit.plots import style
+
     plt = pyplot()
     T = np.linspace(*cal.temp_range, 100)
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.5))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.0))
     dz = cal.offset_at(T) - cal.offset[:, 0]
     unit, f = (
-        ("mg", MG)
+        (_tr(lang, "mg", "мг"), MG)
         if cal.sensor == "acc"
-        else ("°/s", np.pi / 180)
+        else (_tr(lang, "°/s", "°/с"), np.pi / 180)
         if cal.sensor == "gyr"
         else (cal.units, 1.0)
     )
-    for j, c in enumerate("xyz"):
-        ax1.plot(T, dz[:, j] / f, label=c)
-        ax2.plot(T, (cal.gain_at(T)[:, j] - 1) * 1e6, label=c)
+    T_off, off, T_gain, gain = thermal_points(rec, cal.sensor)
+    for j in range(3):
+        c = style.AXIS_COLORS[j]
+        ax1.plot(T, dz[:, j] / f, color=c)
+        ax2.plot(T, (cal.gain_at(T)[:, j] - 1) * 1e6, color=c)
+        if off[j]:
+            ax1.plot(T_off[j], (np.array(off[j]) - cal.offset[j, 0]) / f, "o", color=c, mfc="white")
+        if len(gain[j]) > 1:
+            g = np.array(gain[j])
+            # the measured gains are absolute: scale them (one number) onto the relative curve
+            g_ref = float(np.median(g / cal.gain_at(np.array(T_gain[j]))[:, j]))
+            ax2.plot(T_gain[j], (g / g_ref - 1) * 1e6, "o", color=c, mfc="white")
     ax1.set_xlabel(_tr(lang, "temperature, °C", "температура, °C"))
     ax1.set_ylabel(_tr(lang, f"offset change, {unit}", f"изменение смещения, {unit}"))
-    ax1.set_title(_tr(lang, "Zero offset against temperature", "Смещение нуля от температуры"))
+    ax1.set_title(_tr(lang, "Zero offset", "Смещение нуля"), loc="left")
     ax2.set_xlabel(_tr(lang, "temperature, °C", "температура, °C"))
-    ax2.set_ylabel(_tr(lang, "sensitivity change, ppm", "изменение чувствительности, ppm"))
-    ax2.set_title(_tr(lang, "Sensitivity against temperature", "Чувствительность от температуры"))
+    ax2.set_ylabel(_tr(lang, "sensitivity change, ppm", "изменение чувствительности,\nмлн⁻¹"))
+    ax2.set_title(_tr(lang, "Sensitivity", "Чувствительность"), loc="left")
     for ax in (ax1, ax2):
-        ax.axvline(cal.t_ref, color="0.6", lw=0.8, ls=":")
-        ax.legend(fontsize=8)
-    fig.suptitle(
-        _tr(
+        ax.axvline(cal.t_ref, color=style.GREY, lw=1.5, ls=":")
+        ax.grid(True)
+    name = _SENSOR_NAMES.get(cal.sensor, (cal.sensor, cal.sensor))
+    handles = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS] + [
+        plt.Line2D([], [], color="k"),
+        plt.Line2D([], [], ls="none", marker="o", color="k", mfc="white"),
+    ]
+    t_ref = number(cal.t_ref, lang, ".1f")
+    style.top_legend(
+        fig,
+        handles,
+        ["x", "y", "z", _tr(lang, "model", "модель"), _tr(lang, "measured", "измерено")],
+        title=_tr(
             lang,
-            f"Thermal model of {cal.sensor} (T_ref = {cal.t_ref:.1f} °C)",
-            f"Температурная модель {cal.sensor} (T_ref = {cal.t_ref:.1f} °C)",
-        )
+            f"Thermal model of the {name[0]} (reference {t_ref} °C)",
+            f"Температурная модель {name[1]} (опорная {t_ref} °C)",
+        ),
     )
     fig.tight_layout()
     return fig

@@ -17,6 +17,9 @@ def pyplot(headless: bool | None = None):
         matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
+    from imukit.plots import style
+
+    style.rc()
     return plt
 
 
@@ -29,16 +32,21 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
-def finish(fig, save: str | os.PathLike | None, default_name: str = "figure.png") -> Path | None:
-    """Save the figure to ``save`` (.png, .svg or .pdf), or show it when a screen exists.
+def finish(
+    fig, save: str | os.PathLike | None, default_name: str = "figure.png", lang: str = "en"
+) -> Path | None:
+    """Give the figure the chosen look (imukit.plots.style), then save it to ``save``
+    (.png, .svg or .pdf, at the chosen size and dpi), or show it when a screen exists.
 
     Headless without ``save``, it is written to ``default_name`` in the current
     folder, so a command never blocks and never silently draws nothing.
     Returns the path written, or None when a window was shown.
     """
     from imukit.errors import ImukitError
+    from imukit.plots import style
 
     plt = pyplot()
+    style.apply(fig, lang)
     if save is None and has_display():
         plt.show()
         return None
@@ -49,7 +57,7 @@ def finish(fig, save: str | os.PathLike | None, default_name: str = "figure.png"
             ru=f"{path}: рисунок сохраняется в .png, .svg или .pdf",
         )
     try:
-        fig.savefig(path, dpi=120, bbox_inches="tight")
+        fig.savefig(path, dpi=style.dpi())  # the exact --size: the layout keeps all inside
     except OSError as exc:
         raise ImukitError(
             f"{path}: cannot write the figure ({exc.strerror or exc}); choose another path",

@@ -7,15 +7,16 @@ import math
 import numpy as np
 
 from imukit.i18n import tr
+from imukit.plots.style import PALETTE
 
 # Allan deviation axis units per channel: (label, factor from SI)
 _DEV_UNITS = {
     "gyr": ("°/h", 180.0 / math.pi * 3600.0),
-    "acc": ("mg", 1.0 / (9.80665e-3)),
+    "acc": ("mg", 1.0 / (9.80665e-3)),  # unit_text gives мг in Russian
     "mag": ("µT", 1.0),
     "pressure": ("Pa", 1.0),
 }
-_AXIS_COLORS = ("tab:red", "tab:green", "tab:blue")
+_AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # imukit.plots.style.AXIS_COLORS
 
 
 def allan_figure(result, terms=None, lang: str = "en", title: str | None = None):
@@ -25,9 +26,10 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
 
     plt = pyplot()
     unit, fac = _DEV_UNITS.get(result.channel or "", (result.unit or "", 1.0))
-    fig, ax = plt.subplots(figsize=(8, 5.5))
+    fig, ax = plt.subplots(figsize=(12, 7.5))
     n_axes = 1 if result.dev.ndim == 1 else result.dev.shape[1]
     names = result.axes or (("x", "y", "z")[:n_axes] if n_axes > 1 else (result.channel or "σ",))
+    drawn = set()
     for i in range(n_axes):
         r = result.axis(i)
         color = _AXIS_COLORS[i % 3] if n_axes > 1 else "tab:blue"
@@ -46,8 +48,10 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
             )
             ax.loglog(r.tau, model * fac, "--", lw=0.8, color=color)
             if np.isfinite(t.random_walk):
+                drawn.add("N")
                 ax.loglog([1.0], [t.random_walk * fac], "s", color=color, mfc="none", ms=8)
             if np.isfinite(t.bias_instability):
+                drawn.add("B")
                 ax.loglog(
                     [t.bias_instability_tau],
                     [0.664 * t.bias_instability * fac],
@@ -56,24 +60,34 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
                     ms=8,
                 )
             if np.isfinite(t.rate_random_walk):
+                drawn.add("K")
                 ax.loglog([3.0], [t.rate_random_walk * fac], "^", color=color, mfc="none", ms=8)
     if terms is not None:
+        # a legend entry only for a marker that is drawn on some axis
         ax.plot([], [], "k--", lw=0.8, label=tr("least-squares model", "модель (МНК)", lang))
-        ax.plot(
-            [],
-            [],
-            "ks",
-            mfc="none",
-            label=tr("N: −½ line at τ = 1 s", "N: линия −½ при τ = 1 с", lang),
-        )
-        ax.plot([], [], "kv", label=tr("B: minimum = 0.664·B", "B: минимум = 0,664·B", lang))
-        ax.plot(
-            [],
-            [],
-            "k^",
-            mfc="none",
-            label=tr("K: +½ line at τ = 3 s", "K: линия +½ при τ = 3 с", lang),
-        )
+        if "N" in drawn:
+            ax.plot(
+                [],
+                [],
+                "ks",
+                mfc="none",
+                label=tr("N: −½ line at τ = 1 s", "N: линия −½ при τ = 1 с", lang),
+            )
+        if "B" in drawn:
+            ax.plot(
+                [],
+                [],
+                "kv",
+                label=tr("B: minimum = 0.664·B", "B: минимум = 0,664·B", lang),
+            )
+        if "K" in drawn:
+            ax.plot(
+                [],
+                [],
+                "k^",
+                mfc="none",
+                label=tr("K: +½ line at τ = 3 s", "K: линия +½ при τ = 3 с", lang),
+            )
     ax.set_xlabel(tr("averaging time τ, s", "время усреднения τ, с", lang))
     from imukit.analysis.noise import unit_text
 
@@ -88,56 +102,50 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
 
 
 def drift_figure(nav, lang: str = "en", title: str | None = None, zupt_nav=None, truth_pos=None):
-    """Position (E, N, U) against time of a strapdown run, optionally corrected and true."""
+    """Position (E, N, U) against time of a strapdown run, and the track seen from above;
+    optionally corrected (dashed) and true."""
+    from imukit.plots import style
     from imukit.plots.common import pyplot
 
     plt = pyplot()
-    fig, axes = plt.subplots(2, 1, figsize=(9, 7))
-    labels = (tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang))
+    fig, axes = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [3, 2]})
+    labels = [tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang)]
     for k in range(3):
-        axes[0].plot(nav.t, nav.pos[:, k], color=_AXIS_COLORS[k], lw=1.0, label=labels[k])
+        axes[0].plot(nav.t, nav.pos[:, k], color=_AXIS_COLORS[k])
         if zupt_nav is not None:
-            axes[0].plot(zupt_nav.t, zupt_nav.pos[:, k], "--", color=_AXIS_COLORS[k], lw=1.0)
+            axes[0].plot(zupt_nav.t, zupt_nav.pos[:, k], "--", color=_AXIS_COLORS[k])
     axes[0].set_xlabel(tr("time, s", "время, с", lang))
     axes[0].set_ylabel(tr("position, m", "координата, м", lang))
-    axes[0].grid(alpha=0.3)
+    axes[0].grid(True)
+    handles = [plt.Line2D([], [], color=c) for c in _AXIS_COLORS]
     if zupt_nav is not None:
-        # say what the two line styles are, beside the axis colours
-        axes[0].plot(
-            [], [], "k-", lw=1.0, label=tr("double integration", "двойное интегрирование", lang)
-        )
-        axes[0].plot(
-            [],
-            [],
-            "k--",
-            lw=1.0,
-            label=tr("with zero-velocity updates", "с коррекцией по нулевой скорости", lang),
-        )
-    axes[0].legend(fontsize=8, ncol=2 if zupt_nav is not None else 1)
+        # the two line styles, beside the axis colours
+        handles += [plt.Line2D([], [], color="k"), plt.Line2D([], [], color="k", ls="--")]
+        labels += [tr("free", "без коррекции", lang), tr("ZUPT", "с ZUPT", lang)]
     axes[1].plot(
         nav.pos[:, 0],
         nav.pos[:, 1],
-        lw=1.0,
+        color=PALETTE[0],
         label=tr("double integration", "двойное интегрирование", lang),
     )
     if zupt_nav is not None:
         axes[1].plot(
             zupt_nav.pos[:, 0],
             zupt_nav.pos[:, 1],
-            lw=2.0,
-            alpha=0.8,
-            label=tr("with zero-velocity updates", "с коррекцией по нулевой скорости", lang),
+            color=PALETTE[1],
+            lw=3.0,
+            label=tr("with ZUPT", "с ZUPT", lang),
         )
     if truth_pos is not None:
-        axes[1].plot(
-            truth_pos[:, 0], truth_pos[:, 1], "k--", lw=0.8, label=tr("truth", "истина", lang)
-        )
+        axes[1].plot(truth_pos[:, 0], truth_pos[:, 1], "k--", label=tr("truth", "истина", lang))
     axes[1].set_xlabel(tr("east, m", "восток, м", lang))
     axes[1].set_ylabel(tr("north, m", "север, м", lang))
     axes[1].set_aspect("equal", adjustable="datalim")
-    axes[1].grid(alpha=0.3)
-    axes[1].legend(fontsize=8, loc="best")
-    fig.suptitle(title or tr("Dead reckoning", "Счисление пути", lang))
+    axes[1].grid(True)
+    axes[1].legend()
+    style.top_legend(
+        fig, handles, labels, title=title or tr("Dead reckoning", "Счисление пути", lang)
+    )
     fig.tight_layout()
     return fig
 
@@ -149,19 +157,31 @@ def altitude_figure(
     from imukit.plots.common import pyplot
 
     plt = pyplot()
-    fig, (a0, a1) = plt.subplots(2, 1, sharex=True, figsize=(9, 6))
-    a0.plot(t, np.asarray(pressure) / 100.0, lw=0.8)
+    fig, (a0, a1) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
+    a0.plot(t, np.asarray(pressure) / 100.0, lw=1.0, color=PALETTE[0])
     a0.set_ylabel(tr("pressure, hPa", "давление, гПа", lang))
     a0.grid(alpha=0.3)
-    a1.plot(t, height, lw=0.6, alpha=0.6, label=tr("from each sample", "по каждому отсчёту", lang))
+    a1.plot(
+        t,
+        height,
+        lw=1.0,
+        color=PALETTE[5],
+        label=tr("from each sample", "по каждому отсчёту", lang),
+    )
     if smooth is not None:
-        a1.plot(t, smooth, lw=1.5, label=tr("1 s moving average", "скользящее среднее 1 с", lang))
+        a1.plot(
+            t,
+            smooth,
+            lw=3.0,
+            color=PALETTE[1],
+            label=tr("1 s moving average", "скользящее среднее 1 с", lang),
+        )
     if truth is not None:
         a1.plot(t, truth, "k--", lw=1.0, label=tr("truth", "истина", lang))
     a1.set_xlabel(tr("time, s", "время, с", lang))
     a1.set_ylabel(tr("height, m", "высота, м", lang))
     a1.grid(alpha=0.3)
-    a1.legend(fontsize=8)
+    a1.legend()
     fig.suptitle(title or tr("Barometric altitude", "Барометрическая высота", lang))
     fig.tight_layout()
     return fig
@@ -231,32 +251,40 @@ def noise(lang: str = "en"):
         (tr("white (thermal) noise", "белый (тепловой) шум", lang), white, -0.5),
         (tr("flicker (pink) noise", "фликкер-шум (розовый)", lang), flick, 0.0),
         (
-            tr(
-                "quantization noise (angle read in 1 LSB steps)",
-                "шум квантования (угол в шагах 1 МЗР)",
-                lang,
-            ),
+            tr("quantization noise (1 LSB steps)", "шум квантования (шаг 1 МЗР)", lang),
             quant,
             -1.0,
         ),
     ]
-    fig, axes = plt.subplots(3, 2, figsize=(11, 7.5), gridspec_kw={"width_ratios": [2, 1]})
+    fig, axes = plt.subplots(
+        3, 2, sharex="col", figsize=(13.33, 9.0), gridspec_kw={"width_ratios": [3, 2]}
+    )
     show = t < 60
     for k, (name, x, slope) in enumerate(series):
-        axes[k, 0].plot(t[show], x[show], lw=0.5)
-        axes[k, 0].set_title(name, fontsize=10)
-        axes[k, 0].set_ylabel(tr("value, units", "значение, ед.", lang))
-        axes[k, 0].grid(alpha=0.3)
+        axes[k, 0].plot(t[show], x[show], lw=1.0, color=PALETTE[k])
+        axes[k, 0].set_title(name, loc="left")
+        axes[k, 0].set_ylabel(tr("value", "значение", lang))
+        axes[k, 0].grid(True)
         r = allan_deviation(x, rate, alpha=0)
-        axes[k, 1].loglog(r.tau, r.dev, "o-", ms=2)
+        axes[k, 1].loglog(r.tau, r.dev, "o", ms=6, color=PALETTE[k])
         ref = r.dev[0] * (r.tau / r.tau[0]) ** slope
         slope_txt = {-0.5: "−½", 0.0: "0", -1.0: "−1"}[slope]
-        axes[k, 1].loglog(
-            r.tau, ref, "k--", lw=0.7, label=tr(f"slope {slope_txt}", f"наклон {slope_txt}", lang)
+        axes[k, 1].loglog(r.tau, ref, "k--", lw=2)
+        axes[k, 1].text(
+            0.97,
+            0.9,
+            tr(f"slope {slope_txt}", f"наклон {slope_txt}", lang),
+            transform=axes[k, 1].transAxes,
+            ha="right",
+            va="top",
         )
+        # the same span of decades on every panel, so a slope of 0 looks flat next to −½ and −1
+        mid = math.sqrt(np.nanmin(r.dev) * np.nanmax(r.dev))
+        axes[k, 1].set_ylim(mid / 10**2.2, mid * 10**2.2)
         axes[k, 1].set_ylabel("σ(τ)")
-        axes[k, 1].grid(True, which="both", alpha=0.3)
-        axes[k, 1].legend(fontsize=8)
+        axes[k, 1].grid(True, which="major")
+    for a in axes[:-1].ravel():
+        a.tick_params(labelbottom=False)
     axes[-1, 0].set_xlabel(tr("time, s", "время, с", lang))
     axes[-1, 1].set_xlabel(tr("τ, s", "τ, с", lang))
     fig.suptitle(get("noise").title(lang))
@@ -289,28 +317,29 @@ def drift(lang: str = "en"):
         tilt_drift,
         white_noise_drift,
     )
+    from imukit.i18n import number
     from imukit.plots.common import pyplot
     from imukit.plots.registry import get
     from imukit.units import G0
 
     plt = pyplot()
     t = np.logspace(0, math.log10(3600.0), 200)
-    fig, ax = plt.subplots(figsize=(9, 6))
+    fig, ax = plt.subplots(figsize=(13.33, 7.5))
     b80 = 80 * G0 * 1e-3
     b100 = float(offset_for_drift(100e3, 3600.0))
     ax.loglog(
         t,
         offset_drift(b80, t)[1],
         lw=1.5,
-        label=tr("offset 80 mg: ½·b·t²", "смещение 80 mg: ½·b·t²", lang),
+        label=tr("offset 80 mg: ½·b·t²", "смещение 80 мг: ½·b·t²", lang),
     )
     ax.loglog(
         t,
         offset_drift(b100, t)[1],
         lw=1.5,
         label=tr(
-            f"offset {b100 / G0 * 1e3:.2f} mg: 100 km in 1 h",
-            f"смещение {b100 / G0 * 1e3:.2f} mg: 100 км за 1 ч",
+            f"offset {number(b100 / G0 * 1e3, lang, '.2f')} mg: 100 km in 1 h",
+            f"смещение {number(b100 / G0 * 1e3, lang, '.2f')} мг: 100 км за 1 ч",
             lang,
         ),
     )
@@ -331,7 +360,7 @@ def drift(lang: str = "en"):
         t,
         white_noise_drift(density, t)[1],
         lw=1.2,
-        label=tr("white noise 400 µg/√Hz: σ·√(t³/3)", "белый шум 400 мкg/√Гц: σ·√(t³/3)", lang),
+        label=tr("white noise 400 µg/√Hz: σ·√(t³/3)", "белый шум 400 мкг/√Гц: σ·√(t³/3)", lang),
     )
     # a strapdown run of a still sensor with the 80 mg offset lands on the formula
     n = 6001
@@ -344,16 +373,17 @@ def drift(lang: str = "en"):
         "ko",
         ms=5,
         label=tr(
-            "strapdown of a still sensor, 80 mg", "интегрирование неподвижного датчика, 80 mg", lang
+            "strapdown of a still sensor, 80 mg", "интегрирование неподвижного датчика, 80 мг", lang
         ),
     )
-    ax.axhline(100e3, color="gray", ls=":", lw=1.0)
-    ax.text(1.2, 1.3e5, tr("100 km", "100 км", lang), color="gray")
+    ax.axhline(100e3, color="k", ls=":", lw=2.0)
+    ax.text(1.1, 1.4e5, tr("100 km", "100 км", lang), va="bottom")
     ax.set_xlabel(tr("time, s", "время, с", lang))
     ax.set_ylabel(tr("position error, m", "ошибка координаты, м", lang))
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(get("drift").title(lang))
+    ax.set_ylim(3e-5, 3e7)
+    ax.legend(loc="lower right")  # the corner the lines leave free (checked when drawn)
+    fig.suptitle(get("drift").title(lang))
     fig.tight_layout()
     return fig
 
@@ -361,6 +391,7 @@ def drift(lang: str = "en"):
 def zupt(lang: str = "en"):
     """Demo: a simulated foot-mounted walk (a closed square), free and with zero-velocity updates."""
     from imukit.analysis.drift import zupt as run_zupt
+    from imukit.i18n import number
     from imukit.plots.registry import get
     from imukit.sensors.presets import imu
     from imukit.sim import simulate
@@ -377,11 +408,10 @@ def zupt(lang: str = "en"):
     z_err = np.linalg.norm(res.nav.pos[-1] - truth.pos[-1])
     ax.set_title(
         tr(
-            f"end error: {free_err:.1f} m free, {z_err:.2f} m with ZUPT",
-            f"ошибка в конце: {free_err:.1f} м без коррекции, {z_err:.2f} м с ней",
+            f"end error: {number(free_err, lang, '.1f')} m free,\n{number(z_err, lang, '.2f')} m with ZUPT",
+            f"ошибка в конце: {number(free_err, lang, '.1f')} м без\nкоррекции, {number(z_err, lang, '.2f')} м с ней",
             lang,
         ),
-        fontsize=10,
     )
     fig.tight_layout()
     # keep the truth and the corrected path readable: zoom to them, the free path runs off

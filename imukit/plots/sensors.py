@@ -17,8 +17,9 @@ _NAMES = {
     "pressure": ("pressure", "давление"),
     "temp": ("temperature", "температура"),
 }
-_UNITS_RU = {"mg": "mg", "deg/s": "°/с", "uT": "мкТл", "hPa": "гПа", "C": "°C", "g": "g"}
+_UNITS_RU = {"mg": "мг", "deg/s": "°/с", "uT": "мкТл", "hPa": "гПа", "C": "°C", "g": "g"}
 _MAX_POINTS = 20_000
+_MIN_SPAN = {"temp": 1.0, "pressure": 0.2}  # °C, hPa: below this the ADC steps fill the panel
 
 
 def _t(lang: str) -> str:
@@ -31,38 +32,64 @@ def unit_label(unit: str, lang: str) -> str:
 
 
 def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
-    """Every channel of a Recording against time, one panel each, in display units."""
+    """Every channel of a Recording against time in display units: the three-axis sensors in
+    the left column, the scalar ones (pressure, temperature) in the right, one x/y/z legend."""
+    from imukit.plots import style
+
     plt = pyplot()
     chans = [c for c in (channels or rec.channels) if getattr(rec, c, None) is not None]
     if not chans:
         from imukit.errors import DataFormatError
 
-        raise DataFormatError("the recording has no channels to draw")
-    fig, axes = plt.subplots(len(chans), 1, sharex=True, figsize=(9, 1.9 + 1.7 * len(chans)))
-    axes = np.atleast_1d(axes)
+        raise DataFormatError(
+            "the recording has no channels to draw", ru="в записи нет каналов для рисунка"
+        )
+    vec = [c for c in chans if getattr(rec, c).ndim == 2]
+    sca = [c for c in chans if getattr(rec, c).ndim == 1]
+    rows = max(len(vec), len(sca), 1)
+    fig = plt.figure(figsize=(13.33, 1.6 + 2.0 * rows))
+    cols = (vec and sca and 2) or 1
+    gs = fig.add_gridspec(rows, cols, width_ratios=[3, 2][:cols])
     step = max(1, len(rec) // _MAX_POINTS)
     # a NaN after each segment's last sample, so no line is drawn across a gap or a reset
     picks = np.arange(0, len(rec), step)
     ends = np.searchsorted(picks, [s.start for s in rec.segments()[1:]])
     t = np.insert(rec.t[picks], ends, np.nan)
-    for ax, ch in zip(axes, chans, strict=True):
-        unit = DISPLAY_UNITS[ch]
-        v = from_si(getattr(rec, ch)[picks], unit)
-        v = np.insert(v, ends, np.nan, axis=0)
-        if v.ndim == 2:
-            for k, axis in enumerate("xyz"):
-                ax.plot(t, v[:, k], lw=0.8, label=axis)
-            ax.legend(loc="upper right", fontsize=8, ncol=3)
-        else:
-            ax.plot(t, v, lw=0.8, color="C3")
-            ax.ticklabel_format(axis="y", useOffset=False)
-        name = _NAMES[ch][1 if lang == "ru" else 0]
-        ax.set_ylabel(f"{name}, {unit_label(unit, lang)}")
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel(_t(lang))
+    axes = []
+    for col, group in enumerate(g for g in (vec, sca) if g):
+        first = None
+        for r, ch in enumerate(group):
+            ax = fig.add_subplot(gs[r, col], sharex=first)
+            first = first or ax
+            axes.append(ax)
+            unit = DISPLAY_UNITS[ch]
+            v = from_si(getattr(rec, ch)[picks], unit)
+            v = np.insert(v, ends, np.nan, axis=0)
+            if v.ndim == 2:
+                for k in range(3):
+                    ax.plot(t, v[:, k], color=style.AXIS_COLORS[k])
+            else:
+                ax.plot(t, v, color=style.PALETTE[3])
+                lo, hi = np.nanmin(v), np.nanmax(v)
+                span = _MIN_SPAN.get(ch, 0.0)
+                if hi - lo < span:  # a flat signal reads flat, not as a barcode of ADC steps
+                    mid = (lo + hi) / 2
+                    ax.set_ylim(mid - span / 2, mid + span / 2)
+            name = _NAMES[ch][1 if lang == "ru" else 0]
+            ax.set_ylabel(f"{name},\n{unit_label(unit, lang)}")
+            ax.grid(True)
+            if r < len(group) - 1:
+                ax.tick_params(labelbottom=False)
+            else:
+                ax.set_xlabel(_t(lang))
     source = rec.meta.get("source")
     head = title or ("Запись" if lang == "ru" else "Recording")
-    fig.suptitle(f"{head} ({source})" if source else head)
+    head = f"{head} ({source})" if source else head
+    if vec:
+        lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
+        style.top_legend(fig, lines, ["x", "y", "z"], title=head)
+    else:
+        fig.suptitle(head)
     fig.tight_layout()
     return fig
 
@@ -78,101 +105,123 @@ def signals(lang: str = "en"):
     from imukit.sim import simulate, stairs
 
     rec, _ = simulate(stairs(floors=1, rest=3.0), "course", rate_hz=100.0, rng=1)
-    fig = recording_figure(rec, lang=lang)
-    fig.suptitle(_title("signals", lang))
-    fig.tight_layout()
-    return fig
+    return recording_figure(rec, title=_title("signals", lang), lang=lang)
+
+
+def _xyz_legend(fig, title: str):
+    from imukit.plots import style
+
+    plt = pyplot()
+    lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
+    style.top_legend(fig, lines, ["x", "y", "z"], title=title)
 
 
 def accel(lang: str = "en"):
     """Lesson 2: the accelerometer resting on its six faces reads ±1 g on each axis in turn."""
+    from imukit.plots import style
     from imukit.sensors.presets import imu
     from imukit.sim import simulate, six_position
 
     rec, truth = simulate(six_position(dwell=6.0, transition=3.0), imu("course"), rng=2)
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig, ax = plt.subplots(figsize=(13.33, 7.5))
     v = from_si(rec.acc, "g")
-    for k, axis in enumerate("xyz"):
-        ax.plot(rec.t, v[:, k], lw=0.8, label=axis)
+    for k in range(3):
+        ax.plot(rec.t, v[:, k], color=style.AXIS_COLORS[k])
+    for y in (-1, 1):
+        ax.axhline(y, color=style.GREY, ls=":", lw=1.5)
     for s in truth.segments_of("static"):
-        ax.axvspan(s.t0, s.t1, color="0.92", zorder=0)
-        ax.text((s.t0 + s.t1) / 2, 1.2, s.label, ha="center", fontsize=9)
-    ax.set_ylim(-1.4, 1.4)
+        ax.axvspan(s.t0, s.t1, color="0.93", zorder=0)
+        ax.text((s.t0 + s.t1) / 2, 1.22, s.label, ha="center", va="center")
+    ax.set_ylim(-1.45, 1.45)
     ax.set_xlabel(_t(lang))
-    ax.set_ylabel("ускорение, g" if lang == "ru" else "specific force, g")
-    ax.legend(loc="lower right", ncol=3)
-    ax.grid(alpha=0.3)
-    ax.set_title(_title("accel", lang))
+    ax.set_ylabel("кажущееся ускорение, g" if lang == "ru" else "specific force, g")
+    ax.grid(True)
+    _xyz_legend(fig, _title("accel", lang))
     fig.tight_layout()
     return fig
 
 
 def gyro(lang: str = "en"):
-    """Lesson 3: the gyroscope on a turntable, and the angle its rate integrates to."""
+    """Lesson 3: the gyroscope on a turntable, and the angle its rate integrates to:
+    each full turn ends a little off the 360° line, by the scale error."""
+    from imukit.i18n import number
+    from imukit.plots import style
     from imukit.sensors.presets import imu
     from imukit.sim import simulate, turntable
 
     rec, truth = simulate(turntable(angle_deg=360.0, rate_dps=90.0, rest=3.0), imu("course"), rng=3)
     plt = pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(9, 6))
+    fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
     w = from_si(rec.gyr, "deg/s")
     # the zero offset, measured in the first rest, is removed before integrating
     first = truth.segments_of("static")[0]
     bias = w[truth.mask(first, margin=0.5)].mean(axis=0)
     ang = np.cumsum(w - bias, axis=0) / rec.sample_rate
-    for k, axis in enumerate("xyz"):
-        a1.plot(rec.t, w[:, k], lw=0.8, label=axis)
-        a2.plot(rec.t, ang[:, k], lw=0.9, label=axis)
-    a1.set_ylabel("угловая скорость, °/с" if lang == "ru" else "rate, °/s")
-    a2.set_ylabel("угол (без смещения), °" if lang == "ru" else "angle, offset removed, °")
+    for k in range(3):
+        a1.plot(rec.t, w[:, k], color=style.AXIS_COLORS[k])
+        a2.plot(rec.t, ang[:, k], color=style.AXIS_COLORS[k])
+    a2.axhline(360.0, color="k", ls="--", lw=1.5)
+    a2.text(rec.t[0], 372.0, "360°", va="bottom")
+    # the plateau of each turn: where the table rests after turning, before turning back
+    for k in range(3):
+        top = int(np.argmax(ang[:, k]))
+        plateau = ang[max(top - 20, 0) : top + 20, k].mean()
+        a2.text(
+            rec.t[top],
+            plateau - 25,
+            f"{number(plateau, lang, '.1f')}°",
+            ha="center",
+            va="top",
+            color=style.AXIS_COLORS[k],
+            fontweight="bold",
+        )
+    a2.set_ylim(-40, 450)
+    a1.set_ylabel("угловая\nскорость, °/с" if lang == "ru" else "rate, °/s")
+    a2.set_ylabel("угол (без\nсмещения), °" if lang == "ru" else "angle, offset\nremoved, °")
     a2.set_xlabel(_t(lang))
     for a in (a1, a2):
-        a.grid(alpha=0.3)
-        a.legend(loc="upper right", ncol=3, fontsize=8)
-    a1.set_title(_title("gyro", lang))
+        a.grid(True)
+    _xyz_legend(fig, _title("gyro", lang))
     fig.tight_layout()
     return fig
 
 
 def mag(lang: str = "en"):
     """Lesson 4: magnetometer samples while tumbling: a shifted, squashed sphere (hard/soft iron)."""
+    from imukit.plots import style
     from imukit.sensors.presets import imu
     from imukit.sim import simulate, tumble
 
     rec, truth = simulate(tumble(60.0), imu("course"), rate_hz=50.0, rng=4)
     plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(11, 4))
+    fig, axes = plt.subplots(1, 3, figsize=(13.33, 5.6))
     u = "мкТл" if lang == "ru" else "µT"
     for ax, (i, j) in zip(axes, ((0, 1), (1, 2), (0, 2)), strict=True):
-        ax.plot(
-            truth.mag[:, i],
-            truth.mag[:, j],
-            ".",
-            ms=1.5,
-            color="0.6",
-            label="truth" if lang != "ru" else "истина",
-        )
-        ax.plot(
-            rec.mag[:, i],
-            rec.mag[:, j],
-            ".",
-            ms=1.5,
-            color="C0",
-            label="sensor" if lang != "ru" else "датчик",
-        )
+        ax.plot(truth.mag[:, i], truth.mag[:, j], ".", ms=3, color="0.65")
+        ax.plot(rec.mag[:, i], rec.mag[:, j], ".", ms=3, color=style.PALETTE[0])
         ax.set_xlabel(f"{'xyz'[i]}, {u}")
         ax.set_ylabel(f"{'xyz'[j]}, {u}")
         ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8, markerscale=6)
-    fig.suptitle(_title("mag", lang))
+        ax.grid(True)
+    dots = [
+        plt.Line2D([], [], ls="none", marker="o", color=c, ms=10)
+        for c in ("0.65", style.PALETTE[0])
+    ]
+    style.top_legend(
+        fig,
+        dots,
+        ["истинное поле", "датчик"] if lang == "ru" else ["true field", "sensor"],
+        title=_title("mag", lang),
+    )
     fig.tight_layout()
     return fig
 
 
 def errors(lang: str = "en"):
-    """Lesson 5: one systematic error at a time on the x-axis reading of a slow ±2 g sweep."""
+    """Lesson 5: one systematic error at a time on the x-axis reading of a slow ±2 g sweep;
+    the input on top, what each error adds to it below."""
+    from imukit.plots import style
     from imukit.sensors.models import TriadModel
     from imukit.units import G0
 
@@ -182,10 +231,10 @@ def errors(lang: str = "en"):
     true = np.column_stack([x, 0.5 * G0 * np.cos(2 * np.pi * t / 10.0), np.full_like(t, G0)])
     temp = 25.0 + 4.0 * t
     cases = [
-        ("offset 80 mg", "смещение нуля 80 mg", TriadModel(offset=[0.08 * G0, 0, 0])),
+        ("offset 80 mg", "смещение нуля 80 мг", TriadModel(offset=[0.08 * G0, 0, 0])),
         (
             "scale error 5 %",
-            "погрешность чувствительности 5 %",
+            "погрешность масштаба 5 %",
             TriadModel(scale_error=[0.05, 0, 0]),
         ),
         (
@@ -201,26 +250,34 @@ def errors(lang: str = "en"):
             TriadModel(cross_axis=[[0, 0.02, 0.02], [0, 0, 0], [0, 0, 0]]),
         ),
         (
-            "case misalignment 0.5 % (0.29°)",
-            "перекос относительно корпуса 0,5 % (0,29°)",
+            "misalignment 0.5 % (0.29°)",
+            "перекос осей 0,5 % (0,29°)",
             # the lecture's ~0.5 % is the cross-coupling sin(angle), i.e. 0.005 rad
             TriadModel(alignment=[0, 0.005, 0.005]),
         ),
         (
             "offset 1 mg/°C, +40 °C",
-            "смещение 1 mg/°C, +40 °C",
+            "смещение 1 мг/°C, +40 °C",
             TriadModel(offset_tc=[1e-3 * G0, 0, 0]),
         ),
     ]
-    fig, ax = plt.subplots(figsize=(11, 5))
-    for en, ru, model in cases:
+    fig, (a0, ax) = plt.subplots(
+        2, 1, sharex=True, figsize=(13.33, 7.5), gridspec_kw={"height_ratios": [1, 2]}
+    )
+    a0.plot(t, from_si(x, "g"), color="k")
+    a0.set_ylabel("вход по x, g" if lang == "ru" else "input on x, g")
+    a0.set_ylim(-2.6, 2.6)
+    a0.grid(True)
+    colors = style.PALETTE
+    for k, (en, ru, model) in enumerate(cases):
         y = model.measure(true, 0.01, rng=0, temp=temp)
-        ax.plot(t, from_si(y[:, 0] - x, "mg"), lw=1.2, label=ru if lang == "ru" else en)
+        ax.plot(t, from_si(y[:, 0] - x, "mg"), color=colors[k], label=ru if lang == "ru" else en)
+    ax.axhline(0, color="k", lw=1.0)
     ax.set_xlabel(_t(lang))
-    ax.set_ylabel("ошибка по оси x, mg" if lang == "ru" else "error on x, mg")
+    ax.set_ylabel("ошибка по оси x, мг" if lang == "ru" else "error on x, mg")
     # outside the axes: inside, it would hide the 80 mg offset line and the scale-error peak
-    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    ax.grid(alpha=0.3)
-    ax.set_title(_title("errors", lang))
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.02))
+    ax.grid(True)
+    fig.suptitle(_title("errors", lang))
     fig.tight_layout()
     return fig

@@ -1,0 +1,438 @@
+"""One look for every figure: readable from the back row (``projection``) or on a handout (``paper``).
+
+``configure(style, size, dpi)`` is called once by a command before anything is drawn (colours,
+line widths); ``apply(fig, lang)`` is called on the finished figure just before it is saved or
+shown, whoever drew it: it sets the size, raises every text to the style's minimum (a fraction of
+the figure's height, titles larger), thickens lines and markers, gives Russian figures decimal
+commas on the axes, and moves each legend to a corner where it covers no data (checked in
+display coordinates), or outside the axes when no corner is free.
+
+Colours: Okabe & Ito's colour-blind-safe palette (dark enough to survive a washed-out projector;
+its yellow is left out for that reason).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+# Okabe–Ito: blue, vermillion, bluish green, reddish purple, orange, sky blue, black
+PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
+AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # x, y, z: the red/green/blue habit, safe
+GREY = "0.45"
+
+
+@dataclass(frozen=True)
+class Look:
+    name: str
+    text_ratio: float  # the smallest text, as a fraction of the figure's height
+    min_text_pt: float  # and never below this
+    title_scale: float  # titles are this much larger than the smallest text
+    line_pt: float  # data lines at least this wide
+    marker_pt: float  # markers at least this big
+    dot_pt: float  # point clouds ('.' markers without a line)
+    dpi: int
+
+
+LOOKS = {
+    # 1/28 of the height: a margin over the 1/30 a slide needs (18 pt on a 7.5 in slide)
+    "projection": Look("projection", 1 / 28, 12.0, 1.2, 2.5, 7.0, 4.0, 150),
+    "paper": Look("paper", 1 / 48, 8.0, 1.15, 1.4, 4.5, 2.5, 300),
+}
+STYLES = tuple(LOOKS)
+
+_state = {"look": LOOKS["projection"], "size": None, "dpi": None}
+
+
+def parse_size(text: str | None) -> tuple[float, float] | None:
+    """``"13.3x7.5"`` (inches) -> (13.3, 7.5); ``"1920x1080px"`` is pixels at the chosen dpi."""
+    if text is None or text == "":
+        return None
+    from imukit.errors import ImukitError
+
+    raw = text.strip().lower()
+    px = raw.endswith("px")
+    w, sep, h = raw.removesuffix("px").partition("x")
+    try:
+        size = (float(w), float(h)) if sep else None
+    except ValueError:
+        size = None
+    if size is None or not all(math.isfinite(v) and v > 0 for v in size):
+        raise ImukitError(
+            f"--size {text!r}: write WIDTHxHEIGHT in inches (13.3x7.5) or pixels (1920x1080px)",
+            ru=f"--size {text!r}: укажите ШИРИНАxВЫСОТА в дюймах (13.3x7.5) или пикселях (1920x1080px)",
+        )
+    if px:
+        dpi = _state["dpi"] or _state["look"].dpi
+        size = (size[0] / dpi, size[1] / dpi)
+    if not (0.5 <= size[0] <= 100 and 0.5 <= size[1] <= 100):
+        raise ImukitError(
+            f"--size {text!r}: a figure is 0.5 to 100 inches on a side",
+            ru=f"--size {text!r}: сторона рисунка — от 0,5 до 100 дюймов",
+        )
+    return size
+
+
+def configure(style: str | None = None, size=None, dpi: int | None = None) -> Look:
+    """Choose the look of the figures drawn next; checks the values, imports nothing heavy."""
+    from imukit.errors import ImukitError
+
+    name = (style or "projection").lower()
+    if name not in LOOKS:
+        raise ImukitError(
+            f"unknown style {style!r}: use {' or '.join(STYLES)}",
+            ru=f"неизвестный стиль {style!r}: укажите {' или '.join(STYLES)}",
+        )
+    if dpi is not None and not (20 <= dpi <= 1200):
+        raise ImukitError(
+            f"--dpi {dpi}: use 20 to 1200 dots per inch (150 for a slide, 300 for print)",
+            ru=f"--dpi {dpi}: укажите от 20 до 1200 точек на дюйм (150 для слайда, 300 для печати)",
+        )
+    _state["look"] = LOOKS[name]
+    _state["dpi"] = dpi
+    _state["size"] = parse_size(size) if isinstance(size, str) else size
+    return _state["look"]
+
+
+def look() -> Look:
+    return _state["look"]
+
+
+def dpi() -> int:
+    return _state["dpi"] or _state["look"].dpi
+
+
+def rc() -> None:
+    """Set matplotlib's defaults to the current look (imukit.plots.common.pyplot calls it)."""
+    _rc(_state["look"])
+
+
+def _rc(lk: Look) -> None:
+    import matplotlib as mpl
+    from cycler import cycler
+
+    mpl.rcParams.update(
+        {
+            "axes.prop_cycle": cycler(color=PALETTE),
+            "lines.linewidth": lk.line_pt,
+            "lines.markersize": lk.marker_pt,
+            "axes.linewidth": 1.2 if lk.name == "projection" else 0.8,
+            "grid.linewidth": 0.8,
+            "grid.alpha": 0.35,
+            "axes.formatter.useoffset": False,
+            "axes.formatter.limits": (-4, 5),
+            "legend.framealpha": 0.9,
+            "savefig.dpi": dpi(),
+        }
+    )
+
+
+# --------------------------------------------------------------------------- numbers
+
+
+def _number(x: float, lang: str, digits: int | None = None) -> str:
+    from imukit.i18n import number
+
+    return number(x, lang, "g" if digits is None else f".{digits}f")
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def tick_formatter(lang: str, log: bool = False):
+    """Tick labels in ``lang``: a true minus, and a decimal comma in Russian.
+
+    On a log axis, decades from 0.001 to 10000 are written out (``0,01``, ``100``), others as
+    ``10⁻⁵`` in plain Unicode (not mathtext, whose exponent is smaller than the text).
+    """
+    from matplotlib.ticker import FuncFormatter
+
+    if log:
+
+        def fmt(x, pos=None):
+            if not (x > 0 and math.isfinite(x)):
+                return ""
+            e = math.log10(x)
+            if abs(e - round(e)) > 1e-6:
+                return ""  # minor ticks unlabelled
+            e = int(round(e))
+            if -3 <= e <= 4:
+                return _number(x, lang, digits=max(0, -e))
+            return "10" + str(e).translate(_SUPERSCRIPT)
+
+        return FuncFormatter(fmt)
+
+    from imukit.i18n import tick_formatter as localized
+
+    f = localized(lang)
+    f.set_useOffset(False)
+    f.set_powerlimits((-4, 5))
+    return f
+
+
+# --------------------------------------------------------------------------- apply
+
+
+def apply(fig, lang: str = "en", size=None, lk: Look | None = None) -> None:
+    """Give a finished figure the current look (see the module docstring)."""
+    lk = lk or _state["look"]
+    size = size or _state["size"]
+    if size is not None:
+        fig.set_size_inches(*size)
+    fig.set_dpi(dpi())
+    base = max(lk.min_text_pt, lk.text_ratio * fig.get_figheight() * 72.0)
+    _texts(fig, base, lk)
+    for ax in fig.axes:
+        _lines(ax, lk)
+        _ticks(ax, lang, base)
+    _layout(fig)
+    place_legends(fig)
+
+
+def _is_title(fig, text) -> bool:
+    if text is getattr(fig, "_suptitle", None):
+        return True
+    return any(text in (ax.title, ax._left_title, ax._right_title) for ax in fig.axes)
+
+
+def _texts(fig, base: float, lk: Look) -> None:
+    from matplotlib.text import Text
+
+    for t in fig.findobj(Text):
+        if not t.get_text():
+            continue
+        if _is_title(fig, t):
+            t.set_fontsize(max(t.get_fontsize(), base * lk.title_scale))
+        else:
+            t.set_fontsize(max(t.get_fontsize(), base))
+
+
+def _lines(ax, lk: Look) -> None:
+    for line in ax.get_lines():
+        marker = line.get_marker()
+        has_line = line.get_linestyle() not in ("None", "none", "", " ")
+        if has_line and line.get_linewidth() > 0:
+            line.set_linewidth(max(line.get_linewidth(), lk.line_pt))
+        if marker not in (None, "None", "none", "", " "):
+            dots = marker in (".", ",") and not has_line
+            line.set_markersize(max(line.get_markersize(), lk.dot_pt if dots else lk.marker_pt))
+            if marker == ",":
+                line.set_marker(".")
+    leg = ax.get_legend()
+    if leg is not None:
+        for h in leg.legend_handles:
+            if hasattr(h, "set_linewidth") and h.get_linewidth() > 0:
+                h.set_linewidth(max(h.get_linewidth(), lk.line_pt))
+            if hasattr(h, "set_markersize"):
+                h.set_markersize(max(h.get_markersize(), lk.marker_pt))
+
+
+def _ticks(ax, lang: str, base: float) -> None:
+    ax.tick_params(which="both", labelsize=base)
+    if getattr(ax, "name", "") != "rectilinear":
+        return
+    from matplotlib.ticker import NullFormatter, ScalarFormatter
+
+    for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+        major = axis.get_major_formatter()
+        if scale == "log":
+            axis.set_major_formatter(tick_formatter(lang, log=True))
+            axis.set_minor_formatter(NullFormatter())
+        elif scale == "linear" and type(major) is ScalarFormatter:  # not labels set as text
+            axis.set_major_formatter(tick_formatter(lang))
+
+
+def top_legend(fig, handles, labels, title: str | None = None):
+    """One legend for the whole figure (e.g. the x, y, z colours), in a band above the axes
+    and to the right of the title, so that it can cover no data; ``title`` is the suptitle."""
+    if title is not None:
+        fig.suptitle(title, x=0.01, ha="left")
+    leg = fig.legend(
+        handles,
+        labels,
+        loc="upper right",
+        bbox_to_anchor=(0.995, 0.995),
+        ncol=len(labels),
+        frameon=False,
+        handlelength=1.5,
+        columnspacing=1.2,
+    )
+    fig._imukit_top_legend = leg
+    return leg
+
+
+def _layout(fig) -> None:
+    import warnings
+
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    if isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine):
+        fig.draw_without_rendering()  # constrained layout places itself when drawn
+        return
+    top = 1.0
+    leg = getattr(fig, "_imukit_top_legend", None)
+    sup = getattr(fig, "_suptitle", None)
+    if leg is not None:
+        # the legend shares the title's band; tight_layout leaves room for the title only
+        renderer = fig.canvas.get_renderer()
+        band = leg.get_window_extent(renderer).height
+        if sup is not None and sup.get_text():
+            sup.set_y(0.995)
+            sup.set_va("top")
+            tb, lb = sup.get_window_extent(renderer), leg.get_window_extent(renderer)
+            if tb.x1 + 10 > lb.x0:  # a long title: the legend goes on a line of its own below
+                leg.set_bbox_to_anchor((0.995, 0.995 - (tb.height + 4) / fig.bbox.height))
+                band = tb.height + 4 + lb.height
+            band -= tb.height
+        if band > 0:
+            top = 1.0 - (band + 6.0) / fig.bbox.height
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # "tight_layout not applied" on exotic axes: fine
+        fig.tight_layout(rect=(0, 0, 1, top)) if top < 1 else fig.tight_layout()
+
+
+# --------------------------------------------------------------------------- legends
+
+_CORNERS = (
+    "upper right",
+    "upper left",
+    "lower right",
+    "lower left",
+    "center right",
+    "center left",
+    "upper center",
+    "lower center",
+)
+
+
+def obstacles(ax, renderer):
+    """Display-coordinate points of what a legend must not cover: lines (densified along
+    their segments), markers, bars, scatter points and the axes' own text labels."""
+    import numpy as np
+
+    pts = []
+    for line in ax.get_lines():
+        if not line.get_visible() or (line.get_label() or "").startswith("_nolegend_imukit"):
+            continue
+        xy = line.get_xydata()
+        if len(xy) == 0:
+            continue
+        d = line.get_transform().transform(np.asarray(xy, dtype=float))
+        d = d[np.all(np.isfinite(d), axis=1)]
+        if len(d) == 0:
+            continue
+        has_line = line.get_linestyle() not in ("None", "none", "", " ")
+        if has_line and len(d) > 1:
+            d = _densify(d, step=3.0)
+        pts.append(d)
+    for cont in ax.containers:
+        for patch in getattr(cont, "patches", []):
+            bb = patch.get_window_extent(renderer)
+            xs = np.linspace(bb.x0, bb.x1, 6)
+            ys = np.linspace(bb.y0, bb.y1, max(2, int(bb.height / 3)))
+            pts.append(np.array([[x, y] for x in xs for y in ys]))
+    for coll in ax.collections:
+        offs = getattr(coll, "get_offsets", lambda: [])()
+        if len(offs) and coll.__class__.__name__ == "PathCollection":
+            pts.append(coll.get_offset_transform().transform(np.asarray(offs, dtype=float)))
+    for t in ax.texts:
+        if t.get_visible() and t.get_text():
+            bb = t.get_window_extent(renderer)
+            pts.append(np.array([[bb.x0, bb.y0], [bb.x1, bb.y1], [bb.x0, bb.y1], [bb.x1, bb.y0]]))
+    if not pts:
+        return np.zeros((0, 2))
+    allp = np.concatenate(pts)
+    # only what is inside the axes can be covered
+    box = ax.get_window_extent(renderer)
+    inside = (
+        (allp[:, 0] >= box.x0)
+        & (allp[:, 0] <= box.x1)
+        & (allp[:, 1] >= box.y0)
+        & (allp[:, 1] <= box.y1)
+    )
+    return allp[inside]
+
+
+def _densify(d, step: float):
+    import numpy as np
+
+    seg = np.diff(d, axis=0)
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    n = np.clip(np.ceil(length / step).astype(int), 1, 2000)
+    if n.sum() > 400_000:  # dense traces: their own points are dense enough
+        return d
+    reps = np.repeat(np.arange(len(seg)), n)
+    frac = np.concatenate([np.arange(k) / k for k in n])
+    return np.vstack([d[reps] + seg[reps] * frac[:, None], d[-1:]])
+
+
+def covered(legend, pts, renderer, pad: float = 2.0) -> int:
+    """How many of the display points ``pts`` fall inside the legend's box."""
+    bb = legend.get_window_extent(renderer)
+    if len(pts) == 0:
+        return 0
+    return int(
+        (
+            (pts[:, 0] >= bb.x0 - pad)
+            & (pts[:, 0] <= bb.x1 + pad)
+            & (pts[:, 1] >= bb.y0 - pad)
+            & (pts[:, 1] <= bb.y1 + pad)
+        ).sum()
+    )
+
+
+def place_legends(fig) -> None:
+    """Move each axes' legend to the first corner where it covers nothing; else outside, right."""
+    moved_out = False
+    fig.draw_without_rendering()  # fixed-aspect axes take their final box only when drawn
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        leg = ax.get_legend()
+        if leg is None or getattr(leg, "_imukit_outside", False):
+            continue
+        if leg.get_bbox_to_anchor() is not ax.bbox and _anchored_outside(leg, ax, renderer):
+            continue
+        pts = obstacles(ax, renderer)
+        for loc in _CORNERS:
+            leg.set_loc(loc)
+            if covered(leg, pts, renderer) == 0:
+                break
+        else:
+            leg.set_loc("upper left")
+            leg.set_bbox_to_anchor((1.01, 1.0), transform=ax.transAxes)
+            leg._imukit_outside = True
+            moved_out = True
+    if moved_out:
+        _layout(fig)
+        # the axes shrank: the legends left inside must still be clear
+        fig.draw_without_rendering()
+        renderer = fig.canvas.get_renderer()
+        for ax in fig.axes:
+            leg = ax.get_legend()
+            if leg is None or getattr(leg, "_imukit_outside", False):
+                continue
+            if covered(leg, obstacles(ax, renderer), renderer):
+                for loc in _CORNERS:
+                    leg.set_loc(loc)
+                    if covered(leg, obstacles(ax, renderer), renderer) == 0:
+                        break
+
+
+def _anchored_outside(leg, ax, renderer) -> bool:
+    bb = leg.get_window_extent(renderer)
+    box = ax.get_window_extent(renderer)
+    return bb.x0 >= box.x1 - 1 or bb.x1 <= box.x0 + 1 or bb.y0 >= box.y1 - 1 or bb.y1 <= box.y0 + 1
+
+
+def legend_overlaps(fig) -> list[tuple[int, int]]:
+    """(axes index, points covered) for every legend that covers plotted data."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    out = []
+    for k, ax in enumerate(fig.axes):
+        leg = ax.get_legend()
+        if leg is not None:
+            n = covered(leg, obstacles(ax, renderer), renderer, pad=0.0)
+            if n:
+                out.append((k, n))
+    return out
