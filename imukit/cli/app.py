@@ -25,6 +25,7 @@ COMMAND_MODULES = {
     "imukit.cli.calibrate": ("calibrate", "apply"),
     "imukit.cli.fuse": ("fuse",),
     "imukit.cli.devices": ("devices", "record", "import"),
+    "imukit.cli.live": ("live",),
     "imukit.cli.exercises": (
         *("init", "exercises", "check", "next", "watch"),
         *("hint", "reset", "solution", "grade", "dev"),

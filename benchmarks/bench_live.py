@@ -1,0 +1,171 @@
+"""``imukit live`` headless: frame rate and CPU per source, and that nothing recorded is lost.
+
+Each run draws the live view off-screen at the sensor's pace for SECONDS of samples while
+recording to CSV, then reports frames, fps, CPU (process time over wall time, both threads),
+CPU per frame, and samples received vs written (and, for serial, sent by the board).
+
+Sources: the simulator (sim:course, 100 and 200 Hz), an emulated ICM-20948 + BMP280 on I2C
+(i2c-sim), and a serial board played into a pseudo-terminal at its real rate (serial:PTY).
+
+    python benchmarks/bench_live.py [SECONDS]      # default 10; writes benchmarks/live.md
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+
+def pty_board(rate_hz: float, seconds: float, seed: int = 5):
+    """A board on a pty: header, then a simulated tumble (acc, gyr, mag, pressure, temp) at
+    ``rate_hz`` in real time. Returns (device path, thread, sent counter, stop event)."""
+    import tty
+
+    from imukit.hw.protocol import format_line
+    from imukit.sim import simulate
+    from imukit.sim.motions import tumble
+
+    rec, _ = simulate(tumble(seconds + 5.0), "course", rate_hz=rate_hz, rng=seed)
+    master, slave = os.openpty()
+    tty.setraw(slave)
+    header = (
+        "#imukit 1 t[ms],acc_x[m/s^2],acc_y[m/s^2],acc_z[m/s^2],gyr_x[rad/s],gyr_y[rad/s],"
+        "gyr_z[rad/s],mag_x[uT],mag_y[uT],mag_z[uT],pressure[Pa],temp[C] "
+        f"board=pty-sim rate_hz={rate_hz:g}\n"
+    )
+    sent = [0]
+    stop = threading.Event()
+
+    def run():
+        import select
+
+        got = b""
+        end = time.monotonic() + 5.0
+        while b"?\n" not in got and time.monotonic() < end:  # the host asks for the header
+            r, _, _ = select.select([master], [], [], 0.05)
+            if r:
+                got += os.read(master, 64)
+        os.write(master, header.encode())
+        t0 = time.monotonic()
+        for i in range(len(rec)):
+            if stop.is_set():
+                break
+            wait = t0 + rec.t[i] - time.monotonic()
+            if wait > 0:
+                time.sleep(wait)
+            row = [1000 * rec.t[i], *rec.acc[i], *rec.gyr[i], *rec.mag[i], rec.pressure[i], rec.temp[i]]
+            try:
+                os.write(master, (format_line(row, decimals=6) + "\n").encode())
+            except OSError:
+                break
+            sent[0] += 1
+            if i % 500 == 0:
+                os.write(master, header.encode())  # as a board does, at least every 5 s
+
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+
+    def close():
+        stop.set()
+        thread.join(timeout=5)
+        for fd in (master, slave):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+
+    return os.ttyname(slave), close, sent
+
+
+def one(spec: str, seconds: float, rate: float, folder: Path) -> dict:
+    from imukit.hw.open import open_source
+    from imukit.live import run
+    from imukit.recording import load
+
+    close, sent = None, None
+    if spec == "serial:pty":
+        path, close, sent = pty_board(rate, seconds)
+        spec = f"serial:{path}"
+    src = open_source(spec, rate_hz=rate, seed=1)
+    out = folder / "rec.csv"
+    try:
+        st = run(src, seconds=seconds, output=out, save=folder / "frame.png")
+    finally:
+        if close:
+            close()
+    rec = load(out)
+    return {
+        "source": spec if not spec.startswith("serial:") else "serial (pty board)",
+        "rate": rate,
+        "frames": st.frames,
+        "wall": st.seconds,
+        "fps": st.fps,
+        "cpu": st.cpu_share,
+        "ms_per_frame": 1000 * st.cpu_s / max(st.frames, 1),
+        "received": st.samples,
+        "written": st.written,
+        "in_file": len(rec),
+        "sent": sent[0] if sent else None,
+        "redraws": st.redraws,
+    }
+
+
+def main() -> None:
+    seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 10.0
+    runs = [
+        ("sim", 100.0),
+        ("sim", 200.0),
+        ("i2c-sim:icm20948+bmp280", 100.0),
+        ("serial:pty", 100.0),
+        ("serial:pty", 200.0),
+    ]
+    rows = []
+    for spec, rate in runs:
+        with tempfile.TemporaryDirectory() as d:
+            r = one(spec, seconds, rate, Path(d))
+        rows.append(r)
+        print(
+            f"{r['source']:28s} {rate:5.0f} Hz  {r['frames']} frames in {r['wall']:.1f} s "
+            f"({r['fps']:.1f} fps), CPU {100 * r['cpu']:.0f} %, {r['ms_per_frame']:.1f} ms CPU/frame, "
+            f"received {r['received']} written {r['written']} file {r['in_file']} sent {r['sent']}",
+            flush=True,
+        )
+    load1 = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    lines = [
+        "# imukit live, headless",
+        "",
+        f"`python benchmarks/bench_live.py {seconds:g}` — {platform.machine()}, "
+        f"{os.cpu_count()} cores, Python {platform.python_version()}, matplotlib "
+        f"{matplotlib.__version__}, load average at the end {load1:.1f}.",
+        "",
+        "CPU = process CPU time / wall time (drawing + reader thread + filter), so 0.5 is half "
+        "a core. ms CPU/frame is the cost of one frame including its share of reading; the "
+        "fps a quiet machine reaches is about 1000 / (ms CPU/frame) when that is below the "
+        "30 fps asked for.",
+        "",
+        "| source | rate, Hz | frames | wall, s | fps | CPU, % of a core | ms CPU/frame | "
+        "received | written | in file | sent by board | full redraws |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(
+            f"| {r['source']} | {r['rate']:.0f} | {r['frames']} | {r['wall']:.1f} | {r['fps']:.1f} | "
+            f"{100 * r['cpu']:.0f} | {r['ms_per_frame']:.1f} | {r['received']} | {r['written']} | "
+            f"{r['in_file']} | {r['sent'] if r['sent'] is not None else '—'} | {r['redraws']} |"
+        )
+    out = Path(__file__).with_name("live.md")
+    out.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    print(f"wrote {out}")
+
+
+if __name__ == "__main__":
+    main()

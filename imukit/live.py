@@ -1,0 +1,736 @@
+"""A live view of a sensor for the lecture hall: scrolling channels, the board's orientation
+as a box, and the magnetometer's sphere of directions filling up.
+
+Two threads: a *reader* takes chunks from the source, writes each one to the recording
+(so nothing is lost however slow the screen is) and queues it; the *view* drains the queue
+once per frame, feeds the orientation filter sample by sample and redraws only what moves
+(blitting: the axes, ticks and labels are drawn once and copied back every frame). A
+simulated source is paced to the wall clock, as a real sensor is.
+
+Headless (no screen, or ``save``), the same frames are drawn off-screen at the sensor's
+pace and the last one is saved; :func:`run` returns the frame rate and CPU use achieved.
+"""
+
+from __future__ import annotations
+
+import math
+import queue
+import threading
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from imukit.errors import DeviceError, ImukitError
+from imukit.i18n import tr
+from imukit.plots.style import AXIS_COLORS, PALETTE
+
+WINDOW_S = 10.0  # seconds of signal on the scrolling panels
+MAX_POINTS = 250  # per line and frame: more is invisible on a slide and costs time
+# equal-area cells on the sphere: bands of equal height in z times equal sectors in azimuth
+BANDS, SECTORS = 8, 24
+
+
+@dataclass
+class Stats:
+    frames: int = 0
+    seconds: float = 0.0  # wall-clock seconds of the run
+    cpu_s: float = 0.0  # process CPU seconds (both threads)
+    samples: int = 0  # received
+    written: int = 0  # written to the recording
+    sensor_s: float = 0.0  # seconds of samples received
+    coverage: float = 0.0  # of the magnetometer's sphere of directions, 0…1
+    redraws: int = 0  # full redraws (a panel's limits widened)
+    _fps_at: int = -1
+    _fps: float = 0.0
+    notes: list = field(default_factory=list)
+
+    @property
+    def fps(self) -> float:
+        return self.frames / self.seconds if self.seconds > 0 else 0.0
+
+    @property
+    def cpu_share(self) -> float:
+        """CPU time per wall-clock second: 0.25 is a quarter of one core."""
+        return self.cpu_s / self.seconds if self.seconds > 0 else 0.0
+
+
+# --------------------------------------------------------------------------- the reader
+
+
+class Reader(threading.Thread):
+    """Chunks from ``src`` into a queue and into ``writer`` (if any), paced when simulated."""
+
+    def __init__(self, src, seconds: float | None, writer_factory=None, pace: bool = False):
+        super().__init__(daemon=True, name="imukit-live-reader")
+        self.src, self.seconds, self.pace = src, seconds, pace
+        self.writer_factory = writer_factory
+        self.writer = None
+        self.chunks: queue.Queue = queue.Queue()
+        self.error: BaseException | None = None
+        self.done = threading.Event()
+        self.stop = threading.Event()
+        self.samples = 0
+
+    def run(self) -> None:
+        t0 = time.monotonic()
+        try:
+            for chunk in self.src.stream(self.seconds):
+                for piece in _pieces(chunk, 0.02) if self.pace else (chunk,):
+                    if self.stop.is_set():
+                        return
+                    if self.pace:  # a simulated sample is not shown before its time
+                        wait = t0 + float(piece.t[-1]) - time.monotonic()
+                        if wait > 0:
+                            self.stop.wait(wait)
+                    if self.writer_factory is not None:
+                        if self.writer is None:
+                            self.writer = self.writer_factory(piece)
+                        self.writer.write_block(piece)
+                    self.samples += len(piece)
+                    self.chunks.put(piece)
+        except BaseException as exc:  # reported by the view, which owns the terminal
+            self.error = exc
+        finally:
+            self.done.set()
+
+    def drain(self) -> list:
+        out = []
+        while True:
+            try:
+                out.append(self.chunks.get_nowait())
+            except queue.Empty:
+                return out
+
+
+def _pieces(chunk, seconds: float):
+    """A long simulated block cut into pieces of ``seconds``, so the pace is smooth."""
+    n = len(chunk)
+    if n < 2:
+        yield chunk
+        return
+    step = max(1, int(round(seconds / max(float(np.median(np.diff(chunk.t))), 1e-6))))
+    for i in range(0, n, step):
+        yield chunk.select(slice(i, min(i + step, n)))
+
+
+# --------------------------------------------------------------------------- the state
+
+
+class State:
+    """What the view shows: the last WINDOW_S of each channel, the orientation, the coverage."""
+
+    def __init__(self, channels: list[str], filter_name: str = "madgwick", rate_hz: float = 100.0):
+        from imukit.fusion.run import make_filter
+
+        self.channels = channels
+        self.filter_name = filter_name
+        self.filter = make_filter(filter_name) if {"acc", "gyr"} <= set(channels) else None
+        self.t = np.zeros(0)
+        self.data = {
+            c: np.zeros((0, 3)) if c in ("acc", "gyr", "mag") else np.zeros(0) for c in channels
+        }
+        self.q = np.array([1.0, 0.0, 0.0, 0.0])
+        self.cells = np.zeros(BANDS * SECTORS * 2, dtype=bool)  # upper, then lower hemisphere
+        self.mag_lo = self.mag_hi = None
+        self.direction = None
+        self.p0 = None
+        self.last_t = None
+        self.rate_hz = rate_hz
+        self.pending: list = []  # chunks received while the view is paused
+
+    def reset_orientation(self) -> None:
+        if self.filter is not None:
+            self.filter.reset()
+        self.q = np.array([1.0, 0.0, 0.0, 0.0])
+
+    def feed(self, chunk) -> None:
+        if not len(chunk):
+            return
+        keep = int(WINDOW_S * max(self.rate_hz, 1.0) * 1.2)
+        self.t = np.concatenate([self.t, chunk.t])[-keep:]
+        for c in self.channels:
+            v = getattr(chunk, c)
+            self.data[c] = np.concatenate([self.data[c], v])[-keep:]
+        if self.p0 is None and chunk.pressure is not None:
+            self.p0 = float(np.median(chunk.pressure[:10]))
+        if self.filter is not None:
+            self._filter(chunk)
+        if chunk.mag is not None:
+            self._cover(chunk.mag)
+
+    def _filter(self, chunk) -> None:
+        t = chunk.t.tolist()
+        gyr, acc = chunk.gyr.tolist(), chunk.acc.tolist()
+        mag = chunk.mag.tolist() if chunk.mag is not None else [None] * len(t)
+        f = self.filter
+        for k in range(len(t)):
+            dt = t[k] - self.last_t if self.last_t is not None else 1.0 / self.rate_hz
+            self.last_t = t[k]
+            if not 0.0 < dt < 1.0:
+                dt = 1.0 / self.rate_hz  # a gap: integrate one nominal step, do not jump
+            f.update(gyr[k], acc[k], mag[k], dt)
+        self.q = f.q
+
+    def _cover(self, mag) -> None:
+        # directions from the middle of what was seen: a crude hard-iron centre, so a
+        # board with a large offset still fills its own sphere
+        lo, hi = mag.min(axis=0), mag.max(axis=0)
+        self.mag_lo = lo if self.mag_lo is None else np.minimum(self.mag_lo, lo)
+        self.mag_hi = hi if self.mag_hi is None else np.maximum(self.mag_hi, hi)
+        span = self.mag_hi - self.mag_lo
+        centre = np.where(span > 20.0, (self.mag_hi + self.mag_lo) / 2, 0.0)
+        d = mag - centre
+        n = np.linalg.norm(d, axis=1)
+        ok = n > 1e-9
+        if not ok.any():
+            return
+        u = d[ok] / n[ok, None]
+        self.cells[cell_index(u)] = True
+        self.direction = u[-1]
+
+    @property
+    def coverage(self) -> float:
+        return float(self.cells.mean())
+
+    def altitude(self) -> np.ndarray | None:
+        if "pressure" not in self.data or self.p0 is None:
+            return None
+        from imukit.analysis.baro import pressure_to_altitude
+
+        return pressure_to_altitude(self.data["pressure"], self.p0)
+
+
+def cell_index(u: np.ndarray) -> np.ndarray:
+    """The equal-area cell of each unit vector (N, 3): upper hemisphere cells first."""
+    z = np.clip(u[:, 2], -1.0, 1.0)
+    band = np.minimum((np.abs(z) * BANDS).astype(int), BANDS - 1)
+    az = np.arctan2(u[:, 1], u[:, 0]) % (2 * math.pi)
+    sector = np.minimum((az / (2 * math.pi) * SECTORS).astype(int), SECTORS - 1)
+    return np.where(z >= 0, 0, BANDS * SECTORS) + band * SECTORS + sector
+
+
+# --------------------------------------------------------------------------- the view
+
+# the board: 1.6 × 1.0 × 0.25 (x, y, z), seen from the south-east, 25° above the horizon
+_BOX = np.array([[x, y, z] for x in (-0.8, 0.8) for y in (-0.5, 0.5) for z in (-0.125, 0.125)])
+_FACES = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
+
+
+def _camera(azimuth_deg: float = -60.0, elevation_deg: float = 25.0) -> np.ndarray:
+    """Rows: screen right, screen up, towards the viewer (ENU coordinates)."""
+    a, e = math.radians(azimuth_deg), math.radians(elevation_deg)
+    toward = np.array([math.cos(e) * math.cos(a), math.cos(e) * math.sin(a), math.sin(e)])
+    right = np.cross([0.0, 0.0, 1.0], toward)
+    right /= np.linalg.norm(right)
+    up = np.cross(toward, right)
+    return np.vstack([right, up, toward])
+
+
+_CAM = _camera()
+_FACE_AXES = []  # which face each one is ("+z", ...), from its centre
+for _f in _FACES:
+    _c = _BOX[list(_f)].mean(axis=0)
+    _k = int(np.argmax(np.abs(_c) / np.array([0.8, 0.5, 0.125])))
+    _FACE_AXES.append(("+" if _c[_k] > 0 else "−") + "xyz"[_k])
+_FACE_NORMALS = np.array(
+    [
+        [(1.0 if a[0] == "+" else -1.0) * (i == "xyz".index(a[1])) for i in range(3)]
+        for a in _FACE_AXES
+    ]
+)
+_FACE_COLOR = {
+    "−x": "#bdbdbd",
+    "+x": "#D55E00",
+    "−y": "#bdbdbd",
+    "+y": "#009E73",
+    "−z": "#969696",
+    "+z": "#0072B2",
+}
+
+
+class View:
+    """The figure and its moving artists; ``frame()`` updates them and returns them."""
+
+    def __init__(self, state: State, title: str, lang: str, size=(13.33, 7.5), dpi: int = 96):
+        from matplotlib.ticker import MaxNLocator
+
+        from imukit.plots.common import pyplot
+        from imukit.plots.style import apply
+
+        plt = pyplot()
+        self.plt = plt
+        self.state, self.lang = state, lang
+        fig = plt.figure(figsize=size, dpi=dpi)
+        self.fig = fig
+        gs = fig.add_gridspec(4, 3, width_ratios=[2.2, 1, 1], hspace=0.15)
+        names = {
+            "acc": (tr("acc, g", "ускор., g", lang), 1 / 9.80665, 2.0),
+            "gyr": (tr("gyro, °/s", "гиро, °/с", lang), 180 / math.pi, 200.0),
+            "mag": (tr("mag, µT", "магн., мкТл", lang), 1.0, 80.0),
+            "alt": (tr("altitude, m", "высота, м", lang), 1.0, 1.0),
+        }
+        self.panels = {}
+        first = None
+        rows = [c for c in ("acc", "gyr", "mag") if c in state.channels]
+        if "pressure" in state.channels:
+            rows.append("alt")
+        for r, key in enumerate(rows):
+            ax = fig.add_subplot(gs[r, 0], sharex=first)
+            first = first or ax
+            label, factor, lim = names[key]
+            ax.set_ylabel(label)
+            ax.set_xlim(-WINDOW_S, 0)
+            ax.set_ylim(-lim, lim)
+            ax.yaxis.set_major_locator(MaxNLocator(4, symmetric=key != "alt"))
+            ax.grid(True)
+            n = 3 if key != "alt" else 1
+            colors = AXIS_COLORS if n == 3 else (PALETTE[3],)
+            # thinner than a figure's: these lines are redrawn 30 times a second
+            lines = [ax.plot([], [], color=colors[k], lw=1.8, animated=True)[0] for k in range(n)]
+            self.panels[key] = (ax, lines, factor)
+            if r < len(rows) - 1:
+                ax.tick_params(labelbottom=False)
+            else:
+                ax.set_xlabel(tr("time, s (0 = now)", "время, с (0 — сейчас)", lang))
+        # the orientation box
+        self.ax_box = fig.add_subplot(gs[0:2, 1:3])
+        self.ax_box.set_aspect("equal")
+        self.ax_box.set_xlim(-1.3, 1.3)
+        self.ax_box.set_ylim(-1.05, 1.05)
+        self.ax_box.axis("off")
+        self.ax_box.set_title(
+            tr(f"orientation ({state.filter_name})", f"ориентация ({state.filter_name})", lang)
+            if state.filter is not None
+            else tr("orientation: needs acc and gyro", "ориентация: нужны акс. и гиро", lang)
+        )
+        self.faces = [
+            self.ax_box.add_patch(
+                plt.Polygon(
+                    np.zeros((4, 2)), closed=True, fc=_FACE_COLOR[a], ec="k", lw=1.5, animated=True
+                )
+            )
+            for a in _FACE_AXES
+        ]
+        self.axis_lines = [
+            self.ax_box.plot([], [], color=c, lw=3, animated=True)[0] for c in AXIS_COLORS
+        ]
+        self._ground(self.ax_box)
+        # the sphere of directions: the upper and the lower hemisphere, equal-area discs
+        self.ax_up = fig.add_subplot(gs[2:4, 1])
+        self.ax_dn = fig.add_subplot(gs[2:4, 2])
+        # every cell grey in the background (drawn once); the seen ones as one compound path
+        from matplotlib.collections import PolyCollection
+        from matplotlib.patches import PathPatch
+        from matplotlib.path import Path
+
+        self._polys = _cell_polygons()
+        self._Path = Path
+        self.cells = []
+        for ax, name in (
+            (self.ax_up, tr("mag: z up", "магн.: z вверх", lang)),
+            (self.ax_dn, tr("z down", "z вниз", lang)),
+        ):
+            ax.set_aspect("equal")
+            ax.set_xlim(-1.5, 1.5)
+            ax.set_ylim(-1.5, 1.5)
+            ax.axis("off")
+            ax.set_title(name)
+            ax.add_collection(
+                PolyCollection(self._polys, facecolors="0.88", edgecolors="white", lw=0.8)
+            )
+            patch = PathPatch(
+                Path(np.zeros((1, 2))), fc=PALETTE[2], ec="white", lw=0.8, animated=True
+            )
+            ax.add_patch(patch)
+            self.cells.append(patch)
+        self.dot = [
+            ax.plot([], [], "o", color="k", ms=9, animated=True)[0]
+            for ax in (self.ax_up, self.ax_dn)
+        ]
+        self.status = fig.text(0.01, 0.985, title, ha="left", va="top", animated=True)
+        self.coverage_text = fig.text(0.84, 0.01, " ", ha="center", va="bottom", animated=True)
+        apply(fig, lang)  # the lecture-hall look (text sizes, layout), once
+        for _, lines, _ in self.panels.values():
+            for line in lines:
+                line.set_linewidth(1.8)
+        self._last_cells = None
+        self.title = title
+        self.paused = False
+        self._background = None
+        self._cache: dict = {}
+        # drawn every frame, far ones first (the box's faces get their zorder per frame)
+        self._moving = [a for _, lines, _ in self.panels.values() for a in lines]
+        self._moving += self.faces + self.axis_lines + self.dot
+
+    @staticmethod
+    def _ground(ax) -> None:
+        # the East and North directions on the ground, for reference (drawn once)
+        for vec, name in (((1.0, 0, 0), "E"), ((0, 1.0, 0), "N")):
+            p = _CAM[:2] @ (np.array(vec) * 1.0 + np.array([0, 0, -0.9]))
+            o = _CAM[:2] @ np.array([0, 0, -0.9])
+            ax.annotate(
+                "", xy=p, xytext=o, arrowprops={"arrowstyle": "->", "color": "0.5", "lw": 2}
+            )
+            ax.text(*p, name, color="0.4")
+
+    def artists(self) -> list:
+        out = [a for _, lines, _ in self.panels.values() for a in lines]
+        return (
+            out
+            + self.faces
+            + self.axis_lines
+            + self.cells
+            + self.dot
+            + [self.status, self.coverage_text]
+        )
+
+    def capture(self, _event=None) -> None:
+        """After a full draw: the static figure is the new background; cached pieces are stale."""
+        self._background = self.fig.canvas.copy_from_bbox(self.fig.bbox)
+        self._cache.clear()
+
+    def draw_frame(self, status: str) -> None:
+        """Update the moving artists, copy the background back, draw them, blit.
+
+        Text and the coverage change seldom: each is drawn when it changes and otherwise
+        copied back as pixels (drawing text costs more than every line together).
+        """
+        from matplotlib.transforms import Bbox
+
+        if self._background is None:
+            return
+        self.frame(status)
+        canvas, fig = self.fig.canvas, self.fig
+        canvas.restore_region(self._background)
+        keys = {
+            id(self.cells[0]): int(self.state.cells.sum()),
+            id(self.cells[1]): int(self.state.cells.sum()),
+            id(self.status): self.status.get_text(),
+            id(self.coverage_text): self.coverage_text.get_text(),
+        }
+        renderer = canvas.get_renderer()
+        for a in (*self.cells, *self._moving, self.status, self.coverage_text):
+            key = keys.get(id(a))
+            if key is None:
+                fig.draw_artist(a)
+                continue
+            cached = self._cache.get(id(a))
+            if cached is not None and cached[0] == key:
+                canvas.restore_region(cached[1])
+            else:
+                fig.draw_artist(a)
+                box = Bbox.intersection(a.get_window_extent(renderer).padded(3), fig.bbox)
+                if box is not None:
+                    self._cache[id(a)] = (key, canvas.copy_from_bbox(box))
+        canvas.blit(fig.bbox)
+
+    def needs_rescale(self) -> bool:
+        """Widen a panel whose data left its limits; True when the background must be redrawn."""
+        changed = False
+        for key, (ax, _, _) in self.panels.items():
+            v = self._values(key)
+            if v is None or not len(v):
+                continue
+            lo, hi = ax.get_ylim()
+            vmin, vmax = float(np.nanmin(v)), float(np.nanmax(v))
+            if vmin < lo or vmax > hi:
+                span = max(abs(vmin), abs(vmax), 1e-9) * 1.5
+                if key == "alt":
+                    mid = (vmin + vmax) / 2
+                    span = max(vmax - vmin, 0.5) * 1.5
+                    ax.set_ylim(mid - span, mid + span)
+                else:
+                    ax.set_ylim(-span, span)
+                changed = True
+        return changed
+
+    def _values(self, key):
+        s = self.state
+        if key == "alt":
+            return s.altitude()
+        _, _, factor = self.panels[key]
+        return s.data[key] * factor
+
+    def frame(self, status: str) -> list:
+        """Update every moving artist from the state; returns them (for blitting)."""
+        s = self.state
+        if len(s.t):
+            now = s.t[-1]
+            step = max(1, len(s.t) // MAX_POINTS)
+            t = s.t[::step] - now
+            for key, (_, lines, _) in self.panels.items():
+                v = self._values(key)
+                if v is None:
+                    continue
+                v = v[::step]
+                if v.ndim == 1:
+                    lines[0].set_data(t, v)
+                else:
+                    for k, line in enumerate(lines):
+                        line.set_data(t, v[:, k])
+        self._box(s.q)
+        if self._last_cells is None or (self._last_cells != s.cells).any():
+            n = BANDS * SECTORS
+            for h, patch in enumerate(self.cells):
+                seen = np.flatnonzero(s.cells[h * n : (h + 1) * n])
+                paths = [self._Path(self._polys[k], closed=True) for k in seen]
+                patch.set_path(
+                    self._Path.make_compound_path(*paths) if paths else self._Path(np.zeros((1, 2)))
+                )
+            self._last_cells = s.cells.copy()
+        if s.direction is not None:
+            u = s.direction
+            x, y = _lambert(u)
+            up = u[2] >= 0
+            self.dot[0].set_data([x] if up else [], [y] if up else [])
+            self.dot[1].set_data([] if up else [x], [] if up else [y])
+        self.status.set_text(status)
+        if "mag" in s.channels:
+            self.coverage_text.set_text(
+                tr(
+                    f"coverage {100 * s.coverage:.0f} %",
+                    f"охват {100 * s.coverage:.0f} %",
+                    self.lang,
+                )
+            )
+        return self.artists()
+
+    def _box(self, q) -> None:
+        from imukit.rotations import rotate
+
+        world = rotate(np.asarray(q, dtype=float), _BOX)
+        p = world @ _CAM.T
+        depth = []
+        for face, patch in zip(_FACES, self.faces, strict=True):
+            patch.set_xy(p[list(face), :2])
+            depth.append(p[list(face), 2].mean())
+        # a convex box: only the faces turned towards the viewer show, drawn far to near
+        normals = rotate(np.asarray(q, dtype=float), _FACE_NORMALS) @ _CAM[2]
+        order = np.argsort(depth)
+        for k, patch in enumerate(self.faces):
+            patch.set_visible(bool(normals[k] > 1e-6))
+        faces = [self.faces[k] for k in order]
+        lines = self._moving[: len(self._moving) - len(self.faces) - len(self.axis_lines) - 2]
+        axes = rotate(np.asarray(q, dtype=float), np.eye(3) * 1.1) @ _CAM.T
+        for k, line in enumerate(self.axis_lines):
+            line.set_data([0, axes[k, 0]], [0, axes[k, 1]])
+        back = [a for k, a in enumerate(self.axis_lines) if axes[k, 2] <= 0]
+        front = [a for k, a in enumerate(self.axis_lines) if axes[k, 2] > 0]
+        self._moving[:] = lines + back + faces + front + self.dot
+
+
+def _lambert(u) -> tuple[float, float]:
+    """Lambert azimuthal equal-area position of a unit vector on its hemisphere's disc."""
+    r = math.sqrt(max(0.0, 2.0 * (1.0 - abs(float(u[2])))))
+    a = math.atan2(float(u[1]), float(u[0]))
+    return r * math.cos(a), r * math.sin(a)
+
+
+def _cell_polygons() -> list:
+    """The cells of one hemisphere as closed polygons on its equal-area disc (band × sector)."""
+    polys = []
+    for b in range(BANDS):
+        z0, z1 = b / BANDS, (b + 1) / BANDS
+        r0, r1 = math.sqrt(2 * (1 - z0)), math.sqrt(2 * (1 - z1))
+        for s in range(SECTORS):
+            a = np.linspace(s, s + 1, 4) / SECTORS * 2 * math.pi
+            outer = np.column_stack([r0 * np.cos(a), r0 * np.sin(a)])
+            inner = np.column_stack([r1 * np.cos(a[::-1]), r1 * np.sin(a[::-1])])
+            polys.append(np.vstack([outer, inner, outer[:1]]))
+    return polys
+
+
+# --------------------------------------------------------------------------- the run
+
+
+def run(
+    src,
+    seconds: float | None = None,
+    filter_name: str = "madgwick",
+    output=None,
+    lang: str = "en",
+    save=None,
+    headless: bool | None = None,
+    fps: float = 30.0,
+    size=(13.33, 7.5),
+    dpi: int = 96,
+    on_notice=None,
+) -> Stats:
+    """Show ``src`` live until ``seconds`` of samples (or the window closes, or q).
+
+    ``output``: a recording written as the samples arrive. Headless (no screen, or ``save``)
+    the frames are drawn off-screen at the sensor's pace and the last one saved to ``save``.
+    """
+    from imukit.plots.common import has_display
+
+    if headless is None:
+        headless = save is not None or not has_display()
+    if headless and not seconds:
+        raise ImukitError(
+            "without a screen, say how long to run: --seconds 10",
+            ru="без экрана укажите, сколько работать: --seconds 10",
+        )
+    src.start()
+    _drive_simulator(src)
+    writer_factory = None
+    if output is not None:
+        from imukit.recording import RecordingWriter
+
+        def writer_factory(chunk):
+            return RecordingWriter(output, chunk.channels, src.recording_meta())
+
+    reader = Reader(src, seconds, writer_factory, pace=bool(src.simulated))
+    reader.start()  # recording starts now; the view catches up with the queue once it is drawn
+    state = State(list(src.channels or []), filter_name, rate_hz=src.rate_hz or 100.0)
+    stats = Stats()
+    title = src.spec + (tr(" (simulator)", " (симулятор)", lang) if src.simulated else "")
+    view = None
+    try:
+        view = View(state, title, lang, size=size, dpi=dpi)
+        if headless:
+            _headless(view, reader, state, stats, fps, seconds)
+        else:
+            _windowed(view, reader, state, stats, fps)
+    except KeyboardInterrupt:  # Ctrl-C stops the view; what was recorded is kept
+        stats.notes.append("ctrl-c")
+    finally:
+        reader.stop.set()
+        if reader.is_alive():
+            reader.join(timeout=5.0)
+        for chunk in reader.drain():  # shown or not, every chunk was already written
+            state.feed(chunk)
+        stats.samples = reader.samples
+        if reader.writer is not None:
+            reader.writer.close()
+            stats.written = reader.writer.rows
+        stats.sensor_s = float(state.t[-1]) if len(state.t) else 0.0
+        stats.coverage = state.coverage
+        src.close()
+    if save is not None and view is not None:
+        view.frame(_status(view, stats, state))
+        for a in view.artists():
+            a.set_animated(False)
+        view.fig.savefig(save, dpi=dpi)
+    if view is not None:
+        view.plt.close(view.fig)
+    if reader.error is not None and not isinstance(reader.error, KeyboardInterrupt):
+        if isinstance(reader.error, DeviceError) and stats.written:
+            raise DeviceError(
+                f"{reader.error}; the {stats.written} samples received are saved in {output}",
+                ru=f"{reader.error}; полученные {stats.written} отсчётов сохранены в {output}",
+            )
+        raise reader.error
+    return stats
+
+
+def _drive_simulator(src) -> None:
+    """A simulated board is turned through every orientation, resting a little between."""
+    sim = getattr(src, "sim", None)
+    if sim is None:
+        return
+    from imukit.sim.motions import tumble
+
+    for _ in range(20):  # 20 minutes of motion; then it rests
+        sim.queue(tumble(duration=60.0, rest=2.0))
+
+
+def _status(view: View, stats: Stats, state: State, fps: float | None = None) -> str:
+    lang = view.lang
+    parts = [view.title]
+    if state.rate_hz:
+        parts.append(f"{state.rate_hz:g} " + tr("Hz", "Гц", lang))
+    if fps is not None:
+        parts.append(tr(f"{fps:.0f} fps", f"{fps:.0f} кадр/с", lang))
+    if view.paused:
+        parts.append(tr("PAUSED (space)", "ПАУЗА (пробел)", lang))
+    return " · ".join(parts)
+
+
+def _headless(view: View, reader: Reader, state: State, stats: Stats, fps: float, seconds) -> None:
+    canvas = view.fig.canvas
+    canvas.draw()
+    view.capture()
+    period = 1.0 / fps
+    start, cpu0 = time.monotonic(), time.process_time()
+    next_frame = start
+    while True:
+        for chunk in reader.drain():
+            state.feed(chunk)
+        finished = reader.done.is_set() and reader.chunks.empty()
+        now = time.monotonic()
+        if now >= next_frame or finished:
+            if view.needs_rescale():
+                stats.redraws += 1
+                canvas.draw()
+                view.capture()
+            view.draw_frame(_status(view, stats, state, _shown(stats, start, now)))
+            stats.frames += 1
+            next_frame += period
+            if next_frame < now - period:  # fell behind: drop frames, never burst
+                next_frame = now + period
+        if finished:
+            stats.seconds = time.monotonic() - start
+            stats.cpu_s = time.process_time() - cpu0
+            return
+        time.sleep(max(0.0, min(next_frame - time.monotonic(), 0.01)))
+
+
+def _shown(stats: Stats, start: float, now: float) -> float | None:
+    """The frame rate so far, rounded to whole seconds of running (its text changes seldom)."""
+    whole = math.floor(now - start)
+    if whole < 1:
+        return None
+    if stats._fps_at != whole:
+        stats._fps_at, stats._fps = whole, stats.frames / (now - start)
+    return stats._fps
+
+
+def _windowed(view: View, reader: Reader, state: State, stats: Stats, fps: float) -> None:
+    import matplotlib as mpl
+
+    plt = view.plt
+    for key in ("keymap.home", "keymap.back", "keymap.pan", "keymap.zoom", "keymap.fullscreen"):
+        mpl.rcParams[key] = [k for k in mpl.rcParams[key] if k not in ("r", " ", "p")]
+    canvas = view.fig.canvas
+    canvas.mpl_connect("draw_event", view.capture)  # a resize redraws: take the new background
+    closed = threading.Event()
+    canvas.mpl_connect("close_event", lambda _e: closed.set())
+
+    def tick():
+        if closed.is_set():
+            return
+        if reader.done.is_set() and reader.chunks.empty():
+            timer.stop()
+            plt.close(view.fig)
+            return
+        chunks = reader.drain()
+        if view.paused:  # the recording goes on; the view stands still
+            state.pending.extend(chunks)
+        else:
+            for chunk in state.pending + chunks:
+                state.feed(chunk)
+            state.pending.clear()
+        if view.needs_rescale():
+            stats.redraws += 1
+            canvas.draw()  # the draw_event takes the new background
+        view.draw_frame(_status(view, stats, state, _shown(stats, start, time.monotonic())))
+        stats.frames += 1
+
+    def key(event):
+        if event.key == " ":
+            view.paused = not view.paused
+        elif event.key == "r":
+            state.reset_orientation()
+        elif event.key == "q":
+            plt.close(view.fig)
+
+    canvas.mpl_connect("key_press_event", key)
+    timer = canvas.new_timer(interval=int(1000 / fps))
+    timer.add_callback(tick)
+    start, cpu0 = time.monotonic(), time.process_time()
+    timer.start()
+    plt.show()
+    timer.stop()
+    stats.seconds = time.monotonic() - start
+    stats.cpu_s = time.process_time() - cpu0

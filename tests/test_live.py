@@ -1,0 +1,176 @@
+"""``imukit live`` headless on the simulator, an emulated I2C chip and a serial pty board:
+frames are drawn, the last one saved, and every sample received is in the recording.
+
+Frame rates and CPU use are measured in benchmarks/bench_live.py, not asserted here.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from imukit import live
+from imukit.hw.open import open_source
+from imukit.recording import load
+
+
+def _run(src, tmp_path, seconds=1.5):
+    return live.run(
+        src,
+        seconds=seconds,
+        output=tmp_path / "rec.csv",
+        save=tmp_path / "frame.png",
+        headless=True,
+    )
+
+
+def _check(stats, tmp_path, n_expected=None):
+    rec = load(tmp_path / "rec.csv")
+    assert stats.frames >= 1
+    assert stats.samples == stats.written == len(rec)
+    if n_expected is not None:
+        assert len(rec) == n_expected
+    assert (tmp_path / "frame.png").stat().st_size > 10_000
+    assert np.all(np.diff(rec.t) > 0)
+    return rec
+
+
+@pytest.mark.slow
+def test_live_on_the_simulator_records_every_sample(tmp_path):
+    stats = _run(open_source("sim", rate_hz=100.0, seed=1), tmp_path)
+    rec = _check(stats, tmp_path, n_expected=150)
+    assert rec.meta.get("simulated") is True
+    assert stats.coverage > 0  # the simulated board turns: some directions are seen
+
+
+@pytest.mark.slow
+def test_live_on_an_emulated_i2c_chip(tmp_path):
+    stats = _run(open_source("i2c-sim:icm20948+bmp280", rate_hz=100.0, seed=2), tmp_path)
+    rec = _check(stats, tmp_path, n_expected=150)
+    assert {"acc", "gyr", "mag", "pressure"} <= set(rec.channels)
+
+
+class PtyBoard(threading.Thread):
+    """A board on a pseudo-terminal streaming a simulated tumble at its real rate."""
+
+    def __init__(self, rate_hz=100.0, seconds=6.0):
+        import tty
+
+        from imukit.sim import simulate
+        from imukit.sim.motions import tumble
+
+        super().__init__(daemon=True)
+        self.rec, _ = simulate(tumble(seconds), "course", rate_hz=rate_hz, rng=3)
+        self.master, self.slave = os.openpty()
+        tty.setraw(self.slave)
+        self.path = os.ttyname(self.slave)
+        self.stop = threading.Event()
+        self.header = (
+            "#imukit 1 t[ms],acc_x[m/s^2],acc_y[m/s^2],acc_z[m/s^2],gyr_x[rad/s],gyr_y[rad/s],"
+            "gyr_z[rad/s],mag_x[uT],mag_y[uT],mag_z[uT],pressure[Pa] board=pty "
+            f"rate_hz={rate_hz:g}\n"
+        )
+
+    def run(self):
+        import select
+
+        from imukit.hw.protocol import format_line
+
+        got, end = b"", time.monotonic() + 5
+        while b"?\n" not in got and time.monotonic() < end:
+            if select.select([self.master], [], [], 0.05)[0]:
+                got += os.read(self.master, 64)
+        os.write(self.master, self.header.encode())
+        t0, r = time.monotonic(), self.rec
+        for i in range(len(r)):
+            if self.stop.is_set():
+                return
+            wait = t0 + r.t[i] - time.monotonic()
+            if wait > 0:
+                time.sleep(wait)
+            row = [1000 * r.t[i], *r.acc[i], *r.gyr[i], *r.mag[i], r.pressure[i]]
+            os.write(self.master, (format_line(row, decimals=6) + "\n").encode())
+
+    def close(self):
+        self.stop.set()
+        self.join(timeout=5)
+        for fd in (self.master, self.slave):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not hasattr(os, "openpty"), reason="needs a POSIX pseudo-terminal")
+def test_live_on_a_serial_pty_stream_loses_nothing(tmp_path):
+    board = PtyBoard(rate_hz=100.0, seconds=6.0)
+    board.start()
+    try:
+        stats = _run(open_source(f"serial:{board.path}"), tmp_path, seconds=1.5)
+    finally:
+        board.close()
+    rec = _check(stats, tmp_path, n_expected=150)  # t = 0 … 1.49 s, every line the board sent
+    np.testing.assert_allclose(rec.acc, board.rec.acc[:150], rtol=1e-5)  # 6 digits on the wire
+
+
+def test_equal_area_cells_fill_evenly():
+    """Uniform directions land evenly in the cells (they are equal-area): the coverage % is fair."""
+    rng = np.random.default_rng(0)
+    u = rng.normal(size=(1_000_000, 3))  # ~2600 per cell: ±10 % is 5 sigma
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    counts = np.bincount(live.cell_index(u), minlength=2 * live.BANDS * live.SECTORS)
+    expected = len(u) / len(counts)
+    assert counts.min() > 0.9 * expected and counts.max() < 1.1 * expected
+
+
+def test_one_direction_covers_one_cell_and_a_tumble_covers_most():
+    from imukit.sim import simulate
+    from imukit.sim.motions import tumble
+
+    state = live.State(["acc", "gyr", "mag"], "madgwick", 50.0)
+    rec, _ = simulate(tumble(60.0), "course", rate_hz=50.0, rng=4)
+    still = rec.select(slice(0, 10))
+    state._cover(np.tile(still.mag[:1], (10, 1)))
+    assert state.cells.sum() == 1
+    state.feed(rec)
+    assert state.coverage > 0.6
+    assert np.isclose(np.linalg.norm(state.q), 1.0)
+
+
+@pytest.mark.slow
+def test_live_command_prints_the_frame_rate(run_cli, tmp_path):
+    code, out, err = run_cli(
+        "live",
+        "--source",
+        "sim",
+        "--seconds",
+        "1",
+        "--save",
+        str(tmp_path / "f.png"),
+        "--lang",
+        "ru",
+    )
+    assert code == 0, err
+    assert re.search(r"\d+ кадров за \d+,\d с \(\d+,\d кадр/с\), процессор: \d+ % одного ядра", out)
+    assert "охвачено" in out
+    assert err.strip().count("\n") == 0 and "симуляция" in err  # one line: it is the simulator
+
+
+def test_live_without_a_screen_needs_seconds(run_cli):
+    code, out, err = run_cli("live", "--source", "sim")
+    assert code == 1
+    assert "--seconds" in err and err.count("\n") == 1
+
+
+def test_live_refuses_an_unknown_filter(run_cli):
+    code, out, err = run_cli(
+        "live", "--source", "sim", "--filter", "kalman", "--seconds", "1", "--lang", "ru"
+    )
+    assert code == 1
+    assert "неизвестный фильтр" in err
