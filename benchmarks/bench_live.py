@@ -62,7 +62,14 @@ def pty_board(rate_hz: float, seconds: float, seed: int = 5):
             wait = t0 + rec.t[i] - time.monotonic()
             if wait > 0:
                 time.sleep(wait)
-            row = [1000 * rec.t[i], *rec.acc[i], *rec.gyr[i], *rec.mag[i], rec.pressure[i], rec.temp[i]]
+            row = [
+                1000 * rec.t[i],
+                *rec.acc[i],
+                *rec.gyr[i],
+                *rec.mag[i],
+                rec.pressure[i],
+                rec.temp[i],
+            ]
             try:
                 os.write(master, (format_line(row, decimals=6) + "\n").encode())
             except OSError:
@@ -119,8 +126,38 @@ def one(spec: str, seconds: float, rate: float, folder: Path) -> dict:
     }
 
 
+def frame_cost(spec: str = "sim", rate: float = 100.0, frames: int = 150) -> float:
+    """CPU ms to draw one frame back to back (no pacing, no waiting): what a frame costs
+    whatever else the machine is doing, for the 10 s window full of samples."""
+    from imukit import live
+    from imukit.hw.open import open_source
+
+    src = open_source(spec, rate_hz=rate, seed=1)
+    src.start()
+    live._drive_simulator(src)
+    state = live.State(src.channels, "madgwick", rate)
+    for chunk in src.stream(12.0):
+        state.feed(chunk)
+    view = live.View(state, spec, "en")
+    view.fig.canvas.draw()
+    view.capture()
+    step = list(src.stream(60.0))[-1]  # new samples each frame, as live
+    t = time.process_time()
+    for i in range(frames):
+        state.feed(step.select(slice(i % 90, i % 90 + max(1, int(rate / 30)))))
+        view.draw_frame(f"frame {i // 30}")
+    return 1000 * (time.process_time() - t) / frames
+
+
 def main() -> None:
     seconds = float(sys.argv[1]) if len(sys.argv) > 1 else 10.0
+    costs = {
+        (spec, rate): frame_cost(spec, rate) for spec, rate in (("sim", 100.0), ("sim", 200.0))
+    }
+    for (spec, rate), ms in costs.items():
+        print(
+            f"frame cost {spec} {rate:g} Hz: {ms:.1f} ms CPU per frame (30 fps: {3 * ms:.0f} % of a core)"
+        )
     runs = [
         ("sim", 100.0),
         ("sim", 200.0),
@@ -151,6 +188,17 @@ def main() -> None:
         "a core. ms CPU/frame is the cost of one frame including its share of reading; the "
         "fps a quiet machine reaches is about 1000 / (ms CPU/frame) when that is below the "
         "30 fps asked for.",
+        "",
+        "## What one frame costs",
+        "",
+        "Frames drawn back to back with a full 10 s window (CPU time of the drawing thread and "
+        "the filter; the same on a quiet or a busy machine):",
+        "",
+        "| source | rate, Hz | ms CPU per frame | CPU at 30 fps, % of a core |",
+        "|---|---|---|---|",
+        *[f"| {spec} | {rate:g} | {ms:.1f} | {3 * ms:.0f} |" for (spec, rate), ms in costs.items()],
+        "",
+        "## Live runs at the sensor's pace",
         "",
         "| source | rate, Hz | frames | wall, s | fps | CPU, % of a core | ms CPU/frame | "
         "received | written | in file | sent by board | full redraws |",

@@ -26,7 +26,7 @@ from imukit.i18n import tr
 from imukit.plots.style import AXIS_COLORS, PALETTE
 
 WINDOW_S = 10.0  # seconds of signal on the scrolling panels
-MAX_POINTS = 250  # per line and frame: more is invisible on a slide and costs time
+MAX_POINTS = 200  # per line and frame: more is invisible on a slide and costs time
 # equal-area cells on the sphere: bands of equal height in z times equal sectors in azimuth
 BANDS, SECTORS = 8, 24
 
@@ -93,6 +93,11 @@ class Reader(threading.Thread):
             self.error = exc
         finally:
             self.done.set()
+
+    def begin(self) -> None:
+        """Start reading unless already started."""
+        if self.ident is None:
+            self.start()
 
     def drain(self) -> list:
         out = []
@@ -253,6 +258,7 @@ class View:
     """The figure and its moving artists; ``frame()`` updates them and returns them."""
 
     def __init__(self, state: State, title: str, lang: str, size=(13.33, 7.5), dpi: int = 96):
+        from matplotlib.collections import LineCollection
         from matplotlib.ticker import MaxNLocator
 
         from imukit.plots.common import pyplot
@@ -265,10 +271,10 @@ class View:
         self.fig = fig
         gs = fig.add_gridspec(4, 3, width_ratios=[2.2, 1, 1], hspace=0.15)
         names = {
-            "acc": (tr("acc, g", "ускор., g", lang), 1 / 9.80665, 2.0),
-            "gyr": (tr("gyro, °/s", "гиро, °/с", lang), 180 / math.pi, 200.0),
-            "mag": (tr("mag, µT", "магн., мкТл", lang), 1.0, 80.0),
-            "alt": (tr("altitude, m", "высота, м", lang), 1.0, 1.0),
+            "acc": (tr("acc,\ng", "акс.,\ng", lang), 1 / 9.80665, 2.0),
+            "gyr": (tr("gyro,\n°/s", "гиро,\n°/с", lang), 180 / math.pi, 200.0),
+            "mag": (tr("mag,\nµT", "магн.,\nмкТл", lang), 1.0, 80.0),
+            "alt": (tr("height,\nm", "высота,\nм", lang), 1.0, 1.0),
         }
         self.panels = {}
         first = None
@@ -282,13 +288,18 @@ class View:
             ax.set_ylabel(label)
             ax.set_xlim(-WINDOW_S, 0)
             ax.set_ylim(-lim, lim)
-            ax.yaxis.set_major_locator(MaxNLocator(4, symmetric=key != "alt"))
+            # few ticks, none at the limits: the panels are close together
+            ax.yaxis.set_major_locator(MaxNLocator(4, symmetric=key != "alt", prune="both"))
             ax.grid(True)
             n = 3 if key != "alt" else 1
             colors = AXIS_COLORS if n == 3 else (PALETTE[3],)
-            # thinner than a figure's: these lines are redrawn 30 times a second
-            lines = [ax.plot([], [], color=colors[k], lw=1.8, animated=True)[0] for k in range(n)]
-            self.panels[key] = (ax, lines, factor)
+            # one collection per panel (one draw call for x, y, z), thinner than a figure's
+            # lines: they are redrawn 30 times a second
+            coll = LineCollection(
+                [np.zeros((0, 2))] * n, colors=colors[:n], linewidths=1.8, animated=True
+            )
+            ax.add_collection(coll)
+            self.panels[key] = (ax, [coll], factor)
             if r < len(rows) - 1:
                 ax.tick_params(labelbottom=False)
             else:
@@ -352,8 +363,7 @@ class View:
         self.coverage_text = fig.text(0.84, 0.01, " ", ha="center", va="bottom", animated=True)
         apply(fig, lang)  # the lecture-hall look (text sizes, layout), once
         for _, lines, _ in self.panels.values():
-            for line in lines:
-                line.set_linewidth(1.8)
+            lines[0].set_linewidth(1.8)
         self._last_cells = None
         self.title = title
         self.paused = False
@@ -410,6 +420,8 @@ class View:
             id(self.coverage_text): self.coverage_text.get_text(),
         }
         renderer = canvas.get_renderer()
+        changed = [self.ax_up.bbox, self.ax_dn.bbox, self.ax_box.bbox]  # the dot, the box
+        changed += [ax.bbox for ax, _, _ in self.panels.values()]
         for a in (*self.cells, *self._moving, self.status, self.coverage_text):
             key = keys.get(id(a))
             if key is None:
@@ -423,7 +435,10 @@ class View:
                 box = Bbox.intersection(a.get_window_extent(renderer).padded(3), fig.bbox)
                 if box is not None:
                     self._cache[id(a)] = (key, canvas.copy_from_bbox(box))
-        canvas.blit(fig.bbox)
+                    changed.append(box)
+        # only what moved goes to the screen (a window's blit costs by the pixel)
+        for box in changed:
+            canvas.blit(box)
 
     def needs_rescale(self) -> bool:
         """Widen a panel whose data left its limits; True when the background must be redrawn."""
@@ -464,11 +479,8 @@ class View:
                 if v is None:
                     continue
                 v = v[::step]
-                if v.ndim == 1:
-                    lines[0].set_data(t, v)
-                else:
-                    for k, line in enumerate(lines):
-                        line.set_data(t, v[:, k])
+                v = v[:, None] if v.ndim == 1 else v
+                lines[0].set_segments([np.column_stack([t, v[:, k]]) for k in range(v.shape[1])])
         self._box(s.q)
         if self._last_cells is None or (self._last_cells != s.cells).any():
             n = BANDS * SECTORS
@@ -581,7 +593,10 @@ def run(
             return RecordingWriter(output, chunk.channels, src.recording_meta())
 
     reader = Reader(src, seconds, writer_factory, pace=bool(src.simulated))
-    reader.start()  # recording starts now; the view catches up with the queue once it is drawn
+    if not src.simulated:
+        # a device streams already: record from now, the view catches up with the queue;
+        # a simulated one starts its clock when the view is ready (Reader.begin)
+        reader.start()
     state = State(list(src.channels or []), filter_name, rate_hz=src.rate_hz or 100.0)
     stats = Stats()
     title = src.spec + (tr(" (simulator)", " (симулятор)", lang) if src.simulated else "")
@@ -596,7 +611,7 @@ def run(
         stats.notes.append("ctrl-c")
     finally:
         reader.stop.set()
-        if reader.is_alive():
+        if reader.ident is not None:
             reader.join(timeout=5.0)
         for chunk in reader.drain():  # shown or not, every chunk was already written
             state.feed(chunk)
@@ -653,6 +668,7 @@ def _headless(view: View, reader: Reader, state: State, stats: Stats, fps: float
     view.capture()
     period = 1.0 / fps
     start, cpu0 = time.monotonic(), time.process_time()
+    reader.begin()
     next_frame = start
     while True:
         for chunk in reader.drain():
@@ -729,6 +745,7 @@ def _windowed(view: View, reader: Reader, state: State, stats: Stats, fps: float
     timer = canvas.new_timer(interval=int(1000 / fps))
     timer.add_callback(tick)
     start, cpu0 = time.monotonic(), time.process_time()
+    reader.begin()
     timer.start()
     plt.show()
     timer.stop()

@@ -132,7 +132,7 @@ def accel(lang: str = "en"):
         ax.axhline(y, color=style.GREY, ls=":", lw=1.5)
     for s in truth.segments_of("static"):
         ax.axvspan(s.t0, s.t1, color="0.93", zorder=0)
-        ax.text((s.t0 + s.t1) / 2, 1.22, s.label, ha="center", va="center")
+        ax.text((s.t0 + s.t1) / 2, 1.22, s.label.replace("-", "−"), ha="center", va="center")
     ax.set_ylim(-1.45, 1.45)
     ax.set_xlabel(_t(lang))
     ax.set_ylabel("кажущееся ускорение, g" if lang == "ru" else "specific force, g")

@@ -400,6 +400,7 @@ def place_legends(fig) -> None:
         else:
             leg.set_loc("upper left")
             leg.set_bbox_to_anchor((1.01, 1.0), transform=ax.transAxes)
+            leg.set_ncols(1)  # beside the axes it is the height that has room
             leg._imukit_outside = True
             moved_out = True
     if moved_out:
