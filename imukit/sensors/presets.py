@@ -385,9 +385,7 @@ CHIP_SENSORS: dict[str, dict[str, str]] = {
     "bmp280": {"baro": "bmp280"},
     "lps331ap": {"baro": "lps331ap"},
     "adxl344": {"acc": "adxl344"},
-    "adxl345": {
-        "acc": "adxl344"
-    },  # no ADXL345 figures here: the ADXL34x family's are the same class
+    "adxl345": {"acc": "adxl344"},  # no ADXL345 figures here: the ADXL34x family's are the same class
     "i3g4250d": {"gyr": "i3g4250d"},
     "ak09916": {"mag": "ak09916c"},
     "bno055": BOARDS["bno055"],
