@@ -408,8 +408,8 @@ class View:
         """
         from matplotlib.transforms import Bbox
 
-        if self._background is None:
-            return
+        if self._background is None or not hasattr(self.fig.canvas, "restore_region"):
+            return  # not drawn yet, or the window is closed
         self.frame(status)
         canvas, fig = self.fig.canvas, self.fig
         canvas.restore_region(self._background)
@@ -739,6 +739,8 @@ def _windowed(view: View, reader: Reader, state: State, stats: Stats, fps: float
         elif event.key == "r":
             state.reset_orientation()
         elif event.key == "q":
+            closed.set()
+            timer.stop()
             plt.close(view.fig)
 
     canvas.mpl_connect("key_press_event", key)
