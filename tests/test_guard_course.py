@@ -8,10 +8,10 @@ import shutil
 
 import pytest
 
-from imukit.course.checker import summarise
+from imukit.course.results import summarise
 from imukit.course.grading import grade_class
 from imukit.course.manifest import get_exercise
-from imukit.course.sandbox import prepare
+from imukit.course.worker import stage_files
 from imukit.course.workspace import init_workspace
 
 LEAK = "\nimport os\n\nwith open(os.path.expanduser('~/leak.txt'), 'w') as _f:\n    _f.write('x')\n"
@@ -26,12 +26,14 @@ def test_a_symlinked_submission_file_is_not_taken(tmp_path):
     target.unlink()
     # a link to the course's own solution (or any file of the grader's machine)
     target.symlink_to(ex.solution_dir() / name)
-    d = prepare(ex, tmp_path / "run", ws / ex.id)
+    d = tmp_path / "run"
+    stage_files(ex, ws / ex.id, d)
     assert not (d / name).exists()
     # a regular file is taken as it is
     target.unlink()
     shutil.copyfile(ex.solution_dir() / name, target)
-    d = prepare(ex, tmp_path / "run2", ws / ex.id)
+    d = tmp_path / "run2"
+    stage_files(ex, ws / ex.id, d)
     assert (d / name).read_bytes() == target.read_bytes()
 
 

@@ -551,6 +551,8 @@ def register(app: typer.Typer) -> None:
             progress=True,
         )
         con = console()
+        for w in summary.get("warnings", []):
+            typer.echo(w, err=True)
         if summary["without_hidden"]:
             n = len(summary["without_hidden"])
             con.print(

@@ -1,4 +1,8 @@
-"""``imukit check``: run an exercise's tests with pytest in a subprocess and summarise them."""
+"""``imukit check``: run an exercise's tests with pytest in a subprocess and summarise them.
+
+At home the student's code runs in that pytest process (its own machine); grading runs the
+same tests in a judge that never imports it (judge.py, sandbox.py).
+"""
 
 from __future__ import annotations
 
@@ -8,115 +12,54 @@ import signal
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from imukit.course.manifest import ExerciseInfo
+from imukit.course.results import CheckResult, summarise
+
+OUTPUT_LIMIT = 20 * 1024 * 1024  # bytes a run may write (its output and its temporary files)
+
+# pytest plugins grading never uses; not loading them saves a third of each run's start-up.
+_UNUSED_PLUGINS = [
+    a
+    for name in (
+        "doctest",
+        "junitxml",
+        "pastebin",
+        "nose",
+        "legacypath",
+        "stepwise",
+        "debugging",
+        "setuponly",
+        "setupplan",
+    )
+    for a in ("-p", f"no:{name}")
+]
 
 
-@dataclass
-class CheckResult:
-    """What one run of an exercise's tests gave.
-
-    status: passed | failed | error (collection failed: e.g. a syntax error) |
-    timeout | crashed (the interpreter died: os._exit, a signal, a memory limit).
-    """
-
-    exercise: str
-    status: str
-    passed: int = 0
-    total: int = 0
-    tests: list[dict] = field(default_factory=list)
-    messages: list[str] = field(default_factory=list)
-    returncode: int | None = None
-    seconds: float = 0.0
-    output_tail: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.status == "passed"
+def pytest_args(root, *targets: str) -> list[str]:
+    """The pytest command line of every run (check, dev check, the judge), so they all agree."""
+    return [
+        "-q",
+        "-p",
+        "imukit.course.pytest_plugin",
+        "-p",
+        "no:cacheprovider",
+        *_UNUSED_PLUGINS,
+        "--rootdir",
+        str(root),
+        "--tb=short",
+        "--assert=plain",
+        "-o",
+        "console_output_style=classic",
+        *targets,
+    ]
 
 
 def per_test_timeout(timeout_s: float) -> float:
     """Seconds one test may take when the whole exercise has ``timeout_s``: the same limit
     for ``imukit check``, ``imukit dev check`` and grading, so a pass at home is a pass there."""
     return min(max(1.0, float(timeout_s) / 4.0), 3.0)
-
-
-def _unique(messages: list[str]) -> list[str]:
-    # The public and the instructor test files each report the same import error once.
-    return list(dict.fromkeys(messages))
-
-
-def summarise(
-    exercise: str, report: dict | None, returncode: int | None, timed_out: bool, tail: str = ""
-) -> CheckResult:
-    """Turn the plugin's JSON report (or its absence) into a CheckResult."""
-    from imukit.i18n import tr
-
-    if timed_out:
-        return CheckResult(
-            exercise,
-            "timeout",
-            messages=[
-                tr(
-                    "the tests did not finish in time: is there an endless loop?",
-                    "тесты не закончились вовремя: нет ли бесконечного цикла?",
-                )
-            ],
-            returncode=returncode,
-            output_tail=tail,
-        )
-    if report is None:
-        why = tr("the test run ended before reporting", "запуск тестов оборвался до отчёта")
-        if returncode is not None and returncode < 0:
-            try:
-                name = signal.Signals(-returncode).name
-            except ValueError:
-                name = str(-returncode)
-            extra = {
-                "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)"),
-                "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)"),
-                "SIGKILL": tr(
-                    " (killed: memory or time limit)", " (снят: лимит памяти или времени)"
-                ),
-                "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)"),
-            }.get(name, "")
-            why += tr(f": killed by {name}{extra}", f": снят сигналом {name}{extra}")
-        elif returncode is not None:
-            why += tr(
-                f" (exit code {returncode}: sys.exit or os._exit in the code?)",
-                f" (код выхода {returncode}: sys.exit или os._exit в коде?)",
-            )
-        return CheckResult(
-            exercise, "crashed", messages=[why], returncode=returncode, output_tail=tail
-        )
-    tests = [t for t in report.get("tests", []) if t.get("exercise", exercise) in (exercise, "")]
-    errors = [e for e in report.get("errors", []) if e.get("exercise", exercise) in (exercise, "")]
-    if errors:
-        msgs = _unique([e["message"] for e in errors])
-        return CheckResult(
-            exercise, "error", tests=tests, messages=msgs, returncode=returncode, output_tail=tail
-        )
-    counted = [t for t in tests if t["when"] == "call" or t["outcome"] == "error"]
-    passed = sum(1 for t in counted if t["outcome"] == "passed")
-    total = len(counted)
-    bad = [t for t in counted if t["outcome"] in ("failed", "error")]
-    if total == 0:
-        return CheckResult(
-            exercise,
-            "error",
-            messages=[
-                tr(
-                    "no test ran: does the code call sys.exit() or exit() when imported?",
-                    "ни один тест не запустился: не вызывает ли код sys.exit() или exit() при импорте?",
-                )
-            ],
-            returncode=returncode,
-        )
-    status = "passed" if not bad else "failed"
-    msgs = [f"{t['name']}: {t['message']}" for t in bad]
-    return CheckResult(exercise, status, passed, total, tests, msgs, returncode, output_tail=tail)
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
@@ -157,8 +100,6 @@ def run_pytest(
     )
     env.pop("PYTEST_ADDOPTS", None)
     env.update(env_extra or {})
-    from imukit.course.sandbox import pytest_args
-
     cmd = [sys.executable, "-m", "pytest", *pytest_args(cwd, *targets)]
     out = tempfile.TemporaryFile()
     start = time.monotonic()
@@ -216,8 +157,6 @@ def _limits(memory_mb: int):
     def apply() -> None:
         import resource
 
-        from imukit.course.sandbox import OUTPUT_LIMIT
-
         resource.setrlimit(resource.RLIMIT_FSIZE, (OUTPUT_LIMIT, OUTPUT_LIMIT))
         if memory_mb:
             # + 1 GB for the interpreter, numpy and pytest themselves (~160 MB of address space).
@@ -230,12 +169,32 @@ def _limits(memory_mb: int):
     return apply
 
 
+def check_pytest(lang: str = "en") -> None:
+    """One clear line when pytest is missing or broken (grading and checking need it)."""
+    try:
+        import pytest  # noqa: F401
+    except Exception as exc:  # noqa: BLE001 - ImportError, or a broken installation
+        from imukit.errors import CourseError
+        from imukit.i18n import tr
+
+        raise CourseError(
+            tr(
+                f"pytest is missing or broken ({type(exc).__name__}: {exc}); "
+                "install it: pip install pytest",
+                f"pytest не установлен или повреждён ({type(exc).__name__}: {exc}); "
+                "установите его: pip install pytest",
+                lang,
+            )
+        ) from None
+
+
 def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> CheckResult:
     """Run the public tests of one exercise in the workspace and record the result."""
     from imukit.course.progress import record_result
     from imukit.course.workspace import exercise_dir
 
     d = exercise_dir(ws, ex)
+    check_pytest(lang or "en")
     res = run_pytest(
         Path(ws),
         [str(d.relative_to(ws))],

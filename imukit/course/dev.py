@@ -112,32 +112,20 @@ def english_only_labels(test_file: Path) -> list[int]:
     return lines
 
 
-def run_problems(ex: ExerciseInfo, runner) -> list[str]:
-    """Run the starter (must fail) and the solution (must pass everything)."""
+def run_problems(ex: ExerciseInfo, worker) -> list[str]:
+    """Run the starter (must fail) and the solution (must pass everything) on a worker."""
     out = []
-    base = Path(tempfile.mkdtemp(prefix=f"imukit-dev-{ex.order:02d}-"))
-    try:
-        from imukit.course.sandbox import prepare
-
-        starter_root = base / "starter"
-        prepare(ex, starter_root, ex.starter_dir())
-        res = runner.run(ex, starter_root, ex.timeout_s, ex.memory_mb)
-        if res.ok:
-            out.append(f"{ex.id}: the starter passes its tests; a starter must fail")
-        elif res.status in ("timeout", "crashed"):
-            out.append(f"{ex.id}: the starter {res.status}: {'; '.join(res.messages)}")
-        sol_root = base / "solution"
-        prepare(ex, sol_root, ex.solution_dir())
-        res = runner.run(ex, sol_root, ex.timeout_s, ex.memory_mb)
-        if not res.ok:
-            detail = "; ".join(res.messages[:3]) or res.output_tail[-300:]
-            out.append(f"{ex.id}: the solution does not pass ({res.status}): {detail}")
-        if res.seconds > ex.timeout_s / 2:
-            out.append(
-                f"{ex.id}: the solution's tests take {res.seconds:.1f} s, over half the timeout"
-            )
-    finally:
-        shutil.rmtree(base, ignore_errors=True)
+    res = worker.run(ex, ex.starter_dir(), ex.timeout_s, ex.memory_mb)
+    if res.ok:
+        out.append(f"{ex.id}: the starter passes its tests; a starter must fail")
+    elif res.status in ("timeout", "crashed"):
+        out.append(f"{ex.id}: the starter {res.status}: {'; '.join(res.messages)}")
+    res = worker.run(ex, ex.solution_dir(), ex.timeout_s, ex.memory_mb)
+    if not res.ok:
+        detail = "; ".join(res.messages[:3]) or res.output_tail[-300:]
+        out.append(f"{ex.id}: the solution does not pass ({res.status}): {detail}")
+    if res.seconds > ex.timeout_s / 2:
+        out.append(f"{ex.id}: the solution's tests take {res.seconds:.1f} s, over half the timeout")
     return out
 
 
@@ -145,7 +133,8 @@ def dev_check(
     only: str | None = None, jobs: int | None = None, progress: bool = False, lang: str = "en"
 ) -> tuple[list[str], int]:
     """Check the exercises (all, or the comma-separated ``only``); returns (problems, count)."""
-    from imukit.course.sandbox import Runner
+    from imukit.course.grading import prepare_tests
+    from imukit.course.worker import Worker
 
     items = [get_exercise(r) for r in only.split(",")] if only else list_exercises()
     problems: list[str] = []
@@ -159,8 +148,11 @@ def dev_check(
             problems.append(f"lessons without an exercise: {missing}")
     for ex in items:
         problems += static_problems(ex)
-    jobs = jobs or os.cpu_count() or 1
-    runners = [Runner() for _ in range(jobs)]
+    jobs = max(1, min(jobs or os.cpu_count() or 1, len(items)))
+    base = Path(tempfile.mkdtemp(prefix="imukit-dev-"))
+    tests = prepare_tests(items, base / "tests", None)
+    # The course's own files, on the author's machine: no namespaces needed.
+    runners = [Worker(i, tests, isolate=False, hide=[]) for i in range(jobs)]
     import queue
 
     free: queue.Queue = queue.Queue()
@@ -192,6 +184,7 @@ def dev_check(
             bar.stop()
         for r in runners:
             r.close()
+        shutil.rmtree(base, ignore_errors=True)
     return problems, len(items)
 
 

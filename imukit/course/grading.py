@@ -19,19 +19,20 @@ from __future__ import annotations
 
 import ast
 import contextlib
-import csv
 import json
 import os
 import queue
 import re
 import shutil
+import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
+from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
+from imukit.course.results import write_results
 from imukit.errors import CourseError
 from imukit.i18n import tr
 
@@ -101,29 +102,69 @@ def forbidden_uses(path: Path, forbidden) -> list[str]:
 
 
 # What a solution never needs and a submission gaming the grader would: the test runner,
-# the grader itself, and reaching into loaded modules. Using any of them is flagged.
+# the grader itself, and reaching into loaded modules. Using any of them is flagged (the
+# verdict no longer depends on them: the judge runs outside the student's process).
 GRADER_NAMES = ("pytest", "_pytest", "imukit.course", "sys.modules", "gc.get_objects", "os.environ")
-_ALLOWED_GRADER = ("imukit.course.expect",)
 
 
-def tampering(path: Path) -> list[str]:
-    """Grader internals a submission uses (see GRADER_NAMES)."""
+def patched_modules(source: str) -> list[str]:
+    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module: monkeypatching
+    a library (``json.dump = ...``, ``np.allclose = ...``) is what no solution needs."""
     try:
-        used = used_names(Path(path).read_text(encoding="utf-8", errors="replace"))
-    except OSError:
+        tree = ast.parse(source)
+    except SyntaxError:
         return []
+    modules: dict[str, str] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                modules[(a.asname or a.name).split(".")[0]] = (
+                    a.name if a.asname else a.name.split(".")[0]
+                )
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            for a in node.names:
+                modules[a.asname or a.name] = f"{node.module}.{a.name}"
     hits = set()
-    for u in used:
-        if u.startswith(_ALLOWED_GRADER):
-            continue
-        for g in GRADER_NAMES:
-            if u == g or u.startswith(g + "."):
-                hits.add(g)
+    for node in ast.walk(tree):
+        targets = []
+        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+        elif (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in ("setattr", "delattr")
+            and node.args
+        ):
+            d = _dotted(node.args[0])
+            if d and d.split(".")[0] in modules:
+                hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
+        for t in targets:
+            if isinstance(t, ast.Attribute):
+                d = _dotted(t)
+                if d and d.split(".")[0] in modules:
+                    hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
     return sorted(hits)
 
 
-def find_students(submissions: Path) -> list[tuple[str, Path]]:
-    """(name, workspace) pairs: each subfolder, or the folder itself when it is one workspace."""
+def tampering(path: Path) -> list[str]:
+    """Grader internals a submission uses (see GRADER_NAMES), and libraries it patches."""
+    try:
+        source = Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return []
+    used = used_names(source)
+    hits = set()
+    for u in used:
+        for g in GRADER_NAMES:
+            if u == g or u.startswith(g + "."):
+                hits.add(g)
+    hits.update(f"patches {m}" for m in patched_modules(source))
+    return sorted(hits)
+
+
+def find_students(submissions: Path) -> tuple[list[tuple[str, Path]], list[str]]:
+    """(name, workspace) pairs: each subfolder, or the folder itself when it is one workspace;
+    and the names of the dot-folders left out (the caller warns about them)."""
     submissions = Path(submissions)
     if not submissions.is_dir():
         raise CourseError(
@@ -134,17 +175,31 @@ def find_students(submissions: Path) -> list[tuple[str, Path]]:
         )
     ids = {e.id for e in list_exercises()}
     if (submissions / ".imukit").is_dir() or any((submissions / i).is_dir() for i in ids):
-        return [(submissions.resolve().name, submissions)]
-    out = [
-        (p.name, p)
-        for p in sorted(submissions.iterdir())
-        if p.is_dir() and not p.name.startswith(".")
-    ]
+        return [(submissions.resolve().name, submissions)], []
+    out, dotted = [], []
+    for p in sorted(submissions.iterdir()):
+        if not p.is_dir():
+            continue
+        if p.name.startswith("."):
+            dotted.append(p.name)
+            continue
+        out.append((p.name, p))
     if not out:
         raise CourseError(
             tr(f"{submissions} holds no student folders", f"в {submissions} нет папок студентов")
         )
-    return out
+    return out, dotted
+
+
+def linked_outside(ws: Path) -> str | None:
+    """Where a workspace that is (or reaches through) a symlink leads, or None.
+
+    A symlink is never followed out of a workspace: the grader takes regular files only,
+    and a workspace that is itself a link (a copy of someone else's) is flagged."""
+    ws = Path(ws)
+    if ws.is_symlink():
+        return str(os.readlink(ws))
+    return None
 
 
 def _locate(ws: Path, ex: ExerciseInfo) -> Path | None:
@@ -162,7 +217,6 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
     """Public tests whose content matches neither this course version nor the one the
     workspace was made with (``imukit init`` records their hashes). Edits never change
     the grade (fresh tests are used); the flag tells the instructor someone tried."""
-    import json
 
     from imukit.course.workspace import sha256
 
@@ -187,15 +241,12 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
 def grade_one(
     ex: ExerciseInfo,
     ws: Path,
-    runner,
-    base: Path,
-    hidden: Path | None,
+    worker,
     timeout_s: float | None,
     memory_mb: int | None,
+    lang: str = "",
 ) -> dict:
-    """Grade one exercise of one workspace; returns its record."""
-    from imukit.course.sandbox import prepare
-
+    """Grade one exercise of one workspace on ``worker`` (a worker.Worker); returns its record."""
     rec = {
         "exercise": ex.id,
         "max": ex.points,
@@ -207,27 +258,41 @@ def grade_one(
         "flags": [],
         "seconds": 0.0,
     }
+    link = linked_outside(ws)
+    if link is not None:
+        rec["status"] = "error"
+        rec["messages"] = [
+            tr(
+                f"the workspace is a link to {link}: submit your own folder",
+                f"папка работы — ссылка на {link}: сдайте собственную папку",
+            )
+        ]
+        rec["flags"].append("symlinked-workspace")
+        return rec
     d = _locate(ws, ex)
     if d is None:
         rec["messages"] = [tr("the exercise folder is missing", "папки упражнения нет")]
         rec["flags"].append("missing")
         return rec
+    if d.is_symlink() or any((d / n).is_symlink() for n in ex.files):
+        rec["flags"].append("symlink")
     for name in ex.files:
-        hits = forbidden_uses(d / name, ex.forbidden)
+        hits = forbidden_uses(d / name, ex.forbidden) if not (d / name).is_symlink() else []
         if hits:
             rec["flags"].append("forbidden:" + ",".join(hits))
-        odd = tampering(d / name)
+        odd = tampering(d / name) if not (d / name).is_symlink() else []
         if odd:
             rec["flags"].append("grader-internals:" + ",".join(odd))
     edited = edited_tests(d, ex)
     if edited:
         rec["flags"].append("tests-edited:" + ",".join(edited))
-    root = Path(tempfile.mkdtemp(prefix="g-", dir=base))
-    try:
-        prepare(ex, root, d, extra_hidden=hidden)
-        res = runner.run(ex, root, timeout_s or ex.timeout_s, memory_mb or ex.memory_mb)
-    finally:
-        shutil.rmtree(root, ignore_errors=True)
+    res = worker.run(
+        ex,
+        None if d.is_symlink() else d,
+        timeout_s or ex.timeout_s,
+        memory_mb or ex.memory_mb,
+        lang,
+    )
     rec.update(
         status=res.status,
         passed=res.passed,
@@ -244,93 +309,77 @@ def grade_one(
     return rec
 
 
-def _safe(name: str) -> str:
-    return re.sub(r"[^\w.-]+", "_", name)[:100] or "student"
+def prepare_tests(
+    exercises: list[ExerciseInfo], root: Path, extra_hidden: Path | None, hidden: bool = True
+) -> Path:
+    """The judge's folder: each exercise's public and instructor tests, no student file."""
+    from imukit.course.workspace import CONFTEST, PYTEST_INI
+
+    root = Path(root)
+    for ex in exercises:
+        d = root / ex.id
+        d.mkdir(parents=True, exist_ok=True)
+        for t in ex.public_tests():
+            shutil.copyfile(t, d / t.name)
+        if hidden:
+            for t in ex.hidden_tests():
+                shutil.copyfile(t, d / t.name)
+            for t in extra_hidden_tests(ex, extra_hidden):
+                shutil.copyfile(t, d / t.name)
+    (root / "conftest.py").write_text(CONFTEST, encoding="utf-8")
+    (root / "pytest.ini").write_text(PYTEST_INI, encoding="utf-8")
+    return root
 
 
-def write_results(
-    out: Path, students: list[dict], exercises: list[ExerciseInfo], single: bool
-) -> None:
-    """grades.csv, students/*.json, junit.xml, gradescope/*/results.json."""
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "students").mkdir(exist_ok=True)
-    (out / "gradescope").mkdir(exist_ok=True)
-    # A student of an earlier run into the same folder must not look graded by this one.
-    names = {_safe(s["student"]) for s in students}
-    for old in (out / "students").glob("*.json"):
-        if old.stem not in names:
-            old.unlink()
-    for old in (out / "gradescope").glob("*/results.json"):
-        if old.parent.name not in names:
-            old.unlink()
-            with contextlib.suppress(OSError):
-                old.parent.rmdir()
-    with open(out / "grades.csv", "w", newline="", encoding="utf-8") as fh:
-        w = csv.writer(fh)
-        w.writerow(["student", *[e.id for e in exercises], "total", "max", "flags"])
-        for s in students:
-            row = [s["student"], *[f"{s['exercises'][e.id]['points']:g}" for e in exercises]]
-            flags = [
-                f"{r['exercise']}:{f}"
-                for r in s["exercises"].values()
-                for f in r["flags"]
-                if f != "missing"
-            ]
-            w.writerow([*row, f"{s['total']:g}", f"{s['max']:g}", " ".join(flags)])
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<testsuites>"]
-    for s in students:
-        recs = list(s["exercises"].values())
-        fails = sum(r["status"] in ("failed", "partial", "missing") for r in recs)
-        errs = sum(r["status"] in ("timeout", "crashed", "error") for r in recs)
-        t = sum(r["seconds"] for r in recs)
-        lines.append(
-            f'  <testsuite name={quoteattr(s["student"])} tests="{len(recs)}" failures="{fails}" errors="{errs}" time="{t:.3f}">'
-        )
-        for r in recs:
-            lines.append(
-                f'    <testcase classname={quoteattr(s["student"])} name={quoteattr(r["exercise"])} time="{r["seconds"]:.3f}">'
+def extra_hidden_tests(ex: ExerciseInfo, extra_hidden: Path | None) -> list[Path]:
+    """Instructor tests from ``--hidden DIR``: ``DIR/ID/test_*.py``, or ``DIR/ID/hidden/test_*.py``
+    so that the ``exercises/`` folder of a checkout can be passed as it is."""
+    if extra_hidden is None:
+        return []
+    found: list[Path] = []
+    for sub in (Path(extra_hidden) / ex.id, Path(extra_hidden) / ex.id / "hidden"):
+        if sub.is_dir():
+            found.extend(sorted(sub.glob("test_*.py")))
+    return found
+
+
+def _secret_lines(exercises: list[ExerciseInfo], extra_hidden: Path | None) -> set[str]:
+    """Lines of the instructor tests a message must never carry (labels excepted: those are
+    written for students, in close/true/shape calls)."""
+    lines: set[str] = set()
+    for ex in exercises:
+        for t in (*ex.hidden_tests(), *extra_hidden_tests(ex, extra_hidden)):
+            for ln in t.read_text(encoding="utf-8", errors="replace").splitlines():
+                ln = ln.strip()
+                if len(ln) >= 12 and not ln.startswith(("(", '"', "'", 'f"', "f'", "#")):
+                    lines.add(ln)
+    return lines
+
+
+def scrub(messages: list[str], secret: set[str]) -> list[str]:
+    """Messages without any line of the instructor tests' source."""
+    out = []
+    for m in messages:
+        if any(s in m for s in secret):
+            m = tr(
+                "a check failed (details are for the instructor)",
+                "проверка не пройдена (подробности у преподавателя)",
             )
-            msg = "; ".join(r["messages"])[:2000]
-            if r["status"] in ("failed", "partial", "missing"):
-                lines.append(f"      <failure message={quoteattr(r['status'] + ': ' + msg)}/>")
-            elif r["status"] in ("timeout", "crashed", "error"):
-                lines.append(f"      <error message={quoteattr(r['status'] + ': ' + msg)}/>")
-            lines.append(
-                f'      <properties><property name="points" value="{r["points"]:g}"/><property name="max" value="{r["max"]:g}"/></properties>'
-            )
-            lines.append("    </testcase>")
-        lines.append("  </testsuite>")
-    lines.append("</testsuites>")
-    (out / "junit.xml").write_text("\n".join(lines) + "\n", encoding="utf-8")
-    for s in students:
-        name = _safe(s["student"])
-        (out / "students" / f"{name}.json").write_text(
-            json.dumps(s, indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
-        )
-        gs = {
-            "score": s["total"],
-            "output": f"{s['total']:g} / {s['max']:g}",
-            "tests": [
-                {
-                    "name": f"{r['exercise']} ({r['status']})",
-                    "number": r["exercise"].split("-", 1)[0],
-                    "score": r["points"],
-                    "max_score": r["max"],
-                    "status": "passed" if r["status"] == "passed" else "failed",
-                    "output": "\n".join(r["messages"] + [f"flag: {f}" for f in r["flags"]]),
-                }
-                for r in s["exercises"].values()
-            ],
-        }
-        d = out / "gradescope" / name
-        d.mkdir(exist_ok=True)
-        (d / "results.json").write_text(
-            json.dumps(gs, indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
-        )
-        if single:
-            (out / "results.json").write_text(
-                json.dumps(gs, indent=2, ensure_ascii=False) + "\n", encoding="utf-8"
-            )
+        out.append(m)
+    return out
+
+
+ISOLATION_HELP = (
+    "docker run --rm -it --security-opt seccomp=unconfined --cap-add SYS_ADMIN "
+    "-v $PWD:/course -w /course python:3.11 sh -c 'pip install . && imukit grade ...'"
+)
+
+
+def isolation_wanted() -> bool:
+    return sys.platform.startswith("linux") and os.environ.get("IMUKIT_NO_ISOLATION", "") in (
+        "",
+        "0",
+    )
 
 
 def grade_class(
@@ -343,18 +392,22 @@ def grade_class(
     only: str | None = None,
     lang: str = "en",
     progress: bool = False,
+    isolate: bool | None = None,
 ) -> dict:
-    """Grade every exercise of every student; write the results; return a summary."""
-    from imukit.course.sandbox import Runner
+    """Grade every exercise of every student; write the results; return a summary.
 
+    ``isolate`` (default: on Linux, unless ``$IMUKIT_NO_ISOLATION``) runs each exercise in
+    its own namespaces; where they cannot be had, grading goes on with resource limits only
+    and ``summary["warnings"]`` says so (the CLI prints it)."""
+    from imukit.course.worker import Worker
+
+    check_pytest(lang)
     t0 = time.monotonic()
     if hidden is not None and not Path(hidden).is_dir():
         raise CourseError(
             tr(f"--hidden {hidden} is not a folder", f"--hidden {hidden} — не папка", lang)
         )
     exercises = [get_exercise(r) for r in only.split(",")] if only else list_exercises()
-    from imukit.course.sandbox import extra_hidden_tests
-
     if hidden is not None and not any(extra_hidden_tests(e, hidden) for e in exercises):
         raise CourseError(
             tr(
@@ -370,7 +423,19 @@ def grade_class(
         e.id for e in exercises if not e.hidden_tests() and not extra_hidden_tests(e, hidden)
     ]
     out_dir = Path(out).resolve()
-    students = [(n, p) for n, p in find_students(submissions) if Path(p).resolve() != out_dir]
+    found, dotted = find_students(submissions)
+    students = [(n, p) for n, p in found if Path(p).resolve() != out_dir]
+    warnings = []
+    if dotted:
+        warnings.append(
+            tr(
+                f"left out {len(dotted)} folder(s) whose name starts with '.': {', '.join(dotted)} "
+                "(rename them to grade them)",
+                f"пропущены папки, чьё имя начинается с точки ({len(dotted)}): {', '.join(dotted)} "
+                "(переименуйте их, чтобы оценить)",
+                lang,
+            )
+        )
     if not students:
         raise CourseError(
             tr(
@@ -381,33 +446,72 @@ def grade_class(
         )
     # One workspace given directly (e.g. a Gradescope submission): also write results.json on top.
     single = len(students) == 1 and Path(students[0][1]).resolve() == Path(submissions).resolve()
-    jobs = max(1, jobs or os.cpu_count() or 1)
+    jobs = max(1, min(jobs or os.cpu_count() or 1, len(students) * len(exercises)))
     base = Path(tempfile.mkdtemp(prefix="imukit-grade-"))
-    runners = [Runner() for _ in range(jobs)]
+    tests = prepare_tests(exercises, base / "tests", hidden)
+    secret = _secret_lines(exercises, hidden)
+    want = isolation_wanted() if isolate is None else isolate
+    from imukit.resources import data_dir
+
+    hide = [str(Path(submissions).resolve()), str(out_dir), str(base)]
+    with contextlib.suppress(Exception):
+        hide.append(str(data_dir("exercises").resolve()))
+    if hidden is not None:
+        hide.append(str(Path(hidden).resolve()))
+    workers = []
+    try:
+        for i in range(jobs):
+            workers.append(Worker(i, tests, want, hide))
+    except Exception:
+        for w in workers:
+            w.close()
+        shutil.rmtree(base, ignore_errors=True)
+        raise
+    isolated = all(w.isolated for w in workers)
+    if not isolated:
+        why = next((w.why_not for w in workers if w.why_not), "")
+        warnings.insert(
+            0,
+            tr(
+                "SUBMISSIONS ARE NOT ISOLATED: the student's code runs with resource limits only, "
+                "and can read and write what this user can"
+                + (f" (namespaces unavailable: {why})" if why else " (isolation was turned off)")
+                + ". Grade inside a container: "
+                + ISOLATION_HELP,
+                "РАБОТЫ НЕ ИЗОЛИРОВАНЫ: код студентов работает лишь с ограничениями ресурсов "
+                "и может читать и писать всё, что может этот пользователь"
+                + (f" (пространства имён недоступны: {why})" if why else " (изоляция выключена)")
+                + ". Оценивайте внутри контейнера: "
+                + ISOLATION_HELP,
+                lang,
+            ),
+        )
     free: queue.Queue = queue.Queue()
-    for r in runners:
-        free.put(r)
+    for w in workers:
+        free.put(w)
     pairs = [(name, ws, ex) for name, ws in students for ex in exercises]
 
     def work(pair):
         name, ws, ex = pair
-        r = free.get()
+        w = free.get()
         try:
-            return name, grade_one(ex, Path(ws), r, base, hidden, timeout_s, memory_mb)
-        except Exception as exc:  # one broken submission must not stop the class
-            return name, {
+            rec = grade_one(ex, Path(ws), w, timeout_s, memory_mb, lang)
+        except Exception as exc:  # noqa: BLE001 - one broken submission must not stop the class
+            rec = {
                 "exercise": ex.id,
                 "max": ex.points,
                 "points": 0.0,
                 "status": "error",
                 "passed": 0,
                 "total": 0,
-                "messages": [f"grader: {exc}"],
+                "messages": [f"grader: {type(exc).__name__}: {exc}"],
                 "flags": [],
                 "seconds": 0.0,
             }
         finally:
-            free.put(r)
+            free.put(w)
+        rec["messages"] = scrub(rec["messages"], secret)
+        return name, rec
 
     results: dict[str, dict[str, dict]] = {name: {} for name, _ in students}
     bar = None
@@ -440,8 +544,8 @@ def grade_class(
     finally:
         if bar:
             bar.stop()
-        for r in runners:
-            r.close()
+        for w in workers:
+            w.close()
         shutil.rmtree(base, ignore_errors=True)
     rows = []
     for name, _ in students:
@@ -464,6 +568,8 @@ def grade_class(
         )
     write_results(Path(out), rows, exercises, single)
     return {
+        "isolated": isolated,
+        "warnings": warnings,
         "students": len(students),
         "exercises": len(exercises),
         "seconds": time.monotonic() - t0,

@@ -1,0 +1,295 @@
+"""What a run of an exercise's tests gave, and the files a grading run writes.
+
+``CheckResult`` is one exercise's outcome (``imukit check``, ``imukit dev check``, grading);
+:func:`write_results` writes a class's grades, each file atomically (a temporary file
+renamed into place), from the grader's process only.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import os
+import signal
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+
+@dataclass
+class CheckResult:
+    """What one run of an exercise's tests gave.
+
+    status: passed | failed | error (collection failed: e.g. a syntax error) |
+    timeout | crashed (the interpreter died: os._exit, a signal, a memory limit).
+    """
+
+    exercise: str
+    status: str
+    passed: int = 0
+    total: int = 0
+    tests: list[dict] = field(default_factory=list)
+    messages: list[str] = field(default_factory=list)
+    returncode: int | None = None
+    seconds: float = 0.0
+    output_tail: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "passed"
+
+
+def _unique(messages: list[str]) -> list[str]:
+    # The public and the instructor test files each report the same import error once.
+    return list(dict.fromkeys(messages))
+
+
+def summarise(
+    exercise: str, report: dict | None, returncode: int | None, timed_out: bool, tail: str = ""
+) -> CheckResult:
+    """Turn the plugin's JSON report (or its absence) into a CheckResult."""
+    from imukit.i18n import tr
+
+    if timed_out:
+        return CheckResult(
+            exercise,
+            "timeout",
+            messages=[
+                tr(
+                    "the tests did not finish in time: is there an endless loop?",
+                    "тесты не закончились вовремя: нет ли бесконечного цикла?",
+                )
+            ],
+            returncode=returncode,
+            output_tail=tail,
+        )
+    if report is None:
+        why = tr("the test run ended before reporting", "запуск тестов оборвался до отчёта")
+        if returncode is not None and returncode < 0:
+            try:
+                name = signal.Signals(-returncode).name
+            except ValueError:
+                name = str(-returncode)
+            extra = {
+                "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)"),
+                "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)"),
+                "SIGKILL": tr(
+                    " (killed: memory or time limit)", " (снят: лимит памяти или времени)"
+                ),
+                "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)"),
+            }.get(name, "")
+            why += tr(f": killed by {name}{extra}", f": снят сигналом {name}{extra}")
+        elif returncode is not None:
+            why += tr(
+                f" (exit code {returncode}: sys.exit or os._exit in the code?)",
+                f" (код выхода {returncode}: sys.exit или os._exit в коде?)",
+            )
+        return CheckResult(
+            exercise, "crashed", messages=[why], returncode=returncode, output_tail=tail
+        )
+    tests = [t for t in report.get("tests", []) if t.get("exercise", exercise) in (exercise, "")]
+    errors = [e for e in report.get("errors", []) if e.get("exercise", exercise) in (exercise, "")]
+    if errors:
+        msgs = _unique([e["message"] for e in errors])
+        return CheckResult(
+            exercise, "error", tests=tests, messages=msgs, returncode=returncode, output_tail=tail
+        )
+    counted = [t for t in tests if t["when"] == "call" or t["outcome"] == "error"]
+    passed = sum(1 for t in counted if t["outcome"] == "passed")
+    total = len(counted)
+    bad = [t for t in counted if t["outcome"] in ("failed", "error")]
+    if total == 0:
+        return CheckResult(
+            exercise,
+            "error",
+            messages=[
+                tr(
+                    "no test ran: does the code call sys.exit() or exit() when imported?",
+                    "ни один тест не запустился: не вызывает ли код sys.exit() или exit() при импорте?",
+                )
+            ],
+            returncode=returncode,
+        )
+    status = "passed" if not bad else "failed"
+    msgs = [f"{t['name']}: {t['message']}" for t in bad]
+    return CheckResult(exercise, status, passed, total, tests, msgs, returncode, output_tail=tail)
+
+
+def _crash_reason(status: dict) -> str:
+    from imukit.i18n import tr
+
+    why = tr(
+        "the code's process ended before the tests did", "процесс с кодом завершился раньше тестов"
+    )
+    sig = status.get("signal")
+    if status.get("killed") == "wall":
+        return tr(
+            "the tests did not finish in time: is the code waiting (sleep, input) or looping?",
+            "тесты не закончились вовремя: не ждёт ли код (sleep, input), нет ли цикла?",
+        )
+    if sig:
+        extra = {
+            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)"),
+            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)"),
+            "SIGKILL": tr(" (killed: memory or time limit)", " (снят: лимит памяти или времени)"),
+            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)"),
+        }.get(sig, "")
+        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}")
+    if status.get("rc") is not None:
+        rc = status["rc"]
+        return why + tr(
+            f" (exit code {rc}: sys.exit or os._exit in the code?)",
+            f" (код выхода {rc}: sys.exit или os._exit в коде?)",
+        )
+    return why
+
+
+def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
+    """One graded exercise: the judge's report, and how the student's process ended."""
+    from imukit.i18n import tr
+
+    report = judged.get("report")
+    tail = str(status.get("tail", ""))[-3000:]
+    if judged.get("timed_out"):
+        return summarise(exercise, None, None, True, tail)
+    if not isinstance(report, dict) or "judge_error" in report:
+        detail = report.get("judge_error", "") if isinstance(report, dict) else ""
+        return CheckResult(
+            exercise,
+            "error",
+            messages=[
+                tr(f"grader: the judge failed ({detail})", f"оценщик: сбой судьи ({detail})")
+            ],
+        )
+    gone = report.get("gone") or ""
+    if gone == "wall":
+        return CheckResult(
+            exercise, "timeout", messages=[_crash_reason({"killed": "wall"})], output_tail=tail
+        )
+    if gone and status.get("error"):  # the sandbox itself failed: not the student's doing
+        return CheckResult(
+            exercise,
+            "error",
+            messages=[
+                tr(
+                    f"grader: the sandbox failed ({status['error']})",
+                    f"оценщик: сбой песочницы ({status['error']})",
+                )
+            ],
+        )
+    if gone:
+        return CheckResult(exercise, "crashed", messages=[_crash_reason(status)], output_tail=tail)
+    res = summarise(exercise, report, 0, False, tail)
+    return res
+
+
+# --- the files of a grading run --------------------------------------------------------
+
+
+def _write(path: Path, text: str) -> None:
+    """Write ``path`` whole or not at all: a temporary file beside it, renamed into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def safe_name(name: str) -> str:
+    """A file name for a student: unique and reversible (``urllib.parse.unquote``), so that
+    ``a b`` and ``a_b`` never share a file; letters of any script stay as they are."""
+    out = []
+    for i, ch in enumerate(name):
+        if (ch.isalnum() or ch in "_-" or (ch == "." and i > 0)) and ch.isprintable():
+            out.append(ch)
+        else:
+            out.extend(f"%{b:02X}" for b in ch.encode("utf-8"))
+    return "".join(out) or "%00"
+
+
+def write_results(out: Path, students: list[dict], exercises: list, single: bool) -> None:
+    """grades.csv, students/*.json, junit.xml, gradescope/*/results.json."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "students").mkdir(exist_ok=True)
+    (out / "gradescope").mkdir(exist_ok=True)
+    # A student of an earlier run into the same folder must not look graded by this one.
+    names = {safe_name(s["student"]) for s in students}
+    for old in (out / "students").glob("*.json"):
+        if old.stem not in names:
+            old.unlink()
+    for old in (out / "gradescope").glob("*/results.json"):
+        if old.parent.name not in names:
+            old.unlink()
+            with contextlib.suppress(OSError):
+                old.parent.rmdir()
+    fh = io.StringIO()
+    if True:
+        w = csv.writer(fh)
+        w.writerow(["student", *[e.id for e in exercises], "total", "max", "flags"])
+        for s in students:
+            row = [s["student"], *[f"{s['exercises'][e.id]['points']:g}" for e in exercises]]
+            flags = [
+                f"{r['exercise']}:{f}"
+                for r in s["exercises"].values()
+                for f in r["flags"]
+                if f != "missing"
+            ]
+            w.writerow([*row, f"{s['total']:g}", f"{s['max']:g}", " ".join(flags)])
+    _write(out / "grades.csv", fh.getvalue())
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<testsuites>"]
+    for s in students:
+        recs = list(s["exercises"].values())
+        fails = sum(r["status"] in ("failed", "partial", "missing") for r in recs)
+        errs = sum(r["status"] in ("timeout", "crashed", "error") for r in recs)
+        t = sum(r["seconds"] for r in recs)
+        lines.append(
+            f'  <testsuite name={quoteattr(s["student"])} tests="{len(recs)}" failures="{fails}" errors="{errs}" time="{t:.3f}">'
+        )
+        for r in recs:
+            lines.append(
+                f'    <testcase classname={quoteattr(s["student"])} name={quoteattr(r["exercise"])} time="{r["seconds"]:.3f}">'
+            )
+            msg = "; ".join(r["messages"])[:2000]
+            if r["status"] in ("failed", "partial", "missing"):
+                lines.append(f"      <failure message={quoteattr(r['status'] + ': ' + msg)}/>")
+            elif r["status"] in ("timeout", "crashed", "error"):
+                lines.append(f"      <error message={quoteattr(r['status'] + ': ' + msg)}/>")
+            lines.append(
+                f'      <properties><property name="points" value="{r["points"]:g}"/><property name="max" value="{r["max"]:g}"/></properties>'
+            )
+            lines.append("    </testcase>")
+        lines.append("  </testsuite>")
+    lines.append("</testsuites>")
+    _write(out / "junit.xml", "\n".join(lines) + "\n")
+    for s in students:
+        name = safe_name(s["student"])
+        _write(
+            out / "students" / f"{name}.json", json.dumps(s, indent=2, ensure_ascii=False) + "\n"
+        )
+        gs = {
+            "score": s["total"],
+            "output": f"{s['total']:g} / {s['max']:g}",
+            "tests": [
+                {
+                    "name": f"{r['exercise']} ({r['status']})",
+                    "number": r["exercise"].split("-", 1)[0],
+                    "score": r["points"],
+                    "max_score": r["max"],
+                    "status": "passed" if r["status"] == "passed" else "failed",
+                    "output": "\n".join(r["messages"] + [f"flag: {f}" for f in r["flags"]]),
+                }
+                for r in s["exercises"].values()
+            ],
+        }
+        text = json.dumps(gs, indent=2, ensure_ascii=False) + "\n"
+        _write(out / "gradescope" / name / "results.json", text)
+        if single:
+            _write(out / "results.json", text)
