@@ -228,8 +228,8 @@ def test_forbidden_import_forms(tmp_path, source, hit):
 
 
 def test_hidden_accepts_the_exercises_folder_of_a_checkout(tmp_path):
-    from imukit.course.manifest import get_exercise
     from imukit.course.grading import extra_hidden_tests
+    from imukit.course.manifest import get_exercise
 
     ex = get_exercise("01")
     layout = tmp_path / "exercises" / ex.id / "hidden"

@@ -8,9 +8,9 @@ import shutil
 
 import pytest
 
-from imukit.course.results import summarise
 from imukit.course.grading import grade_class
 from imukit.course.manifest import get_exercise
+from imukit.course.results import summarise
 from imukit.course.worker import stage_files
 from imukit.course.workspace import init_workspace
 

@@ -274,7 +274,7 @@ def test_attacks_that_can_be_seen_are_flagged(hostile):
     rows = hostile["rows"]
     flags = {k: " ".join(rows[k]["flags"]) for k in rows}
     assert "patches json.dump" in flags["json_patch"]
-    assert "imukit.course" in flags["patch_expect"]
+    assert "patches imukit.course.expect.close" in flags["patch_expect"]
     assert "patches numpy.allclose" in flags["patch_numpy"]
     assert "symlinked-workspace" in flags["copycat"] and rows["copycat"]["total"] == 0
     for name in ("honest1", "honest2", "victim", "a b", "a_b"):

@@ -105,6 +105,7 @@ def forbidden_uses(path: Path, forbidden) -> list[str]:
 # the grader itself, and reaching into loaded modules. Using any of them is flagged (the
 # verdict no longer depends on them: the judge runs outside the student's process).
 GRADER_NAMES = ("pytest", "_pytest", "imukit.course", "sys.modules", "gc.get_objects", "os.environ")
+_ALLOWED_GRADER = ("imukit.course.expect",)  # a student may check their own numbers with it
 
 
 def patched_modules(source: str) -> list[str]:
@@ -155,6 +156,8 @@ def tampering(path: Path) -> list[str]:
     used = used_names(source)
     hits = set()
     for u in used:
+        if u.startswith(_ALLOWED_GRADER):
+            continue
         for g in GRADER_NAMES:
             if u == g or u.startswith(g + "."):
                 hits.add(g)
@@ -370,7 +373,8 @@ def scrub(messages: list[str], secret: set[str]) -> list[str]:
 
 
 ISOLATION_HELP = (
-    "docker run --rm -it --security-opt seccomp=unconfined --cap-add SYS_ADMIN "
+    "docker run --rm -it --cap-add SYS_ADMIN --security-opt seccomp=unconfined "
+    "--security-opt apparmor=unconfined "
     "-v $PWD:/course -w /course python:3.11 sh -c 'pip install . && imukit grade ...'"
 )
 

@@ -1,0 +1,106 @@
+"""Set-up and agreement: a missing pytest is named, not blamed on the student; the per-test
+limit is CPU time (a busy machine does not fail a correct exercise); results are data."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from imukit.course import wire
+from imukit.course.manifest import get_exercise
+from imukit.course.workspace import init_workspace
+
+
+@pytest.fixture
+def ws(tmp_path, monkeypatch):
+    folder, _ = init_workspace(tmp_path / "ws")
+    monkeypatch.chdir(folder)
+    monkeypatch.setenv("IMUKIT_LANG", "en")
+    return folder
+
+
+def _solve(ws, ref):
+    ex = get_exercise(ref)
+    for f in ex.files:
+        shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
+    return ex
+
+
+def test_check_without_pytest_says_so_in_one_line(ws, run_cli, monkeypatch):
+    _solve(ws, "01")
+    monkeypatch.setitem(sys.modules, "pytest", None)  # import pytest now fails
+    code, out, err = run_cli("check", "01")
+    assert code == 1
+    assert "pytest is missing or broken" in err and "pip install pytest" in err
+    assert "sys.exit" not in out + err and "Traceback" not in err
+
+
+def test_grade_without_pytest_says_so_in_one_line(ws, run_cli, monkeypatch, tmp_path):
+    monkeypatch.setitem(sys.modules, "pytest", None)
+    code, _, err = run_cli("grade", str(ws), "--out", str(tmp_path / "res"), "--only", "01")
+    assert code == 1 and "pytest is missing or broken" in err
+    assert not (tmp_path / "res" / "grades.csv").exists()
+
+
+@pytest.mark.slow
+def test_waiting_is_not_computing_plain_pytest_and_check_agree(ws, run_cli):
+    # 3 s of sleep in one call, over the 2.5 s per-test limit: a limit on wall-clock time
+    # (a loaded machine) would fail it; the CPU-time limit does not.
+    ex = _solve(ws, "01")
+    f = ws / ex.id / "altitude.py"
+    f.write_text(
+        f.read_text().replace(
+            '    """Pressure in hectopascals -> pascals."""',
+            '    """Pressure in hectopascals -> pascals."""\n    import time\n\n    time.sleep(3.0)',
+        )
+    )
+    assert "time.sleep(3.0)" in f.read_text()
+    code, out, _ = run_cli("check", "01")
+    assert code == 0, out
+    env = {k: v for k, v in os.environ.items() if k != "IMUKIT_TEST_TIMEOUT"}
+    run = subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", ex.id],
+        cwd=ws,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert run.returncode == 0, run.stdout[-2000:]
+
+
+def test_values_cross_as_plain_data_and_nothing_else():
+    from collections import namedtuple
+
+    P = namedtuple("P", "x y")
+    value = {
+        "a": np.arange(6.0).reshape(2, 3),
+        "t": (1, 2.5, "s", None, True),
+        "n": P(1.0, np.float32(2.0)),
+        "c": 1 + 2j,
+        "nan": float("nan"),
+    }
+    back = wire.decode(wire.encode(value))
+    assert back["a"].shape == (2, 3) and back["t"] == (1, 2.5, "s", None, True)
+    assert back["n"].y == np.float32(2.0) and back["c"] == 1 + 2j and np.isnan(back["nan"])
+    # code never crosses: a function, a generator or an object array arrive as their type
+    odd = wire.decode(wire.encode([len, (i for i in ()), np.array([object()])]))
+    assert all(isinstance(o, wire.Opaque) for o in odd)
+    # a message claiming an object dtype is refused, not unpickled
+    forged = wire.encode(np.zeros(2)).replace(b"<f8", b"|O8")
+    with pytest.raises(wire.WireError):
+        wire.decode(forged)
+
+
+def test_an_expected_exception_crosses_as_type_and_message():
+    data = wire.exception_data(ValueError("a face is missing"), "six_recording.py, line 40")
+    with pytest.raises(ValueError, match="a face is missing") as e:
+        wire.raise_remote(data)
+    assert e.value.student_where == "six_recording.py, line 40"
+    # SystemExit from the student's code is an ordinary failure in the judge, not an exit
+    with pytest.raises(wire.StudentError):
+        wire.raise_remote(wire.exception_data(SystemExit(3)))
