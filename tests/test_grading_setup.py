@@ -104,3 +104,25 @@ def test_an_expected_exception_crosses_as_type_and_message():
     # SystemExit from the student's code is an ordinary failure in the judge, not an exit
     with pytest.raises(wire.StudentError):
         wire.raise_remote(wire.exception_data(SystemExit(3)))
+
+
+@pytest.mark.slow
+def test_a_killed_worker_costs_one_exercise_and_is_started_again(tmp_path):
+    from imukit.course.grading import prepare_tests
+    from imukit.course.worker import Worker
+
+    ex = get_exercise("01")
+    tests = prepare_tests([ex], tmp_path / "tests", None)
+    w = Worker(0, tests, isolate=sys.platform.startswith("linux"), hide=[])
+    try:
+        assert w.run(ex, ex.solution_dir(), ex.timeout_s, ex.memory_mb).ok
+        w.sandbox[0].kill()
+        w.sandbox[0].wait()
+        lost = w.run(ex, ex.solution_dir(), ex.timeout_s, ex.memory_mb)
+        again = w.run(ex, ex.solution_dir(), ex.timeout_s, ex.memory_mb)
+        assert again.ok and lost.status in ("passed", "error", "crashed")
+        w.judge[0].kill()
+        w.judge[0].wait()
+        assert w.run(ex, ex.solution_dir(), ex.timeout_s, ex.memory_mb).ok
+    finally:
+        w.close()

@@ -277,7 +277,8 @@ def grade_one(
         rec["messages"] = [tr("the exercise folder is missing", "папки упражнения нет")]
         rec["flags"].append("missing")
         return rec
-    if d.is_symlink() or any((d / n).is_symlink() for n in ex.files):
+    outside = not d.resolve().is_relative_to(Path(ws).resolve())
+    if outside or d.is_symlink() or any((d / n).is_symlink() for n in ex.files):
         rec["flags"].append("symlink")
     for name in ex.files:
         hits = forbidden_uses(d / name, ex.forbidden) if not (d / name).is_symlink() else []
@@ -515,6 +516,8 @@ def grade_class(
         finally:
             free.put(w)
         rec["messages"] = scrub(rec["messages"], secret)
+        if rec.get("output_tail"):
+            rec["output_tail"] = scrub([rec["output_tail"]], secret)[0]
         return name, rec
 
     results: dict[str, dict[str, dict]] = {name: {} for name, _ in students}

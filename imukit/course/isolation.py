@@ -154,10 +154,11 @@ def needed_paths(hide: list[str]) -> list[str]:
         if not os.path.exists(c):
             continue
         real = os.path.realpath(c)
-        # A folder holding a hidden one (a checkout on sys.path) is replaced by what it needs.
-        if any(h == real or h.startswith(real.rstrip("/") + "/") for h in hide_real) or (
-            os.path.isfile(os.path.join(real, "imukit", "__init__.py"))
-            and os.path.isdir(os.path.join(real, "exercises"))
+        if any(h == real or real.startswith(h.rstrip("/") + "/") for h in hide_real):
+            continue  # a hidden folder itself (folders holding one get it masked instead)
+        # A checkout on sys.path (an editable install) is replaced by its package.
+        if os.path.isfile(os.path.join(real, "imukit", "__init__.py")) and os.path.isdir(
+            os.path.join(real, "exercises")
         ):
             if pkg.startswith(real.rstrip("/") + "/"):
                 out.append(pkg)

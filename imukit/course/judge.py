@@ -105,7 +105,9 @@ def _judge(job: dict, sock_fd: int, out_fd: int) -> None:
         if job.get("lang"):
             os.environ["IMUKIT_LANG"] = job["lang"]
         os.chdir(job["tests"])
-        pytest.main(pytest_args(job["tests"], job["exercise"]))
+        # Plugins whose work changes no outcome here (output goes nowhere): fewer to set up.
+        lean = ["--capture=no", "-p", "no:logging", "-p", "no:warnings", "-p", "no:faulthandler"]
+        pytest.main([*lean, *pytest_args(job["tests"], job["exercise"])])
         payload = dict(got) or None
         if payload is not None:
             payload["gone"] = remote.dead or ""

@@ -169,6 +169,9 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
         return CheckResult(
             exercise, "timeout", messages=[_crash_reason({"killed": "wall"})], output_tail=tail
         )
+    marker = "imukit-sandbox: set-up failed:"
+    if gone and not status.get("error") and marker in tail:
+        status = {**status, "error": tail.rsplit(marker, 1)[1].strip()[:300]}
     if gone and status.get("error"):  # the sandbox itself failed: not the student's doing
         return CheckResult(
             exercise,

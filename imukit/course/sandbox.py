@@ -16,6 +16,7 @@ Control protocol (a Unix socket on fd 3): JSON messages, the exercise's socket p
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import select
@@ -30,6 +31,7 @@ from imukit.course.checker import OUTPUT_LIMIT
 BOX_MB = 64  # the exercise's whole writable space (its files, /tmp, the output)
 NPROC = 64  # processes and threads of the student's uid, per worker
 STUDENT_UID = 1000  # + the worker's number, inside the namespace
+SETUP_FAILED = "imukit-sandbox: set-up failed:"
 
 
 def _vm_size() -> int:
@@ -78,7 +80,7 @@ def _env(home: str, tmp: str) -> dict:
 
 def _student(job: dict, sock_fd: int, workdir: str, tmp: str, base_vm: int, isolated: bool):
     """S: become the student's unprivileged process and serve the judge. Never returns."""
-    code = 0
+    code, serving = 0, False
     try:
         from imukit.course import student
 
@@ -111,9 +113,13 @@ def _student(job: dict, sock_fd: int, workdir: str, tmp: str, base_vm: int, isol
             signal.setitimer(signal.ITIMER_PROF, max(0.0, seconds))
 
         sock = socket.socket(fileno=sock_fd)
+        serving = True
         student.serve(sock, job["modules"], cpu_timer)
-    except BaseException:  # noqa: BLE001 - whatever happened, the judge saw it (or not)
+    except BaseException as exc:  # noqa: BLE001 - whatever happened, the judge saw it (or not)
         code = 70
+        if not serving:  # the sandbox's own set-up failed: say so (the grader reports it)
+            with contextlib.suppress(BaseException):
+                sys.stderr.write(f"\n{SETUP_FAILED} {type(exc).__name__}: {exc}\n")
     try:
         sys.stdout.flush()
         sys.stderr.flush()
@@ -262,21 +268,27 @@ def run_job(job: dict, sock_fd: int, ctl: socket.socket, isolated: bool, stage: 
     try:
         while True:
             wait_on = [ctl] + ([pidfd] if pidfd is not None else [])
-            left = deadline - time.monotonic()
-            ready, _, _ = select.select(
-                wait_on, [], [], max(0.0, min(left, 0.05 if pidfd is None else left))
-            )
+            left = max(0.0, deadline - time.monotonic())
+            if pidfd is None:
+                left = min(left, 0.05)
+            ready, _, _ = select.select(wait_on, [], [], None if left == float("inf") else left)
             done, _st = os.waitpid(pid, os.WNOHANG)
             if done:
                 break
             if ctl in ready:
                 msg = wire.recv_json(ctl)
                 if msg.get("op") == "kill":
-                    killed = msg.get("why", "killed")
-                    _kill(pid, isolated)
+                    # The judge is done: the student's process ends on its own when the
+                    # socket closes (its CPU time then counts); a short grace, then kill.
+                    grace = 2.0 if msg.get("why") == "done" else 0.0
+                    deadline = min(deadline, time.monotonic() + grace)
+                    if not grace:
+                        killed = msg.get("why", "killed")
+                        _kill(pid, isolated)
             if time.monotonic() > deadline and killed is None:
                 killed = "wall"
                 _kill(pid, isolated)
+                deadline = float("inf")
     finally:
         if pidfd is not None:
             os.close(pidfd)
