@@ -179,8 +179,10 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
                 f"size={BOX_MB}m,nr_inodes=4096,mode=0755",
             )
             os.makedirs("/box/tmp", exist_ok=True)
-            iso.mount("/box/tmp", "/tmp", None, iso.MS_BIND)
-            workdir, tmp = f"/box/work/{ex}", "/tmp"
+            workdir, tmp = f"/box/work/{ex}", "/box/tmp"
+            if job.get("tmp_free", True):  # nothing bound under /tmp (a venv there): cover it
+                iso.mount("/box/tmp", "/tmp", None, iso.MS_BIND)
+                tmp = "/tmp"
             _copy_in(f"/.jobs/{job['job']}", workdir, job["files"], job["uid"])
             os.chown("/box/tmp", job["uid"], job["uid"])
             os.chmod("/box/tmp", 0o1777)
@@ -391,6 +393,9 @@ def serve() -> None:
                 os.close(fd)
             continue
         job["setgroups"] = cfg.get("setgroups", True)
+        job["tmp_free"] = not any(
+            b == "/tmp" or b.startswith("/tmp/") for b in cfg.get("binds", [])
+        )
         try:
             status = run_job(job, fds[0], ctl, isolated, stage)
         except Exception as exc:  # noqa: BLE001 - keep serving; this job reports it
