@@ -79,6 +79,12 @@ def main() -> None:
             f"| {summary['students']} | {summary['exercises']} | {runs} | {args.jobs} | {iso} | {wall:.1f} | "
             f"{cpu:.1f} | {1000 * cpu / runs:.0f} | {st} | {summary['flagged']} |"
         )
+        for row in summary["rows"]:
+            for r in row["exercises"].values():
+                if args.solved and r["status"] != "passed":
+                    print(
+                        f"  not passed: {row['student']} {r['exercise']} {r['status']}: {r['messages'][:2]}"
+                    )
     finally:
         shutil.rmtree(base, ignore_errors=True)
 

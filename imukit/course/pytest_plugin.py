@@ -281,6 +281,20 @@ def pytest_collectreport(report):
                 )
                 break
         msg = _explain(msg)
+        if msg.startswith(("CallTimeout", "ChildGone")):  # the sandboxed import (grading)
+            msg = (
+                _tr(
+                    f"importing the code took more than {_TIMEOUT:g} s of CPU time: is there "
+                    "an endless loop at the top of the file?",
+                    f"импорт кода занял больше {_TIMEOUT:g} с процессорного времени: нет ли "
+                    "бесконечного цикла в начале файла?",
+                )
+                if msg.startswith("CallTimeout")
+                else _tr(
+                    "the code's process ended while it was imported (os._exit, a signal, a limit)",
+                    "процесс с кодом завершился при импорте (os._exit, сигнал, лимит)",
+                )
+            )
         if "File too large" in text:
             msg = _tr(
                 "output limit exceeded: the code prints too much",
