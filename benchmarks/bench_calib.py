@@ -27,7 +27,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from imukit.calib import fit_accel, fit_gyro, fit_mag, fit_six_position, mag_crb  # noqa: E402
 from imukit.calib.accel import FACE_VECTORS, six_position_covariance  # noqa: E402
-from imukit.calib.mag import _sqrtm_spd, ellipsoid_li_griffiths, ellipsoid_params  # noqa: E402
+from imukit.calib.lsq import sqrtm_spd  # noqa: E402
+from imukit.calib.mag import ellipsoid_li_griffiths, ellipsoid_params  # noqa: E402
 from imukit.calib.model import TriadCalibration  # noqa: E402
 from imukit.calib.static import FACES  # noqa: E402
 from imukit.calib.truth import true_calibration, upper_triangular  # noqa: E402
@@ -93,7 +94,7 @@ def bench_mag(runs: int, rng) -> list[list[str]]:
             m = m0 + rng.normal(0, sigma, m0.shape)
             t0 = time.perf_counter()
             c, A = ellipsoid_li_griffiths(m)
-            Wa = _sqrtm_spd(A) * B
+            Wa = sqrtm_spd(A) * B
             t_alg += time.perf_counter() - t0
             e_alg.append(
                 ellipsoid_params(TriadCalibration.from_K(Wa, c)) - ellipsoid_params(MAG_TRUE)

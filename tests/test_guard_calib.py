@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from imukit.calib import ThermalCalibration, TriadCalibration
-from imukit.calib.mag import fit_mag, sphere_algebraic
+from imukit.calib.lsq import sphere_algebraic
+from imukit.calib.mag import fit_mag
 
 
 def test_g_sensitivity_is_subtracted_as_g_times_f():

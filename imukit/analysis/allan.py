@@ -427,10 +427,3 @@ def allan_recording(
         axes=axes,
         on_progress=on_progress,
     )
-
-
-def identify_noise(result: AllanResult):
-    """Alias of :func:`imukit.analysis.noise.identify_noise` (the interface in PLAN.md names it here)."""
-    from imukit.analysis.noise import identify_noise as _identify
-
-    return _identify(result)

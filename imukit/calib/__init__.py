@@ -1,7 +1,9 @@
 """Calibration of the accelerometer, gyroscope and magnetometer (lessons 8–11).
 
-The model and its file are in ``imukit.calib.model`` (DESIGN.md, "Calibration JSON"); the fits in
-accel, gyro, mag and thermal; still-segment detection in static.
+The triad model is in ``model``, the temperature model in ``thermal``, the file format and loading
+by kind in ``fileformat``, applying a set of calibrations in ``chain`` (``imukit.calib.apply``);
+the fits in accel, gyro, mag and thermal, their generic least-squares tools in ``lsq``;
+still-segment detection in static (docs/DESIGN.md, "Calibration files").
 """
 
 from imukit.calib.accel import (
@@ -11,9 +13,11 @@ from imukit.calib.accel import (
     local_gravity,
     six_position_covariance,
 )
+from imukit.calib.chain import apply
+from imukit.calib.fileformat import load_calibration
 from imukit.calib.gyro import fit_gyro
 from imukit.calib.mag import fit_mag, mag_crb
-from imukit.calib.model import TriadCalibration, load_calibration
+from imukit.calib.model import TriadCalibration
 from imukit.calib.static import detect_static, group_poses
 from imukit.calib.thermal import ThermalCalibration, fit_thermal
 
@@ -21,6 +25,7 @@ __all__ = [
     "TriadCalibration",
     "ThermalCalibration",
     "load_calibration",
+    "apply",
     "fit_six_position",
     "fit_orientation_free",
     "fit_accel",

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from imukit.calib.lsq import levenberg_marquardt, sphere_algebraic
 from imukit.calib.model import TriadCalibration
 from imukit.calib.static import FACES, Pose, detect_static, faces, group_poses
 from imukit.errors import CalibrationError
@@ -207,38 +208,6 @@ def _unpack(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return p[:3], K
 
 
-def levenberg_marquardt(
-    fun, p0: np.ndarray, max_iter: int = 100, tol: float = 1e-12
-) -> tuple[np.ndarray, np.ndarray, int]:
-    """Minimise Σ r(p)²; ``fun(p) -> (r (n,), J (n, m))``. Returns (p, J at p, iterations)."""
-    p = np.asarray(p0, float).copy()
-    r, J = fun(p)
-    cost = r @ r
-    lam = 1e-3
-    it = 0
-    for it in range(1, max_iter + 1):
-        JtJ = J.T @ J
-        g = J.T @ r
-        dscale = np.maximum(np.diag(JtJ), 1e-30)
-        while True:
-            step = np.linalg.solve(JtJ + lam * np.diag(dscale), -g)
-            r_new, J_new = fun(p + step)
-            c_new = r_new @ r_new
-            if np.isfinite(c_new) and c_new <= cost:
-                break
-            lam *= 10.0
-            if lam > 1e12:
-                return p, J, it
-        done = cost - c_new <= tol * max(cost, 1e-300) or np.linalg.norm(step) <= 1e-12 * (
-            np.linalg.norm(p) + 1e-12
-        )
-        p, r, J, cost = p + step, r_new, J_new, c_new
-        lam = max(lam / 10.0, 1e-12)
-        if done:
-            break
-    return p, J, it
-
-
 def fit_orientation_free(
     acc: np.ndarray,
     gravity: float | None = None,
@@ -266,8 +235,6 @@ def fit_orientation_free(
         )
     w = np.ones(n) if weights is None else np.asarray(weights, float)
     sw = np.sqrt(w / w.mean())
-    from imukit.calib.mag import sphere_algebraic
-
     c0, r0 = sphere_algebraic(acc)
     p0 = np.concatenate([c0, [g / r0, 0, 0, g / r0, 0, g / r0]])
 

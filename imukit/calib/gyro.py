@@ -99,7 +99,9 @@ def fit_gyro(
         ).tolist(),
     }
     if angle_deg is None:
-        cal = TriadCalibration(Z, np.ones(3), np.eye(3), "gyr", "rad/s", fit, G if g_axes else None)
+        cal = TriadCalibration(
+            Z, np.ones(3), np.eye(3), "gyr", "rad/s", fit, G if g_axes else None, _acc_input(rec)
+        )
         cal.fit["residual_rms"] = float(
             np.sqrt(
                 np.mean(
@@ -210,5 +212,18 @@ def fit_gyro(
             f"поворачивались только {axes}: масштаб остальных осей оставлен равным 1; поверните вокруг каждой оси",
         )
     return TriadCalibration.from_K(
-        K, Z, sensor="gyr", units="rad/s", fit=fit, g_sensitivity=G if g_axes else None
+        K,
+        Z,
+        sensor="gyr",
+        units="rad/s",
+        fit=fit,
+        g_sensitivity=G if g_axes else None,
+        g_sensitivity_input=_acc_input(rec),
     )
+
+
+def _acc_input(rec) -> str:
+    """Which accelerometer signal the g-sensitivity was fitted with: the recording's acc as it is,
+    "calibrated" when ``imukit.calib.apply`` had calibrated it, else "raw"."""
+    applied = (rec.meta.get("calibrated") or {}).get("applied") or []
+    return "calibrated" if "triad:acc" in applied else "raw"

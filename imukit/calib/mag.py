@@ -19,7 +19,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from imukit.calib.accel import levenberg_marquardt
+from imukit.calib.lsq import (
+    levenberg_marquardt,
+    numerical_jacobian,
+    refine_sphere,
+    sphere_algebraic,
+    sqrtm_spd,
+)
 from imukit.calib.model import TriadCalibration, add_warning
 from imukit.errors import CalibrationError
 
@@ -55,16 +61,6 @@ def _sym(v: np.ndarray) -> np.ndarray:
     return W
 
 
-def _sqrtm_spd(A: np.ndarray) -> np.ndarray:
-    w, V = np.linalg.eigh((A + A.T) / 2)
-    if np.any(w <= 0):
-        raise CalibrationError(
-            "the fitted surface is not an ellipsoid; rotate the board through more orientations",
-            ru="подогнанная поверхность — не эллипсоид; поворачивайте плату в большем числе ориентаций",
-        )
-    return (V * np.sqrt(w)) @ V.T
-
-
 def planarity(m: np.ndarray) -> tuple[float, np.ndarray]:
     """(s3/s1, normal): the smallest over largest singular value of the centred data, and its direction."""
     d = m - m.mean(axis=0)
@@ -88,24 +84,6 @@ def coverage(directions: np.ndarray, cells: int = 100) -> float:
 
 
 # --- algebraic fits --------------------------------------------------------------------------
-def sphere_algebraic(m: np.ndarray) -> tuple[np.ndarray, float]:
-    """Linear sphere fit |x|² = 2x·c + d of points m (n, 3): centre c (3,) and radius r, same units.
-
-    The one algebraic sphere fit of imukit: the magnetometer's hard iron, the start of the
-    orientation-free accelerometer fit, the guided capture's coverage gauge.
-    """
-    A = np.hstack([2 * m, np.ones((len(m), 1))])
-    sol, _, rank, _ = np.linalg.lstsq(A, (m**2).sum(axis=1), rcond=None)
-    c = sol[:3]
-    r2 = sol[3] + c @ c
-    if rank < 4 or not r2 > 0:
-        raise CalibrationError(
-            "the readings do not lie on a sphere around any centre; record them in more orientations",
-            ru="показания не лежат на сфере ни с каким центром; запишите их в большем числе ориентаций",
-        )
-    return c, float(np.sqrt(r2))
-
-
 def ellipsoid_li_griffiths(m: np.ndarray, k: float = 4.0) -> tuple[np.ndarray, np.ndarray]:
     """Li & Griffiths (2004) ellipsoid-specific fit: centre c and shape A with (x−c)ᵀA(x−c) = 1."""
     s = np.abs(m).max()
@@ -175,16 +153,6 @@ def _geo_residual(m: np.ndarray, c: np.ndarray, W: np.ndarray, B: float) -> np.n
     return (ny - B) / np.linalg.norm(grad, axis=1)
 
 
-def _numjac(fun, p: np.ndarray, r0: np.ndarray) -> np.ndarray:
-    J = np.empty((len(r0), len(p)))
-    for i in range(len(p)):
-        h = 1e-7 * max(abs(p[i]), 1e-3)
-        dp = p.copy()
-        dp[i] += h
-        J[:, i] = (fun(dp) - r0) / h
-    return J
-
-
 def refine_ellipsoid(
     m: np.ndarray, c0: np.ndarray, W0: np.ndarray, B: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -196,24 +164,11 @@ def refine_ellipsoid(
 
     def fun(p):
         r = res(p)
-        return r, _numjac(res, p, r)
+        return r, numerical_jacobian(res, p, r)
 
     p0 = np.concatenate([c0, [W0[i, j] / scale for i, j in _SYM]])
     p, J, _ = levenberg_marquardt(fun, p0, max_iter=50, tol=1e-14)
     return p[:3], _sym(p[3:]) * scale, J
-
-
-def refine_sphere(m: np.ndarray, c0: np.ndarray, r0: float) -> tuple[np.ndarray, float, np.ndarray]:
-    """Geometric sphere fit: minimise Σ(|x − c| − R)²; returns (c, R, J)."""
-
-    def fun(p):
-        d = m - p[:3]
-        nd = np.linalg.norm(d, axis=1)
-        J = np.hstack([-d / nd[:, None], -np.ones((len(m), 1))])
-        return nd - p[3], J
-
-    p, J, _ = levenberg_marquardt(fun, np.concatenate([c0, [r0]]), max_iter=50, tol=1e-14)
-    return p[:3], float(p[3]), J
 
 
 # --- 2-D fits for a rotation about one axis -----------------------------------------------------
@@ -262,7 +217,7 @@ def _refine_2d(x: np.ndarray, c0: np.ndarray, W0: np.ndarray, R: float, circle: 
 
     def fun(p):
         r = res(p)
-        return r, _numjac(res, p, r)
+        return r, numerical_jacobian(res, p, r)
 
     p0 = np.concatenate(
         [
@@ -351,7 +306,7 @@ def fit_mag(
     else:
         c0, A = ellipsoid_li_griffiths(m)
         B0 = float(np.linalg.det(A) ** (-1 / 6))
-        W0 = _sqrtm_spd(A) * B0
+        W0 = sqrtm_spd(A) * B0
         c, W, J = refine_ellipsoid(m, c0, W0, B0)
         _check_ellipsoid_closed(m, W, B0)
         # The same noise bias in the calibrated space: E|W(x − c)| ≈ B + s²/B, so W comes out
@@ -437,7 +392,7 @@ def _ellipsoid_residual(m: np.ndarray) -> float | None:
     try:
         c, A = ellipsoid_li_griffiths(m)
         B = float(np.linalg.det(A) ** (-1 / 6))
-        r = _geo_residual(m, c, _sqrtm_spd(A) * B, B)
+        r = _geo_residual(m, c, sqrtm_spd(A) * B, B)
     except (CalibrationError, np.linalg.LinAlgError):
         return None
     return float(np.sqrt(np.mean(r**2))) if np.all(np.isfinite(r)) else None
@@ -618,7 +573,7 @@ def mag_crb(
             return _geo_residual(m_true, q[:3], _sym(q[3:]), field_ut)
 
         r0 = res(p)
-        J = _numjac(res, p, r0)
+        J = numerical_jacobian(res, p, r0)
     return sigma**2 * np.linalg.inv(J.T @ J)
 
 

@@ -16,17 +16,23 @@ has a unit diagonal); Z = −K⁻¹ · C[3]. A negative S_j means the axis is wi
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 from pathlib import Path
 
 import numpy as np
 
+from imukit.calib.fileformat import (
+    SENSOR_UNITS,
+    envelope,
+    jsonable,
+    load_calibration,
+    register,
+    write_json,
+)
 from imukit.errors import CalibrationError
 
-FORMAT = "imukit-calibration"
-VERSION = 1
-SENSOR_UNITS = {"acc": "m/s^2", "gyr": "rad/s", "mag": "uT"}
+G_INPUTS = ("raw", "calibrated")
+"""What accelerometer signal a gyroscope's g-sensitivity was fitted against (and is applied with)."""
 
 
 METHOD_RU = {
@@ -75,6 +81,7 @@ def _vec3(x, name: str) -> np.ndarray:
     return v
 
 
+@register
 @dataclasses.dataclass
 class TriadCalibration:
     """Offset Z (units), scale S (dimensionless), misalignment M (unit diagonal) of one triad.
@@ -83,6 +90,8 @@ class TriadCalibration:
     diagnostics of the fit that produced it (method, residual_rms, n_samples, condition_number, ...).
     ``g_sensitivity`` (gyroscope only, optional): G (3, 3) in units per m/s²; when set and the
     specific force is passed, ``apply(x, accel=f)`` subtracts G · f as well.
+    ``g_sensitivity_input``: the accelerometer signal G was fitted with, "raw" (as recorded) or
+    "calibrated" (after the accelerometer's own calibration); ``imukit.calib.apply`` uses the same.
     """
 
     offset: np.ndarray
@@ -92,9 +101,19 @@ class TriadCalibration:
     units: str = "m/s^2"
     fit: dict = dataclasses.field(default_factory=dict)
     g_sensitivity: np.ndarray | None = None
+    g_sensitivity_input: str = "raw"
+
+    kind = "triad"
+    stage = 1
+    """Applied after the thermal corrections (stage 0): the model's order, docs/DESIGN.md."""
 
     def __post_init__(self) -> None:
         self.offset = _vec3(self.offset, "offset")
+        if self.g_sensitivity_input not in G_INPUTS:
+            raise CalibrationError(
+                f"g_sensitivity_input is {self.g_sensitivity_input!r}, not raw or calibrated; check the calibration file",
+                ru=f"g_sensitivity_input равно {self.g_sensitivity_input!r}, а не raw или calibrated; проверьте файл калибровки",
+            )
         if self.g_sensitivity is not None:
             gs = np.asarray(self.g_sensitivity, dtype=float)
             if gs.shape != (3, 3) or not np.all(np.isfinite(gs)):
@@ -118,7 +137,18 @@ class TriadCalibration:
         self.misalignment = m
         self.fit = dict(self.fit or {})
 
-    kind = "triad"
+    @property
+    def needs(self) -> tuple[str, ...]:
+        """Channels besides its own that applying it needs: the specific force for g-sensitivity."""
+        return ("acc",) if self.g_sensitivity is not None else ()
+
+    def apply_in(self, channels: dict, raw) -> np.ndarray:
+        """This triad calibrated, inside ``imukit.calib.apply``: ``channels`` holds the values so
+        far (name -> array), ``raw`` the recording as it was read."""
+        accel = None
+        if self.g_sensitivity is not None:
+            accel = raw.acc if self.g_sensitivity_input == "raw" else channels["acc"]
+        return self.apply(channels[self.sensor], accel=accel)
 
     # --- the model -----------------------------------------------------------------------
     @property
@@ -203,26 +233,25 @@ class TriadCalibration:
     def to_dict(self) -> dict:
         """The JSON object of the contract (DESIGN.md)."""
         return {
-            "format": FORMAT,
-            "version": VERSION,
-            "kind": "triad",
-            "sensor": self.sensor,
-            "units": self.units,
+            **envelope(self.kind, self.sensor, self.units),
             "offset": self.offset.tolist(),
             "scale": self.scale.tolist(),
             "misalignment": self.misalignment.tolist(),
             "C": self.C.tolist(),
             **(
-                {"g_sensitivity": self.g_sensitivity.tolist()}
+                {
+                    "g_sensitivity": self.g_sensitivity.tolist(),
+                    "g_sensitivity_input": self.g_sensitivity_input,
+                }
                 if self.g_sensitivity is not None
                 else {}
             ),
-            "fit": _jsonable(self.fit),
+            "fit": jsonable(self.fit),
         }
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the calibration JSON (atomically)."""
-        return _write_json(Path(path), self.to_dict())
+        return write_json(Path(path), self.to_dict())
 
     @classmethod
     def from_dict(cls, d: dict, path: object = None) -> TriadCalibration:
@@ -247,6 +276,7 @@ class TriadCalibration:
                 units=str(d.get("units", "")),
                 fit=d.get("fit", {}) or {},
                 g_sensitivity=d.get("g_sensitivity"),
+                g_sensitivity_input=str(d.get("g_sensitivity_input", "raw")),
             )
         except KeyError as exc:
             raise CalibrationError(
@@ -282,100 +312,3 @@ def _located(where: str, exc: Exception) -> CalibrationError:
     """The same error, prefixed with the file it came from (in both languages)."""
     ru = getattr(exc, "ru", None)
     return CalibrationError(f"{where}{exc}", ru=f"{where}{ru}" if ru else None)
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _jsonable(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        v = float(obj)
-        return v if np.isfinite(v) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
-
-
-def _write_json(path: Path, data: dict) -> Path:
-    if not path.name.lower().endswith(".json"):
-        raise CalibrationError(
-            f"{path}: a calibration file must end with .json",
-            ru=f"{path}: имя файла калибровки должно оканчиваться на .json",
-        )
-    tmp = path.with_name(path.name + ".part")
-    try:
-        tmp.write_text(json.dumps(data, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
-        os.replace(tmp, path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise CalibrationError(
-            f"{path}: cannot write the calibration ({exc.strerror or exc}); choose another path with -o",
-            ru=f"{path}: не удаётся записать калибровку ({exc.strerror or exc}); укажите другой путь в -o",
-        ) from None
-    return path
-
-
-def load_calibration(path: str | os.PathLike):
-    """Read any imukit calibration file: a TriadCalibration or a ThermalCalibration."""
-    path = Path(path)
-    if not path.exists():
-        raise CalibrationError(
-            f"{path}: no such calibration file; make one with `imukit calibrate`",
-            ru=f"{path}: нет такого файла калибровки; создайте его командой `imukit calibrate`",
-        )
-    if path.is_dir():
-        raise CalibrationError(
-            f"{path}: this is a folder, not a calibration file; give the .json that `imukit calibrate` wrote",
-            ru=f"{path}: это папка, а не файл калибровки; укажите .json, записанный `imukit calibrate`",
-        )
-    try:
-        d = json.loads(path.read_text(encoding="utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise CalibrationError(
-            f"{path}: not a JSON calibration file ({exc.__class__.__name__}); make one with `imukit calibrate`",
-            ru=f"{path}: это не JSON-файл калибровки ({exc.__class__.__name__}); создайте его командой `imukit calibrate`",
-        ) from None
-    if not isinstance(d, dict) or d.get("format") != FORMAT:
-        raise CalibrationError(
-            f'{path}: not an imukit calibration file (no "format": "{FORMAT}"); make one with `imukit calibrate`',
-            ru=f'{path}: это не файл калибровки imukit (нет "format": "{FORMAT}"); создайте его командой `imukit calibrate`',
-        )
-    try:
-        version = int(d.get("version", 0))
-    except (TypeError, ValueError):
-        version = VERSION + 1
-    if version > VERSION:
-        raise CalibrationError(
-            f"{path}: calibration file version {d.get('version')!r} is not one this imukit reads (1); upgrade imukit or fit again",
-            ru=f"{path}: версию файла калибровки {d.get('version')!r} эта версия imukit не читает (нужна 1); обновите imukit или выполните калибровку заново",
-        )
-    sensor = d.get("sensor", "acc")
-    if sensor not in SENSOR_UNITS:
-        raise CalibrationError(
-            f'{path}: "sensor" is {sensor!r}, not one of acc, gyr, mag; the file is broken, fit it again',
-            ru=f'{path}: "sensor" равно {sensor!r}, а не acc, gyr или mag; файл испорчен, выполните калибровку заново',
-        )
-    units = d.get("units")
-    if units not in (None, "", SENSOR_UNITS[sensor]):
-        raise CalibrationError(
-            f"{path}: a {sensor} calibration in {units!r}, but {sensor} is kept in {SENSOR_UNITS[sensor]}; "
-            'the "sensor" or "units" field was edited, fit it again',
-            ru=f"{path}: калибровка {sensor} в единицах {units!r}, а {sensor} хранится в {SENSOR_UNITS[sensor]}; "
-            'поле "sensor" или "units" изменено вручную, выполните калибровку заново',
-        )
-    kind = d.get("kind", "triad")
-    if kind == "triad":
-        return TriadCalibration.from_dict(d, path)
-    if kind == "thermal":
-        from imukit.calib.thermal import ThermalCalibration
-
-        return ThermalCalibration.from_dict(d, path)
-    raise CalibrationError(
-        f"{path}: unknown calibration kind {kind!r} (triad or thermal); fit it again with `imukit calibrate`",
-        ru=f"{path}: неизвестный вид калибровки {kind!r} (нужен triad или thermal); выполните `imukit calibrate` заново",
-    )

@@ -24,7 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from imukit.calib.model import FORMAT, SENSOR_UNITS, VERSION, _jsonable, _write_json, add_warning
+from imukit.calib.accel import local_gravity
+from imukit.calib.fileformat import SENSOR_UNITS, envelope, jsonable, register, write_json
+from imukit.calib.model import add_warning
 from imukit.calib.static import static_mask
 from imukit.errors import CalibrationError
 
@@ -35,6 +37,7 @@ def _polyval(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
     return powers @ c.T
 
 
+@register
 @dataclasses.dataclass
 class ThermalCalibration:
     """Temperature model of one triad: offset Z(τ) (units) and relative gain k(τ), τ = T − t_ref.
@@ -52,6 +55,9 @@ class ThermalCalibration:
     fit: dict = dataclasses.field(default_factory=dict)
 
     kind = "thermal"
+    stage = 0
+    """Applied first, to the raw readings it was fitted on (docs/DESIGN.md)."""
+    needs = ("temp",)
 
     def __post_init__(self) -> None:
         self.offset = np.atleast_2d(np.asarray(self.offset, float))
@@ -91,22 +97,22 @@ class ThermalCalibration:
             )
         return self.offset[:, 0] + (x - self.offset_at(temp)) / self.gain_at(temp)
 
+    def apply_in(self, channels: dict, raw) -> np.ndarray:
+        """This correction inside ``imukit.calib.apply``: the sensor's values so far, at raw.temp."""
+        return self.apply(channels[self.sensor], raw.temp)
+
     def to_dict(self) -> dict:
         return {
-            "format": FORMAT,
-            "version": VERSION,
-            "kind": "thermal",
-            "sensor": self.sensor,
-            "units": self.units,
+            **envelope(self.kind, self.sensor, self.units),
             "t_ref": self.t_ref,
             "temp_range": list(self.temp_range),
             "offset_poly": self.offset.tolist(),
             "gain_poly": self.gain.tolist(),
-            "fit": _jsonable(self.fit),
+            "fit": jsonable(self.fit),
         }
 
     def save(self, path: str | os.PathLike) -> Path:
-        return _write_json(Path(path), self.to_dict())
+        return write_json(Path(path), self.to_dict())
 
     @classmethod
     def from_dict(cls, d: dict, path: object = None) -> ThermalCalibration:
@@ -153,8 +159,6 @@ def fit_thermal(
     temperature (default: the median). Raises CalibrationError without a temperature span of
     ``min_span_c`` °C, or with too few still samples.
     """
-    from imukit.calib.accel import local_gravity
-
     if sensor not in ("acc", "gyr", "mag"):
         raise CalibrationError(
             f"unknown sensor {sensor!r}: use acc, gyr or mag",

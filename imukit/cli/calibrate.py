@@ -494,7 +494,8 @@ def apply(
 
     Example: imukit apply acc.json mag.json raw.csv -o calibrated.csv
     """
-    from imukit.calib.model import load_calibration
+    from imukit.calib import apply as apply_calibrations
+    from imukit.calib import load_calibration
     from imukit.errors import ImukitError
     from imukit.i18n import resolve_lang
 
@@ -521,39 +522,14 @@ def apply(
     rec = load_recording(
         inp, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
     )
-    sensors = [c.sensor for c in cals if c.kind == "triad"]
-    dup = {s for s in sensors if sensors.count(s) > 1}
-    if dup:
-        raise ImukitError(
-            _tr(
-                lang,
-                f"two triad calibrations for {', '.join(sorted(dup))}; give one per sensor",
-                f"две калибровки для {', '.join(sorted(dup))}; нужна одна на датчик",
-            )
-        )
-    changes = {}
-    raw_acc = rec.acc
-    applied = []
-    for cal in sorted(cals, key=lambda c: 0 if c.kind == "thermal" else 1):
-        rec.require(cal.sensor)
-        x = changes.get(cal.sensor, getattr(rec, cal.sensor))
-        if cal.kind == "thermal":
-            rec.require("temp")
-            x = cal.apply(x, rec.temp)
-        else:
-            x = cal.apply(x, accel=raw_acc if cal.sensor == "gyr" else None)
-        changes[cal.sensor] = x
-        applied.append(f"{cal.kind}:{cal.sensor}")
-    meta = dict(rec.meta)
-    meta.pop("path", None)
-    meta["calibrated"] = {"files": [str(p) for p in cal_paths], "applied": applied}
-    out = rec.replace(meta=meta, **changes)
+    out = apply_calibrations(rec, cals)
+    out.meta.pop("path", None)
+    out.meta["calibrated"]["files"] = [str(p) for p in cal_paths]
     out.save(output)
+    applied = ", ".join(out.meta["calibrated"]["applied"])
     console().print(
         _tr(
-            lang,
-            f"applied {', '.join(applied)}; saved {output}",
-            f"применено: {', '.join(applied)}; сохранено: {output}",
+            lang, f"applied {applied}; saved {output}", f"применено: {applied}; сохранено: {output}"
         )
     )
 

@@ -116,11 +116,12 @@ def fuse(
                 lang,
             )
         )
-    # acc first, so a gyro calibration's g-sensitivity sees the calibrated specific force
-    order = {"acc": 0, "gyr": 1, "mag": 2}
-    loaded = [(_load_calibration(p, lang), p) for p in cal or []]
-    for c, path in sorted(loaded, key=lambda cp: order.get(getattr(cp[0], "sensor", ""), 3)):
-        rec = _apply_calibration(rec, c, path, lang)
+    if cal:
+        from imukit.calib import apply as apply_calibrations
+        from imukit.calib import load_calibration
+
+        loaded = [load_calibration(p) for p in cal]
+        rec = apply_calibrations(rec, loaded)
     if rec.mag is None and f.settings.use_mag:
         notice(
             tr(
@@ -139,7 +140,7 @@ def fuse(
     _summary(o, rec, lang)
     from imukit.fusion.base import Flag
 
-    mag_cal = any(getattr(c, "sensor", "") == "mag" for c, _ in loaded)
+    mag_cal = "triad:mag" in (rec.meta.get("calibrated") or {}).get("applied", [])
     if rec.mag is not None and f.settings.use_mag and o.fraction(Flag.MAG_REJECTED) > 0.5:
         share = 100 * o.fraction(Flag.MAG_REJECTED)
         notice(
@@ -216,61 +217,6 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
                 )
             )
     return out
-
-
-def _load_calibration(path: Path, lang: str):
-    from imukit.errors import ImukitError
-    from imukit.i18n import tr
-
-    try:
-        from imukit.calib import load_calibration
-    except ImportError:
-        raise ImukitError(
-            tr(
-                "calibration support (imukit.calib) is not installed in this imukit; run without --cal",
-                "калибровка (imukit.calib) не установлена в этой версии imukit; запустите без --cal",
-                lang,
-            )
-        )
-    return load_calibration(path)
-
-
-def _apply_calibration(rec, c, path: Path, lang: str):
-    from imukit.errors import ImukitError
-    from imukit.i18n import tr
-
-    sensor = getattr(c, "sensor", None)
-    if sensor not in ("acc", "gyr", "mag"):
-        raise ImukitError(
-            tr(
-                f"{path}: a calibration for {sensor!r}; fuse uses acc, gyr or mag calibrations",
-                f"{path}: калибровка для {sensor!r}; fuse принимает калибровки acc, gyr или mag",
-                lang,
-            )
-        )
-    if getattr(rec, sensor) is None:
-        raise ImukitError(
-            tr(
-                f"{path}: calibrates {sensor}, but the recording has no {sensor} channel",
-                f"{path}: калибрует {sensor}, но в записи нет канала {sensor}",
-                lang,
-            )
-        )
-    if hasattr(c, "t_ref"):  # a thermal calibration: offset and gain follow the temperature
-        if rec.temp is None:
-            raise ImukitError(
-                tr(
-                    f"{path}: a thermal calibration needs the temp channel, which the recording lacks",
-                    f"{path}: термокалибровке нужен канал temp, которого нет в записи",
-                    lang,
-                )
-            )
-        fixed = c.apply(getattr(rec, sensor), rec.temp)
-    elif sensor == "gyr":
-        fixed = c.apply(rec.gyr, accel=rec.acc)  # the g-sensitivity term, when fitted
-    else:
-        fixed = c.apply(getattr(rec, sensor))
-    return rec.replace(**{sensor: fixed})
 
 
 def _simulated(spec: str, lang: str):

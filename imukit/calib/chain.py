@@ -1,0 +1,65 @@
+"""The one way to apply calibrations to a recording (docs/DESIGN.md, "Applying calibrations").
+
+``apply(recording, calibrations)`` is what ``imukit apply``, ``imukit fuse --cal`` and every other
+caller use. The order is the model's, whatever order the files come in:
+
+1. thermal corrections (stage 0), each on its sensor's raw readings at the recorded temperature;
+2. triad calibrations (stage 1): acc, then mag, then gyr, so that a gyroscope's g-sensitivity can
+   use the calibrated specific force when its file says it was fitted with it.
+
+Each calibration class says what it needs besides its own channel (``needs``: "temp" for a thermal
+correction, "acc" for g-sensitivity) and applies itself (``apply_in(channels, raw)``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from imukit.errors import CalibrationError
+from imukit.recording import Recording
+
+SENSOR_ORDER = ("acc", "mag", "gyr")
+
+
+def ordered(calibrations: Iterable) -> list:
+    """The calibrations in the order they are applied: by stage, then acc, mag, gyr."""
+    cals = list(calibrations)
+    seen: set[tuple[str, str]] = set()
+    for c in cals:
+        key = (c.kind, c.sensor)
+        if key in seen:
+            raise CalibrationError(
+                f"two {c.kind} calibrations for {c.sensor}; give one per sensor and kind",
+                ru=f"две калибровки вида {c.kind} для {c.sensor}; нужна одна на датчик и вид",
+            )
+        seen.add(key)
+    return sorted(cals, key=lambda c: (c.stage, SENSOR_ORDER.index(c.sensor)))
+
+
+def apply(recording: Recording, calibrations: Iterable) -> Recording:
+    """The recording with every calibration applied in the model's order (module docstring).
+
+    Raises CalibrationError for two calibrations of one sensor and kind or one already applied
+    (the recording's ``meta["calibrated"]``), and the recording's own error
+    (``Recording.require``) when a channel a calibration needs is missing. The result's
+    ``meta["calibrated"]["applied"]`` lists what has been applied, as "kind:sensor".
+    """
+    cals = ordered(calibrations)
+    before = dict(recording.meta.get("calibrated") or {})
+    done = set(before.get("applied") or [])
+    for c in cals:
+        recording.require(c.sensor, *c.needs)
+        if f"{c.kind}:{c.sensor}" in done:
+            raise CalibrationError(
+                f"the recording already has the {c.kind} calibration of {c.sensor} applied; give the raw recording",
+                ru=f"к записи уже применена калибровка {c.sensor} вида {c.kind}; укажите исходную запись",
+            )
+    channels = {name: getattr(recording, name) for name in recording.channels}
+    applied = []
+    for c in cals:
+        channels[c.sensor] = c.apply_in(channels, recording)
+        applied.append(f"{c.kind}:{c.sensor}")
+    meta = dict(recording.meta)
+    meta["calibrated"] = {**before, "applied": [*(before.get("applied") or []), *applied]}
+    changed = {c.sensor: channels[c.sensor] for c in cals}
+    return recording.replace(meta=meta, **changed)
