@@ -30,6 +30,7 @@ import numpy as np
 
 from imukit.analysis.allan import AllanResult
 from imukit.errors import AnalysisError
+from imukit.units import G0
 
 TERMS = ("quantization", "random_walk", "bias_instability", "rate_random_walk", "rate_ramp")
 SYMBOLS = {
@@ -282,7 +283,7 @@ def model_deviation(tau: np.ndarray, q=0.0, n=0.0, b=0.0, k=0.0, r=0.0) -> np.nd
 
 # --- display -------------------------------------------------------------------------
 _DEG = 180.0 / math.pi
-_UG = 1.0 / (9.80665e-6)
+_UG = 1.0 / (G0 * 1e-6)
 # per channel: term -> (display unit, factor from SI)
 DISPLAY = {
     "gyr": {

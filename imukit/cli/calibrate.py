@@ -24,6 +24,7 @@ from imukit.cli.common import (
     notice,
 )
 from imukit.cli.outputs import check_output
+from imukit.units import G0
 
 calibrate_app = typer.Typer(
     name="calibrate",
@@ -66,16 +67,8 @@ def _recording(
         )
     if file is not None:
         return load_recording(file, lang, **(read or {}))
-    try:
-        from imukit.hw.guided import guided_recording
-    except ImportError:
-        raise ImukitError(
-            _tr(
-                lang,
-                "guided capture (imukit.hw.guided) is not available in this installation; record a file with `imukit record` and pass it instead",
-                "пошаговая запись (imukit.hw.guided) недоступна в этой установке; запишите файл командой `imukit record` и передайте его",
-            )
-        )
+    from imukit.hw.guided import guided_recording
+
     rec = guided_recording(kind, source, lang, **guided)
     if (read or {}).get("even_time"):
         from imukit.io import even_time
@@ -124,7 +117,7 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         con.print(
             _tr(lang, "g-sensitivity G (°/s per g):", "чувствительность к ускорению G (°/с на g):")
         )
-        for row in np.degrees(cal.g_sensitivity) * 9.80665:
+        for row in np.degrees(cal.g_sensitivity) * G0:
             con.print("   " + _vec(row, "{:+.4f}"))
     extras = []
     if "condition_number" in fit:
@@ -238,7 +231,7 @@ def accel(
                 )
             )
     cal = fit_accel(rec, method=method, gravity=gravity, latitude_deg=latitude)
-    _report(cal, lang, conv=("mg", 9.80665e-3))
+    _report(cal, lang, conv=("mg", G0 * 1e-3))
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     console().print(
         _tr(
@@ -246,9 +239,9 @@ def accel(
             "|a| − g RMS over the still poses: before ",
             "СКО |a| − g по неподвижным положениям: до ",
         )
-        + f"{b['rms_error'] / 9.80665e-3:.2f} mg"
+        + f"{b['rms_error'] / (G0 * 1e-3):.2f} mg"
         + _tr(lang, ", after ", ", после ")
-        + f"{a['rms_error'] / 9.80665e-3:.3f} mg"
+        + f"{a['rms_error'] / (G0 * 1e-3):.3f} mg"
     )
     cal.save(output)
     _saved(output, lang)

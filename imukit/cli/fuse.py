@@ -221,22 +221,12 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
 
 def _simulated(spec: str, lang: str):
     from imukit.cli.common import notice
-    from imukit.errors import ImukitError
     from imukit.i18n import tr
+    from imukit.sensors.presets import imu
+    from imukit.sim import simulate
+    from imukit.sim.motions import tumble
 
     board = spec.partition(":")[2] or "course"
-    try:
-        from imukit.sensors.presets import imu
-        from imukit.sim import simulate
-        from imukit.sim.motions import tumble
-    except ImportError:
-        raise ImukitError(
-            tr(
-                "the simulator is not available in this imukit; fuse a recording file instead",
-                "симулятор недоступен в этой версии imukit; укажите файл записи",
-                lang,
-            )
-        )
     notice(
         tr(
             f"no file {spec!r}: simulating a tumbling, calibrated {board} board (noise only; 60 s, 100 Hz, seed 1)",

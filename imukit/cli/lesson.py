@@ -116,8 +116,6 @@ def _list_lessons(lessons, lang: str, plain: bool) -> None:
         from imukit.course.progress import lesson_progress
 
         progress = lesson_progress()
-    except ImportError:
-        progress = None
     except Exception:  # a damaged workspace must not hide the list of lessons
         progress = None
     header = [

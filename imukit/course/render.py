@@ -15,6 +15,7 @@ import sys
 
 from imukit.course.lessons import PLACEHOLDER, Block, Lesson, parse
 from imukit.errors import CourseError
+from imukit.sensors.tables import comparison
 
 MAX_WIDTH = 100
 _INLINE = re.compile(r"(\*\*[^*]+\*\*|`[^`]+`|(?<![\w*])\*[^*\s][^*]*\*(?![\w*]))")
@@ -73,54 +74,17 @@ def fill_values(
     return PLACEHOLDER.sub(sub, text)
 
 
-def comparison_table(arg: str, lang: str) -> tuple[list[str], list[list[str]]] | None:
-    """``{{table:KIND:chip1,chip2}}`` -> (header, rows) from imukit.sensors.tables, or None if absent."""
+def comparison_table(arg: str, lang: str) -> tuple[list[str], list[list[str]]]:
+    """``{{table:KIND:chip1,chip2}}`` -> (header, rows) from imukit.sensors.tables."""
     parts = arg.split(":")
     if len(parts) != 2 or not parts[1]:
         raise CourseError(
             f"bad table placeholder {{{{table:{arg}}}}}; write {{{{table:KIND:chip1,chip2}}}}"
         )
     kind, chips = parts[0].strip(), [c.strip() for c in parts[1].split(",") if c.strip()]
-    comparison = _comparison_function()
-    if comparison is None:
-        return None
     header, rows = comparison(kind, chips, lang)
     # the same typesetting as the lesson's own numbers (decimal comma in Russian)
     return [str(h) for h in header], [[localize_number(str(c), lang) for c in row] for row in rows]
-
-
-def _comparison_function():
-    """imukit.sensors.tables.comparison, imported without running imukit/sensors/__init__.py.
-
-    That package's __init__ imports the error models (numpy); tables, presets and specs are
-    numpy-free. Unless the package is already imported for real, load the three under a
-    temporary bare package and then forget them, so a later ``import imukit.sensors``
-    still runs the real __init__ (the loaded function keeps its own module globals).
-    """
-    import importlib
-    import types
-    from pathlib import Path
-
-    name = "imukit.sensors"
-    if name in sys.modules:
-        try:
-            from imukit.sensors.tables import comparison
-        except ImportError:
-            return None
-        return comparison
-    folder = Path(__file__).resolve().parent.parent / "sensors"
-    if not (folder / "tables.py").is_file():
-        return None
-    stub = types.ModuleType(name)
-    stub.__path__ = [str(folder)]
-    sys.modules[name] = stub
-    try:
-        return importlib.import_module(name + ".tables").comparison
-    except ImportError:
-        return None
-    finally:
-        for key in [k for k in sys.modules if k == name or k.startswith(name + ".")]:
-            del sys.modules[key]
 
 
 def demo_line(name: str, lang: str) -> str:
@@ -151,16 +115,8 @@ def _points_word(points: float, lang: str) -> str:
 
 def exercise_lines(number: int, lang: str) -> list[str]:
     """The lesson's exercises (from the manifest) and the progress in the current workspace."""
-    try:
-        from imukit.course.manifest import exercises_for_lesson
-    except ImportError:
-        return [
-            _t(
-                lang,
-                "`imukit exercises` lists the exercises.",
-                "`imukit exercises` выводит список упражнений.",
-            )
-        ]
+    from imukit.course.manifest import exercises_for_lesson
+
     items = exercises_for_lesson(number)
     if not items:
         return [
@@ -181,8 +137,6 @@ def exercise_lines(number: int, lang: str) -> list[str]:
         from imukit.course.progress import lesson_progress
 
         progress = lesson_progress()
-    except ImportError:
-        progress = None
     except Exception:  # a broken workspace must not stop the lesson from rendering
         progress = None
     if progress and number in progress:
@@ -311,10 +265,7 @@ def render_plain(lesson: Lesson, lang: str, width: int | None = None) -> str:
 def _plain_placeholder(b: Block, lesson: Lesson, lang: str, width: int) -> list[str]:
     kind, arg = b.info["kind"], b.info["arg"]
     if kind == "table":
-        table = comparison_table(arg, lang)
-        if table is None:
-            return [_table_missing(lang)]
-        header, rows = table
+        header, rows = comparison_table(arg, lang)
         return _plain_table([header, *rows], width=width)
     if kind == "demo":
         return _wrap(_plain_inline(demo_line(arg, lang)), width, "▶ ", "  ")
@@ -324,14 +275,6 @@ def _plain_placeholder(b: Block, lesson: Lesson, lang: str, width: int) -> list[
             out += _wrap(_plain_inline(line), width, "  • ", "    ")
         return out
     raise CourseError(f"lesson {lesson.name}: unknown placeholder {b.text}; see lessons/FORMAT.md")
-
-
-def _table_missing(lang: str) -> str:
-    return _t(
-        lang,
-        "(the comparison table comes from imukit.sensors.tables, which this installation lacks)",
-        "(таблица сравнения берётся из imukit.sensors.tables, которого нет в этой установке)",
-    )
 
 
 # --------------------------------------------------------------------------- rich
@@ -480,12 +423,8 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
         elif b.kind == "placeholder":
             kind, arg = b.info["kind"], b.info["arg"]
             if kind == "table":
-                table = comparison_table(arg, lang)
-                if table is None:
-                    con.print(Text(_table_missing(lang), style="dim"))
-                else:
-                    header, rows = table
-                    con.print(Padding(_rich_table([header, *rows]), (0, 0, 1, 2), expand=False))
+                header, rows = comparison_table(arg, lang)
+                con.print(Padding(_rich_table([header, *rows]), (0, 0, 1, 2), expand=False))
             elif kind == "demo":
                 con.print(
                     Padding(

@@ -10,8 +10,9 @@ import numpy as np
 
 from imukit.calib.model import method_name
 from imukit.plots.common import pyplot
+from imukit.units import G0
 
-MG = 9.80665e-3
+MG = G0 * 1e-3
 
 
 def _tr(lang: str, en: str, ru: str) -> str:
@@ -57,7 +58,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     from imukit.plots import style
 
     plt = pyplot()
-    g = cal.fit.get("gravity", 9.80665)
+    g = cal.fit.get("gravity", G0)
     segs = detect_static(rec, min_duration_s=0.5, k=cal.fit.get("k", 4.0))
     fig = plt.figure(figsize=(13.33, 7.5))
     gs = fig.add_gridspec(2, 2, height_ratios=[1, 1.2])

@@ -8,11 +8,12 @@ import numpy as np
 
 from imukit.i18n import tr
 from imukit.plots.style import PALETTE
+from imukit.units import G0
 
 # Allan deviation axis units per channel: (label, factor from SI)
 _DEV_UNITS = {
     "gyr": ("°/h", 180.0 / math.pi * 3600.0),
-    "acc": ("mg", 1.0 / (9.80665e-3)),  # unit_text gives мг in Russian
+    "acc": ("mg", 1.0 / (G0 * 1e-3)),  # unit_text gives мг in Russian
     "mag": ("µT", 1.0),
     "pressure": ("Pa", 1.0),
 }
@@ -320,7 +321,6 @@ def drift(lang: str = "en"):
     from imukit.i18n import number
     from imukit.plots.common import pyplot
     from imukit.plots.registry import get
-    from imukit.units import G0
 
     plt = pyplot()
     t = np.logspace(0, math.log10(3600.0), 200)
