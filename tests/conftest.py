@@ -10,24 +10,32 @@ import pytest
 REPO = Path(__file__).resolve().parents[1]
 
 
+DATA = REPO / "tests" / "data"
+"""Small reference data carried by the repository (tests/data/README.md)."""
+
+
 def realdata_dir() -> Path | None:
-    """../shared/realdata beside the checkout (CI always has it), or $IMUKIT_REALDATA."""
+    """The large real recordings (over 1 MB): $IMUKIT_REALDATA when set (an empty or missing
+    folder means none), else ../shared/realdata beside the checkout."""
     env = os.environ.get("IMUKIT_REALDATA")
-    candidates = [Path(env)] if env else []
-    candidates.append(REPO.parent / "shared" / "realdata")
-    for c in candidates:
-        if c.is_dir():
-            return c
-    return None
+    path = Path(env) if env is not None else REPO.parent / "shared" / "realdata"
+    return path if env != "" and path.is_dir() else None
+
+
+@pytest.fixture(scope="session")
+def refdata() -> Path:
+    """tests/data: published tables and small real recordings, always present."""
+    return DATA
 
 
 @pytest.fixture(scope="session")
 def realdata() -> Path:
-    """The realdata folder; tests that need it skip, with the reason, when it is absent."""
+    """The large recordings' folder; tests that need them skip, with the reason, when it is absent."""
     path = realdata_dir()
     if path is None:
         pytest.skip(
-            "../shared/realdata is not beside this checkout (set IMUKIT_REALDATA to use it)"
+            "the recordings over 1 MB (BROAD, 10-minute logs) are not here: put ../shared/realdata "
+            "beside the checkout or set IMUKIT_REALDATA"
         )
     return path
 

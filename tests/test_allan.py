@@ -26,8 +26,8 @@ def nbs14_1000() -> np.ndarray:
 
 
 @pytest.fixture(scope="module")
-def nbs14(realdata):
-    return json.loads((realdata / "vectors" / "allan_nbs14.json").read_text())
+def nbs14(refdata):
+    return json.loads((refdata / "vectors" / "allan_nbs14.json").read_text())
 
 
 @pytest.mark.parametrize("key", ["adev", "oadev", "mdev"])
@@ -51,8 +51,8 @@ def stable32(path):
 
 
 @pytest.mark.parametrize("key", ["adev", "oadev", "mdev"])
-def test_phase_dat_matches_stable32_with_its_confidence_interval(realdata, key):
-    folder = realdata / "allantools_stable32"
+def test_phase_dat_matches_stable32_with_its_confidence_interval(refdata, key):
+    folder = refdata / "allantools_stable32"
     x = np.loadtxt(folder / "PHASE.DAT", comments="#")
     rows = stable32(folder / f"phase_dat_{key}_octave.txt")
     r = allan_deviation(np.diff(x), 1.0, taus="octave", kind=KINDS[key])
@@ -64,8 +64,8 @@ def test_phase_dat_matches_stable32_with_its_confidence_interval(realdata, key):
     np.testing.assert_allclose(r.hi, rows[:, 6], rtol=1e-3)
 
 
-def test_ocxo_matches_stable32_alpha_and_intervals(realdata):
-    folder = realdata / "allantools_stable32"
+def test_ocxo_matches_stable32_alpha_and_intervals(refdata):
+    folder = refdata / "allantools_stable32"
     y = (np.loadtxt(folder / "ocxo_frequency.txt", comments="#") - 1e7) / 1e7
     rows = stable32(folder / "ocxo_adev_octave.txt")
     r = allan_deviation(y, 1.0, taus=rows[:, 1], kind="non-overlapping")
@@ -76,8 +76,8 @@ def test_ocxo_matches_stable32_alpha_and_intervals(realdata):
     np.testing.assert_allclose(r.hi, rows[:, 6], rtol=1e-3)
 
 
-def test_ocxo_every_tau_matches_stable32(realdata):
-    folder = realdata / "allantools_stable32"
+def test_ocxo_every_tau_matches_stable32(refdata):
+    folder = refdata / "allantools_stable32"
     y = (np.loadtxt(folder / "ocxo_frequency.txt", comments="#") - 1e7) / 1e7
     rows = stable32(folder / "ocxo_stable32_oadev_alltau.txt")
     r = allan_deviation(y, 1.0, taus=rows[:, 1], alpha=0)

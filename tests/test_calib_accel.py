@@ -205,8 +205,8 @@ def test_auto_takes_six_for_the_faces():
     assert cal.fit["norm_after"]["rms_error"] < cal.fit["norm_before"]["rms_error"] / 100
 
 
-def test_realdata_xsens_orientation_free(realdata):
-    a = np.loadtxt(realdata / "imu_tk_xsens" / "xsens_acc.mat.txt.gz")
+def test_realdata_xsens_orientation_free(refdata):
+    a = np.loadtxt(refdata / "imu_tk_xsens" / "xsens_acc.mat.txt.gz")
     rec = Recording(a[:, 0] - a[0, 0], acc=a[:, 1:4] - 32768.0)  # raw counts, centred
     cal = fit_accel(rec, method="free", gravity=9.81744)  # imu_tk's gravity for this data
     assert cal.fit["n_segments"] >= 30
@@ -218,12 +218,12 @@ def test_realdata_xsens_orientation_free(realdata):
     assert six.fit["norm_after"]["spread"] > 10 * cal.fit["norm_after"]["spread"]
 
 
-def test_realdata_ncsu_six_faces_coarse(realdata):
+def test_realdata_ncsu_six_faces_coarse(refdata):
     means = {}
     for f in FACES:
         name = {"+": "plus", "-": "minus"}[f[0]]
         with gzip.open(
-            realdata / "ncsu_microstrain_6faces" / f"{f[1]}{name}_raw.csv.gz", "rt"
+            refdata / "ncsu_microstrain_6faces" / f"{f[1]}{name}_raw.csv.gz", "rt"
         ) as fh:
             d = np.genfromtxt(fh, delimiter=",", names=True)
         t = (d["timestamp_ns"] - d["timestamp_ns"][0]) * 1e-9
@@ -239,9 +239,9 @@ def test_realdata_ncsu_six_faces_coarse(realdata):
     assert np.all(np.abs(cal.offset) < 0.05 * 9.81) and np.all(np.abs(cal.scale - 1) < 0.01)
 
 
-def test_realdata_mpu6050_three_faces_name_the_missing_ones(realdata):
+def test_realdata_mpu6050_three_faces_name_the_missing_ones(refdata):
     # sunsided set 2 has three faces only; its accelerometer reads -1 g on the axis pointing up.
-    d = realdata / "sunsided_mpu6050_hmc5883l"
+    d = refdata / "sunsided_mpu6050_hmc5883l"
     ts, accs, t0 = [], [], 0.0
     for name in (
         "static_z_up_mpu6050.csv.gz",

@@ -121,9 +121,9 @@ def test_field_unknown_keeps_the_volume():
     assert cal.fit["field_estimated"] and cal.fit["field_ut"] == pytest.approx(B, rel=1e-6)
 
 
-def test_realdata_hmc5883l_full_sphere(realdata):
+def test_realdata_hmc5883l_full_sphere(refdata):
     d = np.loadtxt(
-        realdata / "sunsided_mpu6050_hmc5883l" / "full_sphere_hmc5883l.csv",
+        refdata / "sunsided_mpu6050_hmc5883l" / "full_sphere_hmc5883l.csv",
         delimiter=",",
         skiprows=1,
     )
@@ -135,11 +135,14 @@ def test_realdata_hmc5883l_full_sphere(realdata):
     assert cal.fit["coverage"] > 0.5
 
 
-def test_realdata_wagonwheel_and_broad(realdata):
-    d = np.loadtxt(realdata / "mag_wagonwheel_unknown_sensor" / "data.csv", delimiter=",")
+def test_realdata_wagonwheel(refdata):
+    d = np.loadtxt(refdata / "mag_wagonwheel_unknown_sensor" / "data.csv", delimiter=",")
     cal = fit_mag(d[:, 1:4], "ellipsoid")  # raw counts, units unknown; a noisy sensor
     # |m| spread 23 % raw -> under 3 % (sample-to-sample noise alone is ~6 % of the radius).
     assert cal.fit["norm_after"]["spread"] < 0.03 < 0.2 < cal.fit["norm_before"]["spread"]
+
+
+def test_realdata_broad(realdata):
     with gzip.open(realdata / "broad" / "02_undisturbed_slow_rotation_B.csv.gz", "rt") as fh:
         b = np.genfromtxt(fh, delimiter=",", names=True)
     mb = np.stack([b["mag_x_uT"], b["mag_y_uT"], b["mag_z_uT"]], axis=1)[::10]
@@ -206,7 +209,7 @@ def broad_magnet_trial(realdata):
 def test_realdata_broad_magnet_window_is_no_ellipsoid_and_no_sphere(broad_magnet_trial):
     # 35–100 s: a magnet moves near the sensor (|m| from 13 to 83 µT). The refined ellipsoid went
     # indefinite (det W < 0, NaN scale, "check the calibration file"); the sphere of 25–105 s
-    # had its centre at −167 000 µT with only a coverage warning.
+    # had its centre at −167 000 µT with only a coverage warning (later: "nearly flat").
     t, m = broad_magnet_trial
     win = m[(t >= 35) & (t < 100)][::3]  # every third sample: the same failure, 7× faster
     with pytest.raises(CalibrationError, match="do not fit an ellipsoid") as exc:
@@ -217,9 +220,11 @@ def test_realdata_broad_magnet_window_is_no_ellipsoid_and_no_sphere(broad_magnet
         "ru"
     ) and "вдали от магнитов" in exc.value.message("ru")
     win = m[(t >= 25) & (t < 105)][::3]
-    with pytest.raises(CalibrationError, match=r"nearly flat \(radius 1\.71e\+05 µT") as exc:
+    # The sphere keeps only the hard iron the samples determine, and that leaves |m| no more uniform.
+    with pytest.raises(CalibrationError, match="field seems to change") as exc:
         fit_mag(win, "sphere")
-    assert "--method circle" in str(exc.value) and "почти плоская" in exc.value.message("ru")
+    assert "away from magnets" in str(exc.value)
+    assert "вдали от движущихся магнитов" in exc.value.message("ru")
 
 
 def test_sphere_fit_of_soft_iron_suggests_the_ellipsoid():

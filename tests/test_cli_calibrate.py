@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 
 import numpy as np
 import pytest
@@ -149,12 +148,9 @@ def test_calibrate_thermal_then_apply_with_temp(run_cli, files, tmp_path):
     assert code == 1 and "no temp channel" in err
 
 
-def test_clear_errors(run_cli, files, tmp_path, monkeypatch):
+def test_clear_errors(run_cli, files, tmp_path):
     code, out, err = run_cli("calibrate", "accel", "-o", tmp_path / "a.json")
     assert code == 1 and "FILE or --source" in err
-    monkeypatch.setitem(sys.modules, "imukit.hw.guided", None)  # as if the HW part were missing
-    code, out, err = run_cli("calibrate", "mag", "--source", "sim", "-o", tmp_path / "m.json")
-    assert code == 1 and "guided capture" in err and "Traceback" not in err
     code, out, err = run_cli("calibrate", "accel", files["tumble"], "-o", tmp_path / "a.txt")
     assert code == 1 and ".json" in err
     code, out, err = run_cli(

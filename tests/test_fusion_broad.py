@@ -17,8 +17,8 @@ from imukit.fusion.evaluate import evaluate_broad, load_broad_trial
 
 
 @pytest.fixture(scope="module")
-def published(realdata):
-    return json.loads((realdata / "vectors" / "broad_madgwick_rmse.json").read_text())["trials"]
+def published(refdata):
+    return json.loads((refdata / "vectors" / "broad_madgwick_rmse.json").read_text())["trials"]
 
 
 @pytest.fixture(scope="module")

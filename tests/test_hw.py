@@ -36,8 +36,8 @@ def started(name: str, **settings):
 
 
 @pytest.fixture(scope="module")
-def vector(realdata):
-    return json.loads((realdata / "vectors" / "bmp280_datasheet_example.json").read_text())
+def vector(refdata):
+    return json.loads((refdata / "vectors" / "bmp280_datasheet_example.json").read_text())
 
 
 def test_bmp280_integer_compensation_reproduces_the_datasheet_example(vector):

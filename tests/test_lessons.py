@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-import types
 from pathlib import Path
 
 import pytest
@@ -250,9 +248,7 @@ def test_quoted_datasheet_figures_equal_the_presets(path):
 
 
 def test_renderer_draws_a_table_from_a_fake_tables_module(monkeypatch):
-    import imukit.sensors  # noqa: F401  (the real package, so the fake submodule is used)
-
-    fake = types.ModuleType("imukit.sensors.tables")
+    import imukit.course.render
 
     def comparison(kind, chips, lang):
         assert (kind, chips) == ("baro", ["lps331ap", "bmp280"])
@@ -262,8 +258,7 @@ def test_renderer_draws_a_table_from_a_fake_tables_module(monkeypatch):
             ["Bits", "24", "16–20"],
         ]
 
-    fake.comparison = comparison
-    monkeypatch.setitem(sys.modules, "imukit.sensors.tables", fake)
+    monkeypatch.setattr(imukit.course.render, "comparison", comparison)
     assert comparison_table("baro:lps331ap,bmp280", "en")[1][0][1] == "260–1260"
     root = REPO / "lessons"
     lesson = find_lesson(1, root=root)

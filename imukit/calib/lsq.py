@@ -91,3 +91,35 @@ def refine_sphere(m: np.ndarray, c0: np.ndarray, r0: float) -> tuple[np.ndarray,
 
     p, J, _ = levenberg_marquardt(fun, np.concatenate([c0, [r0]]), max_iter=50, tol=1e-14)
     return p[:3], float(p[3]), J
+
+
+def determined_directions(
+    J: np.ndarray, sigma: float, tol: float, min_ratio: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
+    """Split parameter space by what the data determine: (V_kept (m, k), V_dropped (m, m−k)).
+
+    A direction v_i of the SVD of the Jacobian J (n, m) is determined when its standard error
+    σ / s_i (σ the per-sample residual) is below ``tol`` (in the parameters' units) and the data
+    constrain it at least ``min_ratio`` as strongly as the best one (s_i ≥ min_ratio · s_1): real
+    residuals are not white, so the standard error alone trusts a weak direction too much.
+    """
+    _, s, vt = np.linalg.svd(J, full_matrices=True)
+    s = np.concatenate([s, np.zeros(vt.shape[0] - len(s))])
+    keep = (s * tol > sigma) & (s >= min_ratio * s[0])
+    return vt[keep].T, vt[~keep].T
+
+
+def gauss_newton_in(fun, p0: np.ndarray, V: np.ndarray, max_iter: int = 50) -> np.ndarray:
+    """Minimise Σ r(p)² over p = p0 + V·a only: the directions outside V keep p0's value.
+
+    ``fun(p) -> (r (n,), J (n, m))``; a Levenberg–Marquardt on the coefficients a.
+    """
+    if V.shape[1] == 0:
+        return np.asarray(p0, float).copy()
+
+    def sub(a):
+        r, J = fun(p0 + V @ a)
+        return r, J @ V
+
+    a, _, _ = levenberg_marquardt(sub, np.zeros(V.shape[1]), max_iter=max_iter, tol=1e-14)
+    return p0 + V @ a

@@ -12,7 +12,12 @@ W = M · diag(1/S) the soft-iron correction. Fits:
   pictures); the offset along that axis is not observable and is left at 0.
 
 When the field is not given, W is scaled to keep the volume (det W = 1) and the radius that results
-is reported as the estimated field.
+is reported as the estimated field; the sphere's radius is the data's own median |m − Z|.
+
+With poor coverage ("auto" below ``COVERAGE_WARN``) only the hard iron is fitted, and only the
+combinations of offset and radius that the samples determine (``_sphere_determined``): over a cap
+a further, larger sphere fits as well, so that combination keeps no offset and the data's field
+strength. A calibration that would widen the spread of |m| is refused, never saved.
 """
 
 from __future__ import annotations
@@ -20,6 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from imukit.calib.lsq import (
+    determined_directions,
+    gauss_newton_in,
     levenberg_marquardt,
     numerical_jacobian,
     refine_sphere,
@@ -295,14 +302,29 @@ def fit_mag(
     if method in ("circle", "ellipse"):
         cal = _fit_planar(m, method, normal, field_ut)
     elif method == "sphere":
-        c0, r0 = sphere_algebraic(m)
-        c, R, J = refine_sphere(m, c0, r0)
-        _check_sphere_closed(m, c, R)
-        # Noise makes E|x − c| ≈ R + σ²/R: remove that bias with the residual variance.
-        R = R - np.mean((np.linalg.norm(m - c, axis=1) - R) ** 2) / R
+        c, R, J, held = _sphere_determined(m)
+        if held == 0:
+            _check_sphere_closed(m, c, R)
+        # The field strength is the data's own: the median |m − c| (the fitted R drifts from it
+        # where soft iron or a partial cover bend the sphere). Noise makes E|x − c| ≈ R + σ²/R:
+        # remove that bias with the residual variance.
+        d = np.linalg.norm(m - c, axis=1)
+        R = float(np.median(d))
+        R = R - np.mean((d - R) ** 2) / R
         B = field_ut if field_ut is not None else R
         W = np.eye(3) * B / R
         cal = _finish(m, c, W, J, "sphere", B, field_ut is None)
+        if held:
+            cal.fit["held_directions"] = held
+            add_warning(
+                notes,
+                f"the samples cover too little of the sphere to determine the whole hard iron: {held} of its 4 "
+                "combinations (offset and field strength) are kept at no offset and the data's own field strength; "
+                "rotate the board through every orientation for a full calibration",
+                f"отсчёты покрывают слишком малую часть сферы, чтобы определить весь hard iron: {held} из 4 его "
+                "комбинаций (смещение и величина поля) оставлены без смещения и с величиной поля самих данных; "
+                "для полной калибровки поворачивайте плату во всех ориентациях",
+            )
     else:
         c0, A = ellipsoid_li_griffiths(m)
         B0 = float(np.linalg.det(A) ** (-1 / 6))
@@ -336,6 +358,46 @@ def fit_mag(
     for key in ("warnings", "warnings_ru"):
         cal.fit[key] = notes.get(key, []) + cal.fit.get(key, [])
     return cal
+
+
+DETERMINED_TOL = 0.005
+"""A hard-iron combination is fitted when the data give it to within this fraction of the field…"""
+DETERMINED_RATIO = 0.1
+"""…and constrain it at least this fraction as strongly as the best-determined one (a hemisphere
+of directions determines all four; a cap of ±50° leaves one, centre along the cap against radius)."""
+
+
+def _sphere_determined(m: np.ndarray) -> tuple[np.ndarray, float, np.ndarray, int]:
+    """Geometric sphere fit of what the data determine: (c, R, J, number of directions held).
+
+    Over a small cap of the sphere the centre along the cap and the radius trade off (a flatter
+    sphere further away fits as well); such combinations keep the prior: no offset, the radius
+    the median |m| of the data. On a well-covered sphere nothing is held and this is the plain
+    geometric fit.
+    """
+    c0, r0 = sphere_algebraic(m)
+    c, R, J = refine_sphere(m, c0, r0)
+    res = np.linalg.norm(m - c, axis=1) - R
+    sigma = float(np.sqrt(np.mean(res**2)))
+
+    def fun(p):
+        d = m - p[:3]
+        nd = np.linalg.norm(d, axis=1)
+        return nd - p[3], np.hstack([-d / nd[:, None], -np.ones((len(m), 1))])
+
+    prior = np.concatenate([np.zeros(3), [np.median(np.linalg.norm(m, axis=1))]])
+    closed = bool(np.isfinite(R) and 0 < R <= FLAT_RATIO * _reach(m))
+    # What the samples determine, seen from the fitted centre (where a large hard iron puts it),
+    # or from the prior when that fit is an open, nearly flat sphere.
+    keep, drop = determined_directions(
+        J if closed else fun(prior)[1], sigma, DETERMINED_TOL * prior[3], DETERMINED_RATIO
+    )
+    if drop.shape[1] == 0 and closed:
+        return c, R, J, 0
+    # the held combinations take the prior's value; the others start from the fit, if it closed
+    start = prior + keep @ (keep.T @ (np.concatenate([c, [R]]) - prior)) if closed else prior
+    p = gauss_newton_in(fun, start, keep)
+    return p[:3], float(p[3]), fun(p)[1], drop.shape[1]
 
 
 FLAT_RATIO = 4.0  # a fitted radius this many times the samples' reach means a nearly flat surface
@@ -421,6 +483,20 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
     worst = int(np.argmax(rms))
     where = f"samples {worst * len(m) // 10}–{(worst + 1) * len(m) // 10}"
     where_ru = f"отсчётах {worst * len(m) // 10}–{(worst + 1) * len(m) // 10}"
+
+    def refuse() -> None:
+        raise CalibrationError(
+            f"no single hard/soft-iron model fits this recording (residual {resid:.3g} against a noise of "
+            f"{noise:.3g}; |m| spread {100 * b['spread']:.1f} % raw, {100 * a['spread']:.1f} % after, worst at "
+            f"{where}): the field seems to change during it — record again away from magnets and iron that move",
+            ru=f"ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} при шуме "
+            f"{noise:.3g}; разброс |m| {100 * b['spread']:.1f} % до, {100 * a['spread']:.1f} % после, хуже всего на "
+            f"{where_ru}): похоже, поле менялось во время записи — запишите заново вдали от движущихся магнитов и железа",
+        )
+
+    # A saved calibration never widens the spread of |m| (the early return below must not skip it).
+    if a["spread"] > b["spread"] * (1 + 1e-9):
+        refuse()
     if cal.fit["method"] == "sphere" and resid > 3 * noise:
         # Soft iron leaves the sphere a residual of its own shape, which an ellipsoid removes.
         e = _ellipsoid_residual(m)
@@ -436,15 +512,8 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
                 "подгонку эллипсоида (метод ellipsoid), чтобы учесть и hard, и soft iron",
             )
             return
-    if a["spread"] >= b["spread"] or (resid > 6 * noise and resid > 0.02 * B):
-        raise CalibrationError(
-            f"no single hard/soft-iron model fits this recording (residual {resid:.3g} against a noise of "
-            f"{noise:.3g}; |m| spread {100 * b['spread']:.1f} % raw, {100 * a['spread']:.1f} % after, worst at "
-            f"{where}): the field seems to change during it — record again away from magnets and iron that move",
-            ru=f"ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} при шуме "
-            f"{noise:.3g}; разброс |m| {100 * b['spread']:.1f} % до, {100 * a['spread']:.1f} % после, хуже всего на "
-            f"{where_ru}): похоже, поле менялось во время записи — запишите заново вдали от движущихся магнитов и железа",
-        )
+    if resid > 6 * noise and resid > 0.02 * B:
+        refuse()
     if resid > 3 * noise:
         add_warning(
             cal.fit,
