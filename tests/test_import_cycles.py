@@ -15,7 +15,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "imukit"
 # when they land. A cycle not listed here fails the test.
 KNOWN_CYCLES: set[frozenset[str]] = {
     frozenset({"imukit.course.checker", "imukit.course.sandbox"}),
-    frozenset({"imukit.hw.serial", "imukit.hw.source"}),
+    frozenset({"imukit.io.reader", "imukit.recording"}),
 }
 
 

@@ -401,7 +401,7 @@ class EmulatedI2CSource(I2CSource):
     ):
         from imukit.hw.emulated import FakeBus, attach_chip
         from imukit.sensors.build import compose
-        from imukit.sensors.presets import CHIP_SENSORS
+        from imukit.sensors.presets import CHIP_SENSORS, CHIPS
 
         names = [c for c, _ in chips]
         bus = FakeBus(name="emulated I2C bus")
@@ -414,7 +414,8 @@ class EmulatedI2CSource(I2CSource):
             for slot, spec_id in CHIP_SENSORS[n].items():
                 parts.setdefault(slot, spec_id)
         die = next((n for n in names if n in ("bno055", "mpu6050", "icm20948")), None)
-        model = compose(parts, "+".join(names), errors, thermo_of=die)
+        specs = {slot: CHIPS[spec_id] for slot, spec_id in parts.items()}
+        model = compose(specs, "+".join(names), errors, thermo_of=die)
         self.sim = SimFeed(rate_hz=rate_hz, seed=seed, errors=errors, model=model)
         self.realtime = realtime
         self.meta.update({"board": model.name, "seed": seed, "errors": errors, "emulated": True})

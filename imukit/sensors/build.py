@@ -19,7 +19,6 @@ import numpy as np
 
 from imukit.errors import ImukitError
 from imukit.sensors.models import IMUModel, ScalarModel, TriadModel
-from imukit.sensors.presets import BOARDS, CHIPS
 from imukit.sensors.specs import ChipSpec
 from imukit.units import DEG, G0, HOUR
 
@@ -167,29 +166,16 @@ def thermo_model(
     )
 
 
-def board(name: str = "course", errors: str = "typical", part_seed: int | None = None) -> IMUModel:
-    """The IMUModel of a board in presets.BOARDS."""
-    key = name.lower().replace("-", "")
-    if key not in BOARDS:
-        raise ImukitError(
-            f"unknown board {name!r}; known boards: {', '.join(BOARDS)}",
-            ru=f"неизвестная плата {name!r}; известные платы: {', '.join(BOARDS)}",
-        )
-    # The ADXL344 of the course board runs at most at 2.75 V; the others at 3 V. The
-    # supply terms are referred to this nominal voltage, so at nominal they add nothing.
-    supply = 2.5 if key == "course" else 3.0
-    return compose(BOARDS[key], key, errors, part_seed, thermo_of=key, supply_v=supply)
-
-
 def compose(
-    parts: dict[str, str],
+    parts: dict[str, ChipSpec],
     name: str = "custom",
     errors: str = "typical",
     part_seed: int | None = None,
     thermo_of: str | None = None,
     supply_v: float = 3.0,
 ) -> IMUModel:
-    """An IMUModel from chips: ``parts`` maps a slot (acc, gyr, mag, baro) to a CHIPS id.
+    """An IMUModel from chips: ``parts`` maps a slot (acc, gyr, mag, baro) to a chip's spec
+    (``presets.CHIPS[id]``; ``presets.imu`` looks up a ready board's).
 
     The temperature sensor is the barometer's when there is one, else the die sensor of
     ``thermo_of`` (bno055, mpu6050, icm20948), else none. Each chip has one model whatever it
@@ -204,10 +190,10 @@ def compose(
     for slot in ("acc", "gyr", "mag"):
         if slot in parts:
             kw[slot] = dataclasses.replace(
-                triad_model(CHIPS[parts[slot]], errors, part_seed), supply_ref=supply_v
+                triad_model(parts[slot], errors, part_seed), supply_ref=supply_v
             )
     if "baro" in parts:
-        spec = CHIPS[parts["baro"]]
+        spec = parts["baro"]
         kw["baro"] = baro_model(spec, errors, part_seed)
         kw["thermo"] = thermo_model(
             spec.name,

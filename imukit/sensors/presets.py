@@ -385,7 +385,9 @@ CHIP_SENSORS: dict[str, dict[str, str]] = {
     "bmp280": {"baro": "bmp280"},
     "lps331ap": {"baro": "lps331ap"},
     "adxl344": {"acc": "adxl344"},
-    "adxl345": {"acc": "adxl344"},  # no ADXL345 figures here: the ADXL34x family's are the same class
+    "adxl345": {
+        "acc": "adxl344"
+    },  # no ADXL345 figures here: the ADXL34x family's are the same class
     "i3g4250d": {"gyr": "i3g4250d"},
     "ak09916": {"mag": "ak09916c"},
     "bno055": BOARDS["bno055"],
@@ -421,6 +423,19 @@ def imu(name: str = "course", errors: str = "typical", part_seed: int | None = N
     signs (so files and lessons are reproducible); ``part_seed`` draws a different part,
     each error uniformly within ± its datasheet figure.
     """
-    from imukit.sensors.build import board
+    key = name.lower().replace("-", "")
+    if key not in BOARDS:
+        from imukit.errors import ImukitError
 
-    return board(name, errors=errors, part_seed=part_seed)
+        raise ImukitError(
+            f"unknown board {name!r}; known boards: {', '.join(BOARDS)}",
+            ru=f"неизвестная плата {name!r}; известные платы: {', '.join(BOARDS)}",
+        )
+    # numpy only when a model is built: lessons read the presets without it
+    from imukit.sensors.build import compose
+
+    # The ADXL344 of the course board runs at most at 2.75 V; the others at 3 V. The
+    # supply terms are referred to this nominal voltage, so at nominal they add nothing.
+    supply = 2.5 if key == "course" else 3.0
+    parts = {slot: CHIPS[chip_id] for slot, chip_id in BOARDS[key].items()}
+    return compose(parts, key, errors, part_seed, thermo_of=key, supply_v=supply)
