@@ -24,6 +24,7 @@ import numpy as np
 from imukit.errors import DeviceError, ImukitError
 from imukit.i18n import tr
 from imukit.plots.style import AXIS_COLORS, PALETTE
+from imukit.units import G0
 
 WINDOW_S = 10.0  # seconds of signal on the scrolling panels
 MAX_POINTS = 200  # per line and frame: more is invisible on a slide and costs time
@@ -271,7 +272,7 @@ class View:
         self.fig = fig
         gs = fig.add_gridspec(4, 3, width_ratios=[2.2, 1, 1], hspace=0.15)
         names = {
-            "acc": (tr("acc,\ng", "акс.,\ng", lang), 1 / 9.80665, 2.0),
+            "acc": (tr("acc,\ng", "акс.,\ng", lang), 1 / G0, 2.0),
             "gyr": (tr("gyro,\n°/s", "гиро,\n°/с", lang), 180 / math.pi, 200.0),
             "mag": (tr("mag,\nµT", "магн.,\nмкТл", lang), 1.0, 80.0),
             "alt": (tr("height,\nm", "высота,\nм", lang), 1.0, 1.0),

@@ -14,7 +14,6 @@ PACKAGE = Path(__file__).resolve().parents[1] / "imukit"
 # Cycles being removed by their owners' work in progress; this list only shrinks and is empty
 # when they land. A cycle not listed here fails the test.
 KNOWN_CYCLES: set[frozenset[str]] = {
-    frozenset({"imukit.course.checker", "imukit.course.sandbox"}),
     frozenset({"imukit.io.reader", "imukit.recording"}),
 }
 
