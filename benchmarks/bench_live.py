@@ -136,15 +136,18 @@ def frame_cost(spec: str = "sim", rate: float = 100.0, frames: int = 150) -> flo
     src.start()
     live._drive_simulator(src)
     state = live.State(src.channels, "madgwick", rate)
-    for chunk in src.stream(12.0):
-        state.feed(chunk)
+    from imukit.hw.source import concat
+
+    rec = concat(list(src.stream(16.0)), {})
+    state.feed(rec.select(rec.t < 10.0))
+    step = rec.select(rec.t >= 10.0)  # new samples each frame, as live
     view = live.View(state, spec, "en")
     view.fig.canvas.draw()
     view.capture()
-    step = list(src.stream(60.0))[-1]  # new samples each frame, as live
     t = time.process_time()
     for i in range(frames):
-        state.feed(step.select(slice(i % 90, i % 90 + max(1, int(rate / 30)))))
+        k = max(1, int(rate / 30))
+        state.feed(step.select(slice(i * k, (i + 1) * k)))
         view.draw_frame(f"frame {i // 30}")
     return 1000 * (time.process_time() - t) / frames
 

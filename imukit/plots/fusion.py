@@ -101,7 +101,9 @@ def fusion(lang: str = "en"):
 
     from imukit.fusion.evaluate import error_angles
     from imukit.fusion.run import run
+    from imukit.i18n import number
     from imukit.plots.common import pyplot
+    from imukit.plots.noise import moving_average
     from imukit.plots.registry import get
     from imukit.sensors.presets import imu
     from imukit.sim import Earth, simulate
@@ -114,7 +116,7 @@ def fusion(lang: str = "en"):
     earth = Earth()
     rec, truth = simulate(tumble(60.0), model, rate_hz=100.0, rng=1, earth=earth)
     plt = pyplot()
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(9, 6.5))
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
     labels_ru = {
         "tilt": "по наклону (tilt)",
         "gyro": "интегрирование гироскопа (gyro)",
@@ -127,30 +129,25 @@ def fusion(lang: str = "en"):
         total, head, _ = error_angles(o.q, truth.q)
         total, head = np.degrees(total), np.degrees(head)
         rms = float(np.sqrt(np.mean(total**2)))
-        thin = {"lw": 0.5, "alpha": 0.5} if name == "tilt" else {"lw": 1.0}
+        label = labels_ru.get(name, name).split(" (")[0] if lang == "ru" else name
+        rms_txt = number(rms, lang, ".2f")
+        # each error as its RMS over 1 s: the tilt filter's sample-to-sample noise would
+        # otherwise paint a solid band over the others
+        n = max(1, int(round(rec.sample_rate)))
         ax1.plot(
             o.t,
-            np.maximum(total, 1e-3),
-            label=(
-                f"{labels_ru[name]} (СКО {rms:.2f}°)".replace(".", ",")
-                if lang == "ru"
-                else f"{name} (RMS {rms:.2f}°)"
-            ),
-            **thin,
+            np.maximum(np.sqrt(moving_average(total**2, n)), 1e-3),
+            label=tr(f"{label}: RMS {rms_txt}°", f"{label}: СКО {rms_txt}°", lang),
         )
-        label = labels_ru[name] if lang == "ru" else name
-        ax2.plot(o.t, np.maximum(head, 1e-3), label=label, **thin)
+        ax2.plot(o.t, np.maximum(np.sqrt(moving_average(head**2, n)), 1e-3))
     ax1.set_yscale("log")
-    ax1.set_ylabel(tr("attitude error, °", "ошибка ориентации, °", lang))
-    ax1.legend(fontsize=8, ncol=2)
-    ax1.grid(alpha=0.3, which="both")
+    ax1.set_ylabel(tr("attitude error\n(1 s RMS), °", "ошибка ориентации\n(СКО за 1 с), °", lang))
+    ax1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # the traces fill the axes
+    ax1.grid(True, which="major")
     ax2.set_yscale("log")
-    ax2.set_ylabel(
-        tr("heading error (about the vertical), °", "ошибка курса (вокруг вертикали), °", lang)
-    )
+    ax2.set_ylabel(tr("heading error\n(1 s RMS), °", "ошибка курса\n(СКО за 1 с), °", lang))
     ax2.set_xlabel(tr("time, s", "время, с", lang))
-    ax2.legend(fontsize=8, ncol=3)
-    ax2.grid(alpha=0.3, which="both")
+    ax2.grid(True, which="major")
     fig.suptitle(get("fusion").title(lang))
     fig.tight_layout()
     return fig

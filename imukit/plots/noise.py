@@ -404,12 +404,15 @@ def zupt(lang: str = "en"):
         res.free, lang, get("zupt").title(lang), zupt_nav=res.nav, truth_pos=truth.pos
     )
     ax = fig.axes[1]
-    free_err = np.linalg.norm(res.free.pos[-1] - truth.pos[-1])
-    z_err = np.linalg.norm(res.nav.pos[-1] - truth.pos[-1])
+    # the panel shows the track from above: quote the horizontal end error under it
+    free_err = np.hypot(*(res.free.pos[-1, :2] - truth.pos[-1, :2]))
+    z_err = np.hypot(*(res.nav.pos[-1, :2] - truth.pos[-1, :2]))
     ax.set_title(
         tr(
-            f"end error: {number(free_err, lang, '.1f')} m free,\n{number(z_err, lang, '.2f')} m with ZUPT",
-            f"ошибка в конце: {number(free_err, lang, '.1f')} м без\nкоррекции, {number(z_err, lang, '.2f')} м с ней",
+            f"end error, horizontal:\n{number(free_err, lang, '.1f')} m free,\n"
+            f"{number(z_err, lang, '.2f')} m with ZUPT",
+            f"ошибка в конце (по гориз.):\n{number(free_err, lang, '.1f')} м без коррекции,\n"
+            f"{number(z_err, lang, '.2f')} м с ZUPT",
             lang,
         ),
     )

@@ -284,11 +284,20 @@ def _layout(fig) -> None:
                 leg.set_bbox_to_anchor((0.995, 0.995 - (tb.height + 4) / fig.bbox.height))
                 band = tb.height + 4 + lb.height
             band -= tb.height
-        if band > 0:
-            top = 1.0 - (band + 6.0) / fig.bbox.height
+        top = 1.0 - (max(band, 0.0) + 8.0) / fig.bbox.height
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "tight_layout not applied" on exotic axes: fine
         fig.tight_layout(rect=(0, 0, 1, top)) if top < 1 else fig.tight_layout()
+        if leg is not None:  # an axes title may still reach up into the legend's band
+            renderer = fig.canvas.get_renderer()
+            lb = leg.get_window_extent(renderer)
+            reach = max(
+                (ax.title.get_window_extent(renderer).y1 for ax in fig.axes if ax.get_title()),
+                default=0.0,
+            )
+            if reach > lb.y0:
+                top -= (reach - lb.y0 + 6.0) / fig.bbox.height
+                fig.tight_layout(rect=(0, 0, 1, top))
 
 
 # --------------------------------------------------------------------------- legends
