@@ -346,6 +346,23 @@ def test_next_step_points_at_the_line_of_the_error(ws, run_cli):
     assert code == 1 and f"Next: edit {ex.id}/altitude.py:{n + 1};" in out
 
 
+def test_next_step_points_at_the_function_whose_check_failed(ws, run_cli):
+    # exercise 17 with a one-sample lag in complementary_filter: complementary_step (above it,
+    # and correct) passes, so "Next" must name the filter's def line, not the file's first TODO
+    ex = solve(ws, "17")
+    f = ws / ex.id / "complementary.py"
+    f.write_text(f.read_text().replace("rate[k], acc_angle[k]", "rate[k - 1], acc_angle[k]"))
+    line = next(
+        i
+        for i, t in enumerate(f.read_text().splitlines(), 1)
+        if t.startswith("def complementary_filter")
+    )
+    code, out, _ = run_cli("check", "17")
+    assert code == 1 and f"Next: edit {ex.id}/complementary.py:{line};" in out
+    code, out, _ = run_cli("check", "17", "--lang", "ru")
+    assert code == 1 and f"Дальше: правьте {ex.id}/complementary.py:{line};" in out
+
+
 def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
     import os
 

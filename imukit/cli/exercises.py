@@ -32,18 +32,21 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
-def _where_to_edit(ws: Path, ex, messages: list[str]) -> tuple[Path, int | None]:
-    """The file and line a failed check points at: where the error was raised, else the first TODO."""
-    import re
+def _where_to_edit(ws: Path, ex, res) -> tuple[Path, int | None]:
+    """The file and line a failed check points at (the place the report gives as data: where
+    the code raised, or the function the check called), else the first TODO."""
+    from imukit.course.workspace import first_todo, function_line, todo_in_function
 
-    from imukit.course.workspace import first_todo
-
-    for m in messages:
-        if "not written yet" in m or "ещё не написано" in m:
-            continue  # an untouched TODO: its comment, found below, says what to write
-        hit = re.search(r"\((?:in|в) ([^,()]+), (?:line|строка) (\d+)\)", m)
-        if hit and hit.group(1) in ex.files:
-            return ws / ex.id / hit.group(1), int(hit.group(2))
+    for place in res.places:
+        name = place.get("file")
+        if name not in ex.files:
+            continue
+        f = ws / ex.id / name
+        if place.get("line"):
+            line = int(place["line"])
+            return f, todo_in_function(f, line) if place.get("todo") else line
+        if place.get("function"):
+            return f, function_line(f, place["function"])
     f = ws / ex.id / ex.files[0]
     return f, first_todo(f)
 
@@ -118,7 +121,7 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
         con.print(
             tr(f"  … and {len(res.messages) - 6} more", f"  … и ещё {len(res.messages) - 6}", lang)
         )
-    f, line = _where_to_edit(ws, ex, res.messages)
+    f, line = _where_to_edit(ws, ex, res)
     where = f"{f.relative_to(ws)}" + (f":{line}" if line else "")
     con.print(
         tr(

@@ -92,6 +92,34 @@ def _where(excinfo) -> str:
     return _student_frame(excinfo)
 
 
+def _place(excinfo) -> dict:
+    """Where the student should look, as data for "Next: edit FILE:LINE": the file and line
+    where the student's code raised, else the student's function the failed check called
+    last (its result is what the check judged)."""
+    from imukit.course import student
+
+    # an untouched starter's TODO: the place is its comment, not the raise under it
+    todo = {"todo": True} if isinstance(excinfo.value, NotImplementedError) else {}
+    w = getattr(excinfo.value, "student_where", "")
+    if w:
+        name, _, line = w.partition(", line ")
+        if line.isdigit():
+            return {"file": name, "line": int(line), **todo}
+    try:
+        for entry in reversed(excinfo.traceback):
+            p = Path(str(entry.path))
+            if p.name.startswith("test_") or "site-packages" in p.parts or p.name == "expect.py":
+                continue
+            if _STATE.rootdir and _STATE.rootdir in p.parents:
+                return {"file": p.name, "line": entry.lineno + 1, **todo}
+    except Exception:  # the place is a courtesy; never let it break the report
+        pass
+    if student.last_called is not None:
+        module, function = student.last_called
+        return {"file": f"{module}.py", "function": function}
+    return {}
+
+
 def short_message(excinfo) -> str:
     """One or two lines: what failed, expected against obtained."""
     from imukit.course.student import CallTimeout, ChildGone
@@ -238,6 +266,12 @@ def pytest_deselected(items):
     _STATE.deselected += len(items)
 
 
+def pytest_runtest_setup(item):
+    from imukit.course import student
+
+    student.last_called = None
+
+
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_makereport(item, call):
     report = yield
@@ -255,6 +289,7 @@ def pytest_runtest_makereport(item, call):
         }
         if report.failed and call.excinfo is not None:
             rec["message"] = short_message(call.excinfo)
+            rec["place"] = _place(call.excinfo)
         elif report.skipped and call.excinfo is not None:
             rec["message"] = str(call.excinfo.value)[:200]
         if call.when == "call" or report.failed:
@@ -272,9 +307,11 @@ def pytest_collectreport(report):
         if named:
             msg = re.sub(r"^[\w.]+\.(\w+:)", r"\1", named[-1])
             msg = msg.removeprefix("_TestTimeout: ")
+        place = {}
         for e in errs:
             m = re.match(r'File "(.+)", line (\d+)', e)
             if m and not Path(m.group(1)).name.startswith("test_"):
+                place = {"file": Path(m.group(1)).name, "line": int(m.group(2))}
                 msg += _tr(
                     f" (in {Path(m.group(1)).name}, line {m.group(2)})",
                     f" (в {Path(m.group(1)).name}, строка {m.group(2)})",
@@ -305,6 +342,7 @@ def pytest_collectreport(report):
                 "nodeid": report.nodeid,
                 "exercise": _exercise_of(report.nodeid or ""),
                 "message": msg[:400],
+                "place": place,
             }
         )
 

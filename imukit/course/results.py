@@ -36,6 +36,8 @@ class CheckResult:
     returncode: int | None = None
     seconds: float = 0.0
     output_tail: str = ""
+    # where to look, as data ({"file", "line"} or {"file", "function"}), failed tests first
+    places: list[dict] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -95,7 +97,13 @@ def summarise(
     if errors:
         msgs = _unique([e["message"] for e in errors])
         return CheckResult(
-            exercise, "error", tests=tests, messages=msgs, returncode=returncode, output_tail=tail
+            exercise,
+            "error",
+            tests=tests,
+            messages=msgs,
+            returncode=returncode,
+            output_tail=tail,
+            places=[e["place"] for e in errors if e.get("place")],
         )
     counted = [t for t in tests if t["when"] == "call" or t["outcome"] == "error"]
     passed = sum(1 for t in counted if t["outcome"] == "passed")
@@ -115,7 +123,10 @@ def summarise(
         )
     status = "passed" if not bad else "failed"
     msgs = [f"{t['name']}: {t['message']}" for t in bad]
-    return CheckResult(exercise, status, passed, total, tests, msgs, returncode, output_tail=tail)
+    places = [t["place"] for t in bad if t.get("place")]
+    return CheckResult(
+        exercise, status, passed, total, tests, msgs, returncode, output_tail=tail, places=places
+    )
 
 
 def _crash_reason(status: dict) -> str:

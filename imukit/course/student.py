@@ -24,6 +24,8 @@ import time
 from imukit.course import wire
 
 _channel = None  # set by the judge: a Remote; None means the calls run here
+# (module, function) of the latest call a test made: a failed check points the student there
+last_called: tuple[str, str] | None = None
 
 
 class CallTimeout(Exception):
@@ -100,6 +102,8 @@ class Function:
         return f"<student function {self._module._name}.{self._name}>"
 
     def __call__(self, *args, **kwargs):
+        global last_called
+        last_called = (self._module._name, self._name)
         if _channel is not None:
             reply = _channel.request(
                 {"call": self._name, "module": self._module._name},

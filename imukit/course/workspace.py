@@ -247,3 +247,37 @@ def first_todo(path: Path) -> int | None:
     except OSError:
         return None
     return None
+
+
+def function_line(path: Path, name: str) -> int | None:
+    """Line of ``def name`` in a file (found by parsing, so a comment does not count), or None."""
+    node = _function(path, lambda f: f.name == name)
+    return None if node is None else node.lineno
+
+
+def todo_in_function(path: Path, line: int) -> int:
+    """The first TODO line of the function around ``line`` (the comment that says what to
+    write, above the ``raise NotImplementedError`` of a starter), else ``line`` itself."""
+    node = _function(path, lambda f: f.lineno <= line <= (f.end_lineno or f.lineno))
+    if node is None:
+        return line
+    text = Path(path).read_text(encoding="utf-8").splitlines()
+    for i in range(node.lineno, (node.end_lineno or node.lineno) + 1):
+        if "TODO" in text[i - 1]:
+            return i
+    return line
+
+
+def _function(path: Path, match):
+    import ast
+
+    try:
+        tree = ast.parse(Path(path).read_text(encoding="utf-8"))
+    except (OSError, SyntaxError, ValueError):
+        return None
+    found = [
+        n
+        for n in ast.walk(tree)
+        if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and match(n)
+    ]
+    return min(found, key=lambda n: (n.end_lineno or n.lineno) - n.lineno) if found else None
