@@ -123,6 +123,7 @@ def test_local_gravity():
         local_gravity(gravity=1.0)
 
 
+@pytest.mark.slow
 def test_sim_six_position_within_the_derived_3_sigma_over_seeds():
     acc = imu("course").acc.only("offset", "scale", "cross_axis", "alignment", "noise")
     board = imu("course").only("offset", "scale", "cross_axis", "alignment", "noise")

@@ -38,6 +38,7 @@ def test_li_griffiths_recovers_a_noise_free_ellipsoid():
     assert np.allclose(A, K.T @ K / B**2, rtol=1e-8, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_ellipsoid_fit_is_at_the_cramer_rao_bound():
     rng = np.random.default_rng(1)
     sigma = 0.5
@@ -142,6 +143,7 @@ def test_realdata_wagonwheel(refdata):
     assert cal.fit["norm_after"]["spread"] < 0.03 < 0.2 < cal.fit["norm_before"]["spread"]
 
 
+@pytest.mark.slow
 def test_realdata_broad(realdata):
     with gzip.open(realdata / "broad" / "02_undisturbed_slow_rotation_B.csv.gz", "rt") as fh:
         b = np.genfromtxt(fh, delimiter=",", names=True)
@@ -171,6 +173,7 @@ def test_a_field_that_changes_is_refused_or_flagged():
     assert any("may have changed" in w for w in cal.fit["warnings"])
 
 
+@pytest.mark.slow
 def test_realdata_broad_magnet_trial_is_not_fitted_silently(realdata):
     with gzip.open(realdata / "broad" / "32_disturbed_attached_magnet_1cm.csv.gz", "rt") as fh:
         b = np.genfromtxt(
@@ -181,6 +184,7 @@ def test_realdata_broad_magnet_trial_is_not_fitted_silently(realdata):
         fit_mag(mb, "ellipsoid")
 
 
+@pytest.mark.slow
 def test_the_noise_bias_of_radius_and_soft_iron_is_removed():
     # With σ = 4 µT on a 50 µT field a plain geometric fit is biased by σ²/B (R) and σ²/B² (W).
     rng = np.random.default_rng(9)
@@ -206,6 +210,7 @@ def broad_magnet_trial(realdata):
     return b["t_s"], np.stack([b["mag_x_uT"], b["mag_y_uT"], b["mag_z_uT"]], axis=1)
 
 
+@pytest.mark.slow
 def test_realdata_broad_magnet_window_is_no_ellipsoid_and_no_sphere(broad_magnet_trial):
     # 35–100 s: a magnet moves near the sensor (|m| from 13 to 83 µT). The refined ellipsoid went
     # indefinite (det W < 0, NaN scale, "check the calibration file"); the sphere of 25–105 s

@@ -113,6 +113,7 @@ def test_mag_fit_error_in_russian(run_cli, files, tmp_path):
     _one_line_error(code, err, "почти не поворачивалась")
 
 
+@pytest.mark.slow
 def test_save_implies_plot_in_calibrate(run_cli, tmp_path):
     from imukit.sensors.presets import imu
     from imukit.sim import simulate, six_position

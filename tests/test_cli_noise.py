@@ -72,6 +72,7 @@ def test_allan_kalibr_yaml(run_cli, still_file, tmp_path):
     assert float(fields["update_rate"]) == RATE
 
 
+@pytest.mark.slow
 def test_allan_plot_saves_a_png(run_cli, still_file, tmp_path):
     path = tmp_path / "allan.png"
     code, _, err = run_cli("allan", still_file, "--save", path, "--curve")
@@ -220,6 +221,7 @@ def test_altitude_needs_pressure(run_cli, still_file):
     assert code == 1 and "--hpa" in err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["altitude", "noise", "allan", "drift", "zupt"])
 def test_noise_demos_draw_labelled_figures(name):
     from imukit.plots.registry import draw, get

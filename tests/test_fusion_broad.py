@@ -37,6 +37,7 @@ def test_broad_metric_reads_the_movement_phase(trial02):
     assert trial02.rec.sample_rate == pytest.approx(285.714, rel=1e-5)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["complementary", "mahony", "madgwick"])
 def test_slow_rotation_beats_the_published_madgwick(trial02, published, name):
     best = published["trial_02_undisturbed_slow_rotation_B"]["best_total_rmse_deg"]  # 1.48°
@@ -46,6 +47,7 @@ def test_slow_rotation_beats_the_published_madgwick(trial02, published, name):
         assert r["total_rmse_deg"] < 1.5 and r["inclination_rmse_deg"] < 0.7
 
 
+@pytest.mark.slow
 def test_attached_magnet_rejection_keeps_the_heading(trial32, published):
     best = published["trial_32_disturbed_attached_magnet_1cm"]["best_total_rmse_deg"]  # 9.95°
     on = evaluate_broad(trial32, "madgwick")

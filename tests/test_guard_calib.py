@@ -40,6 +40,7 @@ def test_sphere_algebraic_finds_the_exact_centre_and_radius():
     assert r == pytest.approx(radius, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_ellipsoid_hard_iron_std_matches_its_scatter_over_seeds():
     # param_std[:3] is the centre's standard deviation (µT); over 200 noise draws the
     # scatter of the fitted centre must agree with it. With 200 draws the sample std is

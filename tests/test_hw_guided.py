@@ -24,6 +24,7 @@ class Person:
         self.said.append(text)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec", ["sim", "i2c-sim:icm20948"])
 def test_accel_asks_for_each_face_and_the_simulated_board_follows(spec):
     p = Person()

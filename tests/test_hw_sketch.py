@@ -111,6 +111,7 @@ int main() {
 """
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(
     shutil.which("g++") is None, reason="needs g++ to compile the sketch for this machine"
 )

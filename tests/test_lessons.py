@@ -248,7 +248,7 @@ def test_quoted_datasheet_figures_equal_the_presets(path):
 
 
 def test_renderer_draws_a_table_from_a_fake_tables_module(monkeypatch):
-    import imukit.course.render
+    import imukit.sensors.tables
 
     def comparison(kind, chips, lang):
         assert (kind, chips) == ("baro", ["lps331ap", "bmp280"])
@@ -258,7 +258,7 @@ def test_renderer_draws_a_table_from_a_fake_tables_module(monkeypatch):
             ["Bits", "24", "16–20"],
         ]
 
-    monkeypatch.setattr(imukit.course.render, "comparison", comparison)
+    monkeypatch.setattr(imukit.sensors.tables, "comparison", comparison)
     assert comparison_table("baro:lps331ap,bmp280", "en")[1][0][1] == "260–1260"
     root = REPO / "lessons"
     lesson = find_lesson(1, root=root)

@@ -16,14 +16,20 @@ Noise identification (IEEE Std 952) is in :mod:`imukit.analysis.noise`.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
+import os
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
 from imukit.analysis.edf import greenhall_edf, lag1_noise_alpha
 from imukit.analysis.stats import ONE_SIGMA, chi2_interval
 from imukit.errors import AnalysisError
+
+JSON_FORMAT = "imukit-allan"
+JSON_VERSION = 1
 
 KINDS = ("overlapping", "non-overlapping", "modified")
 GRIDS = ("octave", "decade", "log", "all")
@@ -96,6 +102,67 @@ class AllanResult:
             "edf": lst(self.edf),
             "alpha": self.alpha.tolist(),
         }
+
+    def document(self, file: str, terms=None, units: dict | None = None) -> dict:
+        """The ``imukit allan --json`` document (docs/DESIGN.md, "Allan deviation JSON").
+
+        file: the recording it came from; terms: the identified NoiseTerms (or None); units:
+        the SI unit of each term (``imukit.analysis.noise.si_units``). Non-finite numbers are null.
+        """
+        axes = list(self.axes) if self.axes else [self.channel or "x"]
+
+        def per_axis(a):
+            a = np.asarray(a, dtype=float)
+            cols = a[:, None] if a.ndim == 1 else a
+            return {
+                ax: [float(v) if np.isfinite(v) else None for v in cols[:, i]]
+                for i, ax in enumerate(axes)
+            }
+
+        alpha = np.atleast_2d(self.alpha.T if self.alpha.ndim == 2 else self.alpha[None])
+        doc = {
+            "format": JSON_FORMAT,
+            "version": JSON_VERSION,
+            "file": str(file),
+            "channel": self.channel,
+            "unit": self.unit,
+            "kind": self.kind,
+            "rate_hz": self.rate_hz,
+            "n_samples": self.n_samples,
+            "confidence": self.confidence,
+            "axes": axes,
+            "tau_s": self.tau.tolist(),
+            "m": self.m.tolist(),
+            "n_terms": self.n_terms.tolist(),
+            "dev": per_axis(self.dev),
+            "lo": per_axis(self.lo),
+            "hi": per_axis(self.hi),
+            "edf": per_axis(self.edf),
+            "alpha": {ax: [int(v) for v in col] for ax, col in zip(axes, alpha, strict=True)},
+        }
+        if terms is not None:
+            doc["terms"] = {
+                ax: terms.axis(i).to_dict() if self.dev.ndim == 2 else terms.to_dict()
+                for i, ax in enumerate(axes)
+            }
+            for ax in axes:
+                doc["terms"][ax].pop("units", None)
+        if units is not None:
+            doc["units"] = units
+        return doc
+
+    def save_json(self, path: str | os.PathLike, file: str, terms=None, units: dict | None = None):
+        """Write :meth:`document` to ``path`` atomically (``.part``, then renamed); returns the path."""
+        path = Path(path)
+        text = json.dumps(self.document(file, terms, units), indent=1, allow_nan=False)
+        tmp = path.with_name(path.name + ".part")
+        try:
+            tmp.write_text(text, encoding="utf-8")
+            os.replace(tmp, path)
+        except OSError:
+            tmp.unlink(missing_ok=True)
+            raise
+        return path
 
 
 def tau_grid(

@@ -18,12 +18,12 @@ from imukit.cli.common import (
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
+    check_output,
     console,
     figure_style,
     load_recording,
     notice,
 )
-from imukit.cli.outputs import check_output
 from imukit.units import G0
 
 calibrate_app = typer.Typer(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -130,8 +131,9 @@ def notice(message: str) -> None:
     sys.stderr.write(message + "\n")
 
 
-def check_output_suffix(path: Path, allowed: tuple[str, ...]) -> None:
-    """Refuse an output name we cannot write before doing any work."""
+def check_output(path: Path, allowed: tuple[str, ...]) -> Path:
+    """Refuse, before any work, an output we cannot write: a wrong suffix, a folder, a missing or
+    read-only parent folder (one clear line each)."""
     from imukit.errors import ImukitError
 
     if not str(path).lower().endswith(allowed):
@@ -139,3 +141,38 @@ def check_output_suffix(path: Path, allowed: tuple[str, ...]) -> None:
             f"{path}: the output must end with {' or '.join(allowed)}",
             ru=f"{path}: имя выходного файла должно оканчиваться на {' или '.join(allowed)}",
         )
+    path = Path(path)
+    parent = path.parent
+    if path.is_dir():
+        raise ImukitError(
+            f"{path}: this is a folder; give a file name to write, e.g. {path / ('out' + allowed[0])}",
+            ru=f"{path}: это папка; укажите имя файла, например {path / ('out' + allowed[0])}",
+        )
+    if not parent.is_dir():
+        if parent.exists():
+            raise ImukitError(
+                f"{path}: {parent} is a file, not a folder; choose another output path",
+                ru=f"{path}: {parent} — это файл, а не папка; укажите другой путь",
+            )
+        raise ImukitError(
+            f"{path}: the folder {parent} does not exist; create it or choose another output path",
+            ru=f"{path}: папки {parent} не существует; создайте её или укажите другой путь",
+        )
+    if not os.access(parent, os.W_OK):
+        raise ImukitError(
+            f"{path}: the folder {parent} is not writable; choose another output path",
+            ru=f"{path}: в папку {parent} нельзя записывать; укажите другой путь",
+        )
+    return path
+
+
+def progress(*columns):
+    """A transient rich progress bar on stderr, silent when stderr is not a terminal.
+
+    Off a terminal rich would still print an empty line when the bar stops, which turns an
+    error message into two lines and litters logs.
+    """
+    from rich.progress import Progress
+
+    con = console(stderr=True)
+    return Progress(*columns, transient=True, console=con, disable=not con.is_terminal)

@@ -106,7 +106,7 @@ def simulate_cmd(
     from imukit.i18n import resolve_lang, tr
 
     lang = resolve_lang(lang)
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output
 
     output = Path(output) if output is not None else Path(f"{motion}.csv")
     check_output(output, (".csv", ".csv.gz", ".npz"))
@@ -298,7 +298,7 @@ def plot(
 
     Example: imukit plot six.csv --save six.png
     """
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output
     from imukit.i18n import resolve_lang, tr
     from imukit.plots.common import finish
     from imukit.plots.sensors import recording_figure

@@ -121,8 +121,7 @@ def record(
     """
     from rich.progress import BarColumn, TextColumn, TimeRemainingColumn
 
-    from imukit.cli.common import console, notice
-    from imukit.cli.outputs import check_output, progress
+    from imukit.cli.common import check_output, console, notice, progress
     from imukit.errors import DeviceError, ImukitError
     from imukit.hw.open import open_source
     from imukit.i18n import Text, render, resolve_lang, tr
@@ -233,8 +232,7 @@ def import_phone(
 
     Example: imukit import phyphox_export.zip -o phone.csv
     """
-    from imukit.cli.common import console, notice
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, console, notice
     from imukit.i18n import Text, resolve_lang
     from imukit.importers import load_phone
 

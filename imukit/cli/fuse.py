@@ -66,8 +66,7 @@ def fuse(
 
     Example: imukit fuse walk.csv --filter madgwick --cal mag.json -o orientation.csv --plot
     """
-    from imukit.cli.common import console, load_recording, notice
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, console, load_recording, notice
     from imukit.errors import ImukitError
     from imukit.i18n import resolve_lang, tr
 
@@ -131,7 +130,7 @@ def fuse(
             )
         )
 
-    from imukit.cli.outputs import progress
+    from imukit.cli.common import progress
 
     with progress() as bar:
         task = bar.add_task(tr("fusing", "объединение", lang), total=len(rec))

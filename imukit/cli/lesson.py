@@ -72,8 +72,7 @@ def _write_html(found, path: Path, lang: str) -> None:
     """The lesson as one HTML page at ``path`` (written whole, then renamed into place)."""
     import os
 
-    from imukit.cli.common import notice
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, notice
     from imukit.course.html import lesson_html
 
     check_output(path, (".html", ".htm"))
@@ -220,10 +219,10 @@ def demo_cmd(
         show("\n".join(_plain_table([header, *rows], indent="")) + "\n\n" + hint, pager=False)
         return
     if save is not None:
-        from imukit.cli.common import check_output_suffix
+        from imukit.cli.common import check_output
 
         save = Path(save)
-        check_output_suffix(save, (".png", ".svg", ".pdf"))
+        check_output(save, (".png", ".svg", ".pdf"))
     _draw(name, save, lang, default_name=f"{name}.png")
 
 

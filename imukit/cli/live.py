@@ -68,11 +68,11 @@ def live(
             )
         )
     if output is not None:
-        from imukit.cli.outputs import check_output
+        from imukit.cli.common import check_output
 
         check_output(output, (".csv", ".csv.gz"))
     if save is not None:
-        from imukit.cli.outputs import check_output
+        from imukit.cli.common import check_output
 
         check_output(save, (".png",))
     from imukit.plots.common import has_display

@@ -95,7 +95,6 @@ def allan(
 
     Example: imukit allan static.csv --channel gyr --plot --json allan.json
     """
-    import json
 
     import numpy as np
 
@@ -108,8 +107,7 @@ def allan(
         si_units,
         unit_text,
     )
-    from imukit.cli.common import console
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
     from imukit.i18n import resolve_lang, tr
 
@@ -143,7 +141,7 @@ def allan(
             )
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
     out = console()
-    from imukit.cli.outputs import progress
+    from imukit.cli.common import progress
 
     with progress() as bar:
         task = bar.add_task(
@@ -246,9 +244,7 @@ def allan(
             ct.add_row(f"{result.tau[k]:.4g}", *cells)
         out.print(ct)
     if json_out is not None:
-        doc = allan_json(result, terms, file, channel)
-        doc["units"] = si_units(channel, result.unit)
-        json_out.write_text(json.dumps(doc, indent=1, allow_nan=False), encoding="utf-8")
+        result.save_json(json_out, file, terms, si_units(channel, result.unit))
         out.print(tr(f"written {json_out}", f"записано {json_out}", lang))
     if kalibr is not None:
         parts = {}
@@ -284,57 +280,6 @@ def allan(
         path = finish(fig, save, default_name="allan.png", lang=lang)
         if path is not None:
             out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
-
-
-def allan_json(result, terms, file: Path, channel: str) -> dict:
-    """The --json document (see the README section on `imukit allan --json`)."""
-    import numpy as np
-
-    axes = list(result.axes) if result.axes else [channel]
-
-    def per_axis(a):
-        a = np.asarray(a, dtype=float)
-        cols = a[:, None] if a.ndim == 1 else a
-        return {
-            ax: [float(v) if np.isfinite(v) else None for v in cols[:, i]]
-            for i, ax in enumerate(axes)
-        }
-
-    doc = {
-        "format": "imukit-allan",
-        "version": 1,
-        "file": str(file),
-        "channel": channel,
-        "unit": result.unit,
-        "kind": result.kind,
-        "rate_hz": result.rate_hz,
-        "n_samples": result.n_samples,
-        "confidence": result.confidence,
-        "axes": axes,
-        "tau_s": result.tau.tolist(),
-        "m": result.m.tolist(),
-        "n_terms": result.n_terms.tolist(),
-        "dev": per_axis(result.dev),
-        "lo": per_axis(result.lo),
-        "hi": per_axis(result.hi),
-        "edf": per_axis(result.edf),
-        "alpha": {
-            ax: [int(v) for v in col]
-            for ax, col in zip(
-                axes,
-                np.atleast_2d(result.alpha.T if result.alpha.ndim == 2 else result.alpha[None]),
-                strict=True,
-            )
-        },
-    }
-    if terms is not None:
-        doc["terms"] = {
-            ax: terms.axis(i).to_dict() if result.dev.ndim == 2 else terms.to_dict()
-            for i, ax in enumerate(axes)
-        }
-        for ax in axes:
-            doc["terms"][ax].pop("units", None)
-    return doc
 
 
 def drift(
@@ -388,8 +333,7 @@ def drift(
         white_noise_drift,
     )
     from imukit.analysis.drift import zupt as run_zupt
-    from imukit.cli.common import console
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
     from imukit.i18n import resolve_lang, tr
     from imukit.units import G0
@@ -477,7 +421,7 @@ def drift(
                 lang,
             )
         )
-    from imukit.cli.outputs import progress
+    from imukit.cli.common import progress
 
     with progress() as bar:
         bar.add_task(tr("integrating", "интегрирование", lang), total=None)
@@ -588,8 +532,7 @@ def altitude(
         pressure_to_altitude,
         relative_altitude,
     )
-    from imukit.cli.common import console
-    from imukit.cli.outputs import check_output
+    from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
     from imukit.i18n import resolve_lang, tr
 

@@ -15,7 +15,6 @@ import sys
 
 from imukit.course.lessons import PLACEHOLDER, Block, Lesson, parse
 from imukit.errors import CourseError
-from imukit.sensors.tables import comparison
 
 MAX_WIDTH = 100
 _INLINE = re.compile(r"(\*\*[^*]+\*\*|`[^`]+`|(?<![\w*])\*[^*\s][^*]*\*(?![\w*]))")
@@ -82,6 +81,8 @@ def comparison_table(arg: str, lang: str) -> tuple[list[str], list[list[str]]]:
             f"bad table placeholder {{{{table:{arg}}}}}; write {{{{table:KIND:chip1,chip2}}}}"
         )
     kind, chips = parts[0].strip(), [c.strip() for c in parts[1].split(",") if c.strip()]
+    from imukit.sensors.tables import comparison  # only lessons with a table pay for it
+
     header, rows = comparison(kind, chips, lang)
     # the same typesetting as the lesson's own numbers (decimal comma in Russian)
     return [str(h) for h in header], [[localize_number(str(c), lang) for c in row] for row in rows]
