@@ -222,6 +222,11 @@ SLOW_RATE_HZ = 200.0
 """Flicker and random walk are drawn at most at this rate and linearly interpolated above it."""
 
 
+def _slow_step(dt: float) -> int:
+    """Samples per slow-bias value: the bias is drawn at most at SLOW_RATE_HZ."""
+    return max(int(np.ceil((1.0 / dt) / SLOW_RATE_HZ - 1e-9)), 1)
+
+
 def slow_bias(
     n: int,
     dt: float,
@@ -240,7 +245,7 @@ def slow_bias(
     before the interpolation, for the caller to interpolate block by block.
     """
     rng = _rng(rng)
-    d = max(int(np.ceil((1.0 / dt) / SLOW_RATE_HZ - 1e-9)), 1)
+    d = _slow_step(dt)
     m = (n - 1) // d + 2 if d > 1 else n
     ds = dt * d
     out = np.zeros((m, 3))
@@ -286,6 +291,22 @@ def _updates(n: int, dt: float, odr: float) -> tuple[np.ndarray, np.ndarray]:
     np.subtract(starts[1:], starts[:-1], out=counts[:-1])
     counts[-1] = n - starts[-1]
     return starts, counts
+
+
+def _noise_block(dec: int, held: bool) -> int:
+    """Output values per block of white noise: BLOCK, or a multiple of the slow-bias step ``dec``
+    so that unheld blocks start on its samples. The white noise is drawn block by block, so this
+    fixes the random stream (``measure`` and ``measure_reference`` draw the same numbers)."""
+    return BLOCK if dec <= 1 or held else max(BLOCK // dec, 1) * dec
+
+
+def _white(rng: np.random.Generator, m: int, block: int) -> np.ndarray:
+    """(3, m) standard normal values drawn in blocks of ``block`` columns, as ``measure`` draws them."""
+    return np.concatenate(
+        [rng.standard_normal((3, min(block, m - a))) for a in range(0, m, block)]
+        or [np.empty((3, 0))],
+        axis=1,
+    )
 
 
 def _compact(v):
@@ -428,31 +449,6 @@ class TriadModel:
             z = z + dv[:, None] * self.offset_supply
         return z
 
-    def _terms_rows(self, temp, supply_v, n: int, scale: bool) -> np.ndarray:
-        """sensitivity() (scale) or bias() as (3, n) rows: the same sums, term by term."""
-        dT = (
-            None
-            if temp is None
-            else np.broadcast_to(np.asarray(temp, dtype=float), (n,)) - self.temp_ref
-        )
-        base, coeffs = (self.scale_error, self.scale_tc) if scale else (self.offset, self.offset_tc)
-        start = 1.0 if scale else 0.0
-        out = np.full((3, n), start) if base is None else np.empty((3, n))
-        if base is not None:
-            out[...] = (start + base)[:, None]
-        if coeffs is not None:
-            poly = np.zeros((3, n))
-            if dT is not None:
-                p = np.ones(n)
-                for row in coeffs:
-                    p = p * dT
-                    poly += row[:, None] * p
-            out += poly
-        if not scale and self.offset_supply is not None and supply_v is not None:
-            dv = np.broadcast_to(np.asarray(supply_v, dtype=float), (n,)) - self.supply_ref
-            out += self.offset_supply[:, None] * dv
-        return out
-
     def linear_part(self) -> tuple[np.ndarray, np.ndarray]:
         """(M, b) of the linear input stage: x ← M·x + b (soft iron, hard iron, alignment, cross-axis)."""
         M = np.eye(3)
@@ -469,6 +465,67 @@ class TriadModel:
             M, b = K @ M, K @ b
         return M, b
 
+    def measure_reference(
+        self, true, dt: float, rng=None, temp=None, supply_v=None, accel=None
+    ) -> np.ndarray:
+        """What the sensor outputs, written as the model: whole arrays, in lesson 5's order.
+
+        The same arguments, random draws and result as :meth:`measure` (the fast engine the
+        simulator uses); slower and simpler, it is the definition the tests hold measure to.
+        """
+        true = self._checked(true)
+        n = len(true)
+        rng = _rng(rng)
+        f = None
+        if self.g_sensitivity is not None or self.vibration_rectification is not None:
+            f = self._force(true, accel)
+        slow = None
+        if self.bias_instability is not None or self.bias_random_walk is not None:
+            slow = slow_bias(n, dt, self.bias_instability, self.bias_random_walk, rng)
+        M, b = self.linear_part()
+        x = true @ M.T + b  # 1–3: soft and hard iron, alignment, cross-axis
+        if self.nonlin_quadratic is not None or self.nonlin_cubic is not None:  # 4
+            k2 = 0.0 if self.nonlin_quadratic is None else self.nonlin_quadratic
+            k3 = 0.0 if self.nonlin_cubic is None else self.nonlin_cubic
+            x = x + k2 * x**2 + k3 * x**3
+        x = x * self.sensitivity(temp, n)  # 5
+        if self.g_sensitivity is not None:  # 6
+            x = x + f @ self.g_sensitivity.T
+        if self.vibration_rectification is not None:
+            power, step = vibration_power(f, dt, self.vibration_window)
+            x = x + (self.vibration_rectification @ power[:, np.arange(n) // step]).T
+        x = x + self.bias(temp, supply_v, n)  # 7
+        held = self.odr_hz is not None and self.odr_hz < 1.0 / dt
+        rows, counts = _updates(n, dt, self.odr_hz) if held else (np.arange(n), None)
+        if self.noise_density is not None:  # 8: white noise on the samples the chip updates
+            rate = 1.0 / dt if self.odr_hz is None else min(1.0 / dt, self.odr_hz)
+            dec = _slow_step(dt) if slow is not None else 1
+            x[rows] += (
+                _white(rng, len(rows), _noise_block(dec, held))
+                * (self.noise_density * np.sqrt(rate))[:, None]
+            ).T
+        if slow is not None:
+            x = x + slow
+        if self.lsb is not None:  # 9: quantisation, range, output data rate
+            x = np.rint(x / self.lsb) * self.lsb
+        if self.full_scale is not None:
+            hi = (
+                self.full_scale
+                if self.lsb is None
+                else np.floor(self.full_scale / self.lsb + 1e-9) * self.lsb
+            )
+            x = np.clip(x, -hi, hi)
+        return x[np.repeat(rows, counts)] if held else x
+
+    def _checked(self, true) -> np.ndarray:
+        true = np.asarray(true, dtype=float)
+        if true.ndim != 2 or true.shape[1] != 3:
+            raise ImukitError(
+                f"the true input must have shape (N, 3), got {true.shape}",
+                ru=f"истинный входной сигнал должен иметь форму (N, 3), получено {true.shape}",
+            )
+        return true
+
     def measure(
         self, true, dt: float, rng=None, temp=None, supply_v=None, accel=None
     ) -> np.ndarray:
@@ -480,12 +537,7 @@ class TriadModel:
         Random draws, for the terms that are on: flicker and random walk (whole record),
         then white noise block by block (blocks of ``BLOCK`` samples).
         """
-        true = np.asarray(true, dtype=float)
-        if true.ndim != 2 or true.shape[1] != 3:
-            raise ImukitError(
-                f"the true input must have shape (N, 3), got {true.shape}",
-                ru=f"истинный входной сигнал должен иметь форму (N, 3), получено {true.shape}",
-            )
+        true = self._checked(true)
         n = len(true)
         rng = _rng(rng)
         temp = _compact(temp)
@@ -544,9 +596,7 @@ class TriadModel:
         # them), the deterministic terms are computed at every sample the block covers.
         out = np.empty((3, n))
         dense = rows is None or self.odr_hz * dt > 0.5
-        block = BLOCK
-        if slow is not None and dec > 1 and rows is None:
-            block = max(BLOCK // dec, 1) * dec  # blocks start on multiples of dec
+        block = _noise_block(dec if slow is not None else 1, rows is not None)
         if rows is None:
             spans = [(a, min(a + block, n)) for a in range(0, n, block)]
         elif dense:
@@ -586,7 +636,7 @@ class TriadModel:
                 tmp2 *= poly
                 x += tmp2
             if scaled:
-                x *= const_s if const_s is not None else self._terms_rows(temp[r], None, L, True)
+                x *= const_s if const_s is not None else self.sensitivity(temp[r], L).T
             if self.g_sensitivity is not None:
                 x += np.matmul(self.g_sensitivity, f[r].T, out=tmp)
             if vib is not None:
@@ -601,7 +651,7 @@ class TriadModel:
                 if const_z is not None:
                     x += const_z
                 else:
-                    x += self._terms_rows(_part(temp, r), _part(supply_v, r), L, False)
+                    x += self.bias(_part(temp, r), _part(supply_v, r), L).T
             if sigma is not None:
                 nu = u1 - u0
                 noise = rng.standard_normal(out=scratch[2][: 3 * nu].reshape(3, nu))
