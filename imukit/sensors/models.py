@@ -476,9 +476,7 @@ class TriadModel:
         true = self._checked(true)
         n = len(true)
         rng = _rng(rng)
-        f = None
-        if self.g_sensitivity is not None or self.vibration_rectification is not None:
-            f = self._force(true, accel)
+        f = self._force(true, accel)
         slow = None
         if self.bias_instability is not None or self.bias_random_walk is not None:
             slow = slow_bias(n, dt, self.bias_instability, self.bias_random_walk, rng)
@@ -542,9 +540,7 @@ class TriadModel:
         rng = _rng(rng)
         temp = _compact(temp)
         supply_v = _compact(supply_v)
-        f = None
-        if self.g_sensitivity is not None or self.vibration_rectification is not None:
-            f = self._force(true, accel)
+        f = self._force(true, accel)
         vib = None
         if self.vibration_rectification is not None:
             vib, vib_step = vibration_power(f, dt, self.vibration_window)
@@ -698,7 +694,10 @@ class TriadModel:
                     out[:, rows[a] : end] = np.repeat(x, counts[a:e], axis=1)
         return out.T
 
-    def _force(self, true, accel) -> np.ndarray:
+    def _force(self, true, accel) -> np.ndarray | None:
+        """The true specific force for g-sensitivity and vibration (None when both are off)."""
+        if self.g_sensitivity is None and self.vibration_rectification is None:
+            return None
         if accel is not None:
             f = np.asarray(accel, dtype=float)
         elif self.kind == "acc":
