@@ -222,8 +222,8 @@ def test_real_files_read_without_options(realdata):
     assert 990 < ncsu.sample_rate < 1010
 
 
-def test_allan_reads_the_vqf_data(run_cli, realdata):
-    code, out, err = run_cli("allan", realdata / "vqf_testdata" / "imu_data.csv.gz", "--lang", "en")
+def test_allan_reads_the_vqf_data(run_cli, refdata):
+    code, out, err = run_cli("allan", refdata / "vqf_testdata" / "imu_data.csv.gz", "--lang", "en")
     assert code == 0, err
     assert "white noise density" in out
 
