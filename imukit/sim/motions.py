@@ -592,24 +592,71 @@ def thermal_ramp(
 
 # --- walking: a foot-mounted sensor ------------------------------------------------------------
 
+# A realistic gait (gait="realistic"), from foot-mounted IMU studies: strides vary by about ±8 %,
+# stances last 0.12–0.45 s, the foot pitches heel-up then toe-up by 30–38° with peak rates of
+# 450–780 °/s (the swing lasts what that takes, 0.42–0.6 s), and the foot's residual velocity is
+# stopped in 16–26 ms at heel strike and started in 30–45 ms at toe-off (shocks of 3–10 g).
+_REAL_GAIT = dict(
+    stride_var=0.08,
+    stance=(0.12, 0.45),
+    pitch_peak_deg=(30.0, 38.0),
+    peak_rate_dps=(450.0, 740.0),
+    swing_clip=(0.35, 0.6),
+    strike_v=(0.35, 0.75),  # m/s down (and 0.4× forward) at heel strike, stopped in strike_tau
+    strike_tau=(0.016, 0.026),
+    toe_tau=(0.025, 0.040),
+    stop_every=(9, 14),  # a stop of stop_s every so many steps
+    stop_s=(1.0, 2.5),
+)
+# The pitch profile θ = A·sin 2πs·(1 − cos 2πs)/2 peaks at ±0.6495·A; its rate at ±2π·A/T.
+_PITCH_PEAK = 0.649519052838329
+
+
+def _kick(tau: np.ndarray, T: np.ndarray, th: np.ndarray):
+    """A heel-strike velocity profile over a swing of T s: 0 for the first half, rising smoothly
+    (smoothstep) to 1 at T − th, then stopped to 0 in th s. Returns (value, integral from 0,
+    derivative); the integral over the whole swing is T/4 whatever th is."""
+    L = T / 2 - th
+    k = np.zeros_like(tau)
+    area = np.zeros_like(tau)
+    dk = np.zeros_like(tau)
+    rise = (tau > T / 2) & (tau <= T - th)
+    u = (tau[rise] - T[rise] / 2) / L[rise]
+    k[rise] = u * u * (3 - 2 * u)
+    area[rise] = L[rise] * (u**3 - u**4 / 2)
+    dk[rise] = 6 * u * (1 - u) / L[rise]
+    fall = tau > T - th
+    u = np.minimum((tau[fall] - (T[fall] - th[fall])) / th[fall], 1.0)
+    k[fall] = 1 - u * u * (3 - 2 * u)
+    area[fall] = L[fall] / 2 + th[fall] * (u - (u**3 - u**4 / 2))
+    dk[fall] = -6 * u * (1 - u) / th[fall]
+    return k, area, dk
+
 
 def _footsteps(
     name: str,
     points: np.ndarray,
-    swing: float,
-    stance: float,
+    swing,
+    stance,
     rest: float,
     lift: float,
-    pitch_deg: float,
+    pitch_deg,
     params: dict,
     temp_c: float,
     lift_profile: str = "smooth",
+    kicks: dict | None = None,
 ) -> Motion:
     """A foot placed at each row of ``points`` (ENU m) in turn: swing, then stance (still).
 
-    ``lift_profile`` "smooth" raises the foot by lift·256·s⁴(1 − s)⁴ over the swing fraction s
-    (acceleration continuous at toe-off and heel strike); "cosine" by lift·(1 − cos 2πs)/2,
-    whose vertical acceleration jumps by 2π²·lift/swing² there (kept for the stairs dataset).
+    ``swing``, ``stance`` (s) and ``pitch_deg`` (the pitch profile's amplitude) are numbers or
+    one value per step (the last stance is replaced by ``rest``). ``lift_profile`` "smooth" raises
+    the foot by lift·256·s⁴(1 − s)⁴ over the swing fraction s (acceleration continuous at toe-off
+    and heel strike); "cosine" by lift·(1 − cos 2πs)/2, whose vertical acceleration jumps by
+    2π²·lift/swing² there (kept for the stairs dataset). ``kicks`` (arrays per step: "v" m/s
+    down at heel strike, "fwd" m/s forward, "strike_tau" and "toe_tau" s) adds the shocks of a
+    real gait: the foot leaves the ground with that velocity (started in toe_tau s) and lands
+    with it (stopped in strike_tau s); position and velocity stay continuous, and each step
+    still ends exactly on its foot position.
     """
     if lift_profile not in ("smooth", "cosine"):
         raise ImukitError(
@@ -625,6 +672,10 @@ def _footsteps(
         )
     D = np.diff(P, axis=0)
     nstep = len(D)
+    sw = np.broadcast_to(np.asarray(swing, dtype=float), (nstep,)).copy()
+    st = np.broadcast_to(np.asarray(stance, dtype=float), (nstep,)).copy()
+    st[-1] = rest
+    amp = np.radians(np.broadcast_to(np.asarray(pitch_deg, dtype=float), (nstep,)))
     yaw = np.empty(nstep + 1)
     horiz = np.hypot(D[:, 0], D[:, 1])
     first = next((k for k in range(nstep) if horiz[k] > 1e-9), None)
@@ -632,25 +683,35 @@ def _footsteps(
     for k in range(nstep):
         target = math.atan2(D[k, 1], D[k, 0]) if horiz[k] > 1e-9 else yaw[k]
         yaw[k + 1] = yaw[k] + (target - yaw[k] + math.pi) % (2 * math.pi) - math.pi
-    t_sw = rest + np.arange(nstep) * (swing + stance)
-    duration = float(t_sw[-1] + swing + rest)
-    amp = math.radians(pitch_deg)
+    t_sw = rest + np.concatenate([[0.0], np.cumsum(sw + st)[:-1]])
+    duration = float(t_sw[-1] + sw[-1] + rest)
+    if kicks is None:
+        kv = kf = np.zeros(nstep)
+        k_hs = k_to = np.full(nstep, 0.01)
+    else:
+        kv = np.broadcast_to(np.asarray(kicks["v"], dtype=float), (nstep,))
+        kf = np.where(horiz > 1e-9, np.broadcast_to(np.asarray(kicks["fwd"], dtype=float), (nstep,)), 0.0)
+        k_hs = np.broadcast_to(np.asarray(kicks["strike_tau"], dtype=float), (nstep,))
+        k_to = np.broadcast_to(np.asarray(kicks["toe_tau"], dtype=float), (nstep,))
+    # the forward kicks carry the foot v·T/2 along the step: the main stride covers the rest
+    hdir = np.zeros_like(D)
+    hdir[horiz > 1e-9, :2] = D[horiz > 1e-9, :2] / horiz[horiz > 1e-9, None]
+    D_main = D - (kf * sw / 2)[:, None] * hdir
     segs = [Segment(0.0, rest, "static", "start", {"pos": P[0].tolist()})]
     for k in range(nstep):
         segs.append(
             Segment(
                 float(t_sw[k]),
-                float(t_sw[k] + swing),
+                float(t_sw[k] + sw[k]),
                 "move",
                 f"step {k + 1}",
                 {"from": P[k].tolist(), "to": P[k + 1].tolist()},
             )
         )
-        end = float(t_sw[k] + swing + (stance if k < nstep - 1 else rest))
         segs.append(
             Segment(
-                float(t_sw[k] + swing),
-                end,
+                float(t_sw[k] + sw[k]),
+                float(t_sw[k] + sw[k] + st[k]),
                 "static",
                 "stance" if k < nstep - 1 else "end",
                 {"pos": P[k + 1].tolist()},
@@ -667,11 +728,13 @@ def _footsteps(
     still_q = np.zeros((2 * nstep, 4))
     still_q[:, 0], still_q[:, 3] = np.cos(still_psi), np.sin(still_psi)
     start_cos, start_sin = still_q[:nstep, 0].copy(), still_q[:nstep, 3].copy()
+    kicked = bool(np.any(kv) or np.any(kf))
 
     def kin(t: np.ndarray) -> Kinematics:
         n = len(t)
         i = np.clip(np.searchsorted(t_sw, t, side="right") - 1, 0, nstep - 1)
-        s = (t - t_sw[i]) / swing
+        swing_i = sw[i]
+        s = (t - t_sw[i]) / swing_i
         before = t < t_sw[0]
         # a sample within float rounding of the heel strike already stands still (ZUPT tests)
         moving = (s > 1e-9) & (s < 1 - 1e-9) & ~before
@@ -687,7 +750,7 @@ def _footsteps(
             q[still] = still_q[j]
         go = np.flatnonzero(moving)
         if len(go):
-            i, s = i[go], s[go]
+            i, s, T = i[go], s[go], swing_i[go]
             c, sn = np.cos(2 * np.pi * s), np.sin(2 * np.pi * s)
             # Along the stride a cycloid: its acceleration 2π·sin 2πs is 0 at both ends.
             x, dx, ddx = s - sn / (2 * np.pi), 1 - c, 2 * np.pi * sn
@@ -701,21 +764,33 @@ def _footsteps(
                 h, dh, ddh = 256 * u**4, 1024 * u**3 * du, 1024 * u**2 * (3 * du**2 - 2 * u)
             else:
                 h, dh, ddh = (1 - c) / 2, np.pi * sn, 2 * np.pi**2 * c
-            d = D[i]
+            d = D_main[i]
             p = P[i] + d * x[:, None]
             p[:, 2] += lift * h
-            pos[go] = p
-            v = d * (dx / swing)[:, None]
-            v[:, 2] += lift * dh / swing
-            vel[go] = v
-            a = d * (ddx / swing**2)[:, None]
-            a[:, 2] += lift * ddh / swing**2
-            acc[go] = a
+            v = d * (dx / T)[:, None]
+            v[:, 2] += lift * dh / T
+            a = d * (ddx / T**2)[:, None]
+            a[:, 2] += lift * ddh / T**2
+            if kicked:
+                tau = s * T
+                k1, i1, d1 = _kick(tau, T, k_hs[i])  # heel strike
+                k0, i0, d0 = _kick(T - tau, T, k_to[i])  # toe-off: the mirror image
+                i0, d0 = T / 4 - i0, -d0
+                fwd, down = kf[i], kv[i]
+                hd = hdir[i]
+                p += hd * (fwd * (i0 + i1))[:, None]
+                v += hd * (fwd * (k0 + k1))[:, None]
+                a += hd * (fwd * (d0 + d1))[:, None]
+                p[:, 2] += down * (i0 - i1)
+                v[:, 2] += down * (k0 - k1)
+                a[:, 2] += down * (d0 - d1)
+            pos[go], vel[go], acc[go] = p, v, a
             dyaw = yaw[i + 1] - yaw[i]
             psi = yaw[i] + dyaw * x
-            dpsi = dyaw * dx / swing
-            theta = amp * sn * (1 - c) / 2
-            dtheta = amp * np.pi * (c * (1 - c) + sn * sn) / swing
+            dpsi = dyaw * dx / T
+            A = amp[i]
+            theta = A * sn * (1 - c) / 2
+            dtheta = A * np.pi * (c * (1 - c) + sn * sn) / T
             # q = qz(ψ)⊗qy(θ) (from_axis_angle about z, then y) and its body rate
             # θ'·y + qy*·(ψ'·z)·qy, written out: both factors have two zero components
             hy = 0.5 * theta
@@ -736,8 +811,15 @@ def _footsteps(
             w[go, 2] = dpsi + sy * tx
         return Kinematics(q, w, pos, vel, acc, np.full(n, float(temp_c)))
 
+    scalar = lambda a: float(a[0]) if np.all(a == a[0]) else [float(x) for x in a]  # noqa: E731
     params = dict(
-        params, swing=swing, stance=stance, rest=rest, lift=lift, pitch_deg=pitch_deg, temp_c=temp_c
+        params,
+        swing=scalar(sw),
+        stance=scalar(st[:-1]) if nstep > 1 else float(st[0]),
+        rest=rest,
+        lift=lift,
+        pitch_deg=scalar(np.degrees(amp)),
+        temp_c=temp_c,
     )
     return Motion(name, duration, segs, params, kin)
 
@@ -752,12 +834,19 @@ def waypoints(
     pitch_deg: float = 25.0,
     temp_c: float = ROOM_C,
     name: str = "waypoints",
+    gait: str = "smooth",
+    seed: int = 0,
 ) -> Motion:
     """A foot-mounted sensor walking along the polyline ``points`` ((x, y) or (x, y, z), ENU m).
 
-    The foot moves in strides of at most ``stride`` m (each ``swing`` s, rising ``lift`` m
-    mid-swing; position, velocity and acceleration continuous and still at both ends), then
-    stands still for ``stance`` s (zero velocity and rate: for zero-velocity updates).
+    ``gait="smooth"``: the foot moves in strides of at most ``stride`` m (each ``swing`` s, rising
+    ``lift`` m mid-swing; position, velocity and acceleration continuous and still at both ends),
+    then stands still for ``stance`` s — exact to integrate, for the analytic checks.
+    ``gait="realistic"``: what a shoe gives (``_REAL_GAIT``, drawn with ``seed``): strides of
+    about ``stride`` m varying by ±8 %, stances of 0.12–0.45 s, a stop of 1–2.5 s every 9–14
+    steps, the foot pitching by ±30–38° at peak rates of 450–780 °/s (swings of 0.42–0.6 s), and
+    shocks of 3–10 g at heel strike and toe-off; ``swing``, ``stance`` and ``pitch_deg`` are
+    then drawn, not taken.
     """
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 2 or pts.shape[1] not in (2, 3) or len(pts) < 2:
@@ -765,28 +854,52 @@ def waypoints(
             "waypoints need at least two points of (x, y) or (x, y, z) metres",
             ru="для маршрута нужны хотя бы две точки (x, y) или (x, y, z) в метрах",
         )
+    if gait not in ("smooth", "realistic"):
+        raise ImukitError(
+            f"unknown gait {gait!r}: use smooth or realistic",
+            ru=f"неизвестная походка {gait!r}: укажите smooth или realistic",
+        )
     if pts.shape[1] == 2:
         pts = np.hstack([pts, np.zeros((len(pts), 1))])
     seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     cum = np.concatenate([[0.0], np.cumsum(seg)])
     n = max(int(math.ceil(cum[-1] / stride - 1e-9)), 1)
-    d = np.linspace(0.0, cum[-1], n + 1)
+    extra = {"points": pts.tolist(), "stride": stride, "gait": gait}
+    if gait == "smooth":
+        d = np.linspace(0.0, cum[-1], n + 1)
+        feet = np.column_stack([np.interp(d, cum, pts[:, k]) for k in range(3)])
+        return _footsteps(name, feet, swing, stance, rest, lift, pitch_deg, extra, temp_c)
+    g = _REAL_GAIT
+    rng = np.random.default_rng(seed)
+    lengths = 1 + g["stride_var"] * rng.uniform(-1, 1, n)
+    d = np.concatenate([[0.0], np.cumsum(lengths)]) * (cum[-1] / lengths.sum())
     feet = np.column_stack([np.interp(d, cum, pts[:, k]) for k in range(3)])
-    return _footsteps(
-        name,
-        feet,
-        swing,
-        stance,
-        rest,
-        lift,
-        pitch_deg,
-        {"points": pts.tolist(), "stride": stride},
-        temp_c,
-    )
+    amp = rng.uniform(*g["pitch_peak_deg"], n) / _PITCH_PEAK
+    # the pitch rate peaks at 2π·A/T mid-swing: the swing lasts what the drawn peak rate takes
+    sw = np.clip(2 * np.pi * amp / rng.uniform(*g["peak_rate_dps"], n), *g["swing_clip"])
+    st = rng.uniform(*g["stance"], n)
+    k, every = 0, int(rng.integers(*g["stop_every"]))
+    while k + every < n - 1:
+        k += every
+        st[k - 1] = rng.uniform(*g["stop_s"])
+        every = int(rng.integers(*g["stop_every"]))
+    v = rng.uniform(*g["strike_v"], n)
+    kicks = {
+        "v": v,
+        "fwd": 0.4 * v,
+        "strike_tau": rng.uniform(*g["strike_tau"], n),
+        "toe_tau": rng.uniform(*g["toe_tau"], n),
+    }
+    extra["seed"] = seed
+    return _footsteps(name, feet, sw, st, rest, lift, amp, extra, temp_c, kicks=kicks)
 
 
-def walk(steps: int = 40, stride: float = 1.4, shape: str = "square", **kw) -> Motion:
-    """A walk of ``steps`` strides: "line" (straight east) or "square" (a closed loop, back to start)."""
+def walk(steps: int = 40, stride: float = 1.4, shape: str = "square", gait: str = "realistic", **kw) -> Motion:
+    """A walk of ``steps`` strides: "line" (straight east) or "square" (a closed loop, back to start).
+
+    ``gait`` "realistic" (the default: varying strides and stances, stops, heel-strike shocks,
+    fast foot pitch; see :func:`waypoints`) or "smooth" (identical strides, exact to integrate).
+    """
     if steps < 1:
         raise ImukitError(
             "a walk needs at least one step",
@@ -802,7 +915,7 @@ def walk(steps: int = 40, stride: float = 1.4, shape: str = "square", **kw) -> M
             f"unknown walk shape {shape!r}: use line or square",
             ru=f"неизвестная форма маршрута {shape!r}: укажите line или square",
         )
-    m = waypoints(pts, stride=stride, name="walk", **kw)
+    m = waypoints(pts, stride=stride, name="walk", gait=gait, **kw)
     m.params.update(steps=steps, shape=shape)
     return m
 

@@ -1,0 +1,630 @@
+"""Pedestrian dead reckoning with a foot-mounted IMU: stances, a ZUPT Kalman filter, drift removal.
+
+The pipeline (frames and units as in DESIGN.md: body axes, ENU navigation frame, quaternions
+body → ENU, m/s², rad/s, m):
+
+1. **Stance detection** (:func:`detect_stances`): the SHOE statistic of Skog, Händel, Nilsson and
+   Rantakokko ("Zero-velocity detection — an algorithm evaluation", IEEE TBME 2010), the windowed
+   mean of ‖f − g·f̄/‖f̄‖‖²/σa² + ‖ω − b‖²/σω². σa, σω and the gyro offset b are learned from the
+   record's quietest windows, and the threshold γ from the record itself: log T has one mode for
+   the still foot and one, decades higher, for the swing; γ splits them (Otsu's rule on log T,
+   taken over the walking part of the record, so long stops do not pull it down).
+2. **Error-state Kalman filter** (:func:`zupt_filter`, after Foxlin, "Pedestrian tracking with
+   shoe-mounted inertial sensors", IEEE CG&A 2005): nominal strapdown on the file's own time
+   steps; 12 error states (position, velocity, attitude, gyro offset). In every stance sample three
+   measurements: zero velocity, zero angular rate (so the gyro offset is learned in stances) and
+   gravity's direction (so roll and pitch are corrected by the accelerometer).
+3. **Drift removal between stances**: the velocity error the filter finds at the start of a stance
+   grew during the swing before it; it is removed as a ramp over that swing, and the position is
+   integrated again from the corrected velocity (what the filter's own jump at the stance leaves).
+
+Heading is not observable without a magnetometer: the track starts with yaw 0 (the body x axis's
+horizontal projection points east) at the first stance.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from imukit.errors import AnalysisError
+
+# Defaults, each with the reason it has its value.
+WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), several samples at 100 Hz
+MIN_STANCE_S = 0.04  # shorter still runs are the foot turning over mid-swing, not a stance
+MIN_DURATION_S = 1.5  # a detector learns its threshold from steps: it needs at least a couple
+SEPARATION_DECADES = 1.0  # stance and swing modes of log T must be this far apart to be told apart
+STILL_GYR = math.radians(15.0)  # a "stance" whose median |ω − b| exceeds this is not one
+STILL_ACC = 1.0  # m/s²: nor one whose median | |f| − g | exceeds this
+# Filter noise (continuous-time densities and per-sample measurement σ), chosen for foot motion,
+# not for the sensor's datasheet: the shoe shakes, flexes and rolls in a stance.
+ACC_NOISE = 0.5  # m/s²/√Hz: specific-force error including vibration and lever-arm effects
+GYR_NOISE = math.radians(0.5)  # rad/s/√Hz
+GYR_BIAS_RW = math.radians(0.01)  # rad/s/√s: how fast the offset may wander
+ZUPT_SIGMA = 0.01  # m/s: how still the foot is in a stance
+ZARU_SIGMA = math.radians(3.0)  # rad/s: how little it turns (heel-to-toe roll)
+GRAVITY_SIGMA = 0.3  # m/s²: how little the stance foot accelerates horizontally
+CLIP_FRACTION = 0.005  # more samples than this at the range limit: the shocks were lost
+
+
+@dataclasses.dataclass
+class Stances:
+    """Stance detection: ``stance`` (N,) bool; the SHOE statistic ``T`` (N,) in units of the noise
+    floor; ``threshold`` on T; the learned noise ``sigma_acc`` m/s², ``sigma_gyr`` rad/s; the gyro
+    offset ``gyr_offset`` (3,) rad/s; ``gravity`` m/s² (the sensor's own |f| at rest); window in samples."""
+
+    stance: np.ndarray
+    T: np.ndarray
+    threshold: float
+    sigma_acc: float
+    sigma_gyr: float
+    gyr_offset: np.ndarray
+    gravity: float
+    window: int
+
+    @property
+    def runs(self) -> np.ndarray:
+        """(M, 2) int: [first, last] sample index of each stance."""
+        return _runs(self.stance)
+
+
+@dataclasses.dataclass
+class Track:
+    """A foot-mounted walk: time t (N,) s, position pos (N, 3) ENU m, velocity vel (N, 3) m/s,
+    orientation q (N, 4) body → ENU, stance (N,) bool, the filter's gyro offset bias (N, 3) rad/s.
+
+    The track starts at the first stance: samples before it (``start`` of them) are not navigated.
+    """
+
+    t: np.ndarray
+    pos: np.ndarray
+    vel: np.ndarray
+    q: np.ndarray
+    stance: np.ndarray
+    bias: np.ndarray
+    stances: Stances
+    start: int
+
+    @property
+    def n_stances(self) -> int:
+        return len(_runs(self.stance))
+
+    @property
+    def stance_positions(self) -> np.ndarray:
+        """(M, 3): the foot's mean position in each stance."""
+        return np.array([self.pos[a : b + 1].mean(axis=0) for a, b in _runs(self.stance)])
+
+    @property
+    def path_length(self) -> float:
+        """Horizontal distance walked: the sum of the horizontal steps between stances, m."""
+        sp = self.stance_positions
+        if len(sp) < 2:
+            return 0.0
+        return float(np.sum(np.hypot(*np.diff(sp[:, :2], axis=0).T)))
+
+    @property
+    def end_offset(self) -> np.ndarray:
+        """(3,) end point minus start point, m (the error of a walk that ends where it began)."""
+        return self.pos[-1] - self.pos[0]
+
+    @property
+    def end_error_h(self) -> float:
+        """Horizontal distance from the start to the end, m."""
+        return float(np.hypot(*self.end_offset[:2]))
+
+
+def _runs(mask: np.ndarray) -> np.ndarray:
+    m = np.asarray(mask, dtype=bool)
+    if not m.any():
+        return np.zeros((0, 2), dtype=int)
+    d = np.diff(np.concatenate([[0], m.astype(np.int8), [0]]))
+    return np.column_stack([np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1])
+
+
+def _moving_sum(x: np.ndarray, w: int) -> np.ndarray:
+    """Sums over the centred windows of w samples (clipped at the ends), same length as x."""
+    n = len(x)
+    c = np.concatenate([np.zeros((1,) + x.shape[1:]), np.cumsum(x, axis=0)])
+    half = w // 2
+    lo = np.clip(np.arange(n) - half, 0, n)
+    hi = np.clip(np.arange(n) - half + w, 0, n)
+    return c[hi] - c[lo], (hi - lo).astype(float)
+
+
+def _otsu(x: np.ndarray, bins: int = 256) -> tuple[float, float]:
+    """Otsu's threshold of the samples x and the distance between the two class means."""
+    lo, hi = float(np.min(x)), float(np.max(x))
+    if hi - lo < 1e-12:
+        return hi, 0.0
+    h, edges = np.histogram(x, bins=bins, range=(lo, hi))
+    mid = 0.5 * (edges[1:] + edges[:-1])
+    w0 = np.cumsum(h)
+    w1 = w0[-1] - w0
+    s0 = np.cumsum(h * mid)
+    m0 = s0 / np.maximum(w0, 1)
+    m1 = (s0[-1] - s0) / np.maximum(w1, 1)
+    between = w0 * w1 * (m0 - m1) ** 2
+    k = int(np.argmax(between[:-1]))
+    return float(edges[k + 1]), float(m1[k] - m0[k])
+
+
+def check_arrays(t, acc, gyr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Validated float arrays t (N,), acc (N, 3), gyr (N, 3); time must not go backwards."""
+    t = np.asarray(t, dtype=float)
+    acc = np.asarray(acc, dtype=float)
+    gyr = None if gyr is None else np.asarray(gyr, dtype=float)
+    if gyr is None:
+        raise AnalysisError(
+            "pedestrian ZUPT needs the gyr channel as well as acc: record the gyroscope too",
+            ru="для навигации по шагам нужен канал gyr, а не только acc: запишите и гироскоп",
+        )
+    for name, a in (("acc", acc), ("gyr", gyr)):
+        if a.ndim != 2 or a.shape[1] != 3 or len(a) != len(t):
+            raise AnalysisError(
+                f"{name} must be an (N, 3) array with one row per time stamp ({len(t)}), got {a.shape}",
+                ru=f"{name} должен быть массивом (N, 3), по строке на отсчёт времени ({len(t)}), а его размер {a.shape}",
+            )
+        if not np.all(np.isfinite(a)):
+            raise AnalysisError(
+                f"{name} contains NaN or infinite values: remove those rows first",
+                ru=f"{name} содержит NaN или бесконечные значения: сначала удалите эти строки",
+            )
+    if not np.all(np.isfinite(t)):
+        raise AnalysisError(
+            "the time stamps contain NaN or infinite values",
+            ru="в отметках времени есть NaN или бесконечные значения",
+        )
+    back = np.flatnonzero(np.diff(t) < 0)
+    if len(back):
+        k = int(back[0]) + 1
+        raise AnalysisError(
+            f"time goes backwards at sample {k} ({t[k - 1]:.6g} s → {t[k]:.6g} s): sort the file or split it there",
+            ru=f"время идёт назад на отсчёте {k} ({t[k - 1]:.6g} с → {t[k]:.6g} с): отсортируйте файл или разрежьте его там",
+        )
+    return t, acc, gyr
+
+
+def sample_rate(t: np.ndarray) -> float:
+    """The typical sample rate, Hz: 1 / the median of the positive time steps (repeats skipped)."""
+    dt = np.diff(t)
+    dt = dt[dt > 0]
+    if not len(dt):
+        raise AnalysisError(
+            "all time stamps are equal: the file has no time axis",
+            ru="все отметки времени одинаковы: во файле нет оси времени",
+        )
+    return 1.0 / float(np.median(dt))
+
+
+def clipping(x: np.ndarray, floor: float) -> tuple[np.ndarray, float | None]:
+    """Samples (N,) bool where an axis sits at the sensor's range limit, and that limit.
+
+    A clipping sensor repeats its extreme value: an axis clips when at least 3 samples reach
+    (within a part in 10⁶) its largest |value|, and that value exceeds ``floor`` (so that a
+    quiet record's largest noise sample is not taken for a limit).
+    """
+    a = np.abs(x)
+    top = a.max(axis=0)
+    at = (a >= top * (1 - 1e-6)) & (top > floor)
+    hit = at.sum(axis=0) >= 3
+    mask = (at & hit).any(axis=1)
+    return mask, (float(top[hit].max()) if hit.any() else None)
+
+
+def shoe_statistic(
+    acc: np.ndarray, gyr: np.ndarray, window: int, sigma_acc: float, sigma_gyr: float, offset, gravity: float
+) -> np.ndarray:
+    """The SHOE test statistic (N,) over centred windows of ``window`` samples, vectorized.
+
+    Σ‖f − g·u‖² = Σ‖f‖² − 2g‖Σf‖ + W·g² with u = Σf/‖Σf‖ the window's mean direction.
+    """
+    s1, n = _moving_sum(acc, window)
+    s2, _ = _moving_sum(np.sum(acc**2, axis=1), window)
+    ea = np.maximum(s2 - 2 * gravity * np.linalg.norm(s1, axis=1) + n * gravity**2, 0.0)
+    w = gyr - np.asarray(offset, dtype=float)
+    eg, _ = _moving_sum(np.sum(w**2, axis=1), window)
+    return (ea / sigma_acc**2 + eg / sigma_gyr**2) / n
+
+
+def detect_stances(
+    t,
+    acc,
+    gyr,
+    window_s: float = WINDOW_S,
+    threshold: float | None = None,
+    min_stance_s: float = MIN_STANCE_S,
+) -> Stances:
+    """Where a foot-mounted sensor stands still: the SHOE detector with a threshold learned from the record.
+
+    ``acc`` (N, 3) m/s², ``gyr`` (N, 3) rad/s at times ``t`` (N,) s. ``threshold`` (on T, in units of
+    the learned noise floor) overrides the learned one. Raises AnalysisError for a record too short
+    to learn from or one without stances.
+    """
+    t, acc, gyr = check_arrays(t, acc, gyr)
+    n = len(t)
+    duration = float(t[-1] - t[0]) if n else 0.0
+    rate = sample_rate(t) if n > 1 else 0.0
+    w = max(int(round(window_s * rate)), 3)
+    if duration < MIN_DURATION_S or n < 10 * w:
+        raise AnalysisError(
+            f"the recording is {duration:.3g} s long ({n} samples): the stance detector learns its threshold "
+            f"from the steps and needs at least {MIN_DURATION_S:g} s of walking",
+            ru=f"запись длится {duration:.3g} с ({n} отсчётов): детектор опор учится на шагах, и ему нужно "
+            f"не меньше {MIN_DURATION_S:g} с ходьбы",
+        )
+    # Noise floor and gyro offset from the quietest windows (a tenth of a second at least).
+    wq = max(w, int(round(0.1 * rate)), 3)
+    s1, cnt = _moving_sum(gyr, wq)
+    s2, _ = _moving_sum(gyr**2, wq)
+    var_g = np.maximum(s2 - s1**2 / cnt[:, None], 0).sum(axis=1) / (3 * cnt)
+    a1, _ = _moving_sum(acc, wq)
+    a2, _ = _moving_sum(acc**2, wq)
+    var_a = np.maximum(a2 - a1**2 / cnt[:, None], 0).sum(axis=1) / (3 * cnt)
+    score = var_a / max(np.median(var_a), 1e-12) + var_g / max(np.median(var_g), 1e-18)
+    quiet = score <= np.quantile(score, 0.05)
+    sigma_acc = max(float(np.sqrt(np.median(var_a[quiet]))), 1e-3)
+    sigma_gyr = max(float(np.sqrt(np.median(var_g[quiet]))), 1e-4)
+    offset = np.median(gyr[quiet], axis=0)
+    gravity = float(np.median(np.linalg.norm(acc[quiet], axis=1)))
+    if not 0.8 * 9.80665 < gravity < 1.2 * 9.80665:
+        raise AnalysisError(
+            f"at rest the accelerometer reads {gravity:.4g} m/s², not g ≈ 9.81: convert acc to m/s² "
+            "(from g or mg) before dead reckoning",
+            ru=f"в покое акселерометр показывает {gravity:.4g} м/с², а не g ≈ 9,81: переведите acc в м/с² "
+            "(из g или mg) перед счислением пути",
+        )
+    stance = np.zeros(n, bool)
+    T = None
+    gamma = threshold
+    for _ in range(2):  # the second pass uses the offset and gravity learned in the first's stances
+        T = shoe_statistic(acc, gyr, w, sigma_acc, sigma_gyr, offset, gravity)
+        logT = np.log10(np.maximum(T, 1e-12))
+        if threshold is None:
+            gamma, sep = _learn_threshold(logT, rate)
+            if sep < SEPARATION_DECADES:
+                gamma = None
+        if gamma is None:
+            break
+        stance = logT < math.log10(gamma)
+        stance = _drop_short(stance, max(int(round(min_stance_s * rate)), 2))
+        if stance.sum() < 3 * w:
+            break
+        offset = np.median(gyr[stance], axis=0)
+        gravity = float(np.median(np.linalg.norm(acc[stance], axis=1)))
+    stance = _plausible(stance, acc, gyr, offset, gravity)
+    if not stance.any():
+        raise AnalysisError(
+            "no stance found: the sensor never stands still the way a foot does between steps "
+            "(mount it on the shoe, and check that acc is in m/s² and gyr in rad/s)",
+            ru="не найдено ни одной опоры: датчик ни разу не замирает так, как стопа между шагами "
+            "(закрепите его на обуви и проверьте, что acc в м/с², а gyr в рад/с)",
+        )
+    return Stances(stance, T, float(gamma), sigma_acc, sigma_gyr, offset, gravity, w)
+
+
+def _learn_threshold(logT: np.ndarray, rate: float) -> tuple[float, float]:
+    """γ from the record: Otsu on log T, then again over the walking part only (samples within
+    a second of motion), so that a long stop's very quiet samples do not pull γ below the
+    walking stances. Returns (γ, the separation of the two modes in decades)."""
+    cut, sep = _otsu(logT)
+    moving = logT > cut
+    if moving.any() and (~moving).any():
+        half = max(int(round(1.0 * rate)), 1)
+        near, _ = _moving_sum(moving.astype(float), 2 * half + 1)
+        walk = near > 0
+        if walk.sum() > 10:
+            cut2, sep2 = _otsu(logT[walk])
+            if sep2 >= SEPARATION_DECADES:
+                cut, sep = cut2, sep2
+    return float(10.0**cut), sep
+
+
+def _drop_short(mask: np.ndarray, k: int) -> np.ndarray:
+    out = mask.copy()
+    for a, b in _runs(mask):
+        if b - a + 1 < k:
+            out[a : b + 1] = False
+    return out
+
+
+def _plausible(stance, acc, gyr, offset, gravity) -> np.ndarray:
+    """Keep the still runs that a standing foot could give: small rotation, |f| near g."""
+    out = stance.copy()
+    for a, b in _runs(stance):
+        wr = np.linalg.norm(gyr[a : b + 1] - offset, axis=1)
+        fr = np.abs(np.linalg.norm(acc[a : b + 1], axis=1) - gravity)
+        if np.median(wr) > STILL_GYR or np.median(fr) > STILL_ACC:
+            out[a : b + 1] = False
+    return out
+
+
+# --- the filter ---------------------------------------------------------------------------------
+
+
+def _skew(v):
+    x, y, z = v
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _level_quaternion(f: np.ndarray) -> tuple[float, float, float, float]:
+    """Tilt-only quaternion (yaw 0) that turns the body vector f to ENU up."""
+    u = f / np.linalg.norm(f)
+    axis = np.cross(u, [0.0, 0.0, 1.0])
+    s = float(np.linalg.norm(axis))
+    c = float(u[2])
+    if s < 1e-12:
+        return (1.0, 0.0, 0.0, 0.0) if c > 0 else (0.0, 1.0, 0.0, 0.0)
+    ang = math.atan2(s, c)
+    ax = axis / s
+    h = math.sin(ang / 2)
+    return (math.cos(ang / 2), ax[0] * h, ax[1] * h, ax[2] * h)
+
+
+UPDATE_S = 0.02  # stance updates once per 20 ms block: as good as every sample, far fewer steps
+
+
+def _compose(F: np.ndarray, Q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The single step (Φ, Qc) equal to applying P ← F_k·P·F_kᵀ + Q_k for k = 0, 1, … in turn,
+    by pairwise composition (batched matrix products, log₂ N rounds instead of N steps)."""
+    while len(F) > 1:
+        odd = len(F) % 2
+        a_F, a_Q = F[0 : len(F) - odd : 2], Q[0 : len(F) - odd : 2]
+        b_F, b_Q = F[1::2], Q[1::2]
+        nF = b_F @ a_F
+        nQ = b_F @ a_Q @ np.swapaxes(b_F, 1, 2) + b_Q
+        if odd:
+            nF = np.concatenate([nF, F[-1:]])
+            nQ = np.concatenate([nQ, Q[-1:]])
+        F, Q = nF, nQ
+    return F[0], Q[0]
+
+
+def _blocks(stance: np.ndarray, s0: int, m: int) -> list[tuple[int, int, bool]]:
+    """(first, last, update) spans from s0 on: each swing whole, each stance in blocks of m samples
+    that end with an update; the first stance's first sample alone (the filter starts there)."""
+    out = [(s0, s0, True)]
+    k, n = s0 + 1, len(stance)
+    while k < n:
+        if stance[k]:
+            e = k
+            while e + 1 < n and stance[e + 1] and e + 1 - k < m:
+                e += 1
+            out.append((k, e, True))
+        else:
+            e = k
+            while e + 1 < n and not stance[e + 1]:
+                e += 1
+            out.append((k, e, False))
+        k = e + 1
+    return out
+
+
+def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Track:
+    """Dead-reckon a foot-mounted sensor: SHOE stances, a 12-state error-state Kalman filter with
+    zero-velocity, zero-rate and gravity updates in the stances, and the velocity drift of each
+    swing removed as a ramp. ``acc`` m/s², ``gyr`` rad/s at the file's own times ``t`` s
+    (repeated stamps advance nothing; uneven steps are integrated as they are).
+
+    The nominal strapdown runs sample by sample (mean rate of the two samples, specific force at
+    the mid-step attitude); between updates it is vectorized, and the covariance crosses each
+    span in one composed step. Stance updates use 20 ms blocks (the mean measurement).
+    """
+    t, acc, gyr = check_arrays(t, acc, gyr)
+    if stances is None:
+        stances = detect_stances(t, acc, gyr, **detector)
+    stance = stances.stance
+    runs = stances.runs
+    s0 = int(runs[0, 0])
+    g = stances.gravity
+    n = len(t)
+    rate = sample_rate(t)
+    m = max(int(round(UPDATE_S * rate)), 1)
+
+    a, b = runs[0]
+    q = np.array(_level_quaternion(acc[a : b + 1].mean(axis=0)))
+    bias = np.array(stances.gyr_offset, dtype=float)
+    v = np.zeros(3)
+    p = np.zeros(3)
+    P = np.diag(
+        [1e-8] * 3
+        + [1e-6] * 3
+        + [math.radians(1.0) ** 2] * 2
+        + [math.radians(0.1) ** 2]
+        + [math.radians(0.5) ** 2] * 3
+    )
+    I12 = np.eye(12)
+    H = np.zeros((8, 12))
+    H[0:3, 3:6] = np.eye(3)
+    H[3:6, 9:12] = np.eye(3)
+    Rm = np.diag([ZUPT_SIGMA**2] * 3 + [ZARU_SIGMA**2] * 3 + [GRAVITY_SIGMA**2] * 2)
+    gz = np.array([0.0, 0.0, g])
+    qdiag = np.array([0.0] * 3 + [ACC_NOISE**2] * 3 + [GYR_NOISE**2] * 3 + [GYR_BIAS_RW**2] * 3)
+
+    out_q = np.empty((n, 4))
+    out_v = np.empty((n, 3))
+    out_p = np.empty((n, 3))
+    out_b = np.empty((n, 3))
+    pre_v = np.zeros((n, 3))  # velocity before any update: a swing's drift at the next stance
+    dt_all = np.diff(t, prepend=t[0])
+    for a, b, update in _blocks(stance, s0, m):
+        if b > s0:
+            k = np.arange(max(a, s0 + 1), b + 1)
+            dt = dt_all[k]
+            w = 0.5 * (gyr[k - 1] + gyr[k]) - bias
+            qs = _chain(q, w, dt)  # q at k-1, k, …
+            R = _rotm(_mid(qs[:-1], w, dt))
+            fn = np.einsum("nij,nj->ni", R, 0.5 * (acc[k - 1] + acc[k]))
+            an = fn - gz
+            dv = an * dt[:, None]
+            vs = v + np.cumsum(dv, axis=0)
+            v_prev = np.vstack([v, vs[:-1]])
+            ps = p + np.cumsum(v_prev * dt[:, None] + 0.5 * dv * dt[:, None], axis=0)
+            q, v, p = qs[-1], vs[-1], ps[-1]
+            out_q[k], out_v[k], out_p[k], pre_v[k] = qs[1:], vs, ps, vs
+            # error propagation: δp' = δv, δv' = −[f_n]× δθ, δθ' = −R δb (R body → ENU)
+            N = len(k)
+            F = np.broadcast_to(I12, (N, 12, 12)).copy()
+            F[:, 0, 3] = F[:, 1, 4] = F[:, 2, 5] = dt
+            fx, fy, fz = (fn * dt[:, None]).T
+            F[:, 3, 7], F[:, 3, 8] = fz, -fy
+            F[:, 4, 6], F[:, 4, 8] = -fz, fx
+            F[:, 5, 6], F[:, 5, 7] = fy, -fx
+            F[:, 6:9, 9:12] = -R * dt[:, None, None]
+            Q = np.zeros((N, 12, 12))
+            idx = np.arange(12)
+            Q[:, idx, idx] = qdiag * dt[:, None]
+            Phi, Qc = _compose(F, Q)
+            P = Phi @ P @ Phi.T + Qc
+        else:
+            out_q[b], out_v[b], out_p[b], pre_v[b] = q, v, p, v
+        out_b[a : b + 1] = bias
+        if not update:
+            continue
+        # zero velocity, zero rate and gravity's direction, from the block's mean measurement
+        R = _rotm(q[None])[0]
+        fn = R @ acc[a : b + 1].mean(axis=0)
+        H[6:8, 6:9] = -_skew(fn)[0:2]
+        z = np.concatenate([-v, gyr[a : b + 1].mean(axis=0) - bias, (gz - fn)[0:2]])
+        S = H @ P @ H.T + Rm
+        K = np.linalg.solve(S, H @ P).T
+        dx = K @ z
+        IKH = I12 - K @ H
+        P = IKH @ P @ IKH.T + K @ Rm @ K.T
+        p = p + dx[0:3]
+        v = v + dx[3:6]
+        # the attitude error is in the navigation frame: q ← exp(δθ) ⊗ q
+        e = _chain(np.array([1.0, 0.0, 0.0, 0.0]), dx[6:9][None], np.ones(1))[1]
+        q = _qmul(e, q)
+        bias = bias + dx[9:12]
+        out_q[b], out_v[b], out_p[b], out_b[b] = q, v, p, bias
+
+    sl = slice(s0, n)
+    vel = _remove_swing_drift(t[sl], out_v[sl], pre_v[sl], stance[sl])
+    pos = _integrate(t[sl], vel)
+    return Track(t[sl], pos, vel, out_q[sl], stance[sl], out_b[sl], stances, s0)
+
+
+def _chain(q0: np.ndarray, w: np.ndarray, dt: np.ndarray) -> np.ndarray:
+    """Quaternions (N+1, 4) from q0 turned by body rates w (N, 3) over steps dt (N,): each step
+    right-multiplies by exp(½·w·dt). Sequential, so on plain floats."""
+    rv = w * dt[:, None]
+    ang = np.sqrt(np.einsum("ij,ij->i", rv, rv))
+    half = 0.5 * ang
+    small = ang < 1e-8
+    k = np.where(small, 0.5 - ang**2 / 48.0, np.sin(half) / np.where(small, 1.0, ang))
+    steps = np.column_stack([np.cos(half), rv * k[:, None]]).tolist()
+    out = [None] * (len(steps) + 1)
+    qw, qx, qy, qz = (float(c) for c in q0)
+    out[0] = (qw, qx, qy, qz)
+    for i, (sw, sx, sy, sz) in enumerate(steps, 1):
+        qw, qx, qy, qz = (
+            qw * sw - qx * sx - qy * sy - qz * sz,
+            qw * sx + qx * sw + qy * sz - qz * sy,
+            qw * sy - qx * sz + qy * sw + qz * sx,
+            qw * sz + qx * sy - qy * sx + qz * sw,
+        )
+        out[i] = (qw, qx, qy, qz)
+    q = np.array(out)
+    return q / np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
+
+
+def _qmul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Hamilton products p ⊗ q of (..., 4) arrays."""
+    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
+    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    return np.stack(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ],
+        axis=-1,
+    )
+
+
+def _mid(q: np.ndarray, w: np.ndarray, dt: np.ndarray) -> np.ndarray:
+    """q ⊗ exp(¼·w·dt): the attitude half-way through each step (N, 4)."""
+    rv = 0.5 * w * dt[:, None]
+    ang = np.sqrt(np.einsum("ij,ij->i", rv, rv))
+    small = ang < 1e-8
+    k = np.where(small, 0.5 - ang**2 / 48.0, np.sin(0.5 * ang) / np.where(small, 1.0, ang))
+    return _qmul(q, np.column_stack([np.cos(0.5 * ang), rv * k[:, None]]))
+
+
+def _rotm(q: np.ndarray) -> np.ndarray:
+    """Rotation matrices (N, 3, 3), v_nav = R·v_body, of unit quaternions (N, 4)."""
+    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    R = np.empty((len(q), 3, 3))
+    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
+    R[:, 0, 1] = 2 * (x * y - w * z)
+    R[:, 0, 2] = 2 * (x * z + w * y)
+    R[:, 1, 0] = 2 * (x * y + w * z)
+    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
+    R[:, 1, 2] = 2 * (y * z - w * x)
+    R[:, 2, 0] = 2 * (x * z - w * y)
+    R[:, 2, 1] = 2 * (y * z + w * x)
+    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
+    return R
+
+
+
+def _remove_swing_drift(t, v, pre_v, stance) -> np.ndarray:
+    """Each swing's velocity minus a ramp from 0 at the previous stance's last sample to the
+    velocity error the filter found at the next stance's first sample; stances keep v."""
+    vel = v.copy()
+    runs = _runs(stance)
+    for (a0, b0), (a1, _b1) in zip(runs[:-1], runs[1:]):
+        e, s = b0, a1
+        span = t[s] - t[e]
+        if span <= 0:
+            continue
+        frac = (t[e + 1 : s + 1] - t[e]) / span
+        vel[e + 1 : s + 1] = pre_v[e + 1 : s + 1] - frac[:, None] * pre_v[s]
+        vel[s] = 0.0
+    # after the last stance no later stance tells the error: keep the filter's velocity
+    return vel
+
+
+def _integrate(t, v) -> np.ndarray:
+    dt = np.diff(t)
+    steps = 0.5 * (v[1:] + v[:-1]) * dt[:, None]
+    pos = np.zeros_like(v)
+    np.cumsum(steps, axis=0, out=pos[1:])
+    return pos
+
+
+def check_clipping(acc, gyr, allow: bool = False) -> dict:
+    """The share of samples at the accelerometer's or gyro's range limit; raises when it exceeds
+    CLIP_FRACTION (the heel-strike shocks, and the velocity they change, were cut off) unless
+    ``allow``. Returns {"acc": (fraction, limit m/s²), "gyr": (fraction, limit rad/s)}."""
+    res = {}
+    for name, x, floor in (("acc", acc, 2 * 9.80665), ("gyr", gyr, math.radians(200.0))):
+        mask, top = clipping(np.asarray(x, dtype=float), floor)
+        res[name] = (float(mask.mean()), top)
+    if not allow:
+        for name, (frac, top) in res.items():
+            if frac > CLIP_FRACTION:
+                lim = f"±{top / 9.80665:.3g} g" if name == "acc" else f"±{math.degrees(top):.4g} °/s"
+                need = "±16 g" if name == "acc" else "±2000 °/s"
+                raise AnalysisError(
+                    f"the {name} clips at {lim} on {100 * frac:.2g} % of the samples: the step shocks are cut off and the track "
+                    f"would drift; record with a wider range ({need}) or pass --allow-clipping",
+                    ru=f"{name} упирается в предел {lim} на {100 * frac:.2g} % отсчётов: удары шагов срезаны, и траектория "
+                    f"уплывёт; запишите с бо́льшим диапазоном ({need}) или укажите --allow-clipping",
+                )
+    return res
+
+
+__all__ = [
+    "Stances",
+    "Track",
+    "check_clipping",
+    "clipping",
+    "detect_stances",
+    "sample_rate",
+    "shoe_statistic",
+    "zupt_filter",
+]
