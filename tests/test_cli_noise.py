@@ -160,27 +160,53 @@ def test_drift_zupt_on_a_simulated_walk(run_cli, tmp_path):
     from imukit.sensors.presets import imu
     from imukit.sim.motions import walk
 
-    rec, _ = sim.simulate(walk(steps=12), imu("course").only("noise"), rate_hz=RATE, rng=3)
+    rec, _ = sim.simulate(walk(steps=12), imu("course").only("noise"), rate_hz=200.0, rng=3)
     f = tmp_path / "walk.npz"
     rec.save(f)
-    code, out, err = run_cli("drift", f, "--zupt", "--still", "2", "--lang", "en")
+    track = tmp_path / "track.csv"
+    code, out, err = run_cli("drift", f, "--zupt", "-o", track, "--lang", "en")
     assert code == 0, err
-    pct = float(out.split("remove ")[1].split(" %")[0])
-    assert pct > 90
+    assert "13 stances" in out
+    pct = float(out.split("horizontally = ")[1].split(" %")[0])
+    assert pct < 1.0
+    data = np.loadtxt(track, delimiter=",", skiprows=1)
+    assert track.read_text().splitlines()[0] == "t,E,N,U,vE,vN,vU,stance"
+    assert data.shape[1] == 8 and set(np.unique(data[:, 7])) == {0.0, 1.0}
 
 
-def test_drift_zupt_finds_the_stances_of_a_walk_with_typical_errors(run_cli, tmp_path):
-    # the gyro offset (~0.6 rad/s) stays in with --keep-gyro-bias: the detector measures the rest rate
+def test_drift_zupt_with_typical_errors_in_russian(run_cli, tmp_path):
+    # the uncalibrated board: gyro offsets of 15–25 °/s, learned in the stances
     sim = pytest.importorskip("imukit.sim")
     from imukit.sensors.presets import imu
     from imukit.sim.motions import walk
 
-    rec, _ = sim.simulate(walk(steps=12), imu("course"), rate_hz=RATE, rng=3)
+    rec, _ = sim.simulate(walk(steps=12), imu("course"), rate_hz=200.0, rng=3)
     f = tmp_path / "walk.npz"
     rec.save(f)
-    code, out, err = run_cli("drift", f, "--zupt", "--keep-gyro-bias", "--lang", "en")
+    code, out, err = run_cli("drift", f, "--zupt", "--lang", "ru")
     assert code == 0, err
-    assert "(13 stances)" in out
+    assert "опор: 13" in out and "длина пути" in out
+
+
+def test_drift_zupt_bad_input_writes_nothing(run_cli, tmp_path):
+    sim = pytest.importorskip("imukit.sim")
+    from imukit.sensors.presets import imu
+    from imukit.sim.motions import walk
+
+    rec, _ = sim.simulate(walk(steps=2), imu("course").only("noise"), rate_hz=200.0, rng=3)
+    short = tmp_path / "short.csv"
+    rec.between(0.0, 1.0).save(short)
+    track = tmp_path / "track.csv"
+    for lang, word in (("en", "stance detector"), ("ru", "детектор опор")):
+        code, out, err = run_cli("drift", short, "--zupt", "-o", track, "--lang", lang)
+        assert code == 1 and word in err and "Traceback" not in err
+        assert len(err.strip().splitlines()) == 1
+        assert not track.exists()
+    acc_only = write(tmp_path, "a.csv", np.arange(400) / 200.0, acc=np.tile([0, 0, G0], (400, 1)))
+    code, _, err = run_cli("drift", acc_only, "--zupt", "--lang", "en")
+    assert code == 1 and "needs the gyr channel" in err
+    code, _, err = run_cli("drift", acc_only, "-o", track, "--lang", "en")
+    assert code == 1 and "add --zupt" in err and not track.exists()
 
 
 def test_drift_needs_acc(run_cli, tmp_path):

@@ -1,4 +1,4 @@
-"""Strapdown drift against its analytic growth, and zero-velocity updates on a simulated walk."""
+"""Strapdown drift against its analytic growth (zero-velocity updates: test_zupt.py)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import pytest
 from imukit.analysis.drift import (
     attitude,
     cumtrapz,
-    detect_stance,
     gyro_bias_drift,
     level_attitude,
     offset_drift,
@@ -18,7 +17,6 @@ from imukit.analysis.drift import (
     strapdown,
     tilt_drift,
     white_noise_drift,
-    zupt,
 )
 from imukit.errors import AnalysisError
 from imukit.rotations import from_axis_angle, rotate, rotate_inverse
@@ -124,75 +122,6 @@ def test_bad_input():
         strapdown(np.zeros(10), None, rate_hz=RATE)
     with pytest.raises(AnalysisError, match="sample rate"):
         strapdown(still(10), None)
-    with pytest.raises(AnalysisError, match="no still moment"):
-        zupt(still(100) + np.sin(np.arange(100))[:, None], np.zeros((100, 3)), RATE, acc_tol=0.1)
-    with pytest.raises(AnalysisError, match=r"reads 1, not g .*convert from g"):
-        zupt(still(100) / G0, np.zeros((100, 3)), RATE)
-
-
-def test_stance_detector_on_a_synthetic_step():
-    n = 300
-    acc, gyr = still(n), np.zeros((n, 3))
-    acc[100:200] += [3.0, 0, 2.0]
-    gyr[100:200] = [0, 2.0, 0]
-    s = detect_stance(acc, gyr, RATE, window_s=0.1)
-    assert s[:95].all() and s[205:].all() and not s[96:204].any()
-
-
-def test_stance_detector_adapts_to_the_sensors_own_rest_reading():
-    # A 5 % scale error and a 0.6 rad/s gyro offset: |f| at rest is 0.49 m/s² from g and |ω| is
-    # 0.6 rad/s, beyond any fixed tolerance; the references come from the quiet samples instead.
-    rng = np.random.default_rng(0)
-    n = 600
-    acc, gyr = still(n) * 1.05, np.zeros((n, 3)) + [0.2, -0.3, 0.5]
-    for a in (100, 300):  # two steps of 1 s
-        acc[a : a + 100] += [3.0, 0, 2.0]
-        gyr[a : a + 100] += [0, 2.0, 0]
-    acc += rng.normal(0, 0.02, (n, 3))
-    gyr += rng.normal(0, 0.004, (n, 3))
-    s = detect_stance(acc, gyr, RATE)
-    moving = np.zeros(n, bool)
-    moving[100:200] = moving[300:400] = True
-    assert not np.any(s & moving)
-    assert s[~moving].mean() > 0.95  # the window trims 5 samples at each edge
-    # a slow drift of |f| by 10 × the noise, with the gyro still, is not a stance
-    acc2 = acc.copy()
-    acc2[450:550, 2] += 0.2
-    assert not detect_stance(acc2, gyr, RATE)[460:540].any()
-
-
-def test_zupt_on_a_walk_with_typical_sensor_errors():
-    sim = pytest.importorskip("imukit.sim")
-    from imukit.sensors.presets import imu
-    from imukit.sim.motions import walk
-
-    rec, truth = sim.simulate(walk(steps=24), imu("course"), rate_hz=RATE, rng=1)
-    assert abs(np.linalg.norm(rec.acc[:100].mean(axis=0)) - G0) > 0.4  # the old fixed tolerance
-    res = zupt(rec.acc, rec.gyr - rec.gyr[:100].mean(axis=0), rec.sample_rate, q0=truth.q[0])
-    assert res.n_stances == 25
-    true_still = np.linalg.norm(truth.vel, axis=1) < 1e-9
-    assert not np.any(res.stance & ~true_still)
-    assert res.stance.sum() > 0.8 * true_still.sum()
-    free_err = np.linalg.norm(res.free.pos[-1] - truth.pos[-1])
-    zupt_err = np.linalg.norm(res.nav.pos[-1] - truth.pos[-1])
-    assert zupt_err < 0.01 * free_err
-
-
-def test_zupt_removes_most_of_the_drift_on_a_simulated_walk():
-    sim = pytest.importorskip("imukit.sim")
-    from imukit.sensors.presets import imu
-    from imukit.sim.motions import walk
-
-    board = imu("course").only("noise", "flicker", "random_walk", "quantization")
-    for seed in range(3):
-        rec, truth = sim.simulate(walk(steps=24), board, rate_hz=RATE, rng=seed)
-        res = zupt(rec.acc, rec.gyr, rec.sample_rate, q0=truth.q[0])
-        free_err = np.linalg.norm(res.free.pos[-1] - truth.pos[-1])
-        zupt_err = np.linalg.norm(res.nav.pos[-1] - truth.pos[-1])
-        assert res.n_stances == 25  # start, 23 stances between strides, end
-        true_still = np.linalg.norm(truth.vel, axis=1) < 1e-9
-        assert not np.any(res.stance & ~true_still)  # never a false stance
-        assert zupt_err < 0.02 * free_err and zupt_err < 1.0  # metres, over a 33 m walk
 
 
 def test_simulated_offset_drifts_as_the_formula():

@@ -149,7 +149,7 @@ def test_tumble_covers_the_sphere():
 
 
 def test_walk_velocity_is_the_derivative_of_position_and_stance_is_still():
-    m = walk(steps=8, stride=1.2, shape="square")
+    m = walk(steps=8, stride=1.2, shape="square", gait="smooth")
     dt = 0.001
     t = np.arange(0.0, m.duration, dt)
     k = m.kinematics(t)
@@ -169,7 +169,7 @@ def test_walk_velocity_is_the_derivative_of_position_and_stance_is_still():
 
 
 def test_walk_acceleration_is_continuous_at_the_swing_boundaries():
-    m = walk(steps=8, stride=1.2, shape="square")
+    m = walk(steps=8, stride=1.2, shape="square", gait="smooth")
     jumps = []
     for dt in (1e-2, 1e-3, 1e-4):
         k = m.kinematics(np.arange(0.0, m.duration, dt))
@@ -187,8 +187,8 @@ def test_walk_acceleration_is_continuous_at_the_swing_boundaries():
 
 @pytest.mark.parametrize("source", ["truth", "sensors"])
 def test_perfect_sensors_on_the_dataset_walk_integrate_to_its_end_point(source):
-    # the dataset walk (imukit.datasets): 40 strides round a 14 m square, 100 Hz
-    m = walk(steps=40, stride=1.4, shape="square")
+    # the smooth gait of the dataset walk: 40 strides round a 14 m square, 100 Hz
+    m = walk(steps=40, stride=1.4, shape="square", gait="smooth")
     earth = Earth()
     errors = []
     for rate in (100.0, 200.0):
@@ -364,3 +364,74 @@ def test_poses_give_the_orientation_free_accelerometer_fit_what_it_needs():
     K = cal.misalignment @ np.diag(1 / cal.scale)
     sv = np.linalg.svd(K @ np.diag(1 + acc.scale_error) @ M, compute_uv=False)
     np.testing.assert_allclose(sv * tr.gravity, tr.gravity, atol=4 * sigma.max())
+
+
+def _gait_statistics(m, dt=0.0005):
+    """Per swing: peak |f| in g of its first and second half (toe-off, heel strike), peak |ω| °/s,
+    pitch extremes °; the stance lengths (s); the stride lengths (m)."""
+    from imukit.rotations import to_euler
+
+    t = np.arange(0.0, m.duration, dt)
+    tr = truth_of(m, t, Earth())
+    f = np.linalg.norm(tr.specific_force, axis=1) / tr.gravity
+    w = np.degrees(np.linalg.norm(tr.omega, axis=1))
+    pitch = np.degrees(to_euler(tr.q)[:, 1])
+    rows = []
+    for s in m.segments_of("move"):
+        mid = 0.5 * (s.t0 + s.t1)
+        a, b = (t >= s.t0) & (t < mid), (t >= mid) & (t < s.t1)
+        rows.append(
+            (f[a].max(), f[b].max(), w[a | b].max(), pitch[a | b].min(), pitch[a | b].max())
+        )
+    stances = np.array([s.t1 - s.t0 for s in m.segments_of("static")][1:-1])
+    strides = np.array(
+        [np.hypot(*np.subtract(s.info["to"], s.info["from"])[:2]) for s in m.segments_of("move")]
+    )
+    return np.array(rows), stances, strides
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("gait_seed", [0, 1, 2])
+def test_the_realistic_walk_has_the_statistics_of_a_shoe(gait_seed):
+    m = walk(gait_seed=gait_seed)
+    rows, stances, strides = _gait_statistics(m)
+    toe, heel, rate, pmin, pmax = rows.T
+    assert heel.min() > 3.0 and heel.max() < 10.0  # heel-strike shocks, g
+    assert toe.min() > 3.0 and toe.max() < 10.0  # toe-off
+    # foot pitch ±30–40°, its rate 400–800 °/s (a turn's yaw rate adds a little on corners)
+    assert pmin.max() < -30 and pmin.min() > -40 and pmax.min() > 30 and pmax.max() < 40
+    assert rate.min() > 400 and np.median(rate) < 800 and rate.max() < 850
+    # stances of 0.1–0.5 s, and stops of a second or more
+    walking = stances[stances < 1.0]
+    assert walking.min() >= 0.1 and walking.max() <= 0.5
+    assert 2 <= np.sum(stances >= 1.0) <= 5
+    # strides vary, the loop turns four corners and ends where it began
+    assert strides.std() / strides.mean() > 0.03
+    k = m.kinematics(np.array([0.0, m.duration + 1.0]))
+    np.testing.assert_allclose(k.pos[1], k.pos[0], atol=1e-9)
+    yaw = np.unwrap(
+        [
+            np.arctan2(*np.subtract(s.info["to"], s.info["from"])[1::-1])
+            for s in m.segments_of("move")
+        ]
+    )
+    assert abs(yaw[-1] - yaw[0]) > np.radians(250)
+
+
+def test_the_realistic_walk_is_consistent_and_still_in_stances():
+    # the shocks keep position and velocity continuous: velocity is the derivative of position,
+    # acceleration that of velocity (to the sampling error of 20 ms shocks at 0.1 ms)
+    m = walk(steps=8, gait_seed=3)
+    dt = 1e-4
+    t = np.arange(0.0, m.duration, dt)
+    k = m.kinematics(t)
+    mid = m.kinematics(t[:-1] + dt / 2)
+    np.testing.assert_allclose(np.diff(k.pos, axis=0) / dt, mid.vel, atol=1e-5)
+    np.testing.assert_allclose(np.diff(k.vel, axis=0) / dt, mid.acc, atol=0.05)
+    assert np.abs(np.diff(k.pos, axis=0)).max() < 10 * dt  # no jump
+    for s in m.segments_of("static"):
+        mask = (t >= s.t0) & (t < s.t1)
+        assert np.abs(k.vel[mask]).max() == 0.0 and np.abs(k.omega[mask]).max() == 0.0
+        np.testing.assert_allclose(
+            k.pos[mask], np.broadcast_to(s.info["pos"], (mask.sum(), 3)), atol=1e-12
+        )

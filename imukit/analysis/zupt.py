@@ -46,7 +46,7 @@ GYR_BIAS_RW = math.radians(0.01)  # rad/s/√s: how fast the offset may wander
 ZUPT_SIGMA = 0.01  # m/s: how still the foot is in a stance
 ZARU_SIGMA = math.radians(3.0)  # rad/s: how little it turns (heel-to-toe roll)
 GRAVITY_SIGMA = 0.3  # m/s²: how little the stance foot accelerates horizontally
-CLIP_FRACTION = 0.005  # more samples than this at the range limit: the shocks were lost
+CLIP_FRACTION = 0.001  # more samples than this at the range limit: shocks (and velocity) were lost
 
 
 @dataclasses.dataclass
@@ -201,20 +201,29 @@ def sample_rate(t: np.ndarray) -> float:
 def clipping(x: np.ndarray, floor: float) -> tuple[np.ndarray, float | None]:
     """Samples (N,) bool where an axis sits at the sensor's range limit, and that limit.
 
-    A clipping sensor repeats its extreme value: an axis clips when at least 3 samples reach
-    (within a part in 10⁶) its largest |value|, and that value exceeds ``floor`` (so that a
-    quiet record's largest noise sample is not taken for a limit).
+    A clipping sensor returns its limit at every shock that exceeds it: an axis clips when it
+    reaches (within a part in 10⁶) its largest |value| in at least 3 separate runs of samples,
+    and that value exceeds ``floor``. (One peak held for a few samples is a slow output data
+    rate, not a limit; quantized peaks of different steps rarely land on one value thrice.)
     """
     a = np.abs(x)
     top = a.max(axis=0)
     at = (a >= top * (1 - 1e-6)) & (top > floor)
-    hit = at.sum(axis=0) >= 3
+    starts = at.copy()
+    starts[1:] &= ~at[:-1]
+    hit = starts.sum(axis=0) >= 3
     mask = (at & hit).any(axis=1)
     return mask, (float(top[hit].max()) if hit.any() else None)
 
 
 def shoe_statistic(
-    acc: np.ndarray, gyr: np.ndarray, window: int, sigma_acc: float, sigma_gyr: float, offset, gravity: float
+    acc: np.ndarray,
+    gyr: np.ndarray,
+    window: int,
+    sigma_acc: float,
+    sigma_gyr: float,
+    offset,
+    gravity: float,
 ) -> np.ndarray:
     """The SHOE test statistic (N,) over centred windows of ``window`` samples, vectorized.
 
@@ -570,13 +579,12 @@ def _rotm(q: np.ndarray) -> np.ndarray:
     return R
 
 
-
 def _remove_swing_drift(t, v, pre_v, stance) -> np.ndarray:
     """Each swing's velocity minus a ramp from 0 at the previous stance's last sample to the
     velocity error the filter found at the next stance's first sample; stances keep v."""
     vel = v.copy()
     runs = _runs(stance)
-    for (a0, b0), (a1, _b1) in zip(runs[:-1], runs[1:]):
+    for (_a0, b0), (a1, _b1) in zip(runs[:-1], runs[1:], strict=True):
         e, s = b0, a1
         span = t[s] - t[e]
         if span <= 0:
@@ -607,7 +615,9 @@ def check_clipping(acc, gyr, allow: bool = False) -> dict:
     if not allow:
         for name, (frac, top) in res.items():
             if frac > CLIP_FRACTION:
-                lim = f"±{top / 9.80665:.3g} g" if name == "acc" else f"±{math.degrees(top):.4g} °/s"
+                lim = (
+                    f"±{top / 9.80665:.3g} g" if name == "acc" else f"±{math.degrees(top):.4g} °/s"
+                )
                 need = "±16 g" if name == "acc" else "±2000 °/s"
                 raise AnalysisError(
                     f"the {name} clips at {lim} on {100 * frac:.2g} % of the samples: the step shocks are cut off and the track "
@@ -618,13 +628,69 @@ def check_clipping(acc, gyr, allow: bool = False) -> dict:
     return res
 
 
+# --- the whole job, for the command line -------------------------------------------------------
+
+
+@dataclasses.dataclass
+class Walk:
+    """:func:`navigate`'s result: the track, the clipping found (fraction of samples and limit per
+    channel), the time-stamp gaps (count, longest s) and the repeated stamps."""
+
+    track: Track
+    clipped: dict
+    gaps: int
+    longest_gap: float
+    repeated: int
+
+
+def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
+    """Check a foot-mounted recording (length, channels, units, clipping) and dead-reckon it."""
+    t, acc, gyr = check_arrays(t, acc, gyr)
+    clipped = check_clipping(acc, gyr, allow=allow_clipping)
+    track = zupt_filter(t, acc, gyr, **detector)
+    dt = np.diff(t)
+    typical = 1.0 / sample_rate(t)
+    big = dt > max(5 * typical, 0.05)
+    return Walk(
+        track,
+        clipped,
+        int(big.sum()),
+        float(dt[big].max()) if big.any() else 0.0,
+        int(np.sum(dt == 0)),
+    )
+
+
+def write_track(path, t, pos, vel, stance) -> None:
+    """Write ``t,E,N,U,vE,vN,vU,stance`` (s, m, m/s, 0/1) to ``path`` atomically: a reader (or a
+    crash) never sees half a file, and an existing file stays as it was until the new one is whole."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    path = Path(path)
+    data = np.column_stack([t, pos, vel, np.asarray(stance, dtype=float)])
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            fh.write("t,E,N,U,vE,vN,vU,stance\n")
+            np.savetxt(fh, data, fmt=["%.6f"] + ["%.5f"] * 6 + ["%d"], delimiter=",")
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
 __all__ = [
     "Stances",
     "Track",
+    "Walk",
     "check_clipping",
     "clipping",
     "detect_stances",
+    "navigate",
     "sample_rate",
     "shoe_statistic",
+    "write_track",
     "zupt_filter",
 ]

@@ -301,6 +301,17 @@ def drift(
         "--zupt",
         help="Apply zero-velocity updates (a foot-mounted sensor that stops at each step).",
     ),
+    output: Path = typer.Option(
+        None,
+        "--output",
+        "-o",
+        help="With --zupt: write the track as CSV (t,E,N,U,vE,vN,vU,stance; s, m, m/s, 0/1).",
+    ),
+    allow_clipping: bool = typer.Option(
+        False,
+        "--allow-clipping",
+        help="With --zupt: navigate even when the accelerometer or gyro clips at its range limit.",
+    ),
     offset_mg: float = typer.Option(
         80.0, "--offset-mg", help="Offset for the table printed without a file, mg."
     ),
@@ -320,7 +331,12 @@ def drift(
 
     Without a file: the drift of a constant offset (½·b·t²) after 1 s … 1 h, and the offset that drifts 100 km in an hour (the lecture's claim).
 
-    Example: imukit drift walk.csv --zupt --plot
+    With --zupt (a foot-mounted sensor): stances found by the SHOE detector with a threshold learned
+    from the record, a Kalman filter with zero-velocity updates, the drift of each swing removed; the
+    summary gives the end point, the path length, the number of stances and the end error as a
+    percentage of the distance (for a walk that ends where it began).
+
+    Example: imukit drift walk.csv --zupt -o track.csv --plot
     """
     import numpy as np
     from rich.table import Table
@@ -332,7 +348,6 @@ def drift(
         strapdown,
         white_noise_drift,
     )
-    from imukit.analysis.drift import zupt as run_zupt
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
     from imukit.i18n import resolve_lang, tr
@@ -343,7 +358,19 @@ def drift(
     out = console()
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
+    if output is not None:
+        if not zupt:
+            raise AnalysisError(
+                "-o writes the track of --zupt: add --zupt (a foot-mounted sensor), or drop -o",
+                ru="-o записывает траекторию --zupt: добавьте --zupt (датчик на стопе) или уберите -o",
+            )
+        check_output(output, (".csv",))
     if file is None:
+        if zupt:
+            raise AnalysisError(
+                "--zupt needs a recording: imukit drift FILE --zupt",
+                ru="для --zupt нужна запись: imukit drift ФАЙЛ --zupt",
+            )
         b = offset_mg * G0 * 1e-3
         table = Table(
             title=tr(
@@ -397,10 +424,14 @@ def drift(
                 lang,
             )
         )
-    if zupt and rec.gyr is None:
-        raise AnalysisError(
-            tr("--zupt needs the gyr channel too", "для --zupt нужен и канал gyr", lang)
-        )
+    if zupt:
+        if rec.gyr is None:
+            raise AnalysisError(
+                f"{file.name}: --zupt needs the gyr channel as well as acc (it has: {', '.join(rec.channels)})",
+                ru=f"{file.name}: для --zupt нужен канал gyr, а не только acc (есть: {', '.join(rec.channels)})",
+            )
+        _drift_zupt(file, rec, output, allow_clipping, plot, save, lang)
+        return
     if not 0 < still <= rec.duration:
         raise AnalysisError(
             f"--still {still:g} s must be positive and within the recording ({rec.duration:.4g} s); give the seconds at rest at the start, e.g. --still 1",
@@ -425,12 +456,7 @@ def drift(
 
     with progress() as bar:
         bar.add_task(tr("integrating", "интегрирование", lang), total=None)
-        if zupt:
-            res = run_zupt(rec.acc, gyr, rec.sample_rate, q0=q0, gravity=gravity)
-            nav, corrected = res.free, res.nav
-        else:
-            nav = strapdown(rec.acc, gyr, t=rec.t, q0=q0, gravity=gravity)
-            corrected = None
+        nav = strapdown(rec.acc, gyr, t=rec.t, q0=q0, gravity=gravity)
     dur = rec.duration
     dist = float(np.linalg.norm(nav.pos[-1, :2]))
     out.print(
@@ -456,31 +482,105 @@ def drift(
             lang,
         )
     )
-    if corrected is not None:
-        d2 = float(np.linalg.norm(corrected.pos[-1, :2]))
-        e2, n2, u2 = corrected.pos[-1]
-        out.print(
-            tr(
-                f"with zero-velocity updates ({res.n_stances} stances): E {e2:.4g} m, N {n2:.4g} m, U {u2:.4g} m, {d2:.4g} m from the start",
-                f"с коррекцией по нулевой скорости ({res.n_stances} остановок): E {e2:.4g} м, N {n2:.4g} м, U {u2:.4g} м, {d2:.4g} м от старта",
-                lang,
-            )
-        )
-        full = float(np.linalg.norm(nav.pos[-1]))
-        if full > 0:
-            out.print(
-                tr(
-                    f"the updates remove {100 * (1 - np.linalg.norm(corrected.pos[-1]) / full):.1f} % of the end-point drift (for a walk that ends where it started)",
-                    f"коррекция убирает {100 * (1 - np.linalg.norm(corrected.pos[-1]) / full):.1f} % дрейфа конечной точки (для прогулки с возвратом в начало)",
-                    lang,
-                )
-            )
     if plot or save is not None:
         from imukit.plots.common import finish
         from imukit.plots.noise import drift_figure
 
-        fig = drift_figure(nav, lang, title=file.name, zupt_nav=corrected)
+        fig = drift_figure(nav, lang, title=file.name)
         path = finish(fig, save, default_name="drift.png", lang=lang)
+        if path is not None:
+            out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
+
+
+def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
+    """The --zupt branch of drift: navigate, print the summary, write the track, draw."""
+    import numpy as np
+
+    from imukit.analysis.drift import strapdown
+    from imukit.analysis.zupt import navigate, write_track
+    from imukit.cli.common import console
+    from imukit.cli.common import progress
+    from imukit.i18n import tr
+
+    out = console()
+    with progress() as bar:
+        bar.add_task(tr("navigating", "счисление пути", lang), total=None)
+        res = navigate(rec.t, rec.acc, rec.gyr, allow_clipping=allow_clipping)
+    tk = res.track
+    st = tk.stances
+    out.print(
+        tr(
+            f"{file.name}: {len(rec)} samples, {rec.duration:.4g} s at {rec.sample_rate:.4g} Hz; "
+            f"{tk.n_stances} stances (SHOE, threshold {st.threshold:.3g} × the noise floor, learned from the record)",
+            f"{file.name}: {len(rec)} отсчётов, {rec.duration:.4g} с при {rec.sample_rate:.4g} Гц; "
+            f"опор: {tk.n_stances} (SHOE, порог {st.threshold:.3g} × уровень шума, найден по самой записи)",
+            lang,
+        )
+    )
+    if res.repeated or res.gaps:
+        out.print(
+            tr(
+                f"time stamps: {res.repeated} repeated, {res.gaps} gaps (longest {res.longest_gap:.3g} s); integrated on the file's own times",
+                f"отметки времени: повторов {res.repeated}, разрывов {res.gaps} (самый длинный {res.longest_gap:.3g} с); интегрировано по собственным отметкам файла",
+                lang,
+            )
+        )
+    for name, (frac, top) in res.clipped.items():
+        if frac > 0:
+            lim = f"{top / 9.80665:.3g} g" if name == "acc" else f"{np.degrees(top):.4g} °/s"
+            out.print(
+                tr(
+                    f"warning: {name} reaches its range limit ±{lim} on {100 * frac:.2g} % of the samples",
+                    f"внимание: {name} достигает предела ±{lim} на {100 * frac:.2g} % отсчётов",
+                    lang,
+                )
+            )
+    if tk.start > 0:
+        out.print(
+            tr(
+                f"the track starts at the first stance, t = {tk.t[0]:.3g} s (the {tk.start} samples before it are not navigated)",
+                f"траектория начинается с первой опоры, t = {tk.t[0]:.3g} с ({tk.start} отсчётов до неё не используются)",
+                lang,
+            )
+        )
+    e, n, u = tk.end_offset
+    dist = tk.path_length
+    err = tk.end_error_h
+    pct = f"{100 * err / dist:.2g}" if dist > 0 else "—"
+    out.print(
+        tr(
+            f"end point: E {e:.3f} m, N {n:.3f} m, U {u:.3f} m from the start (ENU, heading 0 = the body x axis at the first stance)",
+            f"конечная точка: E {e:.3f} м, N {n:.3f} м, U {u:.3f} м от старта (ENU, курс 0 — ось x корпуса в первой опоре)",
+            lang,
+        )
+    )
+    out.print(
+        tr(
+            f"path length {dist:.2f} m (horizontal, stance to stance); end error {err:.3f} m horizontally = {pct} % of the distance (for a walk that ends where it began)",
+            f"длина пути {dist:.2f} м (по горизонтали, от опоры к опоре); ошибка конца {err:.3f} м по горизонтали = {pct} % пройденного (для прогулки с возвратом в начало)",
+            lang,
+        )
+    )
+    s0 = tk.start
+    free = strapdown(
+        rec.acc[s0:], rec.gyr[s0:] - st.gyr_offset, t=rec.t[s0:], q0=tk.q[0], gravity=st.gravity
+    )
+    out.print(
+        tr(
+            f"without the updates (the same start, the offset removed) the end would be {float(np.hypot(*free.pos[-1, :2])):.4g} m away",
+            f"без коррекций (тот же старт, смещение вычтено) конец был бы в {float(np.hypot(*free.pos[-1, :2])):.4g} м",
+            lang,
+        )
+    )
+    if output is not None:
+        write_track(output, tk.t, tk.pos, tk.vel, tk.stance)
+        out.print(tr(f"track written to {output}", f"траектория записана в {output}", lang))
+    if plot or save is not None:
+        from imukit.plots.common import finish
+        from imukit.plots.noise import zupt_figure
+
+        fig = zupt_figure(tk, lang, title=file.name, free=free)
+        path = finish(fig, save, default_name="zupt.png", lang=lang)
         if path is not None:
             out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 

@@ -388,38 +388,120 @@ def drift(lang: str = "en"):
     return fig
 
 
+def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
+    """The end error of a track, horizontal when the walk stays on one level (its stances within
+    0.5 m of height), 3-D otherwise; against the truth's end when given, else against the start."""
+    end = track.pos[-1] - track.pos[0]
+    if truth_pos is not None:
+        end = end - (truth_pos[-1] - truth_pos[0])
+    sp = track.stance_positions
+    flat = len(sp) == 0 or float(np.ptp(sp[:, 2])) < 0.5
+    err = float(np.hypot(*end[:2])) if flat else float(np.linalg.norm(end))
+    dist = track.path_length
+    pct = f"{100 * err / dist:.2g}" if dist > 0 else "—"
+    n = track.n_stances
+    if flat:
+        return tr(
+            f"{n} stances, {dist:.1f} m walked; end error {err:.2f} m horizontally ({pct} %)",
+            f"опор: {n}, пройдено {dist:.1f} м; ошибка конца {err:.2f} м по горизонтали ({pct} %)",
+            lang,
+        )
+    return tr(
+        f"{n} stances, {dist:.1f} m walked; end error {err:.2f} m in 3-D ({pct} %)",
+        f"опор: {n}, пройдено {dist:.1f} м; ошибка конца {err:.2f} м в пространстве ({pct} %)",
+        lang,
+    )
+
+
+def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, truth_pos=None):
+    """A foot-mounted walk: position against time with the stances shaded, and the track seen
+    from above with its stances, the free integration (if given) and the truth (if given); the
+    end error (horizontal for a walk on one level) above the track."""
+    from imukit.plots import style
+    from imukit.plots.common import pyplot
+
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [3, 2]})
+    labels = [tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang)]
+    t = track.t
+    for k in range(3):
+        axes[0].plot(t, track.pos[:, k], color=_AXIS_COLORS[k])
+    lo, hi = axes[0].get_ylim()
+    axes[0].fill_between(t, lo, hi, where=track.stance, color="0.88", step="mid", lw=0)
+    axes[0].set_ylim(lo, hi)
+    axes[0].set_xlabel(tr("time, s", "время, с", lang))
+    axes[0].set_ylabel(tr("position, m", "координата, м", lang))
+    axes[0].grid(True)
+    handles = [plt.Line2D([], [], color=c) for c in _AXIS_COLORS]
+    handles.append(plt.Rectangle((0, 0), 1, 1, color="0.88"))
+    labels.append(tr("stance", "опора", lang))
+    ax = axes[1]
+    if free is not None:
+        ax.plot(
+            free.pos[:, 0],
+            free.pos[:, 1],
+            color=PALETTE[5],
+            label=tr("double integration", "двойное интегрирование", lang),
+        )
+    if truth_pos is not None:
+        tp = truth_pos - truth_pos[0]
+        ax.plot(tp[:, 0], tp[:, 1], "k--", label=tr("truth", "истина", lang))
+    p = track.pos - track.pos[0]
+    ax.plot(p[:, 0], p[:, 1], color=PALETTE[0], lw=3.0, label=tr("with ZUPT", "с ZUPT", lang))
+    sp = track.stance_positions - track.pos[0]
+    if len(sp):
+        ax.plot(sp[:, 0], sp[:, 1], "o", color=PALETTE[4], ms=4, label=tr("stances", "опоры", lang))
+    ax.plot([0], [0], "o", color=PALETTE[2], ms=10, label=tr("start", "старт", lang))
+    ax.plot([p[-1, 0]], [p[-1, 1]], "s", color=PALETTE[1], ms=9, label=tr("end", "конец", lang))
+    ax.set_xlabel(tr("east, m", "восток, м", lang))
+    ax.set_ylabel(tr("north, m", "север, м", lang))
+    ax.set_title(end_error_text(track, lang, truth_pos))
+    ax.grid(True)
+    ax.legend()
+    # keep the corrected path readable: zoom to it (and the truth), the free path runs off
+    keep = [p[:, :2]] + ([truth_pos[:, :2] - truth_pos[0, :2]] if truth_pos is not None else [])
+    pts = np.concatenate(keep)
+    c = 0.5 * (pts.max(axis=0) + pts.min(axis=0))
+    half = 0.5 * float(np.ptp(pts, axis=0).max()) * 1.15 + 1.0
+    ax.set_aspect("equal", adjustable="box")
+    ax.set_xlim(c[0] - half, c[0] + half)
+    ax.set_ylim(c[1] - half, c[1] + half)
+    style.top_legend(
+        fig,
+        handles,
+        labels,
+        title=title
+        or tr(
+            "Dead reckoning with zero-velocity updates",
+            "Счисление пути с коррекцией по нулевой скорости",
+            lang,
+        ),
+    )
+    fig.tight_layout()
+    return fig
+
+
 def zupt(lang: str = "en"):
-    """Demo: a simulated foot-mounted walk (a closed square), free and with zero-velocity updates."""
-    from imukit.analysis.drift import zupt as run_zupt
-    from imukit.i18n import number
+    """Demo: a simulated foot-mounted walk (a closed square, a realistic gait at 200 Hz), free and
+    with zero-velocity updates."""
+    from imukit.analysis.drift import strapdown
+    from imukit.analysis.zupt import zupt_filter
     from imukit.plots.registry import get
     from imukit.sensors.presets import imu
     from imukit.sim import simulate
     from imukit.sim.motions import walk
 
-    board = imu("course").only("noise", "flicker", "random_walk", "quantization")
-    rec, truth = simulate(walk(steps=24), board, rate_hz=100.0, rng=2)
-    res = run_zupt(rec.acc, rec.gyr, rec.sample_rate, q0=truth.q[0])
-    fig = drift_figure(
-        res.free, lang, get("zupt").title(lang), zupt_nav=res.nav, truth_pos=truth.pos
+    board = imu("course").only(
+        "noise", "flicker", "random_walk", "quantization", "g_sensitivity", "saturation"
     )
-    ax = fig.axes[1]
-    # the panel shows the track from above: quote the horizontal end error under it
-    free_err = np.hypot(*(res.free.pos[-1, :2] - truth.pos[-1, :2]))
-    z_err = np.hypot(*(res.nav.pos[-1, :2] - truth.pos[-1, :2]))
-    ax.set_title(
-        tr(
-            f"end error, horizontal:\n{number(free_err, lang, '.1f')} m free,\n"
-            f"{number(z_err, lang, '.2f')} m with ZUPT",
-            f"ошибка в конце (по гориз.):\n{number(free_err, lang, '.1f')} м без коррекции,\n"
-            f"{number(z_err, lang, '.2f')} м с ZUPT",
-            lang,
-        ),
+    rec, truth = simulate(walk(steps=24, gait_seed=2), board, rate_hz=200.0, rng=2)
+    tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+    s0 = tk.start
+    free = strapdown(
+        rec.acc[s0:],
+        rec.gyr[s0:] - tk.stances.gyr_offset,
+        t=rec.t[s0:],
+        q0=tk.q[0],
+        gravity=tk.stances.gravity,
     )
-    fig.tight_layout()
-    # keep the truth and the corrected path readable: zoom to them, the free path runs off
-    lim = np.abs(np.concatenate([truth.pos[:, :2], res.nav.pos[:, :2]])).max() * 1.3 + 1
-    ax.set_aspect("equal", adjustable="box")  # fixed limits: let the box, not the limits, adjust
-    ax.set_xlim(-lim, lim)
-    ax.set_ylim(-lim, lim)
-    return fig
+    return zupt_figure(tk, lang, get("zupt").title(lang), free=free, truth_pos=truth.pos[s0:])

@@ -595,7 +595,7 @@ def thermal_ramp(
 # A realistic gait (gait="realistic"), from foot-mounted IMU studies: strides vary by about ±8 %,
 # stances last 0.12–0.45 s, the foot pitches heel-up then toe-up by 30–38° with peak rates of
 # 450–780 °/s (the swing lasts what that takes, 0.42–0.6 s), and the foot's residual velocity is
-# stopped in 16–26 ms at heel strike and started in 30–45 ms at toe-off (shocks of 3–10 g).
+# stopped in 16–26 ms at heel strike and started in 20–32 ms at toe-off (shocks of 3–10 g).
 _REAL_GAIT = dict(
     stride_var=0.08,
     stance=(0.12, 0.45),
@@ -604,7 +604,7 @@ _REAL_GAIT = dict(
     swing_clip=(0.35, 0.6),
     strike_v=(0.35, 0.75),  # m/s down (and 0.4× forward) at heel strike, stopped in strike_tau
     strike_tau=(0.016, 0.026),
-    toe_tau=(0.025, 0.040),
+    toe_tau=(0.020, 0.032),
     stop_every=(9, 14),  # a stop of stop_s every so many steps
     stop_s=(1.0, 2.5),
 )
@@ -690,7 +690,9 @@ def _footsteps(
         k_hs = k_to = np.full(nstep, 0.01)
     else:
         kv = np.broadcast_to(np.asarray(kicks["v"], dtype=float), (nstep,))
-        kf = np.where(horiz > 1e-9, np.broadcast_to(np.asarray(kicks["fwd"], dtype=float), (nstep,)), 0.0)
+        kf = np.where(
+            horiz > 1e-9, np.broadcast_to(np.asarray(kicks["fwd"], dtype=float), (nstep,)), 0.0
+        )
         k_hs = np.broadcast_to(np.asarray(kicks["strike_tau"], dtype=float), (nstep,))
         k_to = np.broadcast_to(np.asarray(kicks["toe_tau"], dtype=float), (nstep,))
     # the forward kicks carry the foot v·T/2 along the step: the main stride covers the rest
@@ -835,14 +837,14 @@ def waypoints(
     temp_c: float = ROOM_C,
     name: str = "waypoints",
     gait: str = "smooth",
-    seed: int = 0,
+    gait_seed: int = 0,
 ) -> Motion:
     """A foot-mounted sensor walking along the polyline ``points`` ((x, y) or (x, y, z), ENU m).
 
     ``gait="smooth"``: the foot moves in strides of at most ``stride`` m (each ``swing`` s, rising
     ``lift`` m mid-swing; position, velocity and acceleration continuous and still at both ends),
     then stands still for ``stance`` s — exact to integrate, for the analytic checks.
-    ``gait="realistic"``: what a shoe gives (``_REAL_GAIT``, drawn with ``seed``): strides of
+    ``gait="realistic"``: what a shoe gives (``_REAL_GAIT``, drawn with ``gait_seed``): strides of
     about ``stride`` m varying by ±8 %, stances of 0.12–0.45 s, a stop of 1–2.5 s every 9–14
     steps, the foot pitching by ±30–38° at peak rates of 450–780 °/s (swings of 0.42–0.6 s), and
     shocks of 3–10 g at heel strike and toe-off; ``swing``, ``stance`` and ``pitch_deg`` are
@@ -870,7 +872,7 @@ def waypoints(
         feet = np.column_stack([np.interp(d, cum, pts[:, k]) for k in range(3)])
         return _footsteps(name, feet, swing, stance, rest, lift, pitch_deg, extra, temp_c)
     g = _REAL_GAIT
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(gait_seed)
     lengths = 1 + g["stride_var"] * rng.uniform(-1, 1, n)
     d = np.concatenate([[0.0], np.cumsum(lengths)]) * (cum[-1] / lengths.sum())
     feet = np.column_stack([np.interp(d, cum, pts[:, k]) for k in range(3)])
@@ -890,11 +892,13 @@ def waypoints(
         "strike_tau": rng.uniform(*g["strike_tau"], n),
         "toe_tau": rng.uniform(*g["toe_tau"], n),
     }
-    extra["seed"] = seed
+    extra["gait_seed"] = gait_seed
     return _footsteps(name, feet, sw, st, rest, lift, amp, extra, temp_c, kicks=kicks)
 
 
-def walk(steps: int = 40, stride: float = 1.4, shape: str = "square", gait: str = "realistic", **kw) -> Motion:
+def walk(
+    steps: int = 40, stride: float = 1.4, shape: str = "square", gait: str = "realistic", **kw
+) -> Motion:
     """A walk of ``steps`` strides: "line" (straight east) or "square" (a closed loop, back to start).
 
     ``gait`` "realistic" (the default: varying strides and stances, stops, heel-strike shocks,

@@ -1,0 +1,181 @@
+"""Pedestrian ZUPT (imukit.analysis.zupt) on simulated realistic walks: stances, closure, bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from imukit.analysis.zupt import (
+    check_clipping,
+    detect_stances,
+    navigate,
+    shoe_statistic,
+    write_track,
+    zupt_filter,
+)
+from imukit.errors import AnalysisError
+from imukit.sensors.presets import imu
+from imukit.sim import Earth, simulate, truth_of
+from imukit.sim.motions import walk
+from imukit.units import G0
+
+# a factory-calibrated IMU: only its random errors, g-sensitivity and range remain
+CALIBRATED = ("noise", "flicker", "random_walk", "quantization", "g_sensitivity", "saturation")
+
+
+def _walk(gait_seed=0, board=None, rate=200.0, steps=40, rng=7):
+    m = walk(steps=steps, gait_seed=gait_seed)
+    board = imu("course").only(*CALIBRATED) if board is None else board
+    return m, *simulate(m, board, rate_hz=rate, rng=rng)
+
+
+def test_shoe_statistic_is_the_windowed_mean_of_its_definition():
+    rng = np.random.default_rng(0)
+    n, w, sa, sg, g = 40, 5, 0.05, 0.01, 9.7
+    acc = rng.normal([0, 0, g], 0.3, (n, 3))
+    gyr = rng.normal(0, 0.2, (n, 3))
+    b = np.array([0.01, -0.02, 0.03])
+    T = shoe_statistic(acc, gyr, w, sa, sg, b, g)
+    for k in range(w, n - w):
+        win = slice(k - w // 2, k - w // 2 + w)
+        u = acc[win].mean(axis=0)
+        u /= np.linalg.norm(u)
+        ref = np.mean(
+            np.sum((acc[win] - g * u) ** 2, axis=1) / sa**2
+            + np.sum((gyr[win] - b) ** 2, axis=1) / sg**2
+        )
+        assert T[k] == pytest.approx(ref, rel=1e-9)
+
+
+def test_stances_of_a_realistic_walk_with_every_typical_error():
+    # uncalibrated course board: gyro offsets of 15–25 °/s, scale and axis errors; the detector
+    # learns the offset and the noise floor from the record itself
+    m, rec, truth = _walk(board=imu("course"))
+    st = detect_stances(rec.t, rec.acc, rec.gyr)
+    assert len(st.runs) == len(m.segments_of("static"))
+    still = np.linalg.norm(truth.vel, axis=1) == 0
+    assert not np.any(st.stance & ~still)  # never a stance while the foot moves
+    assert st.stance.sum() > 0.6 * still.sum()
+    np.testing.assert_allclose(st.gyr_offset, imu("course").gyr.offset, atol=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("gait_seed", [0, 1, 2, 3])
+def test_zupt_closes_simulated_loops(gait_seed):
+    m, rec, truth = _walk(gait_seed)
+    tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+    assert tk.n_stances == len(m.segments_of("static"))
+    true_len = sum(
+        np.hypot(*np.subtract(s.info["to"], s.info["from"])[:2]) for s in m.segments_of("move")
+    )
+    assert tk.path_length == pytest.approx(true_len, rel=0.01)
+    # a 56 m loop: the goal for a real one is 0.4 m; a calibrated simulated IMU ends within 0.1 m
+    assert tk.end_error_h < 0.1
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("rate", [100.0, 400.0])
+def test_zupt_closes_a_loop_at_other_rates(rate):
+    _, rec, _ = _walk(5, rate=rate)
+    tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+    assert tk.end_error_h < 0.15
+
+
+@pytest.mark.slow
+def test_zupt_follows_the_truth_through_the_walk():
+    m, rec, truth = _walk(4, steps=16)
+    tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+    # in every stance the track is where the foot is (the start defines the frame: yaw 0 = east
+    # here, as the walk heads east); the error grows slowly along the walk
+    tp = truth.pos[tk.start :] - truth.pos[tk.start]
+    err = np.linalg.norm(tk.pos - tp, axis=1)[tk.stance]
+    assert err.max() < 0.1
+
+
+@pytest.mark.slow
+def test_zupt_uses_the_files_own_time_stamps():
+    # jittered sample instants (±20 % of the step), stamps repeated and samples dropped as in a
+    # real logger's file: sensor values at the real instants, from the truth plus noise
+    m = walk(steps=16, gait_seed=6)
+    rng = np.random.default_rng(1)
+    t = np.arange(0.0, m.duration, 1 / 200.0)
+    t = t + rng.uniform(-0.2, 0.2, len(t)) / 200.0
+    t[0] = 0.0
+    tr = truth_of(m, t, Earth())
+    acc = tr.specific_force + rng.normal(0, 0.02, tr.specific_force.shape)
+    gyr = tr.omega + rng.normal(0, 0.002, tr.omega.shape)
+    keep = rng.random(len(t)) > 0.03  # 3 % of the samples lost
+    rep = rng.random(len(t)) < 0.03  # 3 % stored twice
+    idx = np.repeat(np.flatnonzero(keep), np.where(rep[keep], 2, 1))
+    tk = zupt_filter(t[idx], acc[idx], gyr[idx])
+    assert tk.n_stances == len(m.segments_of("static"))
+    assert tk.end_error_h < 0.1
+
+
+def test_write_track_is_atomic(tmp_path):
+    f = tmp_path / "track.csv"
+    f.write_text("old\n")
+    t = np.arange(3) / 10.0
+    with pytest.raises(ValueError):
+        write_track(f, t, np.zeros((3, 3)), np.zeros((2, 3)), np.zeros(3))
+    assert f.read_text() == "old\n" and [p.name for p in tmp_path.iterdir()] == ["track.csv"]
+    write_track(f, t, np.ones((3, 3)), np.zeros((3, 3)), [1, 0, 1])
+    lines = f.read_text().splitlines()
+    assert lines[0] == "t,E,N,U,vE,vN,vU,stance" and lines[1].endswith(",1") and len(lines) == 4
+
+
+# --- bad input ---------------------------------------------------------------------------------
+
+
+def test_a_recording_too_short_for_the_detector():
+    _, rec, _ = _walk(steps=2)
+    k = int(1.0 * 200)
+    with pytest.raises(AnalysisError, match=r"0.995 s long .*at least 1.5 s"):
+        detect_stances(rec.t[:k], rec.acc[:k], rec.gyr[:k])
+
+
+def test_a_recording_without_stances():
+    # a sensor that keeps turning (a hand-held board waved about): no stance, whatever the threshold
+    rng = np.random.default_rng(2)
+    t = np.arange(0, 10, 1 / 200.0)
+    gyr = np.column_stack([2 * np.sin(2.2 * t), 1.5 * np.cos(3.1 * t), 1.0 + 0 * t])
+    acc = np.column_stack([np.sin(1.3 * t), np.cos(0.7 * t), G0 + 0 * t]) + rng.normal(
+        0, 0.05, (len(t), 3)
+    )
+    with pytest.raises(AnalysisError, match="no stance found"):
+        zupt_filter(t, acc, gyr + rng.normal(0, 0.005, gyr.shape))
+
+
+def test_acc_in_g_is_refused():
+    _, rec, _ = _walk(steps=4)
+    with pytest.raises(AnalysisError, match="convert acc to m/s²"):
+        detect_stances(rec.t, rec.acc / G0, rec.gyr)
+
+
+def test_a_missing_gyro_is_refused():
+    _, rec, _ = _walk(steps=4)
+    with pytest.raises(AnalysisError, match="needs the gyr channel"):
+        navigate(rec.t, rec.acc, None)
+
+
+def test_a_sensor_that_clips_is_refused_unless_allowed():
+    board = imu("course").only(*CALIBRATED)
+    acc4 = dataclasses.replace(board.acc, full_scale=np.full(3, 4 * G0))
+    _, rec, _ = _walk(steps=4, board=dataclasses.replace(board, acc=acc4))
+    with pytest.raises(AnalysisError, match=r"acc clips at ±4 g on .* record with a wider range"):
+        navigate(rec.t, rec.acc, rec.gyr)
+    res = navigate(rec.t, rec.acc, rec.gyr, allow_clipping=True)
+    assert res.clipped["acc"][0] > 0.001 and res.track.n_stances == 5
+    # the course board's ±16 g does not clip on the same walk
+    _, rec, _ = _walk(steps=4)
+    assert check_clipping(rec.acc, rec.gyr)["acc"][0] == 0.0
+
+
+def test_time_going_backwards_is_refused():
+    _, rec, _ = _walk(steps=4)
+    t = rec.t.copy()
+    t[100] = t[98]
+    with pytest.raises(AnalysisError, match="time goes backwards at sample 100"):
+        zupt_filter(t, rec.acc, rec.gyr)
