@@ -98,13 +98,13 @@ _SPECS: dict[str, tuple] = {
     ),
     "walk": (
         "walk",
-        {"steps": 40, "stride": 1.4, "shape": "square"},
-        100.0,
+        {"steps": 40, "stride": 1.4, "shape": "square", "gait": "realistic", "gait_seed": 0},
+        200.0,
         ("acc", "gyr", "mag", "pressure"),
         106,
         {},
-        "a foot-mounted sensor walking a closed square (stance phases at zero velocity): drift and ZUPT",
-        "датчик на стопе, ходьба по замкнутому квадрату (фазы опоры с нулевой скоростью): дрейф и ZUPT",
+        "a foot-mounted sensor walking a closed square with a realistic gait (heel-strike shocks, stops): drift and ZUPT",
+        "датчик на стопе, ходьба по замкнутому квадрату реалистичной походкой (удары пятки, остановки): дрейф и ZUPT",
     ),
     "stairs": (
         "stairs",

@@ -30,6 +30,7 @@ import math
 import numpy as np
 
 from imukit.errors import AnalysisError
+from imukit.i18n import Text
 
 # Defaults, each with the reason it has its value.
 WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), several samples at 100 Hz
@@ -180,8 +181,13 @@ def check_arrays(t, acc, gyr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if len(back):
         k = int(back[0]) + 1
         raise AnalysisError(
-            f"time goes backwards at sample {k} ({t[k - 1]:.6g} s → {t[k]:.6g} s): sort the file or split it there",
-            ru=f"время идёт назад на отсчёте {k} ({t[k - 1]:.6g} с → {t[k]:.6g} с): отсортируйте файл или разрежьте его там",
+            Text(
+                "time goes backwards at sample {k} ({a:.6g} s → {b:.6g} s): sort the file or split it there",
+                "время идёт назад на отсчёте {k} ({a:.6g} с → {b:.6g} с): отсортируйте файл или разрежьте его там",
+                k=k,
+                a=float(t[k - 1]),
+                b=float(t[k]),
+            )
         )
     return t, acc, gyr
 
@@ -258,10 +264,15 @@ def detect_stances(
     w = max(int(round(window_s * rate)), 3)
     if duration < MIN_DURATION_S or n < 10 * w:
         raise AnalysisError(
-            f"the recording is {duration:.3g} s long ({n} samples): the stance detector learns its threshold "
-            f"from the steps and needs at least {MIN_DURATION_S:g} s of walking",
-            ru=f"запись длится {duration:.3g} с ({n} отсчётов): детектор опор учится на шагах, и ему нужно "
-            f"не меньше {MIN_DURATION_S:g} с ходьбы",
+            Text(
+                "the recording is {d:.3g} s long ({n} samples): the stance detector learns its threshold "
+                "from the steps and needs at least {m:g} s of walking",
+                "запись длится {d:.3g} с (отсчётов: {n}): детектор опор учится на шагах, и ему нужно "
+                "не меньше {m:g} с ходьбы",
+                d=duration,
+                n=n,
+                m=MIN_DURATION_S,
+            )
         )
     # Noise floor and gyro offset from the quietest windows (a tenth of a second at least).
     wq = max(w, int(round(0.1 * rate)), 3)
@@ -279,10 +290,13 @@ def detect_stances(
     gravity = float(np.median(np.linalg.norm(acc[quiet], axis=1)))
     if not 0.8 * 9.80665 < gravity < 1.2 * 9.80665:
         raise AnalysisError(
-            f"at rest the accelerometer reads {gravity:.4g} m/s², not g ≈ 9.81: convert acc to m/s² "
-            "(from g or mg) before dead reckoning",
-            ru=f"в покое акселерометр показывает {gravity:.4g} м/с², а не g ≈ 9,81: переведите acc в м/с² "
-            "(из g или mg) перед счислением пути",
+            Text(
+                "at rest the accelerometer reads {g:.4g} m/s², not g ≈ 9.81: convert acc to m/s² "
+                "(from g or mg) before dead reckoning",
+                "в покое акселерометр показывает {g:.4g} м/с², а не g ≈ 9,81: переведите acc в м/с² "
+                "(из g или mg) перед счислением пути",
+                g=gravity,
+            )
         )
     stance = np.zeros(n, bool)
     T = None
@@ -615,15 +629,22 @@ def check_clipping(acc, gyr, allow: bool = False) -> dict:
     if not allow:
         for name, (frac, top) in res.items():
             if frac > CLIP_FRACTION:
-                lim = (
-                    f"±{top / 9.80665:.3g} g" if name == "acc" else f"±{math.degrees(top):.4g} °/s"
-                )
+                if name == "acc":
+                    lim = Text("±{v:.3g} g", v=top / 9.80665)
+                else:
+                    lim = Text("±{v:.4g} °/s", v=math.degrees(top))
                 need = "±16 g" if name == "acc" else "±2000 °/s"
                 raise AnalysisError(
-                    f"the {name} clips at {lim} on {100 * frac:.2g} % of the samples: the step shocks are cut off and the track "
-                    f"would drift; record with a wider range ({need}) or pass --allow-clipping",
-                    ru=f"{name} упирается в предел {lim} на {100 * frac:.2g} % отсчётов: удары шагов срезаны, и траектория "
-                    f"уплывёт; запишите с бо́льшим диапазоном ({need}) или укажите --allow-clipping",
+                    Text(
+                        "the {c} clips at {lim} on {p:.2g} % of the samples: the step shocks are cut off and the "
+                        "track would drift; record with a wider range ({need}) or pass --allow-clipping",
+                        "{c} упирается в предел {lim} на {p:.2g} % отсчётов: удары шагов срезаны, и траектория "
+                        "уплывёт; запишите с бо́льшим диапазоном ({need}) или укажите --allow-clipping",
+                        c=name,
+                        lim=lim,
+                        p=100 * frac,
+                        need=need,
+                    )
                 )
     return res
 

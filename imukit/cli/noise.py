@@ -498,83 +498,90 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
 
     from imukit.analysis.drift import strapdown
     from imukit.analysis.zupt import navigate, write_track
-    from imukit.cli.common import console
-    from imukit.cli.common import progress
-    from imukit.i18n import tr
+    from imukit.cli.common import console, progress
+    from imukit.i18n import Text, tr
 
     out = console()
+
+    def say(en, ru, **kw):
+        out.print(Text(en, ru, **kw).render(lang))
+
     with progress() as bar:
         bar.add_task(tr("navigating", "счисление пути", lang), total=None)
         res = navigate(rec.t, rec.acc, rec.gyr, allow_clipping=allow_clipping)
     tk = res.track
     st = tk.stances
-    out.print(
-        tr(
-            f"{file.name}: {len(rec)} samples, {rec.duration:.4g} s at {rec.sample_rate:.4g} Hz; "
-            f"{tk.n_stances} stances (SHOE, threshold {st.threshold:.3g} × the noise floor, learned from the record)",
-            f"{file.name}: {len(rec)} отсчётов, {rec.duration:.4g} с при {rec.sample_rate:.4g} Гц; "
-            f"опор: {tk.n_stances} (SHOE, порог {st.threshold:.3g} × уровень шума, найден по самой записи)",
-            lang,
-        )
+    say(
+        "{f}: {n} samples, {d:.4g} s at {r:.4g} Hz; {k} stances (SHOE detector, threshold learned "
+        "from the record: {g:.3g} × its noise floor)",
+        "{f}: {n} отсчётов, {d:.4g} с при {r:.4g} Гц; опор: {k} (детектор SHOE, порог найден по самой "
+        "записи: {g:.3g} × её уровень шума)",
+        f=file.name,
+        n=len(rec),
+        d=rec.duration,
+        r=rec.sample_rate,
+        k=tk.n_stances,
+        g=st.threshold,
     )
     if res.repeated or res.gaps:
-        out.print(
-            tr(
-                f"time stamps: {res.repeated} repeated, {res.gaps} gaps (longest {res.longest_gap:.3g} s); integrated on the file's own times",
-                f"отметки времени: повторов {res.repeated}, разрывов {res.gaps} (самый длинный {res.longest_gap:.3g} с); интегрировано по собственным отметкам файла",
-                lang,
-            )
+        say(
+            "time stamps: {a} repeated, {b} gaps (the longest {c:.3g} s); integrated on the file's own times",
+            "отметки времени: повторов {a}, разрывов {b} (самый длинный {c:.3g} с); интегрировано по собственным отметкам файла",
+            a=res.repeated,
+            b=res.gaps,
+            c=res.longest_gap,
         )
     for name, (frac, top) in res.clipped.items():
         if frac > 0:
-            lim = f"{top / 9.80665:.3g} g" if name == "acc" else f"{np.degrees(top):.4g} °/s"
-            out.print(
-                tr(
-                    f"warning: {name} reaches its range limit ±{lim} on {100 * frac:.2g} % of the samples",
-                    f"внимание: {name} достигает предела ±{lim} на {100 * frac:.2g} % отсчётов",
-                    lang,
-                )
+            if name == "acc":
+                lim = Text("±{v:.3g} g", v=top / 9.80665)
+            else:
+                lim = Text("±{v:.4g} °/s", v=float(np.degrees(top)))
+            say(
+                "warning: {c} reaches its range limit {lim} on {p:.2g} % of the samples",
+                "внимание: {c} достигает предела {lim} на {p:.2g} % отсчётов",
+                c=name,
+                lim=lim,
+                p=100 * frac,
             )
     if tk.start > 0:
-        out.print(
-            tr(
-                f"the track starts at the first stance, t = {tk.t[0]:.3g} s (the {tk.start} samples before it are not navigated)",
-                f"траектория начинается с первой опоры, t = {tk.t[0]:.3g} с ({tk.start} отсчётов до неё не используются)",
-                lang,
-            )
+        say(
+            "the track starts at the first stance, t = {t:.3g} s (the {n} samples before it are not navigated)",
+            "траектория начинается с первой опоры, t = {t:.3g} с (отсчёты до неё, {n}, не используются)",
+            t=float(tk.t[0]),
+            n=tk.start,
         )
-    e, n, u = tk.end_offset
+    e, n, u = (float(x) for x in tk.end_offset)
     dist = tk.path_length
     err = tk.end_error_h
-    pct = f"{100 * err / dist:.2g}" if dist > 0 else "—"
-    out.print(
-        tr(
-            f"end point: E {e:.3f} m, N {n:.3f} m, U {u:.3f} m from the start (ENU, heading 0 = the body x axis at the first stance)",
-            f"конечная точка: E {e:.3f} м, N {n:.3f} м, U {u:.3f} м от старта (ENU, курс 0 — ось x корпуса в первой опоре)",
-            lang,
-        )
+    say(
+        "end point: E {e:.3f} m, N {n:.3f} m, U {u:.3f} m from the start (ENU; heading 0 = the body x axis at the first stance)",
+        "конечная точка: E {e:.3f} м, N {n:.3f} м, U {u:.3f} м от старта (ENU; курс 0 — ось x корпуса в первой опоре)",
+        e=e,
+        n=n,
+        u=u,
     )
-    out.print(
-        tr(
-            f"path length {dist:.2f} m (horizontal, stance to stance); end error {err:.3f} m horizontally = {pct} % of the distance (for a walk that ends where it began)",
-            f"длина пути {dist:.2f} м (по горизонтали, от опоры к опоре); ошибка конца {err:.3f} м по горизонтали = {pct} % пройденного (для прогулки с возвратом в начало)",
-            lang,
-        )
+    say(
+        "path length {d:.2f} m (horizontal, stance to stance); end error {x:.3f} m horizontally = {p} % "
+        "of the distance (for a walk that ends where it began)",
+        "длина пути {d:.2f} м (по горизонтали, от опоры к опоре); ошибка конца {x:.3f} м по горизонтали = {p} % "
+        "пройденного (для прогулки с возвратом в начало)",
+        d=dist,
+        x=err,
+        p=Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—",
     )
     s0 = tk.start
     free = strapdown(
         rec.acc[s0:], rec.gyr[s0:] - st.gyr_offset, t=rec.t[s0:], q0=tk.q[0], gravity=st.gravity
     )
-    out.print(
-        tr(
-            f"without the updates (the same start, the offset removed) the end would be {float(np.hypot(*free.pos[-1, :2])):.4g} m away",
-            f"без коррекций (тот же старт, смещение вычтено) конец был бы в {float(np.hypot(*free.pos[-1, :2])):.4g} м",
-            lang,
-        )
+    say(
+        "without the updates (the same start, the same gyro offset removed) the end would be {x:.4g} m away",
+        "без коррекций (тот же старт, вычтено то же смещение гироскопа) конец был бы в {x:.4g} м",
+        x=float(np.hypot(*free.pos[-1, :2])),
     )
     if output is not None:
         write_track(output, tk.t, tk.pos, tk.vel, tk.stance)
-        out.print(tr(f"track written to {output}", f"траектория записана в {output}", lang))
+        say("track written to {p}", "траектория записана в {p}", p=str(output))
     if plot or save is not None:
         from imukit.plots.common import finish
         from imukit.plots.noise import zupt_figure
@@ -582,7 +589,7 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
         fig = zupt_figure(tk, lang, title=file.name, free=free)
         path = finish(fig, save, default_name="zupt.png", lang=lang)
         if path is not None:
-            out.print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
+            say("figure saved to {p}", "рисунок сохранён в {p}", p=str(path))
 
 
 def altitude(

@@ -397,20 +397,22 @@ def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
     sp = track.stance_positions
     flat = len(sp) == 0 or float(np.ptp(sp[:, 2])) < 0.5
     err = float(np.hypot(*end[:2])) if flat else float(np.linalg.norm(end))
+    from imukit.i18n import Text
+
     dist = track.path_length
-    pct = f"{100 * err / dist:.2g}" if dist > 0 else "—"
-    n = track.n_stances
+    pct = Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—"
+    kw = dict(n=track.n_stances, d=dist, e=err, p=pct)
     if flat:
-        return tr(
-            f"{n} stances, {dist:.1f} m walked; end error {err:.2f} m horizontally ({pct} %)",
-            f"опор: {n}, пройдено {dist:.1f} м; ошибка конца {err:.2f} м по горизонтали ({pct} %)",
-            lang,
-        )
-    return tr(
-        f"{n} stances, {dist:.1f} m walked; end error {err:.2f} m in 3-D ({pct} %)",
-        f"опор: {n}, пройдено {dist:.1f} м; ошибка конца {err:.2f} м в пространстве ({pct} %)",
-        lang,
-    )
+        return Text(
+            "{n} stances, {d:.1f} m walked; end error {e:.2f} m horizontally ({p} %)",
+            "опор: {n}, пройдено {d:.1f} м; ошибка конца {e:.2f} м по горизонтали ({p} %)",
+            **kw,
+        ).render(lang)
+    return Text(
+        "{n} stances, {d:.1f} m walked; end error {e:.2f} m in 3-D ({p} %)",
+        "опор: {n}, пройдено {d:.1f} м; ошибка конца {e:.2f} м в пространстве ({p} %)",
+        **kw,
+    ).render(lang)
 
 
 def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, truth_pos=None):

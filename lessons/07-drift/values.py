@@ -1,6 +1,6 @@
 """Numbers quoted in lesson 07: drift of double integration, from imukit.analysis.drift (the
-analytic growth laws, a strapdown integration of a simulated still recording, and zero-velocity
-updates on a simulated walk).
+analytic growth laws, a strapdown integration of a simulated still recording) and
+imukit.analysis.zupt (zero-velocity updates on a simulated realistic walk).
 """
 
 import numpy as np
@@ -9,11 +9,12 @@ from imukit.analysis.drift import (
     gyro_bias_drift,
     offset_drift,
     offset_for_drift,
+    strapdown,
     strapdown_recording,
     tilt_drift,
     white_noise_drift,
-    zupt,
 )
+from imukit.analysis.zupt import zupt_filter
 from imukit.fusion.tilt import tilt_angle
 from imukit.sensors.models import IMUModel, TriadModel
 from imukit.sensors.presets import imu
@@ -22,6 +23,7 @@ from imukit.sim.motions import static, walk
 from imukit.units import G0, from_si, to_si
 
 RATE_HZ = 100.0
+WALK_RATE_HZ = 200.0  # the walk's heel-strike shocks last 16–26 ms: a few samples each at 200 Hz
 SIM_S = 60.0
 GYRO_BIAS_DPS = 0.1
 SEED = 7
@@ -79,20 +81,50 @@ def compute() -> dict[str, str]:
     out["sim_drift_m"] = f"{float(np.linalg.norm(nav.pos[-1])):.1f}"
     out["sim_formula_m"] = f"{float(offset_drift(b80, rec.t[-1])[1]):.1f}"
 
-    # Zero-velocity updates on a simulated walk: a calibrated course board (random errors only),
-    # and the same walk with perfect sensors, to show what the 100 Hz integration itself costs.
-    path = None
-    for name, b in (
-        ("walk", imu("course").only("noise", "flicker", "random_walk", "quantization")),
+    # Zero-velocity updates on the simulated realistic walk (the dataset's): a calibrated IMU (its
+    # random errors, g-sensitivity and range remain), the raw course board (offsets of 15–25 °/s,
+    # scale and axis errors), and perfect sensors. Free integration for comparison, from the same
+    # start with the same gyro offset removed.
+    m = walk()
+    boards = (
+        (
+            "walk",
+            imu("course").only(
+                "noise", "flicker", "random_walk", "quantization", "g_sensitivity", "saturation"
+            ),
+        ),
+        ("raw", imu("course")),
         ("ideal", imu("course", errors="none")),
-    ):
-        rec, truth = simulate(walk(), b, rate_hz=RATE_HZ, rng=SEED)
-        res = zupt(rec.acc, rec.gyr, RATE_HZ, q0=truth.q[0], gravity=truth.gravity)
-        out[f"{name}_free_m"] = f"{_horizontal_error(res.free.pos, truth.pos):.1f}"
-        out[f"{name}_zupt_m"] = f"{_horizontal_error(res.nav.pos, truth.pos):.2f}"
-        if path is None:
-            path = float(np.sum(np.linalg.norm(np.diff(truth.pos[:, :2], axis=0), axis=1)))
-            out["walk_steps"] = f"{res.n_stances - 1}"
+    )
+    for name, b in boards:
+        rec, truth = simulate(m, b, rate_hz=WALK_RATE_HZ, rng=SEED)
+        tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+        s0 = tk.start
+        free = strapdown(
+            rec.acc[s0:],
+            rec.gyr[s0:] - tk.stances.gyr_offset,
+            t=rec.t[s0:],
+            q0=tk.q[0],
+            gravity=tk.stances.gravity,
+        )
+        fe = float(np.hypot(*free.pos[-1, :2]))
+        out[f"{name}_free_m"] = f"{fe:.1f}" if fe < 10 else f"{fe:.0f}"
+        out[f"{name}_zupt_m"] = f"{tk.end_error_h:.2f}"
+        out[f"{name}_pct"] = f"{100 * tk.end_error_h / tk.path_length:.2g}"
+        if name == "walk":
+            true_len = sum(
+                float(np.hypot(*np.subtract(s.info["to"], s.info["from"])[:2]))
+                for s in m.segments_of("move")
+            )
+            out["walk_distance_m"] = f"{true_len:.1f}"
+            out["walk_path_m"] = f"{tk.path_length:.1f}"
+            out["walk_steps"] = f"{len(m.segments_of('move'))}"
+            out["walk_stances"] = f"{tk.n_stances}"
             out["walk_duration_s"] = f"{rec.t[-1]:.0f}"
-    out["walk_distance_m"] = f"{path:.0f}"
+        if name == "raw":
+            true_b = np.degrees(np.linalg.norm(b.gyr.offset))
+            out["raw_offset_dps"] = f"{true_b:.1f}"
+            out["raw_offset_err_dps"] = (
+                f"{float(np.degrees(np.linalg.norm(tk.bias[-1] - b.gyr.offset))):.2f}"
+            )
     return out
