@@ -1,0 +1,99 @@
+"""Pedestrian ZUPT on REAL foot-mounted walks with a known closure, read from a folder outside the repo.
+
+The walks are not redistributed here (they are 1–4 MB each, too large to fetch for the repository):
+set IMUKIT_FOOTWALKS to a folder holding any of
+
+- x-io Gait-Tracking (github.com/xioTechnologies/Gait-Tracking, MIT): ``short_walk.csv`` (a ~25 m
+  loop) and ``long_walk.csv`` (a ~60 m loop), NGIMU on the shoe at 400 Hz; columns
+  ``Time (s), Gyroscope X..Z (deg/s), Accelerometer X..Z (g)``, with repeated and missing stamps.
+  Truth: each walk ends where it began (their README: the foot returns to its start).
+- PyShoe (Wagstaff, Peretroukhin, Kelly, IPIN 2017; github.com/utiasSTARS/pyshoe) VICON trials,
+  ``data/vicon/processed/*.mat``: ``imu`` (N, 6) acc m/s² then gyro rad/s of a MicroStrain
+  3DM-GX3-25 at 200 Hz, ``ts`` (N,) s, ``gt`` (N, 3) motion-capture positions m at the same times.
+  Truth: the motion-capture end point. Needs scipy (an optional test dependency) to read .mat.
+
+Targets (issue 13): the end within 0.75 m of the start on ~25 m loops, 0.5 m on ~60 m loops, and
+within 0.5 m of the truth on 30–50 m walks. Nothing here is tuned per file: the detector's
+threshold and noise are learned from each record by the same rule.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from imukit.analysis.zupt import zupt_filter
+from imukit.units import G0
+
+FOLDER = os.environ.get("IMUKIT_FOOTWALKS", "")
+pytestmark = pytest.mark.skipif(
+    not FOLDER or not Path(FOLDER).is_dir(),
+    reason="no real foot-mounted walks here: set IMUKIT_FOOTWALKS to a folder with x-io "
+    "Gait-Tracking short_walk.csv / long_walk.csv or PyShoe VICON *.mat trials (see the module docstring)",
+)
+
+
+def _xio_csv(path: Path):
+    header = path.read_text().splitlines()[0].split(",")
+    cols = {h.strip().lower(): i for i, h in enumerate(header)}
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    t = data[:, cols["time (s)"]]
+    gyr = np.radians(data[:, [cols[f"gyroscope {a} (deg/s)"] for a in "xyz"]])
+    acc = G0 * data[:, [cols[f"accelerometer {a} (g)"] for a in "xyz"]]
+    return t, acc, gyr
+
+
+def _pyshoe_mat(path: Path):
+    sio = pytest.importorskip("scipy.io")
+    d = sio.loadmat(path)
+    imu = np.asarray(d["imu"], dtype=float)
+    t = np.asarray(d["ts"], dtype=float).ravel()
+    gt = np.asarray(d["gt"], dtype=float)
+    return t - t[0], imu[:, :3], imu[:, 3:6], gt
+
+
+def _walks():
+    if not FOLDER or not Path(FOLDER).is_dir():
+        return []
+    files = sorted(Path(FOLDER).glob("*.csv")) + sorted(Path(FOLDER).glob("*.mat"))
+    return files or [None]
+
+
+def _aligned_end_error(track, gt, start):
+    """Horizontal distance between the track's end and the truth's, after the rotation about the
+    vertical that best matches the two horizontal tracks (the heading is not observable)."""
+    g = gt[start:, :2] - gt[start, :2]
+    p = track.pos[:, :2] - track.pos[0, :2]
+    ok = np.all(np.isfinite(g), axis=1)
+    h = np.sum(p[ok, 0] * g[ok, 1] - p[ok, 1] * g[ok, 0])
+    c = np.sum(p[ok, 0] * g[ok, 0] + p[ok, 1] * g[ok, 1])
+    a = math.atan2(h, c)
+    R = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    return float(np.linalg.norm(R @ p[-1] - g[ok][-1]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", _walks(), ids=lambda p: "none" if p is None else p.name)
+def test_real_walk_closes(path):
+    if path is None:
+        pytest.skip(f"{FOLDER} holds no .csv or .mat walk")
+    if path.suffix == ".csv":
+        t, acc, gyr = _xio_csv(path)
+        tk = zupt_filter(t, acc, gyr)
+        err = tk.end_error_h  # the walk ends where it began
+        limit = 0.75 if tk.path_length < 40 else 0.5
+    else:
+        t, acc, gyr, gt = _pyshoe_mat(path)
+        tk = zupt_filter(t, acc, gyr)
+        err = _aligned_end_error(tk, gt, tk.start)
+        limit = 0.5
+    print(
+        f"{path.name}: {tk.n_stances} stances, path {tk.path_length:.1f} m, end error {err:.3f} m "
+        f"({100 * err / max(tk.path_length, 1e-9):.2f} %)"
+    )
+    assert tk.n_stances > tk.path_length / 2.0  # a stance every stride (≤ 2 m) at least
+    assert err < limit
