@@ -149,7 +149,7 @@ def test_simulate_and_plot_check_the_output_path_before_working(run_cli, tmp_pat
 def test_simulate_lists_the_valid_parameters_of_the_motion(run_cli, tmp_path):
     code, _, err = run_cli("simulate", "walk", "-p", "foo=1", "-o", tmp_path / "w.csv")
     assert code == 1 and "unexpected keyword" not in err
-    assert "walk has no parameter foo; its parameters are: steps, stride, shape, swing" in err
+    assert "walk has no parameter foo; its parameters are: steps, stride, shape, gait, swing" in err
     code, _, err = run_cli(
         "simulate", "six_position", "-p", "dwel=1", "-o", tmp_path / "s.csv", "--lang", "ru"
     )
