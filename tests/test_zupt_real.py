@@ -53,7 +53,12 @@ def _pyshoe_mat(path: Path):
     imu = np.asarray(d["imu"], dtype=float)
     t = np.asarray(d["ts"], dtype=float).ravel()
     gt = np.asarray(d["gt"], dtype=float)
-    return t - t[0], imu[:, :3], imu[:, 3:6], gt
+    acc, gyr = imu[:, :3], imu[:, 3:6]
+    if abs(np.median(np.linalg.norm(gyr, axis=1)) - G0) < abs(
+        np.median(np.linalg.norm(acc, axis=1)) - G0
+    ):
+        acc, gyr = gyr, acc  # the triad reading 1 g is the accelerometer, whatever the column order
+    return t - t[0], acc, gyr, gt
 
 
 def _walks():

@@ -675,7 +675,8 @@ def _footsteps(
     sw = np.broadcast_to(np.asarray(swing, dtype=float), (nstep,)).copy()
     st = np.broadcast_to(np.asarray(stance, dtype=float), (nstep,)).copy()
     st[-1] = rest
-    amp = np.radians(np.broadcast_to(np.asarray(pitch_deg, dtype=float), (nstep,)))
+    pitch = np.broadcast_to(np.asarray(pitch_deg, dtype=float), (nstep,))
+    amp = np.radians(pitch)
     yaw = np.empty(nstep + 1)
     horiz = np.hypot(D[:, 0], D[:, 1])
     first = next((k for k in range(nstep) if horiz[k] > 1e-9), None)
@@ -683,7 +684,10 @@ def _footsteps(
     for k in range(nstep):
         target = math.atan2(D[k, 1], D[k, 0]) if horiz[k] > 1e-9 else yaw[k]
         yaw[k + 1] = yaw[k] + (target - yaw[k] + math.pi) % (2 * math.pi) - math.pi
-    t_sw = rest + np.concatenate([[0.0], np.cumsum(sw + st)[:-1]])
+    if np.all(sw == sw[0]) and np.all(st[:-1] == st[0]):
+        t_sw = rest + np.arange(nstep) * (sw[0] + st[0])  # equal steps: exact multiples
+    else:
+        t_sw = rest + np.concatenate([[0.0], np.cumsum(sw + st)[:-1]])
     duration = float(t_sw[-1] + sw[-1] + rest)
     if kicks is None:
         kv = kf = np.zeros(nstep)
@@ -820,7 +824,7 @@ def _footsteps(
         stance=scalar(st[:-1]) if nstep > 1 else float(st[0]),
         rest=rest,
         lift=lift,
-        pitch_deg=scalar(np.degrees(amp)),
+        pitch_deg=scalar(pitch),
         temp_c=temp_c,
     )
     return Motion(name, duration, segs, params, kin)
