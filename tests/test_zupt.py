@@ -137,15 +137,13 @@ def test_a_recording_too_short_for_the_detector():
 
 
 def test_a_recording_without_stances():
-    # a sensor that keeps turning (a hand-held board waved about): no stance, whatever the threshold
-    rng = np.random.default_rng(2)
-    t = np.arange(0, 10, 1 / 200.0)
-    gyr = np.column_stack([2 * np.sin(2.2 * t), 1.5 * np.cos(3.1 * t), 1.0 + 0 * t])
-    acc = np.column_stack([np.sin(1.3 * t), np.cos(0.7 * t), G0 + 0 * t]) + rng.normal(
-        0, 0.05, (len(t), 3)
-    )
+    # a board tumbling through every orientation, its rests cut off: it never stands still
+    from imukit.sim.motions import tumble
+
+    rec, _ = simulate(tumble(), imu("course").only(*CALIBRATED), rate_hz=100.0, rng=1)
+    sl = slice(300, len(rec) - 300)
     with pytest.raises(AnalysisError, match="no stance found"):
-        zupt_filter(t, acc, gyr + rng.normal(0, 0.005, gyr.shape))
+        zupt_filter(rec.t[sl], rec.acc[sl], rec.gyr[sl])
 
 
 def test_acc_in_g_is_refused():
@@ -179,3 +177,24 @@ def test_time_going_backwards_is_refused():
     t[100] = t[98]
     with pytest.raises(AnalysisError, match="time goes backwards at sample 100"):
         zupt_filter(t, rec.acc, rec.gyr)
+
+
+def _smooth_noise(rng, n, k):
+    """Zero-mean noise (n, 3) of unit σ, smoothed over k samples (a band-limited vibration)."""
+    c = np.cumsum(np.vstack([np.zeros((1, 3)), rng.normal(0, 1, (n + k - 1, 3))]), axis=0)
+    x = (c[k:] - c[:-k]) / k
+    return x / x.std()
+
+
+@pytest.mark.slow
+def test_a_vibrating_stance_neither_hides_the_stances_nor_tilts_the_filter():
+    # a shoe is not still in a stance: 0.3 m/s² of 10 Hz vibration on the accelerometer while the
+    # foot stands. The detector still finds every stance; the gravity update must not follow it.
+    m, rec, truth = _walk(1, rate=400.0, steps=24)
+    still = np.linalg.norm(truth.vel, axis=1) == 0
+    acc = rec.acc + np.where(
+        still[:, None], 0.3 * _smooth_noise(np.random.default_rng(3), len(rec), 40), 0
+    )
+    tk = zupt_filter(rec.t, acc, rec.gyr)
+    assert tk.n_stances == len(m.segments_of("static"))
+    assert tk.end_error_h < 0.1

@@ -37,8 +37,8 @@ WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), sever
 MIN_STANCE_S = 0.04  # shorter still runs are the foot turning over mid-swing, not a stance
 MIN_DURATION_S = 1.5  # a detector learns its threshold from steps: it needs at least a couple
 SEPARATION_DECADES = 1.0  # stance and swing modes of log T must be this far apart to be told apart
-STILL_GYR = math.radians(15.0)  # a "stance" whose median |ω − b| exceeds this is not one
-STILL_ACC = 1.0  # m/s²: nor one whose median | |f| − g | exceeds this
+STILL_GYR = math.radians(30.0)  # a "stance" whose median |ω − b| exceeds this is not one (soft soles flex)
+STILL_ACC = 2.0  # m/s²: nor one whose median | |f| − g | exceeds this
 # Filter noise (continuous-time densities and per-sample measurement σ), chosen for foot motion,
 # not for the sensor's datasheet: the shoe shakes, flexes and rolls in a stance.
 ACC_NOISE = 0.5  # m/s²/√Hz: specific-force error including vibration and lever-arm effects
@@ -46,7 +46,7 @@ GYR_NOISE = math.radians(0.5)  # rad/s/√Hz
 GYR_BIAS_RW = math.radians(0.01)  # rad/s/√s: how fast the offset may wander
 ZUPT_SIGMA = 0.01  # m/s: how still the foot is in a stance
 ZARU_SIGMA = math.radians(3.0)  # rad/s: how little it turns (heel-to-toe roll)
-GRAVITY_SIGMA = 0.3  # m/s²: how little the stance foot accelerates horizontally
+GRAVITY_SIGMA = 3.0  # m/s² per 20 ms block: a shoe vibrates in a stance; a tighter σ lets that tilt the filter
 CLIP_FRACTION = 0.001  # more samples than this at the range limit: shocks (and velocity) were lost
 
 
