@@ -146,6 +146,14 @@ def test_a_recording_without_stances():
         zupt_filter(rec.t[sl], rec.acc[sl], rec.gyr[sl])
 
 
+def test_a_still_recording_has_no_steps():
+    from imukit.sim.motions import static
+
+    rec, _ = simulate(static(duration=5.0), imu("course").only(*CALIBRATED), rate_hz=100.0, rng=1)
+    with pytest.raises(AnalysisError, match="lies still throughout"):
+        zupt_filter(rec.t, rec.acc, rec.gyr)
+
+
 def test_acc_in_g_is_refused():
     _, rec, _ = _walk(steps=4)
     with pytest.raises(AnalysisError, match="convert acc to m/s²"):

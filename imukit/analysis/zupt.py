@@ -37,7 +37,9 @@ WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), sever
 MIN_STANCE_S = 0.04  # shorter still runs are the foot turning over mid-swing, not a stance
 MIN_DURATION_S = 1.5  # a detector learns its threshold from steps: it needs at least a couple
 SEPARATION_DECADES = 1.0  # stance and swing modes of log T must be this far apart to be told apart
-STILL_GYR = math.radians(30.0)  # a "stance" whose median |ω − b| exceeds this is not one (soft soles flex)
+STILL_GYR = math.radians(
+    30.0
+)  # a "stance" whose median |ω − b| exceeds this is not one (soft soles flex)
 STILL_ACC = 2.0  # m/s²: nor one whose median | |f| − g | exceeds this
 # Filter noise (continuous-time densities and per-sample measurement σ), chosen for foot motion,
 # not for the sensor's datasheet: the shoe shakes, flexes and rolls in a stance.
@@ -46,7 +48,9 @@ GYR_NOISE = math.radians(0.5)  # rad/s/√Hz
 GYR_BIAS_RW = math.radians(0.01)  # rad/s/√s: how fast the offset may wander
 ZUPT_SIGMA = 0.01  # m/s: how still the foot is in a stance
 ZARU_SIGMA = math.radians(3.0)  # rad/s: how little it turns (heel-to-toe roll)
-GRAVITY_SIGMA = 3.0  # m/s² per 20 ms block: a shoe vibrates in a stance; a tighter σ lets that tilt the filter
+GRAVITY_SIGMA = (
+    3.0  # m/s² per 20 ms block: a shoe vibrates in a stance; a tighter σ lets that tilt the filter
+)
 CLIP_FRACTION = 0.001  # more samples than this at the range limit: shocks (and velocity) were lost
 
 
@@ -299,23 +303,26 @@ def detect_stances(
             )
         )
     stance = np.zeros(n, bool)
-    T = None
-    gamma = threshold
+    found = None
     for _ in range(2):  # the second pass uses the offset and gravity learned in the first's stances
         T = shoe_statistic(acc, gyr, w, sigma_acc, sigma_gyr, offset, gravity)
         logT = np.log10(np.maximum(T, 1e-12))
-        if threshold is None:
+        gamma = threshold
+        if gamma is None:
             gamma, sep = _learn_threshold(logT, rate)
             if sep < SEPARATION_DECADES:
-                gamma = None
-        if gamma is None:
+                break
+        cand = _drop_short(logT < math.log10(gamma), max(int(round(min_stance_s * rate)), 2))
+        if cand.sum() < 3 * w:
             break
-        stance = logT < math.log10(gamma)
-        stance = _drop_short(stance, max(int(round(min_stance_s * rate)), 2))
-        if stance.sum() < 3 * w:
-            break
+        stance, found = cand, (T, gamma)
         offset = np.median(gyr[stance], axis=0)
         gravity = float(np.median(np.linalg.norm(acc[stance], axis=1)))
+    if found is None and np.quantile(np.linalg.norm(gyr - offset, axis=1), 0.95) < STILL_GYR:
+        raise AnalysisError(
+            "the sensor lies still throughout: there are no steps to navigate (record a walk)",
+            ru="датчик всё время неподвижен: шагов для счисления пути нет (запишите ходьбу)",
+        )
     stance = _plausible(stance, acc, gyr, offset, gravity)
     if not stance.any():
         raise AnalysisError(
@@ -324,6 +331,7 @@ def detect_stances(
             ru="не найдено ни одной опоры: датчик ни разу не замирает так, как стопа между шагами "
             "(закрепите его на обуви и проверьте, что acc в м/с², а gyr в рад/с)",
         )
+    T, gamma = found
     return Stances(stance, T, float(gamma), sigma_acc, sigma_gyr, offset, gravity, w)
 
 
