@@ -404,13 +404,13 @@ def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
     kw = dict(n=track.n_stances, d=dist, e=err, p=pct)
     if flat:
         return Text(
-            "{n} stances, {d:.1f} m walked; end error {e:.2f} m horizontally ({p} %)",
-            "опор: {n}, пройдено {d:.1f} м; ошибка конца {e:.2f} м по горизонтали ({p} %)",
+            "{n} stances, {d:.1f} m walked;\nend error, horizontal:\n{e:.2f} m ({p} %)",
+            "опор: {n}, пройдено {d:.1f} м;\nошибка конца по гориз.:\n{e:.2f} м ({p} %)",
             **kw,
         ).render(lang)
     return Text(
-        "{n} stances, {d:.1f} m walked; end error {e:.2f} m in 3-D ({p} %)",
-        "опор: {n}, пройдено {d:.1f} м; ошибка конца {e:.2f} м в пространстве ({p} %)",
+        "{n} stances, {d:.1f} m walked;\nend error, 3-D:\n{e:.2f} m ({p} %)",
+        "опор: {n}, пройдено {d:.1f} м;\nошибка конца в пространстве:\n{e:.2f} м ({p} %)",
         **kw,
     ).render(lang)
 
