@@ -125,15 +125,19 @@ class Recording:
         """The nominal sample period, s."""
         return 1.0 / self.sample_rate
 
-    def require(self, *names: str) -> None:
-        """Raise a clear error when a channel the caller needs is absent."""
+    def require(self, *names: str, hint: tuple[str, str] | None = None) -> None:
+        """Raise a clear error when a channel the caller needs is absent.
+
+        hint: what to do, (English, Russian), e.g. ("record with a barometer", "запишите с барометром").
+        """
         missing = [n for n in names if getattr(self, n, None) is None]
         if missing:
             have = ", ".join(self.channels) or "none"
             have_ru = ", ".join(self.channels) or "ничего"
+            en, ru = (f"; {hint[0]}", f"; {hint[1]}") if hint else ("", "")
             raise DataFormatError(
-                f"this recording has no {', '.join(missing)} channel (it has: {have})",
-                ru=f"в этой записи нет канала {', '.join(missing)} (есть: {have_ru})",
+                f"this recording has no {', '.join(missing)} channel (it has: {have}){en}",
+                ru=f"в этой записи нет канала {', '.join(missing)} (есть: {have_ru}){ru}",
                 path=self.meta.get("path"),
             )
 
@@ -212,7 +216,9 @@ class Recording:
         path = Path(path)
         kind = _kind(path)
         tmp = path.with_name(path.name + ".part")
-        meta = {k: v for k, v in self.meta.items() if k not in ("path", "read")}  # where and how it was read
+        meta = {
+            k: v for k, v in self.meta.items() if k not in ("path", "read")
+        }  # where and how it was read
         if kind == "npz":
             arrays = {c: getattr(self, c) for c in self.channels}
             with open(tmp, "wb") as fh:

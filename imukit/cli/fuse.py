@@ -106,15 +106,11 @@ def fuse(
             segment=segment,
             continuous=True,
         )
-    missing = [c for c in ("gyr", "acc") if c not in rec.channels]
-    if missing:
-        raise ImukitError(
-            tr(
-                f"{file}: no {' and '.join(missing)} channel, which {filter} needs; record gyr and acc (it has: {', '.join(rec.channels) or 'none'})",
-                f"{file}: нет канала {' и '.join(missing)}, нужного фильтру {filter}; запишите gyr и acc (есть: {', '.join(rec.channels) or 'ничего'})",
-                lang,
-            )
-        )
+    rec.require(
+        "gyr",
+        "acc",
+        hint=(f"the {filter} filter needs gyr and acc", f"фильтру {filter} нужны gyr и acc"),
+    )
     if cal:
         from imukit.calib import apply as apply_calibrations
         from imukit.calib import load_calibration

@@ -674,14 +674,7 @@ def altitude(
             )
         return
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
-    if rec.pressure is None:
-        raise AnalysisError(
-            tr(
-                f"{file.name}: no pressure channel (it has: {', '.join(rec.channels) or 'none'}); record with a barometer",
-                f"{file.name}: нет канала pressure (есть: {', '.join(rec.channels) or 'ничего'}); запишите с барометром",
-                lang,
-            )
-        )
+    rec.require("pressure", hint=("record with a barometer", "запишите с барометром"))
     if use_temp and rec.temp is None:
         raise AnalysisError(
             tr("--use-temp needs a temp channel", "для --use-temp нужен канал temp", lang)
