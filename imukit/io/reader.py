@@ -564,6 +564,11 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
             row = []
             for j in usecols:
                 cell = cells[j].strip().strip('"').strip()
+                if not cell:
+                    raise _Bad(
+                        f"empty cell in column {header_cells[j] or j + 1}",
+                        f"пустая ячейка в столбце {header_cells[j] or j + 1}",
+                    )
                 try:
                     v = float(cell)
                 except ValueError:
