@@ -50,7 +50,8 @@ def make_files(folder: Path, rows: int) -> tuple[Path, Path]:
     import numpy as np
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from imukit.recording import Recording, header_text
+    from imukit.io import load
+    from imukit.recording import header_text
 
     csv = folder / f"imukit_bench_{rows}.csv"
     npz = folder / f"imukit_bench_{rows}.npz"
@@ -76,7 +77,7 @@ def make_files(folder: Path, rows: int) -> tuple[Path, Path]:
                 ]
             )
             np.savetxt(fh, data, fmt="%.10g", delimiter=",")
-    rec = Recording.load(csv)
+    rec = load(csv)
     rec.meta.pop("read", None)
     rec.save(npz)
     return csv, npz

@@ -95,8 +95,8 @@ def pty_board(rate_hz: float, seconds: float, seed: int = 5):
 
 def one(spec: str, seconds: float, rate: float, folder: Path) -> dict:
     from imukit.hw.open import open_source
+    from imukit.io import load
     from imukit.live import run
-    from imukit.recording import load
 
     close, sent = None, None
     if spec == "serial:pty":

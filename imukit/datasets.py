@@ -250,7 +250,7 @@ def write(name: str, out_dir: Path) -> tuple[Path, Path]:
 
 def load(name: str):
     """Open a dataset as a Recording (SI units; meta has the motion and the seed)."""
-    from imukit.recording import load as load_file
+    from imukit.io import load as load_file
 
     p = path(name)
     if not p.exists():

@@ -2,7 +2,8 @@
 
 Channels (SI units, DESIGN.md): ``acc`` (N, 3) m/s², ``gyr`` (N, 3) rad/s,
 ``mag`` (N, 3) µT, ``pressure`` (N,) Pa, ``temp`` (N,) °C; ``t`` (N,) s is required.
-Files: the imukit CSV (optionally gzipped, ``.csv.gz``) and ``.npz``.
+Files: the imukit CSV (optionally gzipped, ``.csv.gz``) and ``.npz``, written by ``save``;
+read with :func:`imukit.io.load` (the input layer reads these and other tools' files).
 """
 
 from __future__ import annotations
@@ -231,11 +232,6 @@ class Recording:
         os.replace(tmp, path)
         return path
 
-    @classmethod
-    def load(cls, path: str | os.PathLike, **options) -> Recording:
-        """Read a recording file (imukit.io.load); problems raise DataFormatError naming file and line."""
-        return load(path, **options)
-
 
 def header_text(columns: Iterable[str], meta: dict) -> str:
     """The three header lines of the CSV contract."""
@@ -257,13 +253,6 @@ def _kind(path: Path) -> str:
         ru="неизвестный тип файла: используйте .csv, .csv.gz или .npz",
         path=path,
     )
-
-
-def load(path: str | os.PathLike, **options) -> Recording:
-    """Read a recording; the input layer's :func:`imukit.io.load` (options: even_time, ...)."""
-    from imukit.io.reader import load as read
-
-    return read(path, **options)
 
 
 class RecordingWriter:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from imukit.recording import load
+from imukit.io import load
 
 
 def test_simulate_info_plot_flow_works(run_cli, tmp_path):

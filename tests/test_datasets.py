@@ -9,6 +9,7 @@ import pytest
 
 from imukit import datasets
 from imukit.errors import ImukitError
+from imukit.io import load
 from imukit.recording import Recording
 from imukit.resources import data_dir
 
@@ -90,7 +91,7 @@ def test_shipped_files_are_what_the_script_makes(tmp_path):
     make_datasets.main(["--out", str(tmp_path)])
     for name in NAMES:
         shipped = datasets.load(name)
-        fresh = Recording.load(tmp_path / f"{name}.csv.gz")
+        fresh = load(tmp_path / f"{name}.csv.gz")
         assert shipped.channels == fresh.channels
         np.testing.assert_array_equal(shipped.as_table(), fresh.as_table())
         assert (tmp_path / f"{name}.truth.json").read_text() == (

@@ -10,7 +10,8 @@ import pytest
 from imukit import rotations as rot
 from imukit import units
 from imukit.errors import DataFormatError
-from imukit.recording import Recording, RecordingWriter, load
+from imukit.io import load
+from imukit.recording import Recording, RecordingWriter
 
 
 def _random_quaternions(n: int, seed: int) -> np.ndarray:

@@ -13,9 +13,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "imukit"
 
 # Cycles being removed by their owners' work in progress; this list only shrinks and is empty
 # when they land. A cycle not listed here fails the test.
-KNOWN_CYCLES: set[frozenset[str]] = {
-    frozenset({"imukit.io.reader", "imukit.recording"}),
-}
+KNOWN_CYCLES: set[frozenset[str]] = set()
 
 
 def modules() -> dict[str, Path]:

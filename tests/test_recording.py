@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from imukit.errors import DataFormatError
-from imukit.recording import MAGIC, Recording, RecordingWriter, load
+from imukit.io import load
+from imukit.recording import MAGIC, Recording, RecordingWriter
 
 
 def make(n: int = 50, rate: float = 100.0) -> Recording:
