@@ -79,7 +79,8 @@ _PHYPHOX_FILES = {
     "barometer": "pressure",
 }
 _PHYPHOX_COLUMN = re.compile(
-    r"^(?:(linear acceleration|acceleration|gyroscope|magnetic field) )?([xyz]) \((.+)\)$"
+    r"^(?:(linear acceleration|acceleration|accelerometer|gyroscope|magnetic field|magnetometer) )?"
+    r"([xyz]) \((.+)\)$"
 )
 _ROLE_NAMES = {
     "acc": ("accelerometer", "акселерометр"),
@@ -324,6 +325,7 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
     used: dict[str, str] = {}
     notes: list[Text] = []
     linear = []
+    unused: list[str] = []  # said in one note: nothing is dropped silently
     for name, text in files.items():
         if not _is_phyphox(text):
             continue  # meta/device.csv, meta/time.csv
@@ -341,14 +343,18 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
                     unit = _unit(header[j][header[j].rfind("(") + 1 : -1])
                     series.setdefault("pressure", (t, data[:, j] * to_si(1.0, unit)))
                     used.setdefault("pressure", name)
+                elif not h.startswith("absolute"):  # phyphox's |v| is the triad's own norm
+                    unused.append(header[j])
                 continue
             word, ax, unit = m.groups()
             role = (
                 {
                     "acceleration": "acc",
+                    "accelerometer": "acc",  # x-io's NGIMU/x-IMU3 and many loggers
                     "linear acceleration": "linacc",
                     "gyroscope": "gyr",
                     "magnetic field": "mag",
+                    "magnetometer": "mag",
                 }.get(word)
                 or file_role
                 or _role_from_unit(_unit(unit))
@@ -358,6 +364,7 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
             triads.setdefault(role, {})[ax] = (j, _unit(header[j][header[j].rfind("(") + 1 : -1]))
         for role, cols in triads.items():
             if set(cols) != {"x", "y", "z"}:
+                unused.extend(header[j] for j, _ in cols.values())
                 continue
             v = np.column_stack([data[:, cols[a][0]] * to_si(1.0, cols[a][1]) for a in "xyz"])
             if role == "acc" and file_role is None and _gravity_free(v):
@@ -377,6 +384,14 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
                 "{files}: линейное ускорение (без g) — не то, что измеряет акселерометр; не использовано "
                 "(запишите эксперимент «Ускорение (с g)»)",
                 files=", ".join(linear),
+            )
+        )
+    if unused:
+        notes.append(
+            Text(
+                "columns not used: {cols}",
+                "не используются столбцы: {cols}",
+                cols=", ".join(unused),
             )
         )
     if not series:

@@ -245,3 +245,24 @@ def test_a_renamed_phyphox_file_is_told_apart_by_its_physics(tmp_path):
     path.write_text(_phyphox_sensor_file("m/s^2", t, with_g * 0.01))
     with pytest.raises(DataFormatError, match="with g"):
         load_phone(path)
+
+
+def test_xio_style_headers_import_every_sensor_and_name_the_columns_left_out(tmp_path):
+    # x-io's NGIMU/x-IMU3 software and many loggers write "Accelerometer X (g)", "Magnetometer X (uT)":
+    # all three triads are kept (once only the gyroscope was, silently), and a column not used is named.
+    t = _t(100.0)
+    gyr = np.column_stack([0.5 + 0 * t, -1.0 + 0 * t, 2.0 * np.sin(t)])
+    acc = np.column_stack([0.01 + 0 * t, -0.02 + 0 * t, 0.99 + 0 * t])
+    mag = np.column_stack([15.0 + 0 * t, 0.4 + 0 * t, -41.0 + 0 * t])
+    header = ["Time (s)"] + [f"Gyroscope {a} (deg/s)" for a in "XYZ"] + ["Temperature (degC)"]
+    header += [f"Accelerometer {a} (g)" for a in "XYZ"] + [f"Magnetometer {a} (uT)" for a in "XYZ"]
+    cols = [t, *gyr.T, 25.0 + 0 * t, *acc.T, *mag.T]
+    path = tmp_path / "sensor_data.csv"
+    path.write_text(_phyphox_csv(header, cols))
+    rec = load_phone(path)
+    assert sorted(rec.channels) == ["acc", "gyr", "mag"] and len(rec) == N
+    np.testing.assert_allclose(rec.gyr, np.radians(gyr), rtol=1e-8)
+    np.testing.assert_allclose(rec.acc, acc * 9.80665, rtol=1e-8)
+    np.testing.assert_allclose(rec.mag, mag, rtol=1e-8)  # µT is imukit's unit
+    notes = " ".join(n["en"] for n in rec.meta["notes"])
+    assert "columns not used: Temperature (degC)" in notes
