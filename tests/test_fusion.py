@@ -171,7 +171,8 @@ def test_mahony_integral_converges_to_the_gyro_bias():
     bias = np.radians([0.5, -0.7, 0.9])
     gyr = dataclasses.replace(imu("course").gyr.only("noise"), offset=bias)
     rec, _ = _sim(static(120.0, heading_deg=10.0), gyr=gyr)
-    f = Mahony(kp=2.0, ki=0.2, rest_bias=False, declination_deg=11.5)
+    # rest_gain=1: at rest a 10× kp would leave the integral a 10× smaller error to work on
+    f = Mahony(kp=2.0, motion_bias_ki=0.2, rest_bias=False, rest_gain=1.0, declination_deg=11.5)
     o = run(rec, f)
     noise = float(np.std(rec.gyr[:, 0] - bias[0]))
     # heading is seen through the field only (weight cos²(dip) = 7 % at 74.5°): strong gains so it settles in 120 s; the integral averages the noise over ~kp/ki = 10 s
@@ -392,7 +393,9 @@ def test_six_axis_heading_comes_from_the_gyro_only():
     q = rotations.from_euler(0.0, 0.0, math.radians(40.0))
     rec = _still(q, n=300)
     rec = rec.replace(gyr=np.tile([0.0, 0.0, math.radians(10.0)], (300, 1)))
-    o = run(rec, "madgwick", use_mag=False)
+    # without a field a steady turn about the vertical looks exactly like a gyro offset at
+    # rest (steady gyro, steady acc): the rest detector would learn it, so it is off here
+    o = run(rec, "madgwick", use_mag=False, rest_bias=False)
     assert (o.flags & Flag.NO_MAG).all()
     # starts at yaw 0 relative to magnetic north (heading unknown), then turns 10°/s for 2.99 s
     turned = np.degrees(np.unwrap(rotations.to_euler(o.q)[:, 2]))
@@ -412,9 +415,12 @@ def test_magnetic_recovery_adopts_a_new_place(name):
     rec = rec.replace(mag=mag)
     never = run(rec, name)
     assert (never.flags[400:] & Flag.MAG_REJECTED).all()
-    back = run(rec, name, mag_recovery_s=2.0)
+    # by default a new field is adopted only when seen steady while turning (20 °/s); here
+    # the board does not turn, so allow it without turning, after 2 s
+    new = {"mag_new_s": 2.0, "mag_new_min_gyr_dps": 0.0}
+    back = run(rec, name, **new)
     rejected = (back.flags & Flag.MAG_REJECTED) != 0
-    assert rejected[400:599].all() and not rejected[601:].any()
-    b = run_batch(rec.gyr[None], rec.acc[None], rec.mag[None], 0.01, name, mag_recovery_s=2.0)
+    assert rejected[400:599].all() and not rejected[603:].any()
+    b = run_batch(rec.gyr[None], rec.acc[None], rec.mag[None], 0.01, name, **new)
     assert (b.flags[0] == back.flags).all()
     assert np.degrees(rotations.angle_between(back.q[-1], q)) < 0.1

@@ -90,7 +90,7 @@ def test_rest_bias_equals_streaming(name):
     assert np.allclose(b.bias, [0.01, -0.02, 0.005], atol=0.003)
 
 
-@pytest.mark.parametrize("name", ["madgwick", "mahony", "complementary", "tilt"])
+@pytest.mark.parametrize("name", ["madgwick", "mahony", "complementary", "tilt", "vqf"])
 def test_rejections_and_recovery_equal_streaming(tumbles, name):
     recs = []
     for k, r in enumerate(tumbles):
@@ -99,8 +99,9 @@ def test_rejections_and_recovery_equal_streaming(tumbles, name):
         acc[lo : lo + 30] *= 1.5  # a shake: acc rejected
         mag[lo + 100 : lo + 400] *= 1.3  # a magnet nearby: field rejected, then adopted
         recs.append(r.replace(acc=acc, mag=mag))
-    b = _assert_same(recs, name, mag_recovery_s=1.5)
-    assert ((b.flags & Flag.ACC_REJECTED) != 0).any()
+    b = _assert_same(recs, name, mag_new_s=1.5, mag_new_min_gyr_dps=0.0)
+    if name != "vqf":  # VQF low-passes the accelerometer instead of rejecting it
+        assert ((b.flags & Flag.ACC_REJECTED) != 0).any()
     assert ((b.flags & Flag.MAG_REJECTED) != 0).any()
 
 

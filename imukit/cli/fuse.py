@@ -24,7 +24,7 @@ def fuse(
         help="Recording (.csv, .csv.gz, .npz) with gyr and acc (mag optional), or sim[:BOARD] for a simulated tumble.",
     ),
     filter: str = typer.Option(
-        "madgwick", "--filter", "-f", help="tilt, gyro, complementary, mahony or madgwick."
+        "madgwick", "--filter", "-f", help="tilt, gyro, complementary, mahony, madgwick or vqf."
     ),
     cal: list[Path] = typer.Option(
         None,
@@ -47,6 +47,11 @@ def fuse(
         False,
         "--no-mag",
         help="Ignore the magnetometer (6-axis fusion; heading from the gyro only).",
+    ),
+    no_bias: bool = typer.Option(
+        False,
+        "--no-bias",
+        help="Do not estimate the gyro bias (at rest or in motion): shows what an uncorrected offset does.",
     ),
     plot: bool = typer.Option(False, "--plot", help="Plot roll, pitch and yaw against time."),
     save: Path = typer.Option(
@@ -89,6 +94,9 @@ def fuse(
         overrides["declination_deg"] = declination
     if no_mag:
         overrides["use_mag"] = False
+    if no_bias:
+        overrides["rest_bias"] = False
+        overrides["motion_bias"] = False
     f = cls(**overrides)
 
     if file.startswith("sim") and not Path(file).exists():

@@ -1,14 +1,30 @@
-"""What every orientation filter shares: its settings, its flags and the per-sample loop.
+"""What every orientation filter shares: settings, flags, and the per-sample machinery.
 
 Frames and units (DESIGN.md): body axes are the sensor's; the output quaternion is
 Hamilton ``[w, x, y, z]`` rotating body vectors into ENU (z up); gyroscope rad/s,
 accelerometer m/s² as specific force (at rest, z up, it reads +g on z), magnetometer µT.
 
-Inside, a filter keeps its state as body -> "magnetic NWU" (x toward magnetic north,
-y west, z up): the frame in which Madgwick's and Mahony's equations are usually
-written. ``.q`` and every output turn it into true-north ENU with the declination, so
-callers never see that frame. The per-sample code uses plain floats and ``math``:
-numpy on arrays of three numbers is ten times slower than this (benchmarks/fusion.md).
+One implementation, two shapes. Every filter's algebra is written once, against a tiny
+namespace of operations (``FLOAT``: Python floats and ``math``; ``ARRAY``: numpy). A
+streaming filter runs it on plain floats, one sample at a time (numpy on three numbers
+is ten times slower than ``math``); ``run_batch`` runs the very same code with each
+state variable an array over S streams. Branches are written as masks and ``where``,
+so both shapes take the same path.
+
+The shared machinery, in ``OrientationFilter._step``, for every filter:
+- rest: the spread of the gyro and of the accelerometer about their 0.5 s low-passes
+  (second-order Butterworth), not their magnitude, so a board with a 20 °/s gyro offset
+  is still seen at rest; rest when both stay small for ``rest_s``;
+- gyro bias: a Kalman-like estimate (VQF's): at rest it follows the low-passed gyro,
+  in motion the filter's own correction feeds it slowly;
+- rejection: the accelerometer when |acc| is far from g (teaching filters), the
+  magnetometer when its norm or dip leaves the reference (VQF's disturbance detector:
+  rejected up to ``mag_max_rejection_s``, then trusted at a reduced gain; a new steady
+  field seen while turning is adopted after ``mag_new_s``).
+
+Inside, the teaching filters keep their state as body -> "magnetic NWU" (x toward
+magnetic north, y west, z up), the frame of Madgwick's and Mahony's papers; outputs are
+turned into true-north ENU with the declination, so callers never see that frame.
 """
 
 from __future__ import annotations
@@ -21,6 +37,56 @@ import numpy as np
 
 from imukit.units import G0
 
+TINY = 1e-300  # divides a zero norm without a warning; what it divides is then zero too
+
+
+class _FloatOps:
+    """The operations the filters' algebra uses, on Python floats."""
+
+    sqrt = staticmethod(math.sqrt)
+    sin = staticmethod(math.sin)
+    cos = staticmethod(math.cos)
+    asin = staticmethod(math.asin)
+    atan2 = staticmethod(math.atan2)
+    maximum = staticmethod(max)
+    minimum = staticmethod(min)
+
+    @staticmethod
+    def where(c, a, b):
+        return a if c else b
+
+    @staticmethod
+    def not_(c):
+        return not c
+
+    @staticmethod
+    def any(c):
+        return bool(c)
+
+    @staticmethod
+    def zeros_like(x):
+        return 0.0
+
+
+class _ArrayOps:
+    """The same operations on numpy arrays over streams."""
+
+    sqrt = staticmethod(np.sqrt)
+    sin = staticmethod(np.sin)
+    cos = staticmethod(np.cos)
+    asin = staticmethod(np.arcsin)
+    atan2 = staticmethod(np.arctan2)
+    maximum = staticmethod(np.maximum)
+    minimum = staticmethod(np.minimum)
+    where = staticmethod(np.where)
+    not_ = staticmethod(np.logical_not)
+    any = staticmethod(np.any)
+    zeros_like = staticmethod(np.zeros_like)
+
+
+FLOAT = _FloatOps()
+ARRAY = _ArrayOps()
+
 
 class Flag(enum.IntFlag):
     """Why a filter did what it did on a sample; ``Orientation.flags`` holds one per sample."""
@@ -28,9 +94,9 @@ class Flag(enum.IntFlag):
     NONE = 0
     INITIALISING = 1  # within the first ``init_s`` seconds: high gain, references being learned
     ACC_REJECTED = 2  # |acc| too far from g: the accelerometer was not used (gyro only)
-    MAG_REJECTED = 4  # field norm or dip angle too far from the reference: magnetometer not used
+    MAG_REJECTED = 4  # field norm or dip too far from the reference: magnetometer not used
     NO_MAG = 8  # no magnetometer sample (or use_mag=False): heading from the gyro only
-    AT_REST = 16  # the rest detector fired: the gyro bias estimate was updated
+    AT_REST = 16  # the rest detector fired: the gyro bias estimate followed the gyro
     INVALID = 32  # a non-finite gyro/acc value: the sample was skipped
 
 
@@ -47,17 +113,25 @@ class FilterSettings:
     acc_rejection: float = 0.25
     """Use the accelerometer only when | |acc| − gravity | <= acc_rejection · gravity."""
     mag_rejection_norm: float = 0.1
-    """Use the magnetometer only when | |mag| − reference | <= this fraction of the reference norm."""
+    """The field is disturbed when | |mag| − reference | > this fraction of the reference norm."""
     mag_rejection_dip_deg: float = 10.0
-    """... and when the dip angle (between the field and the horizontal) is within this of the reference, °."""
+    """... or when its dip angle (below the horizontal) is further than this from the reference, °."""
     field_norm_ut: float | None = None
     """Reference field norm, µT; None: learned as the mean over the initialisation period."""
     dip_deg: float | None = None
     """Reference dip (inclination) angle, ° (positive: field points down); None: learned like the norm."""
-    mag_recovery_s: float | None = None
-    """After this many seconds of continuous magnetometer rejection (with a good acc), take the
-    current field norm and dip as the new references (a new place); None: never (a magnet that
-    stays on is then ignored however long it stays)."""
+    mag_ref_tau_s: float = 20.0
+    """While undisturbed the references follow the field with this time constant, s."""
+    mag_min_undisturbed_s: float = 0.5
+    """A disturbance ends after the field looked right this long, s."""
+    mag_max_rejection_s: float = 60.0
+    """A disturbance longer than this is no longer rejected but trusted at a reduced gain, s."""
+    mag_rejection_factor: float = 2.0
+    """... the gain divisor then; undisturbed time pays rejection time back at this rate."""
+    mag_new_s: float = 20.0
+    """A steady new field seen for this long while turning becomes the reference, s; inf: never."""
+    mag_new_min_gyr_dps: float = 20.0
+    """... where 'turning' means a low-passed rate of at least this, °/s."""
     declination_deg: float = 0.0
     """Magnetic declination, ° east of true north; the output heading is true-north."""
     use_mag: bool = True
@@ -66,16 +140,34 @@ class FilterSettings:
     """Initialisation period, s: gains multiplied by init_gain, no rejection, references learned."""
     init_gain: float = 10.0
     """Gain multiplier during initialisation (fast convergence from a rough start)."""
+    rest_gain: float = 10.0
+    """Gain multiplier at rest, where the accelerometer measures gravity alone (VQF: time
+    constant of the acc low-pass divided by it); 1: as in motion."""
     rest_bias: bool = True
-    """Estimate the gyro bias whenever the sensor is at rest (gyro and acc steady for rest_s)."""
-    rest_gyr: float = 0.035
-    """Rest: |gyr − bias| below this, rad/s (2 °/s)."""
-    rest_acc: float = 0.25
-    """Rest: |acc − its 0.5 s low-pass| below this, m/s²."""
+    """Estimate the gyro bias while the sensor is at rest (``--no-bias`` turns this and the next off)."""
+    motion_bias: bool = True
+    """Estimate the gyro bias slowly in motion, from the filter's own correction."""
+    rest_tau_s: float = 0.5
+    """Time constant of the low-passes the rest detector measures the spread about, s."""
+    rest_gyr_dps: float = 2.0
+    """Rest: |gyr − its low-pass| below this, °/s (a spread: the offset itself does not count)."""
+    rest_acc: float = 0.5
+    """Rest: |acc − its low-pass| below this, m/s²."""
+    rest_mag_ut: float = 5.0
+    """Rest: |mag − its low-pass| below this, µT, when there is a field: a turntable turning
+    steadily about the vertical has a steady gyro and acc, but not a steady field."""
     rest_s: float = 1.5
-    """Rest: the conditions must hold this long, s."""
-    bias_tau_s: float = 2.0
-    """Time constant of the at-rest gyro bias average, s."""
+    """Rest: the conditions must hold this long, s; and the low-passed gyro stays below bias_max_dps."""
+    bias_sigma_init_dps: float = 0.5
+    """Bias estimate: initial (and largest) standard deviation, °/s; sets how fast rest updates start."""
+    bias_sigma_rest_dps: float = 0.03
+    """Bias estimate: noise of a rest measurement, °/s (smaller: follows the gyro faster at rest)."""
+    bias_forgetting_s: float = 100.0
+    """Bias estimate: time in which its uncertainty grows by 0.1 °/s (the bias may wander)."""
+    bias_max_dps: float = 60.0
+    """Largest gyro offset the estimate may reach, °/s per axis (rest updates are not clipped below)."""
+    motion_bias_ki: float = 0.002
+    """Teaching filters: integral gain of the in-motion bias update from the gravity error, rad/s²."""
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -86,7 +178,10 @@ def _settings_from(cls, settings, overrides: dict):
 
     base = settings if settings is not None else cls()
     if not isinstance(base, cls):
-        raise ImukitError(f"settings must be a {cls.__name__}, got {type(base).__name__}")
+        raise ImukitError(
+            f"settings must be a {cls.__name__}, got {type(base).__name__}",
+            ru=f"настройки должны быть {cls.__name__}, а не {type(base).__name__}",
+        )
     names = {f.name for f in dataclasses.fields(cls)}
     unknown = sorted(set(overrides) - names)
     if unknown:
@@ -119,49 +214,220 @@ def from_enu(q_enu: np.ndarray, declination_deg: float) -> np.ndarray:
     return np.stack([c * w + s * z, c * x + s * y, c * y - s * x, c * z - s * w], axis=-1)
 
 
-def measured_quaternion(ax, ay, az, mx, my, mz):
-    """Body -> magnetic NWU from one acc (up) and one field (north) vector, plain floats.
+# --- quaternion algebra, for floats and arrays alike --------------------------------------
+def qmul(a, b):
+    """Hamilton product a ⊗ b of two 4-tuples."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
-    Returns None when the vectors are zero or parallel. The field only sets the heading
-    (its horizontal part); any vector with a northward horizontal part works.
+
+def qnormalize(q, xp):
+    w, x, y, z = q
+    n = 1.0 / xp.sqrt(w * w + x * x + y * y + z * z)
+    return w * n, x * n, y * n, z * n
+
+
+def qrotate(q, v):
+    """q ⊗ v ⊗ q* for a unit q: body vector v into the frame q points to."""
+    w, x, y, z = q
+    vx, vy, vz = v
+    # v + 2w (r × v) + 2 r × (r × v), r = (x, y, z)
+    tx = 2.0 * (y * vz - z * vy)
+    ty = 2.0 * (z * vx - x * vz)
+    tz = 2.0 * (x * vy - y * vx)
+    return (
+        vx + w * tx + (y * tz - z * ty),
+        vy + w * ty + (z * tx - x * tz),
+        vz + w * tz + (x * ty - y * tx),
+    )
+
+
+def up_in_body(q):
+    """The frame's z axis (up) in body coordinates: the third row of R(q)."""
+    w, x, y, z = q
+    return 2.0 * (x * z - w * y), 2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y)
+
+
+def north_in_body(q):
+    """The frame's x axis in body coordinates: the first row of R(q)."""
+    w, x, y, z = q
+    return 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)
+
+
+def rotate_exact(q, gx, gy, gz, dt, xp):
+    """q ⊗ exp(ω dt / 2), normalised: exact for a rate constant over the step."""
+    ang = xp.sqrt(gx * gx + gy * gy + gz * gz) * dt
+    c = xp.cos(0.5 * ang)
+    k = xp.where(ang < 1e-9, 0.5 * dt, xp.sin(0.5 * ang) / xp.maximum(ang, TINY) * dt)
+    return qnormalize(qmul(q, (c, gx * k, gy * k, gz * k)), xp)
+
+
+def rotate_first_order(q, gx, gy, gz, dt, xp, c=(0.0, 0.0, 0.0, 0.0)):
+    """q + (½ q ⊗ ω + c) dt, normalised; c is a correction rate (Madgwick's −β∇f)."""
+    w, x, y, z = q
+    h = 0.5 * dt
+    return qnormalize(
+        (
+            w + (-x * gx - y * gy - z * gz) * h + c[0] * dt,
+            x + (w * gx + y * gz - z * gy) * h + c[1] * dt,
+            y + (w * gy - x * gz + z * gx) * h + c[2] * dt,
+            z + (w * gz + x * gy - y * gx) * h + c[3] * dt,
+        ),
+        xp,
+    )
+
+
+def measured_quaternion(ax, ay, az, mx, my, mz, xp=FLOAT):
+    """Body -> magnetic NWU from up (acc) and a northward vector, and whether it is defined.
+
+    Returns ((w, x, y, z), valid); valid is False where acc is zero or the field is
+    parallel to it. The field only sets the heading (its horizontal part).
     """
     # Up = acc; east = field × up; north = up × east (all in body coordinates).
-    na = math.sqrt(ax * ax + ay * ay + az * az)
-    if na == 0.0:
-        return None
-    ux, uy, uz = ax / na, ay / na, az / na
+    na = xp.sqrt(ax * ax + ay * ay + az * az)
+    ux, uy, uz = ax / xp.maximum(na, TINY), ay / xp.maximum(na, TINY), az / xp.maximum(na, TINY)
     ex = my * uz - mz * uy
     ey = mz * ux - mx * uz
     ez = mx * uy - my * ux
-    ne = math.sqrt(ex * ex + ey * ey + ez * ez)
-    if ne == 0.0:
-        return None
+    ne = xp.sqrt(ex * ex + ey * ey + ez * ez)
+    valid = (ne > 0.0) & (na > 0.0)
+    ne = xp.maximum(ne, TINY)
     ex, ey, ez = ex / ne, ey / ne, ez / ne
     nx = uy * ez - uz * ey
     ny = uz * ex - ux * ez
     nz = ux * ey - uy * ex
-    # Rows of R (body -> NWU): north, west = -east, up.
-    return _quat_from_rows(nx, ny, nz, -ex, -ey, -ez, ux, uy, uz)
+    # Rows of R (body -> NWU): north, west = −east, up. Column b of K is 4·q_b·q
+    # (Shepperd): take the column of the largest diagonal element, no cancellation.
+    r00, r11, r22 = nx, -ey, uz
+    k00 = 1.0 + r00 + r11 + r22
+    k11 = 1.0 + r00 - r11 - r22
+    k22 = 1.0 - r00 + r11 - r22
+    k33 = 1.0 - r00 - r11 + r22
+    k01 = uy + ez  # r21 − r12
+    k02 = nz - ux  # r02 − r20
+    k03 = -ex - ny  # r10 − r01
+    k12 = ny - ex  # r01 + r10
+    k13 = nz + ux  # r02 + r20
+    k23 = uy - ez  # r12 + r21
+    b0 = k00 > 1.0
+    b1 = (k11 > k22) & (k11 > k33)
+    b2 = k22 > k33
+    w = xp.where(b0, k00, xp.where(b1, k01, xp.where(b2, k02, k03)))
+    x = xp.where(b0, k01, xp.where(b1, k11, xp.where(b2, k12, k13)))
+    y = xp.where(b0, k02, xp.where(b1, k12, xp.where(b2, k22, k23)))
+    z = xp.where(b0, k03, xp.where(b1, k13, xp.where(b2, k23, k33)))
+    n = 1.0 / xp.maximum(xp.sqrt(w * w + x * x + y * y + z * z), TINY)
+    return (w * n, x * n, y * n, z * n), valid
 
 
-def _quat_from_rows(r00, r01, r02, r10, r11, r12, r20, r21, r22):
-    # Shepperd's method: divide by the largest of the four candidates (no cancellation).
-    tr = r00 + r11 + r22
-    if tr > 0.0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        return 0.25 * s, (r21 - r12) / s, (r02 - r20) / s, (r10 - r01) / s
-    if r00 > r11 and r00 > r22:
-        s = 2.0 * math.sqrt(1.0 + r00 - r11 - r22)
-        return (r21 - r12) / s, 0.25 * s, (r01 + r10) / s, (r02 + r20) / s
-    if r11 > r22:
-        s = 2.0 * math.sqrt(1.0 + r11 - r00 - r22)
-        return (r02 - r20) / s, (r01 + r10) / s, 0.25 * s, (r12 + r21) / s
-    s = 2.0 * math.sqrt(1.0 + r22 - r00 - r11)
-    return (r10 - r01) / s, (r02 + r20) / s, (r12 + r21) / s, 0.25 * s
+def toward_measured(q, a, m, wm, xp):
+    """The acc/mag orientation, the field mixed with the estimate's own north by its weight wm."""
+    nx, ny, nz = north_in_body(q)
+    if m is None:
+        fx, fy, fz = nx, ny, nz
+    else:  # m is the unit field times wm
+        r = 1.0 - wm
+        fx, fy, fz = m[0] + r * nx, m[1] + r * ny, m[2] + r * nz
+    return measured_quaternion(a[0], a[1], a[2], fx, fy, fz, xp)
+
+
+# --- second-order Butterworth low-pass (VQF's, for the rest detector and VQF's acc) -------
+def butter_coeffs(tau: float, dt: float) -> tuple[float, float, float, float, float]:
+    """(b0, b1, b2, a1, a2) of a 2nd-order Butterworth low-pass whose step response has time constant tau."""
+    fc = (math.sqrt(2.0) / (2.0 * math.pi)) / tau
+    c = math.tan(math.pi * min(fc * dt, 0.49))
+    d = c * c + math.sqrt(2.0) * c + 1.0
+    b0 = c * c / d
+    return b0, 2.0 * b0, b0, 2.0 * (c * c - 1.0) / d, (1.0 - math.sqrt(2.0) * c + c * c) / d
+
+
+def butter_start(x, k):
+    """Filter state [s0, s1] holding x steady (its output is x from the first sample on)."""
+    b0, _, b2, _, a2 = k
+    return [x * (1.0 - b0), x * (b2 - a2)]
+
+
+def butter_step(x, st, k):
+    """One sample of the filter (direct form II transposed); updates st in place, returns y."""
+    b0, b1, b2, a1, a2 = k
+    y = b0 * x + st[0]
+    st[0] = b1 * x - a1 * y + st[1]
+    st[1] = b2 * x - a2 * y
+    return y
+
+
+# --- the gyro bias estimate: a 3×3 Kalman-like filter (VQF) -------------------------------
+def _mm_t(A, B):
+    """A Bᵀ for 3×3 matrices as row-major 9-tuples (written out: this runs every sample)."""
+    a0, a1, a2, a3, a4, a5, a6, a7, a8 = A
+    b0, b1, b2, b3, b4, b5, b6, b7, b8 = B
+    return (
+        a0 * b0 + a1 * b1 + a2 * b2, a0 * b3 + a1 * b4 + a2 * b5, a0 * b6 + a1 * b7 + a2 * b8,
+        a3 * b0 + a4 * b1 + a5 * b2, a3 * b3 + a4 * b4 + a5 * b5, a3 * b6 + a4 * b7 + a5 * b8,
+        a6 * b0 + a7 * b1 + a8 * b2, a6 * b3 + a7 * b4 + a8 * b5, a6 * b6 + a7 * b7 + a8 * b8,
+    )  # fmt: skip
+
+
+def kalman_bias(s, e, R, w, mask, clip, xp):
+    """bias += K e, P −= K R P with K = P Rᵀ (W + R P Rᵀ)⁻¹; only where ``mask``.
+
+    s.P: symmetric P as [p00, p01, p02, p11, p12, p22]; e (3) the measured bias error
+    seen through R (a row-major 9-tuple, None: identity); w (3) the diagonal of W; e is
+    clipped to ±clip.
+    """
+    p00, p01, p02, p11, p12, p22 = s.P
+    P = (p00, p01, p02, p01, p11, p12, p02, p12, p22)
+    e0, e1, e2 = (xp.minimum(xp.maximum(v, -clip), clip) for v in e)
+    if R is None:
+        PRt = S = P
+    else:
+        PRt = _mm_t(P, R)  # P Rᵀ (P symmetric)
+        T = PRt
+        S = _mm_t(R, (T[0], T[3], T[6], T[1], T[4], T[7], T[2], T[5], T[8]))  # R (P Rᵀ)
+    a, b, c, _, d, f, _, _, g = S
+    a, d, g = a + w[0], d + w[1], g + w[2]
+    # inverse of the symmetric S + W by its adjugate
+    A00, A01, A02 = d * g - f * f, c * f - b * g, b * f - c * d
+    A11, A12, A22 = a * g - c * c, b * c - a * f, a * d - b * b
+    inv = 1.0 / (a * A00 + b * A01 + c * A02)
+    Si = (
+        A00 * inv,
+        A01 * inv,
+        A02 * inv,
+        A01 * inv,
+        A11 * inv,
+        A12 * inv,
+        A02 * inv,
+        A12 * inv,
+        A22 * inv,
+    )
+    K = _mm_t(PRt, Si)  # PRt Si (Si symmetric)
+    m, lim = mask, s.bias_max
+    b0, b1, b2 = s.bg
+    s.bg = [
+        xp.minimum(xp.maximum(b0 + m * (K[0] * e0 + K[1] * e1 + K[2] * e2), -lim), lim),
+        xp.minimum(xp.maximum(b1 + m * (K[3] * e0 + K[4] * e1 + K[5] * e2), -lim), lim),
+        xp.minimum(xp.maximum(b2 + m * (K[6] * e0 + K[7] * e1 + K[8] * e2), -lim), lim),
+    ]
+    KRP = _mm_t(K, PRt)  # K (R P) = K (P Rᵀ)ᵀ
+    s.P = [
+        p00 - m * KRP[0], p01 - m * KRP[1], p02 - m * KRP[2],
+        p11 - m * KRP[4], p12 - m * KRP[5], p22 - m * KRP[8],
+    ]  # fmt: skip
+
+
+class State:
+    """A filter's state: plain attributes, floats for one stream or (S,) arrays for a batch."""
 
 
 class OrientationFilter:
-    """The streaming loop shared by the filters; subclasses write ``_correct``.
+    """The per-sample machinery shared by every filter; subclasses write ``_correct``.
 
     ``update(gyr, acc, mag=None, dt=...)`` takes one sample (gyr rad/s, acc m/s²,
     mag µT, dt s) and returns the orientation after it, body -> ENU ``[w, x, y, z]``.
@@ -173,6 +439,7 @@ class OrientationFilter:
 
     name = "filter"
     Settings = FilterSettings
+    uses_acc_rejection = True  # VQF low-passes acc instead of rejecting it
 
     def __init__(self, settings: FilterSettings | None = None, q0=None, **overrides):
         self.settings = _settings_from(self.Settings, settings, overrides)
@@ -181,54 +448,77 @@ class OrientationFilter:
     # --- state --------------------------------------------------------------------------
     def reset(self, q0=None) -> None:
         """Forget everything; q0 (body -> ENU) starts the filter, else the first sample does."""
-        s = self.settings
-        self._w, self._x, self._y, self._z = 1.0, 0.0, 0.0, 0.0
+        st = self.settings
+        s = self.s = State()
+        s.q = (1.0, 0.0, 0.0, 0.0)  # internal body -> magnetic NWU
         self._ready = False
-        if q0 is not None:
-            self.set_orientation(q0)
         self._t = 0.0
-        self._init = s.init_s > 0.0
-        self._bgx = self._bgy = self._bgz = 0.0  # rest gyro bias, rad/s
-        self._lax = self._lay = self._laz = None  # low-passed acc for the rest test
-        self._rest_t = 0.0
-        self._n_ref = 0
-        self._sum_norm = self._sum_dip = 0.0
-        self._n_acc = 0
-        self._rej_t = 0.0
-        self._sum_acc = 0.0
-        self._ref_norm = s.field_norm_ut
-        self._ref_dip = None if s.dip_deg is None else math.radians(s.dip_deg)
+        self._init = st.init_s > 0.0
+        self._dt_k = None
+        s.bg = [0.0, 0.0, 0.0]
+        p0 = (st.bias_sigma_init_dps * 100.0) ** 2  # in (0.01 °/s)², as VQF keeps it
+        s.P = [p0, 0.0, 0.0, p0, 0.0, p0]
+        s.bias_max = math.radians(st.bias_max_dps)
+        s.rg = s.ra = s.rm = None  # rest detector low-pass states
+        s.glp = [0.0, 0.0, 0.0]
+        s.rest_t = 0.0
+        s.rest = False
+        s.n_acc = 0
+        s.sum_acc = 0.0
+        s.g = st.gravity
+        s.n_ref = 0.0
+        s.sum_norm = s.sum_dip = 0.0
+        nan = math.nan
+        s.ref_norm = nan if st.field_norm_ut is None else float(st.field_norm_ut)
+        s.ref_dip = nan if st.dip_deg is None else math.radians(st.dip_deg)
+        s.cand_norm = s.cand_dip = nan
+        s.cand_t = 0.0
+        s.und_t = 0.0
+        s.dist = False
+        s.rej_t = 0.0
         self.flags = Flag.INITIALISING if self._init else Flag.NONE
         self._reset_core()
-        self._cache()
-
-    def _cache(self) -> None:
-        s = self.settings
-        self._g = s.gravity
-        self._acc_tol = s.acc_rejection * s.gravity
-        self._norm_tol = s.mag_rejection_norm
-        self._dip_tol = math.radians(s.mag_rejection_dip_deg)
-        self._rest_gyr2 = s.rest_gyr**2
-        self._rest_acc2 = s.rest_acc**2
-        # plain attributes: one lookup each in the per-sample code instead of two
-        self._init_s = s.init_s
-        self._rest_bias = s.rest_bias
-        self._rest_s = s.rest_s
-        self._bias_tau = s.bias_tau_s
-        self._use_mag = s.use_mag
-        self._init_gain = s.init_gain
-        self._oc, self._os = output_rotation(s.declination_deg)
-        self._recovery = s.mag_recovery_s
+        if q0 is not None:
+            self.set_orientation(q0)
 
     def _reset_core(self) -> None:
-        """Subclasses reset their own extra state here."""
+        """Subclasses reset their own extra state (in self.s) here."""
+
+    def _broadcast(self, S: int) -> None:
+        """Turn every float of the state into an (S,) array (a batch of S identical starts)."""
+
+        def grow(v):
+            if isinstance(v, bool):
+                return np.full(S, v)
+            if isinstance(v, (int, float)):
+                return np.full(S, float(v))
+            if isinstance(v, list):
+                return [grow(x) for x in v]
+            if isinstance(v, tuple):
+                return tuple(grow(x) for x in v)
+            return v
+
+        for k, v in vars(self.s).items():
+            setattr(self.s, k, grow(v))
 
     def set_orientation(self, q0) -> None:
         """Set the current orientation (body -> ENU, [w, x, y, z])."""
         q = from_enu(np.asarray(q0, dtype=float), self.settings.declination_deg)
         q = q / np.linalg.norm(q)
-        self._w, self._x, self._y, self._z = (float(v) for v in q)
+        self._set_internal(tuple(float(v) for v in q))
         self._ready = True
+
+    def _set_internal(self, q) -> None:
+        """Set the orientation in the internal frame (body -> magnetic NWU)."""
+        self.s.q = q
+
+    def _internal(self):
+        """The orientation in the internal frame (body -> magnetic NWU), a 4-tuple."""
+        return self.s.q
+
+    def _up(self):
+        """The estimate's up direction in body coordinates (for the dip and the gravity error)."""
+        return up_in_body(self.s.q)
 
     def initialise(self, acc, mag=None) -> None:
         """Set the orientation from one accelerometer (and magnetometer) sample."""
@@ -238,17 +528,17 @@ class OrientationFilter:
         else:
             # No field: keep yaw 0 (the body x axis points magnetic north as far as tilt allows).
             mx, my, mz = self._north_in_body_level(ax, ay, az)
-        q = measured_quaternion(ax, ay, az, mx, my, mz)
-        if q is None:
-            q = measured_quaternion(ax, ay, az, *self._north_in_body_level(ax, ay, az))
-        if q is None:
+        q, ok = measured_quaternion(ax, ay, az, mx, my, mz)
+        if not ok:
+            q, ok = measured_quaternion(ax, ay, az, *self._north_in_body_level(ax, ay, az))
+        if not ok:
             from imukit.errors import AnalysisError
 
             raise AnalysisError(
                 "cannot start the filter: the accelerometer reads zero; check the acc channel",
                 ru="фильтр не запустить: акселерометр показывает ноль; проверьте канал acc",
             )
-        self._w, self._x, self._y, self._z = q
+        self._set_internal(q)
         self._ready = True
 
     @staticmethod
@@ -260,24 +550,18 @@ class OrientationFilter:
     @property
     def q(self) -> np.ndarray:
         """Current orientation, body -> ENU, [w, x, y, z] (w >= 0)."""
-        # to_enu written out for one quaternion: update() returns this every sample
-        c, s = self._oc, self._os
-        w, x, y, z = self._w, self._x, self._y, self._z
-        q = (c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w)
-        if q[0] < 0.0:
-            q = (-q[0], -q[1], -q[2], -q[3])
-        return np.array(q)
+        return to_enu(np.array(self._internal(), dtype=float), self.settings.declination_deg)
 
     @property
     def bias(self) -> np.ndarray:
         """Current gyro bias estimate, rad/s (body); subtracted from the gyro before use."""
-        return np.array([self._bgx, self._bgy, self._bgz])
+        return np.array(self.s.bg, dtype=float)
 
     @property
     def references(self) -> tuple[float | None, float | None]:
-        """(field norm µT, dip °) the magnetic-disturbance rejection compares against."""
-        dip = None if self._ref_dip is None else math.degrees(self._ref_dip)
-        return self._ref_norm, dip
+        """(field norm µT, dip °) the magnetic-disturbance detection compares against."""
+        n, d = float(self.s.ref_norm), float(self.s.ref_dip)
+        return (None if math.isnan(n) else n), (None if math.isnan(d) else math.degrees(d))
 
     # --- streaming ----------------------------------------------------------------------
     def update(self, gyr, acc, mag=None, dt: float = 0.01) -> np.ndarray:
@@ -287,157 +571,220 @@ class OrientationFilter:
         if not math.isfinite(gx + gy + gz + ax + ay + az) or not dt > 0.0:
             self.flags = Flag.INVALID
             return self.q
+        m = None
         if mag is not None:
-            mx, my, mz = float(mag[0]), float(mag[1]), float(mag[2])
-            if not math.isfinite(mx + my + mz):
-                mx = None
-        else:
-            mx = my = mz = None
+            m = float(mag[0]), float(mag[1]), float(mag[2])
+            if not math.isfinite(sum(m)):
+                m = None
         if not self._ready:
-            self.initialise((ax, ay, az), None if mx is None else (mx, my, mz))
-        self._step(gx, gy, gz, ax, ay, az, mx, my, mz, float(dt))
+            self.initialise((ax, ay, az), m)
+        self.flags = Flag(int(self._step((gx, gy, gz), (ax, ay, az), m, float(dt), FLOAT)))
         return self.q
 
-    def _step(self, gx, gy, gz, ax, ay, az, mx, my, mz, dt) -> None:
-        """One sample, plain floats, finite (mx is None when there is no field sample)."""
+    def _coeffs(self, dt):
+        """Per-dt constants (recomputed only when dt changes)."""
+        if self._dt_k is None or self._dt_k[0] != dt:
+            st = self.settings
+            v = 100.0 * dt / st.bias_forgetting_s  # (0.1 °/s · 100)² per bias_forgetting_s
+            p_rest = (st.bias_sigma_rest_dps * 100.0) ** 2
+            self._dt_k = (
+                dt,
+                butter_coeffs(st.rest_tau_s, dt),
+                v,
+                p_rest * p_rest / v + p_rest,
+                1.0 - math.exp(-dt / st.mag_ref_tau_s),
+            ) + self._core_coeffs(dt)
+        return self._dt_k
+
+    def _core_coeffs(self, dt) -> tuple:
+        """Subclasses' own per-dt constants (appended to _coeffs)."""
+        return ()
+
+    def _step(self, g, a, m, dt, xp):
+        """One sample: g, a (3-tuples), m (3-tuple or None), dt (a float shared by all streams).
+
+        Returns the flags (an int, or an int array over streams).
+        """
+        st, s = self.settings, self.s
+        k = self._coeffs(dt)
+        kb, v_bias, w_rest, k_ref = k[1], k[2], k[3], k[4]
         flags = 0
         init = self._init
         if init:
             self._t += dt
-            if self._t >= self._init_s:
+            if self._t >= st.init_s:
                 self._finish_init()
                 init = False
             else:
                 flags = 1
-        # Gyro bias at rest: steady gyro and steady acc for rest_s seconds.
-        if self._rest_bias:
-            lax = self._lax
-            if lax is None:
-                self._lax, self._lay, self._laz = ax, ay, az
-                lax = ax
-            k = dt / (0.5 + dt)
-            lax += k * (ax - lax)
-            lay = self._lay + k * (ay - self._lay)
-            laz = self._laz + k * (az - self._laz)
-            self._lax, self._lay, self._laz = lax, lay, laz
-            dgx, dgy, dgz = gx - self._bgx, gy - self._bgy, gz - self._bgz
-            dax, day, daz = ax - lax, ay - lay, az - laz
-            if (
-                dgx * dgx + dgy * dgy + dgz * dgz < self._rest_gyr2
-                and dax * dax + day * day + daz * daz < self._rest_acc2
-            ):
-                self._rest_t += dt
-                if self._rest_t >= self._rest_s:
-                    kb = dt / (self._bias_tau + dt)
-                    self._bgx += kb * dgx
-                    self._bgy += kb * dgy
-                    self._bgz += kb * dgz
-                    flags |= 16
-            else:
-                self._rest_t = 0.0
-        gx -= self._bgx
-        gy -= self._bgy
-        gz -= self._bgz
-        # Which vector measurements to trust on this sample.
-        na = math.sqrt(ax * ax + ay * ay + az * az)
+        gx, gy, gz = g
+        ax, ay, az = a
+        # Rest: the spread of gyro and acc about their low-passes (the offset does not count).
+        if s.rg is None:
+            s.rg = [butter_start(x, kb) for x in g]
+            s.ra = [butter_start(x, kb) for x in a]
+        rg, ra = s.rg, s.ra
+        lgx, lgy, lgz = (
+            butter_step(gx, rg[0], kb),
+            butter_step(gy, rg[1], kb),
+            butter_step(gz, rg[2], kb),
+        )
+        lax, lay, laz = (
+            butter_step(ax, ra[0], kb),
+            butter_step(ay, ra[1], kb),
+            butter_step(az, ra[2], kb),
+        )
+        s.glp = [lgx, lgy, lgz]
+        dgx, dgy, dgz = gx - lgx, gy - lgy, gz - lgz
+        dax, day, daz = ax - lax, ay - lay, az - laz
+        rg2 = math.radians(st.rest_gyr_dps) ** 2
+        still = (dgx * dgx + dgy * dgy + dgz * dgz < rg2) & (
+            dax * dax + day * day + daz * daz < st.rest_acc * st.rest_acc
+        )
+        still = still & (lgx * lgx + lgy * lgy + lgz * lgz < s.bias_max * s.bias_max)
+        if m is not None and st.use_mag and st.rest_mag_ut < math.inf:
+            if s.rm is None:
+                s.rm = [butter_start(x, kb) for x in m]
+            rm = s.rm
+            dmx = m[0] - butter_step(m[0], rm[0], kb)
+            dmy = m[1] - butter_step(m[1], rm[1], kb)
+            dmz = m[2] - butter_step(m[2], rm[2], kb)
+            still = still & (dmx * dmx + dmy * dmy + dmz * dmz < st.rest_mag_ut * st.rest_mag_ut)
+        s.rest_t = (s.rest_t + dt) * still
+        rest = s.rest_t >= st.rest_s
+        s.rest = rest
+        # Gyro bias: uncertainty grows, then a rest measurement (the low-passed gyro).
+        if st.rest_bias or st.motion_bias:
+            p0 = (st.bias_sigma_init_dps * 100.0) ** 2
+            P = s.P
+            P[0] = xp.where(P[0] < p0, P[0] + v_bias, P[0])
+            P[3] = xp.where(P[3] < p0, P[3] + v_bias, P[3])
+            P[5] = xp.where(P[5] < p0, P[5] + v_bias, P[5])
+        if st.rest_bias:
+            if xp.any(rest):
+                b = s.bg
+                w = (w_rest, w_rest, w_rest)
+                kalman_bias(s, (lgx - b[0], lgy - b[1], lgz - b[2]), None, w, rest, s.bias_max, xp)
+            flags = flags | (16 * rest)
+        b = s.bg
+        gx, gy, gz = gx - b[0], gy - b[1], gz - b[2]
+        # The accelerometer: used when |acc| is near g (always during initialisation).
+        na = xp.sqrt(ax * ax + ay * ay + az * az)
         if init:
-            self._n_acc += 1
-            self._sum_acc += na
-        acc_ok = na > 0.0 and (init or abs(na - self._g) <= self._acc_tol)
-        if not acc_ok:
-            flags |= 2
-        mag_ok = False
-        if mx is None or not self._use_mag:
-            flags |= 8
+            s.n_acc += 1
+            s.sum_acc = s.sum_acc + na
+        acc_ok = na > 0.0
+        if not init and self.uses_acc_rejection:
+            acc_ok = acc_ok & (abs(na - s.g) <= st.acc_rejection * s.g)
+        flags = flags + 2 * xp.not_(acc_ok)
+        ina = 1.0 / xp.maximum(na, TINY)
+        ux, uy, uz = ax * ina, ay * ina, az * ina
+        # The magnetometer: a weight, 0 while disturbed (VQF's detector and rejection).
+        if m is None or not st.use_mag:
+            flags = flags + 8
+            wm = 0.0
+            mu = None
         else:
-            nm = math.sqrt(mx * mx + my * my + mz * mz)
-            if nm > 0.0 and na > 0.0:
-                sin_dip = -(ax * mx + ay * my + az * mz) / (na * nm)
-                if init:
-                    self._n_ref += 1
-                    self._sum_norm += nm
-                    self._sum_dip += math.asin(max(-1.0, min(1.0, sin_dip)))
-                    mag_ok = True
-                else:
-                    mag_ok = True
-                    ref = self._ref_norm
-                    if ref is not None and abs(nm - ref) > self._norm_tol * ref:
-                        mag_ok = False
-                    elif self._ref_dip is not None and acc_ok:
-                        dip = math.asin(max(-1.0, min(1.0, sin_dip)))
-                        if abs(dip - self._ref_dip) > self._dip_tol:
-                            mag_ok = False
-                    if mag_ok:
-                        self._rej_t = 0.0
-                    elif acc_ok and self._recovery is not None:
-                        self._rej_t += dt
-                        if self._rej_t >= self._recovery:
-                            # rejected for too long: a new magnetic environment, adopt it
-                            self._ref_norm = nm
-                            self._ref_dip = math.asin(max(-1.0, min(1.0, sin_dip)))
-                            self._rej_t = 0.0
-                            mag_ok = True
-                if mag_ok:
-                    mx, my, mz = mx / nm, my / nm, mz / nm
-            if not mag_ok:
-                flags |= 4
-        if acc_ok:
-            ax, ay, az = ax / na, ay / na, az / na
-        gain = self._init_gain if init else 1.0
-        self._correct(gx, gy, gz, ax, ay, az, acc_ok, mx, my, mz, mag_ok, dt, gain)
-        self.flags = flags
+            mx, my, mz = m
+            nm = xp.sqrt(mx * mx + my * my + mz * mz)
+            inm = 1.0 / xp.maximum(nm, TINY)
+            upx, upy, upz = self._up() if not init else (ux, uy, uz)
+            sin_dip = -(upx * mx + upy * my + upz * mz) * inm
+            dip = xp.asin(xp.minimum(xp.maximum(sin_dip, -1.0), 1.0))
+            good = (nm > 0.0) & (na > 0.0)
+            if init:
+                s.n_ref = s.n_ref + good
+                s.sum_norm = s.sum_norm + good * nm
+                s.sum_dip = s.sum_dip + xp.where(good, dip, 0.0)
+                wm = 1.0 * good
+            else:
+                wm = self._mag_weight(s, st, nm, dip, good, dt, k_ref, xp)
+            flags = flags + 4 * (wm <= 0.0)
+            mu = (mx * inm * wm, my * inm * wm, mz * inm * wm)
+        gain = st.init_gain if init else xp.where(rest, st.rest_gain, 1.0)
+        self._correct((gx, gy, gz), (ux, uy, uz), na, acc_ok, mu, wm, dt, gain, init, xp)
+        return flags
+
+    def _mag_weight(self, s, st, nm, dip, good, dt, k_ref, xp):
+        """VQF's magnetic disturbance detection and rejection on (norm, dip); returns the field's weight."""
+        tol_n = st.mag_rejection_norm
+        tol_d = math.radians(st.mag_rejection_dip_deg)
+        # a NaN reference (none learned) flags nothing
+        bad = (abs(nm - s.ref_norm) > tol_n * s.ref_norm) | (abs(dip - s.ref_dip) > tol_d)
+        bad = bad | xp.not_(good)
+        s.und_t = (s.und_t + dt) * xp.not_(bad)
+        settled = s.und_t >= st.mag_min_undisturbed_s
+        s.dist = xp.where(bad, True, xp.where(settled, False, s.dist))
+        follow = k_ref * settled
+        s.ref_norm = s.ref_norm + follow * (nm - s.ref_norm)
+        s.ref_dip = s.ref_dip + follow * (dip - s.ref_dip)
+        # a new field: steady for mag_new_s while turning (the Earth's field, elsewhere)
+        if st.mag_new_s < math.inf:
+            same = (abs(nm - s.cand_norm) <= tol_n * s.cand_norm) & (abs(dip - s.cand_dip) <= tol_d)
+            g = s.glp
+            turning = (
+                g[0] * g[0] + g[1] * g[1] + g[2] * g[2] >= math.radians(st.mag_new_min_gyr_dps) ** 2
+            )
+            s.cand_t = xp.where(same, s.cand_t + dt * turning, 0.0)
+            s.cand_norm = xp.where(same, s.cand_norm + k_ref * (nm - s.cand_norm), nm)
+            s.cand_dip = xp.where(same, s.cand_dip + k_ref * (dip - s.cand_dip), dip)
+            adopt = s.dist & same & (s.cand_t >= st.mag_new_s) & good
+            s.ref_norm = xp.where(adopt, s.cand_norm, s.ref_norm)
+            s.ref_dip = xp.where(adopt, s.cand_dip, s.ref_dip)
+            s.dist = s.dist & xp.not_(adopt)
+            s.und_t = xp.where(adopt, st.mag_min_undisturbed_s, s.und_t)
+        f = st.mag_rejection_factor
+        s.rej_t = xp.where(s.dist, s.rej_t + dt, xp.maximum(s.rej_t - f * dt, 0.0))
+        w = xp.where(s.dist, xp.where(s.rej_t <= st.mag_max_rejection_s, 0.0, 1.0 / f), 1.0)
+        return w * good
 
     def _finish_init(self) -> None:
         self._init = False
+        s, st = self.s, self.settings
         # An uncalibrated accelerometer may read a few % off g at rest: take its own rest
         # norm as the reference when the start was plausibly at rest (within 10 % of g).
-        if self._n_acc:
-            mean = self._sum_acc / self._n_acc
-            if abs(mean - self.settings.gravity) <= 0.1 * self.settings.gravity:
-                self._g = mean
-        if self._n_ref:
-            if self._ref_norm is None:
-                self._ref_norm = self._sum_norm / self._n_ref
-            if self._ref_dip is None:
-                self._ref_dip = self._sum_dip / self._n_ref
+        if np.all(s.n_acc > 0):
+            mean = s.sum_acc / s.n_acc
+            s.g = np.where(abs(mean - st.gravity) <= 0.1 * st.gravity, mean, st.gravity)
+            if np.ndim(s.g) == 0:
+                s.g = float(s.g)
+        has = s.n_ref > 0
+        n = np.maximum(s.n_ref, 1.0)
+        if st.field_norm_ut is None:
+            s.ref_norm = np.where(has, s.sum_norm / n, math.nan)
+        if st.dip_deg is None:
+            s.ref_dip = np.where(has, s.sum_dip / n, math.nan)
+        if np.ndim(s.ref_norm) == 0:
+            s.ref_norm, s.ref_dip = float(s.ref_norm), float(s.ref_dip)
+        s.cand_norm, s.cand_dip = s.ref_norm, s.ref_dip
 
-    def _correct(self, gx, gy, gz, ax, ay, az, acc_ok, mx, my, mz, mag_ok, dt, gain) -> None:
-        """Advance the state by one sample: unit acc / unit mag when *_ok."""
+    def _motion_bias(self, gvec_err, acc_ok, dt, xp) -> None:
+        """The teaching filters' slow in-motion bias update: b −= ki·(â × v̂)·dt (Mahony's integral).
+
+        Only with a trusted acc and off rest (at rest the rest update is better).
+        """
+        st, s = self.settings, self.s
+        if not st.motion_bias or st.motion_bias_ki <= 0.0:
+            return
+        ex, ey, ez = gvec_err
+        k = st.motion_bias_ki * dt * acc_ok
+        if st.rest_bias:
+            k = k * xp.not_(s.rest)
+        lim = s.bias_max
+        b = s.bg
+        s.bg = [
+            xp.minimum(xp.maximum(b[0] - k * ex, -lim), lim),
+            xp.minimum(xp.maximum(b[1] - k * ey, -lim), lim),
+            xp.minimum(xp.maximum(b[2] - k * ez, -lim), lim),
+        ]
+
+    def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
+        """Advance the state by one sample.
+
+        g: bias-corrected gyro; a: unit acc (trust it where acc_ok), na its norm; m: the unit
+        field times its weight wm (zero where rejected), or None without a magnetometer.
+        """
         raise NotImplementedError
-
-    # --- shared arithmetic --------------------------------------------------------------
-    def _integrate_first_order(self, gx, gy, gz, dt, cw=0.0, cx=0.0, cy=0.0, cz=0.0) -> None:
-        """q += (½ q ⊗ ω + c) dt, normalised; c is a correction rate (Madgwick's −β∇f)."""
-        w, x, y, z = self._w, self._x, self._y, self._z
-        h = 0.5 * dt
-        w2 = w + (-x * gx - y * gy - z * gz) * h + cw * dt
-        x2 = x + (w * gx + y * gz - z * gy) * h + cx * dt
-        y2 = y + (w * gy - x * gz + z * gx) * h + cy * dt
-        z2 = z + (w * gz + x * gy - y * gx) * h + cz * dt
-        n = 1.0 / math.sqrt(w2 * w2 + x2 * x2 + y2 * y2 + z2 * z2)
-        self._w, self._x, self._y, self._z = w2 * n, x2 * n, y2 * n, z2 * n
-
-    def _integrate_exact(self, gx, gy, gz, dt) -> None:
-        """q ← q ⊗ exp(ω dt / 2): exact for a rate constant over the step."""
-        ang = math.sqrt(gx * gx + gy * gy + gz * gz) * dt
-        if ang < 1e-9:
-            c, k = 1.0, 0.5 * dt
-        else:
-            c = math.cos(0.5 * ang)
-            k = math.sin(0.5 * ang) / ang * dt
-        rx, ry, rz = gx * k, gy * k, gz * k
-        w, x, y, z = self._w, self._x, self._y, self._z
-        w2 = w * c - x * rx - y * ry - z * rz
-        x2 = w * rx + x * c + y * rz - z * ry
-        y2 = w * ry - x * rz + y * c + z * rx
-        z2 = w * rz + x * ry - y * rx + z * c
-        n = 1.0 / math.sqrt(w2 * w2 + x2 * x2 + y2 * y2 + z2 * z2)
-        self._w, self._x, self._y, self._z = w2 * n, x2 * n, y2 * n, z2 * n
-
-    def _north_body(self):
-        """The magnetic-north axis in body coordinates (first row of R)."""
-        w, x, y, z = self._w, self._x, self._y, self._z
-        return 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)
 
     def describe(self) -> str:
         """One line: the filter and its non-default settings."""

@@ -3,15 +3,22 @@
 Each sample the gyro-propagated orientation is blended with the orientation measured
 from gravity and the field (tilt + tilt-compensated heading) by the weight
 k = gain·dt, a first-order high-pass on the gyro and low-pass on acc/mag with time
-constant 1/gain. When the field is absent or rejected, the heading of the measured
-orientation is taken from the estimate itself, so only the tilt is corrected.
+constant 1/gain. While the field is rejected the heading of the measured orientation is
+taken from the estimate itself, so only the tilt is corrected. Rest detection, gyro
+bias and rejections are the shared machinery of base.OrientationFilter.
 """
 
 from __future__ import annotations
 
 import dataclasses
 
-from imukit.fusion.base import FilterSettings, OrientationFilter, measured_quaternion
+from imukit.fusion.base import (
+    FilterSettings,
+    OrientationFilter,
+    qnormalize,
+    rotate_exact,
+    toward_measured,
+)
 
 
 @dataclasses.dataclass
@@ -30,27 +37,25 @@ class Complementary(OrientationFilter):
     name = "complementary"
     Settings = ComplementarySettings
 
-    def _cache(self) -> None:
-        super()._cache()
-        self._k = self.settings.gain
-
-    def _correct(self, gx, gy, gz, ax, ay, az, acc_ok, mx, my, mz, mag_ok, dt, gain) -> None:
-        self._integrate_exact(gx, gy, gz, dt)
-        if not acc_ok:
-            return
-        if not mag_ok:
-            mx, my, mz = self._north_body()
-        m = measured_quaternion(ax, ay, az, mx, my, mz)
-        if m is None:
-            return
-        mw, mx_, my_, mz_ = m
-        w, x, y, z = self._w, self._x, self._y, self._z
-        if w * mw + x * mx_ + y * my_ + z * mz_ < 0.0:
-            mw, mx_, my_, mz_ = -mw, -mx_, -my_, -mz_
-        k = min(1.0, self._k * gain * dt)
-        w += k * (mw - w)
-        x += k * (mx_ - x)
-        y += k * (my_ - y)
-        z += k * (mz_ - z)
-        n = 1.0 / (w * w + x * x + y * y + z * z) ** 0.5
-        self._w, self._x, self._y, self._z = w * n, x * n, y * n, z * n
+    def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
+        ax, ay, az = a
+        if not init:
+            vx, vy, vz = self._up()
+            self._motion_bias(
+                (ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx), acc_ok, dt, xp
+            )
+        q = rotate_exact(self.s.q, g[0], g[1], g[2], dt, xp)
+        (mw, mx, my, mz), valid = toward_measured(q, a, m, wm, xp)
+        w, x, y, z = q
+        # the hemisphere of the estimate (q and −q are one rotation)
+        sg = xp.where(w * mw + x * mx + y * my + z * mz < 0.0, -1.0, 1.0)
+        k = xp.minimum(1.0, self.settings.gain * gain * dt) * (acc_ok & valid)
+        self.s.q = qnormalize(
+            (
+                w + k * (sg * mw - w),
+                x + k * (sg * mx - x),
+                y + k * (sg * my - y),
+                z + k * (sg * mz - z),
+            ),
+            xp,
+        )

@@ -11,7 +11,7 @@ import dataclasses
 import numpy as np
 
 from imukit import rotations
-from imukit.fusion.base import FilterSettings, OrientationFilter
+from imukit.fusion.base import FilterSettings, OrientationFilter, rotate_exact
 
 
 @dataclasses.dataclass
@@ -19,6 +19,7 @@ class GyroSettings(FilterSettings):
     """Pure integration: by default no at-rest bias estimate, so the drift stays visible."""
 
     rest_bias: bool = False
+    motion_bias: bool = False
     init_s: float = 0.0
 
 
@@ -28,8 +29,8 @@ class GyroIntegrator(OrientationFilter):
     name = "gyro"
     Settings = GyroSettings
 
-    def _correct(self, gx, gy, gz, ax, ay, az, acc_ok, mx, my, mz, mag_ok, dt, gain) -> None:
-        self._integrate_exact(gx, gy, gz, dt)
+    def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
+        self.s.q = rotate_exact(self.s.q, g[0], g[1], g[2], dt, xp)
 
 
 def integrate_gyro(q0, gyr: np.ndarray, dt) -> np.ndarray:

@@ -16,9 +16,9 @@ import numpy as np
 
 from imukit import rotations
 from imukit.errors import DataFormatError, ImukitError
-from imukit.fusion.base import Flag, OrientationFilter, to_enu
+from imukit.fusion.base import FLOAT, Flag, OrientationFilter, to_enu
 
-FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick")
+FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run`` and ``imukit fuse --filter`` accept."""
 
 ORIENTATION_COLUMNS = ("t", "qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg")
@@ -32,6 +32,7 @@ def filter_class(name: str) -> type[OrientationFilter]:
     from imukit.fusion.madgwick import Madgwick
     from imukit.fusion.mahony import Mahony
     from imukit.fusion.tilt import TiltFilter
+    from imukit.fusion.vqf import VQF
 
     classes = {
         "tilt": TiltFilter,
@@ -39,6 +40,7 @@ def filter_class(name: str) -> type[OrientationFilter]:
         "complementary": Complementary,
         "mahony": Mahony,
         "madgwick": Madgwick,
+        "vqf": VQF,
     }
     try:
         return classes[name.lower()]
@@ -148,22 +150,15 @@ def run(
     dts = dt.tolist()
     out = np.empty((n, 4))
     flags = np.empty(n, dtype=np.int64)
-    step = f._step
+    step, internal = f._step, f._internal
     chunk = 10_000
     for lo in range(0, n, chunk):
         hi = min(n, lo + chunk)
         rows = []
         fl = []
         for i in range(lo, hi):
-            gx, gy, gz = g[i]
-            ax, ay, az = a[i]
-            if m is None:
-                step(gx, gy, gz, ax, ay, az, None, None, None, dts[i])
-            else:
-                mx, my, mz = m[i]
-                step(gx, gy, gz, ax, ay, az, mx, my, mz, dts[i])
-            rows.append((f._w, f._x, f._y, f._z))
-            fl.append(f.flags)
+            fl.append(step(g[i], a[i], None if m is None else m[i], dts[i], FLOAT))
+            rows.append(internal())
         out[lo:hi] = rows
         flags[lo:hi] = fl
         if on_progress is not None:

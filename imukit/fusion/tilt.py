@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from imukit import rotations
-from imukit.fusion.base import OrientationFilter, measured_quaternion
+from imukit.fusion.base import OrientationFilter, toward_measured
 
 
 def roll_pitch(acc: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -43,11 +43,8 @@ class TiltFilter(OrientationFilter):
 
     name = "tilt"
 
-    def _correct(self, gx, gy, gz, ax, ay, az, acc_ok, mx, my, mz, mag_ok, dt, gain) -> None:
-        if not acc_ok:
-            return
-        if not mag_ok:
-            mx, my, mz = self._north_body()
-        m = measured_quaternion(ax, ay, az, mx, my, mz)
-        if m is not None:
-            self._w, self._x, self._y, self._z = m
+    def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
+        q = self.s.q
+        mq, valid = toward_measured(q, a, m, wm, xp)
+        ok = acc_ok & valid
+        self.s.q = tuple(xp.where(ok, mq[i], q[i]) for i in range(4))
