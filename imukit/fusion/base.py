@@ -153,9 +153,10 @@ class FilterSettings:
     """Rest: |gyr − its low-pass| below this, °/s (a spread: the offset itself does not count)."""
     rest_acc: float = 0.5
     """Rest: |acc − its low-pass| below this, m/s²."""
-    rest_mag_ut: float = 5.0
-    """Rest: |mag − its low-pass| below this, µT, when there is a field: a turntable turning
-    steadily about the vertical has a steady gyro and acc, but not a steady field."""
+    rest_mag_ut: float = 2.0
+    """Rest: the RMS of |mag − its low-pass| (over rest_tau_s) below this, µT, when there is
+    a field: a turntable turning steadily about the vertical has a steady gyro and acc, but
+    not a steady field."""
     rest_s: float = 1.5
     """Rest: the conditions must hold this long, s; and the low-passed gyro stays below bias_max_dps."""
     bias_sigma_init_dps: float = 0.5
@@ -338,13 +339,17 @@ def toward_measured(q, a, m, wm, xp):
 
 
 # --- second-order Butterworth low-pass (VQF's, for the rest detector and VQF's acc) -------
-def butter_coeffs(tau: float, dt: float) -> tuple[float, float, float, float, float]:
-    """(b0, b1, b2, a1, a2) of a 2nd-order Butterworth low-pass whose step response has time constant tau."""
-    fc = (math.sqrt(2.0) / (2.0 * math.pi)) / tau
-    c = math.tan(math.pi * min(fc * dt, 0.49))
+def butter_coeffs(tau, dt: float):
+    """(b0, b1, b2, a1, a2) of a 2nd-order Butterworth low-pass whose step response has time constant tau.
+
+    tau may be an array over streams (a batch tuning the filter); a float gives floats.
+    """
+    fc = (math.sqrt(2.0) / (2.0 * math.pi)) / np.asarray(tau, dtype=float)
+    c = np.tan(math.pi * np.minimum(fc * dt, 0.49))
     d = c * c + math.sqrt(2.0) * c + 1.0
     b0 = c * c / d
-    return b0, 2.0 * b0, b0, 2.0 * (c * c - 1.0) / d, (1.0 - math.sqrt(2.0) * c + c * c) / d
+    k = (b0, 2.0 * b0, b0, 2.0 * (c * c - 1.0) / d, (1.0 - math.sqrt(2.0) * c + c * c) / d)
+    return tuple(float(v) for v in k) if np.ndim(tau) == 0 else k
 
 
 def butter_start(x, k):
@@ -645,11 +650,15 @@ class OrientationFilter:
         if m is not None and st.use_mag and st.rest_mag_ut < math.inf:
             if s.rm is None:
                 s.rm = [butter_start(x, kb) for x in m]
+                s.rm2 = 0.0
             rm = s.rm
             dmx = m[0] - butter_step(m[0], rm[0], kb)
             dmy = m[1] - butter_step(m[1], rm[1], kb)
             dmz = m[2] - butter_step(m[2], rm[2], kb)
-            still = still & (dmx * dmx + dmy * dmy + dmz * dmz < st.rest_mag_ut * st.rest_mag_ut)
+            # its square averaged over rest_tau_s: a magnetometer's noise is large next to
+            # the slow swing of a turning field, the average of its square is not
+            s.rm2 = s.rm2 + dt / (st.rest_tau_s + dt) * (dmx * dmx + dmy * dmy + dmz * dmz - s.rm2)
+            still = still & (s.rm2 < st.rest_mag_ut * st.rest_mag_ut)
         s.rest_t = (s.rest_t + dt) * still
         rest = s.rest_t >= st.rest_s
         s.rest = rest
@@ -764,7 +773,7 @@ class OrientationFilter:
         Only with a trusted acc and off rest (at rest the rest update is better).
         """
         st, s = self.settings, self.s
-        if not st.motion_bias or st.motion_bias_ki <= 0.0:
+        if not st.motion_bias or np.all(np.asarray(st.motion_bias_ki) <= 0.0):
             return
         ex, ey, ez = gvec_err
         k = st.motion_bias_ki * dt * acc_ok

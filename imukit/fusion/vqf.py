@@ -49,6 +49,12 @@ from imukit.fusion.base import (
 _C45 = math.sqrt(0.5)  # magnetic ENU <-> magnetic NWU: a 90° turn about z
 
 
+def _gain(tau, dt):
+    """1 − exp(−dt/tau): a first-order filter's gain per step (tau may be an array over streams)."""
+    k = 1.0 - np.exp(-dt / np.asarray(tau, dtype=float))
+    return float(k) if np.ndim(k) == 0 else k
+
+
 @dataclasses.dataclass
 class VQFSettings(FilterSettings):
     """VQF's time constants and bias-estimation noise plus the common settings."""
@@ -89,7 +95,7 @@ class VQF(OrientationFilter):
         return (
             fast,
             butter_coeffs(st.tau_acc_s, dt),
-            1.0 - math.exp(-dt / st.tau_mag_s),
+            _gain(st.tau_mag_s, dt),
             w_motion,
             w_motion / max(st.bias_vertical_forgetting, 1e-10),
         )
