@@ -116,16 +116,21 @@ def run_references(trial):
         import imufusion
 
         best = math.inf
-        for conv in ("ENU", "NWU"):  # its frame convention: take the better, as the issue does
+        gd = np.ascontiguousarray(np.degrees(g))
+        ag = np.ascontiguousarray(a / 9.81)
+        for conv in ("ENU", "NWU"):  # its frame convention: take the better, as the issue did
+            s = imufusion.AhrsSettings()  # the settings of its README's example
+            s.convention = getattr(imufusion, f"CONVENTION_{conv}")
+            s.gain, s.gyroscope_range = 0.5, 2000.0
+            s.acceleration_rejection, s.magnetic_rejection = 10.0, 10.0
+            s.sample_rate = 1.0 / Ts
+            s.rejection_timeout = int(5.0 / Ts)
             ahrs = imufusion.Ahrs()
-            ahrs.settings = imufusion.Settings(
-                getattr(imufusion, f"CONVENTION_{conv}"), 0.5, 2000, 10, 10, int(5 / Ts)
-            )
+            ahrs.set_settings(s)
             q = np.empty((len(rec), 4))
-            gd, ag = np.degrees(g), a / 9.81
             for i in range(len(rec)):
-                ahrs.update(gd[i], ag[i], m[i], Ts)
-                q[i] = ahrs.quaternion.wxyz
+                ahrs.update(gd[i], ag[i], m[i])
+                q[i] = ahrs.get_quaternion()
             if conv == "NWU":  # NWU -> ENU: a 90° turn about z
                 from imukit.fusion.base import to_enu
 
@@ -161,10 +166,14 @@ def main() -> None:
             cache[key] = run_references(trial)
             print(key, cache[key], flush=True)
             CACHE.write_text(json.dumps(cache))
-    table = loo_tables(cache, names)
+    table, data = loo_tables(cache, names)
     print(table)
     if args.write:
         (HERE / "fusion_broad.md").write_text(table, encoding="utf-8")
+        # the figures lesson 12 quotes (lessons/12-fusion/values.py reads them)
+        (HERE / "fusion_broad.json").write_text(
+            json.dumps(data, indent=1, sort_keys=True) + "\n", encoding="utf-8"
+        )
 
 
 def loo_tables(cache, names) -> str:
@@ -238,7 +247,19 @@ def loo_tables(cache, names) -> str:
         ),
         "",
     ]
-    return "\n".join(lines) + "\n"
+    data = {
+        "trials": names,
+        "held_out": {k: [round(float(x), 3) for x in v] for k, v in rows.items()},
+        "references": {k: [round(float(x), 3) for x in v] for k, v in refs.items()},
+        "in_sample": {
+            k: {
+                "setting": {a: float(b) for a, b in s.items()},
+                "rmse": [round(float(x), 3) for x in e],
+            }
+            for k, (s, e) in summary.items()
+        },
+    }
+    return "\n".join(lines) + "\n", data
 
 
 if __name__ == "__main__":

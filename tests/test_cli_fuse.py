@@ -29,7 +29,7 @@ def tilted(tmp_path):
     return rec, rec.save(tmp_path / "still.csv")
 
 
-@pytest.mark.parametrize("name", ["tilt", "gyro", "complementary", "mahony", "madgwick"])
+@pytest.mark.parametrize("name", ["tilt", "gyro", "complementary", "mahony", "madgwick", "vqf"])
 def test_fuse_writes_the_documented_columns(run_cli, tilted, tmp_path, name):
     _, path = tilted
     out = tmp_path / f"{name}.csv"
@@ -88,6 +88,24 @@ def test_fuse_without_gyr_says_which_channel(run_cli, tilted, tmp_path):
     assert code == 1
     assert "no gyr channel" in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("lang, words", [("en", "too short"), ("ru", "слишком мало")])
+def test_fuse_too_short_is_one_line(run_cli, tilted, tmp_path, lang, words):
+    rec, _ = tilted
+    path = rec.replace(t=rec.t[:1], acc=rec.acc[:1], gyr=rec.gyr[:1], mag=rec.mag[:1]).save(tmp_path / "one.csv")
+    code, _, err = run_cli("fuse", path, "--lang", lang)
+    assert code == 1 and words in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_fuse_no_bias_switches_the_estimate_off(run_cli, tilted, tmp_path):
+    rec, _ = tilted
+    path = rec.replace(gyr=np.tile(np.radians([15.0, -20.0, 25.0]), (len(rec), 1))).save(tmp_path / "off.csv")
+    code, on, _ = run_cli("fuse", path, "--filter", "vqf", "--lang", "en")
+    assert code == 0 and "+14." in on  # 1.5 s of a 3 s record at rest: 14.6 of the 15 °/s
+    code, off, _ = run_cli("fuse", path, "--filter", "vqf", "--no-bias", "--lang", "en")
+    assert code == 0 and "+0.000, +0.000, +0.000" in off
 
 
 def test_fuse_nan_in_file_is_one_line_naming_the_line(run_cli, tilted, tmp_path):

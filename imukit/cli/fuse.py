@@ -119,6 +119,14 @@ def fuse(
         "acc",
         hint=(f"the {filter} filter needs gyr and acc", f"фильтру {filter} нужны gyr и acc"),
     )
+    if len(rec) < 2:
+        raise ImukitError(
+            tr(
+                f"{file}: {len(rec)} sample(s) is too short to fuse; record at least a few seconds (the filters need {f.settings.init_s:g} s to start)",
+                f"{file}: {len(rec)} отсч. — слишком мало для объединения; запишите хотя бы несколько секунд (фильтрам нужно {f.settings.init_s:g} с на запуск)",
+                lang,
+            )
+        )
     if cal:
         from imukit.calib import apply as apply_calibrations
         from imukit.calib import load_calibration

@@ -123,8 +123,9 @@ def fusion(lang: str = "en"):
         "complementary": "комплементарный",
         "mahony": "Махони",
         "madgwick": "Маджвик",
+        "vqf": "VQF",
     }
-    for name in ("tilt", "gyro", "complementary", "mahony", "madgwick"):
+    for name in ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf"):
         o = run(rec, name, declination_deg=earth.declination_deg)
         total, head, _ = error_angles(o.q, truth.q)
         total, head = np.degrees(total), np.degrees(head)

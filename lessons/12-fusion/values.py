@@ -1,7 +1,10 @@
 """Numbers quoted in lesson 12: tilt and heading from one sample (imukit.fusion.tilt, heading),
 each filter against the simulator's truth (imukit.fusion.run, imukit.fusion.evaluate.error_angles,
 the same set-up as the `fusion` demo), and the filters on three real BROAD trials
-(imukit.fusion.evaluate, as in benchmarks/fusion.md).
+(imukit.fusion.evaluate, as in benchmarks/fusion.md), the nine-trial leave-one-trial-out table
+(benchmarks/fusion_broad.json, written by benchmarks/tune_fusion.py: hours of CPU, so it is read,
+not recomputed here) and the uncalibrated board lying still (the course preset's 15–25 °/s
+gyro offsets, `imukit simulate static --seconds 600 --seed 4242`).
 
 The BROAD numbers need ../shared/realdata (or $IMUKIT_REALDATA). Where the data is absent the
 committed values of those keys are kept, so that `lesson_values --check` still compares the rest.
@@ -26,18 +29,15 @@ from imukit.fusion import (
 )
 from imukit.fusion.evaluate import broad_errors, error_angles, load_broad_trial
 from imukit.fusion.run import run
+from imukit.fusion.vqf import VQFSettings
 from imukit.sensors.presets import imu
 from imukit.sim import Earth, simulate
 from imukit.sim.motions import tumble
 
 SEED = 1
-FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick")
-FUSED = ("complementary", "mahony", "madgwick")
-TRIALS = {
-    "02": "02_undisturbed_slow_rotation_B.csv.gz",
-    "07": "07_undisturbed_fast_rotation_B.csv.gz",
-    "32": "32_disturbed_attached_magnet_1cm.csv.gz",
-}
+FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
+FUSED = ("complementary", "mahony", "madgwick", "vqf")
+TRIALS = {"32": "32_disturbed_attached_magnet_1cm.csv.gz"}
 # The example pose: roll 20°, pitch −10°, yaw 30° (counter-clockwise from east).
 POSE_DEG = (20.0, -10.0, 30.0)
 
@@ -52,30 +52,50 @@ def _realdata() -> Path | None:
 
 
 def _broad_keys() -> list[str]:
-    keys = [f"b{k}_{f}" for k in TRIALS for f in FUSED]
-    keys += [f"b32_{f}_off" for f in FUSED] + [f"b32_{f}_head" for f in FUSED]
-    keys += [f"b{k}_{f}" for k in TRIALS for f in ("tilt", "gyro")]
-    return keys
+    return [f"b32_{f}{s}" for f in FUSED for s in ("", "_off", "_head")]
 
 
 def _broad() -> dict[str, str]:
+    """Trial 32 (a magnet attached 1 cm from the IMU): each filter with and without rejection."""
     folder = _realdata()
     if folder is None:
         committed = Path(__file__).with_name("values.json")
         old = json.loads(committed.read_text(encoding="utf-8")) if committed.is_file() else {}
-        return {k: old[k] for k in _broad_keys() if k in old}
+        return {k: old[k] for k in _broad_keys() + ["xvqf_mean", "xvqf_max"] if k in old}
     out = {}
     off = {"mag_rejection_norm": math.inf, "mag_rejection_dip_deg": math.inf}
-    for key, name in TRIALS.items():
-        trial = load_broad_trial(folder / name)
-        for f in FUSED + ("tilt", "gyro"):
-            e = broad_errors(run(trial.rec, f).q, trial.q_ref, trial.movement)
-            out[f"b{key}_{f}"] = f"{e['total_rmse_deg']:.2f}"
-            if key == "32" and f in FUSED:
-                out[f"b32_{f}_head"] = f"{e['heading_rmse_deg']:.2f}"
-                e_off = broad_errors(run(trial.rec, f, **off).q, trial.q_ref, trial.movement)
-                out[f"b32_{f}_off"] = f"{e_off['total_rmse_deg']:.2f}"
+    trial = load_broad_trial(folder / TRIALS["32"])
+    for f in FUSED:
+        e = broad_errors(run(trial.rec, f).q, trial.q_ref, trial.movement)
+        out[f"b32_{f}"] = f"{e['total_rmse_deg']:.2f}"
+        out[f"b32_{f}_head"] = f"{e['heading_rmse_deg']:.2f}"
+        e_off = broad_errors(run(trial.rec, f, **off).q, trial.q_ref, trial.movement)
+        out[f"b32_{f}_off"] = f"{e_off['total_rmse_deg']:.2f}"
+    out.update(_xvqf(folder.parent))
     return out
+
+
+def _xvqf(realdata: Path) -> dict[str, str]:
+    """imukit's VQF against the authors' package (optional) on the VQF test recording, after 10 s."""
+    try:
+        import vqf
+    except ImportError:
+        committed = json.loads(Path(__file__).with_name("values.json").read_text(encoding="utf-8"))
+        return {k: committed[k] for k in ("xvqf_mean", "xvqf_max") if k in committed}
+    from imukit.recording import Recording
+
+    d = np.genfromtxt(realdata / "vqf_testdata" / "imu_data.csv.gz", delimiter=",", names=True)
+    tri = {
+        p: np.ascontiguousarray(np.column_stack([d[f"{p}_{a}_{u}"] for a in "xyz"]))
+        for p, u in (("gyr", "rad_s"), ("acc", "m_s2"), ("mag", "uT"))
+    }
+    rate = 285.7142857142857
+    rec = Recording(d["t_s"], **tri, meta={"sample_rate_hz": rate})
+    ref = vqf.VQF(1.0 / rate).updateBatch(tri["gyr"], tri["acc"], tri["mag"])["quat9D"]
+    diff = np.degrees(rotations.angle_between(run(rec, "vqf", rest_gain=1.0).q, ref))[
+        int(10 * rate) :
+    ]
+    return {"xvqf_mean": f"{diff.mean():.2f}", "xvqf_max": f"{diff.max():.2f}"}
 
 
 def compute() -> dict[str, str]:
@@ -99,7 +119,17 @@ def compute() -> dict[str, str]:
         "init_s": f"{base.init_s:.0f}",
         "rest_s": f"{base.rest_s:.1f}",
         "kp": f"{MahonySettings().kp:g}",
-        "ki": f"{MahonySettings().ki:g}",
+        "motion_ki": f"{base.motion_bias_ki:g}",
+        "rest_gyr": f"{base.rest_gyr_dps:g}",
+        "rest_acc": f"{base.rest_acc:g}",
+        "rest_mag": f"{base.rest_mag_ut:g}",
+        "rest_tau": f"{base.rest_tau_s:g}",
+        "rest_gain": f"{base.rest_gain:g}",
+        "bias_max": f"{base.bias_max_dps:g}",
+        "mag_max_rej": f"{base.mag_max_rejection_s:g}",
+        "mag_new": f"{base.mag_new_s:g}",
+        "tau_acc": f"{VQFSettings().tau_acc_s:g}",
+        "tau_mag": f"{VQFSettings().tau_mag_s:g}",
         "beta": f"{MadgwickSettings().beta:g}",
     }
 
@@ -147,4 +177,53 @@ def compute() -> dict[str, str]:
     out["sim_bias_drift_60"] = f"{bias_dps[2] * 60:.0f}"
     out["sim_duration"] = "60"
     out.update(_broad())
+    out.update(_loo())
+    out.update(_still())
+    return out
+
+
+def _loo() -> dict[str, str]:
+    """The nine-trial table: held-out RMSE per filter and trial, vqf and imufusion beside them."""
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "fusion_broad.json"
+    d = json.loads(path.read_text(encoding="utf-8"))
+    out = {}
+    rows = dict(d["held_out"])
+    rows.update({k.replace(" ", "_"): v for k, v in d["references"].items()})
+    for name, v in rows.items():
+        for trial, x in zip(d["trials"], v, strict=True):
+            out[f"loo_{name}_{trial[:2]}"] = f"{x:.2f}"
+        out[f"loo_{name}_mean"] = f"{np.mean(v):.2f}"
+        out[f"loo_{name}_max"] = f"{np.max(v):.2f}"
+    return out
+
+
+def _still() -> dict[str, str]:
+    """The uncalibrated course board lying still for 10 min: level kept, offset learned; and without."""
+    from imukit.sim.motions import get
+
+    rec, _ = simulate(get("static"), imu("course"), rate_hz=100.0, duration=600.0, rng=4242)
+    t = rec.t - rec.t[0]
+    a = rec.acc.mean(axis=0)
+    a /= np.linalg.norm(a)
+    out = {
+        f"still_off_{ax}": f"{v:.1f}"
+        for ax, v in zip("xyz", np.degrees(np.median(rec.gyr, axis=0)), strict=True)
+    }
+    out["still_acc_level"] = f"{math.degrees(math.acos(a[2])):.1f}"
+
+    def tilt(o):
+        up = rotations.rotate_inverse(o.q, np.array([0.0, 0.0, 1.0]))
+        return np.degrees(np.arccos(np.clip(up @ a, -1.0, 1.0)))
+
+    for name in FUSED:
+        o = run(rec, name)
+        e = tilt(o)
+        out[f"still_{name}_max"] = f"{e[t >= 10.0].max():.2f}"
+        out[f"still_{name}_end"] = f"{e[-1]:.2f}"
+        out[f"still_{name}_bias_err"] = (
+            f"{np.abs(np.degrees(o.bias) - np.degrees(np.median(rec.gyr, axis=0))).max():.2f}"
+        )
+        e = tilt(run(rec, name, rest_bias=False, motion_bias=False))
+        out[f"still_{name}_nobias_end"] = f"{e[-1]:.0f}"
+        out[f"still_{name}_nobias_max"] = f"{e.max():.0f}"
     return out

@@ -1,0 +1,186 @@
+"""Fusion speed: per-sample streaming beside vqf and imufusion, and batch throughput.
+
+    nice -n 10 python benchmarks/bench_fusion_speed.py [--write] [--baseline SRC]
+
+Per sample: one ``update(gyr, acc, mag, dt)`` call from Python per sample, numpy rows in
+(as an application reading a sensor would call it), for each imukit filter, the vqf
+package (``VQF.update``, C++) and imufusion (``Ahrs.update``, C). ``run()`` is imukit's own
+loop over a recording (plain floats, no numpy per sample). Batch: ``run_batch`` over
+(1000 streams, 1000 samples, 3), 9-axis. CPU time (process_time), best of three; the
+machine is shared, so repeated runs differ by tens of percent. ``--baseline SRC`` also
+times run_batch from another checkout's source tree (the batch code before this one).
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+NAMES = ("complementary", "mahony", "madgwick", "vqf")
+
+
+def tumble(seconds=20.0):
+    from imukit.sensors.presets import imu
+    from imukit.sim import simulate
+    from imukit.sim.motions import tumble as motion
+
+    rec, _ = simulate(motion(seconds), imu("course").only("noise"), rate_hz=100.0, rng=1)
+    return rec
+
+
+def best(fn, repeat=3):
+    out = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        out.append(time.process_time() - t0)
+    return min(out)
+
+
+def per_sample(rec):
+    from imukit.fusion import make_filter, run
+
+    g, a, m = (np.ascontiguousarray(x) for x in (rec.gyr, rec.acc, rec.mag))
+    n = len(rec)
+    rows = []
+    for name in NAMES:
+
+        def go(name=name):
+            f = make_filter(name)
+            for i in range(n):
+                f.update(g[i], a[i], m[i], 0.01)
+
+        rows.append(
+            (f"imukit {name}, update()", n / best(go), n / best(lambda name=name: run(rec, name)))
+        )
+    try:
+        import vqf
+
+        def go_vqf():
+            f = vqf.VQF(0.01)
+            for i in range(n):
+                f.update(g[i], a[i], m[i])
+                f.getQuat9D()
+
+        rows.append(
+            (
+                "vqf (C++), update()",
+                n / best(go_vqf),
+                n / best(lambda: vqf.VQF(0.01).updateBatch(g, a, m)),
+            )
+        )
+    except ImportError:
+        pass
+    try:
+        import imufusion
+
+        gd, ag = np.ascontiguousarray(np.degrees(g)), np.ascontiguousarray(a / 9.81)
+
+        def go_imu():
+            f = imufusion.Ahrs()
+            s = imufusion.AhrsSettings()
+            s.convention, s.sample_rate = imufusion.CONVENTION_ENU, 100.0
+            f.set_settings(s)
+            for i in range(n):
+                f.update(gd[i], ag[i], m[i])
+                f.get_quaternion()
+
+        rows.append(("imufusion (C), update()", n / best(go_imu), None))
+    except ImportError:
+        pass
+    return rows
+
+
+BATCH_SNIPPET = """
+import sys, time, numpy as np
+sys.path.insert(0, sys.argv[1])
+from imukit.fusion import run_batch
+S, N = 1000, 1000
+rng = np.random.default_rng(1)
+t = np.arange(N) * 0.01
+g = np.stack([0.5 * np.sin(t), 0.3 * np.cos(0.7 * t), 0.2 * np.sin(1.3 * t)], -1)[None] + 0.01 * rng.standard_normal((S, N, 3))
+a = np.array([0.3, -0.2, 9.8])[None, None] + 0.05 * rng.standard_normal((S, N, 3))
+m = np.array([15.0, 2.0, -45.0])[None, None] + 0.5 * rng.standard_normal((S, N, 3))
+for name in sys.argv[2:]:
+    b = []
+    for _ in range(3):
+        t0 = time.process_time(); run_batch(g, a, m, 0.01, name); b.append(time.process_time() - t0)
+    print(name, S * N / min(b))
+"""
+
+
+def batch(src: Path, names) -> dict[str, float]:
+    out = subprocess.run(
+        [sys.executable, "-c", BATCH_SNIPPET, str(src), *names],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    return {line.split()[0]: float(line.split()[1]) for line in out.splitlines()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--write", action="store_true")
+    ap.add_argument(
+        "--baseline", type=Path, help="another source tree (its imukit/) to time run_batch from"
+    )
+    args = ap.parse_args()
+    rec = tumble()
+    rows = per_sample(rec)
+    now = batch(HERE.parent, NAMES)
+    old = batch(args.baseline, NAMES[:3]) if args.baseline else {}
+    cpu = next(
+        (
+            ln.split(":", 1)[1].strip()
+            for ln in open("/proc/cpuinfo")
+            if ln.startswith("model name")
+        ),
+        platform.processor(),
+    )
+    with open("/proc/loadavg") as fh:
+        load = fh.read().split()[0]
+    lines = [
+        "# Fusion speed",
+        "",
+        "Written by `python benchmarks/bench_fusion_speed.py --write`.",
+        f"Machine: {cpu}, 2 cores shared with other jobs (load average {load} while timing), Python {platform.python_version()}, numpy {np.__version__}.",
+        "CPU time, best of three; a 20 s, 100 Hz simulated tumble (gyro + acc + mag).",
+        "",
+        "## One stream, per sample",
+        "",
+        "| filter | `update()` per sample from Python, samples/s | whole recording (`run()` / `updateBatch`), samples/s |",
+        "|---|---:|---:|",
+    ]
+    for name, per, whole in rows:
+        lines.append(f"| {name} | {per:,.0f} | {'—' if whole is None else f'{whole:,.0f}'} |")
+    lines += [
+        "",
+        "imukit's filters are pure Python (the same code runs on arrays in the batch); vqf and imufusion are compiled",
+        "C/C++ behind a Python binding, so per sample they cost the call and the conversion, not the arithmetic.",
+        "",
+        "## Many streams: `run_batch`, 1000 streams × 1000 samples",
+        "",
+        "| filter | sample-updates/s | before (the separate batch implementation) |",
+        "|---|---:|---:|",
+    ]
+    for name in NAMES:
+        o = old.get(name)
+        lines.append(
+            f"| {name} | {now[name] / 1e6:.2f} M | {'—' if o is None else f'{o / 1e6:.2f} M ({now[name] / o:.2f}×)'} |"
+        )
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if args.write:
+        (HERE / "fusion_speed.md").write_text(text, encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
