@@ -40,7 +40,7 @@ def load_xio(root):
 
 def main() -> None:
     root = realdata()
-    print("| recording | filter | at rest, % | bias, °/s | vs mean of the others in motion: median / p95, ° | end: off the acc level, ° |")
+    print("| recording | filter | at rest, % | bias, °/s | angle to the other filters (median over them) in motion: median / p95, ° | end: off the acc level, ° |")
     print("|---|---|---:|---|---:|---:|")
     for label, rec in (("vqf_testdata", load_vqf(root)), ("xio_fusion", load_xio(root))):
         outs = {n: run(rec, n) for n in NAMES}

@@ -148,24 +148,30 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--filters", default=",".join(GRIDS))
+    ap.add_argument("--cache", type=Path, default=CACHE, help="results cache (JSON); several may be merged with --merge")
+    ap.add_argument("--merge", type=Path, nargs="*", default=[], help="other caches to read results from")
+    ap.add_argument("--no-refs", action="store_true", help="skip vqf / imufusion")
     args = ap.parse_args()
-    cache = json.loads(CACHE.read_text()) if CACHE.is_file() else {}
+    path = args.cache
+    cache = json.loads(path.read_text()) if path.is_file() else {}
+    for other in args.merge:
+        cache.update(json.loads(other.read_text()))
     trials = broad_trials(broad_folder())
     names = [t.name for t in trials]
-    CACHE.parent.mkdir(exist_ok=True)
+    path.parent.mkdir(exist_ok=True)
     for name in args.filters.split(","):
         if not all(f"{name}/{n}" in cache for n in names):
             t0 = time.process_time()
             for n, v in run_grid(trials, name).items():
                 cache[f"{name}/{n}"] = v
             print(f"{name}: {time.process_time() - t0:.0f} s CPU", flush=True)
-            CACHE.write_text(json.dumps(cache))
-    for trial in trials:
+            path.write_text(json.dumps(cache))
+    for trial in [] if args.no_refs else trials:
         key = f"refs/{trial.name}"
         if key not in cache:
             cache[key] = run_references(trial)
             print(key, cache[key], flush=True)
-            CACHE.write_text(json.dumps(cache))
+            path.write_text(json.dumps(cache))
     table, data = loo_tables(cache, names)
     print(table)
     if args.write:

@@ -587,18 +587,21 @@ class OrientationFilter:
         return self.q
 
     def _coeffs(self, dt):
-        """Per-dt constants (recomputed only when dt changes)."""
-        if self._dt_k is None or self._dt_k[0] != dt:
-            st = self.settings
-            v = 100.0 * dt / st.bias_forgetting_s  # (0.1 °/s · 100)² per bias_forgetting_s
-            p_rest = (st.bias_sigma_rest_dps * 100.0) ** 2
-            self._dt_k = (
-                dt,
-                butter_coeffs(st.rest_tau_s, dt),
-                v,
-                p_rest * p_rest / v + p_rest,
-                1.0 - math.exp(-dt / st.mag_ref_tau_s),
-            ) + self._core_coeffs(dt)
+        """Per-dt constants, recomputed only when dt changes (by more than rounding: steps taken
+        from time stamps i/rate differ in their last bits)."""
+        k = self._dt_k
+        if k is not None and abs(k[0] - dt) <= 1e-9 * dt:
+            return k
+        st = self.settings
+        v = 100.0 * dt / st.bias_forgetting_s  # (0.1 °/s · 100)² per bias_forgetting_s
+        p_rest = (st.bias_sigma_rest_dps * 100.0) ** 2
+        self._dt_k = (
+            dt,
+            butter_coeffs(st.rest_tau_s, dt),
+            v,
+            p_rest * p_rest / v + p_rest,
+            1.0 - math.exp(-dt / st.mag_ref_tau_s),
+        ) + self._core_coeffs(dt)
         return self._dt_k
 
     def _core_coeffs(self, dt) -> tuple:
