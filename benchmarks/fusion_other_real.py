@@ -29,7 +29,10 @@ def realdata() -> Path:
 
 def load_vqf(root):
     d = np.genfromtxt(root / "vqf_testdata" / "imu_data.csv.gz", delimiter=",", names=True)
-    tri = {p: np.column_stack([d[f"{p}_{a}_{u}"] for a in "xyz"]) for p, u in (("gyr", "rad_s"), ("acc", "m_s2"), ("mag", "uT"))}
+    tri = {
+        p: np.column_stack([d[f"{p}_{a}_{u}"] for a in "xyz"])
+        for p, u in (("gyr", "rad_s"), ("acc", "m_s2"), ("mag", "uT"))
+    }
     return Recording(d["t_s"], **tri, meta={"sample_rate_hz": 285.7142857142857})
 
 
@@ -40,7 +43,9 @@ def load_xio(root):
 
 def main() -> None:
     root = realdata()
-    print("| recording | filter | at rest, % | bias, °/s | angle to the other filters (median over them) in motion: median / p95, ° | end: off the acc level, ° |")
+    print(
+        "| recording | filter | at rest, % | bias, °/s | angle to the other filters (median over them) in motion: median / p95, ° | end: off the acc level, ° |"
+    )
     print("|---|---|---:|---|---:|---:|")
     for label, rec in (("vqf_testdata", load_vqf(root)), ("xio_fusion", load_xio(root))):
         outs = {n: run(rec, n) for n in NAMES}
@@ -54,7 +59,9 @@ def main() -> None:
             end = np.degrees(np.arccos(np.clip(up @ a_end, -1, 1)))
             assert np.all(np.isfinite(o.q))
             b = ", ".join(f"{x:+.2f}" for x in np.degrees(o.bias))
-            print(f"| {label} | {n} | {100 * (1 - moving.mean()):.0f} | {b} | {np.median(d[moving]):.2f} / {np.percentile(d[moving], 95):.2f} | {end:.2f} |")
+            print(
+                f"| {label} | {n} | {100 * (1 - moving.mean()):.0f} | {b} | {np.median(d[moving]):.2f} / {np.percentile(d[moving], 95):.2f} | {end:.2f} |"
+            )
 
 
 if __name__ == "__main__":

@@ -148,8 +148,15 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--filters", default=",".join(GRIDS))
-    ap.add_argument("--cache", type=Path, default=CACHE, help="results cache (JSON); several may be merged with --merge")
-    ap.add_argument("--merge", type=Path, nargs="*", default=[], help="other caches to read results from")
+    ap.add_argument(
+        "--cache",
+        type=Path,
+        default=CACHE,
+        help="results cache (JSON); several may be merged with --merge",
+    )
+    ap.add_argument(
+        "--merge", type=Path, nargs="*", default=[], help="other caches to read results from"
+    )
     ap.add_argument("--no-refs", action="store_true", help="skip vqf / imufusion")
     args = ap.parse_args()
     path = args.cache

@@ -1,7 +1,7 @@
 """imukit's VQF (implemented from the paper) against the authors' package on the same data.
 
 Optional: needs ``pip install vqf`` and ../shared/realdata. Same settings as the package's
-defaults (rest_gain=1: imukit's faster correction at rest is off), the VQF test recording
+defaults (τ_acc 3 s, τ_mag 9 s; rest_gain=1: imukit's faster correction at rest is off), the VQF test recording
 (285.7 Hz, 47 s, rest - motion - rest). Measured: orientation within 0.16° on average and
 0.52° at most of the package's after the first 10 s, the same gyro bias to 0.001 °/s and
 the same rest samples (99.99 %). Tolerances: about twice those.
@@ -41,7 +41,7 @@ def test_orientation_bias_and_rest_match_the_vqf_package(testdata):
     rec = testdata
     g, a, m = (np.ascontiguousarray(x) for x in (rec.gyr, rec.acc, rec.mag))
     ref = vqf.VQF(1.0 / RATE).updateBatch(g, a, m)
-    o = run(rec, "vqf", rest_gain=1.0)
+    o = run(rec, "vqf", rest_gain=1.0, tau_acc_s=3.0, tau_mag_s=9.0)
     diff = np.degrees(rotations.angle_between(o.q, ref["quat9D"]))[int(10 * RATE) :]
     assert diff.mean() < 0.3 and diff.max() < 1.0, (diff.mean(), diff.max())
     assert np.abs(o.bias - ref["bias"][-1]).max() < np.radians(0.005)

@@ -167,8 +167,10 @@ class FilterSettings:
     """Bias estimate: time in which its uncertainty grows by 0.1 °/s (the bias may wander)."""
     bias_max_dps: float = 60.0
     """Largest gyro offset the estimate may reach, °/s per axis (rest updates are not clipped below)."""
-    motion_bias_ki: float = 0.002
-    """Teaching filters: integral gain of the in-motion bias update from the gravity error, rad/s²."""
+    motion_bias_ki: float = 0.0
+    """Teaching filters: integral gain of the in-motion bias update from their error, rad/s² (Mahony's
+    K_i). Off by default: on BROAD's fast translations the acceleration winds it up (every grid
+    point with K_i > 0 did worse, benchmarks/fusion_broad.md); VQF's own in-motion update is on."""
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -284,15 +286,21 @@ def rotate_first_order(q, gx, gy, gz, dt, xp, c=(0.0, 0.0, 0.0, 0.0)):
     )
 
 
-def measured_quaternion(ax, ay, az, mx, my, mz, xp=FLOAT):
+def measured_quaternion(ax, ay, az, mx, my, mz, xp=FLOAT, unit=False):
     """Body -> magnetic NWU from up (acc) and a northward vector, and whether it is defined.
 
     Returns ((w, x, y, z), valid); valid is False where acc is zero or the field is
-    parallel to it. The field only sets the heading (its horizontal part).
+    parallel to it. The field only sets the heading (its horizontal part). ``unit``: acc
+    is already a unit vector (or zero).
     """
     # Up = acc; east = field × up; north = up × east (all in body coordinates).
-    na = xp.sqrt(ax * ax + ay * ay + az * az)
-    ux, uy, uz = ax / xp.maximum(na, TINY), ay / xp.maximum(na, TINY), az / xp.maximum(na, TINY)
+    if unit:
+        ux, uy, uz = ax, ay, az
+        na = ux * ux + uy * uy + uz * uz
+    else:
+        na = xp.sqrt(ax * ax + ay * ay + az * az)
+        ina = 1.0 / xp.maximum(na, TINY)
+        ux, uy, uz = ax * ina, ay * ina, az * ina
     ex = my * uz - mz * uy
     ey = mz * ux - mx * uz
     ez = mx * uy - my * ux
@@ -335,7 +343,7 @@ def toward_measured(q, a, m, wm, xp):
     else:  # m is the unit field times wm
         r = 1.0 - wm
         fx, fy, fz = m[0] + r * nx, m[1] + r * ny, m[2] + r * nz
-    return measured_quaternion(a[0], a[1], a[2], fx, fy, fz, xp)
+    return measured_quaternion(a[0], a[1], a[2], fx, fy, fz, xp, unit=True)
 
 
 # --- second-order Butterworth low-pass (VQF's, for the rest detector and VQF's acc) -------
@@ -668,10 +676,10 @@ class OrientationFilter:
         # Gyro bias: uncertainty grows, then a rest measurement (the low-passed gyro).
         if st.rest_bias or st.motion_bias:
             p0 = (st.bias_sigma_init_dps * 100.0) ** 2
-            P = s.P
-            P[0] = xp.where(P[0] < p0, P[0] + v_bias, P[0])
-            P[3] = xp.where(P[3] < p0, P[3] + v_bias, P[3])
-            P[5] = xp.where(P[5] < p0, P[5] + v_bias, P[5])
+            P = s.P  # grows toward (not past) its initial value
+            P[0] = xp.minimum(P[0] + v_bias, p0)
+            P[3] = xp.minimum(P[3] + v_bias, p0)
+            P[5] = xp.minimum(P[5] + v_bias, p0)
         if st.rest_bias:
             if xp.any(rest):
                 b = s.bg

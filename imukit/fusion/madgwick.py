@@ -20,8 +20,8 @@ from imukit.fusion.base import FilterSettings, OrientationFilter, rotate_first_o
 class MadgwickSettings(FilterSettings):
     """Madgwick's gain plus the common settings (FilterSettings)."""
 
-    beta: float = 0.03
-    """Gradient-step gain, rad/s: the gyro error the correction can cancel (√¾·ω̃ in the paper)."""
+    beta: float = 0.02
+    """Gradient-step gain (tuned on nine BROAD trials, benchmarks/fusion_broad.md), rad/s: the gyro error the correction can cancel (√¾·ω̃ in the paper)."""
 
 
 class Madgwick(OrientationFilter):

@@ -19,8 +19,9 @@ from imukit.fusion.base import FilterSettings, OrientationFilter, rotate_first_o
 class MahonySettings(FilterSettings):
     """Mahony's proportional gain plus the common settings (FilterSettings)."""
 
-    kp: float = 0.5
-    """Proportional gain, rad/s per unit error (the correction bandwidth)."""
+    kp: float = 0.1
+    """Proportional gain, rad/s per unit error (the correction bandwidth; tuned on nine BROAD
+    trials, benchmarks/fusion_broad.md)."""
 
 
 class Mahony(OrientationFilter):

@@ -59,10 +59,11 @@ def _gain(tau, dt):
 class VQFSettings(FilterSettings):
     """VQF's time constants and bias-estimation noise plus the common settings."""
 
-    tau_acc_s: float = 3.0
-    """Time constant of the accelerometer low-pass in the almost-inertial frame, s."""
-    tau_mag_s: float = 9.0
-    """Time constant of the heading correction from the magnetometer, s."""
+    tau_acc_s: float = 2.0
+    """Time constant of the accelerometer low-pass in the almost-inertial frame, s (the paper: 3;
+    2 is the best on nine BROAD trials, benchmarks/fusion_broad.md)."""
+    tau_mag_s: float = 15.0
+    """Time constant of the heading correction from the magnetometer, s (the paper: 9; likewise 15)."""
     bias_sigma_motion_dps: float = 0.1
     """Noise of the in-motion bias measurement, °/s (smaller: the bias follows motion faster)."""
     bias_vertical_forgetting: float = 1e-4

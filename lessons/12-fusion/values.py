@@ -92,9 +92,9 @@ def _xvqf(realdata: Path) -> dict[str, str]:
     rate = 285.7142857142857
     rec = Recording(d["t_s"], **tri, meta={"sample_rate_hz": rate})
     ref = vqf.VQF(1.0 / rate).updateBatch(tri["gyr"], tri["acc"], tri["mag"])["quat9D"]
-    diff = np.degrees(rotations.angle_between(run(rec, "vqf", rest_gain=1.0).q, ref))[
-        int(10 * rate) :
-    ]
+    diff = np.degrees(
+        rotations.angle_between(run(rec, "vqf", rest_gain=1.0, tau_acc_s=3.0, tau_mag_s=9.0).q, ref)
+    )[int(10 * rate) :]
     return {"xvqf_mean": f"{diff.mean():.2f}", "xvqf_max": f"{diff.max():.2f}"}
 
 
