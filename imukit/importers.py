@@ -27,11 +27,10 @@ it. Every choice (a sensor left out and why, repaired stamps, gaps) is a note in
 
 from __future__ import annotations
 
-import csv
-import io
 import os
 import re
 import zipfile
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -91,13 +90,17 @@ _ROLE_NAMES = {
 
 
 def load_phone(
-    path: str | os.PathLike, platform: str | None = None, uncalibrated: bool = False
+    path: str | os.PathLike,
+    platform: str | None = None,
+    uncalibrated: bool = False,
+    skip_bad_lines: bool = False,
 ) -> Recording:
     """Read a phyphox or Sensor Logger export (a ``.zip``, a folder, or one ``.csv``) in SI.
 
     ``platform`` ("android" | "ios") is needed only for Sensor Logger acceleration rebuilt
     from Accelerometer.csv + Gravity.csv when no Metadata.csv names the platform.
     ``uncalibrated``: use Sensor Logger's *Uncalibrated files (raw: what a calibration needs).
+    ``skip_bad_lines``: leave out lines with text in a number column (counted in a note).
     """
     path = Path(path)
     if platform is not None and platform.lower() not in ("android", "ios"):
@@ -118,13 +121,13 @@ def load_phone(
             path=path,
             ru="внутри нет CSV-файлов; экспортируйте CSV из приложения",
         )
-    if any(_is_phyphox(text) for text in files.values()):
-        rec = _phyphox(files, path)
-    elif any(_is_sensor_logger(name, text) for name, text in files.items()):
-        rec = _sensor_logger(files, path, platform, uncalibrated)
+    if any(_is_phyphox(raw) for raw in files.values()):
+        rec = _phyphox(files, path, skip_bad_lines)
+    elif any(_is_sensor_logger(name, raw) for name, raw in files.items()):
+        rec = _sensor_logger(files, path, platform, uncalibrated, skip_bad_lines)
     else:
-        name, text = next(iter(files.items()))
-        first = _head(text)[:60]
+        name, raw = next(iter(files.items()))
+        first = _head(raw)[:60]
         raise DataFormatError(
             f"neither a phyphox nor a Sensor Logger export ({name}, first line {first!r}); export CSV from "
             "the app, or read the file as a plain CSV recording (`imukit info FILE`)",
@@ -139,21 +142,11 @@ def load_phone(
 # --- reading the files ----------------------------------------------------------------------
 
 
-def _decode(raw: bytes) -> str:
-    """Text of a CSV: UTF-8 (with or without BOM), UTF-16 (Excel's "Unicode text"), or cp1251."""
-    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
-        return raw.decode("utf-16")
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        return raw.decode("cp1251", errors="replace")  # a Russian Windows spreadsheet's default
-
-
-def _read_files(path: Path) -> dict[str, str]:
-    """{relative name: text} of every CSV in a zip, a folder, or the one file."""
+def _read_files(path: Path) -> dict[str, bytes]:
+    """{relative name: bytes} of every CSV in a zip, a folder, or the one file."""
     if path.is_dir():
         return {
-            p.relative_to(path).as_posix(): _decode(p.read_bytes())
+            p.relative_to(path).as_posix(): p.read_bytes()
             for p in sorted(path.rglob("*"))
             if p.is_file()
             and p.suffix.lower() in (".csv", ".tsv", ".txt")
@@ -163,18 +156,18 @@ def _read_files(path: Path) -> dict[str, str]:
         try:
             with zipfile.ZipFile(path) as z:
                 return {
-                    n: _decode(z.read(n))
+                    n: z.read(n)
                     for n in z.namelist()
                     if n.lower().endswith((".csv", ".tsv", ".txt")) and "__MACOSX" not in n
                 }
-        except zipfile.BadZipFile:
+        except (zipfile.BadZipFile, EOFError, OSError, zlib.error):
             raise DataFormatError(
                 "not a readable zip file (truncated download?)",
                 path=path,
                 ru="zip-файл не читается (недокачан?)",
             ) from None
     if path.suffix.lower() in (".csv", ".txt", ".tsv"):
-        return {path.name: _decode(path.read_bytes())}
+        return {path.name: path.read_bytes()}
     raise DataFormatError(
         "a phone export is a .zip, a folder or a .csv; export CSV from the app (not Excel .xls)",
         path=path,
@@ -182,90 +175,46 @@ def _read_files(path: Path) -> dict[str, str]:
     )
 
 
-def _head(text: str) -> str:
-    """The first non-empty line, without splitting the whole text."""
-    start = 0
-    while start < len(text):
-        end = text.find("\n", start)
-        end = len(text) if end < 0 else end
-        line = text[start:end].strip()
-        if line:
-            return line
-        start = end + 1
-    return ""
+def _head(raw: bytes) -> str:
+    """The first non-empty line of a file (any encoding the input layer reads), or ''."""
+    from imukit.io.dialect import HEAD_BYTES, decode_head
+
+    try:
+        text = decode_head(raw[:HEAD_BYTES], None)[0]
+    except DataFormatError:
+        return ""  # binary: no phone app's CSV
+    return next((ln.strip() for ln in text.split("\n") if ln.strip()), "")
 
 
 def _stem(name: str) -> str:
     return Path(name).stem.lower().strip()
 
 
-_DECIMAL_COMMA = re.compile(r"^[+-]?\d+,\d+(?:[eE][+-]?\d+)?$")
+def _where(path: Path, name: str) -> Path:
+    """The file a refusal names: the CSV itself, or the export and the file inside it."""
+    return path if path.is_file() and path.suffix.lower() != ".zip" else path / name
 
 
-def _table(text: str, name: str, path: Path) -> tuple[list[str], np.ndarray]:
-    """Header cells and an (n, ncol) float array; empty or missing cells are NaN.
+def _table(
+    raw: bytes, name: str, path: Path, skip_bad: bool, notes: list[Text]
+) -> tuple[list[str], np.ndarray]:
+    """Header cells and an (n, ncol) float array (NaN: empty cell), read by the input layer
+    (imukit/io/table.py: the recordings' dialects); lines left out are said in ``notes``."""
+    from imukit.io.table import read_table
 
-    The separator is the header's (tab, semicolon or comma); a decimal comma is recognised
-    when the separator is not a comma (phyphox's "decimal comma" exports, a spreadsheet
-    saved in a Russian or German locale).
-    """
-    lines = [ln for ln in text.splitlines() if ln.strip()]
-    if not lines:
-        raise DataFormatError(f"{name}: empty file", path=path, ru=f"{name}: пустой файл")
-    first = lines[0]
-    delim = "\t" if "\t" in first else (";" if ";" in first else ",")
-    head_rows = list(csv.reader(lines[:51], delimiter=delim))
-    header = [h.strip().strip('"').strip() for h in head_rows[0]]
-    while header and not header[-1]:
-        header.pop()  # a spreadsheet's trailing separator
-    comma = delim != "," and any(
-        _DECIMAL_COMMA.match(c.strip()) for r in head_rows[1:] for c in r[: len(header)]
-    )
-    fast = _fast_numbers(lines[1:], delim, comma, len(header))
-    if fast is not None:
-        return header, fast
-    body = list(csv.reader(lines[1:], delimiter=delim))
-    out = np.full((len(body), len(header)), np.nan)
-    for i, r in enumerate(body):
-        for j in range(min(len(header), len(r))):
-            cell = r[j].strip().strip('"').strip()
-            if comma:
-                cell = cell.replace(",", ".")
-            if cell in ("", "NaN", "nan", "null", "None"):
-                continue
-            try:
-                out[i, j] = float(cell)
-            except ValueError:
-                out[i, j] = np.nan
-                if j < len(header) and _numeric_column(header[j]):
-                    raise DataFormatError(
-                        f"{name}: column {header[j]!r} holds {cell[:30]!r}, not a number; re-export "
-                        "the file from the app",
-                        path=path,
-                        line=i + 2,
-                        ru=f"{name}: в столбце {header[j]!r} стоит {cell[:30]!r}, а не число; "
-                        "экспортируйте файл из приложения заново",
-                    ) from None
-    return header, out
-
-
-def _fast_numbers(lines: list[str], delim: str, comma: bool, ncol: int) -> np.ndarray | None:
-    """numpy's C reader for the common case (every cell a number); None sends the caller to
-    the cell-by-cell reader, which handles empty cells and text and names the bad line."""
-    if not lines or not ncol:
-        return None
-    text = "\n".join(lines)
-    if '"' in text:
-        text = text.replace('"', "")
-    if comma:
-        text = text.replace(",", ".")
-    try:
-        out = np.loadtxt(
-            io.StringIO(text), delimiter=delim, ndmin=2, usecols=range(ncol), dtype=float
+    tb = read_table(raw, _where(path, name), must_be_number=_numeric_column, skip_bad=skip_bad)
+    if tb.skipped:
+        shown = ", ".join(map(str, tb.skipped[:10])) + (", …" if len(tb.skipped) > 10 else "")
+        notes.append(
+            Text(
+                "{f}: {n} unreadable line(s) skipped (--skip-bad-lines): {lines}",
+                "{f}: пропущено нечитаемых строк: {n} (--skip-bad-lines): {lines}",
+                f=name,
+                n=len(tb.skipped),
+                lines=shown,
+            )
         )
-    except (ValueError, IndexError):
-        return None
-    return out if out.shape == (len(lines), ncol) else None
+    return tb.names, tb.data
 
 
 def _numeric_column(h: str) -> bool:
@@ -295,21 +244,18 @@ def _time_kind(h: str) -> str | None:
 # --- phyphox ----------------------------------------------------------------------------------
 
 
-def _is_phyphox(text: str) -> bool:
-    head = _head(text).lower()
+def _is_phyphox(raw: bytes) -> bool:
+    head = _head(raw).lower()
     return "time (s)" in head
 
 
-def _phyphox_device(files: dict[str, str]) -> tuple[str | None, str | None]:
+def _phyphox_device(files: dict[str, bytes], path: Path) -> tuple[str | None, str | None]:
     """(device model, platform) from meta/device.csv's property/value pairs."""
-    for name, text in files.items():
+    from imukit.io.table import text_rows
+
+    for name, raw in files.items():
         if _stem(name) == "device" and "meta" in name.lower():
-            lines = [ln for ln in text.splitlines() if ln.strip()]
-            delim = "\t" if "\t" in lines[0] else (";" if ";" in lines[0] else ",")
-            props = {}
-            for row in csv.reader(lines[1:], delimiter=delim):
-                if len(row) >= 2:
-                    props[row[0].strip().strip('"')] = row[1].strip().strip('"')
+            props = {r[0]: r[1] for r in text_rows(raw, _where(path, name))[1:] if len(r) >= 2}
             brand = props.get("deviceBrand", "")
             model = props.get("deviceModel") or None
             if brand.lower() == "apple":
@@ -318,7 +264,7 @@ def _phyphox_device(files: dict[str, str]) -> tuple[str | None, str | None]:
     return None, None
 
 
-def _phyphox(files: dict[str, str], path: Path) -> Recording:
+def _phyphox(files: dict[str, bytes], path: Path, skip_bad: bool) -> Recording:
     from imukit.units import to_si
 
     series: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -326,10 +272,10 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
     notes: list[Text] = []
     linear = []
     unused: list[str] = []  # said in one note: nothing is dropped silently
-    for name, text in files.items():
-        if not _is_phyphox(text):
+    for name, raw in files.items():
+        if not _is_phyphox(raw):
             continue  # meta/device.csv, meta/time.csv
-        header, data = _table(text, name, path)
+        header, data = _table(raw, name, path, skip_bad, notes)
         lower = [h.lower() for h in header]
         if not lower or not re.match(r"^time \((.+)\)$", lower[0]):
             continue
@@ -404,7 +350,7 @@ def _phyphox(files: dict[str, str], path: Path) -> Recording:
                 "запишите эксперимент «Ускорение (с g)»",
             )
         _refuse_non_inertial(files, path)
-    device, platform = _phyphox_device(files)
+    device, platform = _phyphox_device(files, path)
     meta = {"source": "phone:phyphox", "app": "phyphox", "device": device, "platform": platform}
     return _merge(series, meta, path, notes, used)
 
@@ -436,9 +382,9 @@ def _gravity_free(v: np.ndarray) -> bool:
 # --- Sensor Logger --------------------------------------------------------------------------
 
 
-def _is_sensor_logger(name: str, text: str) -> bool:
+def _is_sensor_logger(name: str, raw: bytes) -> bool:
     stem = _stem(name).replace("_", "").replace(" ", "")
-    head = _head(text).lower().replace('"', "")
+    head = _head(raw).lower().replace('"', "")
     if stem == "metadata" and "platform" in head:
         return True
     cols = [c.strip() for c in re.split(r"[,;\t]", head)]
@@ -447,22 +393,24 @@ def _is_sensor_logger(name: str, text: str) -> bool:
     return stem in SENSOR_LOGGER_FILES and sum(1 for c in cols if _axis(c)) >= 3
 
 
-def _metadata(files: dict[str, str]) -> dict[str, str]:
+def _metadata(files: dict[str, bytes], path: Path) -> dict[str, str]:
     """Metadata.csv as {column: value} (its first data row)."""
-    for name, text in files.items():
+    from imukit.io.table import text_rows
+
+    for name, raw in files.items():
         if _stem(name) == "metadata":
-            lines = [ln for ln in text.splitlines() if ln.strip()]
-            if len(lines) < 2:
+            rows = text_rows(raw, _where(path, name))
+            if len(rows) < 2:
                 return {}
-            delim = "\t" if "\t" in lines[0] else (";" if ";" in lines[0] else ",")
-            head, row = list(csv.reader(lines[:2], delimiter=delim))
-            return {h.strip().lower(): v.strip() for h, v in zip(head, row, strict=False)}
+            return {h.lower(): v for h, v in zip(rows[0], rows[1], strict=False)}
     return {}
 
 
-def _sl_table(text: str, name: str, path: Path) -> dict[str, np.ndarray] | None:
+def _sl_table(
+    raw: bytes, name: str, path: Path, skip_bad: bool, notes: list[Text]
+) -> dict[str, np.ndarray] | None:
     """{"_t": seconds, "x", "y", "z" (and other numeric columns by name)}; None for no axes."""
-    header, data = _table(text, name, path)
+    header, data = _table(raw, name, path, skip_bad, notes)
     cols: dict[str, np.ndarray] = {}
     t_elapsed = t_epoch = None
     for j, h in enumerate(header):
@@ -490,16 +438,16 @@ def _sl_table(text: str, name: str, path: Path) -> dict[str, np.ndarray] | None:
 
 
 def _sensor_logger(
-    files: dict[str, str], path: Path, platform: str | None, uncalibrated: bool
+    files: dict[str, bytes], path: Path, platform: str | None, uncalibrated: bool, skip_bad: bool
 ) -> Recording:
     tables: dict[str, dict[str, np.ndarray]] = {}
     names: dict[str, str] = {}
     notes: list[Text] = []
-    for name, text in files.items():
+    for name, raw in files.items():
         role = SENSOR_LOGGER_FILES.get(_stem(name).replace("_", "").replace(" ", ""))
-        if role is None or not text.strip():
+        if role is None or not _head(raw):
             continue
-        tb = _sl_table(text, name, path)
+        tb = _sl_table(raw, name, path, skip_bad, notes)
         if role == "baro":
             if "pressure" not in tb:
                 raise DataFormatError(
@@ -519,7 +467,7 @@ def _sensor_logger(
         tables[role] = tb
         names[role] = name
     if not tables:
-        if _metadata(files) or any(_stem(n) in _OTHER_FILES for n in files):
+        if _metadata(files, path) or any(_stem(n) in _OTHER_FILES for n in files):
             _refuse_non_inertial(files, path)
         raise DataFormatError(
             "a Sensor Logger CSV is recognised by its file name (TotalAcceleration.csv, Gyroscope.csv, "
@@ -528,7 +476,7 @@ def _sensor_logger(
             ru="CSV из Sensor Logger распознаётся по имени файла (TotalAcceleration.csv, Gyroscope.csv, "
             "Magnetometer.csv, Barometer.csv, ...); сохраните исходные имена или импортируйте весь zip",
         )
-    meta_row = _metadata(files)
+    meta_row = _metadata(files, path)
     named = meta_row.get("platform", "").strip().lower()
     if platform is None and named in ("ios", "android"):
         platform = named

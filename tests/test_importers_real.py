@@ -264,3 +264,21 @@ def test_the_ios_uncalibrated_accelerometer_is_in_g_with_the_opposite_sign(tmp_p
         load_phone(folder)
     rec = load_phone(folder, platform="ios", uncalibrated=True)
     np.testing.assert_allclose(rec.acc, load_phone(ANDROID).acc, atol=1e-9)
+
+
+def test_a_units_row_comment_lines_and_bad_lines_read_through_the_input_layer(tmp_path):
+    # one loader: what the recordings' reader undoes (a units row, a quoted comment, a BOM,
+    # ';' and decimal commas) is undone for a phone file too; a line of text in a number
+    # column is refused with file and line, or left out with --skip-bad-lines and counted
+    folder = _copy(ANDROID, tmp_path / "x")
+    head, rows = _csv_rows(folder / "Gyroscope.csv")
+    units = ["ns", "s", "rad/s", "rad/s", "rad/s"]
+    body = [";".join(c.replace(".", ",") for c in r) for r in rows]
+    lines = ['"# exported by a spreadsheet";;;;', ";".join(head), ";".join(units)]
+    lines += body[:20] + ["1679068248,0;oops;0;0;0"] + body[20:]
+    (folder / "Gyroscope.csv").write_bytes(("\r\n".join(lines) + "\r\n").encode("utf-8-sig"))
+    with pytest.raises(DataFormatError, match=r"Gyroscope.csv, line 24: column 'seconds_elapsed"):
+        load_phone(folder)
+    rec = load_phone(folder, skip_bad_lines=True)
+    np.testing.assert_array_equal(rec.gyr, load_phone(ANDROID).gyr)
+    assert "Gyroscope.csv: 1 unreadable line(s) skipped (--skip-bad-lines): 24" in _notes(rec)

@@ -287,11 +287,21 @@ def test_cli_refusal_is_one_line_in_russian(run_cli, tmp_path):
         assert err.strip().count("\n") == 0 and "нет строки заголовка" in err, (cmd, err)
 
 
-def test_utf16_and_binary_are_refused_clearly(tmp_path):
+@pytest.mark.parametrize("codec", ["utf-16", "utf-16-be"])
+def test_utf16_reads_as_utf8_and_binary_is_refused_clearly(tmp_path, codec):
+    # Excel's "Unicode text": UTF-16 with a BOM, tabs, here with a decimal comma and CRLF
+    text = "t_s\tacc_x_g\tacc_y_g\tacc_z_g\r\n" + "".join(
+        f"{k / 100:.2f}\t0,01\t-0,02\t{1 + k / 1000:.3f}\r\n".replace(".", ",") for k in range(50)
+    )
+    bom = b"\xfe\xff" if codec.endswith("be") else b""
     p = tmp_path / "u16.csv"
-    p.write_bytes("t_s,acc_x_g\n0,1\n".encode("utf-16"))
-    with pytest.raises(DataFormatError, match="UTF-16"):
-        load(p)
+    p.write_bytes(bom + text.encode(codec))
+    q = tmp_path / "u8.csv"
+    q.write_text(text.replace(",", "."), newline="")
+    a, b = load(p), load(q)
+    np.testing.assert_array_equal(a.acc, b.acc)
+    np.testing.assert_array_equal(a.t, b.t)
+    assert "UTF-16" in a.meta["read"]["dialect"] and "decimal comma" in a.meta["read"]["dialect"]
     b = tmp_path / "b.csv.gz"
     b.write_bytes(gzip.compress(bytes(range(256)) * 8))
     with pytest.raises(DataFormatError, match="binary"):

@@ -3,7 +3,8 @@ quotes, comment lines, the header, a units row, imukit's metadata line.
 
 What spreadsheets do to a file is undone here: Excel and LibreOffice in a Russian locale
 write ``;`` and decimal commas, cp1251 or UTF-8 with a BOM, CRLF, quote cells, and quote
-(or split into cells) the comment lines. Pure standard library; the reading is in load.py.
+(or split into cells) the comment lines. Pure standard library; the reading is in reader.py
+(recordings) and table.py (small whole tables).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ SEPARATORS = (";", "\t", ",")  # in this order: a ';' file with decimal commas h
 HEAD_BYTES = 256 * 1024
 _NUMBER = re.compile(r'^\s*"?\s*[-+]?(\d+([.,]\d*)?|[.,]\d+)([eE][-+]?\d+)?\s*"?\s*$')
 _DECIMAL_COMMA = re.compile(r'^\s*"?\s*[-+]?\d*,\d+([eE][-+]?\d+)?\s*"?\s*$')
+_QUOTED_DECIMAL = re.compile(r'"([-+]?\d+),(\d+(?:[eE][-+]?\d+)?)"')
 _SEP_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", None: "spaces"}
 _SEP_NAMES_RU = {",": "запятая", ";": "точка с запятой", "\t": "табуляция", None: "пробелы"}
 
@@ -42,6 +44,7 @@ class Dialect:
     meta: dict = field(default_factory=dict)
     imukit: bool = False  # the file starts with the imukit magic line
     notes: list[tuple[str, str]] = field(default_factory=list)
+    utf16: bool = False  # the file is UTF-16, read converted to UTF-8 (``encoding`` is then utf-8)
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
@@ -50,26 +53,38 @@ class Dialect:
         if self.decimal == ",":
             en.append("decimal comma")
             ru.append("десятичная запятая")
-        en.append(self.encoding.replace("utf-8-sig", "UTF-8 with BOM").replace("utf-8", "UTF-8"))
-        ru.append(self.encoding.replace("utf-8-sig", "UTF-8 с BOM").replace("utf-8", "UTF-8"))
+        if self.utf16:
+            en.append("UTF-16")
+            ru.append("UTF-16")
+        else:
+            en.append(self.encoding.replace("utf-8-sig", "UTF-8 with BOM").replace("utf-8", "UTF-8"))
+            ru.append(self.encoding.replace("utf-8-sig", "UTF-8 с BOM").replace("utf-8", "UTF-8"))
         if self.units_row:
             en.append("units row")
             ru.append("строка единиц")
         return ", ".join(en), ", ".join(ru)
 
 
-def decode_head(raw: bytes, path) -> tuple[str, str, int]:
-    """(text of the whole lines in ``raw``, codec, BOM length)."""
-    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
-        raise DataFormatError(
-            "UTF-16 text (Excel's 'Unicode text'); save it as 'CSV UTF-8' or 'CSV (comma delimited)'",
-            ru="текст в UTF-16 («Текст Юникод» в Excel); сохраните файл как «CSV UTF-8» или «CSV (разделители — запятые)»",
-            path=path,
-        )
+UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+
+
+def from_utf16(raw: bytes) -> bytes:
+    """UTF-16 text (Excel's "Unicode text", with its BOM) as UTF-8 bytes; a cut-off last
+    character of a sample is dropped."""
+    return raw[: len(raw) // 2 * 2].decode("utf-16", errors="ignore").encode("utf-8")
+
+
+def decode_head(raw: bytes, path, whole: bool = False) -> tuple[str, str, int]:
+    """(text of the whole lines in ``raw``, codec, BOM length); ``whole``: all of ``raw``.
+
+    UTF-16 is the caller's to convert first (:func:`from_utf16`): byte offsets count in UTF-8.
+    """
+    if raw.startswith(UTF16_BOMS):
+        raw = from_utf16(raw)
     bom = 3 if raw.startswith(b"\xef\xbb\xbf") else 0
     body = raw[bom:]
     cut = body.rfind(b"\n")
-    if cut >= 0 and len(raw) >= HEAD_BYTES:
+    if cut >= 0 and len(raw) >= HEAD_BYTES and not whole:
         body = body[: cut + 1]  # do not split a character at the end of the sample
     if b"\x00" in body:
         raise DataFormatError(
@@ -88,6 +103,23 @@ def decode_head(raw: bytes, path) -> tuple[str, str, int]:
         path=path,
         line=bad_line,
     )
+
+
+def decode(raw: bytes, path) -> str:
+    """All of a small file's text: UTF-16 by its BOM, UTF-8 with or without BOM, else cp1251."""
+    return decode_head(raw, path, whole=True)[0]
+
+
+def point_decimals(text: str, d: Dialect) -> str:
+    """Decimal commas written as points, for float() and numpy (a ',' file quotes them)."""
+    if d.decimal != ",":
+        return text
+    return _QUOTED_DECIMAL.sub(r"\1.\2", text) if d.sep == "," else text.replace(",", ".")
+
+
+def first_separator(line: str) -> str | None:
+    """The separator of a text table's header line: the first of SEPARATORS giving 2+ cells."""
+    return next((s for s in SEPARATORS if len(split(line, s)) >= 2), None)
 
 
 def split(line: str, sep: str | None) -> list[str]:
@@ -117,10 +149,18 @@ def is_number(cell: str, decimal: str = ".") -> bool:
 
 
 def sniff(raw: bytes, path) -> Dialect:
-    """Find the dialect from the first HEAD_BYTES of a file (decompressed)."""
+    """Find the dialect from the first HEAD_BYTES of a file (decompressed).
+
+    UTF-16 is sniffed converted to UTF-8 (``utf16`` set); ``data_offset`` then counts in
+    the converted bytes, so the reader converts the file the same way.
+    """
+    sampled = len(raw) >= HEAD_BYTES  # the file goes on: the last line may be cut
+    utf16 = raw.startswith(UTF16_BOMS)
+    if utf16:
+        raw = from_utf16(raw)
     text, encoding, bom = decode_head(raw, path)
     lines = text.split("\n")
-    if len(raw) >= HEAD_BYTES and len(lines) > 1:
+    if sampled and len(lines) > 1:
         lines = lines[:-1]  # the last one may be cut
     lines = [ln.rstrip("\r") for ln in lines]
     if not any(ln.strip() for ln in lines):
@@ -162,6 +202,7 @@ def sniff(raw: bytes, path) -> Dialect:
         names=names,
         columns=cols,
         units_row=units_row,
+        utf16=utf16,
     )
     _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
     return d

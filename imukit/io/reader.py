@@ -20,7 +20,6 @@ import io
 import json
 import math
 import os
-import re
 import sys
 import time
 import zlib
@@ -31,14 +30,21 @@ import numpy as np
 from imukit.errors import DataFormatError
 from imukit.io import timebase
 from imukit.io.columns import CANONICAL, DEFAULT_UNITS, TRIADS
-from imukit.io.dialect import HEAD_BYTES, Dialect, is_comment, sniff, split
+from imukit.io.dialect import (
+    HEAD_BYTES,
+    Dialect,
+    from_utf16,
+    is_comment,
+    point_decimals,
+    sniff,
+    split,
+)
 from imukit.recording import CHANNELS, Recording
 from imukit.units import to_si
 
 CHUNK_BYTES = 2 << 20
 EPOCH_S = 1e6
 """A first time stamp beyond this many seconds is a clock origin (Unix time), not uptime."""
-_QUOTED_DECIMAL = re.compile(r'"([-+]?\d+),(\d+(?:[eE][-+]?\d+)?)"')
 
 
 def load(
@@ -258,6 +264,8 @@ def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None):
             d = sniff(head, path)
             plan, ignored, notes = _plan(d, path)
             fh.seek(0)
+            if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
+                fh = io.BytesIO(from_utf16(fh.read()))
             return _read_rows(fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress)
         except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
             raise DataFormatError(
@@ -420,8 +428,7 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     meter = _Progress(path, os.fstat(raw.fileno()).st_size, progress)
     for chunk, line0 in _chunks(fh, d.data_offset, d.data_line):
         text = chunk.decode(codec, errors="replace")
-        if d.decimal == ",":
-            text = _QUOTED_DECIMAL.sub(r"\1.\2", text) if d.sep == "," else text.replace(",", ".")
+        text = point_decimals(text, d)
         arr, lines = _parse_fast(text, d, usecols, ncells)
         if arr is None:
             arr, lines, resets_here = _parse_slow(
