@@ -117,9 +117,13 @@ def load_phone(
     files = _read_files(path)
     if not files:
         raise DataFormatError(
-            "no CSV files inside; export CSV from the app",
+            Text(
+                "no CSV files inside; give one recording file, or a phone app's CSV export "
+                "(phyphox, Sensor Logger: its zip or folder)",
+                "внутри нет CSV-файлов; укажите один файл записи или CSV-экспорт приложения "
+                "на телефоне (phyphox, Sensor Logger: его zip или папку)",
+            ),
             path=path,
-            ru="внутри нет CSV-файлов; экспортируйте CSV из приложения",
         )
     if any(_is_phyphox(raw) for raw in files.values()):
         rec = _phyphox(files, path, skip_bad_lines)
@@ -391,6 +395,23 @@ def _is_sensor_logger(name: str, raw: bytes) -> bool:
     if "seconds_elapsed" in cols or ("time" in cols and {"x", "y", "z"} <= set(cols)):
         return True
     return stem in SENSOR_LOGGER_FILES and sum(1 for c in cols if _axis(c)) >= 3
+
+
+def is_phone_file(name: str, head: bytes) -> str | None:
+    """"sensorlogger" or "phyphox" when one CSV (its name and first bytes) is that app's file.
+
+    For imukit.io.load, which reads other CSVs itself: Sensor Logger's by its
+    ``seconds_elapsed`` column or its file name with its layout; phyphox's by ``Time (s)``.
+    """
+    cols = [c.strip() for c in re.split(r"[,;\t]", _head(head).lower().replace('"', ""))]
+    stem = _stem(name).replace("_", "").replace(" ", "")
+    if "seconds_elapsed" in cols or (
+        (stem in SENSOR_LOGGER_FILES or stem == "metadata") and _is_sensor_logger(name, head)
+    ):
+        return "sensorlogger"
+    if _is_phyphox(head):
+        return "phyphox"
+    return None
 
 
 def _metadata(files: dict[str, bytes], path: Path) -> dict[str, str]:

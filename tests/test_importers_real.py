@@ -282,3 +282,93 @@ def test_a_units_row_comment_lines_and_bad_lines_read_through_the_input_layer(tm
     rec = load_phone(folder, skip_bad_lines=True)
     np.testing.assert_array_equal(rec.gyr, load_phone(ANDROID).gyr)
     assert "Gyroscope.csv: 1 unreadable line(s) skipped (--skip-bad-lines): 24" in _notes(rec)
+
+
+def _holed(tmp_path: Path) -> Path:
+    """The Android export played 10 times in a row with 1 s (50 periods) cut from the gyroscope."""
+    folder = _copy(ANDROID, tmp_path / "holed")
+    _longer(folder)
+    head, rows = _csv_rows(folder / "Gyroscope.csv")
+    kept = [r for r in rows if not 3.0 < float(r[1]) < 4.0]
+    (folder / "Gyroscope.csv").write_text(
+        "\n".join([",".join(head)] + [",".join(r) for r in kept]) + "\n"
+    )
+    return folder
+
+
+def test_import_writes_every_segment_or_the_one_asked_for(tmp_path, run_cli):
+    from imukit.io import load
+
+    folder = _holed(tmp_path)
+    code, out, err = run_cli("import", folder, "-o", tmp_path / "all.csv", "--lang", "en")
+    assert code == 0, err
+    every = load(tmp_path / "all.csv")
+    segs = every.segments()
+    assert [s.reason for s in segs] == ["start", "gap"]  # the hole is kept as a gap
+    assert "2 segments" in err  # the reader's gap note
+    code, out, err = run_cli("import", folder, "-o", tmp_path / "s2.csv", "--segment", "2")
+    assert code == 0, err and "using segment 2 of 2" in err
+    two = load(tmp_path / "s2.csv")
+    assert len(two) == len(segs[1]) and two.segments()[0].reason == "start"
+    np.testing.assert_allclose(two.t[0], segs[1].t0, atol=1e-9)
+    code, _, err = run_cli("import", folder, "-o", tmp_path / "x.csv", "--segment", "3")
+    assert code == 1 and "has 2 segment(s)" in err.strip().splitlines()[-1]  # after the notes
+    assert err.count("error") == 1 and "Traceback" not in err
+
+
+def test_import_even_time_evens_each_segment_and_keeps_the_gap(tmp_path, run_cli):
+    from imukit.io import load
+
+    folder = _holed(tmp_path)
+    assert run_cli("import", folder, "-o", tmp_path / "raw.csv")[0] == 0
+    code, _, err = run_cli("import", folder, "-o", tmp_path / "even.csv", "--even-time")
+    assert code == 0, err and "placed evenly" in err
+    raw, even = load(tmp_path / "raw.csv"), load(tmp_path / "even.csv")
+    assert len(raw) == len(even)
+    for s in even.segments():
+        d = np.diff(even.t[s.start : s.stop])
+        assert d.std() < 1e-6 * d.mean()  # even within the segment (the CSV keeps ~10 digits)
+        np.testing.assert_allclose(even.t[[s.start, s.stop - 1]], raw.t[[s.start, s.stop - 1]])
+
+
+def test_import_skips_bad_lines_only_when_asked(tmp_path, run_cli):
+    folder = _copy(ANDROID, tmp_path / "x")
+    lines = (folder / "Magnetometer.csv").read_text().splitlines()
+    lines.insert(12, "1679068247,garbage,1,2,3")
+    (folder / "Magnetometer.csv").write_text("\n".join(lines) + "\n")
+    for lang, text in (("en", "not a number"), ("ru", "а не число")):
+        code, _, err = run_cli("import", folder, "-o", tmp_path / "p.csv", "--lang", lang)
+        assert code == 1 and text in err and "line 13" in err.replace("строка", "line")
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    code, _, err = run_cli("import", folder, "-o", tmp_path / "p.csv", "--skip-bad-lines")
+    assert code == 0, err
+    assert "Magnetometer.csv: 1 unreadable line(s) skipped (--skip-bad-lines): 13" in err
+
+
+def test_every_reading_command_takes_a_phone_export_directly(tmp_path, run_cli):
+    # imukit.io.load routes a phone export (zip, folder, one of its CSVs) through the importer
+    from imukit.io import load
+
+    z = tmp_path / "export.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        for f in ANDROID.glob("*.csv"):
+            zf.write(f, f"2023-03-17_15-50-47/{f.name}")
+    ref = load_phone(ANDROID)
+    for src in (ANDROID, z):
+        rec = load(src)
+        np.testing.assert_array_equal(rec.acc, ref.acc)
+        assert rec.meta["source"] == "phone:sensorlogger"
+        code, out, err = run_cli("info", src, "--lang", "en")
+        assert code == 0, err and "phone:sensorlogger" in out and "outside the Earth" in err
+    gyr = load(ANDROID / "Gyroscope.csv")
+    assert gyr.channels == ["gyr"] and len(gyr) == len(_csv_rows(ANDROID / "Gyroscope.csv")[1])
+    # Sensor Logger's barometer is in mbar: read as such, not as an unlabelled (Pa) column
+    baro = load(IPHONE / "Barometer.csv")
+    np.testing.assert_allclose(baro.pressure.mean(), 95128.5, atol=5.0)
+    code, _, err = run_cli("fuse", ANDROID, "--lang", "ru")
+    assert "Traceback" not in err
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    for lang in ("en", "ru"):
+        code, _, err = run_cli("info", empty, "--lang", lang)
+        assert code == 1 and len(err.strip().splitlines()) == 1 and "Traceback" not in err

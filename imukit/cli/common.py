@@ -106,16 +106,18 @@ def load_recording(
     skip_bad_lines: bool = False,
     segment: int | None = None,
     continuous: bool = False,
+    **phone,
 ):
     """Open a recording with the input layer and print its notes (one line each, on stderr).
 
     ``continuous``: the command needs data without gaps, so it works on one segment
     (``segment``, 1-based, or the longest) and says which; ``segment`` alone picks one too.
+    ``phone``: the phone importer's options (``platform``, ``uncalibrated``).
     """
     from imukit.i18n import tr
     from imukit.io.reader import choose_segment, load, notes
 
-    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines)
+    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines, **phone)
     name = Path(path).name
     for en, ru in notes(rec):
         notice(f"{name}: {tr(en, ru, lang)}")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from imukit.cli.common import LANG_OPTION
+from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
 
 SOURCE_HELP = (
     "auto | sim[:BOARD] | serial:PORT[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. "
@@ -209,7 +209,9 @@ def record(
 
 def import_phone(
     file: Path = typer.Argument(
-        ..., help="A phyphox or Sensor Logger export: a .zip, its unpacked folder, or one .csv."
+        ...,
+        help="A phyphox or Sensor Logger export (a .zip, its unpacked folder, or one .csv), "
+        "or any file the other commands read.",
     ),
     output: Path = typer.Option(
         ..., "-o", "--output", help="The imukit recording to write: .csv, .csv.gz or .npz."
@@ -224,40 +226,66 @@ def import_phone(
         "--uncalibrated",
         help="Sensor Logger: use the raw (uncalibrated) accelerometer, gyroscope and magnetometer files.",
     ),
+    even_time: bool = EVEN_TIME_OPTION,
+    segment: int = SEGMENT_OPTION,
+    skip_bad_lines: bool = SKIP_BAD_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.
 
-    Every choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps.
+    Every choice is printed as one line: a sensor left out and why, repaired time stamps, gaps
+    kept as gaps (all segments are written; --segment N writes one).
 
     Example: imukit import phyphox_export.zip -o phone.csv
     """
-    from imukit.cli.common import check_output, console, notice
+    from imukit.cli.common import check_output, console, load_recording
+    from imukit.errors import DataFormatError
     from imukit.i18n import Text, resolve_lang
-    from imukit.importers import load_phone
 
     lang = resolve_lang(lang)
+    if platform is not None and platform.lower() not in ("android", "ios"):
+        raise DataFormatError(
+            Text(
+                "--platform {p!r}: use android or ios",
+                "--platform {p!r}: используйте android или ios",
+                p=platform,
+            )
+        )
     check_output(output, (".csv", ".csv.gz", ".npz"))
-    rec = load_phone(file, platform=platform, uncalibrated=uncalibrated)
-    rec.save(output)
-    for note in rec.meta.get("notes", []):
-        notice(Text.from_dict(note).render(lang))
-    m = rec.meta
-    rates = ", ".join(
-        Text("{k} {v:g} Hz", "{k} {v:g} Гц", k=k, v=v).render(lang)
-        for k, v in m["sensor_rates_hz"].items()
+    rec = load_recording(
+        file,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        segment=segment,
+        platform=platform,
+        uncalibrated=uncalibrated,
     )
+    rec.save(output)
+    m = rec.meta
+    if "sensor_rates_hz" in m:  # a phone export: each sensor's own rate, and the time base
+        rates = ", ".join(
+            Text("{k} {v:g} Hz", "{k} {v:g} Гц", k=k, v=v).render(lang)
+            for k, v in m["sensor_rates_hz"].items()
+        )
+        how = Text(
+            "{rates}; onto the {base} time stamps",
+            "{rates}; на отметках времени {base}",
+            rates=rates,
+            base=m["time_base"],
+        )
+    else:
+        how = Text("{r:.5g} Hz", "{r:.5g} Гц", r=rec.sample_rate)
     where = ", ".join(x for x in (m.get("device"), m.get("platform")) if x)
     console().print(
         Text(
-            "{app}{where}: {n} samples, {d:.2f} s ({rates}; onto the {base} time stamps) -> {out}",
-            "{app}{where}: {n} отсчётов, {d:.2f} с ({rates}; на отметках времени {base}) -> {out}",
-            app=m["app"],
+            "{app}{where}: {n} samples, {d:.2f} s ({how}) -> {out}",
+            "{app}{where}: {n} отсчётов, {d:.2f} с ({how}) -> {out}",
+            app=m.get("app") or m.get("source") or file.name,
             where=f" ({where})" if where else "",
             n=len(rec),
             d=rec.duration,
-            rates=rates,
-            base=m["time_base"],
+            how=how,
             out=str(output),
         ).render(lang),
         highlight=False,

@@ -53,37 +53,69 @@ def load(
     even_time: bool = False,
     skip_bad_lines: bool = False,
     progress: bool | None = None,
+    platform: str | None = None,
+    uncalibrated: bool = False,
 ) -> Recording:
     """Read a recording file into a Recording in SI units; see the module docstring.
 
     ``even_time``: place each segment's samples evenly (timebase.even_time).
     ``skip_bad_lines``: leave out unreadable data lines (counted in a note) instead of refusing.
     ``progress``: show progress on stderr (None: on a terminal, or when the read is slow).
-    Every refusal is a DataFormatError naming the file and the line.
+    A phone export (a zip or folder of phyphox or Sensor Logger CSVs, or one of their files)
+    is read by imukit.importers.load_phone (``platform``, ``uncalibrated`` are its options);
+    its notes become the reader's. Every refusal is a DataFormatError naming the file and line.
     """
     path = Path(path)
     if not path.exists():
         raise DataFormatError(
             "no such file; check the path", ru="нет такого файла; проверьте путь", path=path
         )
-    if path.is_dir():
-        raise DataFormatError(
-            "this is a folder, not a recording file; give one file",
-            ru="это папка, а не файл записи; укажите один файл",
-            path=path,
-        )
-    if path.name.lower().endswith(".npz"):
+    line_of = None
+    if path.is_dir() or path.name.lower().endswith(".zip"):
+        rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
+    elif path.name.lower().endswith(".npz"):
         rec = _load_npz(path)
         notes = []
-        line_of = None
+    elif _phone_csv(path, sensor_logger=True):
+        rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     else:
-        rec, notes, line_of = _read_csv(path, skip_bad_lines, progress)
+        try:
+            rec, notes, line_of = _read_csv(path, skip_bad_lines, progress)
+        except _NoSensorColumn:
+            if not _phone_csv(path, sensor_logger=False):
+                raise
+            rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     _check_time(rec, path, notes, line_of, bursts_note=not even_time)
     if even_time:
         rec = _even(rec, notes)
     rec.meta["path"] = str(path)
     rec.meta["read"] = {**rec.meta.get("read", {}), "notes": notes}
     return rec.validate()
+
+
+class _NoSensorColumn(DataFormatError):
+    """The header has no column the plain reader uses (a phone app's file may still be read)."""
+
+
+def _phone_csv(path: Path, sensor_logger: bool) -> bool:
+    """Whether one CSV is a phone app's file: Sensor Logger's (its header or file name say so:
+    its ``pressure`` is in mbar, not the Pa an unlabelled imukit column means), or phyphox's
+    (``Time (s)`` first)."""
+    from imukit.importers import is_phone_file
+
+    with open(path, "rb") as fh:
+        head = fh.read(HEAD_BYTES)
+    if head[:2] == b"\x1f\x8b":
+        return False
+    return is_phone_file(path.name, head) == ("sensorlogger" if sensor_logger else "phyphox")
+
+
+def _load_phone(path: Path, platform, uncalibrated: bool, skip_bad: bool):
+    """A phone export through the importer; its notes as the reader's (en, ru) pairs."""
+    from imukit.importers import load_phone
+
+    rec = load_phone(path, platform=platform, uncalibrated=uncalibrated, skip_bad_lines=skip_bad)
+    return rec, [(n["en"], n.get("ru") or n["en"]) for n in rec.meta.get("notes", [])]
 
 
 def notes(rec: Recording) -> list[tuple[str, str]]:
@@ -331,7 +363,7 @@ def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
                 f" (without units: {', '.join(unitless)}; write the unit, e.g. '{unitless[0]} (g)')"
             )
             hint_ru += f" (без единиц: {', '.join(unitless)}; укажите единицы, например «{unitless[0]} (g)»)"
-        raise DataFormatError(
+        raise _NoSensorColumn(
             f"no sensor column understood{hint}; name the columns with their units, e.g. "
             "acc_x_g, gyr_x_dps, mag_x_uT, 'Accelerometer X (m/s^2)', 'Gyroscope X (deg/s)'",
             ru=f"ни один столбец датчиков не распознан{hint_ru}; назовите столбцы с единицами, например "
