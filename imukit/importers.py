@@ -583,6 +583,19 @@ def _sensor_logger(
         if key in tables:
             series[ch] = (tables[key]["_t"], xyz(tables[key]))
             used[ch] = names[key]
+    raw_mag = None
+    if used.get("mag") == names.get("mag") and "mag_uncal" in tables:
+        # the phone's calibrated field is its raw field less a hard-iron estimate: both sizes,
+        # and that estimate, say whose the field is when it is not the Earth's
+        cal, unc = tables["mag"], tables["mag_uncal"]
+        on_unc = np.column_stack([_interp_within(unc["_t"], cal["_t"], cal[a]) for a in "xyz"])
+        ok = np.isfinite(on_unc).all(axis=1)
+        if ok.any():
+            raw_mag = {
+                "file": names["mag_uncal"],
+                "size": float(np.median(np.linalg.norm(xyz(unc), axis=1))),
+                "offset": np.median(xyz(unc)[ok] - on_unc[ok], axis=0),
+            }
     if "baro" in tables:
         series["pressure"] = (tables["baro"]["_t"], tables["baro"]["pressure"] * 100.0)  # mbar
         used["pressure"] = names["baro"]
@@ -605,7 +618,9 @@ def _sensor_logger(
         "standardisation": standard,
         "uncalibrated": uncalibrated,
     }
-    return _merge(series, meta, path, notes, used)
+    if raw_mag is not None:
+        meta["phone_mag_offset_uT"] = [round(float(v), 3) for v in raw_mag["offset"]]
+    return _merge(series, meta, path, notes, used, raw_mag)
 
 
 def _pick_acc(tables: dict, uncalibrated: bool, platform: str | None) -> str | None:
@@ -690,7 +705,9 @@ def _interp_within(t: np.ndarray, tk: np.ndarray, vk: np.ndarray) -> np.ndarray:
     return out
 
 
-def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) -> Recording:
+def _merge(
+    series: dict, meta: dict, path: Path, notes: list[Text], used: dict, raw_mag: dict | None = None
+) -> Recording:
     cleaned = {}
     for k, (t, v) in series.items():
         t, v, bad, moved, dup = _clean(np.asarray(t, float), np.asarray(v, float))
@@ -781,7 +798,7 @@ def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) 
                     more=more if n_out else "",
                 )
             )
-    notes.extend(_plausibility(kw, used))
+    notes.extend(_plausibility(kw, used, raw_mag))
     meta = {
         **{k: v for k, v in meta.items() if v is not None},
         "sample_rate_hz": round(rates[base], 3),
@@ -796,7 +813,7 @@ def _merge(series: dict, meta: dict, path: Path, notes: list[Text], used: dict) 
     return Recording(t - t0, meta=meta, **kw)
 
 
-def _plausibility(kw: dict, used: dict) -> list[Text]:
+def _plausibility(kw: dict, used: dict, raw_mag: dict | None = None) -> list[Text]:
     """Notes when a size is far from what the Earth gives (kept as recorded: a note, not a fix)."""
     notes = []
     if "acc" in kw:
@@ -814,7 +831,40 @@ def _plausibility(kw: dict, used: dict) -> list[Text]:
             )
     if "mag" in kw:
         m = float(np.median(np.linalg.norm(kw["mag"], axis=1)))
-        if not 20.0 <= m <= 70.0:
+        if not 20.0 <= m <= 70.0 and raw_mag is not None:
+            notes.append(
+                Text(
+                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT, "
+                    "and {u} reads {mu:.1f} µT: the phone subtracts its own hard-iron estimate of "
+                    "{b:.1f} µT, which does not fit here (a magnet or steel near the phone, or a stale "
+                    "calibration); kept as recorded — calibrate from a recording turned in all "
+                    "directions (imukit calibrate mag)",
+                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл, а {u} "
+                    "даёт {mu:.1f} мкТл: телефон вычитает свою оценку смещения (hard iron) {b:.1f} мкТл, "
+                    "и она здесь не подходит (рядом магнит или сталь, или устаревшая калибровка); "
+                    "оставлено как записано — откалибруйте по записи, повёрнутой во все стороны "
+                    "(imukit calibrate mag)",
+                    f=used["mag"],
+                    m=m,
+                    u=raw_mag["file"],
+                    mu=raw_mag["size"],
+                    b=float(np.linalg.norm(raw_mag["offset"])),
+                )
+            )
+        elif not 20.0 <= m <= 70.0 and "uncalibrated" in used["mag"].lower():
+            notes.append(
+                Text(
+                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT: "
+                    "an uncalibrated field includes the phone's own hard-iron offset; calibrate it from "
+                    "a recording turned in all directions (imukit calibrate mag)",
+                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл: "
+                    "некалиброванное поле включает собственное смещение (hard iron) телефона; "
+                    "откалибруйте его по записи, повёрнутой во все стороны (imukit calibrate mag)",
+                    f=used["mag"],
+                    m=m,
+                )
+            )
+        elif not 20.0 <= m <= 70.0:
             notes.append(
                 Text(
                     "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT: "

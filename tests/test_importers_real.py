@@ -56,6 +56,22 @@ def test_a_real_android_export_reads_with_the_earths_physics():
     np.testing.assert_allclose(np.linalg.norm(rec.mag, axis=1).mean(), 13.1, atol=0.3)
 
 
+def test_the_samsung_field_is_the_phones_raw_field_less_its_own_offset():
+    # why 13 µT: not units and not the wrong file. Magnetometer.csv is MagnetometerUncalibrated.csv
+    # (~76 µT) less one fixed hard-iron estimate of the phone's; the note names both sizes
+    rec, raw = load_phone(ANDROID), load_phone(ANDROID, uncalibrated=True)
+    assert rec.meta["files"]["mag"] == "Magnetometer.csv"
+    assert raw.meta["files"]["mag"] == "MagnetometerUncalibrated.csv"
+    offset = np.array(rec.meta["phone_mag_offset_uT"])
+    np.testing.assert_allclose(offset, [15.96, 60.42, 22.68], atol=0.01)
+    k = np.searchsorted(raw.t, rec.t).clip(0, len(raw) - 1)
+    close = np.abs(raw.t[k] - rec.t) < 2e-3  # the same raw sample (the files' stamps differ by ~0.3 ms)
+    np.testing.assert_allclose(raw.mag[k][close] - offset, rec.mag[close], atol=0.7)  # ~1 LSB
+    notes = _notes(rec)
+    assert "and MagnetometerUncalibrated.csv reads 76." in notes and "estimate of 66.5 µT" in notes
+    assert "hard-iron offset" in _notes(raw)
+
+
 def test_a_zip_and_its_folder_import_the_same(tmp_path):
     z = tmp_path / "export.zip"
     with zipfile.ZipFile(z, "w") as zf:
