@@ -17,6 +17,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from imukit.errors import ImukitError
+from imukit.io import load as load_file
+from imukit.recording import header_text
+from imukit.resources import data_dir
+from imukit.sensors.presets import imu
+from imukit.sim import Earth, simulate, truth_of
+from imukit.sim.motions import get
 
 FORMAT_DIGITS = "%.7g"
 """Significant digits of the numbers in the dataset files (well below every sensor's LSB)."""
@@ -138,8 +144,6 @@ def _spec(name: str) -> tuple:
 
 
 def _motion(name: str):
-    from imukit.sim.motions import get
-
     motion_name, kw = _spec(name)[:2]
     return get(motion_name, **kw)
 
@@ -159,8 +163,6 @@ def catalog() -> list[DatasetInfo]:
 
 def board(name: str):
     """The IMUModel that made a dataset: the course board with typical errors (+ its changes)."""
-    from imukit.sensors.presets import imu
-
     changes = _spec(name)[5]
     model = imu("course", errors="typical")
     if changes.get("mag_iron"):
@@ -175,8 +177,6 @@ def board(name: str):
 
 def build(name: str):
     """Simulate a dataset from scratch: (Recording with the kept channels, Truth, truth dict)."""
-    from imukit.sim import simulate
-
     _, kw, rate, channels, seed, _, en, _ru = _spec(name)
     model = board(name)
     motion = _motion(name)
@@ -208,8 +208,6 @@ def build(name: str):
 
 def folder() -> Path:
     """The datasets/ folder of this installation."""
-    from imukit.resources import data_dir
-
     return data_dir("datasets")
 
 
@@ -225,8 +223,6 @@ def write(name: str, out_dir: Path) -> tuple[Path, Path]:
     The gzip header carries no time stamp, so the same seed gives the same bytes.
     """
     import numpy as np
-
-    from imukit.recording import header_text
 
     rec, _, truth_dict = build(name)
     out_dir = Path(out_dir)
@@ -250,8 +246,6 @@ def write(name: str, out_dir: Path) -> tuple[Path, Path]:
 
 def load(name: str):
     """Open a dataset as a Recording (SI units; meta has the motion and the seed)."""
-    from imukit.io import load as load_file
-
     p = path(name)
     if not p.exists():
         raise ImukitError(
@@ -276,8 +270,6 @@ def truth(name: str) -> dict:
 def truth_series(name: str):
     """The ground truth (imukit.sim.Truth) of a dataset at its sample times, recomputed exactly."""
     import numpy as np
-
-    from imukit.sim import Earth, truth_of
 
     d = truth(name)
     n = int(np.ceil(d["duration_s"] * d["sample_rate_hz"] - 1e-9))

@@ -37,8 +37,12 @@ import numpy as np
 
 from imukit.errors import DataFormatError
 from imukit.i18n import Text
+from imukit.io import timebase
+from imukit.io.columns import unit_key
+from imukit.io.dialect import HEAD_BYTES, decode_head
+from imukit.io.table import read_table, text_rows
 from imukit.recording import Recording
-from imukit.units import G0
+from imukit.units import G0, quantity, to_si
 
 # Sensor Logger file stems (lower case, no spaces/underscores) -> role
 SENSOR_LOGGER_FILES = {
@@ -181,8 +185,6 @@ def _read_files(path: Path) -> dict[str, bytes]:
 
 def _head(raw: bytes) -> str:
     """The first non-empty line of a file (any encoding the input layer reads), or ''."""
-    from imukit.io.dialect import HEAD_BYTES, decode_head
-
     try:
         text = decode_head(raw[:HEAD_BYTES], None)[0]
     except DataFormatError:
@@ -204,8 +206,6 @@ def _table(
 ) -> tuple[list[str], np.ndarray]:
     """Header cells and an (n, ncol) float array (NaN: empty cell), read by the input layer
     (imukit/io/table.py: the recordings' dialects); lines left out are said in ``notes``."""
-    from imukit.io.table import read_table
-
     tb = read_table(raw, _where(path, name), must_be_number=_numeric_column, skip_bad=skip_bad)
     if tb.skipped:
         shown = ", ".join(map(str, tb.skipped[:10])) + (", …" if len(tb.skipped) > 10 else "")
@@ -255,8 +255,6 @@ def _is_phyphox(raw: bytes) -> bool:
 
 def _phyphox_device(files: dict[str, bytes], path: Path) -> tuple[str | None, str | None]:
     """(device model, platform) from meta/device.csv's property/value pairs."""
-    from imukit.io.table import text_rows
-
     for name, raw in files.items():
         if _stem(name) == "device" and "meta" in name.lower():
             props = {r[0]: r[1] for r in text_rows(raw, _where(path, name))[1:] if len(r) >= 2}
@@ -269,8 +267,6 @@ def _phyphox_device(files: dict[str, bytes], path: Path) -> tuple[str | None, st
 
 
 def _phyphox(files: dict[str, bytes], path: Path, skip_bad: bool) -> Recording:
-    from imukit.units import to_si
-
     series: dict[str, tuple[np.ndarray, np.ndarray]] = {}
     used: dict[str, str] = {}
     notes: list[Text] = []
@@ -361,14 +357,10 @@ def _phyphox(files: dict[str, bytes], path: Path, skip_bad: bool) -> Recording:
 
 def _unit(u: str) -> str:
     """A unit spelling as phyphox writes it ("m/s^2", "µT") -> its key in imukit.units."""
-    from imukit.io.columns import unit_key
-
     return unit_key(u) or u.strip()
 
 
 def _role_from_unit(unit: str) -> str | None:
-    from imukit.units import quantity
-
     try:
         q = quantity(unit)
     except Exception:
@@ -416,8 +408,6 @@ def is_phone_file(name: str, head: bytes) -> str | None:
 
 def _metadata(files: dict[str, bytes], path: Path) -> dict[str, str]:
     """Metadata.csv as {column: value} (its first data row)."""
-    from imukit.io.table import text_rows
-
     for name, raw in files.items():
         if _stem(name) == "metadata":
             rows = text_rows(raw, _where(path, name))
@@ -672,8 +662,6 @@ def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, i
     layer's repair: every sample kept); stamps too disordered for that are sorted and the
     repeats dropped.
     """
-    from imukit.io import timebase
-
     ok = np.isfinite(t) & (np.isfinite(v).all(axis=1) if v.ndim == 2 else np.isfinite(v))
     bad = int((~ok).sum())
     t, v = t[ok], v[ok]
@@ -691,8 +679,6 @@ def _clean(t: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, int, i
 
 def _gaps(t: np.ndarray) -> list[tuple[float, float]]:
     """(last stamp before, first stamp after) of every gap in ``t`` (the input layer's rule)."""
-    from imukit.io import timebase
-
     return [(g.t0, g.t1) for g in timebase.find_gaps(t)]
 
 
@@ -747,7 +733,6 @@ def _merge(
             path=path,
             ru="у каждого датчика меньше двух верных отсчётов",
         )
-    from imukit.io import timebase
 
     rates = {k: timebase.mean_rate(t) for k, (t, _) in series.items()}
     base = (

@@ -21,9 +21,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from imukit.analysis.baro import pressure_to_altitude
 from imukit.errors import DeviceError, ImukitError
+from imukit.fusion.run import make_filter
 from imukit.i18n import tr
-from imukit.plots.style import AXIS_COLORS, PALETTE
+from imukit.plots.common import has_display, pyplot
+from imukit.plots.style import AXIS_COLORS, PALETTE, apply
+from imukit.recording import RecordingWriter
+from imukit.rotations import rotate
+from imukit.sim.motions import tumble
 from imukit.units import G0
 
 WINDOW_S = 10.0  # seconds of signal on the scrolling panels
@@ -127,8 +133,6 @@ class State:
     """What the view shows: the last WINDOW_S of each channel, the orientation, the coverage."""
 
     def __init__(self, channels: list[str], filter_name: str = "madgwick", rate_hz: float = 100.0):
-        from imukit.fusion.run import make_filter
-
         self.channels = channels
         self.filter_name = filter_name
         self.filter = make_filter(filter_name) if {"acc", "gyr"} <= set(channels) else None
@@ -202,7 +206,6 @@ class State:
     def altitude(self) -> np.ndarray | None:
         if "pressure" not in self.data or self.p0 is None:
             return None
-        from imukit.analysis.baro import pressure_to_altitude
 
         return pressure_to_altitude(self.data["pressure"], self.p0)
 
@@ -261,9 +264,6 @@ class View:
     def __init__(self, state: State, title: str, lang: str, size=(13.33, 7.5), dpi: int = 96):
         from matplotlib.collections import LineCollection
         from matplotlib.ticker import MaxNLocator
-
-        from imukit.plots.common import pyplot
-        from imukit.plots.style import apply
 
         plt = pyplot()
         self.plt = plt
@@ -510,8 +510,6 @@ class View:
         return self.artists()
 
     def _box(self, q) -> None:
-        from imukit.rotations import rotate
-
         world = rotate(np.asarray(q, dtype=float), _BOX)
         p = world @ _CAM.T
         depth = []
@@ -575,8 +573,6 @@ def run(
     ``output``: a recording written as the samples arrive. Headless (no screen, or ``save``)
     the frames are drawn off-screen at the sensor's pace and the last one saved to ``save``.
     """
-    from imukit.plots.common import has_display
-
     if headless is None:
         headless = save is not None or not has_display()
     if headless and not seconds:
@@ -588,7 +584,6 @@ def run(
     _drive_simulator(src)
     writer_factory = None
     if output is not None:
-        from imukit.recording import RecordingWriter
 
         def writer_factory(chunk):
             return RecordingWriter(output, chunk.channels, src.recording_meta())
@@ -645,7 +640,6 @@ def _drive_simulator(src) -> None:
     sim = getattr(src, "sim", None)
     if sim is None:
         return
-    from imukit.sim.motions import tumble
 
     for _ in range(20):  # 20 minutes of motion; then it rests
         sim.queue(tumble(duration=60.0, rest=2.0))

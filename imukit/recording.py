@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
+from imukit.io import timebase
 
 MAGIC = "# imukit-recording 1"
 TRIADS = ("acc", "gyr", "mag")
@@ -97,7 +98,6 @@ class Recording:
                 "a recording of fewer than two samples has no sample rate",
                 ru="у записи короче двух отсчётов нет частоты дискретизации",
             )
-        from imukit.io import timebase
 
         return float(timebase.mean_rate(self.t, self.segments()))
 
@@ -107,8 +107,6 @@ class Recording:
         Gaps are found from ``t``; resets (a board restarted, time shifted to follow on) are
         the sample indices in ``meta["resets"]``.
         """
-        from imukit.io import timebase
-
         key = (id(self.t), len(self.t), tuple(self.meta.get("resets", ())))
         cached = self.__dict__.get("_segments")
         if cached is None or cached[0] != key:

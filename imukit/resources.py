@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from imukit.errors import ImukitError
+
 _PACKAGE = Path(__file__).resolve().parent
 
 
@@ -19,6 +21,5 @@ def data_dir(name: str) -> Path:
     beside = _PACKAGE.parent / name
     if beside.is_dir():
         return beside
-    from imukit.errors import ImukitError
 
     raise ImukitError(f"the {name}/ folder is missing from this installation; reinstall imukit")

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 
+from imukit.errors import ImukitError
+
 G0 = 9.80665
 """Standard gravity, m/s² (CGPM 1901; ISO 80000-3)."""
 
@@ -88,8 +90,6 @@ _ALIASES = {
 def _lookup(unit: str) -> tuple[str, float]:
     key = _ALIASES.get(unit, unit)
     if key not in _FACTORS:
-        from imukit.errors import ImukitError
-
         known = ", ".join(sorted(_FACTORS))
         raise ImukitError(f"unknown unit {unit!r}; known units: {known}")
     return _FACTORS[key]
@@ -122,8 +122,6 @@ def from_si(value, unit: str):
 def convert(value, src: str, dst: str):
     """Convert between two units of the same quantity."""
     if src != "K" and dst != "K" and quantity(src) != quantity(dst):
-        from imukit.errors import ImukitError
-
         raise ImukitError(f"cannot convert {src} ({quantity(src)}) to {dst} ({quantity(dst)})")
     return from_si(to_si(value, src), dst)
 

@@ -27,6 +27,7 @@ import numpy as np
 from imukit.analysis.edf import greenhall_edf, lag1_noise_alpha
 from imukit.analysis.stats import ONE_SIGMA, chi2_interval
 from imukit.errors import AnalysisError
+from imukit.io import timebase
 
 JSON_FORMAT = "imukit-allan"
 JSON_VERSION = 1
@@ -438,8 +439,6 @@ def check_uniform_time(t: np.ndarray, rate_hz: float | None = None) -> None:
     Jitter and bursty host stamps are fine: the Allan deviation counts samples, it does
     not read their stamps. ``rate_hz`` is kept for callers; the gap test uses the stamps.
     """
-    from imukit.io import timebase
-
     t = np.asarray(t, dtype=float)
     gaps = timebase.find_gaps(t) if len(t) > 2 else []
     if gaps:

@@ -20,6 +20,7 @@ from imukit.calib.lsq import levenberg_marquardt, sphere_algebraic
 from imukit.calib.model import TriadCalibration
 from imukit.calib.static import FACES, Pose, detect_static, faces, group_poses
 from imukit.errors import CalibrationError
+from imukit.sim.earth import gravity_at
 from imukit.units import G0
 
 FACE_VECTORS = {f: (1.0 if f[0] == "+" else -1.0) * np.eye(3)["xyz".index(f[1])] for f in FACES}
@@ -45,8 +46,6 @@ def local_gravity(
             ru=f"широта {latitude_deg}° вне диапазона −90…90°",
         )
     # WGS-84 normal gravity (Somigliana): one implementation, in the simulator.
-    from imukit.sim.earth import gravity_at
-
     return float(gravity_at(latitude_deg, altitude_m))
 
 

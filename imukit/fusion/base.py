@@ -35,6 +35,7 @@ import math
 
 import numpy as np
 
+from imukit.errors import AnalysisError, ImukitError
 from imukit.units import G0
 
 TINY = 1e-300  # divides a zero norm without a warning; what it divides is then zero too
@@ -177,8 +178,6 @@ class FilterSettings:
 
 
 def _settings_from(cls, settings, overrides: dict):
-    from imukit.errors import ImukitError
-
     base = settings if settings is not None else cls()
     if not isinstance(base, cls):
         raise ImukitError(
@@ -545,8 +544,6 @@ class OrientationFilter:
         if not ok:
             q, ok = measured_quaternion(ax, ay, az, *self._north_in_body_level(ax, ay, az))
         if not ok:
-            from imukit.errors import AnalysisError
-
             raise AnalysisError(
                 "cannot start the filter: the accelerometer reads zero; check the acc channel",
                 ru="фильтр не запустить: акселерометр показывает ноль; проверьте канал acc",

@@ -18,6 +18,7 @@ import numpy as np
 
 from imukit.errors import DataFormatError, ImukitError
 from imukit.fusion.base import ARRAY, from_enu, to_enu
+from imukit.fusion.run import filter_class
 
 BATCH_FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run_batch`` accepts (all of ``run``'s)."""
@@ -62,8 +63,6 @@ def run_batch(
     ``filter``: one of BATCH_FILTERS. ``q0`` (S, 4) or (4,) body -> ENU; None: from each
     stream's first acc/mag sample. Settings as for ``run`` (e.g. ``beta=0.05``).
     """
-    from imukit.fusion.run import filter_class
-
     cls = filter_class(filter)
     f = cls(settings, **overrides)
     st = f.settings

@@ -18,6 +18,8 @@ import numpy as np
 
 from imukit import rotations
 from imukit.errors import DataFormatError
+from imukit.fusion.run import run
+from imukit.recording import Recording
 
 BROAD_RATE_HZ = 285.7142857142857
 
@@ -34,8 +36,6 @@ class BroadTrial:
 
 def load_broad_trial(path: str | Path) -> BroadTrial:
     """Read a BROAD trial CSV (see realdata/broad/SOURCE.txt for the columns)."""
-    from imukit.recording import Recording
-
     path = Path(path)
     try:
         d = np.genfromtxt(path, delimiter=",", names=True)
@@ -108,8 +108,6 @@ def broad_errors(
 
 def evaluate_broad(trial: BroadTrial, filter: str = "madgwick", **settings) -> dict[str, float]:
     """Run a filter on a BROAD trial (start from the first acc/mag sample) and score it."""
-    from imukit.fusion.run import run
-
     o = run(trial.rec, filter, **settings)
     return broad_errors(o.q, trial.q_ref, trial.movement)
 

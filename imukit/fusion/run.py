@@ -17,6 +17,12 @@ import numpy as np
 from imukit import rotations
 from imukit.errors import DataFormatError, ImukitError
 from imukit.fusion.base import FLOAT, Flag, OrientationFilter, to_enu
+from imukit.fusion.complementary import Complementary
+from imukit.fusion.integrate import GyroIntegrator
+from imukit.fusion.madgwick import Madgwick
+from imukit.fusion.mahony import Mahony
+from imukit.fusion.tilt import TiltFilter
+from imukit.fusion.vqf import VQF
 
 FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run`` and ``imukit fuse --filter`` accept."""
@@ -27,13 +33,6 @@ ORIENTATION_MAGIC = "# imukit-orientation 1"
 
 def filter_class(name: str) -> type[OrientationFilter]:
     """The class behind a filter name (see FILTERS)."""
-    from imukit.fusion.complementary import Complementary
-    from imukit.fusion.integrate import GyroIntegrator
-    from imukit.fusion.madgwick import Madgwick
-    from imukit.fusion.mahony import Mahony
-    from imukit.fusion.tilt import TiltFilter
-    from imukit.fusion.vqf import VQF
-
     classes = {
         "tilt": TiltFilter,
         "gyro": GyroIntegrator,

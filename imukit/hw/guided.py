@@ -21,9 +21,15 @@ from collections.abc import Callable
 
 import numpy as np
 
-from imukit.errors import DeviceError, ImukitError
-from imukit.i18n import tr
+from imukit.calib.mag import coverage as sphere_coverage
+from imukit.calib.mag import sphere_algebraic
+from imukit.errors import CalibrationError, DeviceError, ImukitError
+from imukit.hw.open import open_source
+from imukit.hw.source import concat
+from imukit.i18n import resolve_lang, tr
 from imukit.recording import Recording
+from imukit.rotations import from_axis_angle, multiply
+from imukit.sim.motions import Kinematics, Motion, Segment, profile, tumble
 
 FACES = ("+z", "-z", "+x", "-x", "+y", "-y")
 ACC_STILL = 0.08
@@ -35,8 +41,6 @@ GYR_STILL = 0.03
 def coverage(m: np.ndarray) -> int:
     """Percent of the sphere's 100 equal-area cells hit by the field directions about the
     data's centre (the same count the magnetometer fit reports, imukit.calib.mag.coverage)."""
-    from imukit.calib.mag import coverage as sphere_coverage
-
     if len(m) < 10:
         return 0
     v = m - _sphere_centre(m)
@@ -46,9 +50,6 @@ def coverage(m: np.ndarray) -> int:
 
 def _sphere_centre(m: np.ndarray) -> np.ndarray:
     """Centre of the algebraic sphere fit; the min/max midpoint while the points are too few or flat."""
-    from imukit.calib.mag import sphere_algebraic
-    from imukit.errors import CalibrationError
-
     try:
         return sphere_algebraic(m)[0]
     except CalibrationError:
@@ -77,9 +78,6 @@ def turn_motion(
     q0, axis: str, angle_deg: float, turn_s: float = 3.0, hold_s: float = 4.0, temp_c: float = 25.0
 ):
     """A simulated turn from orientation ``q0`` about body ``axis`` by ``angle_deg``, then a hold."""
-    from imukit.rotations import from_axis_angle, multiply
-    from imukit.sim.motions import Kinematics, Motion, Segment, profile
-
     q0 = np.asarray(q0, float)
     e = {"x": np.array([1.0, 0, 0]), "y": np.array([0, 1.0, 0]), "z": np.array([0, 0, 1.0])}[axis]
     A = math.radians(angle_deg)
@@ -125,8 +123,6 @@ class _Feed:
 
 
 def _join(parts: list[Recording], meta: dict) -> Recording:
-    from imukit.hw.source import concat
-
     return concat(parts, meta)
 
 
@@ -162,9 +158,6 @@ def guided_recording(
     ``prompt(text) -> str`` asks and waits (Enter to go on, "q" to stop); ``out(text)`` shows
     progress. Times in seconds. ``source_obj`` (an open Source) replaces ``source`` in tests.
     """
-    from imukit.hw.open import open_source
-    from imukit.i18n import resolve_lang
-
     lang = resolve_lang(lang)
     if kind not in ("accel", "gyro", "mag"):
         raise ImukitError(
@@ -481,8 +474,6 @@ def _mag(feed, sim, ask, out, lang, opts) -> Recording:
         )
     )
     if sim is not None:
-        from imukit.sim.motions import tumble
-
         sim.queue(tumble(duration=float(opts["tumble_s"])))
     parts: list[Recording] = []
     shown, t0 = -1, None

@@ -19,13 +19,14 @@ import sys
 from collections.abc import Callable
 
 from imukit.errors import DeviceError, ImukitError
+from imukit.hw.drivers import DRIVERS
+from imukit.hw.i2c import SMBusBus, bus_numbers
 from imukit.hw.serial import DEFAULT_BAUD, SerialSource, list_serial_ports
 from imukit.hw.source import EmulatedI2CSource, I2CSource, SimSource, Source
+from imukit.i18n import tr
 
 
 def _chips(text: str) -> list[tuple[str, int | None]]:
-    from imukit.hw.drivers import DRIVERS
-
     out = []
     for part in text.split("+"):
         name, _, addr = part.partition("@")
@@ -92,7 +93,6 @@ def open_source(
                 "i2c needs a bus number and a chip: --source i2c:1:mpu6050 (or i2c:1:mpu6050+bmp280)",
                 ru="для i2c нужны номер шины и микросхема: --source i2c:1:mpu6050 (или i2c:1:mpu6050+bmp280)",
             )
-        from imukit.hw.i2c import SMBusBus
 
         wanted = _chips(chips)
         return I2CSource(SMBusBus(int(bus_s)), wanted, rate_hz, spec=spec)
@@ -111,9 +111,6 @@ def open_source(
 
 def find_i2c_chips() -> list[tuple[int, str, int]]:
     """(bus, chip, address) for every known chip answering on this machine's I2C buses."""
-    from imukit.hw.drivers import DRIVERS
-    from imukit.hw.i2c import SMBusBus, bus_numbers
-
     found = []
     for n in bus_numbers():
         try:
@@ -134,7 +131,6 @@ def find_i2c_chips() -> list[tuple[int, str, int]]:
 
 def _auto(rate_hz: float, seed, notice, lang: str | None = None) -> Source:
     say = notice or (lambda m: sys.stderr.write(m + "\n"))
-    from imukit.i18n import tr
 
     chips = find_i2c_chips()
     if chips:
@@ -150,7 +146,6 @@ def _auto(rate_hz: float, seed, notice, lang: str | None = None) -> Source:
             )
             if first:
                 pick.append(first)
-        from imukit.hw.i2c import SMBusBus
 
         spec = f"i2c:{bus}:" + "+".join(f"{c}@0x{a:02X}" for c, a in pick)
         say(tr(f"found {spec}", f"найдено {spec}", lang))

@@ -40,7 +40,9 @@ import dataclasses
 import re
 
 from imukit.errors import DeviceError
+from imukit.i18n import Text, join
 from imukit.recording import CHANNELS, TRIADS, channel_columns
+from imukit.units import quantity, to_si
 
 MAGIC = "#imukit"
 VERSION = "1"
@@ -92,8 +94,6 @@ class StreamStats:
 
     def summary(self):
         """One line for people (a bilingual ``Text``): what was received and what was dropped."""
-        from imukit.i18n import Text, join
-
         parts = [Text("{n} samples", "отсчётов: {n}", n=self.lines_ok)]
         if self.resets:
             parts.append(
@@ -164,8 +164,6 @@ def format_line(values, decimals: int = 9, with_checksum: bool = True) -> str:
 
 def parse_header(line: str) -> Header:
     """Parse ``#imukit 1 t[ms],acc_x[g],... key=value``; raise DeviceError when it is malformed."""
-    from imukit.units import quantity
-
     tokens = line.strip().split()
     if len(tokens) < 3 or tokens[0] != MAGIC:
         raise DeviceError(
@@ -428,8 +426,6 @@ class LineParser:
         return t, chans
 
     def _channels(self, values: list[float]) -> dict:
-        from imukit.units import to_si
-
         cols = self.header.columns
         units = self.header.units
         out: dict = {}

@@ -13,7 +13,14 @@ import time
 from collections.abc import Callable, Iterator
 
 from imukit.errors import DeviceError, ImukitError
-from imukit.recording import CHANNELS
+from imukit.hw.drivers import make_driver
+from imukit.hw.emulated import FakeBus, attach_chip
+from imukit.i18n import Text, join
+from imukit.recording import CHANNELS, Recording
+from imukit.sensors.build import compose
+from imukit.sensors.presets import CHIP_SENSORS, CHIPS, imu
+from imukit.sim import simulate
+from imukit.sim.motions import Kinematics, Motion, Segment, face_quaternion
 
 SIM_BOARDS = ("course", "bno055", "mpu6050", "icm20948")
 
@@ -21,8 +28,6 @@ SIM_BOARDS = ("course", "bno055", "mpu6050", "icm20948")
 def chunk_from_samples(samples: list, channels: list[str], t0: float = 0.0):
     """[(t, {channel: value}), ...] -> a Recording with time measured from ``t0``."""
     import numpy as np
-
-    from imukit.recording import Recording
 
     t = np.array([s[0] for s in samples], dtype=float) - t0
     kw = {}
@@ -108,8 +113,6 @@ def concat(chunks: list, meta: dict):
     """Join Recording chunks with the same channels into one Recording."""
     import numpy as np
 
-    from imukit.recording import Recording
-
     chans = [c for c in CHANNELS if getattr(chunks[0], c) is not None]
     t = np.concatenate([c.t for c in chunks])
     kw = {c: np.concatenate([getattr(k, c) for k in chunks]) for c in chans}
@@ -122,8 +125,6 @@ def concat(chunks: list, meta: dict):
 def rest_motion(q, duration: float, temp_c: float = 25.0):
     """A Motion resting at quaternion ``q`` (body -> ENU) for ``duration`` s."""
     import numpy as np
-
-    from imukit.sim.motions import Kinematics, Motion, Segment
 
     q = np.asarray(q, dtype=float)
 
@@ -161,8 +162,6 @@ class SimFeed:
     ):
         import numpy as np
 
-        from imukit.sensors.presets import imu
-
         if model is None and board not in SIM_BOARDS:
             raise ImukitError(
                 f"unknown simulated board {board!r}; choose one of {', '.join(SIM_BOARDS)}",
@@ -186,8 +185,6 @@ class SimFeed:
 
     def set_face(self, face: str, heading_deg: float = 30.0) -> None:
         """Rest with body axis ``face`` ("+z", "-x", ...) up."""
-        from imukit.sim.motions import face_quaternion
-
         self.orientation = face_quaternion(face, heading_deg)
 
     def queue(self, motion) -> None:
@@ -195,8 +192,6 @@ class SimFeed:
 
     def block(self, seconds: float):
         """(Recording, Truth) of the next ``seconds`` (or of the queued motion), time continuing."""
-        from imukit.sim import simulate
-
         if self._queue:
             motion = self._queue.pop(0)
             dur = None
@@ -265,8 +260,6 @@ class I2CSource(Source):
         spec: str | None = None,
         settings: dict | None = None,
     ):
-        from imukit.hw.drivers import make_driver
-
         super().__init__(spec=spec or f"i2c:{bus}")
         self.bus = bus
         self.drivers = []
@@ -300,8 +293,6 @@ class I2CSource(Source):
 
     def _warn_rate(self) -> None:
         """One warning when samples are read faster than a chip refreshes them."""
-        from imukit.i18n import Text, join
-
         slow = {c: rc for c, rc in self.update_rates.items() if rc[0] < self.rate_hz * 0.999}
         if not slow:
             return
@@ -365,8 +356,6 @@ class I2CSource(Source):
                 pending = []
 
     def report(self):
-        from imukit.i18n import Text
-
         retried = sum(d.regs.retried for d in self.drivers)
         if not retried:
             return ""
@@ -399,10 +388,6 @@ class EmulatedI2CSource(I2CSource):
         realtime: bool = False,
         settings: dict | None = None,
     ):
-        from imukit.hw.emulated import FakeBus, attach_chip
-        from imukit.sensors.build import compose
-        from imukit.sensors.presets import CHIP_SENSORS, CHIPS
-
         names = [c for c, _ in chips]
         bus = FakeBus(name="emulated I2C bus")
         self.fakes = [attach_chip(bus, name, addr) for name, addr in chips]

@@ -6,6 +6,9 @@ import os
 import sys
 from pathlib import Path
 
+from imukit.errors import ImukitError
+from imukit.plots import style
+
 
 def pyplot(headless: bool | None = None):
     """Import pyplot with a backend that never blocks when there is no screen."""
@@ -16,8 +19,6 @@ def pyplot(headless: bool | None = None):
     if headless:
         matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
-
-    from imukit.plots import style
 
     style.rc()
     return plt
@@ -42,9 +43,6 @@ def finish(
     folder, so a command never blocks and never silently draws nothing.
     Returns the path written, or None when a window was shown.
     """
-    from imukit.errors import ImukitError
-    from imukit.plots import style
-
     plt = pyplot()
     style.apply(fig, lang)
     if save is None and has_display():

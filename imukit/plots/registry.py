@@ -9,6 +9,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from imukit.errors import ImukitError
+from imukit.plots.common import pyplot
+
 
 @dataclass(frozen=True)
 class Demo:
@@ -135,7 +138,6 @@ def get(name: str) -> Demo:
     for d in DEMOS:
         if d.name == name:
             return d
-    from imukit.errors import ImukitError
 
     raise ImukitError(
         f"no demo named {name!r}; `imukit demo` lists them ({', '.join(d.name for d in DEMOS)})"
@@ -149,8 +151,6 @@ def for_lesson(lesson: int) -> list[Demo]:
 def draw(name: str, lang: str = "en"):
     """Import the demo's module and draw it; returns the Figure."""
     import importlib
-
-    from imukit.plots.common import pyplot
 
     pyplot()  # pick a safe backend before the demo imports pyplot
     demo = get(name)

@@ -16,6 +16,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from imukit.errors import ImukitError
+from imukit.i18n import number
+from imukit.i18n import tick_formatter as localized
+
 # Okabe–Ito: blue, vermillion, bluish green, reddish purple, orange, sky blue, black
 PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000")
 AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # x, y, z: the red/green/blue habit, safe
@@ -48,7 +52,6 @@ def parse_size(text: str | None) -> tuple[float, float] | None:
     """``"13.3x7.5"`` (inches) -> (13.3, 7.5); ``"1920x1080px"`` is pixels at the chosen dpi."""
     if text is None or text == "":
         return None
-    from imukit.errors import ImukitError
 
     raw = text.strip().lower()
     px = raw.endswith("px")
@@ -75,8 +78,6 @@ def parse_size(text: str | None) -> tuple[float, float] | None:
 
 def configure(style: str | None = None, size=None, dpi: int | None = None) -> Look:
     """Choose the look of the figures drawn next; checks the values, imports nothing heavy."""
-    from imukit.errors import ImukitError
-
     name = (style or "projection").lower()
     if name not in LOOKS:
         raise ImukitError(
@@ -131,8 +132,6 @@ def _rc(lk: Look) -> None:
 
 
 def _number(x: float, lang: str, digits: int | None = None) -> str:
-    from imukit.i18n import number
-
     return number(x, lang, "g" if digits is None else f".{digits}f")
 
 
@@ -161,8 +160,6 @@ def tick_formatter(lang: str, log: bool = False):
             return "10" + str(e).translate(_SUPERSCRIPT)
 
         return FuncFormatter(fmt)
-
-    from imukit.i18n import tick_formatter as localized
 
     f = localized(lang)
     f.set_useOffset(False)

@@ -10,6 +10,7 @@ sensitivity) the value is a typical one for the class of part and is listed in
 
 from __future__ import annotations
 
+from imukit.errors import ImukitError
 from imukit.sensors.specs import ChipSpec
 
 _BNO = "Bosch Sensortec, BNO055 Intelligent 9-axis absolute orientation sensor, datasheet BST-BNO055-DS000"
@@ -407,8 +408,6 @@ def chip(name: str) -> ChipSpec:
     """The spec of a chip id (``"adxl344"``), with a clear error listing the ids."""
     key = name.lower().replace("-", "")
     if key not in CHIPS:
-        from imukit.errors import ImukitError
-
         raise ImukitError(
             f"unknown chip {name!r}; known chips: {', '.join(CHIPS)}",
             ru=f"неизвестная микросхема {name!r}; известные микросхемы: {', '.join(CHIPS)}",
@@ -425,8 +424,6 @@ def imu(name: str = "course", errors: str = "typical", part_seed: int | None = N
     """
     key = name.lower().replace("-", "")
     if key not in BOARDS:
-        from imukit.errors import ImukitError
-
         raise ImukitError(
             f"unknown board {name!r}; known boards: {', '.join(BOARDS)}",
             ru=f"неизвестная плата {name!r}; известные платы: {', '.join(BOARDS)}",

@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+from imukit.errors import ImukitError
 from imukit.sensors.presets import CHIPS, chip
 from imukit.sensors.specs import ChipSpec
 
@@ -83,8 +84,6 @@ def comparison(
     Rows: maker, unit, size, range, 1 LSB, accuracy (barometers), bits, data rate,
     supply voltage, current, operating temperature — the lecture's rows.
     """
-    from imukit.errors import ImukitError
-
     if kind not in _UNITS:
         raise ImukitError(
             f"unknown sensor kind {kind!r}; use one of: {', '.join(_UNITS)}",

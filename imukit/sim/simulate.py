@@ -14,8 +14,10 @@ import numpy as np
 from imukit.errors import ImukitError
 from imukit.recording import Recording
 from imukit.sensors.models import IMUModel
+from imukit.sensors.presets import imu as make_imu
 from imukit.sim.earth import Earth
 from imukit.sim.motions import Motion, Segment
+from imukit.sim.motions import get as get_motion
 
 
 @dataclass
@@ -169,9 +171,6 @@ def simulate(
     Recording.meta: sample_rate_hz, source "sim:<board>", seed, motion, motion_params,
     imu (the error parameters that are on), earth.
     """
-    from imukit.sensors.presets import imu as make_imu
-    from imukit.sim.motions import get as get_motion
-
     if isinstance(motion, str):
         motion = get_motion(motion)
     if isinstance(imu, str):
