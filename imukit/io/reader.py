@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
+from imukit.importers import is_phone_file, load_phone
 from imukit.io import timebase
 from imukit.io.columns import CANONICAL, DEFAULT_UNITS, TRIADS
 from imukit.io.dialect import (
@@ -101,8 +102,6 @@ def _phone_csv(path: Path, sensor_logger: bool) -> bool:
     """Whether one CSV is a phone app's file: Sensor Logger's (its header or file name say so:
     its ``pressure`` is in mbar, not the Pa an unlabelled imukit column means), or phyphox's
     (``Time (s)`` first)."""
-    from imukit.importers import is_phone_file
-
     with open(path, "rb") as fh:
         head = fh.read(HEAD_BYTES)
     if head[:2] == b"\x1f\x8b":
@@ -112,8 +111,6 @@ def _phone_csv(path: Path, sensor_logger: bool) -> bool:
 
 def _load_phone(path: Path, platform, uncalibrated: bool, skip_bad: bool):
     """A phone export through the importer; its notes as the reader's (en, ru) pairs."""
-    from imukit.importers import load_phone
-
     rec = load_phone(path, platform=platform, uncalibrated=uncalibrated, skip_bad_lines=skip_bad)
     return rec, [(n["en"], n.get("ru") or n["en"]) for n in rec.meta.get("notes", [])]
 

@@ -8,8 +8,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from imukit.calib.accel import fit_accel
+from imukit.calib.gyro import fit_gyro
+from imukit.calib.mag import fit_mag
 from imukit.calib.model import method_name
+from imukit.calib.static import detect_static
+from imukit.calib.thermal import fit_thermal
+from imukit.i18n import number
+from imukit.plots import style
 from imukit.plots.common import pyplot
+from imukit.sensors.presets import imu
+from imukit.sim import simulate, thermal_ramp, tumble, turntable
+from imukit.sim import six_position as motion
 from imukit.units import G0
 
 MG = G0 * 1e-3
@@ -32,8 +42,6 @@ def _face(mean) -> str:
 
 def _bars(ax, labels, values, color, lang: str, digits: int) -> None:
     """Bars with their value written on each: a tiny bar must not read as missing data."""
-    from imukit.i18n import number
-
     k = np.arange(len(values))
     ax.bar(k, values, 0.6, color=color)
     ax.axhline(0, color="k", lw=1.0)
@@ -53,10 +61,6 @@ def _bars(ax, labels, values, color, lang: str, digits: int) -> None:
 def plot_accel(rec, cal, lang: str = "en"):
     """Accelerometer: the recording with its still segments, and |a| − g on each face before
     and after (mg), each on its own scale with the values written on the bars."""
-    from imukit.calib.static import detect_static
-    from imukit.i18n import number
-    from imukit.plots import style
-
     plt = pyplot()
     g = cal.fit.get("gravity", G0)
     segs = detect_static(rec, min_duration_s=0.5, k=cal.fit.get("k", 4.0))
@@ -117,10 +121,6 @@ def plot_accel(rec, cal, lang: str = "en"):
 
 def plot_gyro(rec, cal, lang: str = "en"):
     """Gyroscope: rates with still segments, and each turn's angle error before/after."""
-    from imukit.calib.static import detect_static
-    from imukit.i18n import number
-    from imukit.plots import style
-
     plt = pyplot()
     segs = detect_static(rec)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [1, 1]})
@@ -188,9 +188,6 @@ def plot_gyro(rec, cal, lang: str = "en"):
 
 def plot_mag(m: np.ndarray, cal, lang: str = "en"):
     """Magnetometer: three projections of the raw samples (ellipsoid) and the calibrated ones (sphere)."""
-    from imukit.i18n import number
-    from imukit.plots import style
-
     plt = pyplot()
     after = cal.apply(m)
     B = cal.fit.get("field_ut", float(np.linalg.norm(after, axis=1).mean()))
@@ -253,8 +250,6 @@ def thermal_points(rec, sensor: str):
     cross terms). For a gyroscope every dwell's mean is an offset and there are no gains.
     Lists per axis; an axis never turned up and down has none.
     """
-    from imukit.calib.static import detect_static
-
     segs = detect_static(rec, min_duration_s=2.0)
     x = getattr(rec, sensor)
     means = [(float(rec.temp[s.i0 : s.i1].mean()), x[s.i0 : s.i1].mean(axis=0)) for s in segs]
@@ -280,9 +275,6 @@ def thermal_points(rec, sensor: str):
 def plot_thermal(rec, cal, lang: str = "en"):
     """Thermal model: offset change and sensitivity change against temperature, per axis:
     the fitted curves and, as dots, what each pair of dwells measured."""
-    from imukit.i18n import number
-    from imukit.plots import style
-
     plt = pyplot()
     T = np.linspace(*cal.temp_range, 100)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.0))
@@ -338,31 +330,18 @@ def plot_thermal(rec, cal, lang: str = "en"):
 # --- demos (registered in imukit.plots.registry) -------------------------------------------------
 def six_position(lang: str = "en"):
     """Simulate the six faces with the course board, fit the lecture's model, show before/after."""
-    from imukit.calib.accel import fit_accel
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate
-    from imukit.sim import six_position as motion
-
     rec, tr = simulate(motion(dwell=6.0, transition=3.0), imu("course"), rng=8)
     return plot_accel(rec, fit_accel(rec, method="six", gravity=tr.gravity), lang)
 
 
 def gyro_cal(lang: str = "en"):
     """Simulate 90° turns about each axis on a turntable, fit offset and scale, show the turn angles."""
-    from imukit.calib.gyro import fit_gyro
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, turntable
-
     rec, _ = simulate(turntable(angle_deg=90.0, rest=3.0), imu("course"), rng=8)
     return plot_gyro(rec, fit_gyro(rec, angle_deg=90.0), lang)
 
 
 def thermal(lang: str = "en"):
     """Simulate a thermal-chamber ramp on the six faces, fit and draw the accelerometer's thermal model."""
-    from imukit.calib.thermal import fit_thermal
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, thermal_ramp
-
     rec, _ = simulate(
         thermal_ramp(faces=("+z", "-z", "+x", "-x", "+y", "-y"), rate_c_per_min=2.0, dwell=20.0),
         imu("course"),
@@ -374,10 +353,6 @@ def thermal(lang: str = "en"):
 
 def hard_soft_iron(lang: str = "en"):
     """Simulate a tumble, fit the ellipsoid (hard + soft iron), show the ellipsoid and the sphere."""
-    from imukit.calib.mag import fit_mag
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, tumble
-
     rec, tr = simulate(tumble(duration=60.0), imu("course"), rng=8)
     return plot_mag(
         rec.mag, fit_mag(rec.mag, "ellipsoid", field_ut=float(np.linalg.norm(tr.field_nav))), lang

@@ -4,7 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from imukit.i18n import tr
+from imukit import rotations
+from imukit.fusion.base import Flag
+from imukit.fusion.evaluate import error_angles
+from imukit.fusion.run import run
+from imukit.i18n import number, tr
+from imukit.plots.common import pyplot
+from imukit.plots.noise import moving_average
+from imukit.plots.registry import get
+from imukit.sensors.presets import imu
+from imukit.sim import Earth, simulate
+from imukit.sim.motions import tumble
 
 
 def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None):
@@ -12,10 +22,6 @@ def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None
 
     ``truth``: optional (N, 4) body -> ENU quaternions drawn dashed for comparison.
     """
-    from imukit import rotations
-    from imukit.fusion.base import Flag
-    from imukit.plots.common import pyplot
-
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
     deg = np.degrees(o.euler)
@@ -98,16 +104,6 @@ def fusion(lang: str = "en"):
     quantization) plus a residual gyro bias of about 0.5 °/s, 100 Hz, 60 s.
     """
     import dataclasses
-
-    from imukit.fusion.evaluate import error_angles
-    from imukit.fusion.run import run
-    from imukit.i18n import number
-    from imukit.plots.common import pyplot
-    from imukit.plots.noise import moving_average
-    from imukit.plots.registry import get
-    from imukit.sensors.presets import imu
-    from imukit.sim import Earth, simulate
-    from imukit.sim.motions import tumble
 
     model = imu("course").only("noise", "random_walk", "quantization")
     model = dataclasses.replace(

@@ -6,8 +6,26 @@ import math
 
 import numpy as np
 
-from imukit.i18n import tr
+from imukit.analysis.allan import allan_deviation, allan_recording
+from imukit.analysis.baro import relative_altitude
+from imukit.analysis.drift import (
+    gyro_bias_drift,
+    offset_drift,
+    offset_for_drift,
+    strapdown,
+    tilt_drift,
+    white_noise_drift,
+)
+from imukit.analysis.noise import identify_noise, model_deviation, unit_text
+from imukit.analysis.zupt import zupt_filter
+from imukit.i18n import Text, number, tr
+from imukit.plots import style
+from imukit.plots.common import pyplot
+from imukit.plots.registry import get
 from imukit.plots.style import PALETTE
+from imukit.sensors.presets import imu
+from imukit.sim import simulate
+from imukit.sim.motions import stairs, static, walk
 from imukit.units import G0
 
 # Allan deviation axis units per channel: (label, factor from SI)
@@ -22,9 +40,6 @@ _AXIS_COLORS = ("#D55E00", "#009E73", "#0072B2")  # imukit.plots.style.AXIS_COLO
 
 def allan_figure(result, terms=None, lang: str = "en", title: str | None = None):
     """σ(τ) per axis (log-log) with its confidence band, the fitted model and the slope lines."""
-    from imukit.analysis.noise import model_deviation
-    from imukit.plots.common import pyplot
-
     plt = pyplot()
     unit, fac = _DEV_UNITS.get(result.channel or "", (result.unit or "", 1.0))
     fig, ax = plt.subplots(figsize=(12, 7.5))
@@ -90,7 +105,6 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
                 label=tr("K: +½ line at τ = 3 s", "K: линия +½ при τ = 3 с", lang),
             )
     ax.set_xlabel(tr("averaging time τ, s", "время усреднения τ, с", lang))
-    from imukit.analysis.noise import unit_text
 
     ax.set_ylabel(
         tr(f"Allan deviation σ(τ), {unit}", f"девиация Аллана σ(τ), {unit_text(unit, 'ru')}", lang)
@@ -105,9 +119,6 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
 def drift_figure(nav, lang: str = "en", title: str | None = None, zupt_nav=None, truth_pos=None):
     """Position (E, N, U) against time of a strapdown run, and the track seen from above;
     optionally corrected (dashed) and true."""
-    from imukit.plots import style
-    from imukit.plots.common import pyplot
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [3, 2]})
     labels = [tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang)]
@@ -155,8 +166,6 @@ def altitude_figure(
     t, pressure, height, lang: str = "en", title: str | None = None, smooth=None, truth=None
 ):
     """Pressure (hPa) and the height it gives (m) against time."""
-    from imukit.plots.common import pyplot
-
     plt = pyplot()
     fig, (a0, a1) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
     a0.plot(t, np.asarray(pressure) / 100.0, lw=1.0, color=PALETTE[0])
@@ -204,11 +213,6 @@ def moving_average(x: np.ndarray, n: int) -> np.ndarray:
 
 def altitude(lang: str = "en"):
     """Demo: a simulated BMP280 while climbing two floors of stairs."""
-    from imukit.analysis.baro import relative_altitude
-    from imukit.plots.registry import get
-    from imukit.sim import simulate
-    from imukit.sim.motions import stairs
-
     rec, truth = simulate(stairs(floors=2), "course", rate_hz=25.0, rng=1)
     h = relative_altitude(rec.pressure)
     smooth = moving_average(h, int(rec.sample_rate))
@@ -234,10 +238,6 @@ def _flicker(rng, n: int) -> np.ndarray:
 
 def noise(lang: str = "en"):
     """Demo: white, flicker and quantization noise side by side, with their Allan slopes."""
-    from imukit.analysis.allan import allan_deviation
-    from imukit.plots.common import pyplot
-    from imukit.plots.registry import get
-
     plt = pyplot()
     rng = np.random.default_rng(6)
     rate, n = 100.0, 2**16
@@ -295,13 +295,6 @@ def noise(lang: str = "en"):
 
 def allan(lang: str = "en"):
     """Demo: the Allan deviation of a simulated still gyroscope, with its noise terms."""
-    from imukit.analysis.allan import allan_recording
-    from imukit.analysis.noise import identify_noise
-    from imukit.plots.registry import get
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate
-    from imukit.sim.motions import static
-
     board = imu("course").only("noise", "flicker", "random_walk", "quantization")
     rec, _ = simulate(static(duration=2 * 3600.0), board, rate_hz=20.0, rng=6)
     result = allan_recording(rec, "gyr")
@@ -310,18 +303,6 @@ def allan(lang: str = "en"):
 
 def drift(lang: str = "en"):
     """Demo: position error against time for an offset, white noise and a tilt; the 100 km claim."""
-    from imukit.analysis.drift import (
-        gyro_bias_drift,
-        offset_drift,
-        offset_for_drift,
-        strapdown,
-        tilt_drift,
-        white_noise_drift,
-    )
-    from imukit.i18n import number
-    from imukit.plots.common import pyplot
-    from imukit.plots.registry import get
-
     plt = pyplot()
     t = np.logspace(0, math.log10(3600.0), 200)
     fig, ax = plt.subplots(figsize=(13.33, 7.5))
@@ -397,7 +378,6 @@ def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
     sp = track.stance_positions
     flat = len(sp) == 0 or float(np.ptp(sp[:, 2])) < 0.5
     err = float(np.hypot(*end[:2])) if flat else float(np.linalg.norm(end))
-    from imukit.i18n import Text
 
     dist = track.path_length
     pct = Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—"
@@ -419,9 +399,6 @@ def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, tr
     """A foot-mounted walk: position against time with the stances shaded, and the track seen
     from above with its stances, the free integration (if given) and the truth (if given); the
     end error (horizontal for a walk on one level) above the track."""
-    from imukit.plots import style
-    from imukit.plots.common import pyplot
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [3, 2]})
     labels = [tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang)]
@@ -486,13 +463,6 @@ def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, tr
 def zupt(lang: str = "en"):
     """Demo: a simulated foot-mounted walk (a closed square, a realistic gait at 200 Hz), free and
     with zero-velocity updates."""
-    from imukit.analysis.drift import strapdown
-    from imukit.analysis.zupt import zupt_filter
-    from imukit.plots.registry import get
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate
-    from imukit.sim.motions import walk
-
     board = imu("course").only(
         "noise", "flicker", "random_walk", "quantization", "g_sensitivity", "saturation"
     )

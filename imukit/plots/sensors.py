@@ -7,8 +7,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from imukit.errors import DataFormatError
+from imukit.i18n import number
+from imukit.plots import style
 from imukit.plots.common import pyplot
-from imukit.units import DISPLAY_UNITS, from_si, pretty
+from imukit.plots.registry import get
+from imukit.sensors.models import TriadModel
+from imukit.sensors.presets import imu
+from imukit.sim import simulate, six_position, stairs, tumble, turntable
+from imukit.units import DISPLAY_UNITS, G0, from_si, pretty
 
 _NAMES = {
     "acc": ("accelerometer", "акселерометр"),
@@ -34,13 +41,9 @@ def unit_label(unit: str, lang: str) -> str:
 def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
     """Every channel of a Recording against time in display units: the three-axis sensors in
     the left column, the scalar ones (pressure, temperature) in the right, one x/y/z legend."""
-    from imukit.plots import style
-
     plt = pyplot()
     chans = [c for c in (channels or rec.channels) if getattr(rec, c, None) is not None]
     if not chans:
-        from imukit.errors import DataFormatError
-
         raise DataFormatError(
             "the recording has no channels to draw", ru="в записи нет каналов для рисунка"
         )
@@ -95,22 +98,16 @@ def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
 
 
 def _title(name: str, lang: str) -> str:
-    from imukit.plots.registry import get
-
     return get(name).title(lang)
 
 
 def signals(lang: str = "en"):
     """Lesson 0: a foot-mounted 9-axis IMU and a barometer climbing stairs."""
-    from imukit.sim import simulate, stairs
-
     rec, _ = simulate(stairs(floors=1, rest=3.0), "course", rate_hz=100.0, rng=1)
     return recording_figure(rec, title=_title("signals", lang), lang=lang)
 
 
 def _xyz_legend(fig, title: str):
-    from imukit.plots import style
-
     plt = pyplot()
     lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
     style.top_legend(fig, lines, ["x", "y", "z"], title=title)
@@ -118,10 +115,6 @@ def _xyz_legend(fig, title: str):
 
 def accel(lang: str = "en"):
     """Lesson 2: the accelerometer resting on its six faces reads ±1 g on each axis in turn."""
-    from imukit.plots import style
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, six_position
-
     rec, truth = simulate(six_position(dwell=6.0, transition=3.0), imu("course"), rng=2)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(13.33, 7.5))
@@ -145,11 +138,6 @@ def accel(lang: str = "en"):
 def gyro(lang: str = "en"):
     """Lesson 3: the gyroscope on a turntable, and the angle its rate integrates to:
     each full turn ends a little off the 360° line, by the scale error."""
-    from imukit.i18n import number
-    from imukit.plots import style
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, turntable
-
     rec, truth = simulate(turntable(angle_deg=360.0, rate_dps=90.0, rest=3.0), imu("course"), rng=3)
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
@@ -189,10 +177,6 @@ def gyro(lang: str = "en"):
 
 def mag(lang: str = "en"):
     """Lesson 4: magnetometer samples while tumbling: a shifted, squashed sphere (hard/soft iron)."""
-    from imukit.plots import style
-    from imukit.sensors.presets import imu
-    from imukit.sim import simulate, tumble
-
     rec, truth = simulate(tumble(60.0), imu("course"), rate_hz=50.0, rng=4)
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(13.33, 5.6))
@@ -221,10 +205,6 @@ def mag(lang: str = "en"):
 def errors(lang: str = "en"):
     """Lesson 5: one systematic error at a time on the x-axis reading of a slow ±2 g sweep;
     the input on top, what each error adds to it below."""
-    from imukit.plots import style
-    from imukit.sensors.models import TriadModel
-    from imukit.units import G0
-
     plt = pyplot()
     t = np.linspace(0.0, 10.0, 1001)
     x = 2 * G0 * np.sin(2 * np.pi * t / 10.0)
