@@ -403,7 +403,8 @@ def grade_class(
 
     ``isolate`` (default: on Linux, unless ``$IMUKIT_NO_ISOLATION``) runs each exercise in
     its own namespaces; where they cannot be had, grading goes on with resource limits only
-    and ``summary["warnings"]`` says so (the CLI prints it)."""
+    and ``summary["warnings"]`` says so (the CLI prints it). ``isolate=True`` insists: no
+    namespaces is then a CourseError, never a run without them."""
     from imukit.course.worker import Worker
 
     check_pytest(lang)
@@ -466,11 +467,22 @@ def grade_class(
     workers = []
     try:
         for i in range(jobs):
-            workers.append(Worker(i, tests, want, hide))
-    except Exception:
+            # isolate=True asks for isolation or nothing: no silent grading without it
+            workers.append(Worker(i, tests, want, hide, fallback=isolate is None))
+    except Exception as exc:
         for w in workers:
             w.close()
         shutil.rmtree(base, ignore_errors=True)
+        if isolate:
+            raise CourseError(
+                tr(
+                    f"isolation was asked for and is unavailable ({exc}); grade inside a "
+                    "container: " + ISOLATION_HELP,
+                    f"изоляция запрошена, но недоступна ({exc}); оценивайте внутри "
+                    "контейнера: " + ISOLATION_HELP,
+                    lang,
+                )
+            ) from None
         raise
     isolated = all(w.isolated for w in workers)
     if not isolated:

@@ -76,10 +76,15 @@ def stage_files(ex: ExerciseInfo, source: Path | None, dest: Path) -> list[str]:
 class Worker:
     """A sandbox and a judge; :meth:`run` grades one exercise. Start it from the main thread."""
 
-    def __init__(self, index: int, tests: Path, isolate: bool, hide: list[str]) -> None:
+    def __init__(
+        self, index: int, tests: Path, isolate: bool, hide: list[str], fallback: bool = True
+    ) -> None:
+        """``isolate``: try namespaces; ``fallback``: without them, run with limits only
+        (else raise). A worker that started isolated never falls back when restarted."""
         self.index = index
         self.tests = Path(tests)
         self.want_isolation = isolate
+        self.fallback = fallback or not isolate
         self.hide = hide
         self.base = Path(tempfile.mkdtemp(prefix=f"imukit-w{index}-"))
         os.chmod(self.base, 0o755)
@@ -105,7 +110,11 @@ class Worker:
     def _start_sandbox(self) -> None:
         from imukit.course.isolation import needed_paths
 
-        for attempt in ("isolated", "plain") if self.want_isolation else ("plain",):
+        if not self.want_isolation:
+            attempts = ("plain",)
+        else:
+            attempts = ("isolated", "plain") if self.fallback else ("isolated",)
+        for attempt in attempts:
             proc, ctl = _spawn("imukit.course.sandbox")
             root = self.base / "root"
             root.mkdir(exist_ok=True)
@@ -138,6 +147,8 @@ class Worker:
                 ctl.settimeout(None)
                 self.sandbox = (proc, ctl)
                 self.isolated = bool(msg.get("isolated"))
+                if self.isolated:  # a restart (after a student killed it) stays isolated
+                    self.fallback = False
                 return
             self.why_not = self.why_not or str(msg.get("why", "the sandbox did not start"))
             ctl.close()
