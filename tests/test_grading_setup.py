@@ -96,6 +96,20 @@ def test_values_cross_as_plain_data_and_nothing_else():
         wire.decode(forged)
 
 
+def test_a_result_too_big_for_the_judge_is_refused_not_built():
+    import struct
+
+    # ~17 MB of "[]," would be millions of lists in the judge: refused before json reads it
+    body = b"[" + b"[]," * (6 * 2**20) + b"[]]"
+    forged = struct.pack(">Q", len(body)) + body + struct.pack(">I", 0)
+    with pytest.raises(wire.WireError, match="more than a result may be"):
+        wire.decode(forged)
+    with pytest.raises(wire.WireError, match="more than a result may be"):
+        wire.encode([[]] * (6 * 2**20))
+    big = np.zeros(4 * 2**20)  # 32 MB of numbers is fine: they cross as raw bytes
+    assert wire.decode(wire.encode(big)).shape == big.shape
+
+
 def test_an_expected_exception_crosses_as_type_and_message():
     data = wire.exception_data(ValueError("a face is missing"), "six_recording.py, line 40")
     with pytest.raises(ValueError, match="a face is missing") as e:

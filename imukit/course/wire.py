@@ -21,6 +21,9 @@ import struct
 from collections import namedtuple
 
 MAX_BYTES = 256 * 1024 * 1024  # one message, header and arrays
+# The JSON header (the structure, arrays left out): decoded, a byte of it can cost ~20 bytes
+# of Python objects (``[[],[],...]``), so it is bounded apart from the arrays' raw bytes.
+MAX_HEADER = 16 * 1024 * 1024
 MAX_DEPTH = 32
 _NUMERIC = "biufc"
 
@@ -110,6 +113,8 @@ def encode(obj) -> bytes:
         raw = a.tobytes()
         parts += [struct.pack(">Q", len(raw)), raw]
     out = b"".join(parts)
+    if len(head) > MAX_HEADER:
+        raise WireError(f"a structure of {len(head) // 2**20} MB is more than a result may be")
     if len(out) > MAX_BYTES:
         raise WireError(f"{len(out) // 2**20} MB is more than a result may be")
     return out
@@ -177,6 +182,8 @@ def decode(data: bytes):
     try:
         view = memoryview(data)
         (n,) = struct.unpack(">Q", view[:8])
+        if n > MAX_HEADER:
+            raise WireError(f"a structure of {n // 2**20} MB is more than a result may be")
         head = json.loads(bytes(view[8 : 8 + n]).decode())
         pos = 8 + n
         (count,) = struct.unpack(">I", view[pos : pos + 4])
