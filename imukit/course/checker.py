@@ -15,7 +15,11 @@ import tempfile
 from pathlib import Path
 
 from imukit.course.manifest import ExerciseInfo
+from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
+from imukit.course.workspace import exercise_dir
+from imukit.errors import CourseError
+from imukit.i18n import tr
 
 OUTPUT_LIMIT = 20 * 1024 * 1024  # bytes a run may write (its output and its temporary files)
 
@@ -174,9 +178,6 @@ def check_pytest(lang: str = "en") -> None:
     try:
         import pytest  # noqa: F401
     except Exception as exc:  # noqa: BLE001 - ImportError, or a broken installation
-        from imukit.errors import CourseError
-        from imukit.i18n import tr
-
         raise CourseError(
             tr(
                 f"pytest is missing or broken ({type(exc).__name__}: {exc}); "
@@ -190,9 +191,6 @@ def check_pytest(lang: str = "en") -> None:
 
 def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> CheckResult:
     """Run the public tests of one exercise in the workspace and record the result."""
-    from imukit.course.progress import record_result
-    from imukit.course.workspace import exercise_dir
-
     d = exercise_dir(ws, ex)
     check_pytest(lang or "en")
     res = run_pytest(

@@ -14,14 +14,15 @@ import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from imukit.course.grading import forbidden_uses, prepare_tests, tampering
+from imukit.course.hints import load_hints
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
+from imukit.course.worker import Worker
+from imukit.course.workspace import init_workspace
 
 
 def static_problems(ex: ExerciseInfo) -> list[str]:
     """What can be seen without running anything."""
-    from imukit.course.grading import forbidden_uses, tampering
-    from imukit.course.hints import load_hints
-
     out = []
     for name in ex.files:
         s, sol = ex.starter_dir() / name, ex.solution_dir() / name
@@ -133,9 +134,6 @@ def dev_check(
     only: str | None = None, jobs: int | None = None, progress: bool = False, lang: str = "en"
 ) -> tuple[list[str], int]:
     """Check the exercises (all, or the comma-separated ``only``); returns (problems, count)."""
-    from imukit.course.grading import prepare_tests
-    from imukit.course.worker import Worker
-
     items = [get_exercise(r) for r in only.split(",")] if only else list_exercises()
     problems: list[str] = []
     ids = [e.id for e in items]
@@ -209,8 +207,6 @@ def synthetic_class(dest: Path, n: int, seed: int = 0, hostile: bool = True) -> 
     stray child processes), edited tests, a forbidden import, or a missing folder.
     """
     import random
-
-    from imukit.course.workspace import init_workspace
 
     rnd = random.Random(seed)
     dest = Path(dest)

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from imukit.i18n import detect_lang
+
 Label = str | tuple[str, str]
 
 
 def _tr(en: str, ru: str) -> str:
-    from imukit.i18n import detect_lang
-
     return ru if detect_lang() == "ru" else en
 
 

@@ -33,8 +33,11 @@ from pathlib import Path
 from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.results import write_results
+from imukit.course.worker import Worker
+from imukit.course.workspace import CONFTEST, PYTEST_INI, sha256
 from imukit.errors import CourseError
 from imukit.i18n import tr
+from imukit.resources import data_dir
 
 
 def _dotted(node: ast.AST) -> str | None:
@@ -221,8 +224,6 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
     workspace was made with (``imukit init`` records their hashes). Edits never change
     the grade (fresh tests are used); the flag tells the instructor someone tried."""
 
-    from imukit.course.workspace import sha256
-
     recorded: dict = {}
     try:
         data = json.loads((d.parent / ".imukit" / "progress.json").read_text(encoding="utf-8"))
@@ -317,8 +318,6 @@ def prepare_tests(
     exercises: list[ExerciseInfo], root: Path, extra_hidden: Path | None, hidden: bool = True
 ) -> Path:
     """The judge's folder: each exercise's public and instructor tests, no student file."""
-    from imukit.course.workspace import CONFTEST, PYTEST_INI
-
     root = Path(root)
     for ex in exercises:
         d = root / ex.id
@@ -405,8 +404,6 @@ def grade_class(
     its own namespaces; where they cannot be had, grading goes on with resource limits only
     and ``summary["warnings"]`` says so (the CLI prints it). ``isolate=True`` insists: no
     namespaces is then a CourseError, never a run without them."""
-    from imukit.course.worker import Worker
-
     check_pytest(lang)
     t0 = time.monotonic()
     if hidden is not None and not Path(hidden).is_dir():
@@ -457,7 +454,6 @@ def grade_class(
     tests = prepare_tests(exercises, base / "tests", hidden)
     secret = _secret_lines(exercises, hidden)
     want = isolation_wanted() if isolate is None else isolate
-    from imukit.resources import data_dir
 
     hide = [str(Path(submissions).resolve()), str(out_dir), str(base)]
     with contextlib.suppress(Exception):

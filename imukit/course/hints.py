@@ -5,6 +5,7 @@ from __future__ import annotations
 import re
 
 from imukit.course.manifest import ExerciseInfo
+from imukit.course.progress import exercise_state, load_progress, save_progress
 from imukit.errors import CourseError
 
 _SEP = re.compile(r"^\s*---\s*$", re.MULTILINE)
@@ -26,8 +27,6 @@ def take_hint(
     ws, ex: ExerciseInfo, lang: str, show_all: bool = False
 ) -> tuple[list[str], int, int]:
     """Reveal the next hint (or all); record it. Returns (hints to show, first shown index, total)."""
-    from imukit.course.progress import exercise_state, load_progress, save_progress
-
     steps = load_hints(ex, lang)
     data = load_progress(ws)
     rec = exercise_state(data, ex.id)

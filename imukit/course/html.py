@@ -21,6 +21,9 @@ from imukit.course.render import (
     exercise_lines,
     fill_values,
 )
+from imukit.plots import style
+from imukit.plots.common import pyplot
+from imukit.plots.registry import draw, get
 
 _CSS = """
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,"DejaVu Sans",sans-serif;
@@ -75,10 +78,6 @@ def _page(title: str, body: str, lang: str) -> str:
 
 def figure_data_uri(name: str, lang: str) -> str:
     """The demo ``name`` drawn in the current look (imukit.plots.style) as a PNG data URI."""
-    from imukit.plots import style
-    from imukit.plots.common import pyplot
-    from imukit.plots.registry import draw
-
     plt = pyplot(headless=True)
     fig = draw(name, lang=lang)
     style.apply(fig, lang)
@@ -133,8 +132,6 @@ def _placeholder(b, lesson: Lesson, lang: str, figures: bool) -> str:
         table = comparison_table(arg, lang)
         return _table([table[0], *table[1]]) if table is not None else ""
     if kind == "demo":
-        from imukit.plots.registry import get
-
         caption = f'<figcaption class="demo">{_inline(demo_line(arg, lang))}</figcaption>'
         if not figures:
             return f"<figure>{caption}</figure>"

@@ -19,6 +19,9 @@ import os
 import sys
 from pathlib import Path
 
+import imukit
+from imukit.resources import data_dir
+
 CLONE_NEWNS = 0x00020000
 CLONE_NEWUTS = 0x04000000
 CLONE_NEWIPC = 0x08000000
@@ -142,8 +145,6 @@ def needed_paths(hide: list[str]) -> list[str]:
     """What the student's Python needs to see: the system, the interpreter, the libraries,
     the imukit package — never a folder that holds one of ``hide`` (exercises' solutions,
     instructor tests, submissions, results)."""
-    import imukit
-
     cands = ["/usr", "/bin", "/sbin", "/lib", "/lib64", "/lib32", "/libx32", "/etc", "/opt"]
     cands += [sys.prefix, sys.base_prefix, sys.exec_prefix]
     cands += [p for p in sys.path if p and os.path.isabs(p) and os.path.isdir(p)]
@@ -165,7 +166,6 @@ def needed_paths(hide: list[str]) -> list[str]:
             continue
         out.append(c)
     out.append(pkg)
-    from imukit.resources import data_dir
 
     for public in ("datasets", "lessons"):  # course material every student has
         try:

@@ -20,7 +20,9 @@ import socket
 import sys
 import time
 
-from imukit.course import wire
+from imukit import datasets
+from imukit.course import student, wire
+from imukit.course.checker import pytest_args
 
 
 def _preload_datasets(test_root: str) -> None:
@@ -29,10 +31,6 @@ def _preload_datasets(test_root: str) -> None:
     import re
     from pathlib import Path
 
-    try:
-        from imukit import datasets
-    except Exception:  # noqa: BLE001 - no datasets in this build: the tests will say so
-        return
     names: set[str] = set()
     for t in Path(test_root).glob("*/test_*.py"):
         names.update(re.findall(r"datasets\.load\(\s*[\"'](\w+)[\"']", t.read_text("utf-8")))
@@ -91,10 +89,11 @@ def _judge(job: dict, sock_fd: int, out_fd: int) -> None:
     """The forked judge: run pytest, write the report to ``out_fd``. Never returns."""
     payload = None
     try:
+        # inside the try: a broken pytest is reported as the judge's error, not a dead judge
+        # (_warm_up has imported both already, so this costs nothing per exercise)
         import pytest
 
-        from imukit.course import pytest_plugin, student
-        from imukit.course.checker import pytest_args
+        from imukit.course import pytest_plugin
 
         remote = student.Remote(socket.socket(fileno=sock_fd))
         student._channel = remote

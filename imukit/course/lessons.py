@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from imukit.errors import CourseError
+from imukit.resources import data_dir
 
 LANGS = ("en", "ru")
 PLACEHOLDER = re.compile(r"\{\{\s*([a-z]+)(?::([^}]*))?\s*\}\}")
@@ -221,8 +222,6 @@ class Lesson:
 
 
 def lessons_dir() -> Path:
-    from imukit.resources import data_dir
-
     return data_dir("lessons")
 
 

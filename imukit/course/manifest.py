@@ -17,6 +17,9 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from imukit.i18n import tr
+from imukit.resources import data_dir
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - Python 3.10
@@ -50,8 +53,6 @@ class ExerciseInfo:
 
     def title(self, lang: str | None = None) -> str:
         """The title in the requested (or the locale's) language."""
-        from imukit.i18n import tr
-
         return tr(self.title_en, self.title_ru, lang)
 
     @property
@@ -80,8 +81,6 @@ class ExerciseInfo:
 
 def exercises_root() -> Path:
     """The folder holding every exercise (inside the wheel, or the checkout's exercises/)."""
-    from imukit.resources import data_dir
-
     return data_dir("exercises")
 
 
@@ -155,7 +154,6 @@ def get_exercise(ref: str, root: Path | None = None) -> ExerciseInfo:
     matches = [e for e in items if ref and ref in e.id]
     if len(matches) == 1:
         return matches[0]
-    from imukit.i18n import tr
 
     raise CourseError(
         tr(

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
+from imukit.course.workspace import CONFTEST, PYTEST_INI
 
 try:
     import tomllib
@@ -86,8 +87,6 @@ def load_mutants(ex: ExerciseInfo) -> tuple[list[Mutant], list[str]]:
 def judge(m: Mutant) -> Verdict:
     """Run the public and the instructor tests against the mutant in one pytest process and
     tell from pytest's summary which of the two sets failed (a collection error fails both)."""
-    from imukit.course.workspace import CONFTEST, PYTEST_INI
-
     ex = m.exercise
     public, hidden = list(ex.public_tests()), list(ex.hidden_tests())
     root = Path(tempfile.mkdtemp(prefix=f"imukit-mutant-{ex.order:02d}-"))

@@ -19,14 +19,19 @@ from pathlib import Path
 
 import pytest
 
+from imukit.course import student
+from imukit.course.checker import per_test_timeout
+from imukit.course.manifest import get_exercise
+from imukit.course.progress import find_workspace, record_result
+from imukit.course.student import CallTimeout, ChildGone
+from imukit.i18n import detect_lang
+
 _REPORT_PATH: str | None = None
 SINK = None  # the judge sets a function that takes the report instead of a file
 _TIMEOUT = 20.0
 
 
 def _lang() -> str:
-    from imukit.i18n import detect_lang
-
     return detect_lang()
 
 
@@ -96,8 +101,6 @@ def _place(excinfo) -> dict:
     """Where the student should look, as data for "Next: edit FILE:LINE": the file and line
     where the student's code raised, else the student's function the failed check called
     last (its result is what the check judged)."""
-    from imukit.course import student
-
     # an untouched starter's TODO: the place is its comment, not the raise under it
     todo = {"todo": True} if isinstance(excinfo.value, NotImplementedError) else {}
     w = getattr(excinfo.value, "student_where", "")
@@ -122,8 +125,6 @@ def _place(excinfo) -> dict:
 
 def short_message(excinfo) -> str:
     """One or two lines: what failed, expected against obtained."""
-    from imukit.course.student import CallTimeout, ChildGone
-
     exc = excinfo.value
     text = str(exc).strip()
     if isinstance(exc, CallTimeout):
@@ -193,8 +194,6 @@ def _limited():
 
     When judging (the student's code runs elsewhere) the limit is the CPU time of the
     student's process, counted there; here it only starts the test's budget afresh."""
-    from imukit.course import student
-
     if student._channel is not None:
         student._channel.budget = _TIMEOUT if _TIMEOUT > 0 else 1e9
         return (yield)
@@ -225,9 +224,6 @@ def _use_timeout_of(nodeid: str) -> None:
     if not ex_id:
         return
     try:
-        from imukit.course.checker import per_test_timeout
-        from imukit.course.manifest import get_exercise
-
         _TIMEOUT = per_test_timeout(get_exercise(ex_id).timeout_s)
     except Exception:  # not a course exercise: keep the default
         pass
@@ -267,8 +263,6 @@ def pytest_deselected(items):
 
 
 def pytest_runtest_setup(item):
-    from imukit.course import student
-
     student.last_called = None
 
 
@@ -375,8 +369,6 @@ def _by_exercise(payload: dict) -> dict[str, list[dict]]:
 
 
 def _record_progress(payload: dict) -> None:
-    from imukit.course.progress import find_workspace, record_result
-
     ws = find_workspace(_STATE.rootdir) if _STATE.rootdir else None
     if ws is None:
         return

@@ -14,7 +14,10 @@ import shutil
 import sys
 
 from imukit.course.lessons import PLACEHOLDER, Block, Lesson, parse
+from imukit.course.manifest import exercises_for_lesson
+from imukit.course.progress import lesson_progress
 from imukit.errors import CourseError
+from imukit.plots.registry import get
 
 MAX_WIDTH = 100
 _INLINE = re.compile(r"(\*\*[^*]+\*\*|`[^`]+`|(?<![\w*])\*[^*\s][^*]*\*(?![\w*]))")
@@ -90,8 +93,6 @@ def comparison_table(arg: str, lang: str) -> tuple[list[str], list[list[str]]]:
 
 def demo_line(name: str, lang: str) -> str:
     """The sentence that names a demo and how to draw it."""
-    from imukit.plots.registry import get
-
     demo = get(name)
     return _t(
         lang,
@@ -116,8 +117,6 @@ def _points_word(points: float, lang: str) -> str:
 
 def exercise_lines(number: int, lang: str) -> list[str]:
     """The lesson's exercises (from the manifest) and the progress in the current workspace."""
-    from imukit.course.manifest import exercises_for_lesson
-
     items = exercises_for_lesson(number)
     if not items:
         return [
@@ -135,8 +134,6 @@ def exercise_lines(number: int, lang: str) -> list[str]:
         lines.append(f"`{ex.id}` — {title}{pts}")
     progress = None
     try:
-        from imukit.course.progress import lesson_progress
-
         progress = lesson_progress()
     except Exception:  # a broken workspace must not stop the lesson from rendering
         progress = None

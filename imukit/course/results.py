@@ -18,6 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+from imukit.i18n import tr
+
 
 @dataclass
 class CheckResult:
@@ -53,8 +55,6 @@ def summarise(
     exercise: str, report: dict | None, returncode: int | None, timed_out: bool, tail: str = ""
 ) -> CheckResult:
     """Turn the plugin's JSON report (or its absence) into a CheckResult."""
-    from imukit.i18n import tr
-
     if timed_out:
         return CheckResult(
             exercise,
@@ -130,8 +130,6 @@ def summarise(
 
 
 def _crash_reason(status: dict) -> str:
-    from imukit.i18n import tr
-
     why = tr(
         "the code's process ended before the tests did", "процесс с кодом завершился раньше тестов"
     )
@@ -160,8 +158,6 @@ def _crash_reason(status: dict) -> str:
 
 def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
     """One graded exercise: the judge's report, and how the student's process ended."""
-    from imukit.i18n import tr
-
     report = judged.get("report")
     tail = str(status.get("tail", ""))[-3000:]
     if judged.get("timed_out"):

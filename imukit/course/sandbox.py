@@ -25,7 +25,7 @@ import socket
 import sys
 import time
 
-from imukit.course import wire
+from imukit.course import student, wire
 from imukit.course.checker import OUTPUT_LIMIT
 
 BOX_MB = 64  # the exercise's whole writable space (its files, /tmp, the output)
@@ -82,8 +82,6 @@ def _student(job: dict, sock_fd: int, workdir: str, tmp: str, base_vm: int, isol
     """S: become the student's unprivileged process and serve the judge. Never returns."""
     code, serving = 0, False
     try:
-        from imukit.course import student
-
         os.chdir(workdir)
         os.environ.clear()
         os.environ.update(_env(os.path.dirname(workdir), tmp))
@@ -96,6 +94,7 @@ def _student(job: dict, sock_fd: int, workdir: str, tmp: str, base_vm: int, isol
                 os.setgroups([])
             os.setresgid(uid, uid, uid)
             os.setresuid(uid, uid, uid)
+            # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
             from imukit.course.isolation import drop_capabilities
 
             drop_capabilities()
@@ -169,6 +168,7 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
     try:
         ex = job["exercise"]
         if isolated:
+            # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
             from imukit.course import isolation as iso
 
             iso.mount(
@@ -247,6 +247,7 @@ def run_job(job: dict, sock_fd: int, ctl: socket.socket, isolated: bool, stage: 
             os.close(r)
             ctl.close()
             if isolated:
+                # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
                 from imukit.course import isolation as iso
 
                 iso.unshare(iso.CLONE_NEWPID | iso.CLONE_NEWNS)
@@ -358,6 +359,7 @@ def serve() -> None:
     isolated, why = False, ""
     if cfg.get("isolate"):
         try:
+            # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
             from imukit.course import isolation as iso
 
             iso.unshare(

@@ -19,12 +19,14 @@ import time
 from pathlib import Path
 
 from imukit.course import wire
+from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import ExerciseInfo
 from imukit.course.results import CheckResult, from_run
 
 
 def _preexec() -> None:
     try:
+        # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
         from imukit.course.isolation import die_with_parent
 
         die_with_parent()
@@ -108,6 +110,7 @@ class Worker:
         self.judge[1].settimeout(None)
 
     def _start_sandbox(self) -> None:
+        # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
         from imukit.course.isolation import needed_paths
 
         if not self.want_isolation:
@@ -132,6 +135,7 @@ class Worker:
                 wire.send_json(ctl, cfg)
                 msg = wire.recv_json(ctl)
                 if "map" in msg:
+                    # isolation binds Linux's libc at import (umount2, unshare): only where we isolate
                     from imukit.course.isolation import write_maps
 
                     try:
@@ -187,8 +191,6 @@ class Worker:
         lang: str = "",
     ) -> CheckResult:
         """Grade ``ex`` with the student's files from ``source`` against the tests."""
-        from imukit.course.checker import per_test_timeout
-
         if not self._alive(self.judge):
             self._start_judge()
         if not self._alive(self.sandbox):

@@ -18,6 +18,7 @@ import shutil
 import time
 from pathlib import Path
 
+from imukit import __version__
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import (
     MARKER,
@@ -147,7 +148,6 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
             )
         ) from None
     data = load_progress(folder)
-    from imukit import __version__
 
     data.setdefault("created", time.strftime("%Y-%m-%dT%H:%M:%S%z"))
     data["imukit_version"] = __version__
