@@ -244,3 +244,17 @@ def test_sphere_fit_of_soft_iron_suggests_the_ellipsoid():
     # a uniform field with no soft iron keeps the sphere silent
     plain = fit_mag(_spiral(3000) * B + [10, -5, 20] + rng.normal(0, 0.3, (3000, 3)), "sphere")
     assert not plain.fit["warnings"]
+
+
+def test_determined_directions_never_builds_the_sample_by_sample_matrix():
+    # a 10-minute 100 Hz recording gives a 60000 x 4 Jacobian; the (n, n) left singular
+    # vectors would be 29 GB (imukit calibrate mag on BROAD trial 07 took 2:44 and 22 GB)
+    from imukit.calib.lsq import determined_directions
+
+    rng = np.random.default_rng(3)
+    J = rng.normal(size=(400_000, 4)) * [1.0, 1.0, 1e-3, 1.0]  # one direction barely seen
+    keep, drop = determined_directions(J, sigma=1.0, tol=0.01)
+    assert keep.shape == (4, 3) and drop.shape == (4, 1)
+    np.testing.assert_allclose(np.abs(drop[:, 0]), [0, 0, 1, 0], atol=1e-3)
+    wide_keep, wide_drop = determined_directions(J[:2], sigma=1e-9, tol=1.0)  # n < m still works
+    assert wide_keep.shape[1] + wide_drop.shape[1] == 4 and wide_keep.shape[1] <= 2

@@ -103,7 +103,8 @@ def determined_directions(
     constrain it at least ``min_ratio`` as strongly as the best one (s_i ≥ min_ratio · s_1): real
     residuals are not white, so the standard error alone trusts a weak direction too much.
     """
-    _, s, vt = np.linalg.svd(J, full_matrices=True)
+    # all m right singular vectors, never the (n, n) left ones: n is the sample count
+    _, s, vt = np.linalg.svd(J, full_matrices=J.shape[0] < J.shape[1])
     s = np.concatenate([s, np.zeros(vt.shape[0] - len(s))])
     keep = (s * tol > sigma) & (s >= min_ratio * s[0])
     return vt[keep].T, vt[~keep].T
