@@ -9,6 +9,7 @@ workspaces, name collisions, dot-folders, leaking hidden tests) and a few more.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import json
@@ -675,3 +676,24 @@ def test_asking_for_isolation_without_namespaces_is_one_clear_error(tmp_path, no
         grade_class(tmp_path / "subs", tmp_path / "res", jobs=1, only="01", isolate=True)
     assert "docker run" in str(e.value)
     assert not (tmp_path / "res").exists()
+
+
+def test_without_namespaces_a_setsid_daemon_still_ends_with_its_exercise(tmp_path, no_namespaces):
+    # The two attacks of the class that are harmless to this machine when they run unisolated.
+    subs, out = tmp_path / "subs", tmp_path / "res"
+    for kind in ("daemon", "hold_pipes"):
+        ws, _ = init_workspace(subs / kind)
+        f = ws / get_exercise("01").id / "altitude.py"
+        code = ATTACKS[kind].replace("{out}", str(out)).replace("{mark}", MARK)
+        f.write_text(f.read_text() + code)
+    try:
+        summary = grade_class(subs, out, jobs=1, only="01")
+        assert not summary["isolated"]
+        grades = (out / "grades.csv").read_bytes()
+        time.sleep(6)  # the daemon would strike 4 s after its exercise ended
+        assert _marked_processes() == []
+        assert (out / "grades.csv").read_bytes() == grades
+    finally:
+        for pid in _marked_processes():  # what this test started, should the check fail
+            with contextlib.suppress(OSError):
+                os.kill(pid, 9)

@@ -198,8 +198,13 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
             os.makedirs(tmp, exist_ok=True)
             _copy_in(base, workdir, job["files"], None)
             out = os.path.join(base, "output.txt")
+            reaper = _become_subreaper()
         pid = os.fork()
         if pid == 0:
+            if not isolated and reaper:
+                from imukit.course.isolation import die_with_parent
+
+                die_with_parent()  # G killed (the wall-clock limit): S goes with it
             fd = os.open(out, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o644)
             if isolated:
                 os.fchown(fd, job["uid"], job["uid"])
@@ -232,7 +237,55 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
             os.killpg(pid, signal.SIGKILL)  # whatever S started and left in its group
         except (OSError, UnboundLocalError):
             pass
+        _kill_descendants()
     os._exit(0)
+
+
+def _become_subreaper() -> bool:
+    """Without a PID namespace (Linux): the orphans of S's descendants (a setsid daemon's
+    double fork) become G's children instead of init's, so G can end them all."""
+    try:
+        from imukit.course.isolation import PR_SET_CHILD_SUBREAPER, prctl
+
+        prctl(PR_SET_CHILD_SUBREAPER, 1)
+        return True
+    except Exception:  # noqa: BLE001 - not Linux: the process group is all there is
+        return False
+
+
+def _children(pid: int) -> list[int]:
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as fh:
+            return [int(c) for c in fh.read().split()]
+    except OSError:
+        pass
+    kids = []
+    with contextlib.suppress(OSError):
+        for d in os.listdir("/proc"):
+            if d.isdigit():
+                with contextlib.suppress(OSError, ValueError, IndexError):
+                    with open(f"/proc/{d}/stat") as fh:
+                        if int(fh.read().rsplit(")", 1)[1].split()[1]) == pid:
+                            kids.append(int(d))
+    return kids
+
+
+def _kill_descendants(limit_s: float = 5.0) -> None:
+    """G, a subreaper: kill every process left under it, and the orphans that then come to
+    it, until it has no child (what a PID namespace's end does when there is one)."""
+    me, end = os.getpid(), time.monotonic() + limit_s
+    while time.monotonic() < end:
+        kids = _children(me)
+        for k in kids:
+            with contextlib.suppress(OSError):
+                os.kill(k, signal.SIGKILL)
+        try:
+            while os.waitpid(-1, os.WNOHANG)[0]:
+                pass
+        except ChildProcessError:
+            return
+        if not kids:
+            time.sleep(0.005)
 
 
 def run_job(job: dict, sock_fd: int, ctl: socket.socket, isolated: bool, stage: str) -> dict:
