@@ -258,8 +258,8 @@ def test_noise_demos_draw_labelled_figures(name):
             ax.get_title() for ax in fig.axes
         ]
         assert get(name).title(lang) in titles
-        for ax in fig.axes:
-            assert ax.get_xlabel() or ax.get_ylabel() or ax.get_title()
+        for ax in fig.axes:  # a panel with its axes off holds a legend, not data
+            assert ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or not ax.axison
         labelled = [ax for ax in fig.axes if "," in ax.get_ylabel() or "σ" in ax.get_ylabel()]
         assert labelled, "at least one axis states its unit"
         if lang == "ru":

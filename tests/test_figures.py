@@ -1,10 +1,12 @@
 """The lecture-hall rules for every demo figure, read from what is saved.
 
 Each demo is saved as SVG with its text kept as text; the smallest text must be at least
-1/30 of the figure's height, and in Russian no number may carry a decimal point. No legend
-box may cover a plotted point: the legend's display box is compared with every line's
-points (and the segments between them), bars and scatter points, computed here
-independently of imukit.plots.style.
+1/30 of the figure's height, every plotted line at least 2 pt wide, no text shows a raw
+underscore, and in Russian no number carries a decimal point nor a unit its Latin symbol.
+No legend box may cover a plotted point: the legend's display box is compared with every
+line's points (and the segments between them), bars and scatter points, computed here
+independently of imukit.plots.style; a figure-wide legend may cover no axes. No text may
+overlap another text or reach into another panel.
 """
 
 from __future__ import annotations
@@ -52,24 +54,86 @@ def _height_pt(root) -> float:
     return float(re.match(r"[\d.]+", root.get("height")).group())
 
 
+def _line_widths(root):
+    """(stroke width in pt, group path) of every plotted line (not grid or tick lines, not the
+    outlines of markers, which live in <defs>)."""
+    out = []
+
+    def walk(el, ids):
+        tag = el.tag.rsplit("}", 1)[-1]
+        if tag == "defs":
+            return
+        ids = ids + [el.get("id", "")]
+        if tag == "path" and any(i.startswith("line2d_") for i in ids):
+            if not any(i.startswith("matplotlib.axis") for i in ids):
+                style = el.get("style", "")
+                if re.search(r"(^|;)\s*stroke:", style) and "stroke: none" not in style:
+                    m = re.search(r"stroke-width: ?([\d.]+)", style)  # absent: SVG's 1
+                    out.append((float(m.group(1)) if m else 1.0, "/".join(i for i in ids if i)))
+        for child in el:
+            walk(child, ids)
+
+    walk(root, [])
+    return out
+
+
+def _svg_problems(root, lang: str) -> list[str]:
+    """What breaks the lecture-hall rules in a saved SVG (empty when it keeps them)."""
+    texts = _texts(root)
+    if not texts:
+        return ["the SVG has no text elements: was svg.fonttype 'none' honoured?"]
+    bad = []
+    height = _height_pt(root)
+    size, text = min(texts)
+    if size < height / 30:
+        bad.append(
+            f"{text!r} is {size:.1f} pt on a {height:.0f} pt figure "
+            f"(1/{height / size:.0f}; a slide needs 1/30)"
+        )
+    thin = [(w, where) for w, where in _line_widths(root) if w < 2.0]
+    if thin:
+        bad.append(f"lines thinner than 2 pt: {thin[:3]}")
+    raw = [t for _, t in texts if "_" in t]
+    if raw:
+        bad.append(f"raw underscores: {raw[:5]}")
+    if lang == "ru":
+        pointed = [t for _, t in texts if re.search(r"\d\.\d", t)]
+        if pointed:
+            bad.append(f"Russian numbers with a decimal point: {pointed[:5]}")
+        latin = [t for _, t in texts if re.search(r"\d ?mg\b|мg|мкg|µT|°/s\b", t)]
+        if latin:
+            bad.append(f"Latin unit symbols in a Russian figure: {latin[:5]}")
+    return bad
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
 def test_demo_text_is_readable_from_the_back_row(name, lang, tmp_path):
     root = _saved_svg(name, lang, tmp_path)
-    texts = _texts(root)
-    assert texts, "the SVG has no text elements: was svg.fonttype 'none' honoured?"
-    height = _height_pt(root)
-    smallest = min(texts)
-    assert smallest[0] >= height / 30, (
-        f"{name} ({lang}): {smallest[1]!r} is {smallest[0]:.1f} pt on a {height:.0f} pt figure "
-        f"(1/{height / smallest[0]:.0f}; a slide needs 1/30)"
-    )
-    if lang == "ru":
-        pointed = [t for _, t in texts if re.search(r"\d\.\d", t)]
-        assert not pointed, f"{name}: Russian numbers with a decimal point: {pointed[:5]}"
-        latin = [t for _, t in texts if re.search(r"\d ?mg\b|мg|мкg|µT|°/s\b", t)]
-        assert not latin, f"{name}: Latin unit symbols in a Russian figure: {latin[:5]}"
+    assert _svg_problems(root, lang) == [], name
+
+
+def test_the_svg_checks_can_fail(tmp_path):
+    """A figure saved without the style, with a point, a Latin unit, an underscore and a
+    thin line in 'Russian', breaks every rule above."""
+    import matplotlib
+
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, ax = plt.subplots(figsize=(8, 6))
+    ax.plot([0, 1], [0, 0.5], lw=1.0)
+    ax.set_ylabel("θ_M − θ_A, 0.5 mg")
+    with matplotlib.rc_context({"svg.fonttype": "none"}):
+        fig.savefig(tmp_path / "bad.svg")
+    plt.close(fig)
+    bad = _svg_problems(ET.parse(tmp_path / "bad.svg").getroot(), "ru")
+    assert len(bad) == 5, bad
+    # and the paper style is finer than a slide: the check tells them apart
+    root = _saved_svg("altitude", "en", tmp_path, style="paper")
+    assert any("1/30" in b for b in _svg_problems(root, "en"))
+    assert any("2 pt" in b for b in _svg_problems(root, "en"))
 
 
 def _covered(fig) -> list[str]:
@@ -98,6 +162,10 @@ def _covered(fig) -> list[str]:
             for patch in getattr(cont, "patches", []):
                 p = patch.get_window_extent(renderer)
                 pts.append(np.array([[p.x0, p.y0], [p.x1, p.y1], [p.x0, p.y1], [p.x1, p.y0]]))
+        for coll in ax.collections:  # scatter points
+            if coll.__class__.__name__ == "PathCollection" and len(coll.get_offsets()):
+                offsets = np.asarray(coll.get_offsets(), dtype=float)
+                pts.append(coll.get_offset_transform().transform(offsets))
         if not pts:
             continue
         p = np.concatenate(pts)
@@ -109,6 +177,52 @@ def _covered(fig) -> list[str]:
         )
         if inside.any():
             bad.append(f"axes {k}: {int(inside.sum())} points under the legend")
+    for leg in fig.legends:  # a figure-wide legend lives in a band of its own
+        bb = leg.get_window_extent(renderer)
+        for k, ax in enumerate(fig.axes):
+            if ax.axison and _overlap(bb, ax.get_window_extent(renderer)):
+                bad.append(f"the figure's legend covers axes {k}")
+    return bad
+
+
+def _overlap(a, b, slack: float = 1.0) -> bool:
+    """Two display boxes share more than ``slack`` pixels each way."""
+    return min(a.x1, b.x1) - max(a.x0, b.x0) > slack and min(a.y1, b.y1) - max(a.y0, b.y0) > slack
+
+
+def _drawn_texts(fig, renderer):
+    """Every text the figure draws: tick labels only for the ticks inside the view (the
+    others exist but are not drawn), nothing from a panel whose axes are turned off."""
+    from matplotlib.text import Text
+
+    ticks, drawn = set(), set()
+    for ax in fig.axes:
+        for axis in ax._axis_map.values():
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                ticks.update((tick.label1, tick.label2))
+            if ax.axison:
+                for tick in axis._update_ticks():
+                    drawn.update(lab for lab in (tick.label1, tick.label2) if lab.get_visible())
+    return [
+        t
+        for t in fig.findobj(Text)
+        if t.get_visible() and t.get_text().strip() and (t not in ticks or t in drawn)
+    ]
+
+
+def _crowded(fig) -> list[str]:
+    """Texts that overlap each other, or reach into a panel that is not their own."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    boxes = [(t, t.get_window_extent(renderer)) for t in _drawn_texts(fig, renderer)]
+    bad = []
+    for i, (a, ba) in enumerate(boxes):
+        for b, bb in boxes[i + 1 :]:
+            if _overlap(ba, bb):
+                bad.append(f"{a.get_text()!r} overlaps {b.get_text()!r}")
+        for k, ax in enumerate(fig.axes):
+            if ax is not a.axes and ax.axison and _overlap(ba, ax.get_window_extent(renderer)):
+                bad.append(f"{a.get_text()!r} reaches into axes {k}")
     return bad
 
 
@@ -128,6 +242,39 @@ def test_no_legend_covers_the_data(name, lang):
         import matplotlib.pyplot as plt
 
         plt.close(fig)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lang", ["en", "ru"])
+@pytest.mark.parametrize("name", NAMES)
+def test_no_text_overlaps_another(name, lang):
+    from imukit.plots import style
+    from imukit.plots.registry import draw
+
+    style.configure()
+    fig = draw(name, lang=lang)
+    style.apply(fig, lang)
+    try:
+        assert _crowded(fig) == []
+    finally:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+
+
+def test_the_crowding_check_can_fail():
+    """A label written over the tick labels, and a neighbour's label reaching into a panel."""
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, (a, b) = plt.subplots(1, 2, figsize=(8, 4))
+    a.plot([0, 1], [0, 1])
+    on_a_tick = a.get_yaxis_transform()  # x in the axes, y in data: beside the 0.4 tick
+    a.text(-0.02, 0.4, "over a tick label", ha="right", va="center", transform=on_a_tick)
+    b.set_ylabel("a long label", labelpad=120)  # pushed left, into the first panel
+    bad = _crowded(fig)
+    plt.close(fig)
+    assert any("overlaps" in x for x in bad) and any("reaches into axes 0" in x for x in bad)
 
 
 def test_the_legend_check_can_fail():

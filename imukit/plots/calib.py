@@ -136,12 +136,14 @@ def plot_gyro(rec, cal, lang: str = "en"):
         stated = cal.fit["angle_deg"]
         k = np.arange(len(turns))
         raw = np.array([t["measured_deg"] for t in turns]) - stated
-        after = []
+        after, names = [], []
         for t in turns:
             sel = (rec.t >= t["t0"]) & (rec.t <= t["t1"])
             w = cal.apply(rec.gyr[sel], accel=None if rec.acc is None else rec.acc[sel])
             th = ((w[1:] + w[:-1]) * 0.5 * np.diff(rec.t[sel])[:, None]).sum(axis=0)
             after.append(np.degrees(np.linalg.norm(th)) - stated)
+            # the turn's direction, from the calibrated angle (the raw one carries the offset)
+            names.append(("+" if th["xyz".index(t["axis"])] >= 0 else "−") + t["axis"])
         ax2.bar(k - 0.2, raw, 0.4, color=style.PALETTE[1], label=_tr(lang, "raw", "сырые"))
         ax2.bar(
             k + 0.2,
@@ -160,7 +162,7 @@ def plot_gyro(rec, cal, lang: str = "en"):
                 va="bottom",
                 color=style.PALETTE[2],
             )
-        ax2.set_xticks(k, [t["axis"] for t in turns])
+        ax2.set_xticks(k, names)
         ax2.axhline(0, color="k", lw=1.0)
         ax2.set_ylim(-1.5 * span, 1.9 * span)  # room for the legend above the bars
         stated_txt = number(stated, lang)

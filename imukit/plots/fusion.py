@@ -9,6 +9,7 @@ from imukit.fusion.base import Flag
 from imukit.fusion.evaluate import error_angles
 from imukit.fusion.run import run
 from imukit.i18n import number, tr
+from imukit.plots import style
 from imukit.plots.common import pyplot
 from imukit.plots.noise import moving_average
 from imukit.plots.registry import get
@@ -115,7 +116,7 @@ def fusion(lang: str = "en"):
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
     labels_ru = {
         "tilt": "по наклону (tilt)",
-        "gyro": "интегрирование гироскопа (gyro)",
+        "gyro": "гироскоп (gyro)",
         "complementary": "комплементарный",
         "mahony": "Махони",
         "madgwick": "Маджвик",
@@ -138,13 +139,14 @@ def fusion(lang: str = "en"):
         )
         ax2.plot(o.t, np.maximum(np.sqrt(moving_average(head**2, n)), 1e-3))
     ax1.set_yscale("log")
+    ax1.set_ylim(None, max(ax1.get_ylim()[1], 12.0))  # the 10° decade labelled: gyro's error
     ax1.set_ylabel(tr("attitude error\n(1 s RMS), °", "ошибка ориентации\n(СКО за 1 с), °", lang))
-    ax1.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # the traces fill the axes
     ax1.grid(True, which="major")
     ax2.set_yscale("log")
     ax2.set_ylabel(tr("heading error\n(1 s RMS), °", "ошибка курса\n(СКО за 1 с), °", lang))
     ax2.set_xlabel(tr("time, s", "время, с", lang))
     ax2.grid(True, which="major")
-    fig.suptitle(get("fusion").title(lang))
+    # the traces fill both panels: the filters are named in a band above them, three a row
+    style.top_legend(fig, *ax1.get_legend_handles_labels(), title=get("fusion").title(lang), ncol=3)
     fig.tight_layout()
     return fig

@@ -63,45 +63,43 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
                 f["rate_ramp"],
             )
             ax.loglog(r.tau, model * fac, "--", lw=0.8, color=color)
+            # the read-off points sit on the curve: big, edged in black and drawn over it
+            mark = dict(color=color, mec="k", mew=1.5, ms=16, zorder=5)
             if np.isfinite(t.random_walk):
                 drawn.add("N")
-                ax.loglog([1.0], [t.random_walk * fac], "s", color=color, mfc="none", ms=8)
+                ax.loglog([1.0], [t.random_walk * fac], "s", **mark)
             if np.isfinite(t.bias_instability):
                 drawn.add("B")
-                ax.loglog(
-                    [t.bias_instability_tau],
-                    [0.664 * t.bias_instability * fac],
-                    "v",
-                    color=color,
-                    ms=8,
-                )
+                ax.loglog([t.bias_instability_tau], [0.664 * t.bias_instability * fac], "v", **mark)
             if np.isfinite(t.rate_random_walk):
                 drawn.add("K")
-                ax.loglog([3.0], [t.rate_random_walk * fac], "^", color=color, mfc="none", ms=8)
+                ax.loglog([3.0], [t.rate_random_walk * fac], "^", **mark)
     if terms is not None:
         # a legend entry only for a marker that is drawn on some axis
         ax.plot([], [], "k--", lw=0.8, label=tr("least-squares model", "модель (МНК)", lang))
+        key = dict(ls="none", color="0.6", mec="k", mew=1.5, ms=14)
         if "N" in drawn:
             ax.plot(
                 [],
                 [],
-                "ks",
-                mfc="none",
+                "s",
+                **key,
                 label=tr("N: −½ line at τ = 1 s", "N: линия −½ при τ = 1 с", lang),
             )
         if "B" in drawn:
             ax.plot(
                 [],
                 [],
-                "kv",
+                "v",
+                **key,
                 label=tr("B: minimum = 0.664·B", "B: минимум = 0,664·B", lang),
             )
         if "K" in drawn:
             ax.plot(
                 [],
                 [],
-                "k^",
-                mfc="none",
+                "^",
+                **key,
                 label=tr("K: +½ line at τ = 3 s", "K: линия +½ при τ = 3 с", lang),
             )
     ax.set_xlabel(tr("averaging time τ, s", "время усреднения τ, с", lang))
@@ -248,23 +246,26 @@ def noise(lang: str = "en"):
     # is uniform in ±½ LSB and independent, and the rate is its difference per sample
     rounding = rng.random(n + 1) - 0.5
     quant = np.diff(rounding)
+    value = tr("value", "значение", lang)
     series = [
-        (tr("white (thermal) noise", "белый (тепловой) шум", lang), white, -0.5),
-        (tr("flicker (pink) noise", "фликкер-шум (розовый)", lang), flick, 0.0),
+        (tr("white (thermal) noise", "белый (тепловой) шум", lang), white, -0.5, value),
+        (tr("flicker (pink) noise", "фликкер-шум (розовый)", lang), flick, 0.0, value),
+        # the title short enough for its panel; the step size goes with the axis
         (
-            tr("quantization noise (1 LSB steps)", "шум квантования (шаг 1 МЗР)", lang),
+            tr("quantization noise", "шум квантования", lang),
             quant,
             -1.0,
+            f"{value}, {tr('LSB', 'МЗР', lang)}",
         ),
     ]
     fig, axes = plt.subplots(
         3, 2, sharex="col", figsize=(13.33, 9.0), gridspec_kw={"width_ratios": [3, 2]}
     )
     show = t < 60
-    for k, (name, x, slope) in enumerate(series):
+    for k, (name, x, slope, ylabel) in enumerate(series):
         axes[k, 0].plot(t[show], x[show], lw=1.0, color=PALETTE[k])
         axes[k, 0].set_title(name, loc="left")
-        axes[k, 0].set_ylabel(tr("value", "значение", lang))
+        axes[k, 0].set_ylabel(ylabel)
         axes[k, 0].grid(True)
         r = allan_deviation(x, rate, alpha=0)
         axes[k, 1].loglog(r.tau, r.dev, "o", ms=6, color=PALETTE[k])
@@ -354,7 +355,7 @@ def drift(lang: str = "en"):
         "ko",
         ms=5,
         label=tr(
-            "strapdown of a still sensor, 80 mg", "интегрирование неподвижного датчика, 80 мг", lang
+            "strapdown of a still sensor, 80 mg", "интегрирование датчика в покое, 80 мг", lang
         ),
     )
     ax.axhline(100e3, color="k", ls=":", lw=2.0)
@@ -362,7 +363,8 @@ def drift(lang: str = "en"):
     ax.set_xlabel(tr("time, s", "время, с", lang))
     ax.set_ylabel(tr("position error, m", "ошибка координаты, м", lang))
     ax.grid(True, which="both", alpha=0.3)
-    ax.set_ylim(3e-5, 3e7)
+    # a decade below the lowest line: the lower right corner holds the legend in either language
+    ax.set_ylim(3e-6, 3e7)
     ax.legend(loc="lower right")  # the corner the lines leave free (checked when drawn)
     fig.suptitle(get("drift").title(lang))
     fig.tight_layout()
@@ -396,25 +398,29 @@ def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
 
 
 def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, truth_pos=None):
-    """A foot-mounted walk: position against time with the stances shaded, and the track seen
-    from above with its stances, the free integration (if given) and the truth (if given); the
-    end error (horizontal for a walk on one level) above the track."""
+    """A foot-mounted walk: the track seen from above (large, on the left) with its stances,
+    the free integration (if given) and the truth (if given); on the right, position against
+    time with the stances shaded, and below it the track's legend headed by the end error
+    (horizontal for a walk on one level)."""
     plt = pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(13.33, 7.5), gridspec_kw={"width_ratios": [3, 2]})
+    fig = plt.figure(figsize=(13.33, 7.5))
+    gs = fig.add_gridspec(2, 2, width_ratios=[1.0, 1.0], height_ratios=[1.15, 1.0])
+    ax = fig.add_subplot(gs[:, 0])  # the track
+    ax_t = fig.add_subplot(gs[0, 1])  # position against time
+    ax_key = fig.add_subplot(gs[1, 1])  # the track's legend and the end error
     labels = [tr("east", "восток", lang), tr("north", "север", lang), tr("up", "вверх", lang)]
     t = track.t
     for k in range(3):
-        axes[0].plot(t, track.pos[:, k], color=_AXIS_COLORS[k])
-    lo, hi = axes[0].get_ylim()
-    axes[0].fill_between(t, lo, hi, where=track.stance, color="0.88", step="mid", lw=0)
-    axes[0].set_ylim(lo, hi)
-    axes[0].set_xlabel(tr("time, s", "время, с", lang))
-    axes[0].set_ylabel(tr("position, m", "координата, м", lang))
-    axes[0].grid(True)
+        ax_t.plot(t, track.pos[:, k], color=_AXIS_COLORS[k])
+    lo, hi = ax_t.get_ylim()
+    ax_t.fill_between(t, lo, hi, where=track.stance, color="0.88", step="mid", lw=0)
+    ax_t.set_ylim(lo, hi)
+    ax_t.set_xlabel(tr("time, s", "время, с", lang))
+    ax_t.set_ylabel(tr("position, m", "координата, м", lang))
+    ax_t.grid(True)
     handles = [plt.Line2D([], [], color=c) for c in _AXIS_COLORS]
     handles.append(plt.Rectangle((0, 0), 1, 1, color="0.88"))
     labels.append(tr("stance", "опора", lang))
-    ax = axes[1]
     if free is not None:
         ax.plot(
             free.pos[:, 0],
@@ -430,13 +436,11 @@ def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, tr
     sp = track.stance_positions - track.pos[0]
     if len(sp):
         ax.plot(sp[:, 0], sp[:, 1], "o", color=PALETTE[4], ms=4, label=tr("stances", "опоры", lang))
-    ax.plot([0], [0], "o", color=PALETTE[2], ms=10, label=tr("start", "старт", lang))
+    ax.plot([0], [0], "o", color=PALETTE[2], ms=14, label=tr("start", "старт", lang))
     ax.plot([p[-1, 0]], [p[-1, 1]], "s", color=PALETTE[1], ms=9, label=tr("end", "конец", lang))
     ax.set_xlabel(tr("east, m", "восток, м", lang))
     ax.set_ylabel(tr("north, m", "север, м", lang))
-    ax.set_title(end_error_text(track, lang, truth_pos))
     ax.grid(True)
-    ax.legend()
     # keep the corrected path readable: zoom to it (and the truth), the free path runs off
     keep = [p[:, :2]] + ([truth_pos[:, :2] - truth_pos[0, :2]] if truth_pos is not None else [])
     pts = np.concatenate(keep)
@@ -445,6 +449,18 @@ def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, tr
     ax.set_aspect("equal", adjustable="box")
     ax.set_xlim(c[0] - half, c[0] + half)
     ax.set_ylim(c[1] - half, c[1] + half)
+    # the track's key, headed by the end error, in a cell of its own: the track fills its axes
+    ax_key.axis("off")
+    key = ax_key.legend(
+        *ax.get_legend_handles_labels(),
+        title=end_error_text(track, lang, truth_pos),
+        loc="upper left",
+        alignment="left",
+        ncols=2,
+        frameon=False,
+    )
+    key._imukit_outside = True  # placed here on purpose: nothing to dodge (imukit.plots.style)
+    key.get_title().set_fontweight("bold")  # the end error is the figure's point
     style.top_legend(
         fig,
         handles,

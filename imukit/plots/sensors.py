@@ -151,20 +151,23 @@ def gyro(lang: str = "en"):
         a2.plot(rec.t, ang[:, k], color=style.AXIS_COLORS[k])
     a2.axhline(360.0, color="k", ls="--", lw=1.5)
     a2.text(rec.t[0], 372.0, "360°", va="bottom")
-    # the plateau of each turn: where the table rests after turning, before turning back
+    # the plateau of each turn (the table rests after turning, before turning back): its
+    # angle written above it, clear of the ramps on either side
     for k in range(3):
         top = int(np.argmax(ang[:, k]))
         plateau = ang[max(top - 20, 0) : top + 20, k].mean()
+        on_top = np.flatnonzero(ang[:, k] > plateau - 3.0)
         a2.text(
-            rec.t[top],
-            plateau - 25,
-            f"{number(plateau, lang, '.1f')}°",
+            rec.t[on_top].mean(),
+            max(plateau, 360.0) + 12.0,
+            # the scale error is what the turn is off by, as a share of the turn
+            f"{number(plateau, lang, '.1f')}° ({number(plateau / 3.6 - 100.0, lang, '+.1f')} %)",
             ha="center",
-            va="top",
+            va="bottom",
             color=style.AXIS_COLORS[k],
             fontweight="bold",
         )
-    a2.set_ylim(-40, 450)
+    a2.set_ylim(-40, 470)
     a1.set_ylabel("угловая\nскорость, °/с" if lang == "ru" else "rate, °/s")
     a2.set_ylabel("угол (без\nсмещения), °" if lang == "ru" else "angle, offset\nremoved, °")
     a2.set_xlabel(_t(lang))

@@ -192,12 +192,31 @@ def _is_title(fig, text) -> bool:
     return any(text in (ax.title, ax._left_title, ax._right_title) for ax in fig.axes)
 
 
+_HYPHEN_MINUS = None
+
+
+def minus_signs(text: str) -> str:
+    """A true minus (U+2212) for the hyphen of a negative number ("-0.5" -> "−0.5"), as the
+    tick labels have; hyphens inside words, dates and exponents ("1e-3") stay."""
+    global _HYPHEN_MINUS
+    if "-" not in text or text.startswith("$"):
+        return text
+    if _HYPHEN_MINUS is None:
+        import re
+
+        _HYPHEN_MINUS = re.compile(r"(?<![\w.,)\]-])-(?=\d)")
+    return _HYPHEN_MINUS.sub("\u2212", text)
+
+
 def _texts(fig, base: float, lk: Look) -> None:
     from matplotlib.text import Text
 
     for t in fig.findobj(Text):
         if not t.get_text():
             continue
+        fixed = minus_signs(t.get_text())
+        if fixed != t.get_text():
+            t.set_text(fixed)
         if _is_title(fig, t):
             t.set_fontsize(max(t.get_fontsize(), base * lk.title_scale))
         else:
@@ -239,9 +258,10 @@ def _ticks(ax, lang: str, base: float) -> None:
             axis.set_major_formatter(tick_formatter(lang))
 
 
-def top_legend(fig, handles, labels, title: str | None = None):
+def top_legend(fig, handles, labels, title: str | None = None, ncol: int | None = None):
     """One legend for the whole figure (e.g. the x, y, z colours), in a band above the axes
-    and to the right of the title, so that it can cover no data; ``title`` is the suptitle."""
+    and to the right of the title, so that it can cover no data; ``title`` is the suptitle.
+    ``ncol``: entries per row (all in one row by default)."""
     if title is not None:
         fig.suptitle(title, x=0.01, ha="left")
     leg = fig.legend(
@@ -249,7 +269,7 @@ def top_legend(fig, handles, labels, title: str | None = None):
         labels,
         loc="upper right",
         bbox_to_anchor=(0.995, 0.995),
-        ncol=len(labels),
+        ncol=ncol or len(labels),
         frameon=False,
         handlelength=1.5,
         columnspacing=1.2,
@@ -284,7 +304,8 @@ def _layout(fig) -> None:
         top = 1.0 - (max(band, 0.0) + 8.0) / fig.bbox.height
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "tight_layout not applied" on exotic axes: fine
-        fig.tight_layout(rect=(0, 0, 1, top)) if top < 1 else fig.tight_layout()
+        # w_pad: a two-line axis label of a right column stays clear of the left column
+        fig.tight_layout(rect=(0, 0, 1, top), w_pad=2.0)
         if leg is not None:  # an axes title may still reach up into the legend's band
             renderer = fig.canvas.get_renderer()
             lb = leg.get_window_extent(renderer)
@@ -294,7 +315,7 @@ def _layout(fig) -> None:
             )
             if reach > lb.y0:
                 top -= (reach - lb.y0 + 6.0) / fig.bbox.height
-                fig.tight_layout(rect=(0, 0, 1, top))
+                fig.tight_layout(rect=(0, 0, 1, top), w_pad=2.0)
 
 
 # --------------------------------------------------------------------------- legends
