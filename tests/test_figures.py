@@ -358,3 +358,41 @@ def test_russian_ticks_have_decimal_commas():
         "",
     ]
     assert tick_formatter("en", log=True)(0.1) == "0.1"
+
+
+_SAVES = {
+    "demo": ("demo", "gyro"),
+    "plot": ("plot", "walk"),
+    "allan": ("allan", "static"),
+    "calibrate accel": ("calibrate", "accel", "six_position", "-o", "{tmp}/a.json"),
+    "calibrate gyro": ("calibrate", "gyro", "turntable", "-o", "{tmp}/g.json"),
+    "calibrate mag": ("calibrate", "mag", "tumble", "-o", "{tmp}/m.json"),
+    "calibrate thermal": ("calibrate", "thermal", "thermal_ramp", "-o", "{tmp}/t.json"),
+    "fuse": ("fuse", "tumble", "--no-mag"),
+    "drift --zupt": ("drift", "walk", "--zupt"),
+    "altitude": ("altitude", "stairs"),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("command", list(_SAVES))
+def test_every_save_takes_size_dpi_and_style(command, run_cli, tmp_path):
+    """--size, --dpi and --style reach the saved figure of every command that saves one."""
+    import matplotlib.image as mpimg
+
+    from imukit import datasets
+    from imukit.plots import style
+
+    names = set(datasets.names())
+    args = [
+        str(datasets.path(a)) if a in names else a.format(tmp=tmp_path) for a in _SAVES[command]
+    ]
+    out = tmp_path / "f.png"
+    try:
+        code, _, err = run_cli(
+            *args, "--save", out, "--size", "6x4", "--dpi", "50", "--style", "paper"
+        )
+    finally:
+        style.configure()  # in-process: leave the default look to the tests that follow
+    assert code == 0, err
+    assert mpimg.imread(out).shape[:2] == (200, 300)
