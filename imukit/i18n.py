@@ -118,7 +118,7 @@ class Text:
 
 def count(n: float, en: tuple[str, str], ru: tuple[str, str, str]) -> Text:
     """A number and its noun in both languages: ``count(5, ("point", "points"), ("балл", "балла", "баллов"))``."""
-    return Text("{n} " + (en[0] if n == 1 else en[1]), "{n} " + plural(n, *ru), n=n)
+    return Text("{n:g} " + (en[0] if n == 1 else en[1]), "{n:g} " + plural(n, *ru), n=n)
 
 
 def join(parts: list[Text | str], sep: str = ", ") -> Text:
@@ -133,9 +133,9 @@ def render(message: Text | str, lang: str) -> str:
     return message.render(lang) if isinstance(message, Text) else str(message)
 
 
-def tr(en: str, ru: str, lang: str | None = None) -> str:
+def tr(en: str, ru: str, lang: str) -> str:
     """Pick between two finished strings at the edge: ``Text(en, ru).render(lang)``."""
-    return Text(en, ru).render(resolve_lang(lang))
+    return Text(en, ru).render(lang)
 
 
 # --------------------------------------------------------------------------- the reader's language

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
+from imukit.i18n import Text
 from imukit.io import timebase
 
 MAGIC = "# imukit-recording 1"
@@ -155,8 +156,13 @@ class Recording:
             if (step <= 0).any():
                 i = int(np.argmax(step <= 0)) + 1
                 raise DataFormatError(
-                    f"time does not increase at sample {i} (t = {self.t[i]:g} s after {self.t[i - 1]:g} s)",
-                    ru=f"время не возрастает в отсчёте {i} (t = {self.t[i]:g} с после {self.t[i - 1]:g} с)",
+                    Text(
+                        "time does not increase at sample {i} (t = {v2:g} s after {v3:g} s)",
+                        "время не возрастает в отсчёте {i} (t = {v2:g} с после {v3:g} с)",
+                        i=i,
+                        v2=self.t[i],
+                        v3=self.t[i - 1],
+                    ),
                     path=where,
                 )
         for name in self.channels:

@@ -9,7 +9,7 @@ import pytest
 
 from imukit.calib import fit_mag, mag_crb
 from imukit.calib.mag import coverage, ellipsoid_li_griffiths, ellipsoid_params
-from imukit.calib.model import TriadCalibration
+from imukit.calib.model import TriadCalibration, warnings_in
 from imukit.calib.truth import symmetric, true_calibration
 from imukit.errors import CalibrationError
 from imukit.sensors.presets import imu
@@ -108,7 +108,7 @@ def test_coverage_warns_on_a_cap_and_nan_raises():
     cap = u[u[:, 2] > 0.3]
     assert coverage(u) > 0.95 and coverage(cap) < 0.5  # 35 % of the area, plus boundary cells
     cal = fit_mag(TRUE.invert(cap * B) + rng.normal(0, 0.2, cap.shape), "ellipsoid")
-    assert any("cover only" in w for w in cal.fit["warnings"])
+    assert any("cover only" in w for w in warnings_in(cal.fit))
     bad = TRUE.invert(u * B)
     bad[7, 0] = np.nan
     with pytest.raises(CalibrationError, match="NaN"):
@@ -170,7 +170,7 @@ def test_a_field_that_changes_is_refused_or_flagged():
     m = TRUE.invert(u * B) + rng.normal(0, 0.3, u.shape)
     m[1200:1500] += np.array([3.0, 0.0, 0.0])
     cal = fit_mag(m, "ellipsoid")
-    assert any("may have changed" in w for w in cal.fit["warnings"])
+    assert any("may have changed" in w for w in warnings_in(cal.fit))
 
 
 @pytest.mark.slow
@@ -236,10 +236,10 @@ def test_sphere_fit_of_soft_iron_suggests_the_ellipsoid():
     rng = np.random.default_rng(12)
     m = TRUE.invert(_spiral(3000) * B) + rng.normal(0, 0.3, (3000, 3))
     cal = fit_mag(m, "sphere")
-    text = " ".join(cal.fit["warnings"])
+    text = " ".join(warnings_in(cal.fit))
     assert "pattern of an ellipsoid" in text and "use the ellipsoid fit" in text
     assert "not uniform" not in text and "may have changed" not in text
-    assert any("подгонка эллипсоида оставляет лишь" in w for w in cal.fit["warnings_ru"])
+    assert any("подгонка эллипсоида оставляет лишь" in w for w in warnings_in(cal.fit, "ru"))
     assert cal.fit["ellipsoid_residual_rms"] < 2 * 0.3 < cal.fit["residual_rms"]
     # a uniform field with no soft iron keeps the sphere silent
     plain = fit_mag(_spiral(3000) * B + [10, -5, 20] + rng.normal(0, 0.3, (3000, 3)), "sphere")

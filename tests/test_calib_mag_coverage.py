@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from imukit.calib.mag import fit_mag
+from imukit.calib.model import warnings_in
 from imukit.errors import CalibrationError
 
 
@@ -43,7 +44,7 @@ def test_a_cap_fits_the_hard_iron_only_and_keeps_the_field_strength():
     (med0, spread0), (med1, spread1) = _norms(m), _norms(cal.apply(m))
     assert cal.fit["method"] == "sphere" and cal.fit["coverage"] < 0.25
     assert cal.fit["held_directions"] >= 1
-    assert any("too little of the sphere" in w for w in cal.fit["warnings"])
+    assert any("too little of the sphere" in w for w in warnings_in(cal.fit))
     assert abs(med1 / med0 - 1) < 0.02  # the whole sphere fit made it 46.9 µT from 42.6 (+10 %)
     assert spread1 <= spread0
     assert np.all(np.abs(cal.misalignment - np.eye(3)) < 1e-12)  # no soft iron from a cap

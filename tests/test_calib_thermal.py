@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from imukit.calib import ThermalCalibration, fit_thermal, load_calibration
+from imukit.calib.model import warnings_in
 from imukit.errors import CalibrationError
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, thermal_ramp
@@ -65,7 +66,7 @@ def test_correction_removes_the_drift_and_round_trips_through_json(ramp, tmp_pat
 def test_one_face_warns_and_a_flat_temperature_raises():
     rec, _ = simulate(thermal_ramp(rate_c_per_min=10.0, hold=30.0), _board(), rate_hz=10.0, rng=2)
     cal = fit_thermal(rec, "acc", degree=1)
-    assert any("axis z saw one orientation" in w for w in cal.fit["warnings"])
+    assert any("axis z saw one orientation" in w for w in warnings_in(cal.fit))
     gyr = fit_thermal(rec, "gyr", degree=1)
     assert gyr.units == "rad/s" and not gyr.fit["warnings"]
     flat = rec.replace(temp=np.full(len(rec), 25.0))

@@ -445,9 +445,10 @@ def test_check_warns_about_the_library_call_grading_flags(ws, run_cli):
 
 
 def test_points_agree_with_their_number_in_russian():
-    from imukit.cli.exercises import _points_ru
+    from imukit.i18n import count
 
-    got = [_points_ru(p) for p in (1, 2, 3, 5, 11, 21, 22, 1.5)]
+    points = (("point", "points"), ("балл", "балла", "баллов"))
+    got = [count(p, *points).render("ru") for p in (1, 2, 3, 5, 11, 21, 22, 1.5)]
     assert got == [
         "1 балл",
         "2 балла",

@@ -101,6 +101,7 @@ def test_a_source_without_the_channel_is_refused():
 
 def test_messages_in_russian():
     p = Person(answers=["q"])
-    with pytest.raises(ImukitError, match="остановлена"):
+    with pytest.raises(ImukitError, match="stopped") as exc:
         guided_recording("accel", "sim", "ru", prompt=p.prompt, out=p.out)
+    assert "остановлена" in exc.value.message("ru")  # str(exc) stays English
     assert "Калибровка" in p.said[0]

@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import ast
 import pickle
+import re
+from pathlib import Path
 
 import pytest
 
@@ -74,6 +77,8 @@ def test_nested_texts_and_joins_render_in_the_same_language():
     assert t.render("en") == "5 samples dropped" and t.render("ru") == "отброшено 5 отсчётов"
     assert count(1, ("point", "points"), ("балл", "балла", "баллов")).render("en") == "1 point"
     assert count(1.5, ("point", "points"), ("балл", "балла", "баллов")).render("ru") == "1,5 балла"
+    assert count(1.0, ("point", "points"), ("балл", "балла", "баллов")).render("ru") == "1 балл"
+    assert count(2.0, ("point", "points"), ("балл", "балла", "баллов")).render("en") == "2 points"
     both = join([Text("a", "а"), "b"], " / ")
     assert both.render("ru") == "а / b" and both.render("en") == "a / b"
     assert ("x: " + Text("yes", "да")).render("ru") == "x: да"
@@ -181,3 +186,71 @@ def test_the_language_of_one_run_does_not_leak_into_the_next(run_cli, tmp_path):
     run_cli("info", tmp_path / "none.csv", "--lang", "ru", env={"LANG": "C.UTF-8"})
     code, _, err = run_cli("info", tmp_path / "none.csv", env={"LANG": "C.UTF-8"})
     assert "no such file" in err
+
+
+def test_calibration_warnings_are_stored_as_pairs_and_old_files_still_read():
+    from imukit.calib.model import add_warning, warnings_in
+
+    fit: dict = {}
+    add_warning(fit, "turn each axis", "поверните каждую ось")
+    assert fit["warnings"] == [{"en": "turn each axis", "ru": "поверните каждую ось"}]
+    assert "warnings_ru" not in fit
+    assert warnings_in(fit, "ru") == ["поверните каждую ось"]
+    assert warnings_in(fit) == ["turn each axis"]
+    old = {"warnings": ["one turn"], "warnings_ru": ["один поворот"]}
+    assert warnings_in(old, "ru") == ["один поворот"] and warnings_in(old) == ["one turn"]
+    assert warnings_in({"warnings": ["english only"]}, "ru") == ["english only"]
+
+
+# --------------------------------------------------------------------------- one mechanism only
+
+_PACKAGE = Path(__file__).resolve().parents[1] / "imukit"
+
+
+def _sources():
+    for path in sorted(_PACKAGE.rglob("*.py")):
+        yield path, path.read_text(encoding="utf-8")
+
+
+def test_no_second_mechanism_for_bilingual_text():
+    """Text, tr(en, ru, lang) and ru= are the ways; the old private ones must not come back."""
+    bad = []
+    for path, src in _sources():
+        rel = path.relative_to(_PACKAGE.parent)
+        for n, line in enumerate(src.splitlines(), 1):
+            if re.search(r"\b_tr?\(", line):
+                bad.append(f"{rel}:{n}: a private _tr/_t helper: use Text or tr(en, ru, lang)")
+            if re.search(r"\w*_RU\s*(:[^=]*)?=\s*\{", line):
+                bad.append(f"{rel}:{n}: a *_RU dictionary: use Text values or (en, ru) pairs")
+            if path.name != "i18n.py" and re.search(r"""\blang\s*[!=]=\s*['"]ru['"]""", line):
+                bad.append(f"{rel}:{n}: lang == 'ru': use tr(en, ru, lang) or Text")
+            if "warnings_ru" in line and path.name != "model.py":
+                bad.append(
+                    f"{rel}:{n}: warnings_ru: store {{en, ru}} pairs (calib.model.add_warning)"
+                )
+            # course/judge.py is itself the grading child: it takes the language its job names
+            if re.search(r"environ\[[^]]*LANG[^]]*\]\s*=", line) and path.name != "judge.py":
+                bad.append(f"{rel}:{n}: the language goes to a child through its env, not ours")
+        for m in re.finditer(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", src):
+            n = src.count("\n", 0, m.start()) + 1
+            bad.append(f"{rel}:{n}: .replace('.', ','): give the number to Text or number()")
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, ast.Raise) and node.exc is not None:
+                for sub in ast.walk(node.exc):
+                    if isinstance(sub, ast.Call) and getattr(sub.func, "id", "") == "tr":
+                        bad.append(
+                            f"{rel}:{node.lineno}: tr() when raising: str(exc) must stay English; use ru="
+                        )
+            if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "tr":
+                starred = any(isinstance(a, ast.Starred) for a in node.args)
+                if not starred and len(node.args) + len(node.keywords) != 3:
+                    bad.append(f"{rel}:{node.lineno}: tr() without its lang")
+    assert not bad, "\n".join(bad)
+
+
+def test_the_guard_can_fail():
+    line = 'x = f"{a}".replace(".", ",")'
+    assert re.search(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", line)
+    assert re.search(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", 'x.replace(\n    ".", ","\n)')
+    assert re.search(r"\b_tr?\(", "return _tr(lang, 'a', 'б')")
+    assert re.search(r"\w*_RU\s*(:[^=]*)?=\s*\{", "METHOD_RU = {")

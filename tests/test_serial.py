@@ -272,7 +272,7 @@ def test_a_header_change_keeps_what_was_read_with_the_old_header(board):
         ("en", "300 samples received are saved", "1 board reset(s)", "1 bad checksum(s)"),
         (
             "ru",
-            "полученные 300 отсчётов сохранены",
+            "полученные отсчёты (300) сохранены",
             "перезапусков платы: 1",
             "неверных контрольных сумм 1",
         ),

@@ -27,6 +27,7 @@ import numpy as np
 from imukit.analysis.edf import greenhall_edf, lag1_noise_alpha
 from imukit.analysis.stats import ONE_SIGMA, chi2_interval
 from imukit.errors import AnalysisError
+from imukit.i18n import Text
 from imukit.io import timebase
 
 JSON_FORMAT = "imukit-allan"
@@ -221,8 +222,12 @@ def tau_grid(
     if too_small.any():
         t = tau[too_small][0]
         raise AnalysisError(
-            f"τ = {t:g} s is shorter than one sample ({1 / rate_hz:g} s): ask for τ ≥ {1 / rate_hz:g} s",
-            ru=f"τ = {t:g} с короче одного отсчёта ({1 / rate_hz:g} с): задайте τ ≥ {1 / rate_hz:g} с",
+            Text(
+                "τ = {t:g} s is shorter than one sample ({v2:g} s): ask for τ ≥ {v2:g} s",
+                "τ = {t:g} с короче одного отсчёта ({v2:g} с): задайте τ ≥ {v2:g} с",
+                t=t,
+                v2=1 / rate_hz,
+            ),
         )
     factor = 3 if kind == "modified" else 2
     limit = n // factor
@@ -231,10 +236,15 @@ def tau_grid(
         t = tau[too_big][0]
         duration = n / rate_hz
         raise AnalysisError(
-            f"τ = {t:g} s needs a record of at least {factor}·τ = {factor * t:g} s but this one lasts {duration:.6g} s: "
-            f"record longer or ask for τ ≤ {limit / rate_hz:g} s",
-            ru=f"для τ = {t:g} с нужна запись не короче {factor}·τ = {factor * t:g} с, а эта длится {duration:.6g} с: "
-            f"запишите дольше или задайте τ ≤ {limit / rate_hz:g} с",
+            Text(
+                "τ = {t:g} s needs a record of at least {factor}·τ = {v2:g} s but this one lasts {duration:.6g} s: record longer or ask for τ ≤ {v3:g} s",
+                "для τ = {t:g} с нужна запись не короче {factor}·τ = {v2:g} с, а эта длится {duration:.6g} с: запишите дольше или задайте τ ≤ {v3:g} с",
+                t=t,
+                factor=factor,
+                v2=factor * t,
+                duration=duration,
+                v3=limit / rate_hz,
+            ),
         )
     return np.unique(m)
 
@@ -332,10 +342,13 @@ def check_signal(cols: np.ndarray, axes: Sequence[str] | None = None) -> None:
             )
         if c.size and np.ptp(c) == 0.0:
             raise AnalysisError(
-                f"{name} is constant ({c[0]:g}) over the whole record, so it has no noise to analyse: "
-                "check that the sensor was running and not saturated, and record its live output",
-                ru=f"{name_ru}: значение постоянно ({c[0]:g}) на всей записи, и анализировать нечего: "
-                "проверьте, что датчик работал и не был в насыщении, и запишите его живой выход",
+                Text(
+                    "{name} is constant ({v2:g}) over the whole record, so it has no noise to analyse: check that the sensor was running and not saturated, and record its live output",
+                    "{name_ru}: значение постоянно ({v2:g}) на всей записи, и анализировать нечего: проверьте, что датчик работал и не был в насыщении, и запишите его живой выход",
+                    name=name,
+                    v2=c[0],
+                    name_ru=name_ru,
+                ),
             )
 
 
@@ -444,12 +457,14 @@ def check_uniform_time(t: np.ndarray, rate_hz: float | None = None) -> None:
     if gaps:
         g = gaps[0]
         raise AnalysisError(
-            f"time jumps by {g.duration:.6g} s at t = {g.t0:.6g} s (sample {g.index}); "
-            f"{len(gaps)} gap(s) in all. The Allan deviation needs samples without gaps: analyse one "
-            "segment (imukit allan --segment N, Recording.segment) or re-record without dropped samples",
-            ru=f"время скачет на {g.duration:.6g} с при t = {g.t0:.6g} с (отсчёт {g.index}); "
-            f"всего пропусков: {len(gaps)}. Девиации Аллана нужны отсчёты без пропусков: анализируйте один "
-            "участок (imukit allan --segment N, Recording.segment) или запишите заново без потерь",
+            Text(
+                "time jumps by {duration:.6g} s at t = {t0:.6g} s (sample {index}); {v2} gap(s) in all. The Allan deviation needs samples without gaps: analyse one segment (imukit allan --segment N, Recording.segment) or re-record without dropped samples",
+                "время скачет на {duration:.6g} с при t = {t0:.6g} с (отсчёт {index}); всего пропусков: {v2}. Девиации Аллана нужны отсчёты без пропусков: анализируйте один участок (imukit allan --segment N, Recording.segment) или запишите заново без потерь",
+                duration=g.duration,
+                t0=g.t0,
+                index=g.index,
+                v2=len(gaps),
+            ),
         )
 
 

@@ -30,6 +30,7 @@ import numpy as np
 
 from imukit.analysis.allan import AllanResult
 from imukit.errors import AnalysisError
+from imukit.i18n import tr
 from imukit.units import G0
 
 TERMS = ("quantization", "random_walk", "bias_instability", "rate_random_walk", "rate_ramp")
@@ -380,11 +381,10 @@ _RU_UNIT_TOKENS = (
 
 def unit_text(unit: str, lang: str = "en") -> str:
     """A display unit (°/√h, m/s/√h, µg/√Hz, ...) as written in ``lang`` (°/√ч, м/с/√ч, мкг/√Гц)."""
-    if lang != "ru":
-        return unit
-    for en, ru in _RU_UNIT_TOKENS:
-        unit = unit.replace(en, ru)
-    return unit
+    ru = unit
+    for en_token, ru_token in _RU_UNIT_TOKENS:
+        ru = ru.replace(en_token, ru_token)
+    return tr(unit, ru, lang)
 
 
 def display_rows(terms: NoiseTerms, lang: str = "en") -> list[tuple[str, str, list[float], str]]:

@@ -20,6 +20,7 @@ from imukit.calib.lsq import levenberg_marquardt, sphere_algebraic
 from imukit.calib.model import TriadCalibration
 from imukit.calib.static import FACES, Pose, detect_static, faces, group_poses
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 from imukit.sim.earth import gravity_at
 from imukit.units import G0
 
@@ -400,10 +401,16 @@ def _fit_poses(poses: list[Pose], method: str, g: float, min_face_s: float) -> T
         hint = " (or record 12+ arbitrary still poses for the orientation-free fit)"
         hint_ru = " (или запишите 12+ произвольных неподвижных положений для калибровки без известных ориентаций)"
         raise CalibrationError(
-            f"the six-position fit found {len(found)} of 6 faces ({'; '.join(parts)}); "
-            f"hold the board still on each face for at least {min_face_s:g} s{hint}",
-            ru=f"при калибровке по шести положениям найдено граней: {len(found)} из 6 ({'; '.join(parts_ru)}); "
-            f"держите плату неподвижно на каждой грани не меньше {min_face_s:g} с{hint_ru}",
+            Text(
+                "the six-position fit found {v2} of 6 faces ({v3}); hold the board still on each face for at least {min_face_s:g} s{hint}",
+                "при калибровке по шести положениям найдено граней: {v2} из 6 ({v4}); держите плату неподвижно на каждой грани не меньше {min_face_s:g} с{hint_ru}",
+                v2=len(found),
+                v3="; ".join(parts),
+                min_face_s=min_face_s,
+                hint=hint,
+                v4="; ".join(parts_ru),
+                hint_ru=hint_ru,
+            ),
         )
     acc = np.array([found[f].acc for f in FACES])
     ref = np.array([FACE_VECTORS[f] * g for f in FACES])

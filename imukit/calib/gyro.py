@@ -17,6 +17,7 @@ import numpy as np
 from imukit.calib.model import TriadCalibration, add_warning
 from imukit.calib.static import StaticSegment, detect_static
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 
 
 def _trapz(y: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -143,10 +144,15 @@ def fit_gyro(
             )
         if abs(mag / angle - 1) > angle_tolerance:
             raise CalibrationError(
-                f"{where} measured {np.degrees(mag):.1f}° about {'xyz'[j]}, not the stated {angle_deg:g}°; "
-                "check --angle, or repeat that turn against a stop",
-                ru=f"{where_ru}: измерено {np.degrees(mag):.1f}° вокруг {'xyz'[j]}, а не заявленные {angle_deg:g}°; "
-                "проверьте --angle или повторите этот поворот до упора",
+                Text(
+                    "{where} measured {v2:.1f}° about {v3}, not the stated {angle_deg:g}°; check --angle, or repeat that turn against a stop",
+                    "{where_ru}: измерено {v2:.1f}° вокруг {v3}, а не заявленные {angle_deg:g}°; проверьте --angle или повторите этот поворот до упора",
+                    where=where,
+                    v2=np.degrees(mag),
+                    v3="xyz"[j],
+                    angle_deg=angle_deg,
+                    where_ru=where_ru,
+                ),
             )
         if s1.acc is not None:
             seen = _turn_axis_check(s1.acc, s2.acc, j, angle)
@@ -154,10 +160,15 @@ def fit_gyro(
             # 4°: the uncalibrated accelerometer's own direction error is up to ~2°.
             if seen is not None and abs(seen - wrapped) > np.radians(4):
                 raise CalibrationError(
-                    f"{where}: gravity turned by {np.degrees(seen):.1f}° about {'xyz'[j]}, not the stated {angle_deg:g}°; "
-                    "the board was not turned by exactly the stated angle — repeat that turn against a stop",
-                    ru=f"{where_ru}: вектор тяжести повернулся на {np.degrees(seen):.1f}° вокруг {'xyz'[j]}, а не на заявленные {angle_deg:g}°; "
-                    "плата повёрнута не точно на заявленный угол — повторите этот поворот до упора",
+                    Text(
+                        "{where}: gravity turned by {v2:.1f}° about {v3}, not the stated {angle_deg:g}°; the board was not turned by exactly the stated angle — repeat that turn against a stop",
+                        "{where_ru}: вектор тяжести повернулся на {v2:.1f}° вокруг {v3}, а не на заявленные {angle_deg:g}°; плата повёрнута не точно на заявленный угол — повторите этот поворот до упора",
+                        where=where,
+                        v2=np.degrees(seen),
+                        v3="xyz"[j],
+                        angle_deg=angle_deg,
+                        where_ru=where_ru,
+                    ),
                 )
         t_true = np.zeros(3)
         t_true[j] = np.sign(th[j]) * angle
@@ -168,10 +179,13 @@ def fit_gyro(
         )
     if not meas:
         raise CalibrationError(
-            f"no turn of at least {min_turn_deg:g}° between still segments was found; turn the board by "
-            f"{angle_deg:g}° about an axis, holding still for {min_still_s:g}+ s before and after",
-            ru=f"не найдено ни одного поворота хотя бы на {min_turn_deg:g}° между участками покоя; поверните плату на "
-            f"{angle_deg:g}° вокруг одной оси, держа её неподвижно {min_still_s:g}+ с до и после",
+            Text(
+                "no turn of at least {min_turn_deg:g}° between still segments was found; turn the board by {angle_deg:g}° about an axis, holding still for {min_still_s:g}+ s before and after",
+                "не найдено ни одного поворота хотя бы на {min_turn_deg:g}° между участками покоя; поверните плату на {angle_deg:g}° вокруг одной оси, держа её неподвижно {min_still_s:g}+ с до и после",
+                min_turn_deg=min_turn_deg,
+                angle_deg=angle_deg,
+                min_still_s=min_still_s,
+            ),
         )
     Tm, Tt = np.array(meas), np.array(true)
     turned = sorted({int(np.argmax(np.abs(t))) for t in Tt})
@@ -197,7 +211,7 @@ def fit_gyro(
             "condition_number": float(sv[0] / max(sv[-1], 1e-300)),
         }
     )
-    fit["warnings"], fit["warnings_ru"] = [], []
+    fit["warnings"] = []
     if len(Tm) <= len(turned):
         add_warning(
             fit,

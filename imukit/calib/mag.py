@@ -35,6 +35,7 @@ from imukit.calib.lsq import (
 )
 from imukit.calib.model import TriadCalibration, add_warning
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 
 _SYM = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
 COVERAGE_WARN = 0.5
@@ -274,10 +275,11 @@ def fit_mag(
     if span < MIN_SPAN_UT:
         # Earth's field is 25–65 µT: any real turn moves some axis by tens of µT.
         raise CalibrationError(
-            f"the magnetometer readings change by only {span:.1f} µT: the board hardly turned; "
-            "rotate it slowly through every orientation (a figure-eight tumble) while recording",
-            ru=f"показания магнитометра меняются всего на {span:.1f} мкТл: плата почти не поворачивалась; "
-            "во время записи медленно поворачивайте её во всех ориентациях (восьмёркой)",
+            Text(
+                "the magnetometer readings change by only {span:.1f} µT: the board hardly turned; rotate it slowly through every orientation (a figure-eight tumble) while recording",
+                "показания магнитометра меняются всего на {span:.1f} мкТл: плата почти не поворачивалась; во время записи медленно поворачивайте её во всех ориентациях (восьмёркой)",
+                span=span,
+            ),
         )
     if field_ut is not None and not field_ut > 0:
         raise CalibrationError(
@@ -294,10 +296,11 @@ def fit_mag(
             method = "ellipsoid" if coverage(m - c) >= coverage_warn else "sphere"
     if method in ("sphere", "ellipsoid") and flat < 0.05:
         raise CalibrationError(
-            f"the samples lie close to a plane (thickness ratio {flat:.3f}): a rotation about one axis; "
-            "rotate the board about all three axes (a figure-eight tumble), or use --method circle / ellipse",
-            ru=f"отсчёты лежат почти в одной плоскости (относительная толщина {flat:.3f}): это поворот вокруг одной оси; "
-            "вращайте плату вокруг всех трёх осей (восьмёркой) или используйте --method circle / ellipse",
+            Text(
+                "the samples lie close to a plane (thickness ratio {flat:.3f}): a rotation about one axis; rotate the board about all three axes (a figure-eight tumble), or use --method circle / ellipse",
+                "отсчёты лежат почти в одной плоскости (относительная толщина {flat:.3f}): это поворот вокруг одной оси; вращайте плату вокруг всех трёх осей (восьмёркой) или используйте --method circle / ellipse",
+                flat=flat,
+            ),
         )
     if method in ("circle", "ellipse"):
         cal = _fit_planar(m, method, normal, field_ut)
@@ -355,8 +358,7 @@ def fit_mag(
             )
     cal.fit["flatness"] = flat
     _check_field_stationary(m, cal)
-    for key in ("warnings", "warnings_ru"):
-        cal.fit[key] = notes.get(key, []) + cal.fit.get(key, [])
+    cal.fit["warnings"] = notes.get("warnings", []) + cal.fit.get("warnings", [])
     return cal
 
 
@@ -419,14 +421,13 @@ def _check_sphere_closed(m: np.ndarray, c: np.ndarray, R: float) -> None:
     if np.isfinite(R) and np.all(np.isfinite(c)) and 0 < R <= FLAT_RATIO * reach:
         return
     raise CalibrationError(
-        f"the best sphere through the samples is nearly flat (radius {R:.3g} µT, centre {np.linalg.norm(c):.3g} µT "
-        f"away, while the samples reach only {reach:.3g} µT from their mean): the rotation covered only a plane or "
-        "a small cap, or the field changed during the record; rotate about the other axes too, away from magnets, "
-        "or use --method circle for a turn about one axis",
-        ru=f"сфера, лучше всего проходящая через отсчёты, почти плоская (радиус {R:.3g} мкТл, центр удалён на "
-        f"{np.linalg.norm(c):.3g} мкТл, а отсчёты отходят от своего среднего лишь на {reach:.3g} мкТл): поворот охватил лишь плоскость или "
-        "малую шапку сферы, или поле менялось во время записи; вращайте плату и вокруг других осей, вдали от "
-        "магнитов, или используйте --method circle для поворота вокруг одной оси",
+        Text(
+            "the best sphere through the samples is nearly flat (radius {R:.3g} µT, centre {v2:.3g} µT away, while the samples reach only {reach:.3g} µT from their mean): the rotation covered only a plane or a small cap, or the field changed during the record; rotate about the other axes too, away from magnets, or use --method circle for a turn about one axis",
+            "сфера, лучше всего проходящая через отсчёты, почти плоская (радиус {R:.3g} мкТл, центр удалён на {v2:.3g} мкТл, а отсчёты отходят от своего среднего лишь на {reach:.3g} мкТл): поворот охватил лишь плоскость или малую шапку сферы, или поле менялось во время записи; вращайте плату и вокруг других осей, вдали от магнитов, или используйте --method circle для поворота вокруг одной оси",
+            R=R,
+            v2=np.linalg.norm(c),
+            reach=reach,
+        ),
     )
 
 
@@ -577,8 +578,12 @@ def _fit_planar(
     ang = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
     if np.ptp(ang) < np.radians(300):
         raise CalibrationError(
-            f"the turn about {'xyz'[axis]} covers only {np.degrees(np.ptp(ang)):.0f}°; turn the board through a full circle (360°)",
-            ru=f"поворот вокруг {'xyz'[axis]} охватывает только {np.degrees(np.ptp(ang)):.0f}°; поверните плату на полный круг (360°)",
+            Text(
+                "the turn about {v2} covers only {v3:.0f}°; turn the board through a full circle (360°)",
+                "поворот вокруг {v2} охватывает только {v3:.0f}°; поверните плату на полный круг (360°)",
+                v2="xyz"[axis],
+                v3=np.degrees(np.ptp(ang)),
+            ),
         )
     if method == "circle":
         A = np.hstack([2 * x, np.ones((len(x), 1))])
@@ -605,7 +610,7 @@ def _fit_planar(
     c[keep] = c2
     cal = _finish(m, c, W, J, method, R, field_ut is None, planar_axis=axis)
     cal.fit["axis"] = "xyz"[axis]
-    cal.fit["warnings"], cal.fit["warnings_ru"] = [], []
+    cal.fit["warnings"] = []
     add_warning(
         cal.fit,
         f"a rotation about {'xyz'[axis]} only: the offset and scale of the {'xyz'[axis]} axis are not observed "

@@ -30,12 +30,14 @@ from imukit.calib.fileformat import (
     write_json,
 )
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 
 G_INPUTS = ("raw", "calibrated")
 """What accelerometer signal a gyroscope's g-sensitivity was fitted against (and is applied with)."""
 
 
-METHOD_RU = {
+# A fit's method as stored (English, the key) and as a Russian reader sees it.
+METHOD_NAMES = {
     "six-position": "шесть положений",
     "orientation-free": "без известных ориентаций",
     "static offset": "смещение в покое",
@@ -50,25 +52,29 @@ METHOD_RU = {
 
 
 def add_warning(fit: dict, en: str, ru: str) -> None:
-    """Note a warning in a fit's diagnostics: ``warnings`` (English) and ``warnings_ru`` side by side."""
-    fit.setdefault("warnings", []).append(en)
-    fit.setdefault("warnings_ru", []).append(ru)
+    """Note a warning in a fit's diagnostics: ``fit["warnings"]`` holds {"en", "ru"} pairs."""
+    fit.setdefault("warnings", []).append(Text(en, ru).to_dict())
 
 
 def warnings_in(fit: dict, lang: str = "en") -> list[str]:
-    """The fit's warnings in ``lang`` (English where a Russian one is missing)."""
-    en = list(fit.get("warnings", []) or [])
-    ru = list(fit.get("warnings_ru", []) or [])
-    return ru if lang == "ru" and len(ru) == len(en) else en
+    """The fit's warnings in ``lang``; also from files that stored English and ``warnings_ru`` apart."""
+    items = list(fit.get("warnings") or [])
+    old_ru = list(fit.get("warnings_ru") or [])
+    if len(old_ru) == len(items):
+        items = [
+            {"en": e, "ru": r} if isinstance(e, str) else e
+            for e, r in zip(items, old_ru, strict=True)
+        ]
+    return [Text.from_dict(w).render(lang) for w in items]
 
 
 def method_name(method: str, lang: str = "en") -> str:
     """The fit's method as a reader sees it: ``fit["method"]`` in English, translated for "ru"."""
-    if lang != "ru":
-        return method
     if method.startswith("polynomial degree "):
-        return "многочлен степени " + method.rsplit(" ", 1)[-1]
-    return METHOD_RU.get(method, method)
+        name = Text("{m}", "многочлен степени {n}", m=method, n=method.rsplit(" ", 1)[-1])
+    else:
+        name = Text(method, METHOD_NAMES.get(method))
+    return name.render(lang)
 
 
 def _vec3(x, name: str) -> np.ndarray:

@@ -29,6 +29,7 @@ from imukit.calib.fileformat import SENSOR_UNITS, envelope, jsonable, register, 
 from imukit.calib.model import add_warning
 from imukit.calib.static import static_mask
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 
 
 def _polyval(c: np.ndarray, tau: np.ndarray) -> np.ndarray:
@@ -186,10 +187,12 @@ def fit_thermal(
     span = float(np.ptp(temp))
     if span < min_span_c:
         raise CalibrationError(
-            f"the temperature changed by only {span:.1f} °C; a thermal fit needs at least {min_span_c:g} °C — "
-            "record while the board warms up or cools down (a thermal ramp)",
-            ru=f"температура изменилась всего на {span:.1f} °C; для температурной модели нужно не меньше {min_span_c:g} °C — "
-            "запишите, пока плата нагревается или остывает (температурный прогон)",
+            Text(
+                "the temperature changed by only {span:.1f} °C; a thermal fit needs at least {min_span_c:g} °C — record while the board warms up or cools down (a thermal ramp)",
+                "температура изменилась всего на {span:.1f} °C; для температурной модели нужно не меньше {min_span_c:g} °C — запишите, пока плата нагревается или остывает (температурный прогон)",
+                span=span,
+                min_span_c=min_span_c,
+            ),
         )
     t_ref = float(np.median(temp)) if t_ref is None else float(t_ref)
     tau = temp - t_ref
@@ -208,7 +211,7 @@ def fit_thermal(
     gain[:, 0] = 1.0
     off_std = np.zeros_like(off)
     gain_std = np.zeros_like(off)
-    notes: dict = {"warnings": [], "warnings_ru": []}
+    notes: dict = {"warnings": []}
     rms = []
     for j in range(3):
         r = ref[:, j]

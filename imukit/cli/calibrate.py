@@ -24,6 +24,7 @@ from imukit.cli.common import (
     load_recording,
     notice,
 )
+from imukit.i18n import Text, tr
 from imukit.units import G0
 
 calibrate_app = typer.Typer(
@@ -46,10 +47,6 @@ SOURCE_OPT = typer.Option(
 )
 
 
-def _tr(lang: str, en: str, ru: str) -> str:
-    return ru if lang == "ru" else en
-
-
 def _recording(
     file: Path | None, source: str | None, kind: str, lang: str, read: dict | None = None, **guided
 ):
@@ -59,11 +56,8 @@ def _recording(
 
     if (file is None) == (source is None):
         raise ImukitError(
-            _tr(
-                lang,
-                "give a recording FILE or --source SPEC (one of them)",
-                "укажите файл записи FILE или --source SPEC (что-то одно)",
-            )
+            "give a recording FILE or --source SPEC (one of them)",
+            ru="укажите файл записи FILE или --source SPEC (что-то одно)",
         )
     if file is not None:
         return load_recording(file, lang, **(read or {}))
@@ -93,40 +87,40 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
     con = console()
     fit = cal.fit
     con.print(
-        _tr(
-            lang,
+        tr(
             f"[bold]{cal.sensor} calibration[/bold] — method: {fit.get('method')}",
             f"[bold]калибровка {cal.sensor}[/bold] — метод: {method_name(fit.get('method', ''), 'ru')}",
+            lang,
         )
     )
-    unit = _UNITS.get(cal.units, (cal.units, cal.units))[lang == "ru"]
-    con.print(_tr(lang, "offset Z", "смещение нуля Z") + f" ({unit}): {_vec(cal.offset)}")
+    unit = tr(*_UNITS.get(cal.units, (cal.units, cal.units)), lang)
+    con.print(tr("offset Z", "смещение нуля Z", lang) + f" ({unit}): {_vec(cal.offset)}")
     if conv is not None:
         con.print(f"          ({conv[0]}): {_vec(np.asarray(cal.offset) / conv[1], '{:+.3f}')}")
-    con.print(_tr(lang, "scale S", "масштаб S") + f" (1): {_vec(cal.scale, '{:.6f}')}")
+    con.print(tr("scale S", "масштаб S", lang) + f" (1): {_vec(cal.scale, '{:.6f}')}")
     con.print(
-        _tr(
-            lang,
+        tr(
             "misalignment M (unit diagonal):",
             "матрица рассогласования M (единичная диагональ):",
+            lang,
         )
     )
     for row in cal.misalignment:
         con.print("   " + _vec(row, "{:+.6f}"))
     if cal.g_sensitivity is not None:
         con.print(
-            _tr(lang, "g-sensitivity G (°/s per g):", "чувствительность к ускорению G (°/с на g):")
+            tr("g-sensitivity G (°/s per g):", "чувствительность к ускорению G (°/с на g):", lang)
         )
         for row in np.degrees(cal.g_sensitivity) * G0:
             con.print("   " + _vec(row, "{:+.4f}"))
     extras = []
     if "condition_number" in fit:
         extras.append(
-            _tr(
-                lang,
-                f"condition number {fit['condition_number']:.3g}",
-                f"число обусловленности {fit['condition_number']:.3g}",
-            )
+            Text(
+                "condition number {v2:.3g}",
+                "число обусловленности {v2:.3g}",
+                v2=fit["condition_number"],
+            ).render(lang)
         )
     if "n_samples" in fit:
         extras.append(f"n = {fit['n_samples']}")
@@ -134,26 +128,31 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         r, ru = fit["residual_rms"], fit.get("residual_units", cal.units)
         if ru == "rad":
             r, ru = np.degrees(r), "°"
-        ru = _UNITS.get(ru, (ru, ru))[lang == "ru"]
-        extras.append(_tr(lang, f"residual RMS {r:.3g} {ru}", f"СКО остатков {r:.3g} {ru}"))
+        ru = tr(*_UNITS.get(ru, (ru, ru)), lang)
+        extras.append(
+            Text("residual RMS {r:.3g} {ru_}", "СКО остатков {r:.3g} {ru_}", r=r, ru_=ru).render(
+                lang
+            )
+        )
     if extras:
         con.print(", ".join(extras))
     b, a = fit.get("norm_before"), fit.get("norm_after")
     if b and a:
         con.print(
-            _tr(
-                lang, "|x| spread over the fit data: before ", "разброс |x| по данным подгонки: до "
-            )
-            + f"{100 * b['spread']:.3f} %"
-            + _tr(lang, ", after ", ", после ")
-            + f"{100 * a['spread']:.3f} %{norm_unit}"
+            Text(
+                "|x| spread over the fit data: before {b:.3f} %, after {a:.3f} %{unit}",
+                "разброс |x| по данным подгонки: до {b:.3f} %, после {a:.3f} %{unit}",
+                b=100 * b["spread"],
+                a=100 * a["spread"],
+                unit=norm_unit,
+            ).render(lang)
         )
     for w in warnings_in(fit, lang):
-        notice(_tr(lang, "warning: ", "предупреждение: ") + w)
+        notice(tr("warning: ", "предупреждение: ", lang) + w)
 
 
 def _saved(path: Path, lang: str) -> None:
-    console().print(_tr(lang, f"saved {path}", f"сохранено: {path}"))
+    console().print(tr(f"saved {path}", f"сохранено: {path}", lang))
 
 
 def _plot(draw, save: Path | None, default: str, lang: str) -> None:
@@ -162,7 +161,7 @@ def _plot(draw, save: Path | None, default: str, lang: str) -> None:
     fig = draw()
     out = finish(fig, save, default_name=default, lang=lang)
     if out is not None:
-        console().print(_tr(lang, f"figure: {out}", f"рисунок: {out}"))
+        console().print(tr(f"figure: {out}", f"рисунок: {out}", lang))
 
 
 @calibrate_app.command("accel")
@@ -195,20 +194,15 @@ def accel(
     """
     from imukit.calib.accel import fit_accel
     from imukit.errors import ImukitError
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     if gravity is not None and latitude is not None:
         raise ImukitError(
-            _tr(
-                lang,
-                "give --gravity or --latitude, not both",
-                "укажите --gravity или --latitude, но не оба",
-            )
+            "give --gravity or --latitude, not both",
+            ru="укажите --gravity или --latitude, но не оба",
         )
     rec = _recording(
         file,
@@ -224,24 +218,22 @@ def accel(
         if isinstance(known, (int, float)) and 9.7 < known < 9.9:
             gravity = float(known)
             notice(
-                _tr(
-                    lang,
-                    f"local gravity {gravity:.5f} m/s² from the recording's metadata",
-                    f"местное ускорение свободного падения {gravity:.5f} м/с² взято из метаданных записи",
-                )
+                Text(
+                    "local gravity {gravity:.5f} m/s² from the recording's metadata",
+                    "местное ускорение свободного падения {gravity:.5f} м/с² взято из метаданных записи",
+                    gravity=gravity,
+                ).render(lang)
             )
     cal = fit_accel(rec, method=method, gravity=gravity, latitude_deg=latitude)
     _report(cal, lang, conv=("mg", G0 * 1e-3))
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     console().print(
-        _tr(
-            lang,
-            "|a| − g RMS over the still poses: before ",
-            "СКО |a| − g по неподвижным положениям: до ",
-        )
-        + f"{b['rms_error'] / (G0 * 1e-3):.2f} mg"
-        + _tr(lang, ", after ", ", после ")
-        + f"{a['rms_error'] / (G0 * 1e-3):.3f} mg"
+        Text(
+            "|a| − g RMS over the still poses: before {b:.2f} mg, after {a:.3f} mg",
+            "СКО |a| − g по неподвижным положениям: до {b:.2f} мг, после {a:.3f} мг",
+            b=b["rms_error"] / (G0 * 1e-3),
+            a=a["rms_error"] / (G0 * 1e-3),
+        ).render(lang)
     )
     cal.save(output)
     _saved(output, lang)
@@ -278,9 +270,7 @@ def gyro(
     import numpy as np
 
     from imukit.calib.gyro import fit_gyro
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
@@ -300,19 +290,23 @@ def gyro(
     _report(cal, lang, conv=("°/s", np.pi / 180))
     for i, t in enumerate(cal.fit.get("turns", []), 1):
         console().print(
-            _tr(
-                lang,
-                f"turn {i}: {t['t0']:.1f}–{t['t1']:.1f} s about {t['axis']}, measured {t['measured_deg']:.3f}° (raw)",
-                f"поворот {i}: {t['t0']:.1f}–{t['t1']:.1f} с вокруг {t['axis']}, измерено {t['measured_deg']:.3f}° (сырые)",
-            )
+            Text(
+                "turn {i}: {v2:.1f}–{v3:.1f} s about {v4}, measured {v5:.3f}° (raw)",
+                "поворот {i}: {v2:.1f}–{v3:.1f} с вокруг {v4}, измерено {v5:.3f}° (сырые)",
+                i=i,
+                v2=t["t0"],
+                v3=t["t1"],
+                v4=t["axis"],
+                v5=t["measured_deg"],
+            ).render(lang)
         )
     if angle is not None:
         console().print(
-            _tr(
-                lang,
-                f"turn-angle residual RMS after calibration: {np.degrees(cal.fit['residual_rms']):.4f}°",
-                f"СКО угла поворотов после калибровки: {np.degrees(cal.fit['residual_rms']):.4f}°",
-            )
+            Text(
+                "turn-angle residual RMS after calibration: {v2:.4f}°",
+                "СКО угла поворотов после калибровки: {v2:.4f}°",
+                v2=np.degrees(cal.fit["residual_rms"]),
+            ).render(lang)
         )
     cal.save(output)
     _saved(output, lang)
@@ -352,9 +346,7 @@ def mag(
     Example: imukit calibrate mag tumble.csv -o mag.json --field 52 --plot
     """
     from imukit.calib.mag import fit_mag
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
@@ -371,25 +363,25 @@ def mag(
     _report(cal, lang)
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     fld = cal.fit["field_ut"]
-    ut = _tr(lang, "µT", "мкТл")
+    ut = tr("µT", "мкТл", lang)
     console().print(
-        _tr(lang, "|m| before: ", "|m| до: ")
+        tr("|m| before: ", "|m| до: ", lang)
         + f"{b['mean']:.2f} ± {b['std']:.2f} {ut}"
-        + _tr(lang, "; after: ", "; после: ")
+        + tr("; after: ", "; после: ", lang)
         + f"{a['mean']:.2f} ± {a['std']:.3f} {ut}"
-        + _tr(
-            lang,
-            f" (field {fld:.2f} µT{', estimated' if cal.fit['field_estimated'] else ''})",
-            f" (поле {fld:.2f} мкТл{', оценка' if cal.fit['field_estimated'] else ''})",
-        )
+        + Text(
+            " (field {fld:.2f} µT{v2})",
+            " (поле {fld:.2f} мкТл{v3})",
+            fld=fld,
+            v2=", estimated" if cal.fit["field_estimated"] else "",
+            v3=", оценка" if cal.fit["field_estimated"] else "",
+        ).render(lang)
     )
     if "coverage" in cal.fit:
         console().print(
-            _tr(
-                lang,
-                f"sphere coverage: {cal.fit['coverage']:.0%}",
-                f"покрытие сферы: {cal.fit['coverage']:.0%}",
-            )
+            Text(
+                "sphere coverage: {v2:.0%}", "покрытие сферы: {v2:.0%}", v2=cal.fit["coverage"]
+            ).render(lang)
         )
     cal.save(output)
     _saved(output, lang)
@@ -427,9 +419,7 @@ def thermal(
     import numpy as np
 
     from imukit.calib.thermal import fit_thermal
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
@@ -441,28 +431,32 @@ def thermal(
     con = console()
     lo, hi = cal.temp_range
     con.print(
-        _tr(
-            lang,
-            f"[bold]{sensor} thermal model[/bold], degree {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {cal.t_ref:.1f} °C",
-            f"[bold]температурная модель {sensor}[/bold], степень {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {cal.t_ref:.1f} °C",
-        )
+        Text(
+            "[bold]{sensor} thermal model[/bold], degree {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
+            "[bold]температурная модель {sensor}[/bold], степень {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
+            sensor=sensor,
+            degree=degree,
+            lo=lo,
+            hi=hi,
+            t_ref=cal.t_ref,
+        ).render(lang)
     )
     temps = np.array([lo, cal.t_ref, hi])
     z = cal.offset_at(temps)
     k = cal.gain_at(temps)
     for T, zz, kk in zip(temps, z, k, strict=False):
         con.print(
-            f"  T = {T:6.1f} °C: Z = {_vec(zz)} {_UNITS.get(cal.units, (cal.units,) * 2)[lang == 'ru']}, k − 1 = {_vec((kk - 1) * 1e6, '{:+.0f}')} ppm"
+            f"  T = {T:6.1f} °C: Z = {_vec(zz)} {tr(*_UNITS.get(cal.units, (cal.units,) * 2), lang)}, k − 1 = {_vec((kk - 1) * 1e6, '{:+.0f}')} ppm"
         )
     con.print(
-        _tr(lang, "fit residual RMS per axis: ", "СКО остатков по осям: ")
+        tr("fit residual RMS per axis: ", "СКО остатков по осям: ", lang)
         + _vec(cal.fit["residual_rms"], "{:.3g}")
-        + f" {_UNITS.get(cal.units, (cal.units,) * 2)[lang == 'ru']}"
+        + f" {tr(*_UNITS.get(cal.units, (cal.units,) * 2), lang)}"
     )
     from imukit.calib.model import warnings_in
 
     for w in warnings_in(cal.fit, lang):
-        notice(_tr(lang, "warning: ", "предупреждение: ") + w)
+        notice(tr("warning: ", "предупреждение: ", lang) + w)
     cal.save(output)
     _saved(output, lang)
     if plot or save is not None:
@@ -490,26 +484,18 @@ def apply(
     from imukit.calib import apply as apply_calibrations
     from imukit.calib import load_calibration
     from imukit.errors import ImukitError
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     if len(files) < 2:
         raise ImukitError(
-            _tr(
-                lang,
-                "give one or more calibration files and then the recording",
-                "укажите файлы калибровки и затем запись",
-            )
+            "give one or more calibration files and then the recording",
+            ru="укажите файлы калибровки и затем запись",
         )
     check_output(output, (".csv", ".csv.gz", ".npz"))
     *cal_paths, inp = files
     if str(inp).lower().endswith(".json"):
         raise ImukitError(
-            _tr(
-                lang,
-                f"{inp}: the last argument must be the recording, not a calibration file",
-                f"{inp}: последним аргументом должна быть запись, а не файл калибровки",
-            )
+            f"{inp}: the last argument must be the recording, not a calibration file",
+            ru=f"{inp}: последним аргументом должна быть запись, а не файл калибровки",
         )
     cals = [load_calibration(p) for p in cal_paths]
     rec = load_recording(
@@ -521,9 +507,7 @@ def apply(
     out.save(output)
     applied = ", ".join(out.meta["calibrated"]["applied"])
     console().print(
-        _tr(
-            lang, f"applied {applied}; saved {output}", f"применено: {applied}; сохранено: {output}"
-        )
+        tr(f"applied {applied}; saved {output}", f"применено: {applied}; сохранено: {output}", lang)
     )
 
 

@@ -23,6 +23,7 @@ from imukit.cli.common import (
     load_recording,
     notice,
 )
+from imukit.i18n import Text
 
 # Rows written per progress step when saving a long simulation.
 _WRITE_BLOCK = 20_000
@@ -103,10 +104,8 @@ def simulate_cmd(
 
     Example: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv
     """
-    from imukit.i18n import resolve_lang, tr
-
-    lang = resolve_lang(lang)
     from imukit.cli.common import check_output
+    from imukit.i18n import tr
 
     output = Path(output) if output is not None else Path(f"{motion}.csv")
     check_output(output, (".csv", ".csv.gz", ".npz"))
@@ -133,9 +132,7 @@ def simulate_cmd(
         ) from None
     board = imu(sensor, errors=errors)
     if rate <= 0:
-        raise ImukitError(
-            tr("the rate must be positive (Hz)", "частота должна быть > 0 (Гц)", lang)
-        )
+        raise ImukitError("the rate must be positive (Hz)", ru="частота должна быть > 0 (Гц)")
     duration = m.duration if seconds is None else seconds
     notice(
         tr(
@@ -153,13 +150,15 @@ def simulate_cmd(
         rec, _ = simulate(m, board, rate_hz=rate, duration=duration, rng=seed)
         rec.save(output)
     console().print(
-        tr(
-            f"saved {len(rec)} samples ({', '.join(rec.channels)}) at {rate:g} Hz, "
-            f"{rec.duration:.1f} s, to {output}",
-            f"сохранено {len(rec)} отсчётов ({', '.join(rec.channels)}), {rate:g} Гц, "
-            f"{rec.duration:.1f} с, в {output}",
-            lang,
-        )
+        Text(
+            "saved {v2} samples ({v3}) at {rate:g} Hz, {duration:.1f} s, to {output}",
+            "сохранено {v2} отсчётов ({v3}), {rate:g} Гц, {duration:.1f} с, в {output}",
+            v2=len(rec),
+            v3=", ".join(rec.channels),
+            rate=rate,
+            duration=rec.duration,
+            output=output,
+        ).render(lang)
     )
 
 
@@ -203,11 +202,10 @@ def info(
     """
     from rich.table import Table
 
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
     from imukit.recording import channel_columns
     from imukit.units import DISPLAY_UNITS, from_si, pretty
 
-    lang = resolve_lang(lang)
     rec = load_recording(
         file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
     )
@@ -215,13 +213,14 @@ def info(
     c.print(f"[bold]{file}[/bold]")
     source = rec.meta.get("source", tr("unknown", "неизвестен", lang))
     c.print(
-        tr(
-            f"source: {source}   samples: {len(rec)}   rate: {rec.sample_rate:g} Hz   "
-            f"duration: {rec.duration:.2f} s",
-            f"источник: {source}   отсчётов: {len(rec)}   частота: {rec.sample_rate:g} Гц   "
-            f"длительность: {rec.duration:.2f} с",
-            lang,
-        )
+        Text(
+            "source: {source}   samples: {v2}   rate: {sample_rate:g} Hz   duration: {duration:.2f} s",
+            "источник: {source}   отсчётов: {v2}   частота: {sample_rate:g} Гц   длительность: {duration:.2f} с",
+            source=source,
+            v2=len(rec),
+            sample_rate=rec.sample_rate,
+            duration=rec.duration,
+        ).render(lang)
     )
     if "motion" in rec.meta:
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
@@ -236,11 +235,16 @@ def info(
                "reset": ("after a reset", "после перезапуска")}  # fmt: skip
         for k, sg in enumerate(segs[:10], 1):
             c.print(
-                tr(
-                    f"segment {k}: {sg.t0:.3f}–{sg.t1:.3f} s, {len(sg)} samples ({why[sg.reason][0]})",
-                    f"участок {k}: {sg.t0:.3f}–{sg.t1:.3f} с, отсчётов: {len(sg)} ({why[sg.reason][1]})",
-                    lang,
-                )
+                Text(
+                    "segment {k}: {t0:.3f}–{t1:.3f} s, {v2} samples ({v3})",
+                    "участок {k}: {t0:.3f}–{t1:.3f} с, отсчётов: {v2} ({v4})",
+                    k=k,
+                    t0=sg.t0,
+                    t1=sg.t1,
+                    v2=len(sg),
+                    v3=why[sg.reason][0],
+                    v4=why[sg.reason][1],
+                ).render(lang)
             )
         if len(segs) > 10:
             c.print(
@@ -299,11 +303,10 @@ def plot(
     Example: imukit plot six.csv --save six.png
     """
     from imukit.cli.common import check_output
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
     from imukit.plots.common import finish
     from imukit.plots.sensors import recording_figure
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -330,11 +333,10 @@ def sensors(
     from rich.table import Table
 
     from imukit.errors import ImukitError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
     from imukit.sensors.presets import CHIPS
     from imukit.sensors.tables import DEFAULT_CHIPS, chips_of, comparison, kinds
 
-    lang = resolve_lang(lang)
     aliases = {"gyro": "gyr", "accel": "acc", "pressure": "baro", "magnetometer": "mag"}
     kind = aliases.get(kind, kind)
     if kind is not None and kind not in kinds():
@@ -387,9 +389,8 @@ def datasets(lang: str = LANG_OPTION) -> None:
     from rich.table import Table
 
     from imukit.datasets import catalog
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     table = Table(show_header=True, header_style="bold")
     for col in (
         tr("name", "имя", lang),
@@ -407,7 +408,7 @@ def datasets(lang: str = LANG_OPTION) -> None:
             f"{d.rate_hz:g}",
             f"{d.duration:g}",
             ", ".join(d.channels),
-            d.description_ru if lang == "ru" else d.description,
+            tr(d.description, d.description_ru, lang),
         )
     console().print(table)
     console().print(

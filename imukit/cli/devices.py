@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
+from imukit.i18n import Text
 
 SOURCE_HELP = (
     "auto | sim[:BOARD] | serial:PORT[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. "
@@ -24,9 +25,8 @@ def devices(lang: str = LANG_OPTION) -> None:
     from imukit.hw.i2c import bus_numbers
     from imukit.hw.open import find_i2c_chips
     from imukit.hw.serial import SKETCH, list_serial_ports
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     out = console()
     ports = list_serial_ports()
     if ports:
@@ -124,15 +124,12 @@ def record(
     from imukit.cli.common import check_output, console, notice, progress
     from imukit.errors import DeviceError, ImukitError
     from imukit.hw.open import open_source
-    from imukit.i18n import Text, render, resolve_lang, tr
+    from imukit.i18n import render, tr
     from imukit.recording import RecordingWriter
 
-    lang = resolve_lang(lang)
     check_output(output, (".csv", ".csv.gz"))
     if seconds <= 0:
-        raise ImukitError(
-            tr("--seconds must be positive", "--seconds должно быть положительным", lang)
-        )
+        raise ImukitError("--seconds must be positive", ru="--seconds должно быть положительным")
     src = open_source(source, rate_hz=rate, seed=seed, notice=notice, realtime=realtime, lang=lang)
     if src.simulated and source.split(":")[0].lower() != "auto":
         notice(tr(f"simulated source: {src.spec}", f"источник — симуляция: {src.spec}", lang))
@@ -172,7 +169,7 @@ def record(
             raise DeviceError(
                 Text(
                     "{err}; the {n} samples received are saved in {out}",
-                    "{err}; полученные {n} отсчётов сохранены в {out}",
+                    "{err}; полученные отсчёты ({n}) сохранены в {out}",
                     err=failure.text,
                     n=rows,
                     out=str(output),
@@ -240,9 +237,8 @@ def import_phone(
     """
     from imukit.cli.common import check_output, console, load_recording
     from imukit.errors import DataFormatError
-    from imukit.i18n import Text, resolve_lang
+    from imukit.i18n import Text
 
-    lang = resolve_lang(lang)
     if platform is not None and platform.lower() not in ("android", "ios"):
         raise DataFormatError(
             Text(

@@ -7,25 +7,13 @@ from pathlib import Path
 import typer
 
 from imukit.cli.common import LANG_OPTION, console
+from imukit.i18n import Text
 
 _STATUS = {
     "passed": ("[green]✓ passed[/green]", "[green]✓ решено[/green]"),
     "failed": ("[red]✗ failed[/red]", "[red]✗ не решено[/red]"),
     "new": ("[dim]· new[/dim]", "[dim]· новое[/dim]"),
 }
-
-
-def _lang(lang: str | None) -> str:
-    """Resolve --lang and make it the language of every message of this run, errors included."""
-    import os
-
-    from imukit.i18n import detect_lang, resolve_lang
-
-    lang = resolve_lang(lang)
-    if lang != detect_lang():
-        # The CLI prints errors in detect_lang()'s language, and tr() without one uses it too.
-        os.environ["IMUKIT_LANG"] = lang
-    return lang
 
 
 def _count(n: int, noun: str) -> str:
@@ -49,21 +37,6 @@ def _where_to_edit(ws: Path, ex, res) -> tuple[Path, int | None]:
             return f, function_line(f, place["function"])
     f = ws / ex.id / ex.files[0]
     return f, first_todo(f)
-
-
-def _points_ru(p: float) -> str:
-    """«1 балл», «2 балла», «5 баллов», «1,5 балла»: the Russian noun agrees with the number."""
-    text = f"{p:g}".replace(".", ",")
-    if p != int(p):
-        return f"{text} балла"
-    n = int(p)
-    if n % 10 == 1 and n % 100 != 11:
-        word = "балл"
-    elif n % 10 in (2, 3, 4) and n % 100 not in (12, 13, 14):
-        word = "балла"
-    else:
-        word = "баллов"
-    return f"{text} {word}"
 
 
 def _print_result(con, ex, res, lang: str, ws: Path) -> None:
@@ -151,7 +124,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.workspace import init_workspace
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws, added = init_workspace(folder)
         con = console()
         con.print(
@@ -182,7 +154,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.progress import find_workspace, load_progress
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws = find_workspace()
         done = load_progress(ws)["exercises"] if ws else {}
         table = Table(title=tr("Exercises", "Упражнения", lang))
@@ -209,11 +180,12 @@ def register(app: typer.Typer) -> None:
         con.print(table)
         if ws:
             con.print(
-                tr(
-                    f"Solved: {got:g} of {total:g} points (public tests).",
-                    f"Решено: {got:g} из {total:g} баллов (по открытым тестам).",
-                    lang,
-                )
+                Text(
+                    "Solved: {got:g} of {total:g} points (public tests).",
+                    "Решено: {got:g} из {total:g} баллов (по открытым тестам).",
+                    got=got,
+                    total=total,
+                ).render(lang)
             )
         else:
             con.print(
@@ -240,7 +212,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.manifest import list_exercises
         from imukit.course.workspace import current_exercise, require_workspace
 
-        lang = _lang(lang)
         ws = require_workspace()
         todo = list_exercises() if all_ else [current_exercise(ws, exercise)]
         con = console()
@@ -266,9 +237,8 @@ def register(app: typer.Typer) -> None:
         import subprocess
 
         from imukit.course.workspace import first_todo, next_unsolved, require_workspace
-        from imukit.i18n import tr
+        from imukit.i18n import Text, count, tr
 
-        lang = _lang(lang)
         ws = require_workspace()
         ex = next_unsolved(ws)
         con = console()
@@ -285,11 +255,12 @@ def register(app: typer.Typer) -> None:
         line = first_todo(f)
         con.print(f"[bold]{ex.id}[/bold] — {ex.title(lang)}")
         con.print(
-            tr(
-                f"Lesson {ex.lesson} (imukit lesson {ex.lesson}), {ex.points:g} point{'' if ex.points == 1 else 's'}.",
-                f"Урок {ex.lesson} (imukit lesson {ex.lesson}), {_points_ru(ex.points)}.",
-                lang,
-            )
+            Text(
+                "Lesson {n} (imukit lesson {n}), {points}.",
+                "Урок {n} (imukit lesson {n}), {points}.",
+                n=ex.lesson,
+                points=count(ex.points, ("point", "points"), ("балл", "балла", "баллов")),
+            ).render(lang)
         )
         con.print(
             tr(
@@ -342,7 +313,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.workspace import current_exercise, next_unsolved, require_workspace
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws = require_workspace()
         con = console()
         state = {"ex": current_exercise(ws, exercise)}
@@ -395,7 +365,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.workspace import current_exercise, require_workspace
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws = require_workspace()
         ex = current_exercise(ws, exercise)
         from imukit.course.progress import load_progress
@@ -439,7 +408,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.workspace import require_workspace, reset_exercise
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws = require_workspace()
         ex = get_exercise(exercise)
         backup = reset_exercise(ws, ex)
@@ -470,23 +438,18 @@ def register(app: typer.Typer) -> None:
         from imukit.course.render import show
         from imukit.course.workspace import require_workspace
         from imukit.errors import CourseError
-        from imukit.i18n import tr
 
-        lang = _lang(lang)
         ws = require_workspace()
         ex = get_exercise(exercise)
         # The gate is the check itself, run now: progress.json is the student's own file.
         if not check_exercise(ws, ex, lang).ok:
             raise CourseError(
-                tr(
-                    f"{ex.id}: your code does not pass its checks now; the solution opens once "
-                    f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
-                    "in .imukit/backup/)",
-                    f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
-                    f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
-                    "лежит в .imukit/backup/)",
-                    lang,
-                )
+                f"{ex.id}: your code does not pass its checks now; the solution opens once "
+                f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
+                "in .imukit/backup/)",
+                ru=f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
+                f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
+                "лежит в .imukit/backup/)",
             )
         files = [
             (name, (ex.solution_dir() / name).read_text(encoding="utf-8")) for name in ex.files
@@ -541,7 +504,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.grading import grade_class
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         summary = grade_class(
             submissions,
             out,
@@ -568,13 +530,18 @@ def register(app: typer.Typer) -> None:
                 )
             )
         con.print(
-            tr(
-                f"Graded {_count(summary['students'], 'student')} × {_count(summary['exercises'], 'exercise')} "
-                f"in {summary['seconds']:.1f} s; {_count(summary['flagged'], 'flag')}. Results: {out}/grades.csv",
-                f"Оценено за {summary['seconds']:.1f} с: работ — {summary['students']}, упражнений в каждой — "
-                f"{summary['exercises']}; пометок: {summary['flagged']}. Итоги: {out}/grades.csv",
-                lang,
-            )
+            Text(
+                "Graded {v2} × {v3} in {v4:.1f} s; {v5}. Results: {out}/grades.csv",
+                "Оценено за {v4:.1f} с: работ — {v6}, упражнений в каждой — {v7}; пометок: {v8}. Итоги: {out}/grades.csv",
+                v2=_count(summary["students"], "student"),
+                v3=_count(summary["exercises"], "exercise"),
+                v4=summary["seconds"],
+                v5=_count(summary["flagged"], "flag"),
+                out=out,
+                v6=summary["students"],
+                v7=summary["exercises"],
+                v8=summary["flagged"],
+            ).render(lang)
         )
 
     dev = typer.Typer(
@@ -602,7 +569,6 @@ def register(app: typer.Typer) -> None:
         from imukit.course.dev import dev_check
         from imukit.i18n import tr
 
-        lang = _lang(lang)
         problems, n = dev_check(only=only, jobs=jobs or None, progress=True, lang=lang)
         con = console()
         if mutants:

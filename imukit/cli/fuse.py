@@ -16,6 +16,7 @@ from imukit.cli.common import (
     STYLE_OPTION,
     figure_style,
 )
+from imukit.i18n import Text
 
 
 def fuse(
@@ -73,9 +74,8 @@ def fuse(
     """
     from imukit.cli.common import check_output, console, load_recording, notice
     from imukit.errors import ImukitError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     if output is not None:
         check_output(output, (".csv",))
@@ -88,8 +88,11 @@ def fuse(
     if declination is not None:
         if not -180 <= declination <= 180:
             raise ImukitError(
-                f"--declination {declination:g}° is outside −180…180°; give the magnetic declination in degrees, east positive",
-                ru=f"--declination {declination:g}° вне диапазона −180…180°; укажите магнитное склонение в градусах, к востоку положительное",
+                Text(
+                    "--declination {declination:g}° is outside −180…180°; give the magnetic declination in degrees, east positive",
+                    "--declination {declination:g}° вне диапазона −180…180°; укажите магнитное склонение в градусах, к востоку положительное",
+                    declination=declination,
+                ),
             )
         overrides["declination_deg"] = declination
     if no_mag:
@@ -121,11 +124,8 @@ def fuse(
     )
     if len(rec) < 2:
         raise ImukitError(
-            tr(
-                f"{file}: {len(rec)} sample(s) is too short to fuse; record at least a few seconds (the filters need {f.settings.init_s:g} s to start)",
-                f"{file}: {len(rec)} отсч. — слишком мало для объединения; запишите хотя бы несколько секунд (фильтрам нужно {f.settings.init_s:g} с на запуск)",
-                lang,
-            )
+            f"{file}: {len(rec)} sample(s) is too short to fuse; record at least a few seconds (the filters need {f.settings.init_s:g} s to start)",
+            ru=f"{file}: {len(rec)} отсч. — слишком мало для объединения; запишите хотя бы несколько секунд (фильтрам нужно {f.settings.init_s:g} с на запуск)",
         )
     if cal:
         from imukit.calib import apply as apply_calibrations
@@ -191,7 +191,6 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
     import math
 
     from imukit.errors import ImukitError
-    from imukit.i18n import tr
 
     fields = {f.name: f for f in dataclasses.fields(settings_cls)}
     out: dict = {}
@@ -200,11 +199,8 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
         name = name.strip()
         if not sep or name not in fields:
             raise ImukitError(
-                tr(
-                    f"--set {item!r}: use NAME=VALUE with NAME one of {', '.join(fields)}",
-                    f"--set {item!r}: пишите ИМЯ=ЗНАЧЕНИЕ, ИМЯ из {', '.join(fields)}",
-                    lang,
-                )
+                f"--set {item!r}: use NAME=VALUE with NAME one of {', '.join(fields)}",
+                ru=f"--set {item!r}: пишите ИМЯ=ЗНАЧЕНИЕ, ИМЯ из {', '.join(fields)}",
             )
         default = getattr(settings_cls(), name)
         v = value.strip().lower()
@@ -221,11 +217,8 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
                 out[name] = float(value)
         except ValueError:
             raise ImukitError(
-                tr(
-                    f"--set {item!r}: {value!r} is not a valid value for {name}",
-                    f"--set {item!r}: {value!r} не подходит для {name}",
-                    lang,
-                )
+                f"--set {item!r}: {value!r} is not a valid value for {name}",
+                ru=f"--set {item!r}: {value!r} не подходит для {name}",
             )
     return out
 

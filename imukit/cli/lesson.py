@@ -11,6 +11,7 @@ import typer
 
 from imukit.cli.common import DPI_OPTION, LANG_OPTION, SIZE_OPTION, STYLE_OPTION, figure_style
 from imukit.cli.faststart import FastStartCommand
+from imukit.i18n import tr
 
 
 def lesson(
@@ -36,9 +37,7 @@ def lesson(
     Example: imukit lesson 1 --lang ru
     """
     from imukit.course.lessons import list_lessons
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     if key is None:
         _list_lessons(list_lessons(), lang, plain)
         return
@@ -54,11 +53,8 @@ def lesson(
             from imukit.errors import CourseError
 
             raise CourseError(
-                _tr(
-                    lang,
-                    f"lesson {found.number} has no demo; `imukit demo` lists them",
-                    f"у урока {found.number} нет демонстрации; `imukit demo` выводит список",
-                )
+                f"lesson {found.number} has no demo; `imukit demo` lists them",
+                ru=f"у урока {found.number} нет демонстрации; `imukit demo` выводит список",
             )
         for d in demos:
             _draw(d.name, None, lang, default_name=f"{d.name}.png")
@@ -80,7 +76,7 @@ def _write_html(found, path: Path, lang: str) -> None:
     part = path.with_name(path.name + ".part")
     part.write_text(page, encoding="utf-8")
     os.replace(part, path)
-    notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
+    notice(tr(f"saved {path}", f"сохранено: {path}", lang))
 
 
 def _find(key: str, lang: str):
@@ -93,16 +89,9 @@ def _find(key: str, lang: str):
     except CourseError:
         names = ", ".join(f"{le.number} ({le.slug})" for le in list_lessons())
         raise CourseError(
-            _tr(
-                lang,
-                f"no lesson {key!r}; the lessons are: {names}",
-                f"нет урока {key!r}; есть такие: {names}",
-            )
+            f"no lesson {key!r}; the lessons are: {names}",
+            ru=f"нет урока {key!r}; есть такие: {names}",
         ) from None
-
-
-def _tr(lang: str, en: str, ru: str) -> str:
-    return ru if lang == "ru" else en
 
 
 def _list_lessons(lessons, lang: str, plain: bool) -> None:
@@ -118,12 +107,12 @@ def _list_lessons(lessons, lang: str, plain: bool) -> None:
     except Exception:  # a damaged workspace must not hide the list of lessons
         progress = None
     header = [
-        _tr(lang, "No.", "№"),
-        _tr(lang, "Lesson", "Урок"),
-        _tr(lang, "Demos", "Демонстрации"),
+        tr("No.", "№", lang),
+        tr("Lesson", "Урок", lang),
+        tr("Demos", "Демонстрации", lang),
     ]
     if progress is not None:
-        header.append(_tr(lang, "Exercises", "Упражнения"))
+        header.append(tr("Exercises", "Упражнения", lang))
     rows = []
     for le in lessons:
         row = [
@@ -135,10 +124,10 @@ def _list_lessons(lessons, lang: str, plain: bool) -> None:
             solved, total = progress.get(le.number, (0, 0))
             row.append(f"{solved}/{total}" if total else "—")
         rows.append(row)
-    footer = _tr(
-        lang,
+    footer = tr(
         "Read one: imukit lesson 1 (or imukit lesson barometer); draw its figure: imukit lesson 1 --demo",
         "Откройте урок: imukit lesson 1 (или imukit lesson barometer); рисунок к нему: imukit lesson 1 --demo",
+        lang,
     )
     if plain or not sys.stdout.isatty():
         from imukit.course.render import _plain_table, show
@@ -152,7 +141,7 @@ def _list_lessons(lessons, lang: str, plain: bool) -> None:
 
     from imukit.cli.common import console
 
-    table = Table(*header, title=_tr(lang, "imukit lessons", "Уроки imukit"))
+    table = Table(*header, title=tr("imukit lessons", "Уроки imukit", lang))
     for row in rows:
         table.add_row(*row)
     con = console()
@@ -182,20 +171,15 @@ def demo_cmd(
     Example: imukit demo altitude --save altitude.png --lang ru
     Every figure for slides: imukit demo --all --save-dir slides/ --lang ru
     """
-    from imukit.i18n import resolve_lang
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     if all_ or save_dir is not None:
         if name is not None or save is not None:
             from imukit.errors import CourseError
 
             raise CourseError(
-                _tr(
-                    lang,
-                    "--all draws every demo: give --save-dir, not a demo name or --save",
-                    "--all рисует все демонстрации: укажите --save-dir, а не имя демонстрации или --save",
-                )
+                "--all draws every demo: give --save-dir, not a demo name or --save",
+                ru="--all рисует все демонстрации: укажите --save-dir, а не имя демонстрации или --save",
             )
         _draw_all(Path(save_dir or "slides"), fmt, lang)
         return
@@ -205,16 +189,16 @@ def demo_cmd(
 
         rows = [[d.name, str(d.lesson), d.title(lang)] for d in DEMOS]
         header = [
-            _tr(lang, "Demo", "Демонстрация"),
-            _tr(lang, "Lesson", "Урок"),
-            _tr(lang, "Figure", "Рисунок"),
+            tr("Demo", "Демонстрация", lang),
+            tr("Lesson", "Урок", lang),
+            tr("Figure", "Рисунок", lang),
         ]
         from imukit.course.render import show
 
-        hint = _tr(
-            lang,
+        hint = tr(
             "Draw one: imukit demo drift  (or --save drift.png); all: imukit demo --all --save-dir slides/\n",
             "Нарисовать: imukit demo drift  (или --save drift.png); все: imukit demo --all --save-dir slides/\n",
+            lang,
         )
         show("\n".join(_plain_table([header, *rows], indent="")) + "\n\n" + hint, pager=False)
         return
@@ -234,19 +218,13 @@ def _draw_all(folder: Path, fmt: str, lang: str) -> None:
     fmt = fmt.lower().lstrip(".")
     if fmt not in ("png", "svg", "pdf"):
         raise CourseError(
-            _tr(
-                lang,
-                f"--format {fmt!r}: use png, svg or pdf",
-                f"--format {fmt!r}: укажите png, svg или pdf",
-            )
+            f"--format {fmt!r}: use png, svg or pdf",
+            ru=f"--format {fmt!r}: укажите png, svg или pdf",
         )
     if folder.exists() and not folder.is_dir():
         raise CourseError(
-            _tr(
-                lang,
-                f"{folder}: this is a file; --save-dir needs a folder",
-                f"{folder}: это файл; для --save-dir нужна папка",
-            )
+            f"{folder}: this is a file; --save-dir needs a folder",
+            ru=f"{folder}: это файл; для --save-dir нужна папка",
         )
     folder.mkdir(parents=True, exist_ok=True)
     from imukit.course.html import contact_sheet
@@ -258,14 +236,14 @@ def _draw_all(folder: Path, fmt: str, lang: str) -> None:
         path = folder / f"{d.name}.{fmt}"
         finish(draw(d.name, lang=lang), path, lang=lang)
         files.append((d, path.name))
-        notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
+        notice(tr(f"saved {path}", f"сохранено: {path}", lang))
     index = folder / "index.html"
     index.write_text(contact_sheet(files, lang), encoding="utf-8")
     notice(
-        _tr(
-            lang,
+        tr(
             f"{len(files)} figures and the contact sheet {index}",
             f"рисунков: {len(files)}, обзорная страница {index}",
+            lang,
         )
     )
 
@@ -279,11 +257,8 @@ def _draw(name: str, save, lang: str, default_name: str) -> None:
 
         names = ", ".join(d.name for d in DEMOS)
         raise CourseError(
-            _tr(
-                lang,
-                f"no demo named {name!r}; the demos are: {names}",
-                f"нет демонстрации {name!r}; есть такие: {names}",
-            )
+            f"no demo named {name!r}; the demos are: {names}",
+            ru=f"нет демонстрации {name!r}; есть такие: {names}",
         )
     from imukit.cli.common import notice
     from imukit.plots.common import finish
@@ -297,15 +272,12 @@ def _draw(name: str, save, lang: str, default_name: str) -> None:
         from imukit.errors import CourseError
 
         raise CourseError(
-            _tr(
-                lang,
-                f"demo {name!r} needs {exc.name}, which this installation lacks; reinstall imukit",
-                f"демонстрации {name!r} нужен модуль {exc.name}, которого нет в этой установке; переустановите imukit",
-            )
+            f"demo {name!r} needs {exc.name}, which this installation lacks; reinstall imukit",
+            ru=f"демонстрации {name!r} нужен модуль {exc.name}, которого нет в этой установке; переустановите imukit",
         ) from None
     path = finish(fig, save, default_name=default_name, lang=lang)
     if path is not None:
-        notice(_tr(lang, f"saved {path}", f"сохранено: {path}"))
+        notice(tr(f"saved {path}", f"сохранено: {path}", lang))
 
 
 def register(app: typer.Typer) -> None:

@@ -50,22 +50,15 @@ def live(
 
     lang = resolve_lang(lang)
     if seconds is not None and not seconds > 0:
-        raise ImukitError(
-            tr("--seconds must be positive", "--seconds должно быть положительным", lang)
-        )
+        raise ImukitError("--seconds must be positive", ru="--seconds должно быть положительным")
     if not 1.0 <= fps <= 120.0:
-        raise ImukitError(
-            tr("--fps must be between 1 and 120", "--fps должно быть от 1 до 120", lang)
-        )
+        raise ImukitError("--fps must be between 1 and 120", ru="--fps должно быть от 1 до 120")
     from imukit.fusion.run import FILTERS
 
     if filter_name.lower() not in FILTERS:
         raise ImukitError(
-            tr(
-                f"unknown filter {filter_name!r}; choose one of {', '.join(FILTERS)}",
-                f"неизвестный фильтр {filter_name!r}; выберите один из {', '.join(FILTERS)}",
-                lang,
-            )
+            f"unknown filter {filter_name!r}; choose one of {', '.join(FILTERS)}",
+            ru=f"неизвестный фильтр {filter_name!r}; выберите один из {', '.join(FILTERS)}",
         )
     if output is not None:
         from imukit.cli.common import check_output
@@ -80,13 +73,10 @@ def live(
     headless = save is not None or not has_display()
     if headless and seconds is None:
         raise ImukitError(
-            tr(
-                "no screen here: say how long to run and where to save the last frame, "
-                "e.g. --seconds 10 --save frame.png",
-                "экрана нет: укажите, сколько работать и куда сохранить последний кадр, "
-                "например --seconds 10 --save frame.png",
-                lang,
-            )
+            "no screen here: say how long to run and where to save the last frame, "
+            "e.g. --seconds 10 --save frame.png",
+            ru="экрана нет: укажите, сколько работать и куда сохранить последний кадр, "
+            "например --seconds 10 --save frame.png",
         )
     from imukit.hw.open import open_source
     from imukit.live import run

@@ -16,6 +16,7 @@ from imukit.cli.common import (
     STYLE_OPTION,
     figure_style,
 )
+from imukit.i18n import Text
 
 
 def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool):
@@ -32,15 +33,18 @@ def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool)
     )
 
 
-_KIND_RU = {
-    "overlapping": "перекрывающаяся",
-    "non-overlapping": "неперекрывающаяся",
-    "modified": "модифицированная",
+# The Allan deviation's kinds as named on the command line and in Russian text.
+_KINDS = {
+    "overlapping": Text("overlapping", "перекрывающаяся"),
+    "non-overlapping": Text("non-overlapping", "неперекрывающаяся"),
+    "modified": Text("modified", "модифицированная"),
 }
 
 
-def _fmt(v: float) -> str:
+def _fmt(v: float, lang: str = "en") -> str:
     import math
+
+    from imukit.i18n import number
 
     if v is None or not math.isfinite(v):
         return "—"
@@ -48,8 +52,8 @@ def _fmt(v: float) -> str:
         return "0"
     a = abs(v)
     if 0.01 <= a < 1e4:
-        return f"{v:.3g}" if a < 100 else f"{v:.0f}"
-    return f"{v:.3e}"
+        return number(v, lang, ".3g" if a < 100 else ".0f")
+    return number(v, lang, ".3e")
 
 
 def allan(
@@ -109,17 +113,13 @@ def allan(
     )
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     if channel not in ("gyr", "acc", "mag", "pressure"):
         raise AnalysisError(
-            tr(
-                f"unknown channel {channel!r}: use gyr, acc, mag or pressure",
-                f"неизвестный канал {channel!r}: используйте gyr, acc, mag или pressure",
-                lang,
-            )
+            f"unknown channel {channel!r}: use gyr, acc, mag or pressure",
+            ru=f"неизвестный канал {channel!r}: используйте gyr, acc, mag или pressure",
         )
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
@@ -133,11 +133,8 @@ def allan(
             grid = [float(v) for v in taus.split(",") if v.strip()]
         except ValueError:
             raise AnalysisError(
-                tr(
-                    f"--taus {taus!r}: use octave, decade, log, all or numbers like 1,10,100",
-                    f"--taus {taus!r}: укажите octave, decade, log, all или числа вида 1,10,100",
-                    lang,
-                )
+                f"--taus {taus!r}: use octave, decade, log, all or numbers like 1,10,100",
+                ru=f"--taus {taus!r}: укажите octave, decade, log, all или числа вида 1,10,100",
             )
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
     out = console()
@@ -157,13 +154,20 @@ def allan(
     terms = identify_noise(result) if kind != "modified" else None
     axes = list(result.axes) if result.axes else [channel]
     out.print(
-        tr(
-            f"{file.name}: {channel}, {result.n_samples} samples at {result.rate_hz:.6g} Hz ({result.n_samples / result.rate_hz:.6g} s), "
-            f"{kind} Allan deviation, τ = {result.tau[0]:.3g}…{result.tau[-1]:.3g} s",
-            f"{file.name}: {channel}, {result.n_samples} отсчётов с частотой {result.rate_hz:.6g} Гц ({result.n_samples / result.rate_hz:.6g} с), "
-            f"девиация Аллана ({_KIND_RU.get(kind, kind)}), τ = {result.tau[0]:.3g}…{result.tau[-1]:.3g} с",
-            lang,
-        )
+        Text(
+            "{file}: {channel}, {n} samples at {rate:.6g} Hz ({span:.6g} s), "
+            "{kind} Allan deviation, τ = {t0:.3g}…{t1:.3g} s",
+            "{file}: {channel}, отсчётов: {n}, частота {rate:.6g} Гц ({span:.6g} с), "
+            "девиация Аллана ({kind}), τ = {t0:.3g}…{t1:.3g} с",
+            file=file.name,
+            channel=channel,
+            n=result.n_samples,
+            rate=result.rate_hz,
+            span=result.n_samples / result.rate_hz,
+            kind=_KINDS.get(kind, Text(kind)),
+            t0=result.tau[0],
+            t1=result.tau[-1],
+        ).render(lang)
     )
     from rich.table import Table
 
@@ -180,11 +184,11 @@ def allan(
         for (name, sym, vals, unit), (_, _, fvals, _) in zip(
             display_rows(terms, lang), display_rows(fit_terms, lang), strict=True
         ):
-            table.add_row(name, sym, *[_fmt(v) for v in vals], unit)
+            table.add_row(name, sym, *[_fmt(v, lang) for v in vals], unit)
             table.add_row(
                 tr("  least-squares fit", "  МНК-модель", lang),
                 "",
-                *[f"[dim]{_fmt(v)}[/dim]" for v in fvals],
+                *[f"[dim]{_fmt(v, lang)}[/dim]" for v in fvals],
                 "",
             )
         out.print(table)
@@ -194,7 +198,9 @@ def allan(
             dens = np.atleast_1d(terms.random_walk) * fac
             out.print(
                 tr("white noise density N: ", "спектральная плотность белого шума N: ", lang)
-                + ", ".join(f"{a} {_fmt(v)}" for a, v in zip(axes, dens, strict=True))
+                + tr(", ", "; ", lang).join(  # a decimal comma cannot also separate the axes
+                    f"{a} {_fmt(v, lang)}" for a, v in zip(axes, dens, strict=True)
+                )
                 + f" {unit}"
             )
         bt = np.atleast_1d(terms.bias_instability_tau)
@@ -205,8 +211,8 @@ def allan(
                     "минимум (нестабильность смещения) при τ = ",
                     lang,
                 )
-                + ", ".join(
-                    f"{a} {_fmt(v)} {tr('s', 'с', lang)}" if np.isfinite(v) else f"{a} —"
+                + tr(", ", "; ", lang).join(
+                    f"{a} {_fmt(v, lang)} {tr('s', 'с', lang)}" if np.isfinite(v) else f"{a} —"
                     for a, v in zip(axes, bt, strict=True)
                 )
             )
@@ -227,11 +233,12 @@ def allan(
         )
     if curve:
         ct = Table(
-            title=tr(
-                f"σ(τ), {result.unit} ({result.confidence:.1%} interval)",
-                f"σ(τ), {result.unit} (интервал {result.confidence:.1%})",
-                lang,
-            )
+            title=Text(
+                "σ(τ), {unit} ({confidence:.1%} interval)",
+                "σ(τ), {unit} (интервал {confidence:.1%})",
+                unit=result.unit,
+                confidence=result.confidence,
+            ).render(lang)
         )
         ct.add_column("τ, s", justify="right")
         for a in axes:
@@ -251,11 +258,8 @@ def allan(
         for ch in ("acc", "gyr"):
             if getattr(rec, ch) is None:
                 raise AnalysisError(
-                    tr(
-                        f"--kalibr needs both acc and gyr, and this recording has no {ch}",
-                        f"для --kalibr нужны acc и gyr, а в записи нет {ch}",
-                        lang,
-                    )
+                    f"--kalibr needs both acc and gyr, and this recording has no {ch}",
+                    ru=f"для --kalibr нужны acc и gyr, а в записи нет {ch}",
                 )
             parts[ch] = (
                 terms
@@ -350,10 +354,9 @@ def drift(
     )
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
     from imukit.units import G0
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     out = console()
     if save is not None:
@@ -373,11 +376,11 @@ def drift(
             )
         b = offset_mg * G0 * 1e-3
         table = Table(
-            title=tr(
-                f"a constant offset of {offset_mg:g} mg, integrated twice",
-                f"постоянное смещение {offset_mg:g} mg, проинтегрированное дважды",
-                lang,
-            )
+            title=Text(
+                "a constant offset of {offset_mg:g} mg, integrated twice",
+                "постоянное смещение {offset_mg:g} mg, проинтегрированное дважды",
+                offset_mg=offset_mg,
+            ).render(lang)
         )
         table.add_column(tr("time", "время", lang))
         table.add_column(tr("velocity error", "ошибка скорости", lang), justify="right")
@@ -395,11 +398,12 @@ def drift(
         out.print(table)
         b100 = float(offset_for_drift(100e3, 3600.0))
         out.print(
-            tr(
-                f"100 km in an hour takes an offset of only {b100:.4f} m/s² = {b100 / G0 * 1e3:.2f} mg (b = 2·s/t²).",
-                f"100 км за час даёт смещение всего {b100:.4f} м/с² = {b100 / G0 * 1e3:.2f} mg (b = 2·s/t²).",
-                lang,
-            )
+            Text(
+                "100 km in an hour takes an offset of only {b100:.4f} m/s² = {v2:.2f} mg (b = 2·s/t²).",
+                "100 км за час даёт смещение всего {b100:.4f} м/с² = {v2:.2f} mg (b = 2·s/t²).",
+                b100=b100,
+                v2=b100 / G0 * 1e3,
+            ).render(lang)
         )
         from imukit.sensors.presets import imu
 
@@ -408,21 +412,20 @@ def drift(
         nd_ug = nd / G0 * 1e6
         sv, sp = white_noise_drift(nd, 3600.0)
         out.print(
-            tr(
-                f"White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
-                f"Один белый шум {nd_ug:.0f} мкg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
-                lang,
-            )
+            Text(
+                "White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
+                "Один белый шум {nd_ug:.0f} мкg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
+                nd_ug=nd_ug,
+                sv=sv,
+                sp=sp,
+            ).render(lang)
         )
         return
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
     if rec.acc is None:
         raise AnalysisError(
-            tr(
-                f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
-                f"{file.name}: для дрейфа нужен канал acc (есть: {', '.join(rec.channels) or 'ничего'})",
-                lang,
-            )
+            f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
+            ru=f"{file.name}: для дрейфа нужен канал acc (есть: {', '.join(rec.channels) or 'ничего'})",
         )
     if zupt:
         if rec.gyr is None:
@@ -434,8 +437,12 @@ def drift(
         return
     if not 0 < still <= rec.duration:
         raise AnalysisError(
-            f"--still {still:g} s must be positive and within the recording ({rec.duration:.4g} s); give the seconds at rest at the start, e.g. --still 1",
-            ru=f"--still {still:g} с должно быть положительным и не длиннее записи ({rec.duration:.4g} с); укажите, сколько секунд датчик покоился в начале, например --still 1",
+            Text(
+                "--still {still:g} s must be positive and within the recording ({duration:.4g} s); give the seconds at rest at the start, e.g. --still 1",
+                "--still {still:g} с должно быть положительным и не длиннее записи ({duration:.4g} с); укажите, сколько секунд датчик покоился в начале, например --still 1",
+                still=still,
+                duration=rec.duration,
+            ),
         )
     n0 = max(int(still * rec.sample_rate), 1)
     q0 = level_attitude(rec.acc[:n0].mean(axis=0))
@@ -446,11 +453,12 @@ def drift(
         bias = gyr[:n0].mean(axis=0)
         gyr = gyr - bias
         out.print(
-            tr(
-                f"gyro offset removed (mean of the first {still:g} s): {', '.join(f'{v:.3g}' for v in np.degrees(bias))} °/s",
-                f"смещение гироскопа вычтено (среднее за первые {still:g} с): {', '.join(f'{v:.3g}' for v in np.degrees(bias))} °/с",
-                lang,
-            )
+            Text(
+                "gyro offset removed (mean of the first {still:g} s): {v2} °/s",
+                "смещение гироскопа вычтено (среднее за первые {still:g} с): {v2} °/с",
+                still=still,
+                v2=", ".join(f"{v:.3g}" for v in np.degrees(bias)),
+            ).render(lang)
         )
     from imukit.cli.common import progress
 
@@ -460,27 +468,35 @@ def drift(
     dur = rec.duration
     dist = float(np.linalg.norm(nav.pos[-1, :2]))
     out.print(
-        tr(
-            f"{file.name}: {len(rec)} samples, {dur:.4g} s; gravity {gravity:.4f} m/s² from the first {still:g} s, attitude levelled there",
-            f"{file.name}: {len(rec)} отсчётов, {dur:.4g} с; g = {gravity:.4f} м/с² по первым {still:g} с, начальная ориентация выровнена по ним",
-            lang,
-        )
+        Text(
+            "{name}: {v2} samples, {dur:.4g} s; gravity {gravity:.4f} m/s² from the first {still:g} s, attitude levelled there",
+            "{name}: {v2} отсчётов, {dur:.4g} с; g = {gravity:.4f} м/с² по первым {still:g} с, начальная ориентация выровнена по ним",
+            name=file.name,
+            v2=len(rec),
+            dur=dur,
+            gravity=gravity,
+            still=still,
+        ).render(lang)
     )
     e, n, u = nav.pos[-1]
     out.print(
-        tr(
-            f"double integration ends at E {e:.4g} m, N {n:.4g} m, U {u:.4g} m: {dist:.4g} m from the start horizontally",
-            f"двойное интегрирование: в конце E {e:.4g} м, N {n:.4g} м, U {u:.4g} м — {dist:.4g} м от старта по горизонтали",
-            lang,
-        )
+        Text(
+            "double integration ends at E {e:.4g} m, N {n:.4g} m, U {u:.4g} m: {dist:.4g} m from the start horizontally",
+            "двойное интегрирование: в конце E {e:.4g} м, N {n:.4g} м, U {u:.4g} м — {dist:.4g} м от старта по горизонтали",
+            e=e,
+            n=n,
+            u=u,
+            dist=dist,
+        ).render(lang)
     )
     b_eq = float(offset_for_drift(np.linalg.norm(nav.pos[-1]), dur)) if dur > 0 else float("nan")
     out.print(
-        tr(
-            f"that is what a constant offset of {b_eq / G0 * 1e3:.3g} mg would do in {dur:.4g} s (½·b·t²)",
-            f"столько же дало бы постоянное смещение {b_eq / G0 * 1e3:.3g} mg за {dur:.4g} с (½·b·t²)",
-            lang,
-        )
+        Text(
+            "that is what a constant offset of {v2:.3g} mg would do in {dur:.4g} s (½·b·t²)",
+            "столько же дало бы постоянное смещение {v2:.3g} mg за {dur:.4g} с (½·b·t²)",
+            v2=b_eq / G0 * 1e3,
+            dur=dur,
+        ).render(lang)
     )
     if plot or save is not None:
         from imukit.plots.common import finish
@@ -641,44 +657,44 @@ def altitude(
     )
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     figure_style(style, size, dpi)
     out = console()
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     if not p0_hpa > 0:
         raise AnalysisError(
-            f"--p0 {p0_hpa:g} hPa is not a pressure; give the reference pressure in hPa, e.g. --p0 1013.25",
-            ru=f"--p0 {p0_hpa:g} гПа — это не давление; укажите опорное давление в гПа, например --p0 1013.25",
+            Text(
+                "--p0 {p0_hpa:g} hPa is not a pressure; give the reference pressure in hPa, e.g. --p0 1013.25",
+                "--p0 {p0_hpa:g} гПа — это не давление; укажите опорное давление в гПа, например --p0 1013.25",
+                p0_hpa=p0_hpa,
+            ),
         )
     p0 = p0_hpa * 100.0
     if file is None:
         if not hpa:
             raise AnalysisError(
-                tr(
-                    "give a recording with a pressure channel, or pressures with --hpa (e.g. imukit altitude --hpa 1000)",
-                    "укажите запись с каналом pressure или давления через --hpa (например, imukit altitude --hpa 1000)",
-                    lang,
-                )
+                "give a recording with a pressure channel, or pressures with --hpa (e.g. imukit altitude --hpa 1000)",
+                ru="укажите запись с каналом pressure или давления через --hpa (например, imukit altitude --hpa 1000)",
             )
         for v in hpa:
             h = float(pressure_to_altitude(v * 100.0, p0))
             out.print(
-                tr(
-                    f"{v:g} hPa → {h:.2f} m above the {p0_hpa:g} hPa level ({100 * altitude_per_pascal(v * 100.0, p0):.2f} m per hPa there)",
-                    f"{v:g} гПа → {h:.2f} м над уровнем {p0_hpa:g} гПа ({100 * altitude_per_pascal(v * 100.0, p0):.2f} м на гПа)",
-                    lang,
-                )
+                Text(
+                    "{v2:g} hPa → {h:.2f} m above the {p0_hpa:g} hPa level ({v3:.2f} m per hPa there)",
+                    "{v2:g} гПа → {h:.2f} м над уровнем {p0_hpa:g} гПа ({v3:.2f} м на гПа)",
+                    v2=v,
+                    h=h,
+                    p0_hpa=p0_hpa,
+                    v3=100 * altitude_per_pascal(v * 100.0, p0),
+                ).render(lang)
             )
         return
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
     rec.require("pressure", hint=("record with a barometer", "запишите с барометром"))
     if use_temp and rec.temp is None:
-        raise AnalysisError(
-            tr("--use-temp needs a temp channel", "для --use-temp нужен канал temp", lang)
-        )
+        raise AnalysisError("--use-temp needs a temp channel", ru="для --use-temp нужен канал temp")
     from imukit.plots.noise import moving_average
 
     p = rec.pressure
@@ -710,28 +726,39 @@ def altitude(
     ref = (
         tr("above the first second", "над первой секундой записи", lang)
         if relative
-        else tr(f"above {p0_hpa:g} hPa", f"над уровнем {p0_hpa:g} гПа", lang)
+        else Text("above {p0_hpa:g} hPa", "над уровнем {p0_hpa:g} гПа", p0_hpa=p0_hpa).render(lang)
     )
     out.print(
-        tr(
-            f"{file.name}: {len(rec)} samples, {rec.duration:.4g} s; {kind}",
-            f"{file.name}: {len(rec)} отсчётов, {rec.duration:.4g} с; {kind}",
-            lang,
-        )
+        Text(
+            "{name}: {v2} samples, {duration:.4g} s; {kind}",
+            "{name}: {v2} отсчётов, {duration:.4g} с; {kind}",
+            name=file.name,
+            v2=len(rec),
+            duration=rec.duration,
+            kind=kind,
+        ).render(lang)
     )
     out.print(
-        tr(
-            f"pressure {p.min() / 100:.2f} … {p.max() / 100:.2f} hPa; height (1 s average) {smooth.min():.2f} … {smooth.max():.2f} m {ref}; start {smooth[0]:.2f} m, end {smooth[-1]:.2f} m",
-            f"давление {p.min() / 100:.2f} … {p.max() / 100:.2f} гПа; высота (среднее за 1 с) {smooth.min():.2f} … {smooth.max():.2f} м {ref}; в начале {smooth[0]:.2f} м, в конце {smooth[-1]:.2f} м",
-            lang,
-        )
+        Text(
+            "pressure {v2:.2f} … {v3:.2f} hPa; height (1 s average) {v4:.2f} … {v5:.2f} m {ref}; start {v6:.2f} m, end {v7:.2f} m",
+            "давление {v2:.2f} … {v3:.2f} гПа; высота (среднее за 1 с) {v4:.2f} … {v5:.2f} м {ref}; в начале {v6:.2f} м, в конце {v7:.2f} м",
+            v2=p.min() / 100,
+            v3=p.max() / 100,
+            v4=smooth.min(),
+            v5=smooth.max(),
+            ref=ref,
+            v6=smooth[0],
+            v7=smooth[-1],
+        ).render(lang)
     )
     out.print(
-        tr(
-            f"pressure noise ≈ {sigma_p:.3g} Pa per sample → altitude noise ≈ {sigma_h * 100:.3g} cm per sample ({sigma_h * 100 / np.sqrt(max(rec.sample_rate, 1.0)):.2g} cm after 1 s averaging)",
-            f"шум давления ≈ {sigma_p:.3g} Па на отсчёт → шум высоты ≈ {sigma_h * 100:.3g} см на отсчёт ({sigma_h * 100 / np.sqrt(max(rec.sample_rate, 1.0)):.2g} см после усреднения за 1 с)",
-            lang,
-        )
+        Text(
+            "pressure noise ≈ {sigma_p:.3g} Pa per sample → altitude noise ≈ {v2:.3g} cm per sample ({v3:.2g} cm after 1 s averaging)",
+            "шум давления ≈ {sigma_p:.3g} Па на отсчёт → шум высоты ≈ {v2:.3g} см на отсчёт ({v3:.2g} см после усреднения за 1 с)",
+            sigma_p=sigma_p,
+            v2=sigma_h * 100,
+            v3=sigma_h * 100 / np.sqrt(max(rec.sample_rate, 1.0)),
+        ).render(lang)
     )
     if plot or save is not None:
         from imukit.plots.common import finish

@@ -19,7 +19,7 @@ from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
 from imukit.course.workspace import exercise_dir
 from imukit.errors import CourseError
-from imukit.i18n import tr
+from imukit.i18n import detect_lang, tr
 
 OUTPUT_LIMIT = 20 * 1024 * 1024  # bytes a run may write (its output and its temporary files)
 
@@ -148,7 +148,8 @@ def run_pytest(
                 os.unlink(p)
             except OSError:
                 pass
-    res = summarise(exercise, report, proc.returncode, timed_out, tail)
+    lang = detect_lang(env)  # the child's language, as its own messages are in
+    res = summarise(exercise, report, proc.returncode, timed_out, tail, lang)
     res.seconds = seconds
     return res
 
@@ -179,13 +180,10 @@ def check_pytest(lang: str = "en") -> None:
         import pytest  # noqa: F401
     except Exception as exc:  # noqa: BLE001 - ImportError, or a broken installation
         raise CourseError(
-            tr(
-                f"pytest is missing or broken ({type(exc).__name__}: {exc}); "
-                "install it: pip install pytest",
-                f"pytest не установлен или повреждён ({type(exc).__name__}: {exc}); "
-                "установите его: pip install pytest",
-                lang,
-            )
+            f"pytest is missing or broken ({type(exc).__name__}: {exc}); "
+            "install it: pip install pytest",
+            ru=f"pytest не установлен или повреждён ({type(exc).__name__}: {exc}); "
+            "установите его: pip install pytest",
         ) from None
 
 

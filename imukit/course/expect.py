@@ -9,20 +9,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from imukit.i18n import detect_lang
+from imukit.i18n import Text, detect_lang, number
 
 Label = str | tuple[str, str]
 
 
-def _tr(en: str, ru: str) -> str:
-    return ru if detect_lang() == "ru" else en
+def _say(text: Text) -> str:
+    """The message for the student: this pytest runs in a child given the language by IMUKIT_LANG."""
+    return text.render(detect_lang())
 
 
-def _what(what: Label) -> str:
-    """A label given as (English, Russian) in the student's language; a plain str as it is."""
-    if isinstance(what, tuple):
-        return _tr(*what)
-    return what
+def _label(what: Label) -> Text:
+    """A label given as (English, Russian); a plain str reads the same in both."""
+    return Text(*what) if isinstance(what, tuple) else Text(what)
 
 
 # Unit symbols as Russian text writes them (ГОСТ 8.417); the rest (°, °C, LSB) stay as they are.
@@ -45,18 +44,13 @@ _RU_UNITS = {
 }
 
 
-def _unit(unit: str) -> str:
-    return _tr(unit, _RU_UNITS.get(unit, unit)) if unit else ""
+def _unit(unit: str) -> Text:
+    return Text(unit, _RU_UNITS.get(unit, unit))
 
 
 def num(x: float, spec: str = ".6g") -> str:
     """A number as the student's language writes it: ``1.5`` in English, ``1,5`` in Russian."""
-    text = format(float(x), spec)
-    return _tr(text, text.replace(".", ","))
-
-
-def _fmt(x: float) -> str:
-    return num(x)
+    return number(float(x), detect_lang(), spec)
 
 
 def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False) -> None:
@@ -64,15 +58,18 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
 
     ``what`` names the check, as a str or as an (English, Russian) pair.
     """
-    what = _what(what)
-    u = f" {_unit(unit)}" if unit else ""
+    what = _label(what)
     try:
         g = np.asarray(got, dtype=float)
     except (TypeError, ValueError):
         raise AssertionError(
-            _tr(
-                f"{what}: expected a number or an array of numbers, got {type(got).__name__}",
-                f"{what}: ожидалось число или массив чисел, получено {type(got).__name__}",
+            _say(
+                Text(
+                    "{what}: expected a number or an array of numbers, got {kind}",
+                    "{what}: ожидалось число или массив чисел, получено {kind}",
+                    what=what,
+                    kind=type(got).__name__,
+                )
             )
         ) from None
     w = np.asarray(want, dtype=float)
@@ -81,16 +78,24 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
             g = g.reshape(w.shape)
         else:
             raise AssertionError(
-                _tr(
-                    f"{what}: expected an array of shape {w.shape}, got shape {g.shape}",
-                    f"{what}: ожидался массив формы {w.shape}, получена форма {g.shape}",
+                _say(
+                    Text(
+                        "{what}: expected an array of shape {want}, got shape {got}",
+                        "{what}: ожидался массив формы {want}, получена форма {got}",
+                        what=what,
+                        want=str(w.shape),
+                        got=str(g.shape),
+                    )
                 )
             )
     if not np.all(np.isfinite(g)):
         raise AssertionError(
-            _tr(
-                f"{what}: the result holds NaN or infinity",
-                f"{what}: в результате есть NaN или бесконечность",
+            _say(
+                Text(
+                    "{what}: the result holds NaN or infinity",
+                    "{what}: в результате есть NaN или бесконечность",
+                    what=what,
+                )
             )
         )
     bound = tol * np.abs(w) if rel else np.full(w.shape, float(tol))
@@ -102,17 +107,29 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
         idx = tuple(int(k) for k in np.unravel_index(i, w.shape))
         el, nbad = idx[0] if len(idx) == 1 else idx, int(bad.sum())
         where = (
-            _tr(
-                f" (element {el}; {nbad} of {w.size} wrong)",
-                f" (элемент {el}; неверно {nbad} из {w.size})",
+            Text(
+                " (element {el}; {nbad} of {size} wrong)",
+                " (элемент {el}; неверно {nbad} из {size})",
+                el=str(el),
+                nbad=nbad,
+                size=int(w.size),
             )
             if w.ndim
             else ""
         )
+        u = Text(" {u}", u=_unit(unit)) if unit else ""
         raise AssertionError(
-            _tr(
-                f"{what}{where}: expected {_fmt(wi)}{u} ± {_fmt(bi)}{u}, got {_fmt(gi)}{u}",
-                f"{what}{where}: ожидалось {_fmt(wi)}{u} ± {_fmt(bi)}{u}, получено {_fmt(gi)}{u}",
+            _say(
+                Text(
+                    "{what}{where}: expected {want:.6g}{u} ± {tol:.6g}{u}, got {got:.6g}{u}",
+                    "{what}{where}: ожидалось {want:.6g}{u} ± {tol:.6g}{u}, получено {got:.6g}{u}",
+                    what=what,
+                    where=where,
+                    want=float(wi),
+                    tol=float(bi),
+                    got=float(gi),
+                    u=u,
+                )
             )
         )
 
@@ -122,9 +139,14 @@ def shape(what: Label, got, want_shape: tuple) -> None:
     s = tuple(np.shape(got))
     if s != tuple(want_shape):
         raise AssertionError(
-            _tr(
-                f"{_what(what)}: expected shape {tuple(want_shape)}, got {s}",
-                f"{_what(what)}: ожидалась форма {tuple(want_shape)}, получена {s}",
+            _say(
+                Text(
+                    "{what}: expected shape {want}, got {got}",
+                    "{what}: ожидалась форма {want}, получена {got}",
+                    what=_label(what),
+                    want=str(tuple(want_shape)),
+                    got=str(s),
+                )
             )
         )
 
@@ -132,5 +154,5 @@ def shape(what: Label, got, want_shape: tuple) -> None:
 def true(what: Label, condition: bool, detail: Label = "") -> None:
     """Assert a condition, with the reason (each a str or an (English, Russian) pair)."""
     if not condition:
-        detail = _what(detail)
-        raise AssertionError(f"{_what(what)}{': ' + detail if detail else ''}")
+        text = _label(what) + (Text(": ") + _label(detail) if detail else "")
+        raise AssertionError(_say(text))

@@ -36,7 +36,7 @@ from imukit.course.results import write_results
 from imukit.course.worker import Worker
 from imukit.course.workspace import CONFTEST, PYTEST_INI, sha256
 from imukit.errors import CourseError
-from imukit.i18n import tr
+from imukit.i18n import detect_lang, tr
 from imukit.resources import data_dir
 
 
@@ -174,10 +174,8 @@ def find_students(submissions: Path) -> tuple[list[tuple[str, Path]], list[str]]
     submissions = Path(submissions)
     if not submissions.is_dir():
         raise CourseError(
-            tr(
-                f"{submissions} is not a folder of submissions",
-                f"{submissions} — не папка с работами",
-            )
+            f"{submissions} is not a folder of submissions",
+            ru=f"{submissions} — не папка с работами",
         )
     ids = {e.id for e in list_exercises()}
     if (submissions / ".imukit").is_dir() or any((submissions / i).is_dir() for i in ids):
@@ -192,7 +190,7 @@ def find_students(submissions: Path) -> tuple[list[tuple[str, Path]], list[str]]
         out.append((p.name, p))
     if not out:
         raise CourseError(
-            tr(f"{submissions} holds no student folders", f"в {submissions} нет папок студентов")
+            f"{submissions} holds no student folders", ru=f"в {submissions} нет папок студентов"
         )
     return out, dotted
 
@@ -269,13 +267,16 @@ def grade_one(
             tr(
                 f"the workspace is a link to {link}: submit your own folder",
                 f"папка работы — ссылка на {link}: сдайте собственную папку",
+                detect_lang(),
             )
         ]
         rec["flags"].append("symlinked-workspace")
         return rec
     d = _locate(ws, ex)
     if d is None:
-        rec["messages"] = [tr("the exercise folder is missing", "папки упражнения нет")]
+        rec["messages"] = [
+            tr("the exercise folder is missing", "папки упражнения нет", lang or detect_lang())
+        ]
         rec["flags"].append("missing")
         return rec
     outside = not d.resolve().is_relative_to(Path(ws).resolve())
@@ -367,6 +368,7 @@ def scrub(messages: list[str], secret: set[str]) -> list[str]:
             m = tr(
                 "a check failed (details are for the instructor)",
                 "проверка не пройдена (подробности у преподавателя)",
+                detect_lang(),
             )
         out.append(m)
     return out
@@ -407,19 +409,14 @@ def grade_class(
     check_pytest(lang)
     t0 = time.monotonic()
     if hidden is not None and not Path(hidden).is_dir():
-        raise CourseError(
-            tr(f"--hidden {hidden} is not a folder", f"--hidden {hidden} — не папка", lang)
-        )
+        raise CourseError(f"--hidden {hidden} is not a folder", ru=f"--hidden {hidden} — не папка")
     exercises = [get_exercise(r) for r in only.split(",")] if only else list_exercises()
     if hidden is not None and not any(extra_hidden_tests(e, hidden) for e in exercises):
         raise CourseError(
-            tr(
-                f"--hidden {hidden} holds no instructor tests: expected {hidden}/NN-slug/test_*.py "
-                "or NN-slug/hidden/test_*.py (the exercises/ folder of a checkout)",
-                f"в --hidden {hidden} нет тестов преподавателя: нужны {hidden}/NN-slug/test_*.py "
-                "или NN-slug/hidden/test_*.py (папка exercises/ из репозитория)",
-                lang,
-            )
+            f"--hidden {hidden} holds no instructor tests: expected {hidden}/NN-slug/test_*.py "
+            "or NN-slug/hidden/test_*.py (the exercises/ folder of a checkout)",
+            ru=f"в --hidden {hidden} нет тестов преподавателя: нужны {hidden}/NN-slug/test_*.py "
+            "или NN-slug/hidden/test_*.py (папка exercises/ из репозитория)",
         )
     # An installed copy carries no instructor tests (they stay out of the wheel).
     without_hidden = [
@@ -441,11 +438,7 @@ def grade_class(
         )
     if not students:
         raise CourseError(
-            tr(
-                f"{submissions} holds no student folders",
-                f"в {submissions} нет папок студентов",
-                lang,
-            )
+            f"{submissions} holds no student folders", ru=f"в {submissions} нет папок студентов"
         )
     # One workspace given directly (e.g. a Gradescope submission): also write results.json on top.
     single = len(students) == 1 and Path(students[0][1]).resolve() == Path(submissions).resolve()
@@ -471,13 +464,10 @@ def grade_class(
         shutil.rmtree(base, ignore_errors=True)
         if isolate:
             raise CourseError(
-                tr(
-                    f"isolation was asked for and is unavailable ({exc}); grade inside a "
-                    "container: " + ISOLATION_HELP,
-                    f"изоляция запрошена, но недоступна ({exc}); оценивайте внутри "
-                    "контейнера: " + ISOLATION_HELP,
-                    lang,
-                )
+                f"isolation was asked for and is unavailable ({exc}); grade inside a "
+                "container: " + ISOLATION_HELP,
+                ru=f"изоляция запрошена, но недоступна ({exc}); оценивайте внутри "
+                "контейнера: " + ISOLATION_HELP,
             ) from None
         raise
     isolated = all(w.isolated for w in workers)

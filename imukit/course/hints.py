@@ -7,13 +7,14 @@ import re
 from imukit.course.manifest import ExerciseInfo
 from imukit.course.progress import exercise_state, load_progress, save_progress
 from imukit.errors import CourseError
+from imukit.i18n import LANGS
 
 _SEP = re.compile(r"^\s*---\s*$", re.MULTILINE)
 
 
 def load_hints(ex: ExerciseInfo, lang: str) -> list[str]:
     """The hint steps of an exercise in a language (falls back to the other language)."""
-    for code in (lang, "en" if lang == "ru" else "ru"):
+    for code in (lang, *(c for c in LANGS if c != lang)):
         path = ex.path / f"hints.{code}.md"
         if path.is_file():
             steps = [s.strip() for s in _SEP.split(path.read_text(encoding="utf-8"))]

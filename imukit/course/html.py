@@ -21,6 +21,7 @@ from imukit.course.render import (
     exercise_lines,
     fill_values,
 )
+from imukit.i18n import tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
 from imukit.plots.registry import draw, get
@@ -145,10 +146,10 @@ def _placeholder(b, lesson: Lesson, lang: str, figures: bool) -> str:
 
 def contact_sheet(files: list, lang: str) -> str:
     """index.html showing every saved demo figure: [(Demo, file name), ...]."""
-    head = "Демонстрации imukit" if lang == "ru" else "imukit demos"
+    head = tr("imukit demos", "Демонстрации imukit", lang)
     cells = []
     for d, name in files:
-        lesson = f"урок {d.lesson}" if lang == "ru" else f"lesson {d.lesson}"
+        lesson = tr(f"lesson {d.lesson}", f"урок {d.lesson}", lang)
         src = html.escape(name, quote=True)
         title = html.escape(d.title(lang))
         img = (

@@ -156,8 +156,6 @@ def get_exercise(ref: str, root: Path | None = None) -> ExerciseInfo:
         return matches[0]
 
     raise CourseError(
-        tr(
-            f"no exercise {ref!r}; run 'imukit exercises' to see the list",
-            f"упражнения {ref!r} нет; список — 'imukit exercises'",
-        )
+        f"no exercise {ref!r}; run 'imukit exercises' to see the list",
+        ru=f"упражнения {ref!r} нет; список — 'imukit exercises'",
     )

@@ -24,7 +24,7 @@ from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
 from imukit.course.student import CallTimeout, ChildGone
-from imukit.i18n import detect_lang
+from imukit.i18n import Text, detect_lang
 
 _REPORT_PATH: str | None = None
 SINK = None  # the judge sets a function that takes the report instead of a file
@@ -35,8 +35,9 @@ def _lang() -> str:
     return detect_lang()
 
 
-def _tr(en: str, ru: str) -> str:
-    return ru if _lang() == "ru" else en
+def _say(text: Text) -> str:
+    """A message for the student, in the language the checker gave this run (IMUKIT_LANG)."""
+    return text.render(_lang())
 
 
 class _State:
@@ -63,9 +64,11 @@ def _student_frame(excinfo) -> str:
             if p.name.startswith("test_") or "site-packages" in p.parts or p.name == "expect.py":
                 continue
             if _STATE.rootdir and _STATE.rootdir in p.parents:
-                return _tr(
-                    f" (in {p.name}, line {entry.lineno + 1})",
-                    f" (в {p.name}, строка {entry.lineno + 1})",
+                return _say(
+                    Text(
+                        f" (in {p.name}, line {entry.lineno + 1})",
+                        f" (в {p.name}, строка {entry.lineno + 1})",
+                    )
                 )
     except Exception:  # the location is a courtesy; never let it break the report
         return ""
@@ -75,15 +78,19 @@ def _student_frame(excinfo) -> str:
 def _explain(msg: str) -> str:
     """Say in the student's words what a few puzzling Python/pytest errors mean."""
     if "reading from stdin while output is captured" in msg:
-        return _tr(
-            "the code calls input(): tested functions take their data as arguments, not from the keyboard",
-            "код вызывает input(): проверяемые функции получают данные через аргументы, а не с клавиатуры",
+        return _say(
+            Text(
+                "the code calls input(): tested functions take their data as arguments, not from the keyboard",
+                "код вызывает input(): проверяемые функции получают данные через аргументы, а не с клавиатуры",
+            )
         )
     name, _, rest = msg.partition(":")
     if name.strip().endswith("MemoryError"):  # numpy raises its own _ArrayMemoryError
-        return _tr(
-            "MemoryError: the code asks for more memory than it can get (a huge array?)",
-            "MemoryError: коду не хватило памяти (не слишком ли большой массив?)",
+        return _say(
+            Text(
+                "MemoryError: the code asks for more memory than it can get (a huge array?)",
+                "MemoryError: коду не хватило памяти (не слишком ли большой массив?)",
+            )
         ) + (f": {rest.strip()}" if rest.strip() else "")
     return msg
 
@@ -93,7 +100,7 @@ def _where(excinfo) -> str:
     w = getattr(excinfo.value, "student_where", "")
     if w:
         name, _, line = w.partition(", line ")
-        return _tr(f" (in {name}, line {line})", f" (в {name}, строка {line})")
+        return _say(Text(f" (in {name}, line {line})", f" (в {name}, строка {line})"))
     return _student_frame(excinfo)
 
 
@@ -128,18 +135,24 @@ def short_message(excinfo) -> str:
     exc = excinfo.value
     text = str(exc).strip()
     if isinstance(exc, CallTimeout):
-        return _tr(
-            f"{text} took more than {_TIMEOUT:g} s of CPU time: is there an endless loop?",
-            f"{text} занял больше {_TIMEOUT:g} с процессорного времени: нет ли бесконечного цикла?",
+        return _say(
+            Text(
+                "{text} took more than {t:g} s of CPU time: is there an endless loop?",
+                "{text} занял больше {t:g} с процессорного времени: нет ли бесконечного цикла?",
+                text=text,
+                t=_TIMEOUT,
+            )
         )
     if isinstance(exc, ChildGone):
-        return _tr(
-            "the code's process ended or stopped answering (os._exit, a signal, a limit)",
-            "процесс с кодом завершился или перестал отвечать (os._exit, сигнал, лимит)",
+        return _say(
+            Text(
+                "the code's process ended or stopped answering (os._exit, a signal, a limit)",
+                "процесс с кодом завершился или перестал отвечать (os._exit, сигнал, лимит)",
+            )
         )
     if isinstance(exc, NotImplementedError):
         what = text or "TODO"
-        return _tr(f"not written yet: {what}", f"ещё не написано: {what}") + _where(excinfo)
+        return _say(Text(f"not written yet: {what}", f"ещё не написано: {what}")) + _where(excinfo)
     if isinstance(exc, _TestTimeout):
         return text
     if isinstance(exc, AssertionError):
@@ -162,11 +175,12 @@ WALL_FACTOR = 10.0
 
 def _cpu_alarm(signum, frame):
     raise _TestTimeout(
-        _tr(
-            f"took more than {_TIMEOUT:g} s of CPU time: is there an endless loop?",
-            f"занял больше {_TIMEOUT:g} с процессорного времени: нет ли бесконечного цикла?".replace(
-                ".", ","
-            ),
+        _say(
+            Text(
+                "took more than {t:g} s of CPU time: is there an endless loop?",
+                "занял больше {t:g} с процессорного времени: нет ли бесконечного цикла?",
+                t=_TIMEOUT,
+            )
         )
     )
 
@@ -174,9 +188,12 @@ def _cpu_alarm(signum, frame):
 def _wall_alarm(signum, frame):
     wall = _TIMEOUT * WALL_FACTOR
     raise _TestTimeout(
-        _tr(
-            f"still running after {wall:g} s: is the code waiting (sleep, input)?",
-            f"не закончился за {wall:g} с: не ждёт ли код (sleep, input)?".replace(".", ","),
+        _say(
+            Text(
+                "still running after {t:g} s: is the code waiting (sleep, input)?",
+                "не закончился за {t:g} с: не ждёт ли код (sleep, input)?",
+                t=wall,
+            )
         )
     )
 
@@ -306,30 +323,38 @@ def pytest_collectreport(report):
             m = re.match(r'File "(.+)", line (\d+)', e)
             if m and not Path(m.group(1)).name.startswith("test_"):
                 place = {"file": Path(m.group(1)).name, "line": int(m.group(2))}
-                msg += _tr(
-                    f" (in {Path(m.group(1)).name}, line {m.group(2)})",
-                    f" (в {Path(m.group(1)).name}, строка {m.group(2)})",
+                msg += _say(
+                    Text(
+                        f" (in {Path(m.group(1)).name}, line {m.group(2)})",
+                        f" (в {Path(m.group(1)).name}, строка {m.group(2)})",
+                    )
                 )
                 break
         msg = _explain(msg)
         if msg.startswith(("CallTimeout", "ChildGone")):  # the sandboxed import (grading)
             msg = (
-                _tr(
-                    f"importing the code took more than {_TIMEOUT:g} s of CPU time: is there "
-                    "an endless loop at the top of the file?",
-                    f"импорт кода занял больше {_TIMEOUT:g} с процессорного времени: нет ли "
-                    "бесконечного цикла в начале файла?",
+                _say(
+                    Text(
+                        f"importing the code took more than {_TIMEOUT:g} s of CPU time: is there "
+                        "an endless loop at the top of the file?",
+                        f"импорт кода занял больше {_TIMEOUT:g} с процессорного времени: нет ли "
+                        "бесконечного цикла в начале файла?",
+                    )
                 )
                 if msg.startswith("CallTimeout")
-                else _tr(
-                    "the code's process ended while it was imported (os._exit, a signal, a limit)",
-                    "процесс с кодом завершился при импорте (os._exit, сигнал, лимит)",
+                else _say(
+                    Text(
+                        "the code's process ended while it was imported (os._exit, a signal, a limit)",
+                        "процесс с кодом завершился при импорте (os._exit, сигнал, лимит)",
+                    )
                 )
             )
         if "File too large" in text:
-            msg = _tr(
-                "output limit exceeded: the code prints too much",
-                "превышен лимит вывода: код печатает слишком много",
+            msg = _say(
+                Text(
+                    "output limit exceeded: the code prints too much",
+                    "превышен лимит вывода: код печатает слишком много",
+                )
             )
         _STATE.errors.append(
             {
@@ -388,9 +413,11 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
         bad = [t for t in tests if t["outcome"] in ("failed", "error")]
         if not bad:
             tw.write_line(
-                _tr(
-                    f"{ex}: public tests pass; more run at grading",
-                    f"{ex}: открытые тесты пройдены; при оценке будут и закрытые",
+                _say(
+                    Text(
+                        f"{ex}: public tests pass; more run at grading",
+                        f"{ex}: открытые тесты пройдены; при оценке будут и закрытые",
+                    )
                 )
             )
         else:

@@ -17,20 +17,14 @@ from imukit.course.lessons import PLACEHOLDER, Block, Lesson, parse
 from imukit.course.manifest import exercises_for_lesson
 from imukit.course.progress import lesson_progress
 from imukit.errors import CourseError
+from imukit.i18n import Text, count, number_text, tr
 from imukit.plots.registry import get
 
 MAX_WIDTH = 100
 _INLINE = re.compile(r"(\*\*[^*]+\*\*|`[^`]+`|(?<![\w*])\*[^*\s][^*]*\*(?![\w*]))")
 
 
-def _t(lang: str, en: str, ru: str) -> str:
-    return ru if lang == "ru" else en
-
-
 # --------------------------------------------------------------------------- placeholders
-
-
-_DECIMAL_POINT = re.compile(r"(?<=\d)\.(?=\d)")
 
 
 _HYPHEN_MINUS = re.compile(r"(?<![\w.])-(?=\d)")
@@ -44,7 +38,7 @@ def localize_number(value: str, lang: str | None) -> str:
     values.json keeps ``-9.81``; code blocks get the raw value (Python needs it).
     """
     value = _HYPHEN_MINUS.sub("−", value)
-    return _DECIMAL_POINT.sub(",", value) if lang == "ru" else value
+    return number_text(value, lang)
 
 
 def fill_values(
@@ -94,25 +88,16 @@ def comparison_table(arg: str, lang: str) -> tuple[list[str], list[list[str]]]:
 def demo_line(name: str, lang: str) -> str:
     """The sentence that names a demo and how to draw it."""
     demo = get(name)
-    return _t(
-        lang,
+    return tr(
         f"Demo: {demo.title('en')} — draw it with `imukit demo {name}` (or `imukit demo {name} --save {name}.png`).",
         f"Демонстрация: {demo.title('ru')} — нарисуйте её командой `imukit demo {name}` "
         f"(или `imukit demo {name} --save {name}.png --lang ru`).",
+        lang,
     )
 
 
-def _points_word(points: float, lang: str) -> str:
-    if lang != "ru":
-        return "point" if points == 1 else "points"
-    if points != int(points):
-        return "балла"  # 1,5 балла
-    n = int(points)
-    if n % 10 == 1 and n % 100 != 11:
-        return "балл"
-    if 2 <= n % 10 <= 4 and not 12 <= n % 100 <= 14:
-        return "балла"
-    return "баллов"
+def _points(points: float) -> Text:
+    return count(points, ("point", "points"), ("балл", "балла", "баллов"))
 
 
 def exercise_lines(number: int, lang: str) -> list[str]:
@@ -120,17 +105,17 @@ def exercise_lines(number: int, lang: str) -> list[str]:
     items = exercises_for_lesson(number)
     if not items:
         return [
-            _t(
-                lang,
+            tr(
                 "This lesson has no graded exercises; `imukit exercises` lists all of them.",
                 "К этому уроку нет проверяемых упражнений; `imukit exercises` выводит все упражнения.",
+                lang,
             )
         ]
     lines = []
     for ex in items:
-        title = getattr(ex, "title_ru" if lang == "ru" else "title_en", "") or ex.id
+        title = ex.title(lang) or ex.id
         points = getattr(ex, "points", None)
-        pts = f" ({points:g} {_points_word(points, lang)})" if points else ""
+        pts = " (" + _points(points).render(lang) + ")" if points else ""
         lines.append(f"`{ex.id}` — {title}{pts}")
     progress = None
     try:
@@ -140,20 +125,20 @@ def exercise_lines(number: int, lang: str) -> list[str]:
     if progress and number in progress:
         solved, total = progress[number]
         lines.append(
-            _t(
-                lang,
+            tr(
                 f"Progress: {solved} of {total} solved.",
                 f"Прогресс: решено {solved} из {total}.",
+                lang,
             )
         )
     else:
         lines.append(
-            _t(
-                lang,
+            tr(
                 "Start with `imukit init` (makes the workspace imukit-exercises/), then "
                 "`cd imukit-exercises` and `imukit next`, `imukit check`, `imukit hint`.",
                 "Начните с `imukit init` (создаёт рабочую папку imukit-exercises/), затем "
                 "`cd imukit-exercises` и `imukit next`, `imukit check`, `imukit hint`.",
+                lang,
             )
         )
     return lines

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from imukit.i18n import tr
+from imukit.i18n import detect_lang, tr
 
 
 @dataclass
@@ -52,9 +52,19 @@ def _unique(messages: list[str]) -> list[str]:
 
 
 def summarise(
-    exercise: str, report: dict | None, returncode: int | None, timed_out: bool, tail: str = ""
+    exercise: str,
+    report: dict | None,
+    returncode: int | None,
+    timed_out: bool,
+    tail: str = "",
+    lang: str | None = None,
 ) -> CheckResult:
-    """Turn the plugin's JSON report (or its absence) into a CheckResult."""
+    """Turn the plugin's JSON report (or its absence) into a CheckResult.
+
+    Its messages are in ``lang`` (default: the locale's), the language of the pytest child's own.
+    """
+    lang = lang or detect_lang()
+
     if timed_out:
         return CheckResult(
             exercise,
@@ -63,31 +73,35 @@ def summarise(
                 tr(
                     "the tests did not finish in time: is there an endless loop?",
                     "тесты не закончились вовремя: нет ли бесконечного цикла?",
+                    detect_lang(),
                 )
             ],
             returncode=returncode,
             output_tail=tail,
         )
     if report is None:
-        why = tr("the test run ended before reporting", "запуск тестов оборвался до отчёта")
+        why = tr("the test run ended before reporting", "запуск тестов оборвался до отчёта", lang)
         if returncode is not None and returncode < 0:
             try:
                 name = signal.Signals(-returncode).name
             except ValueError:
                 name = str(-returncode)
             extra = {
-                "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)"),
-                "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)"),
+                "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
+                "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
                 "SIGKILL": tr(
-                    " (killed: memory or time limit)", " (снят: лимит памяти или времени)"
+                    " (killed: memory or time limit)",
+                    " (снят: лимит памяти или времени)",
+                    detect_lang(),
                 ),
-                "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)"),
+                "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
             }.get(name, "")
-            why += tr(f": killed by {name}{extra}", f": снят сигналом {name}{extra}")
+            why += tr(f": killed by {name}{extra}", f": снят сигналом {name}{extra}", lang)
         elif returncode is not None:
             why += tr(
                 f" (exit code {returncode}: sys.exit or os._exit in the code?)",
                 f" (код выхода {returncode}: sys.exit или os._exit в коде?)",
+                detect_lang(),
             )
         return CheckResult(
             exercise, "crashed", messages=[why], returncode=returncode, output_tail=tail
@@ -117,6 +131,7 @@ def summarise(
                 tr(
                     "no test ran: does the code call sys.exit() or exit() when imported?",
                     "ни один тест не запустился: не вызывает ли код sys.exit() или exit() при импорте?",
+                    detect_lang(),
                 )
             ],
             returncode=returncode,
@@ -131,27 +146,35 @@ def summarise(
 
 def _crash_reason(status: dict) -> str:
     why = tr(
-        "the code's process ended before the tests did", "процесс с кодом завершился раньше тестов"
+        "the code's process ended before the tests did",
+        "процесс с кодом завершился раньше тестов",
+        detect_lang(),
     )
     sig = status.get("signal")
     if status.get("killed") == "wall":
         return tr(
             "the tests did not finish in time: is the code waiting (sleep, input) or looping?",
             "тесты не закончились вовремя: не ждёт ли код (sleep, input), нет ли цикла?",
+            detect_lang(),
         )
     if sig:
         extra = {
-            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)"),
-            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)"),
-            "SIGKILL": tr(" (killed: memory or time limit)", " (снят: лимит памяти или времени)"),
-            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)"),
+            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", detect_lang()),
+            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", detect_lang()),
+            "SIGKILL": tr(
+                " (killed: memory or time limit)",
+                " (снят: лимит памяти или времени)",
+                detect_lang(),
+            ),
+            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", detect_lang()),
         }.get(sig, "")
-        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}")
+        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}", detect_lang())
     if status.get("rc") is not None:
         rc = status["rc"]
         return why + tr(
             f" (exit code {rc}: sys.exit or os._exit in the code?)",
             f" (код выхода {rc}: sys.exit или os._exit в коде?)",
+            detect_lang(),
         )
     return why
 
@@ -168,7 +191,11 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
             exercise,
             "error",
             messages=[
-                tr(f"grader: the judge failed ({detail})", f"оценщик: сбой судьи ({detail})")
+                tr(
+                    f"grader: the judge failed ({detail})",
+                    f"оценщик: сбой судьи ({detail})",
+                    detect_lang(),
+                )
             ],
         )
     gone = report.get("gone") or ""
@@ -187,6 +214,7 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
                 tr(
                     f"grader: the sandbox failed ({status['error']})",
                     f"оценщик: сбой песочницы ({status['error']})",
+                    detect_lang(),
                 )
             ],
         )

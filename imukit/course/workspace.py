@@ -28,7 +28,6 @@ from imukit.course.progress import (
     save_progress,
 )
 from imukit.errors import CourseError
-from imukit.i18n import tr
 
 CONFTEST = '''"""Written by ``imukit init``: makes plain ``pytest`` here behave like ``imukit check``.
 
@@ -109,24 +108,20 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
     existing = (folder / MARKER).is_dir()
     if folder.exists() and not folder.is_dir():
         raise CourseError(
-            tr(f"{folder} is a file; give a folder name", f"{folder} — это файл; укажите имя папки")
+            f"{folder} is a file; give a folder name", ru=f"{folder} — это файл; укажите имя папки"
         )
     outer = find_workspace(folder.parent) if not existing else None
     if outer is not None:
         raise CourseError(
-            tr(
-                f"{folder} would sit inside the workspace {outer}; use that one ('cd {outer} && imukit next') "
-                "or choose a folder outside it",
-                f"{folder} оказалась бы внутри рабочей папки {outer}; работайте в ней ('cd {outer} && imukit next') "
-                "или выберите папку вне её",
-            )
+            f"{folder} would sit inside the workspace {outer}; use that one ('cd {outer} && imukit next') "
+            "or choose a folder outside it",
+            ru=f"{folder} оказалась бы внутри рабочей папки {outer}; работайте в ней ('cd {outer} && imukit next') "
+            "или выберите папку вне её",
         )
     if folder.is_dir() and not existing and any(folder.iterdir()):
         raise CourseError(
-            tr(
-                f"{folder} is not empty and is not an imukit workspace; choose a new folder name",
-                f"{folder} не пуста и не является рабочей папкой imukit; выберите новое имя папки",
-            )
+            f"{folder} is not empty and is not an imukit workspace; choose a new folder name",
+            ru=f"{folder} не пуста и не является рабочей папкой imukit; выберите новое имя папки",
         )
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -140,12 +135,10 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
     except OSError as exc:
         why = exc.strerror or exc.__class__.__name__
         raise CourseError(
-            tr(
-                f"cannot create the workspace {folder} ({why}); choose a folder you can write to, "
-                "e.g. 'imukit init ~/imu'",
-                f"не удаётся создать рабочую папку {folder} ({why}); выберите папку, куда можно "
-                "писать, например 'imukit init ~/imu'",
-            )
+            f"cannot create the workspace {folder} ({why}); choose a folder you can write to, "
+            "e.g. 'imukit init ~/imu'",
+            ru=f"не удаётся создать рабочую папку {folder} ({why}); выберите папку, куда можно "
+            "писать, например 'imukit init ~/imu'",
         ) from None
     data = load_progress(folder)
 
@@ -170,10 +163,8 @@ def require_workspace(ws: Path | None = None) -> Path:
     found = find_workspace(ws)
     if found is None:
         raise CourseError(
-            tr(
-                "this folder is not an exercise workspace; run 'imukit init exercises' and then 'cd exercises'",
-                "эта папка — не рабочая папка упражнений; выполните 'imukit init exercises', затем 'cd exercises'",
-            )
+            "this folder is not an exercise workspace; run 'imukit init exercises' and then 'cd exercises'",
+            ru="эта папка — не рабочая папка упражнений; выполните 'imukit init exercises', затем 'cd exercises'",
         )
     return found
 
@@ -182,10 +173,8 @@ def exercise_dir(ws: Path, ex: ExerciseInfo) -> Path:
     d = Path(ws) / ex.id
     if not d.is_dir():
         raise CourseError(
-            tr(
-                f"{ex.id} is missing from this workspace; run 'imukit init .' to add it back",
-                f"{ex.id} нет в рабочей папке; выполните 'imukit init .', чтобы вернуть его",
-            )
+            f"{ex.id} is missing from this workspace; run 'imukit init .' to add it back",
+            ru=f"{ex.id} нет в рабочей папке; выполните 'imukit init .', чтобы вернуть его",
         )
     return d
 

@@ -26,7 +26,7 @@ from imukit.calib.mag import sphere_algebraic
 from imukit.errors import CalibrationError, DeviceError, ImukitError
 from imukit.hw.open import open_source
 from imukit.hw.source import concat
-from imukit.i18n import resolve_lang, tr
+from imukit.i18n import Text, resolve_lang, tr
 from imukit.recording import Recording
 from imukit.rotations import from_axis_angle, multiply
 from imukit.sim.motions import Kinematics, Motion, Segment, profile, tumble
@@ -161,11 +161,8 @@ def guided_recording(
     lang = resolve_lang(lang)
     if kind not in ("accel", "gyro", "mag"):
         raise ImukitError(
-            tr(
-                f"unknown guided capture {kind!r}: use accel, gyro or mag",
-                f"неизвестный вид записи {kind!r}: accel, gyro или mag",
-                lang,
-            )
+            f"unknown guided capture {kind!r}: use accel, gyro or mag",
+            ru=f"неизвестный вид записи {kind!r}: accel, gyro или mag",
         )
     src = (
         source_obj
@@ -177,11 +174,8 @@ def guided_recording(
         need = {"accel": "acc", "gyro": "gyr", "mag": "mag"}[kind]
         if need not in (src.channels or []):
             raise DeviceError(
-                tr(
-                    f"{src.spec} has no {need} channel (it has {', '.join(src.channels or [])}); choose a source with one",
-                    f"у {src.spec} нет канала {need} (есть: {', '.join(src.channels or [])}); выберите другой источник",
-                    lang,
-                )
+                f"{src.spec} has no {need} channel (it has {', '.join(src.channels or [])}); choose a source with one",
+                ru=f"у {src.spec} нет канала {need} (есть: {', '.join(src.channels or [])}); выберите другой источник",
             )
         ask = _Asker(prompt, lang)
         feed = _Feed(src)
@@ -214,16 +208,11 @@ class _Asker:
             answer = self.prompt(text)
         except EOFError:
             raise ImukitError(
-                tr(
-                    "the guided capture needs answers from a terminal; record a file with `imukit record` and pass it instead",
-                    "пошаговой записи нужны ответы с терминала; запишите файл командой `imukit record` и передайте его",
-                    self.lang,
-                )
+                "the guided capture needs answers from a terminal; record a file with `imukit record` and pass it instead",
+                ru="пошаговой записи нужны ответы с терминала; запишите файл командой `imukit record` и передайте его",
             ) from None
         if (answer or "").strip().lower() in ("q", "quit", "stop", "в", "выход"):
-            raise ImukitError(
-                tr("guided capture stopped", "пошаговая запись остановлена", self.lang)
-            )
+            raise ImukitError("guided capture stopped", ru="пошаговая запись остановлена")
 
 
 def _wait_still(feed, out, lang, opts, want_face: str | None = None) -> list[Recording]:
@@ -255,13 +244,13 @@ def _wait_still(feed, out, lang, opts, want_face: str | None = None) -> list[Rec
                 said = up
         parts = parts[-20:]
     raise DeviceError(
-        tr(
-            f"the board did not keep still{' with ' + want_face + ' up' if want_face else ''} within {opts['max_wait_s']:g} s; "
-            "put it on a firm table and do not touch it",
-            f"плата не успокоилась{' гранью ' + want_face + ' вверх' if want_face else ''} за {opts['max_wait_s']:g} с; "
-            "положите её на твёрдый стол и не трогайте",
-            lang,
-        )
+        Text(
+            "the board did not keep still{v2} within {v3:g} s; put it on a firm table and do not touch it",
+            "плата не успокоилась{v4} за {v3:g} с; положите её на твёрдый стол и не трогайте",
+            v2=" with " + want_face + " up" if want_face else "",
+            v3=opts["max_wait_s"],
+            v4=" гранью " + want_face + " вверх" if want_face else "",
+        ),
     )
 
 
@@ -279,11 +268,8 @@ def _record_still(feed, out, lang, opts, seconds: float) -> list[Recording]:
             restarts += 1
             if restarts > 5:
                 raise DeviceError(
-                    tr(
-                        "the board keeps moving; put it down firmly and start again",
-                        "плата всё время движется; положите её устойчиво и начните снова",
-                        lang,
-                    )
+                    "the board keeps moving; put it down firmly and start again",
+                    ru="плата всё время движется; положите её устойчиво и начните снова",
                 )
             out(
                 tr(
@@ -303,11 +289,11 @@ def _rate(p: Recording) -> float:
 
 def _accel(feed, sim, ask, out, lang, opts) -> Recording:
     out(
-        tr(
-            f"Accelerometer calibration: six faces, each held still for {opts['dwell_s']:g} s.",
-            f"Калибровка акселерометра: шесть граней, каждая неподвижно {opts['dwell_s']:g} с.",
-            lang,
-        )
+        Text(
+            "Accelerometer calibration: six faces, each held still for {v2:g} s.",
+            "Калибровка акселерометра: шесть граней, каждая неподвижно {v2:g} с.",
+            v2=opts["dwell_s"],
+        ).render(lang)
     )
     parts, segments = [], []
     for i, face in enumerate(FACES):
@@ -324,11 +310,11 @@ def _accel(feed, sim, ask, out, lang, opts) -> Recording:
             sim.set_face(face)
         _wait_still(feed, out, lang, opts, want_face=face)
         out(
-            tr(
-                f"  still: recording {opts['dwell_s']:g} s ...",
-                f"  неподвижно: запись {opts['dwell_s']:g} с ...",
-                lang,
-            )
+            Text(
+                "  still: recording {v2:g} s ...",
+                "  неподвижно: запись {v2:g} с ...",
+                v2=opts["dwell_s"],
+            ).render(lang)
         )
         rec = _record_still(feed, out, lang, opts, opts["dwell_s"])[0]
         parts.append(rec)
@@ -343,11 +329,12 @@ def _accel(feed, sim, ask, out, lang, opts) -> Recording:
             }
         )
         out(
-            tr(
-                f"  {face}: done (|a| = {g:.3f} m/s²)",
-                f"  {face}: готово (|a| = {g:.3f} м/с²)",
-                lang,
-            )
+            Text(
+                "  {face}: done (|a| = {g:.3f} m/s²)",
+                "  {face}: готово (|a| = {g:.3f} м/с²)",
+                face=face,
+                g=g,
+            ).render(lang)
         )
     return _join(parts, {"segments": segments})
 
@@ -355,11 +342,11 @@ def _accel(feed, sim, ask, out, lang, opts) -> Recording:
 def _gyro(feed, sim, ask, out, lang, opts) -> Recording:
     angle = float(opts["angle_deg"])
     out(
-        tr(
-            f"Gyroscope calibration: keep still, then turn exactly {angle:g}° about x, y and z.",
-            f"Калибровка гироскопа: неподвижно, затем поворот ровно на {angle:g}° вокруг x, y и z.",
-            lang,
-        )
+        Text(
+            "Gyroscope calibration: keep still, then turn exactly {angle:g}° about x, y and z.",
+            "Калибровка гироскопа: неподвижно, затем поворот ровно на {angle:g}° вокруг x, y и z.",
+            angle=angle,
+        ).render(lang)
     )
     ask(
         tr(
@@ -384,11 +371,12 @@ def _gyro(feed, sim, ask, out, lang, opts) -> Recording:
     bias = parts[0].gyr.mean(axis=0)  # only for the angle shown while turning
     for axis in "xyz":
         ask(
-            tr(
-                f"Press Enter, then turn the board by {angle:+g}° about its {axis} axis (right-hand rule), steadily, and hold it still ",
-                f"Нажмите Enter, затем поверните плату на {angle:+g}° вокруг оси {axis} (правило правой руки) и держите неподвижно ",
-                lang,
-            )
+            Text(
+                "Press Enter, then turn the board by {angle:+g}° about its {axis} axis (right-hand rule), steadily, and hold it still ",
+                "Нажмите Enter, затем поверните плату на {angle:+g}° вокруг оси {axis} (правило правой руки) и держите неподвижно ",
+                angle=angle,
+                axis=axis,
+            ).render(lang)
         )
         if sim is not None:
             sim.queue(turn_motion(sim.orientation, axis, angle))
@@ -411,26 +399,21 @@ def _gyro(feed, sim, ask, out, lang, opts) -> Recording:
                 break
             if moving and p.t[-1] - t_start > opts["max_wait_s"]:
                 raise DeviceError(
-                    tr(
-                        "the turn did not end in a still hold; turn and then hold the board still",
-                        "поворот не закончился неподвижностью; поверните и держите плату",
-                        lang,
-                    )
+                    "the turn did not end in a still hold; turn and then hold the board still",
+                    ru="поворот не закончился неподвижностью; поверните и держите плату",
                 )
             if not moving and p.t[-1] - parts[0].t[0] > 10 * opts["max_wait_s"]:
                 raise DeviceError(
-                    tr(
-                        "no turn seen; turn the board after pressing Enter",
-                        "поворот не обнаружен; поверните плату после Enter",
-                        lang,
-                    )
+                    "no turn seen; turn the board after pressing Enter",
+                    ru="поворот не обнаружен; поверните плату после Enter",
                 )
         out(
-            tr(
-                f"  turned {math.degrees(turned):+.1f}° about {axis} (gyro, offset removed); hold still ...",
-                f"  поворот {math.degrees(turned):+.1f}° вокруг {axis} (гироскоп без смещения нуля); держите ...",
-                lang,
-            )
+            Text(
+                "  turned {v2:+.1f}° about {axis} (gyro, offset removed); hold still ...",
+                "  поворот {v2:+.1f}° вокруг {axis} (гироскоп без смещения нуля); держите ...",
+                v2=math.degrees(turned),
+                axis=axis,
+            ).render(lang)
         )
         hold = _record_still(feed, out, lang, opts, opts["dwell_s"])
         parts.extend(hold)

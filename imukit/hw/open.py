@@ -23,7 +23,7 @@ from imukit.hw.drivers import DRIVERS
 from imukit.hw.i2c import SMBusBus, bus_numbers
 from imukit.hw.serial import DEFAULT_BAUD, SerialSource, list_serial_ports
 from imukit.hw.source import EmulatedI2CSource, I2CSource, SimSource, Source
-from imukit.i18n import tr
+from imukit.i18n import Text, tr
 
 
 def _chips(text: str) -> list[tuple[str, int | None]]:
@@ -64,8 +64,11 @@ def open_source(
     kind = kind.lower()
     if not (rate_hz > 0 and math.isfinite(rate_hz)):
         raise ImukitError(
-            f"the sample rate must be a positive number of Hz, got {rate_hz:g}; e.g. --rate 100",
-            ru=f"частота отсчётов должна быть положительным числом герц, а задано {rate_hz:g}; например, --rate 100",
+            Text(
+                "the sample rate must be a positive number of Hz, got {rate_hz:g}; e.g. --rate 100",
+                "частота отсчётов должна быть положительным числом герц, а задано {rate_hz:g}; например, --rate 100",
+                rate_hz=rate_hz,
+            ),
         )
     if kind == "auto":
         return _auto(rate_hz, seed, notice, lang)

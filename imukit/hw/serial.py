@@ -109,12 +109,15 @@ class SerialSource(Source):
                 got = self.stats
                 self.close()
                 raise DeviceError(
-                    f"no imukit header from {self.port} within {self.header_timeout_s:g} s "
-                    f"({got.lines_ok + got.bad_lines + got.before_header} line(s), {got.garbage_bytes} garbage byte(s) seen); "
-                    f"is the imukit_stream sketch running, at {self.baud} baud?",
-                    ru=f"от {self.port} за {self.header_timeout_s:g} с не пришёл заголовок imukit "
-                    f"(строк: {got.lines_ok + got.bad_lines + got.before_header}, мусорных байтов: {got.garbage_bytes}); "
-                    f"запущен ли скетч imukit_stream на скорости {self.baud} бод?",
+                    Text(
+                        "no imukit header from {port} within {header_timeout_s:g} s ({v2} line(s), {garbage_bytes} garbage byte(s) seen); is the imukit_stream sketch running, at {baud} baud?",
+                        "от {port} за {header_timeout_s:g} с не пришёл заголовок imukit (строк: {v2}, мусорных байтов: {garbage_bytes}); запущен ли скетч imukit_stream на скорости {baud} бод?",
+                        port=self.port,
+                        header_timeout_s=self.header_timeout_s,
+                        v2=got.lines_ok + got.bad_lines + got.before_header,
+                        garbage_bytes=got.garbage_bytes,
+                        baud=self.baud,
+                    ),
                 )
             self._pending.extend(self._read_some())
         self.channels = self.parser.header.channels

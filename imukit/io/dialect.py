@@ -23,8 +23,13 @@ HEAD_BYTES = 256 * 1024
 _NUMBER = re.compile(r'^\s*"?\s*[-+]?(\d+([.,]\d*)?|[.,]\d+)([eE][-+]?\d+)?\s*"?\s*$')
 _DECIMAL_COMMA = re.compile(r'^\s*"?\s*[-+]?\d*,\d+([eE][-+]?\d+)?\s*"?\s*$')
 _QUOTED_DECIMAL = re.compile(r'"([-+]?\d+),(\d+(?:[eE][-+]?\d+)?)"')
-_SEP_NAMES = {",": "comma", ";": "semicolon", "\t": "tab", None: "spaces"}
-_SEP_NAMES_RU = {",": "запятая", ";": "точка с запятой", "\t": "табуляция", None: "пробелы"}
+# A separator's name (English, Russian).
+_SEP_NAMES = {
+    ",": ("comma", "запятая"),
+    ";": ("semicolon", "точка с запятой"),
+    "\t": ("tab", "табуляция"),
+    None: ("spaces", "пробелы"),
+}
 
 
 @dataclass
@@ -48,8 +53,9 @@ class Dialect:
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
-        en = [f"{_SEP_NAMES[self.sep]}-separated"]
-        ru = [f"разделитель — {_SEP_NAMES_RU[self.sep]}"]
+        sep_en, sep_ru = _SEP_NAMES[self.sep]
+        en = [f"{sep_en}-separated"]
+        ru = [f"разделитель — {sep_ru}"]
         if self.decimal == ",":
             en.append("decimal comma")
             ru.append("десятичная запятая")

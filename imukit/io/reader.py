@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
+from imukit.i18n import Text
 from imukit.importers import is_phone_file, load_phone
 from imukit.io import timebase
 from imukit.io.columns import CANONICAL, DEFAULT_UNITS, TRIADS
@@ -178,10 +179,13 @@ def _check_time(
         en = ", ".join(
             f"{prev[s.start].t1:.3f}–{s.t0:.3f} s ({s.t0 - prev[s.start].t1:.3g} s)" for s in shown
         )
-        ru = ", ".join(
-            f"{prev[s.start].t1:.3f}–{s.t0:.3f} с ({s.t0 - prev[s.start].t1:.3g} с)".replace(
-                ".", ","
-            )
+        ru = "; ".join(  # decimal commas: the gaps are separated by semicolons
+            Text(
+                "{a:.3f}–{b:.3f} с ({d:.3g} с)",
+                a=prev[s.start].t1,
+                b=s.t0,
+                d=s.t0 - prev[s.start].t1,
+            ).render("ru")
             for s in shown
         )
         more = f" and {len(gaps) - 5} more" if len(gaps) > 5 else ""

@@ -14,7 +14,7 @@ from imukit.calib.mag import fit_mag
 from imukit.calib.model import method_name
 from imukit.calib.static import detect_static
 from imukit.calib.thermal import fit_thermal
-from imukit.i18n import number
+from imukit.i18n import number, tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
 from imukit.sensors.presets import imu
@@ -23,10 +23,6 @@ from imukit.sim import six_position as motion
 from imukit.units import G0
 
 MG = G0 * 1e-3
-
-
-def _tr(lang: str, en: str, ru: str) -> str:
-    return ru if lang == "ru" else en
 
 
 def _shade_still(ax, rec, segments) -> None:
@@ -71,10 +67,10 @@ def plot_accel(rec, cal, lang: str = "en"):
     _shade_still(ax1, rec, segs)
     for j in range(3):
         ax1.plot(rec.t, rec.acc[:, j], color=style.AXIS_COLORS[j])
-    ax1.set_xlabel(_tr(lang, "time, s", "время, с"))
-    ax1.set_ylabel(_tr(lang, "raw, m/s²", "сырые, м/с²"))
+    ax1.set_xlabel(tr("time, s", "время, с", lang))
+    ax1.set_ylabel(tr("raw, m/s²", "сырые, м/с²", lang))
     ax1.set_title(
-        _tr(lang, "Still segments (grey) in the recording", "Неподвижные участки (серые) в записи"),
+        tr("Still segments (grey) in the recording", "Неподвижные участки (серые) в записи", lang),
         loc="left",
     )
     ax1.grid(True)
@@ -82,38 +78,38 @@ def plot_accel(rec, cal, lang: str = "en"):
     before = (np.linalg.norm(means, axis=1) - g) / MG
     after = (np.linalg.norm(cal.apply(means), axis=1) - g) / MG
     faces = [_face(m) for m in means]
-    mg = _tr(lang, "mg", "мг")
+    mg = tr("mg", "мг", lang)
     _bars(ax2, faces, before, style.PALETTE[1], lang, 1)
     _bars(ax3, faces, after, style.PALETTE[2], lang, 2 if np.abs(after).max() >= 0.1 else 3)
     method = method_name(cal.fit.get("method", ""), lang)
     rms_b = float(np.sqrt(np.mean(before**2)))
     rms = float(np.sqrt(np.mean(after**2)))
     ax2.set_title(
-        _tr(
-            lang,
+        tr(
             f"before: RMS {number(rms_b, lang, '.1f')} mg",
             f"до: СКО {number(rms_b, lang, '.1f')} мг",
+            lang,
         ),
         loc="left",
     )
     ax3.set_title(
-        _tr(
-            lang,
+        tr(
             f"after: RMS {number(rms, lang, '.3f')} mg",
             f"после: СКО {number(rms, lang, '.3f')} мг",
+            lang,
         ),
         loc="left",
     )
     ax2.set_ylabel(f"|a| − g, {mg}")
     for ax in (ax2, ax3):
-        ax.set_xlabel(_tr(lang, "face up", "грань вверх"))
+        ax.set_xlabel(tr("face up", "грань вверх", lang))
         ax.grid(True, axis="y")
     lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
     style.top_legend(
         fig,
         lines,
         ["x", "y", "z"],
-        title=_tr(lang, "Accelerometer calibration", "Калибровка акселерометра") + f" ({method})",
+        title=tr("Accelerometer calibration", "Калибровка акселерометра", lang) + f" ({method})",
     )
     fig.tight_layout()
     return fig
@@ -127,9 +123,9 @@ def plot_gyro(rec, cal, lang: str = "en"):
     _shade_still(ax1, rec, segs)
     for j in range(3):
         ax1.plot(rec.t, np.degrees(rec.gyr[:, j]), color=style.AXIS_COLORS[j])
-    ax1.set_xlabel(_tr(lang, "time, s", "время, с"))
-    ax1.set_ylabel(_tr(lang, "raw rate, °/s", "сырая угловая скорость, °/с"))
-    ax1.set_title(_tr(lang, "Still (grey) and turns", "Покой (серые) и повороты"), loc="left")
+    ax1.set_xlabel(tr("time, s", "время, с", lang))
+    ax1.set_ylabel(tr("raw rate, °/s", "сырая угловая скорость, °/с", lang))
+    ax1.set_title(tr("Still (grey) and turns", "Покой (серые) и повороты", lang), loc="left")
     ax1.grid(True)
     turns = cal.fit.get("turns", [])
     if turns:
@@ -144,13 +140,13 @@ def plot_gyro(rec, cal, lang: str = "en"):
             after.append(np.degrees(np.linalg.norm(th)) - stated)
             # the turn's direction, from the calibrated angle (the raw one carries the offset)
             names.append(("+" if th["xyz".index(t["axis"])] >= 0 else "−") + t["axis"])
-        ax2.bar(k - 0.2, raw, 0.4, color=style.PALETTE[1], label=_tr(lang, "raw", "сырые"))
+        ax2.bar(k - 0.2, raw, 0.4, color=style.PALETTE[1], label=tr("raw", "сырые", lang))
         ax2.bar(
             k + 0.2,
             after,
             0.4,
             color=style.PALETTE[2],
-            label=_tr(lang, "calibrated", "после калибровки"),
+            label=tr("calibrated", "после калибровки", lang),
         )
         span = max(float(np.abs(raw).max()), 1e-9)
         for x, v in zip(k, after, strict=True):  # too small to see: written in a row below
@@ -167,22 +163,22 @@ def plot_gyro(rec, cal, lang: str = "en"):
         ax2.set_ylim(-1.5 * span, 1.9 * span)  # room for the legend above the bars
         stated_txt = number(stated, lang)
         ax2.set_ylabel(
-            _tr(
-                lang,
+            tr(
                 f"measured − actual ({stated_txt}°), °",
                 f"измеренный − истинный ({stated_txt}°), °",
+                lang,
             )
         )
         ax2.legend(loc="upper right")
         ax2.grid(True, axis="y")
-    ax2.set_xlabel(_tr(lang, "turn (axis)", "поворот (ось)"))
-    ax2.set_title(_tr(lang, "Angle error per turn", "Ошибка угла поворота"), loc="left")
+    ax2.set_xlabel(tr("turn (axis)", "поворот (ось)", lang))
+    ax2.set_title(tr("Angle error per turn", "Ошибка угла поворота", lang), loc="left")
     lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
     style.top_legend(
         fig,
         lines,
         ["x", "y", "z"],
-        title=_tr(lang, "Gyroscope calibration", "Калибровка гироскопа"),
+        title=tr("Gyroscope calibration", "Калибровка гироскопа", lang),
     )
     fig.tight_layout()
     return fig
@@ -195,7 +191,7 @@ def plot_mag(m: np.ndarray, cal, lang: str = "en"):
     B = cal.fit.get("field_ut", float(np.linalg.norm(after, axis=1).mean()))
     fig, axes = plt.subplots(1, 3, figsize=(13.33, 6.0))
     circle = np.linspace(0, 2 * np.pi, 200)
-    ut = _tr(lang, "µT", "мкТл")
+    ut = tr("µT", "мкТл", lang)
     raw_c, cal_c = style.PALETTE[1], style.PALETTE[2]
     for ax, (i, j) in zip(axes, [(0, 1), (0, 2), (1, 2)], strict=True):
         ax.plot(m[:, i], m[:, j], ".", ms=3, color=raw_c)
@@ -217,19 +213,19 @@ def plot_mag(m: np.ndarray, cal, lang: str = "en"):
         plt.Line2D([], [], ls="none", marker="+", color="k", ms=14, mew=3),
     ]
     labels = [
-        _tr(lang, "raw", "сырые"),
-        _tr(lang, "calibrated", "после калибровки"),
+        tr("raw", "сырые", lang),
+        tr("calibrated", "после калибровки", lang),
         f"|B| = {number(B, lang, '.1f')} {ut}",
-        _tr(lang, "hard-iron offset", "смещение (жёсткое железо)"),
+        tr("hard-iron offset", "смещение (жёсткое железо)", lang),
     ]
     style.top_legend(
         fig,
         handles,
         labels,
-        title=_tr(
-            lang,
+        title=tr(
             f"Magnetometer, {method}: |m| spread {spread_b} % → {spread_a} %",
             f"Магнитометр, {method}: разброс |m| {spread_b} % → {spread_a} %",
+            lang,
         ),
     )
     fig.tight_layout()
@@ -282,9 +278,9 @@ def plot_thermal(rec, cal, lang: str = "en"):
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.0))
     dz = cal.offset_at(T) - cal.offset[:, 0]
     unit, f = (
-        (_tr(lang, "mg", "мг"), MG)
+        (tr("mg", "мг", lang), MG)
         if cal.sensor == "acc"
-        else (_tr(lang, "°/s", "°/с"), np.pi / 180)
+        else (tr("°/s", "°/с", lang), np.pi / 180)
         if cal.sensor == "gyr"
         else (cal.units, 1.0)
     )
@@ -300,12 +296,12 @@ def plot_thermal(rec, cal, lang: str = "en"):
             # the measured gains are absolute: scale them (one number) onto the relative curve
             g_ref = float(np.median(g / cal.gain_at(np.array(T_gain[j]))[:, j]))
             ax2.plot(T_gain[j], (g / g_ref - 1) * 1e6, "o", color=c, mfc="white")
-    ax1.set_xlabel(_tr(lang, "temperature, °C", "температура, °C"))
-    ax1.set_ylabel(_tr(lang, f"offset change, {unit}", f"изменение смещения, {unit}"))
-    ax1.set_title(_tr(lang, "Zero offset", "Смещение нуля"), loc="left")
-    ax2.set_xlabel(_tr(lang, "temperature, °C", "температура, °C"))
-    ax2.set_ylabel(_tr(lang, "sensitivity change, ppm", "изменение чувствительности,\nмлн⁻¹"))
-    ax2.set_title(_tr(lang, "Sensitivity", "Чувствительность"), loc="left")
+    ax1.set_xlabel(tr("temperature, °C", "температура, °C", lang))
+    ax1.set_ylabel(tr(f"offset change, {unit}", f"изменение смещения, {unit}", lang))
+    ax1.set_title(tr("Zero offset", "Смещение нуля", lang), loc="left")
+    ax2.set_xlabel(tr("temperature, °C", "температура, °C", lang))
+    ax2.set_ylabel(tr("sensitivity change, ppm", "изменение чувствительности,\nмлн⁻¹", lang))
+    ax2.set_title(tr("Sensitivity", "Чувствительность", lang), loc="left")
     for ax in (ax1, ax2):
         ax.axvline(cal.t_ref, color=style.GREY, lw=1.5, ls=":")
         ax.grid(True)
@@ -318,11 +314,11 @@ def plot_thermal(rec, cal, lang: str = "en"):
     style.top_legend(
         fig,
         handles,
-        ["x", "y", "z", _tr(lang, "model", "модель"), _tr(lang, "measured", "измерено")],
-        title=_tr(
-            lang,
+        ["x", "y", "z", tr("model", "модель", lang), tr("measured", "измерено", lang)],
+        title=tr(
             f"Thermal model of the {name[0]} (reference {t_ref} °C)",
             f"Температурная модель {name[1]} (опорная {t_ref} °C)",
+            lang,
         ),
     )
     fig.tight_layout()

@@ -127,7 +127,7 @@ def fusion(lang: str = "en"):
         total, head, _ = error_angles(o.q, truth.q)
         total, head = np.degrees(total), np.degrees(head)
         rms = float(np.sqrt(np.mean(total**2)))
-        label = labels_ru.get(name, name).split(" (")[0] if lang == "ru" else name
+        label = tr(name, labels_ru.get(name, name).split(" (")[0], lang)
         rms_txt = number(rms, lang, ".2f")
         # each error as its RMS over 1 s: the tilt filter's sample-to-sample noise would
         # otherwise paint a solid band over the others

@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from imukit.errors import ImukitError
+from imukit.i18n import tr
 from imukit.plots.common import pyplot
 
 
@@ -22,7 +23,7 @@ class Demo:
     title_ru: str
 
     def title(self, lang: str) -> str:
-        return self.title_ru if lang == "ru" else self.title_en
+        return tr(self.title_en, self.title_ru, lang)
 
 
 DEMOS: tuple[Demo, ...] = (

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from imukit.errors import DataFormatError
-from imukit.i18n import number
+from imukit.i18n import number, tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
 from imukit.plots.registry import get
@@ -24,18 +24,20 @@ _NAMES = {
     "pressure": ("pressure", "давление"),
     "temp": ("temperature", "температура"),
 }
-_UNITS_RU = {"mg": "мг", "deg/s": "°/с", "uT": "мкТл", "hPa": "гПа", "C": "°C", "g": "g"}
+# Display units as Russian text writes them; the others read the same in both languages.
+_UNIT_NAMES = {
+    "mg": ("mg", "мг"),
+    "deg/s": ("°/s", "°/с"),
+    "uT": ("µT", "мкТл"),
+    "hPa": ("hPa", "гПа"),
+}
 _MAX_POINTS = 20_000
 _MIN_SPAN = {"temp": 1.0, "pressure": 0.2}  # °C, hPa: below this the ADC steps fill the panel
 
 
-def _t(lang: str) -> str:
-    return "время, с" if lang == "ru" else "time, s"
-
-
 def unit_label(unit: str, lang: str) -> str:
     """A display unit as printed on an axis, in the figure's language."""
-    return _UNITS_RU.get(unit, pretty(unit)) if lang == "ru" else pretty(unit)
+    return tr(*_UNIT_NAMES.get(unit, (pretty(unit), pretty(unit))), lang)
 
 
 def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
@@ -78,15 +80,15 @@ def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
                 if hi - lo < span:  # a flat signal reads flat, not as a barcode of ADC steps
                     mid = (lo + hi) / 2
                     ax.set_ylim(mid - span / 2, mid + span / 2)
-            name = _NAMES[ch][1 if lang == "ru" else 0]
+            name = tr(*_NAMES[ch], lang)
             ax.set_ylabel(f"{name},\n{unit_label(unit, lang)}")
             ax.grid(True)
             if r < len(group) - 1:
                 ax.tick_params(labelbottom=False)
             else:
-                ax.set_xlabel(_t(lang))
+                ax.set_xlabel(tr("time, s", "время, с", lang))
     source = rec.meta.get("source")
-    head = title or ("Запись" if lang == "ru" else "Recording")
+    head = title or (tr("Recording", "Запись", lang))
     head = f"{head} ({source})" if source else head
     if vec:
         lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
@@ -127,8 +129,8 @@ def accel(lang: str = "en"):
         ax.axvspan(s.t0, s.t1, color="0.93", zorder=0)
         ax.text((s.t0 + s.t1) / 2, 1.22, s.label.replace("-", "−"), ha="center", va="center")
     ax.set_ylim(-1.45, 1.45)
-    ax.set_xlabel(_t(lang))
-    ax.set_ylabel("кажущееся ускорение, g" if lang == "ru" else "specific force, g")
+    ax.set_xlabel(tr("time, s", "время, с", lang))
+    ax.set_ylabel(tr("specific force, g", "кажущееся ускорение, g", lang))
     ax.grid(True)
     _xyz_legend(fig, _title("accel", lang))
     fig.tight_layout()
@@ -168,9 +170,9 @@ def gyro(lang: str = "en"):
             fontweight="bold",
         )
     a2.set_ylim(-40, 470)
-    a1.set_ylabel("угловая\nскорость, °/с" if lang == "ru" else "rate, °/s")
-    a2.set_ylabel("угол (без\nсмещения), °" if lang == "ru" else "angle, offset\nremoved, °")
-    a2.set_xlabel(_t(lang))
+    a1.set_ylabel(tr("rate, °/s", "угловая\nскорость, °/с", lang))
+    a2.set_ylabel(tr("angle, offset\nremoved, °", "угол (без\nсмещения), °", lang))
+    a2.set_xlabel(tr("time, s", "время, с", lang))
     for a in (a1, a2):
         a.grid(True)
     _xyz_legend(fig, _title("gyro", lang))
@@ -183,7 +185,7 @@ def mag(lang: str = "en"):
     rec, truth = simulate(tumble(60.0), imu("course"), rate_hz=50.0, rng=4)
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(13.33, 5.6))
-    u = "мкТл" if lang == "ru" else "µT"
+    u = tr("µT", "мкТл", lang)
     for ax, (i, j) in zip(axes, ((0, 1), (1, 2), (0, 2)), strict=True):
         ax.plot(truth.mag[:, i], truth.mag[:, j], ".", ms=3, color="0.65")
         ax.plot(rec.mag[:, i], rec.mag[:, j], ".", ms=3, color=style.PALETTE[0])
@@ -198,7 +200,7 @@ def mag(lang: str = "en"):
     style.top_legend(
         fig,
         dots,
-        ["истинное поле", "датчик"] if lang == "ru" else ["true field", "sensor"],
+        [tr("true field", "истинное поле", lang), tr("sensor", "датчик", lang)],
         title=_title("mag", lang),
     )
     fig.tight_layout()
@@ -248,16 +250,16 @@ def errors(lang: str = "en"):
         2, 1, sharex=True, figsize=(13.33, 7.5), gridspec_kw={"height_ratios": [1, 2]}
     )
     a0.plot(t, from_si(x, "g"), color="k")
-    a0.set_ylabel("вход по x, g" if lang == "ru" else "input on x, g")
+    a0.set_ylabel(tr("input on x, g", "вход по x, g", lang))
     a0.set_ylim(-2.6, 2.6)
     a0.grid(True)
     colors = style.PALETTE
     for k, (en, ru, model) in enumerate(cases):
         y = model.measure(true, 0.01, rng=0, temp=temp)
-        ax.plot(t, from_si(y[:, 0] - x, "mg"), color=colors[k], label=ru if lang == "ru" else en)
+        ax.plot(t, from_si(y[:, 0] - x, "mg"), color=colors[k], label=tr(en, ru, lang))
     ax.axhline(0, color="k", lw=1.0)
-    ax.set_xlabel(_t(lang))
-    ax.set_ylabel("ошибка по оси x, мг" if lang == "ru" else "error on x, mg")
+    ax.set_xlabel(tr("time, s", "время, с", lang))
+    ax.set_ylabel(tr("error on x, mg", "ошибка по оси x, мг", lang))
     # outside the axes: inside, it would hide the 80 mg offset line and the scale-error peak
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.02))
     ax.grid(True)

@@ -6,6 +6,7 @@
 from __future__ import annotations
 
 from imukit.errors import ImukitError
+from imukit.i18n import tr
 from imukit.sensors.presets import CHIPS, chip
 from imukit.sensors.specs import ChipSpec
 
@@ -89,7 +90,6 @@ def comparison(
             f"unknown sensor kind {kind!r}; use one of: {', '.join(_UNITS)}",
             ru=f"неизвестный вид датчика {kind!r}; укажите один из: {', '.join(_UNITS)}",
         )
-    ru = lang == "ru"
     specs = [chip(c) for c in (chips or DEFAULT_CHIPS[kind])]
     for s in specs:
         if s.kind != kind:
@@ -97,14 +97,14 @@ def comparison(
                 f"{s.name} is a {s.kind} sensor, not {kind}; pick chips of one kind ({', '.join(chips_of(kind))})",
                 ru=f"{s.name} — датчик вида {s.kind}, а не {kind}; выберите микросхемы одного вида ({', '.join(chips_of(kind))})",
             )
-    u = _UNITS[kind][1 if ru else 0]
+    u = tr(*_UNITS[kind], lang)
 
     def row(en: str, rus: str, values: list[str]) -> list[str]:
-        return [rus if ru else en, *values]
+        return [tr(en, rus, lang), *values]
 
     rows = [
         row("Maker", "Производитель", [s.maker for s in specs]),
-        row("Units", "Ед. измерения", [_UNIT_LINE[kind][1 if ru else 0]] * len(specs)),
+        row("Units", "Ед. измерения", [tr(*_UNIT_LINE[kind], lang)] * len(specs)),
         row("Size, mm", "Размеры, мм", [s.size_mm for s in specs]),
         row(f"Range, {u}", f"Диапазон, {u}", [_range(s) for s in specs]),
         row(

@@ -6,38 +6,41 @@ import time
 
 from imukit.errors import DeviceError
 from imukit.hw.i2c import Bus, Registers
+from imukit.i18n import Text
 
 # IDs other chips answer with at the same register: a hint when the ID is wrong.
-KNOWN_IDS_RU = {
-    ("bmp280", 0x60): "BME280 (регистры BMP280 плюс влажность)",
-    ("bmp280", 0x55): "BMP180/BMP085 (другая карта регистров)",
-    ("icm20948", 0xE0): "ICM-20649 (без магнитометра)",
-    ("adxl345", 0xE6): "ADXL344 или ADXL346 (укажите микросхему adxl344)",
-    ("adxl344", 0xE5): "ADXL345 или ADXL343 (укажите микросхему adxl345)",
-    (
-        "i3g4250d",
-        0xD4,
-    ): "L3GD20 или L3G4200D (та же карта регистров: читать как i3g4250d на свой страх и риск)",
-    ("mpu6050", 0x98): "микросхема семейства ICM-20689/20602",
-    ("lps331ap", 0xBD): "LPS25H (другие масштаб и регистры)",
-}
 KNOWN_IDS = {
-    ("bmp280", 0x60): "a BME280 (it has the BMP280's registers plus humidity)",
-    ("bmp280", 0x55): "a BMP180/BMP085 (a different register map)",
-    ("bmp280", 0x61): "a BME680",
-    ("mpu6050", 0x70): "an MPU-6500",
-    ("mpu6050", 0x71): "an MPU-9250",
-    ("mpu6050", 0x73): "an MPU-9255",
-    ("mpu6050", 0x98): "an ICM-20689/20602 family part",
-    ("icm20948", 0xE0): "an ICM-20649 (no magnetometer)",
-    ("adxl345", 0xE6): "an ADXL344 or ADXL346 (use chip adxl344)",
-    ("adxl344", 0xE5): "an ADXL345 or ADXL343 (use chip adxl345)",
-    (
-        "i3g4250d",
-        0xD4,
-    ): "an L3GD20 or L3G4200D (same register map: read as i3g4250d at your own risk)",
-    ("i3g4250d", 0xD7): "an L3GD20H",
-    ("lps331ap", 0xBD): "an LPS25H (different scale and registers)",
+    ("bmp280", 0x60): Text(
+        "a BME280 (it has the BMP280's registers plus humidity)",
+        "BME280 (регистры BMP280 плюс влажность)",
+    ),
+    ("bmp280", 0x55): Text(
+        "a BMP180/BMP085 (a different register map)", "BMP180/BMP085 (другая карта регистров)"
+    ),
+    ("bmp280", 0x61): Text("a BME680", "BME680"),
+    ("mpu6050", 0x70): Text("an MPU-6500", "MPU-6500"),
+    ("mpu6050", 0x71): Text("an MPU-9250", "MPU-9250"),
+    ("mpu6050", 0x73): Text("an MPU-9255", "MPU-9255"),
+    ("mpu6050", 0x98): Text(
+        "an ICM-20689/20602 family part", "микросхема семейства ICM-20689/20602"
+    ),
+    ("icm20948", 0xE0): Text("an ICM-20649 (no magnetometer)", "ICM-20649 (без магнитометра)"),
+    ("adxl345", 0xE6): Text(
+        "an ADXL344 or ADXL346 (use chip adxl344)",
+        "ADXL344 или ADXL346 (укажите микросхему adxl344)",
+    ),
+    ("adxl344", 0xE5): Text(
+        "an ADXL345 or ADXL343 (use chip adxl345)",
+        "ADXL345 или ADXL343 (укажите микросхему adxl345)",
+    ),
+    ("i3g4250d", 0xD4): Text(
+        "an L3GD20 or L3G4200D (same register map: read as i3g4250d at your own risk)",
+        "L3GD20 или L3G4200D (та же карта регистров: читать как i3g4250d на свой страх и риск)",
+    ),
+    ("i3g4250d", 0xD7): Text("an L3GD20H", "L3GD20H"),
+    ("lps331ap", 0xBD): Text(
+        "an LPS25H (different scale and registers)", "LPS25H (другие масштаб и регистры)"
+    ),
 }
 
 
@@ -83,21 +86,27 @@ class Driver:
         want = self.expected_id if isinstance(self.expected_id, tuple) else (self.expected_id,)
         if got not in want:
             hint = KNOWN_IDS.get((self.chip, got))
-            hint_ru = KNOWN_IDS_RU.get((self.chip, got)) or (hint or "").removeprefix(
-                "an "
-            ).removeprefix("a ")
-            exp = " or ".join(f"0x{w:02X}" for w in want)
+            want_text = [f"0x{w:02X}" for w in want]
             raise DeviceError(
-                f"the chip at address 0x{self.address:02X} is not a {self.title}: its ID register 0x{self.id_register:02X} "
-                f"reads 0x{got:02X}, a {self.title} reads {exp}"
-                + (f"; it looks like {hint}" if hint else "; check the chip name and the address"),
-                ru=f"микросхема по адресу 0x{self.address:02X} — не {self.title}: её регистр ID 0x{self.id_register:02X} "
-                f"читается как 0x{got:02X}, а у {self.title} он {exp}"
+                Text(
+                    "the chip at address 0x{addr:02X} is not a {title}: its ID register 0x{reg:02X} "
+                    "reads 0x{got:02X}, a {title} reads {exp}; ",
+                    "микросхема по адресу 0x{addr:02X} — не {title}: её регистр ID 0x{reg:02X} "
+                    "читается как 0x{got:02X}, а у {title} он {exp}; ",
+                    addr=self.address,
+                    title=self.title,
+                    reg=self.id_register,
+                    got=got,
+                    exp=Text(" or ".join(want_text), " или ".join(want_text)),
+                )
                 + (
-                    f"; похоже, это {hint_ru}"
+                    Text("it looks like {hint}", "похоже, это {hint}", hint=hint)
                     if hint
-                    else "; проверьте название микросхемы и адрес"
-                ),
+                    else Text(
+                        "check the chip name and the address",
+                        "проверьте название микросхемы и адрес",
+                    )
+                )
             )
         return got
 
