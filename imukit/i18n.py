@@ -108,6 +108,10 @@ class Text:
         """``{"en": ..., "ru": ...}``, rendered: how a message is stored in a JSON file."""
         return {"en": self.render("en"), "ru": self.render("ru")}
 
+    def pair(self) -> tuple[str, str]:
+        """``(en, ru)``, rendered: how the reader keeps its notes in a recording's meta."""
+        return self.render("en"), self.render("ru")
+
     @classmethod
     def from_dict(cls, d: dict[str, str] | str) -> Text:
         """Read back ``to_dict()`` (a plain string is English only, as old files stored it)."""
@@ -119,6 +123,13 @@ class Text:
 def count(n: float, en: tuple[str, str], ru: tuple[str, str, str]) -> Text:
     """A number and its noun in both languages: ``count(5, ("point", "points"), ("балл", "балла", "баллов"))``."""
     return Text("{n:g} " + (en[0] if n == 1 else en[1]), "{n:g} " + plural(n, *ru), n=n)
+
+
+def number_list(values, fmt: str = "g") -> Text:
+    """A list of numbers: "1.5, 2" in English, "1,5; 2" in Russian (the comma is the decimal one)."""
+    fields = {f"x{i}": float(v) for i, v in enumerate(values)}
+    items = ["{" + k + ":" + fmt + "}" for k in fields]
+    return Text(", ".join(items), "; ".join(items), **fields)
 
 
 def join(parts: list[Text | str], sep: str = ", ") -> Text:

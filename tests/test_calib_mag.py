@@ -239,7 +239,7 @@ def test_sphere_fit_of_soft_iron_suggests_the_ellipsoid():
     text = " ".join(warnings_in(cal.fit))
     assert "pattern of an ellipsoid" in text and "use the ellipsoid fit" in text
     assert "not uniform" not in text and "may have changed" not in text
-    assert any("подгонка эллипсоида оставляет лишь" in w for w in warnings_in(cal.fit, "ru"))
+    assert any("аппроксимация эллипсоидом оставляет лишь" in w for w in warnings_in(cal.fit, "ru"))
     assert cal.fit["ellipsoid_residual_rms"] < 2 * 0.3 < cal.fit["residual_rms"]
     # a uniform field with no soft iron keeps the sphere silent
     plain = fit_mag(_spiral(3000) * B + [10, -5, 20] + rng.normal(0, 0.3, (3000, 3)), "sphere")

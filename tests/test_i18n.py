@@ -212,6 +212,47 @@ def _sources():
         yield path, path.read_text(encoding="utf-8")
 
 
+_REPLACE_DOT = r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*(,\s*\d+\s*)?\)"""
+_CYRILLIC = re.compile("[а-яё]", re.IGNORECASE)
+# a format spec that can print a decimal point: .3f, g, .2e, .1% (".0f" and "d" cannot)
+_DECIMAL_SPEC = re.compile(r"^(?!.*\.0[f%]$).*[fFgGeE%]$")
+
+
+def _ast_problems(src: str) -> list[tuple[int, str]]:
+    """The checks that need the syntax tree: tr() when raising or without lang, Russian f-strings
+    that format a decimal themselves (it would print a point where Russian writes a comma)."""
+    found = []
+    for node in ast.walk(ast.parse(src)):
+        if isinstance(node, ast.Raise) and node.exc is not None:
+            for sub in ast.walk(node.exc):
+                if isinstance(sub, ast.Call) and getattr(sub.func, "id", "") == "tr":
+                    found.append(
+                        (node.lineno, "tr() when raising: str(exc) must stay English; use ru=")
+                    )
+        if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "tr":
+            starred = any(isinstance(a, ast.Starred) for a in node.args)
+            if not starred and len(node.args) + len(node.keywords) != 3:
+                found.append((node.lineno, "tr() without its lang"))
+        if isinstance(node, ast.JoinedStr):
+            words = "".join(v.value for v in node.values if isinstance(v, ast.Constant))
+            if not _CYRILLIC.search(words):
+                continue
+            for v in node.values:
+                if isinstance(v, ast.FormattedValue) and v.format_spec is not None:
+                    spec = "".join(
+                        x.value for x in v.format_spec.values if isinstance(x, ast.Constant)
+                    )
+                    if _DECIMAL_SPEC.match(spec):
+                        found.append(
+                            (
+                                node.lineno,
+                                f"a Russian f-string formats {{...:{spec}}} itself (a decimal point): "
+                                "give the number to Text",
+                            )
+                        )
+    return found
+
+
 def test_no_second_mechanism_for_bilingual_text():
     """Text, tr(en, ru, lang) and ru= are the ways; the old private ones must not come back."""
     bad = []
@@ -231,26 +272,26 @@ def test_no_second_mechanism_for_bilingual_text():
             # course/judge.py is itself the grading child: it takes the language its job names
             if re.search(r"environ\[[^]]*LANG[^]]*\]\s*=", line) and path.name != "judge.py":
                 bad.append(f"{rel}:{n}: the language goes to a child through its env, not ours")
-        for m in re.finditer(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", src):
+        for m in re.finditer(_REPLACE_DOT, src):
             n = src.count("\n", 0, m.start()) + 1
             bad.append(f"{rel}:{n}: .replace('.', ','): give the number to Text or number()")
-        for node in ast.walk(ast.parse(src)):
-            if isinstance(node, ast.Raise) and node.exc is not None:
-                for sub in ast.walk(node.exc):
-                    if isinstance(sub, ast.Call) and getattr(sub.func, "id", "") == "tr":
-                        bad.append(
-                            f"{rel}:{node.lineno}: tr() when raising: str(exc) must stay English; use ru="
-                        )
-            if isinstance(node, ast.Call) and getattr(node.func, "id", "") == "tr":
-                starred = any(isinstance(a, ast.Starred) for a in node.args)
-                if not starred and len(node.args) + len(node.keywords) != 3:
-                    bad.append(f"{rel}:{node.lineno}: tr() without its lang")
+        bad += [f"{rel}:{n}: {why}" for n, why in _ast_problems(src)]
     assert not bad, "\n".join(bad)
 
 
 def test_the_guard_can_fail():
-    line = 'x = f"{a}".replace(".", ",")'
-    assert re.search(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", line)
-    assert re.search(r"""\.replace\(\s*(['"])\.\1\s*,\s*(['"]),\2\s*\)""", 'x.replace(\n    ".", ","\n)')
+    assert re.search(_REPLACE_DOT, 'x = f"{a}".replace(".", ",")')
+    assert re.search(_REPLACE_DOT, 'x.replace(\n    ".", ","\n)')
+    assert re.search(_REPLACE_DOT, 'f"{a:.1f} с".replace(".", ",", 2)')
+    assert _ast_problems('x = f"{a:.3g} с"') and _ast_problems('x = f"шум {a:g}"')
+    assert not _ast_problems('x = f"{a:.0f} %, отсчётов: {n}"') and not _ast_problems('f"{a:.3g} s"')
+    assert _ast_problems('raise E(tr("a", "б", lang))') and _ast_problems('tr("a", "б")')
     assert re.search(r"\b_tr?\(", "return _tr(lang, 'a', 'б')")
     assert re.search(r"\w*_RU\s*(:[^=]*)?=\s*\{", "METHOD_RU = {")
+
+
+def test_a_list_of_numbers_is_separated_by_semicolons_in_russian():
+    from imukit.i18n import number_list
+
+    assert number_list([1.25, -2, 3], ".1f").render("en") == "1.2, -2.0, 3.0"
+    assert number_list([1.25, -2, 3], ".1f").render("ru") == "1,2; -2,0; 3,0"

@@ -17,7 +17,7 @@ import numpy as np
 from imukit.calib.model import TriadCalibration, add_warning
 from imukit.calib.static import StaticSegment, detect_static
 from imukit.errors import CalibrationError
-from imukit.i18n import Text
+from imukit.i18n import Text, number_list
 
 
 def _trapz(y: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -133,25 +133,27 @@ def fit_gyro(
         if mag < np.radians(min_turn_deg):
             continue
         j = int(np.argmax(np.abs(th)))
-        where = f"the turn at {s1.t1:.1f}–{s2.t0:.1f} s"
-        where_ru = f"поворот на {s1.t1:.1f}–{s2.t0:.1f} с"
+        where = Text("the turn at {a:.1f}–{b:.1f} s", "поворот на {a:.1f}–{b:.1f} с", a=s1.t1, b=s2.t0)
         if abs(th[j]) < 0.9 * mag:
             raise CalibrationError(
-                f"{where} is not about one body axis (measured {np.degrees(th).round(1).tolist()}°); "
-                "turn about the x, y or z axis only, one at a time",
-                ru=f"{where_ru} не вокруг одной оси платы (измерено {np.degrees(th).round(1).tolist()}°); "
-                "поворачивайте только вокруг оси x, y или z, по одной за раз",
+                Text(
+                    "{where} is not about one body axis (measured [{deg}]°); "
+                    "turn about the x, y or z axis only, one at a time",
+                    "{where} не вокруг одной оси платы (измерено [{deg}]°); "
+                    "поворачивайте только вокруг оси x, y или z, по одной за раз",
+                    where=where,
+                    deg=number_list(np.degrees(th), ".1f"),
+                )
             )
         if abs(mag / angle - 1) > angle_tolerance:
             raise CalibrationError(
                 Text(
                     "{where} measured {v2:.1f}° about {v3}, not the stated {angle_deg:g}°; check --angle, or repeat that turn against a stop",
-                    "{where_ru}: измерено {v2:.1f}° вокруг {v3}, а не заявленные {angle_deg:g}°; проверьте --angle или повторите этот поворот до упора",
+                    "{where}: измерено {v2:.1f}° вокруг {v3}, а не заявленные {angle_deg:g}°; проверьте --angle или повторите этот поворот до упора",
                     where=where,
                     v2=np.degrees(mag),
                     v3="xyz"[j],
                     angle_deg=angle_deg,
-                    where_ru=where_ru,
                 ),
             )
         if s1.acc is not None:
@@ -162,12 +164,11 @@ def fit_gyro(
                 raise CalibrationError(
                     Text(
                         "{where}: gravity turned by {v2:.1f}° about {v3}, not the stated {angle_deg:g}°; the board was not turned by exactly the stated angle — repeat that turn against a stop",
-                        "{where_ru}: вектор тяжести повернулся на {v2:.1f}° вокруг {v3}, а не на заявленные {angle_deg:g}°; плата повёрнута не точно на заявленный угол — повторите этот поворот до упора",
+                        "{where}: вектор тяжести повернулся на {v2:.1f}° вокруг {v3}, а не на заявленные {angle_deg:g}°; плата повёрнута не точно на заявленный угол — повторите этот поворот до упора",
                         where=where,
                         v2=np.degrees(seen),
                         v3="xyz"[j],
                         angle_deg=angle_deg,
-                        where_ru=where_ru,
                     ),
                 )
         t_true = np.zeros(3)

@@ -482,17 +482,28 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
     cal.fit["noise_estimate"] = noise
     cal.fit["residual_by_part"] = rms.tolist()
     worst = int(np.argmax(rms))
-    where = f"samples {worst * len(m) // 10}–{(worst + 1) * len(m) // 10}"
-    where_ru = f"отсчётах {worst * len(m) // 10}–{(worst + 1) * len(m) // 10}"
+    where = Text(
+        "samples {i0}–{i1}",
+        "отсчётах {i0}–{i1}",
+        i0=worst * len(m) // 10,
+        i1=(worst + 1) * len(m) // 10,
+    )
 
     def refuse() -> None:
         raise CalibrationError(
-            f"no single hard/soft-iron model fits this recording (residual {resid:.3g} against a noise of "
-            f"{noise:.3g}; |m| spread {100 * b['spread']:.1f} % raw, {100 * a['spread']:.1f} % after, worst at "
-            f"{where}): the field seems to change during it — record again away from magnets and iron that move",
-            ru=f"ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} при шуме "
-            f"{noise:.3g}; разброс |m| {100 * b['spread']:.1f} % до, {100 * a['spread']:.1f} % после, хуже всего на "
-            f"{where_ru}): похоже, поле менялось во время записи — запишите заново вдали от движущихся магнитов и железа",
+            Text(
+                "no single hard/soft-iron model fits this recording (residual {resid:.3g} against a noise of "
+                "{noise:.3g}; |m| spread {before:.1f} % raw, {after:.1f} % after, worst at "
+                "{where}): the field seems to change during it — record again away from magnets and iron that move",
+                "ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} при шуме "
+                "{noise:.3g}; разброс |m| {before:.1f} % до, {after:.1f} % после, хуже всего на "
+                "{where}): похоже, поле менялось во время записи — запишите заново вдали от движущихся магнитов и железа",
+                resid=resid,
+                noise=noise,
+                before=100 * b["spread"],
+                after=100 * a["spread"],
+                where=where,
+            )
         )
 
     # A saved calibration never widens the spread of |m| (the early return below must not skip it).
@@ -505,12 +516,16 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
             cal.fit["ellipsoid_residual_rms"] = e
             add_warning(
                 cal.fit,
-                f"the residual ({cal.fit['residual_rms']:.3g} µT) has the pattern of an ellipsoid, and an ellipsoid "
-                f"fit leaves only {e:.3g} µT: this is soft iron, which the sphere model cannot describe; use the "
-                "ellipsoid fit (method ellipsoid) for hard and soft iron",
-                f"остаток ({cal.fit['residual_rms']:.3g} мкТл) распределён как у эллипсоида, и подгонка эллипсоида "
-                f"оставляет лишь {e:.3g} мкТл: это soft iron, который модель сферы описать не может; используйте "
-                "подгонку эллипсоида (метод ellipsoid), чтобы учесть и hard, и soft iron",
+                Text(
+                    "the residual ({r:.3g} µT) has the pattern of an ellipsoid, and an ellipsoid "
+                    "fit leaves only {e:.3g} µT: this is soft iron, which the sphere model cannot describe; use the "
+                    "ellipsoid fit (method ellipsoid) for hard and soft iron",
+                    "остаток ({r:.3g} мкТл) распределён как у эллипсоида, и аппроксимация эллипсоидом "
+                    "оставляет лишь {e:.3g} мкТл: это soft iron, который модель сферы описать не может; используйте "
+                    "аппроксимацию эллипсоидом (метод ellipsoid), чтобы учесть и hard, и soft iron",
+                    r=cal.fit["residual_rms"],
+                    e=e,
+                ),
             )
             return
     if resid > 6 * noise and resid > 0.02 * B:
@@ -518,18 +533,27 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
     if resid > 3 * noise:
         add_warning(
             cal.fit,
-            f"the residual ({resid:.3g}) is {resid / noise:.1f}× the sensor noise ({noise:.3g}): the field is not "
-            "uniform along the recording (iron nearby, or a disturbance passed)",
-            f"остаток ({resid:.3g}) в {resid / noise:.1f} раза больше шума датчика ({noise:.3g}): поле неоднородно "
-            "на протяжении записи (рядом железо, или прошло возмущение)",
+            Text(
+                "the residual ({resid:.3g}) is {k:.1f}× the sensor noise ({noise:.3g}): the field is not "
+                "uniform along the recording (iron nearby, or a disturbance passed)",
+                "остаток ({resid:.3g}) в {k:.1f} раза больше шума датчика ({noise:.3g}): поле неоднородно "
+                "на протяжении записи (рядом железо, или прошло возмущение)",
+                resid=resid,
+                k=resid / noise,
+                noise=noise,
+            ),
         )
     if rms.max() > 3 * rms.min() and rms.max() > 0.01 * B:
         add_warning(
             cal.fit,
-            f"the residual of {where} is {rms.max() / rms.min():.1f}× that of the quietest part: the field may have "
-            "changed during the recording (a magnet or iron nearby?)",
-            f"остаток на {where_ru} в {rms.max() / rms.min():.1f} раза больше, чем на самом спокойном участке: поле могло "
-            "меняться во время записи (рядом магнит или железо?)",
+            Text(
+                "the residual of {where} is {k:.1f}× that of the quietest part: the field may have "
+                "changed during the recording (a magnet or iron nearby?)",
+                "остаток на {where} в {k:.1f} раза больше, чем на самом спокойном участке: поле могло "
+                "меняться во время записи (рядом магнит или железо?)",
+                where=where,
+                k=rms.max() / rms.min(),
+            ),
         )
 
 

@@ -51,9 +51,13 @@ METHOD_NAMES = {
 }
 
 
-def add_warning(fit: dict, en: str, ru: str) -> None:
-    """Note a warning in a fit's diagnostics: ``fit["warnings"]`` holds {"en", "ru"} pairs."""
-    fit.setdefault("warnings", []).append(Text(en, ru).to_dict())
+def add_warning(fit: dict, en: str | Text, ru: str | None = None) -> None:
+    """Note a warning in a fit's diagnostics: ``fit["warnings"]`` holds {"en", "ru"} pairs.
+
+    Give both strings, or one ``Text`` (when the warning quotes numbers).
+    """
+    text = en if isinstance(en, Text) else Text(en, ru)
+    fit.setdefault("warnings", []).append(text.to_dict())
 
 
 def warnings_in(fit: dict, lang: str = "en") -> list[str]:

@@ -124,8 +124,13 @@ def fuse(
     )
     if len(rec) < 2:
         raise ImukitError(
-            f"{file}: {len(rec)} sample(s) is too short to fuse; record at least a few seconds (the filters need {f.settings.init_s:g} s to start)",
-            ru=f"{file}: {len(rec)} отсч. — слишком мало для объединения; запишите хотя бы несколько секунд (фильтрам нужно {f.settings.init_s:g} с на запуск)",
+            Text(
+                "{file}: {n} sample(s) is too short to fuse; record at least a few seconds (the filters need {s:g} s to start)",
+                "{file}: {n} отсч. — слишком мало для объединения; запишите хотя бы несколько секунд (фильтрам нужно {s:g} с на запуск)",
+                file=file,
+                n=len(rec),
+                s=f.settings.init_s,
+            )
         )
     if cal:
         from imukit.calib import apply as apply_calibrations

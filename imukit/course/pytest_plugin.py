@@ -335,10 +335,11 @@ def pytest_collectreport(report):
             msg = (
                 _say(
                     Text(
-                        f"importing the code took more than {_TIMEOUT:g} s of CPU time: is there "
+                        "importing the code took more than {s:g} s of CPU time: is there "
                         "an endless loop at the top of the file?",
-                        f"импорт кода занял больше {_TIMEOUT:g} с процессорного времени: нет ли "
+                        "импорт кода занял больше {s:g} с процессорного времени: нет ли "
                         "бесконечного цикла в начале файла?",
+                        s=_TIMEOUT,
                     )
                 )
                 if msg.startswith("CallTimeout")

@@ -134,11 +134,17 @@ def _check_time(
         where = line_of(exc.index) if line_of else None
         sample = "" if where else f" (sample {exc.index})"
         raise DataFormatError(
-            f"time does not increase{sample}: t = {exc.t_here:g} s after {exc.t_prev:g} s, and the stamps are too "
-            "disordered to repair; sort the rows by time, or use --even-time to ignore the stamps",
-            ru=f"время не возрастает{sample.replace('sample', 'отсчёт')}: t = {exc.t_here:g} с после {exc.t_prev:g} с, "
-            "а метки времени слишком перепутаны, чтобы их исправить; отсортируйте строки по времени "
-            "или задайте --even-time, чтобы не использовать метки",
+            Text(
+                "time does not increase{sample}: t = {a:g} s after {b:g} s, and the stamps are too "
+                "disordered to repair; sort the rows by time, or use --even-time to ignore the stamps",
+                "время не возрастает{sample_ru}: t = {a:g} с после {b:g} с, "
+                "а метки времени слишком перепутаны, чтобы их исправить; отсортируйте строки по времени "
+                "или задайте --even-time, чтобы не использовать метки",
+                sample=sample,
+                sample_ru=sample.replace("sample", "отсчёт"),
+                a=exc.t_here,
+                b=exc.t_prev,
+            ),
             path=path,
             line=where,
         ) from None
@@ -152,12 +158,14 @@ def _check_time(
     rate = timebase.mean_rate(rec.t, segs)
     if moved:
         notes.append(
-            (
-                f"{moved} repeated or out-of-order time stamps repaired (moved between their neighbours; "
-                f"the rest are regular at {rate:.4g} Hz)",
-                f"исправлено {moved} повторяющихся или перепутанных меток времени (поставлены между соседними; "
-                f"остальные идут равномерно, {rate:.4g} Гц)",
-            )
+            Text(
+                "{n} repeated or out-of-order time stamps repaired (moved between their neighbours; "
+                "the rest are regular at {rate:.4g} Hz)",
+                "исправлено {n} повторяющихся или перепутанных меток времени (поставлены между соседними; "
+                "остальные идут равномерно, {rate:.4g} Гц)",
+                n=moved,
+                rate=rate,
+            ).pair()
         )
     for i in resets:
         where = line_of(i) if line_of else None
@@ -206,12 +214,13 @@ def _check_time(
         and np.median(d) < 0.5 / rate
     ):
         notes.append(
-            (
-                f"the time stamps come in bursts (a host stamping on receipt?); the rate is their mean, "
-                f"{rate:.4g} Hz; --even-time places the samples evenly",
-                f"метки времени идут пачками (их ставит компьютер при приёме?); частота — средняя, "
-                f"{rate:.4g} Гц; --even-time разместит отсчёты равномерно",
-            )
+            Text(
+                "the time stamps come in bursts (a host stamping on receipt?); the rate is their mean, "
+                "{rate:.4g} Hz; --even-time places the samples evenly",
+                "метки времени идут пачками (их ставит компьютер при приёме?); частота — средняя, "
+                "{rate:.4g} Гц; --even-time разместит отсчёты равномерно",
+                rate=rate,
+            ).pair()
         )
 
 
@@ -222,10 +231,12 @@ def _even(rec: Recording, notes: list) -> Recording:
     rate = timebase.mean_rate(t, segs)
     rec.meta["timestamps"] = f"evenly placed within each of {len(segs)} segment(s) (--even-time)"
     notes.append(
-        (
-            f"samples placed evenly within each of {len(segs)} segment(s) (--even-time), {rate:.5g} Hz",
-            f"отсчёты размещены равномерно внутри каждого из участков ({len(segs)}) (--even-time), {rate:.5g} Гц",
-        )
+        Text(
+            "samples placed evenly within each of {n} segment(s) (--even-time), {rate:.5g} Hz",
+            "отсчёты размещены равномерно внутри каждого из участков ({n}) (--even-time), {rate:.5g} Гц",
+            n=len(segs),
+            rate=rate,
+        ).pair()
     )
     return rec
 
@@ -257,12 +268,19 @@ def choose_segment(
     k = (max(range(len(segs)), key=lambda i: len(segs[i])) + 1) if number is None else number
     s = segs[k - 1]
     why, why_ru = ("the longest", "самый длинный") if number is None else ("--segment", "--segment")
-    note = (
-        f"using segment {k} of {len(segs)} ({why}): {s.t0:.3f}–{s.t1:.3f} s, {len(s)} samples; "
+    note = Text(
+        "using segment {k} of {n} ({why}): {t0:.3f}–{t1:.3f} s, {len} samples; "
         "choose another with --segment N",
-        f"используется участок {k} из {len(segs)} ({why_ru}): {s.t0:.3f}–{s.t1:.3f} с, отсчётов: {len(s)}; "
-        "другой — через --segment N".replace(".", ",", 2),
-    )
+        "используется участок {k} из {n} ({why_ru}): {t0:.3f}–{t1:.3f} с, отсчётов: {len}; "
+        "другой — через --segment N",
+        k=k,
+        n=len(segs),
+        why=why,
+        why_ru=why_ru,
+        t0=s.t0,
+        t1=s.t1,
+        len=len(s),
+    ).pair()
     return rec.segment(k - 1), note
 
 
