@@ -268,7 +268,7 @@ def fit_orientation_free(
     if np.linalg.det(K) < 0:
         raise CalibrationError(
             "the fit converged to a mirrored solution; check the axes of the data (one axis inverted?)",
-            ru="подгонка сошлась к зеркальному решению; проверьте оси данных (не инвертирована ли одна из них?)",
+            ru="оценка параметров сошлась к зеркальному решению; проверьте оси данных (не инвертирована ли одна из них?)",
         )
     r, _ = fun(p)
     r = r / sw

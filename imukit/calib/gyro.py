@@ -217,7 +217,7 @@ def fit_gyro(
         add_warning(
             fit,
             "one turn per axis: the fit is exact, so nothing checks it; turn each axis both ways, twice or more",
-            "по одному повороту на ось: подгонка точная, и проверить её нечем; поверните каждую ось в обе стороны, дважды и больше",
+            "по одному повороту на ось: оценка параметров точная, и проверить её нечем; поверните каждую ось в обе стороны, дважды и больше",
         )
     if len(turned) < 3:
         axes = ", ".join("xyz"[j] for j in turned)

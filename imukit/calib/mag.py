@@ -57,7 +57,7 @@ def _check(m: np.ndarray, min_n: int) -> np.ndarray:
     if len(m) < min_n:
         raise CalibrationError(
             f"{len(m)} magnetometer samples are too few for this fit (need {min_n}+); rotate the board slowly for longer",
-            ru=f"{len(m)} отсчётов магнитометра слишком мало для этой подгонки (нужно {min_n}+); вращайте плату медленно и дольше",
+            ru=f"{len(m)} отсчётов магнитометра слишком мало для такой оценки параметров (нужно {min_n}+); вращайте плату медленно и дольше",
         )
     return m
 
@@ -123,7 +123,7 @@ def ellipsoid_li_griffiths(m: np.ndarray, k: float = 4.0) -> tuple[np.ndarray, n
     except np.linalg.LinAlgError:
         raise CalibrationError(
             "the ellipsoid fit is singular (data on a plane or a line?); rotate about all three axes",
-            ru="подгонка эллипсоида вырождена (данные на плоскости или на прямой?); вращайте плату вокруг всех трёх осей",
+            ru="аппроксимация эллипсоидом вырождена (данные на плоскости или на прямой?); вращайте плату вокруг всех трёх осей",
         ) from None
     w, V = np.linalg.eig(E)
     w = np.real(w)
@@ -594,7 +594,7 @@ def _fit_planar(
             "the samples lie on a plane that is not square to a body axis; turn the board about its x, y or z "
             "axis (e.g. flat on a table), or rotate about all three axes for an ellipsoid fit",
             ru="отсчёты лежат в плоскости, не перпендикулярной ни одной оси платы; поворачивайте плату вокруг её оси x, y или z "
-            "(например, лёжа на столе) или вращайте вокруг всех трёх осей для подгонки эллипсоида",
+            "(например, лёжа на столе) или вращайте вокруг всех трёх осей для аппроксимации эллипсоидом",
         )
     keep = [i for i in range(3) if i != axis]
     x = m[:, keep]

@@ -202,7 +202,7 @@ class TriadCalibration:
         if abs(np.linalg.det(K)) < 1e-12 * max(1.0, np.abs(K).max()) ** 3:
             raise CalibrationError(
                 "C is singular (the fit saw too few orientations); record all six faces",
-                ru="матрица C вырождена (в подгонке слишком мало ориентаций); запишите все шесть граней",
+                ru="матрица C вырождена (для оценки параметров было слишком мало ориентаций); запишите все шесть граней",
             )
         offset = -np.linalg.solve(K, C[3])
         return cls.from_K(K, offset, **kw)
@@ -313,7 +313,7 @@ class TriadCalibration:
         if not isinstance(cal, TriadCalibration):
             raise CalibrationError(
                 f"{path}: this is a {cal.kind} calibration, not a triad one; give the file of `imukit calibrate accel|gyro|mag`",
-                ru=f"{path}: это калибровка вида {cal.kind}, а не трёхосная; укажите файл от `imukit calibrate accel|gyro|mag`",
+                ru=f"{path}: это калибровка вида {cal.kind}, а не калибровка триады; укажите файл от `imukit calibrate accel|gyro|mag`",
             )
         return cal
 

@@ -141,7 +141,7 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         con.print(
             Text(
                 "|x| spread over the fit data: before {b:.3f} %, after {a:.3f} %{unit}",
-                "разброс |x| по данным подгонки: до {b:.3f} %, после {a:.3f} %{unit}",
+                "разброс |x| на данных, по которым оценены параметры: до {b:.3f} %, после {a:.3f} %{unit}",
                 b=100 * b["spread"],
                 a=100 * a["spread"],
                 unit=norm_unit,

@@ -476,7 +476,7 @@ def _mag(feed, sim, ask, out, lang, opts) -> Recording:
             out(
                 tr(
                     f"  time is up at coverage {k} %; the fit will say how good that is",
-                    f"  время вышло при покрытии {k} %; оценка подгонки покажет качество",
+                    f"  время вышло при покрытии {k} %; оценка параметров покажет, насколько этого хватает",
                     lang,
                 )
             )

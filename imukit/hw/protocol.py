@@ -232,7 +232,7 @@ def parse_header(line: str) -> Header:
         if have and len(have) != 3:
             raise DeviceError(
                 f"the header has only {', '.join(have)} of the {ch} triad",
-                ru=f"в заголовке есть только {', '.join(have)} из тройки осей {ch}",
+                ru=f"в заголовке есть только {', '.join(have)} из триады {ch}",
             )
     info = {}
     for tok in tokens[3:]:

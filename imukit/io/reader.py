@@ -367,7 +367,7 @@ def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
             if missing:
                 raise DataFormatError(
                     f"the {ch} channel has no {', '.join(missing)} column; a triad needs x, y and z",
-                    ru=f"у канала {ch} нет столбца {', '.join(missing)}; тройке нужны x, y и z",
+                    ru=f"у канала {ch} нет столбца {', '.join(missing)}; триаде нужны x, y и z",
                     path=path,
                     line=line,
                 )
