@@ -631,7 +631,7 @@ def _pick_acc(tables: dict, uncalibrated: bool, platform: str | None) -> str | N
     return None
 
 
-def _refuse_non_inertial(files: dict[str, str], path: Path):
+def _refuse_non_inertial(files: dict[str, bytes], path: Path):
     kinds = []
     for name in files:
         k = _OTHER_FILES.get(_stem(name).replace("_", "").replace(" ", ""))
@@ -645,10 +645,18 @@ def _refuse_non_inertial(files: dict[str, str], path: Path):
             ru=f"в этом экспорте только данные {', '.join(k[1] for k in kinds)}: нет акселерометра, гироскопа, "
             "магнитометра или барометра; включите эти датчики в приложении и запишите заново",
         )
+    shown = ", ".join(sorted(Path(n).name for n in files)[:4]) + (", …" if len(files) > 4 else "")
     raise DataFormatError(
-        "no accelerometer, gyroscope, magnetometer or barometer data found",
+        Text(
+            "no accelerometer, gyroscope, magnetometer or barometer data in {names} (Gravity.csv is "
+            "the phone's estimate of gravity, Metadata.csv its settings); give the whole export, its "
+            "zip or folder, recorded with those sensors",
+            "в {names} нет данных акселерометра, гироскопа, магнитометра или барометра (Gravity.csv — "
+            "оценка силы тяжести телефоном, Metadata.csv — его настройки); укажите весь экспорт, его "
+            "zip или папку, записанный с этими датчиками",
+            names=shown,
+        ),
         path=path,
-        ru="не найдено данных акселерометра, гироскопа, магнитометра или барометра",
     )
 
 
