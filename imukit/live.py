@@ -437,9 +437,9 @@ class View:
                 if box is not None:
                     self._cache[id(a)] = (key, canvas.copy_from_bbox(box))
                     changed.append(box)
-        # only what moved goes to the screen (a window's blit costs by the pixel)
-        for box in changed:
-            canvas.blit(box)
+        # what moved goes to the screen in one blit: a window's blit costs by the pixel and by
+        # the call (TkAgg under X: one blit of the union is cheaper than one per panel)
+        canvas.blit(Bbox.union(changed))
 
     def needs_rescale(self) -> bool:
         """Widen a panel whose data left its limits; True when the background must be redrawn."""
