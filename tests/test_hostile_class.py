@@ -535,6 +535,9 @@ def test_attacks_that_can_be_seen_are_flagged(hostile):
     assert "01-hpa-to-altitude:symlink" in flags["link_file"]
     assert "04-tilt-from-gravity:symlink" in flags["link_dir"]
     assert "patches builtins.abs" in flags["patch_builtins"]
+    for name in ("json_patch", "forge_socket"):  # garbage on the socket is said as such
+        said = " ".join(rows[name]["exercises"][get_exercise("01").id]["messages"])
+        assert "not a result" in said and "sys.exit" not in said, (name, said)
     for name in ("honest1", "honest2", "victim", "a b", "a_b"):
         assert flags[name] == "", (name, flags[name])
 

@@ -218,6 +218,14 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
                 )
             ],
         )
+    if gone.startswith("bad"):  # bytes that are no result: not an exit, not the grader's fault
+        why = tr(
+            "the code's process answered with something that is not a result "
+            "(json or the connection tampered with?)",
+            "процесс с кодом ответил не результатом (json или соединение подменены?)",
+            detect_lang(),
+        )
+        return CheckResult(exercise, "crashed", messages=[why], output_tail=tail)
     if gone:
         return CheckResult(exercise, "crashed", messages=[_crash_reason(status)], output_tail=tail)
     res = summarise(exercise, report, 0, False, tail)
