@@ -22,8 +22,9 @@ def test_lang_option_chooses_the_language_of_library_errors(run_cli, tmp_path, h
 
 
 def test_russian_locale_chooses_russian(run_cli, tmp_path):
+    # an empty folder is read as a phone export (a folder of CSVs) that holds none
     code, _, err = run_cli("info", tmp_path, env={"LANG": "ru_RU.UTF-8"})
-    assert code == 1 and "это папка" in err
+    assert code == 1 and "ошибка" in err and "нет CSV-файлов" in err
 
 
 def test_unwritable_figure_path_is_one_clear_line(run_cli, tmp_path):
