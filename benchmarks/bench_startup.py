@@ -37,6 +37,8 @@ COMMANDS = [
         "imukit lesson 1 --no-pager --lang ru",
         [sys.executable, "-m", "imukit", "lesson", "1", "--no-pager", "--lang", "ru"],
     ),
+    ("imukit lesson 3 --no-pager", [sys.executable, "-m", "imukit", "lesson", "3", "--no-pager"]),
+    ("imukit exercises", [sys.executable, "-m", "imukit", "exercises"]),
 ]
 
 

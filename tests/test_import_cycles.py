@@ -116,3 +116,54 @@ def test_no_import_cycles():
     found = set(cycles(import_graph()))
     new = found - KNOWN_CYCLES
     assert not new, "import cycles: " + "; ".join(" <-> ".join(sorted(c)) for c in new)
+
+
+def lazy_own_imports(path: Path) -> list[tuple[int, str]]:
+    """(line, text) of each import of an imukit module inside a function with no comment
+    saying why (a comment on the line above or at its end)."""
+    text = path.read_text(encoding="utf-8")
+    lines = text.splitlines()
+    found = []
+
+    def visit(node: ast.AST, in_function: bool) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                visit(child, True)
+            elif isinstance(child, (ast.Import, ast.ImportFrom)) and in_function:
+                if isinstance(child, ast.Import):
+                    names = [a.name for a in child.names]
+                else:
+                    names = ["." if child.level else (child.module or "")]
+                own = any(n == "imukit" or n.startswith(("imukit.", ".")) for n in names)
+                line = lines[child.lineno - 1]
+                said = "#" in line or lines[child.lineno - 2].strip().startswith("#")
+                if own and not said:
+                    found.append((child.lineno, line.strip()))
+            else:
+                visit(child, in_function)
+
+    visit(ast.parse(text, str(path)), False)
+    return found
+
+
+def test_own_modules_are_imported_inside_functions_only_in_the_cli_or_with_a_reason():
+    """The CLI imports the library when a command runs (start-up of `imukit --help` and the
+    text commands); anywhere else an import inside a function hides the layering, so it is
+    at the top unless a comment says why not (docs/DESIGN.md, "Layers")."""
+    bare = [
+        f"{path.relative_to(PACKAGE.parent)}:{line}: {text}"
+        for name, path in modules().items()
+        if not name.startswith("imukit.cli")
+        for line, text in lazy_own_imports(path)
+    ]
+    assert not bare, "move to the top, or say why not in a comment:\n" + "\n".join(bare)
+
+
+def test_the_lazy_import_finder_accepts_only_a_stated_reason(tmp_path):
+    f = tmp_path / "m.py"
+    f.write_text(
+        "def f():\n    from imukit import a\n"
+        "def g():\n    # numpy, on first use\n    from imukit import b\n"
+        "def h():\n    from . import c  # optional\n    import json\n"
+    )
+    assert lazy_own_imports(f) == [(2, "from imukit import a")]

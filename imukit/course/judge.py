@@ -93,7 +93,7 @@ def _judge(job: dict, sock_fd: int, out_fd: int) -> None:
         # (_warm_up has imported both already, so this costs nothing per exercise)
         import pytest
 
-        from imukit.course import pytest_plugin
+        from imukit.course import pytest_plugin  # imports pytest: in the try, as above
 
         remote = student.Remote(socket.socket(fileno=sock_fd))
         student._channel = remote

@@ -12,8 +12,6 @@ import os
 import time
 from pathlib import Path
 
-from imukit.course.manifest import list_exercises
-
 MARKER = ".imukit"
 PROGRESS_FILE = "progress.json"
 FORMAT = "imukit-workspace"
@@ -107,6 +105,8 @@ def lesson_progress(ws: Path | None = None) -> dict[int, tuple[int, int]] | None
     ws = find_workspace() if ws is None else Path(ws)
     if ws is None or not progress_path(ws).is_file():
         return None
+    # the manifest (tomllib) only inside a workspace: `imukit lesson` lists without it
+    from imukit.course.manifest import list_exercises
 
     done = load_progress(ws)["exercises"]
     out: dict[int, tuple[int, int]] = {}

@@ -14,7 +14,6 @@ import shutil
 import sys
 
 from imukit.course.lessons import PLACEHOLDER, Block, Lesson, parse
-from imukit.course.manifest import exercises_for_lesson
 from imukit.course.progress import lesson_progress
 from imukit.errors import CourseError
 from imukit.i18n import Text, count, number_text, tr
@@ -102,6 +101,9 @@ def _points(points: float) -> Text:
 
 def exercise_lines(number: int, lang: str) -> list[str]:
     """The lesson's exercises (from the manifest) and the progress in the current workspace."""
+    # the manifest (tomllib) only for a lesson page: `imukit lesson` lists without it
+    from imukit.course.manifest import exercises_for_lesson
+
     items = exercises_for_lesson(number)
     if not items:
         return [

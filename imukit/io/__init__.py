@@ -13,6 +13,7 @@ from __future__ import annotations
 
 def __getattr__(name: str):
     if name in ("load", "read_csv", "even_time", "choose_segment"):
+        # numpy with the reader, on first use: `import imukit.io` stays light
         from imukit.io import reader
 
         return getattr(reader, name)

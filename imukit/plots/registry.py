@@ -11,7 +11,6 @@ from dataclasses import dataclass
 
 from imukit.errors import ImukitError
 from imukit.i18n import tr
-from imukit.plots.common import pyplot
 
 
 @dataclass(frozen=True)
@@ -152,6 +151,9 @@ def for_lesson(lesson: int) -> list[Demo]:
 def draw(name: str, lang: str = "en"):
     """Import the demo's module and draw it; returns the Figure."""
     import importlib
+
+    # the figure style only to draw: a lesson names its demos without it
+    from imukit.plots.common import pyplot
 
     pyplot()  # pick a safe backend before the demo imports pyplot
     demo = get(name)

@@ -14,6 +14,7 @@ _MODELS = ("SCALAR_ERRORS", "TRIAD_ERRORS", "IMUModel", "ScalarModel", "TriadMod
 
 def __getattr__(name: str):
     if name in _MODELS:
+        # numpy with the models, on first use: lessons read the presets without it
         from imukit.sensors import models
 
         return getattr(models, name)
