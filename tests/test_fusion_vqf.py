@@ -1,6 +1,6 @@
 """imukit's VQF (implemented from the paper) against the authors' package on the same data.
 
-Optional: needs ``pip install vqf`` and ../shared/realdata. Same settings as the package's
+Optional: needs ``pip install vqf`` (the recording is tests/data/vqf_testdata). Same settings as the package's
 defaults (τ_acc 3 s, τ_mag 9 s; rest_gain=1: imukit's faster correction at rest is off), the VQF test recording
 (285.7 Hz, 47 s, rest - motion - rest). Measured: orientation within 0.16° on average and
 0.52° at most of the package's after the first 10 s, the same gyro bias to 0.001 °/s and
@@ -21,8 +21,8 @@ RATE = 285.7142857142857
 
 
 @pytest.fixture(scope="module")
-def testdata(realdata):
-    d = np.genfromtxt(realdata / "vqf_testdata" / "imu_data.csv.gz", delimiter=",", names=True)
+def testdata(refdata):
+    d = np.genfromtxt(refdata / "vqf_testdata" / "imu_data.csv.gz", delimiter=",", names=True)
 
     def tri(p, unit):
         return np.column_stack([d[f"{p}_{a}_{unit}"] for a in "xyz"])

@@ -206,20 +206,23 @@ def test_bursty_host_stamps_are_not_gaps_and_even_time_places_them():
     np.testing.assert_allclose(np.diff(even), (t[-1] - t[0]) / (len(t) - 1))
 
 
-def test_real_files_read_without_options(realdata):
-    vqf = load(realdata / "vqf_testdata" / "imu_data.csv.gz")
+def test_small_real_files_read_without_options(refdata):
+    vqf = load(refdata / "vqf_testdata" / "imu_data.csv.gz")
     assert vqf.channels == ["acc", "gyr", "mag"] and vqf.sample_rate == pytest.approx(
         285.714, rel=1e-4
     )
+    ncsu = load(refdata / "ncsu_microstrain_6faces" / "zplus_raw.csv.gz")
+    assert ncsu.meta["time_origin_s"] > 1.7e9 and ncsu.t[0] == 0.0
+    assert 990 < ncsu.sample_rate < 1010
+
+
+def test_large_real_files_read_without_options(realdata):
     broad = load(realdata / "broad" / "02_undisturbed_slow_rotation_B.csv.gz")
     assert broad.meta["read"]["ignored_columns"][-1] == "movement"
     xio = load(realdata / "xio_fusion" / "sensor_data.csv")
     assert xio.channels == ["acc", "gyr", "mag"]
     assert np.linalg.norm(xio.acc[:100].mean(axis=0)) == pytest.approx(G0, rel=0.01)
     assert np.degrees(np.abs(xio.gyr[:100]).max()) < 5  # deg/s converted, at rest
-    ncsu = load(realdata / "ncsu_microstrain_6faces" / "zplus_raw.csv.gz")
-    assert ncsu.meta["time_origin_s"] > 1.7e9 and ncsu.t[0] == 0.0
-    assert 990 < ncsu.sample_rate < 1010
 
 
 def test_allan_reads_the_vqf_data(run_cli, refdata):
