@@ -202,6 +202,7 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
         pid = os.fork()
         if pid == 0:
             if not isolated and reaper:
+                # isolation binds Linux's libc at import: only on Linux
                 from imukit.course.isolation import die_with_parent
 
                 die_with_parent()  # G killed (the wall-clock limit): S goes with it
@@ -245,6 +246,7 @@ def _become_subreaper() -> bool:
     """Without a PID namespace (Linux): the orphans of S's descendants (a setsid daemon's
     double fork) become G's children instead of init's, so G can end them all."""
     try:
+        # isolation binds Linux's libc at import: only on Linux
         from imukit.course.isolation import PR_SET_CHILD_SUBREAPER, prctl
 
         prctl(PR_SET_CHILD_SUBREAPER, 1)
