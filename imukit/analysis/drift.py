@@ -37,8 +37,15 @@ class Navigation:
     pos: np.ndarray
 
 
-def _check(acc: np.ndarray, name: str = "acc") -> np.ndarray:
-    a = np.asarray(acc, dtype=float)
+def check_triad(x: np.ndarray, name: str = "acc", rows: int | None = None) -> np.ndarray:
+    """``x`` as an (N, 3) float array of finite values, N ≥ 2 (N = ``rows`` when given, one
+    row per time stamp), or the error that says which of those it is not."""
+    a = np.asarray(x, dtype=float)
+    if rows is not None and (a.ndim != 2 or a.shape[1] != 3 or len(a) != rows):
+        raise AnalysisError(
+            f"{name} must be an (N, 3) array with one row per time stamp ({rows}), got {a.shape}",
+            ru=f"{name} должен быть массивом (N, 3), по строке на отсчёт времени ({rows}), а его размер {a.shape}",
+        )
     if a.ndim != 2 or a.shape[1] != 3:
         raise AnalysisError(
             f"{name} must be an (N, 3) array, got shape {a.shape}",
@@ -76,7 +83,7 @@ def attitude(gyr: np.ndarray, dt: float | np.ndarray, q0=None) -> np.ndarray:
     rate at the step's start alone would leave an error proportional to dt (a fast-pitching foot
     at 100 Hz drifted ~13 m over the dataset walk that way, ~2 m this way).
     """
-    gyr = _check(gyr, "gyr")
+    gyr = check_triad(gyr, "gyr")
     q0 = IDENTITY if q0 is None else np.asarray(q0, dtype=float)
     dt_arr = np.broadcast_to(np.asarray(dt, dtype=float), (len(gyr),))
     return integrate_rate(q0, 0.5 * (gyr[1:] + gyr[:-1]), dt_arr[:-1])
@@ -98,7 +105,7 @@ def strapdown(
     Give ``rate_hz`` or the sample times ``t`` (s). ``gyr`` None keeps the attitude q0
     (or uses the given ``q`` series). ``gravity`` (m/s²) is removed along ENU up.
     """
-    acc = _check(acc)
+    acc = check_triad(acc)
     n = len(acc)
     if t is None:
         if not rate_hz or rate_hz <= 0:
@@ -124,7 +131,7 @@ def strapdown(
                 IDENTITY if q0 is None else np.asarray(q0, dtype=float), (n, 4)
             ).copy()
         else:
-            gyr = _check(gyr, "gyr")
+            gyr = check_triad(gyr, "gyr")
             if len(gyr) != n:
                 raise AnalysisError(
                     f"gyr has {len(gyr)} samples but acc has {n}",

@@ -29,8 +29,10 @@ import math
 
 import numpy as np
 
+from imukit.analysis.drift import Navigation, check_triad, strapdown
 from imukit.errors import AnalysisError
 from imukit.i18n import Text
+from imukit.rotations import from_rotvec, integrate_rate, multiply, to_matrix
 
 # Defaults, each with the reason it has its value.
 WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), several samples at 100 Hz
@@ -165,17 +167,7 @@ def check_arrays(t, acc, gyr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             "pedestrian ZUPT needs the gyr channel as well as acc: record the gyroscope too",
             ru="для навигации по шагам нужен канал gyr, а не только acc: запишите и гироскоп",
         )
-    for name, a in (("acc", acc), ("gyr", gyr)):
-        if a.ndim != 2 or a.shape[1] != 3 or len(a) != len(t):
-            raise AnalysisError(
-                f"{name} must be an (N, 3) array with one row per time stamp ({len(t)}), got {a.shape}",
-                ru=f"{name} должен быть массивом (N, 3), по строке на отсчёт времени ({len(t)}), а его размер {a.shape}",
-            )
-        if not np.all(np.isfinite(a)):
-            raise AnalysisError(
-                f"{name} contains NaN or infinite values: remove those rows first",
-                ru=f"{name} содержит NaN или бесконечные значения: сначала удалите эти строки",
-            )
+    acc, gyr = check_triad(acc, "acc", len(t)), check_triad(gyr, "gyr", len(t))
     if not np.all(np.isfinite(t)):
         raise AnalysisError(
             "the time stamps contain NaN or infinite values",
@@ -484,8 +476,8 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
             k = np.arange(max(a, s0 + 1), b + 1)
             dt = dt_all[k]
             w = 0.5 * (gyr[k - 1] + gyr[k]) - bias
-            qs = _chain(q, w, dt)  # q at k-1, k, …
-            R = _rotm(_mid(qs[:-1], w, dt))
+            qs = integrate_rate(q, w, dt)  # q at k-1, k, …
+            R = to_matrix(multiply(qs[:-1], from_rotvec(0.5 * w * dt[:, None])))  # mid-step
             fn = np.einsum("nij,nj->ni", R, 0.5 * (acc[k - 1] + acc[k]))
             an = fn - gz
             dv = an * dt[:, None]
@@ -514,7 +506,7 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
         if not update:
             continue
         # zero velocity, zero rate and gravity's direction, from the block's mean measurement
-        R = _rotm(q[None])[0]
+        R = to_matrix(q)
         fn = R @ acc[a : b + 1].mean(axis=0)
         H[6:8, 6:9] = -_skew(fn)[0:2]
         z = np.concatenate([-v, gyr[a : b + 1].mean(axis=0) - bias, (gz - fn)[0:2]])
@@ -526,8 +518,7 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
         p = p + dx[0:3]
         v = v + dx[3:6]
         # the attitude error is in the navigation frame: q ← exp(δθ) ⊗ q
-        e = _chain(np.array([1.0, 0.0, 0.0, 0.0]), dx[6:9][None], np.ones(1))[1]
-        q = _qmul(e, q)
+        q = multiply(from_rotvec(dx[6:9]), q)
         bias = bias + dx[9:12]
         out_q[b], out_v[b], out_p[b], out_b[b] = q, v, p, bias
 
@@ -535,70 +526,6 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
     vel = _remove_swing_drift(t[sl], out_v[sl], pre_v[sl], stance[sl])
     pos = _integrate(t[sl], vel)
     return Track(t[sl], pos, vel, out_q[sl], stance[sl], out_b[sl], stances, s0)
-
-
-def _chain(q0: np.ndarray, w: np.ndarray, dt: np.ndarray) -> np.ndarray:
-    """Quaternions (N+1, 4) from q0 turned by body rates w (N, 3) over steps dt (N,): each step
-    right-multiplies by exp(½·w·dt). Sequential, so on plain floats."""
-    rv = w * dt[:, None]
-    ang = np.sqrt(np.einsum("ij,ij->i", rv, rv))
-    half = 0.5 * ang
-    small = ang < 1e-8
-    k = np.where(small, 0.5 - ang**2 / 48.0, np.sin(half) / np.where(small, 1.0, ang))
-    steps = np.column_stack([np.cos(half), rv * k[:, None]]).tolist()
-    out = [None] * (len(steps) + 1)
-    qw, qx, qy, qz = (float(c) for c in q0)
-    out[0] = (qw, qx, qy, qz)
-    for i, (sw, sx, sy, sz) in enumerate(steps, 1):
-        qw, qx, qy, qz = (
-            qw * sw - qx * sx - qy * sy - qz * sz,
-            qw * sx + qx * sw + qy * sz - qz * sy,
-            qw * sy - qx * sz + qy * sw + qz * sx,
-            qw * sz + qx * sy - qy * sx + qz * sw,
-        )
-        out[i] = (qw, qx, qy, qz)
-    q = np.array(out)
-    return q / np.sqrt(np.einsum("ij,ij->i", q, q))[:, None]
-
-
-def _qmul(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Hamilton products p ⊗ q of (..., 4) arrays."""
-    pw, px, py, pz = p[..., 0], p[..., 1], p[..., 2], p[..., 3]
-    qw, qx, qy, qz = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    return np.stack(
-        [
-            pw * qw - px * qx - py * qy - pz * qz,
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
-        ],
-        axis=-1,
-    )
-
-
-def _mid(q: np.ndarray, w: np.ndarray, dt: np.ndarray) -> np.ndarray:
-    """q ⊗ exp(¼·w·dt): the attitude half-way through each step (N, 4)."""
-    rv = 0.5 * w * dt[:, None]
-    ang = np.sqrt(np.einsum("ij,ij->i", rv, rv))
-    small = ang < 1e-8
-    k = np.where(small, 0.5 - ang**2 / 48.0, np.sin(0.5 * ang) / np.where(small, 1.0, ang))
-    return _qmul(q, np.column_stack([np.cos(0.5 * ang), rv * k[:, None]]))
-
-
-def _rotm(q: np.ndarray) -> np.ndarray:
-    """Rotation matrices (N, 3, 3), v_nav = R·v_body, of unit quaternions (N, 4)."""
-    w, x, y, z = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
-    R = np.empty((len(q), 3, 3))
-    R[:, 0, 0] = 1 - 2 * (y * y + z * z)
-    R[:, 0, 1] = 2 * (x * y - w * z)
-    R[:, 0, 2] = 2 * (x * z + w * y)
-    R[:, 1, 0] = 2 * (x * y + w * z)
-    R[:, 1, 1] = 1 - 2 * (x * x + z * z)
-    R[:, 1, 2] = 2 * (y * z - w * x)
-    R[:, 2, 0] = 2 * (x * z - w * y)
-    R[:, 2, 1] = 2 * (y * z + w * x)
-    R[:, 2, 2] = 1 - 2 * (x * x + y * y)
-    return R
 
 
 def _remove_swing_drift(t, v, pre_v, stance) -> np.ndarray:
@@ -686,6 +613,15 @@ def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
         int(big.sum()),
         float(dt[big].max()) if big.any() else 0.0,
         int(np.sum(dt == 0)),
+    )
+
+
+def free_integration(track: Track, t, acc, gyr) -> Navigation:
+    """The same samples dead-reckoned without the updates, for comparison: from the track's
+    start and first attitude, with the gyro offset and the gravity its stances measured."""
+    s0, st = track.start, track.stances
+    return strapdown(
+        acc[s0:], gyr[s0:] - st.gyr_offset, t=t[s0:], q0=track.q[0], gravity=st.gravity
     )
 
 

@@ -512,8 +512,7 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
     """The --zupt branch of drift: navigate, print the summary, write the track, draw."""
     import numpy as np
 
-    from imukit.analysis.drift import strapdown
-    from imukit.analysis.zupt import navigate, write_track
+    from imukit.analysis.zupt import free_integration, navigate, write_track
     from imukit.cli.common import console, progress
     from imukit.i18n import Text, tr
 
@@ -586,10 +585,7 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
         x=err,
         p=Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—",
     )
-    s0 = tk.start
-    free = strapdown(
-        rec.acc[s0:], rec.gyr[s0:] - st.gyr_offset, t=rec.t[s0:], q0=tk.q[0], gravity=st.gravity
-    )
+    free = free_integration(tk, rec.t, rec.acc, rec.gyr)
     say(
         "without the updates (the same start, the same gyro offset removed) the end would be {x:.4g} m away",
         "без коррекций (тот же старт, вычтено то же смещение гироскопа) конец был бы в {x:.4g} м",

@@ -17,7 +17,7 @@ from imukit.analysis.drift import (
     white_noise_drift,
 )
 from imukit.analysis.noise import identify_noise, model_deviation, unit_text
-from imukit.analysis.zupt import zupt_filter
+from imukit.analysis.zupt import free_integration, zupt_filter
 from imukit.i18n import Text, number, tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
@@ -484,12 +484,7 @@ def zupt(lang: str = "en"):
     )
     rec, truth = simulate(walk(steps=24, gait_seed=2), board, rate_hz=200.0, rng=2)
     tk = zupt_filter(rec.t, rec.acc, rec.gyr)
-    s0 = tk.start
-    free = strapdown(
-        rec.acc[s0:],
-        rec.gyr[s0:] - tk.stances.gyr_offset,
-        t=rec.t[s0:],
-        q0=tk.q[0],
-        gravity=tk.stances.gravity,
+    free = free_integration(tk, rec.t, rec.acc, rec.gyr)
+    return zupt_figure(
+        tk, lang, get("zupt").title(lang), free=free, truth_pos=truth.pos[tk.start :]
     )
-    return zupt_figure(tk, lang, get("zupt").title(lang), free=free, truth_pos=truth.pos[s0:])

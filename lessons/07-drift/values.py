@@ -9,12 +9,11 @@ from imukit.analysis.drift import (
     gyro_bias_drift,
     offset_drift,
     offset_for_drift,
-    strapdown,
     strapdown_recording,
     tilt_drift,
     white_noise_drift,
 )
-from imukit.analysis.zupt import zupt_filter
+from imukit.analysis.zupt import free_integration, zupt_filter
 from imukit.fusion.tilt import tilt_angle
 from imukit.sensors.models import IMUModel, TriadModel
 from imukit.sensors.presets import imu
@@ -99,14 +98,7 @@ def compute() -> dict[str, str]:
     for name, b in boards:
         rec, truth = simulate(m, b, rate_hz=WALK_RATE_HZ, rng=SEED)
         tk = zupt_filter(rec.t, rec.acc, rec.gyr)
-        s0 = tk.start
-        free = strapdown(
-            rec.acc[s0:],
-            rec.gyr[s0:] - tk.stances.gyr_offset,
-            t=rec.t[s0:],
-            q0=tk.q[0],
-            gravity=tk.stances.gravity,
-        )
+        free = free_integration(tk, rec.t, rec.acc, rec.gyr)
         fe = float(np.hypot(*free.pos[-1, :2]))
         out[f"{name}_free_m"] = f"{fe:.1f}" if fe < 10 else f"{fe:.0f}"
         out[f"{name}_zupt_m"] = f"{tk.end_error_h:.2f}"
