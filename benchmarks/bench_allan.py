@@ -14,6 +14,7 @@ import platform
 import time
 
 import numpy as np
+from common import cpu_name
 
 from imukit.analysis.allan import allan_deviation
 
@@ -25,17 +26,6 @@ def best_time(fn, repeat: int) -> tuple[float, object]:
         out = fn()
         best = min(best, time.perf_counter() - t0)
     return best, out
-
-
-def cpu_name() -> str:
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine()
 
 
 def main() -> None:

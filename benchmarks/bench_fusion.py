@@ -17,10 +17,10 @@ import math
 import os
 import platform
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from common import best_cpu, cpu_name, load_average
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent / "tests"))
@@ -34,31 +34,15 @@ TRIALS = {
 
 
 def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     return (
-        f"{cpu}, {os.cpu_count()} cores (load average {load:.1f} while timing: other jobs shared the machine, "
+        f"{cpu_name()}, {os.cpu_count()} cores (load average {load_average():.1f} while timing: other jobs shared the machine, "
         "so repeated runs differ by up to ±30 %), "
         f"Python {platform.python_version()}, numpy {np.__version__}, {platform.system()} {platform.release()}"
     )
 
 
 def best_of(fn, repeat=5) -> float:
-    # CPU time of this process, best of ``repeat``: the machine is shared, and CPU time
-    # does not count the time other jobs held the core.
-    times = []
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        times.append(time.process_time() - t0)
-    return min(times)
+    return best_cpu(fn, repeat)
 
 
 def sim_recording(seconds=120.0):

@@ -17,10 +17,10 @@ import argparse
 import platform
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
+from common import best_cpu, cpu_name, load_average
 
 HERE = Path(__file__).resolve().parent
 NAMES = ("complementary", "mahony", "madgwick", "vqf")
@@ -36,12 +36,7 @@ def tumble(seconds=20.0):
 
 
 def best(fn, repeat=3):
-    out = []
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        out.append(time.process_time() - t0)
-    return min(out)
+    return best_cpu(fn, repeat)
 
 
 def per_sample(rec):
@@ -137,16 +132,7 @@ def main() -> None:
     rows = per_sample(rec)
     now = batch(HERE.parent, NAMES)
     old = batch(args.baseline, NAMES[:3]) if args.baseline else {}
-    cpu = next(
-        (
-            ln.split(":", 1)[1].strip()
-            for ln in open("/proc/cpuinfo")
-            if ln.startswith("model name")
-        ),
-        platform.processor(),
-    )
-    with open("/proc/loadavg") as fh:
-        load = fh.read().split()[0]
+    cpu, load = cpu_name(), f"{load_average():.2f}"
     lines = [
         "# Fusion speed",
         "",

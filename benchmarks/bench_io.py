@@ -22,6 +22,8 @@ import sys
 import time
 from pathlib import Path
 
+from common import cpu_name, load_average
+
 COLUMNS = 12
 
 PROBE = r"""
@@ -95,20 +97,11 @@ def probe(kind: str, path: Path) -> dict:
 
 
 def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        for line in open("/proc/cpuinfo", encoding="utf-8"):
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     import numpy
 
     return (
-        f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {numpy.__version__}, "
-        f"load average {load:.1f} at the start"
+        f"{cpu_name()}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {numpy.__version__}, "
+        f"load average {load_average():.1f} at the start"
     )
 
 

@@ -20,6 +20,8 @@ import subprocess
 import sys
 import time
 
+from common import cpu_name
+
 COMMANDS = [
     ("python -c pass (the floor)", [sys.executable, "-c", "pass"]),
     ("python -c 'import typer'", [sys.executable, "-c", "import typer"]),
@@ -82,15 +84,7 @@ def breakdown(argv: list[str]) -> list[tuple[str, int]]:
 
 
 def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
+    cpu = cpu_name()
     try:
         load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     except OSError:

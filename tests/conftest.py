@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 from pathlib import Path
 
 import pytest
@@ -38,6 +39,29 @@ def realdata() -> Path:
             "beside the checkout or set IMUKIT_REALDATA"
         )
     return path
+
+
+def solve(ws: Path, ref: str):
+    """Copy exercise ``ref``'s reference solution into workspace ``ws``; returns the exercise."""
+    from imukit.course.manifest import get_exercise
+
+    ex = get_exercise(ref)
+    for f in ex.files:
+        shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
+    return ex
+
+
+@pytest.fixture
+def ws(tmp_path, monkeypatch):
+    """A fresh workspace holding every exercise, as the current folder, in English."""
+    from imukit.course.manifest import list_exercises
+    from imukit.course.workspace import init_workspace
+
+    folder, added = init_workspace(tmp_path / "ws")
+    assert added == len(list_exercises())
+    monkeypatch.chdir(folder)
+    monkeypatch.setenv("IMUKIT_LANG", "en")
+    return folder
 
 
 @pytest.fixture

@@ -3,32 +3,14 @@
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 
 import pytest
+from conftest import solve  # the workspace fixture ws is there too
 
 from imukit.course import manifest, progress
 from imukit.course.manifest import get_exercise, list_exercises
-
-
-@pytest.fixture
-def ws(tmp_path, monkeypatch):
-    from imukit.course.workspace import init_workspace
-
-    folder, added = init_workspace(tmp_path / "ws")
-    assert added == len(list_exercises())
-    monkeypatch.chdir(folder)
-    monkeypatch.setenv("IMUKIT_LANG", "en")
-    return folder
-
-
-def solve(ws, ref):
-    ex = get_exercise(ref)
-    for f in ex.files:
-        shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
-    return ex
 
 
 def test_manifest_covers_lessons_1_to_12_in_order():

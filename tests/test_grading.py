@@ -8,6 +8,7 @@ import shutil
 import xml.etree.ElementTree as ET
 
 import pytest
+from conftest import solve as _solve
 
 from imukit.course.dev import HOSTILE
 from imukit.course.grading import forbidden_uses, grade_class, used_names
@@ -15,12 +16,6 @@ from imukit.course.manifest import get_exercise
 from imukit.course.workspace import init_workspace
 
 ONLY = "01,02,03"
-
-
-def _solve(ws, ref):
-    ex = get_exercise(ref)
-    for f in ex.files:
-        shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
 
 
 def _inject(ws, code, ref="01", solved=True):

@@ -4,31 +4,15 @@ limit is CPU time (a busy machine does not fail a correct exercise); results are
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 
 import numpy as np
 import pytest
+from conftest import solve as _solve  # the workspace fixture ws is there too
 
 from imukit.course import wire
 from imukit.course.manifest import get_exercise
-from imukit.course.workspace import init_workspace
-
-
-@pytest.fixture
-def ws(tmp_path, monkeypatch):
-    folder, _ = init_workspace(tmp_path / "ws")
-    monkeypatch.chdir(folder)
-    monkeypatch.setenv("IMUKIT_LANG", "en")
-    return folder
-
-
-def _solve(ws, ref):
-    ex = get_exercise(ref)
-    for f in ex.files:
-        shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
-    return ex
 
 
 def test_check_without_pytest_says_so_in_one_line(ws, run_cli, monkeypatch):

@@ -50,8 +50,8 @@ SOURCE_OPT = typer.Option(
 def _recording(
     file: Path | None, source: str | None, kind: str, lang: str, read: dict | None = None, **guided
 ):
-    """The recording to calibrate: the file (``read``: load_recording's options), or a guided
-    capture from --source."""
+    """The recording to calibrate, with the channel ``kind`` needs: the file (``read``:
+    load_recording's options), or a guided capture from --source."""
     from imukit.errors import ImukitError
 
     if (file is None) == (source is None):
@@ -60,14 +60,16 @@ def _recording(
             ru="укажите файл записи FILE или --source SPEC (что-то одно)",
         )
     if file is not None:
-        return load_recording(file, lang, **(read or {}))
-    from imukit.hw.guided import guided_recording
+        rec = load_recording(file, lang, **(read or {}))
+    else:
+        from imukit.hw.guided import guided_recording
 
-    rec = guided_recording(kind, source, lang, **guided)
-    if (read or {}).get("even_time"):
-        from imukit.io import even_time
+        rec = guided_recording(kind, source, lang, **guided)
+        if (read or {}).get("even_time"):
+            from imukit.io import even_time
 
-        rec = even_time(rec)
+            rec = even_time(rec)
+    rec.require({"accel": "acc", "gyro": "gyr", "mag": "mag"}[kind])
     return rec
 
 
@@ -211,7 +213,6 @@ def accel(
         lang,
         dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
     )
-    rec.require("acc")
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
         known = (rec.meta.get("earth") or {}).get("gravity_m_s2")
@@ -285,7 +286,6 @@ def gyro(
         dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment, continuous=True),
         **({"angle_deg": angle} if source is not None else {}),
     )
-    rec.require("gyr")
     cal = fit_gyro(rec, angle_deg=angle)
     _report(cal, lang, conv=("°/s", np.pi / 180))
     for i, t in enumerate(cal.fit.get("turns", []), 1):
@@ -358,7 +358,6 @@ def mag(
         lang,
         dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
     )
-    rec.require("mag")
     cal = fit_mag(rec.mag, method=method, field_ut=field)
     _report(cal, lang)
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]

@@ -11,6 +11,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from imukit.units import CHANNEL_UNITS
+
 # Spelling of a quantity (lower case; words joined by one space) -> channel.
 QUANTITY_NAMES: dict[str, str] = {
     **dict.fromkeys(("t", "time", "timestamp", "time stamp", "seconds elapsed", "elapsed"), "t"),
@@ -67,15 +69,8 @@ _QUANTITY_OF_UNIT = {
     "C": "temp", "K": "temp",
 }  # fmt: skip
 
-# The unit a column carries when its name says none (the imukit CSV: SI).
-DEFAULT_UNITS = {
-    "t": "s",
-    "acc": "m/s^2",
-    "gyr": "rad/s",
-    "mag": "uT",
-    "pressure": "Pa",
-    "temp": "C",
-}
+# The unit a column carries when its name says none (the imukit CSV: the channels' SI units).
+DEFAULT_UNITS = CHANNEL_UNITS
 TRIADS = ("acc", "gyr", "mag")
 # The imukit CSV's own names: the only ones whose missing unit means SI, not "unknown".
 CANONICAL = {"t", "pressure", "temp"} | {f"{c}_{a}" for c in TRIADS for a in "xyz"}
