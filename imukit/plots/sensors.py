@@ -152,7 +152,7 @@ def gyro(lang: str = "en"):
         a1.plot(rec.t, w[:, k], color=style.AXIS_COLORS[k])
         a2.plot(rec.t, ang[:, k], color=style.AXIS_COLORS[k])
     a2.axhline(360.0, color="k", ls="--", lw=1.5)
-    a2.text(rec.t[0], 372.0, "360°", va="bottom")
+    a2.text(rec.t[0], 345.0, "360°", va="top")  # below the line, left of the first turn
     # the plateau of each turn (the table rests after turning, before turning back): its
     # angle written above it, clear of the ramps on either side
     for k in range(3):
