@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -49,6 +51,18 @@ def solve(ws: Path, ref: str):
     for f in ex.files:
         shutil.copyfile(ex.solution_dir() / f, ws / ex.id / f)
     return ex
+
+
+def plain_pytest(ws: Path, *exercises: str) -> subprocess.CompletedProcess:
+    """``pytest -q EXERCISE...`` as a student runs it in workspace ``ws`` (no grader's limit)."""
+    env = {k: v for k, v in os.environ.items() if k != "IMUKIT_TEST_TIMEOUT"}
+    return subprocess.run(
+        [sys.executable, "-m", "pytest", "-q", *exercises],
+        cwd=ws,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
 
 
 @pytest.fixture

@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import solve  # the workspace fixture ws is there too
+from conftest import plain_pytest, solve  # the workspace fixture ws is there too
 
 from imukit.course import manifest, progress
 from imukit.course.manifest import get_exercise, list_exercises
@@ -134,12 +134,7 @@ def test_errors_in_student_code_are_located(ws, run_cli):
 
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
-    env_run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", "01-hpa-to-altitude", "02-bmp280-temperature"],
-        cwd=ws,
-        capture_output=True,
-        text=True,
-    )
+    env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")
     assert "5 failed" in env_run.stdout and "3 passed" in env_run.stdout
     assert "02-bmp280-temperature: public tests pass" in env_run.stdout
     data = json.loads((ws / ".imukit" / "progress.json").read_text())["exercises"]
@@ -346,7 +341,6 @@ def test_next_step_points_at_the_function_whose_check_failed(ws, run_cli):
 
 
 def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
-    import os
 
     from imukit.course.checker import per_test_timeout
 
@@ -357,14 +351,7 @@ def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
             'raise NotImplementedError("TODO: hpa_to_pa")', "while True:\n        pass"
         )
     )
-    env = {k: v for k, v in os.environ.items() if k != "IMUKIT_TEST_TIMEOUT"}
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", ex.id],
-        cwd=ws,
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    run = plain_pytest(ws, ex.id)
     assert f"took more than {per_test_timeout(ex.timeout_s):g} s of CPU time" in run.stdout
 
 

@@ -3,12 +3,11 @@ limit is CPU time (a busy machine does not fail a correct exercise); results are
 
 from __future__ import annotations
 
-import os
-import subprocess
 import sys
 
 import numpy as np
 import pytest
+from conftest import plain_pytest
 from conftest import solve as _solve  # the workspace fixture ws is there too
 
 from imukit.course import wire
@@ -46,14 +45,7 @@ def test_waiting_is_not_computing_plain_pytest_and_check_agree(ws, run_cli):
     assert "time.sleep(3.0)" in f.read_text()
     code, out, _ = run_cli("check", "01")
     assert code == 0, out
-    env = {k: v for k, v in os.environ.items() if k != "IMUKIT_TEST_TIMEOUT"}
-    run = subprocess.run(
-        [sys.executable, "-m", "pytest", "-q", ex.id],
-        cwd=ws,
-        capture_output=True,
-        text=True,
-        env=env,
-    )
+    run = plain_pytest(ws, ex.id)
     assert run.returncode == 0, run.stdout[-2000:]
 
 
