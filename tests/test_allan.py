@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from imukit.analysis.allan import allan_deviation, allan_recording, tau_grid
+from imukit.analysis.allan import allan_deviation, allan_recording, parse_taus, tau_grid
 from imukit.analysis.edf import greenhall_edf, lag1_noise_alpha
 from imukit.analysis.noise import identify_noise, kalibr_yaml, model_deviation
 from imukit.analysis.stats import chi2_cdf, chi2_ppf
@@ -283,6 +283,17 @@ def test_kalibr_yaml_fields():
     )
     assert float(fields["gyroscope_random_walk"].split("#")[0]) > 0
     assert fields["update_rate"].split("#")[0].strip() == "100"
+    fitted = g.fitted()  # the least-squares model's values, as the CLI's "fit" rows show
+    for term, value in g.fit.items():
+        np.testing.assert_array_equal(getattr(fitted, term), value)
+    np.testing.assert_array_equal(fitted.bias_instability_tau, g.bias_instability_tau)
+
+
+def test_tau_grid_as_the_user_writes_it():
+    assert parse_taus("decade") == "decade"
+    assert parse_taus("1, 10,100,") == [1.0, 10.0, 100.0]
+    with pytest.raises(AnalysisError, match="--taus '1,x'"):
+        parse_taus("1,x")
 
 
 # --- bad input -----------------------------------------------------------------------

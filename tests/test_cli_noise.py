@@ -61,6 +61,7 @@ def test_allan_kalibr_yaml(run_cli, still_file, tmp_path):
     path = tmp_path / "imu.yaml"
     code, _, err = run_cli("allan", still_file, "--kalibr", path)
     assert code == 0, err
+    assert not list(tmp_path.glob("*.part"))  # written whole, then renamed
     fields = {
         k.strip(): v.split("#")[0].strip()
         for k, v in (

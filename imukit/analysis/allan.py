@@ -471,6 +471,22 @@ def check_uniform_time(t: np.ndarray, rate_hz: float | None = None) -> None:
 RATE_UNITS = {"acc": "m/s^2", "gyr": "rad/s", "mag": "uT", "pressure": "Pa", "temp": "C"}
 
 
+TAU_GRIDS = ("octave", "decade", "log", "all")
+
+
+def parse_taus(text: str) -> str | list[float]:
+    """A τ grid as the user writes it: a grid name (TAU_GRIDS) or τ values in s, comma-separated."""
+    if text in TAU_GRIDS:
+        return text
+    try:
+        return [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise AnalysisError(
+            f"--taus {text!r}: use octave, decade, log, all or numbers like 1,10,100",
+            ru=f"--taus {text!r}: укажите octave, decade, log, all или числа вида 1,10,100",
+        ) from None
+
+
 def allan_recording(
     rec,
     channel: str = "gyr",

@@ -25,10 +25,12 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 
-from imukit.analysis.allan import AllanResult
+from imukit.analysis.allan import AllanResult, allan_recording
 from imukit.errors import AnalysisError
 from imukit.i18n import tr
 from imukit.units import G0
@@ -74,6 +76,10 @@ class NoiseTerms:
     unit: str | None = None
     channel: str | None = None
     axes: tuple[str, ...] | None = None
+
+    def fitted(self) -> NoiseTerms:
+        """The same terms with the least-squares model's values in place of the slopes' readings."""
+        return dataclasses.replace(self, **{k: self.fit[k] for k in self.fit})
 
     def axis(self, i: int) -> NoiseTerms:
         """The terms of one axis."""
@@ -439,3 +445,25 @@ def kalibr_yaml(
     lines.append(f"rostopic: {topic}")
     lines.append(f"update_rate: {rate_hz:g}  # Hz")
     return "\n".join(lines) + "\n"
+
+
+def write_kalibr(path, rec, known: dict[str, NoiseTerms] | None = None):
+    """Write Kalibr's imu.yaml noise fields for ``rec`` to ``path`` atomically (``.part``, then
+    renamed); the acc and gyr terms are identified here unless ``known`` has them. Returns the path."""
+    parts = {}
+    for ch in ("acc", "gyr"):
+        if getattr(rec, ch) is None:
+            raise AnalysisError(
+                f"--kalibr needs both acc and gyr, and this recording has no {ch}",
+                ru=f"для --kalibr нужны acc и gyr, а в записи нет {ch}",
+            )
+        parts[ch] = (known or {}).get(ch) or identify_noise(allan_recording(rec, ch))
+    path = Path(path)
+    tmp = path.with_name(path.name + ".part")
+    try:
+        tmp.write_text(kalibr_yaml(parts["acc"], parts["gyr"], rec.sample_rate), encoding="utf-8")
+        os.replace(tmp, path)
+    except OSError:
+        tmp.unlink(missing_ok=True)
+        raise
+    return path

@@ -102,14 +102,14 @@ def allan(
 
     import numpy as np
 
-    from imukit.analysis.allan import allan_recording
+    from imukit.analysis.allan import allan_recording, parse_taus
     from imukit.analysis.noise import (
         DENSITY,
         display_rows,
         identify_noise,
-        kalibr_yaml,
         si_units,
         unit_text,
+        write_kalibr,
     )
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
@@ -127,15 +127,7 @@ def allan(
         check_output(json_out, (".json",))
     if kalibr is not None:
         check_output(kalibr, (".yaml", ".yml"))
-    grid: str | list[float] = taus
-    if taus not in ("octave", "decade", "log", "all"):
-        try:
-            grid = [float(v) for v in taus.split(",") if v.strip()]
-        except ValueError:
-            raise AnalysisError(
-                f"--taus {taus!r}: use octave, decade, log, all or numbers like 1,10,100",
-                ru=f"--taus {taus!r}: укажите octave, decade, log, all или числа вида 1,10,100",
-            )
+    grid = parse_taus(taus)
     rec = _load(file, lang, even_time, segment, skip_bad_lines)
     out = console()
     from imukit.cli.common import progress
@@ -180,9 +172,8 @@ def allan(
         for a in axes:
             table.add_column(a, justify="right")
         table.add_column(tr("unit", "единица", lang))
-        fit_terms = type(terms)(**{**terms.__dict__, **{k: terms.fit[k] for k in terms.fit}})
         for (name, sym, vals, unit), (_, _, fvals, _) in zip(
-            display_rows(terms, lang), display_rows(fit_terms, lang), strict=True
+            display_rows(terms, lang), display_rows(terms.fitted(), lang), strict=True
         ):
             table.add_row(name, sym, *[_fmt(v, lang) for v in vals], unit)
             table.add_row(
@@ -254,21 +245,7 @@ def allan(
         result.save_json(json_out, file, terms, si_units(channel, result.unit))
         out.print(tr(f"written {json_out}", f"записано {json_out}", lang))
     if kalibr is not None:
-        parts = {}
-        for ch in ("acc", "gyr"):
-            if getattr(rec, ch) is None:
-                raise AnalysisError(
-                    f"--kalibr needs both acc and gyr, and this recording has no {ch}",
-                    ru=f"для --kalibr нужны acc и gyr, а в записи нет {ch}",
-                )
-            parts[ch] = (
-                terms
-                if (ch == channel and terms is not None)
-                else identify_noise(allan_recording(rec, ch))
-            )
-        kalibr.write_text(
-            kalibr_yaml(parts["acc"], parts["gyr"], rec.sample_rate), encoding="utf-8"
-        )
+        write_kalibr(kalibr, rec, {channel: terms} if terms is not None else None)
         out.print(
             tr(
                 f"written {kalibr} (Kalibr imu.yaml noise fields)",
