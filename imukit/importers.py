@@ -122,10 +122,13 @@ def load_phone(
     if not files:
         raise DataFormatError(
             Text(
-                "no CSV files inside; give one recording file, or a phone app's CSV export "
+                "{what} no CSV files; give one recording file, or a phone app's CSV export "
                 "(phyphox, Sensor Logger: its zip or folder)",
-                "внутри нет CSV-файлов; укажите один файл записи или CSV-экспорт приложения "
+                "{what} нет CSV-файлов; укажите один файл записи или CSV-экспорт приложения "
                 "на телефоне (phyphox, Sensor Logger: его zip или папку)",
+                what=Text("this is a folder with", "это папка, в ней")
+                if path.is_dir()
+                else Text("the zip holds", "в zip-файле"),
             ),
             path=path,
         )
