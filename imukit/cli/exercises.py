@@ -20,25 +20,6 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
-def _where_to_edit(ws: Path, ex, res) -> tuple[Path, int | None]:
-    """The file and line a failed check points at (the place the report gives as data: where
-    the code raised, or the function the check called), else the first TODO."""
-    from imukit.course.workspace import first_todo, function_line, todo_in_function
-
-    for place in res.places:
-        name = place.get("file")
-        if name not in ex.files:
-            continue
-        f = ws / ex.id / name
-        if place.get("line"):
-            line = int(place["line"])
-            return f, todo_in_function(f, line) if place.get("todo") else line
-        if place.get("function"):
-            return f, function_line(f, place["function"])
-    f = ws / ex.id / ex.files[0]
-    return f, first_todo(f)
-
-
 def _print_result(con, ex, res, lang: str, ws: Path) -> None:
     from imukit.i18n import tr
 
@@ -94,7 +75,9 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
         con.print(
             tr(f"  … and {len(res.messages) - 6} more", f"  … и ещё {len(res.messages) - 6}", lang)
         )
-    f, line = _where_to_edit(ws, ex, res)
+    from imukit.course.workspace import where_to_edit
+
+    f, line = where_to_edit(ws, ex, res)
     where = f"{f.relative_to(ws)}" + (f":{line}" if line else "")
     con.print(
         tr(
@@ -105,504 +88,499 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
     )
 
 
+def init_cmd(
+    folder: Path = typer.Argument(Path("imukit-exercises"), help="Folder to create (or complete)."),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Create an exercise workspace: starters, public tests, progress.
+
+    Example: imukit init exercises
+    """
+    import shlex
+
+    from imukit.course.workspace import init_workspace
+    from imukit.i18n import tr
+
+    ws, added = init_workspace(folder)
+    con = console()
+    con.print(
+        tr(
+            f"Workspace {ws} is ready ({added} exercises added).",
+            f"Рабочая папка {ws} готова (добавлено упражнений: {added}).",
+            lang,
+        ),
+        markup=False,
+    )
+    # The command on a line of its own, never wrapped, so it can be copied as it is.
+    con.print(
+        tr("Next:", "Дальше:", lang),
+        f"cd {shlex.quote(str(folder))} && imukit next",
+        soft_wrap=True,
+        markup=False,
+    )
+
+
+def exercises_cmd(lang: str = LANG_OPTION) -> None:
+    """List the exercises with their lesson, points and your status.
+
+    Example: imukit exercises
+    """
+    from rich.table import Table
+
+    from imukit.course.manifest import list_exercises
+    from imukit.course.progress import find_workspace, load_progress
+    from imukit.i18n import tr
+
+    ws = find_workspace()
+    done = load_progress(ws)["exercises"] if ws else {}
+    table = Table(title=tr("Exercises", "Упражнения", lang))
+    # the number is what a student types (imukit check 02); it never wraps or gets cut
+    table.add_column("ID", no_wrap=True)
+    for col in (tr("Lesson", "Урок", lang), tr("Points", "Баллы", lang)):
+        table.add_column(col, no_wrap=True)
+    table.add_column(tr("Title", "Название", lang))
+    if ws:
+        table.add_column(tr("Status", "Статус", lang))
+        table.add_column(tr("Hints", "Подсказки", lang))
+    total = got = 0.0
+    for ex in list_exercises():
+        row = [f"{ex.order:02d}", str(ex.lesson), f"{ex.points:g}", ex.title(lang)]
+        if ws:
+            rec = done.get(ex.id, {})
+            st = rec.get("status", "new")
+            en, ru = _STATUS.get(st, (st, st))
+            row += [tr(en, ru, lang), str(rec.get("hints", 0))]
+            got += ex.points if st == "passed" else 0
+        total += ex.points
+        table.add_row(*row)
+    con = console()
+    con.print(table)
+    if ws:
+        con.print(
+            Text(
+                "Solved: {got:g} of {total:g} points (public tests).",
+                "Решено: {got:g} из {total:g} баллов (по открытым тестам).",
+                got=got,
+                total=total,
+            ).render(lang)
+        )
+    else:
+        con.print(
+            tr(
+                "Not in a workspace: run 'imukit init exercises' to start.",
+                "Вы не в рабочей папке: начните с 'imukit init exercises'.",
+                lang,
+            )
+        )
+
+
+def check_cmd(
+    exercise: str = typer.Argument(None, help="Exercise id or number (default: the current one)."),
+    all_: bool = typer.Option(False, "--all", help="Check every exercise."),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Run an exercise's public tests and say what to fix.
+
+    Example: imukit check 01
+    """
+    from imukit.course.checker import check_exercise
+    from imukit.course.manifest import list_exercises
+    from imukit.course.workspace import current_exercise, require_workspace
+
+    ws = require_workspace()
+    todo = list_exercises() if all_ else [current_exercise(ws, exercise)]
+    con = console()
+    ok = True
+    for ex in todo:
+        res = check_exercise(ws, ex, lang)
+        _print_result(con, ex, res, lang, ws)
+        ok &= res.ok
+    if not ok:
+        raise typer.Exit(1)
+
+
+def next_cmd(
+    edit: bool = typer.Option(False, "--edit", help="Open the file in $EDITOR."),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Show the next unsolved exercise: its lesson, file and first TODO.
+
+    Example: imukit next
+    """
+    import os
+    import shlex
+    import subprocess
+
+    from imukit.course.workspace import first_todo, next_unsolved, require_workspace
+    from imukit.i18n import Text, count, tr
+
+    ws = require_workspace()
+    ex = next_unsolved(ws)
+    con = console()
+    if ex is None:
+        con.print(
+            tr(
+                "Every exercise passes its public tests. Well done!",
+                "Все упражнения проходят открытые тесты. Отлично!",
+                lang,
+            )
+        )
+        return
+    f = ws / ex.id / ex.files[0]
+    line = first_todo(f)
+    con.print(f"[bold]{ex.id}[/bold] — {ex.title(lang)}")
+    con.print(
+        Text(
+            "Lesson {n} (imukit lesson {n}), {points}.",
+            "Урок {n} (imukit lesson {n}), {points}.",
+            n=ex.lesson,
+            points=count(ex.points, ("point", "points"), ("балл", "балла", "баллов")),
+        ).render(lang)
+    )
+    con.print(
+        tr(
+            f"Edit {f.relative_to(ws)}" + (f" (first TODO at line {line})" if line else ""),
+            f"Правьте {f.relative_to(ws)}" + (f" (первое TODO в строке {line})" if line else ""),
+            lang,
+        )
+    )
+    con.print(
+        tr(
+            f"Then: imukit check {ex.order:02d}   (or imukit watch)",
+            f"Затем: imukit check {ex.order:02d}   (или imukit watch)",
+            lang,
+        )
+    )
+    if edit:
+        editor = os.environ.get("VISUAL") or os.environ.get("EDITOR")
+        if not editor:
+            con.print(
+                tr(
+                    "Set $EDITOR to open files automatically.",
+                    "Задайте $EDITOR, чтобы файлы открывались сами.",
+                    lang,
+                )
+            )
+            return
+        subprocess.call([*shlex.split(editor), str(f)])
+
+
+def watch_cmd(
+    exercise: str = typer.Argument(
+        None, help="Exercise to start with (default: the next unsolved)."
+    ),
+    interval: float = typer.Option(0.5, "--interval", help="Seconds between looks at the files."),
+    max_checks: int = typer.Option(
+        0, "--max-checks", help="Stop after this many checks (0: never)."
+    ),
+    once: bool = typer.Option(False, "--once", help="Check once and stop."),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Re-check the exercise every time you save it; moves on when it passes.
+
+    Example: imukit watch 03
+    """
+    from imukit.course.checker import check_exercise
+    from imukit.course.watch import watch
+    from imukit.course.workspace import current_exercise, next_unsolved, require_workspace
+    from imukit.i18n import tr
+
+    ws = require_workspace()
+    con = console()
+    state = {"ex": current_exercise(ws, exercise)}
+
+    def folder():
+        return None if state["ex"] is None else ws / state["ex"].id
+
+    def on_change() -> bool:
+        ex = state["ex"]
+        con.rule(ex.id)
+        res = check_exercise(ws, ex, lang)
+        _print_result(con, ex, res, lang, ws)
+        if res.ok:
+            state["ex"] = next_unsolved(ws)
+            if state["ex"] is None:
+                con.print(tr("All exercises pass. Done!", "Все упражнения решены!", lang))
+                return False
+            con.print(tr(f"Moving on to {state['ex'].id}.", f"Переходим к {state['ex'].id}.", lang))
+        else:
+            con.print(
+                tr(
+                    "Waiting for you to save… (Ctrl-C stops)",
+                    "Жду сохранения… (Ctrl-C — выход)",
+                    lang,
+                )
+            )
+        return True
+
+    limit = 1 if once else (max_checks or None)
+    try:
+        watch(folder, on_change, interval_s=interval, max_checks=limit)
+    except KeyboardInterrupt:
+        con.print(tr("Stopped.", "Остановлено.", lang))
+
+
+def hint_cmd(
+    exercise: str = typer.Argument(None, help="Exercise id or number (default: the current one)."),
+    all_: bool = typer.Option(False, "--all", help="Show every hint at once."),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Show the next hint of an exercise (each one is noted in your progress).
+
+    Example: imukit hint 01
+    """
+    from imukit.course.hints import take_hint
+    from imukit.course.workspace import current_exercise, require_workspace
+    from imukit.i18n import tr
+
+    ws = require_workspace()
+    ex = current_exercise(ws, exercise)
+    from imukit.course.progress import load_progress
+
+    before = int(load_progress(ws)["exercises"].get(ex.id, {}).get("hints", 0))
+    shown, _, total = take_hint(ws, ex, lang, show_all=all_)
+    con = console()
+    for i, text in enumerate(shown, 1):
+        con.print(f"[bold]{tr('Hint', 'Подсказка', lang)} {i}/{total}[/bold]")
+        con.print(text, markup=False)
+    if len(shown) < total:
+        con.print(
+            tr(
+                f"Run 'imukit hint {ex.order:02d}' again for the next one.",
+                f"Следующая: снова 'imukit hint {ex.order:02d}'.",
+                lang,
+            )
+        )
+    elif before >= total and not all_:
+        con.print(
+            tr(
+                f"There are no more hints: those were all {total}. The theory is in "
+                f"'imukit lesson {ex.lesson}'; the failing check says what differs: 'imukit check {ex.order:02d}'.",
+                f"Больше подсказок нет: это были все {total}. Теория — в 'imukit lesson {ex.lesson}', "
+                f"а что именно не сходится, покажет 'imukit check {ex.order:02d}'.",
+                lang,
+            )
+        )
+    else:
+        con.print(tr("That was the last hint.", "Это была последняя подсказка.", lang))
+
+
+def reset_cmd(
+    exercise: str = typer.Argument(..., help="Exercise id or number."), lang: str = LANG_OPTION
+) -> None:
+    """Restore an exercise's starter file (your version is kept in .imukit/backup/).
+
+    Example: imukit reset 01
+    """
+    from imukit.course.manifest import get_exercise
+    from imukit.course.workspace import require_workspace, reset_exercise
+    from imukit.i18n import tr
+
+    ws = require_workspace()
+    ex = get_exercise(exercise)
+    backup = reset_exercise(ws, ex)
+    console().print(
+        tr(
+            f"{ex.id} is back to its starter; your files are in {backup.relative_to(ws)}",
+            f"{ex.id} возвращено к заготовке; ваши файлы — в {backup.relative_to(ws)}",
+            lang,
+        )
+    )
+
+
+def solution_cmd(
+    exercise: str = typer.Argument(..., help="Exercise id or number."),
+    plain: bool = typer.Option(
+        False, "--plain", help="The file as it is: no colours, no line numbers, no pager."
+    ),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Show the reference solution of an exercise your code solves.
+
+    Example: imukit solution 01
+    """
+    import sys
+
+    from imukit.course.checker import check_exercise
+    from imukit.course.manifest import get_exercise
+    from imukit.course.render import show
+    from imukit.course.workspace import require_workspace
+    from imukit.errors import CourseError
+
+    ws = require_workspace()
+    ex = get_exercise(exercise)
+    # The gate is the check itself, run now: progress.json is the student's own file.
+    if not check_exercise(ws, ex, lang).ok:
+        raise CourseError(
+            f"{ex.id}: your code does not pass its checks now; the solution opens once "
+            f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
+            "in .imukit/backup/)",
+            ru=f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
+            f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
+            "лежит в .imukit/backup/)",
+        )
+    files = [(name, (ex.solution_dir() / name).read_text(encoding="utf-8")) for name in ex.files]
+    if plain or not sys.stdout.isatty():
+        show("".join(f"# ===== {name} =====\n{text}" for name, text in files), pager=False)
+        return
+    from rich.syntax import Syntax
+
+    con = console()
+    with con.capture() as captured:
+        for name, text in files:
+            con.rule(name)
+            # wrap long lines to the terminal instead of cutting them
+            con.print(Syntax(text, "python", line_numbers=True, word_wrap=True))
+    show(captured.get(), pager=True)
+
+
+def grade_cmd(
+    submissions: Path = typer.Argument(
+        ..., help="A folder of student workspaces (one subfolder each), or one workspace."
+    ),
+    out: Path = typer.Option(
+        Path("results"),
+        "--out",
+        "-o",
+        help="Folder for grades.csv, per-student JSON, JUnit XML, Gradescope JSON.",
+    ),
+    hidden: Path = typer.Option(
+        None,
+        "--hidden",
+        help="Extra instructor tests: DIR/NN-slug/test_*.py (default: the course's own).",
+    ),
+    jobs: int = typer.Option(
+        0, "--jobs", "-j", help="Parallel graders (default: the number of CPUs)."
+    ),
+    timeout: float = typer.Option(
+        0.0, "--timeout", help="Seconds per exercise (default: each exercise's own)."
+    ),
+    memory: int = typer.Option(
+        0, "--memory-mb", help="Memory limit per exercise in MB (default: each exercise's own)."
+    ),
+    only: str = typer.Option(
+        None, "--only", help="Comma-separated exercise ids or numbers to grade."
+    ),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Grade a class: every exercise of every workspace, isolated, with limits.
+
+    Example: imukit grade submissions/ --out results/
+    """
+    from imukit.course.grading import grade_class
+    from imukit.i18n import tr
+
+    summary = grade_class(
+        submissions,
+        out,
+        hidden=hidden,
+        jobs=jobs or None,
+        timeout_s=timeout or None,
+        memory_mb=memory or None,
+        only=only,
+        lang=lang,
+        progress=True,
+    )
+    con = console()
+    for w in summary.get("warnings", []):
+        typer.echo(w, err=True)
+    if summary["without_hidden"]:
+        n = len(summary["without_hidden"])
+        con.print(
+            tr(
+                f"Note: {n} exercise(s) had no instructor tests, so only the public tests counted; "
+                "pass --hidden DIR (e.g. the exercises/ folder of a checkout) to add them.",
+                f"Внимание: тестов преподавателя не нашлось (упражнений без них: {n}), засчитаны только открытые тесты; "
+                "добавьте их ключом --hidden ПАПКА (например, папка exercises/ из репозитория).",
+                lang,
+            )
+        )
+    con.print(
+        Text(
+            "Graded {v2} × {v3} in {v4:.1f} s; {v5}. Results: {out}/grades.csv",
+            "Оценено за {v4:.1f} с: работ — {v6}, упражнений в каждой — {v7}; пометок: {v8}. Итоги: {out}/grades.csv",
+            v2=_count(summary["students"], "student"),
+            v3=_count(summary["exercises"], "exercise"),
+            v4=summary["seconds"],
+            v5=_count(summary["flagged"], "flag"),
+            out=out,
+            v6=summary["students"],
+            v7=summary["exercises"],
+            v8=summary["flagged"],
+        ).render(lang)
+    )
+
+
+def dev_check_cmd(
+    only: str = typer.Option(None, "--only", help="Comma-separated exercise ids or numbers."),
+    jobs: int = typer.Option(
+        0, "--jobs", "-j", help="Parallel runs (default: the number of CPUs)."
+    ),
+    mutants: bool = typer.Option(
+        False,
+        "--mutants",
+        help="Also prove that every plausible wrong solution (mutants.toml) fails both the "
+        "public and the instructor tests.",
+    ),
+    lang: str = LANG_OPTION,
+) -> None:
+    """Prove every exercise: starters fail, solutions pass public and instructor tests, hints, TODOs.
+
+    Example: imukit dev check --mutants
+    """
+    from imukit.course.dev import dev_check
+    from imukit.i18n import tr
+
+    problems, n = dev_check(only=only, jobs=jobs or None, progress=True, lang=lang)
+    con = console()
+    if mutants:
+        from imukit.course.mutants import check_mutants
+
+        verdicts, found = check_mutants(only=only, jobs=jobs or None)
+        problems += found
+        caught = sum(v.caught for v in verdicts)
+        con.print(
+            tr(
+                f"{caught} of {_count(len(verdicts), 'mutant')} fail both the public and the "
+                "instructor tests.",
+                f"Правдоподобных ошибочных решений: {len(verdicts)}; не проходят ни открытые, "
+                f"ни закрытые тесты: {caught}.",
+                lang,
+            )
+        )
+    for p in problems:
+        con.print("  ✗ " + p, markup=False)
+    if problems:
+        con.print(
+            tr(
+                f"{_count(len(problems), 'problem')} in {_count(n, 'exercise')}.",
+                f"Найдено проблем: {len(problems)}; проверено упражнений: {n}.",
+                lang,
+            )
+        )
+        raise typer.Exit(1)
+    con.print(
+        tr(
+            f"All {_count(n, 'exercise')} are sound." if n != 1 else "The exercise is sound.",
+            f"Проверено упражнений: {n}; все в порядке.",
+            lang,
+        )
+    )
+
+
 def register(app: typer.Typer) -> None:
     """Add the exercise commands and the `dev` group to the app."""
-
-    @app.command("init")
-    def init_cmd(
-        folder: Path = typer.Argument(
-            Path("imukit-exercises"), help="Folder to create (or complete)."
-        ),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Create an exercise workspace: starters, public tests, progress.
-
-        Example: imukit init exercises
-        """
-        import shlex
-
-        from imukit.course.workspace import init_workspace
-        from imukit.i18n import tr
-
-        ws, added = init_workspace(folder)
-        con = console()
-        con.print(
-            tr(
-                f"Workspace {ws} is ready ({added} exercises added).",
-                f"Рабочая папка {ws} готова (добавлено упражнений: {added}).",
-                lang,
-            ),
-            markup=False,
-        )
-        # The command on a line of its own, never wrapped, so it can be copied as it is.
-        con.print(
-            tr("Next:", "Дальше:", lang),
-            f"cd {shlex.quote(str(folder))} && imukit next",
-            soft_wrap=True,
-            markup=False,
-        )
-
-    @app.command("exercises")
-    def exercises_cmd(lang: str = LANG_OPTION) -> None:
-        """List the exercises with their lesson, points and your status.
-
-        Example: imukit exercises
-        """
-        from rich.table import Table
-
-        from imukit.course.manifest import list_exercises
-        from imukit.course.progress import find_workspace, load_progress
-        from imukit.i18n import tr
-
-        ws = find_workspace()
-        done = load_progress(ws)["exercises"] if ws else {}
-        table = Table(title=tr("Exercises", "Упражнения", lang))
-        # the number is what a student types (imukit check 02); it never wraps or gets cut
-        table.add_column("ID", no_wrap=True)
-        for col in (tr("Lesson", "Урок", lang), tr("Points", "Баллы", lang)):
-            table.add_column(col, no_wrap=True)
-        table.add_column(tr("Title", "Название", lang))
-        if ws:
-            table.add_column(tr("Status", "Статус", lang))
-            table.add_column(tr("Hints", "Подсказки", lang))
-        total = got = 0.0
-        for ex in list_exercises():
-            row = [f"{ex.order:02d}", str(ex.lesson), f"{ex.points:g}", ex.title(lang)]
-            if ws:
-                rec = done.get(ex.id, {})
-                st = rec.get("status", "new")
-                en, ru = _STATUS.get(st, (st, st))
-                row += [tr(en, ru, lang), str(rec.get("hints", 0))]
-                got += ex.points if st == "passed" else 0
-            total += ex.points
-            table.add_row(*row)
-        con = console()
-        con.print(table)
-        if ws:
-            con.print(
-                Text(
-                    "Solved: {got:g} of {total:g} points (public tests).",
-                    "Решено: {got:g} из {total:g} баллов (по открытым тестам).",
-                    got=got,
-                    total=total,
-                ).render(lang)
-            )
-        else:
-            con.print(
-                tr(
-                    "Not in a workspace: run 'imukit init exercises' to start.",
-                    "Вы не в рабочей папке: начните с 'imukit init exercises'.",
-                    lang,
-                )
-            )
-
-    @app.command("check")
-    def check_cmd(
-        exercise: str = typer.Argument(
-            None, help="Exercise id or number (default: the current one)."
-        ),
-        all_: bool = typer.Option(False, "--all", help="Check every exercise."),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Run an exercise's public tests and say what to fix.
-
-        Example: imukit check 01
-        """
-        from imukit.course.checker import check_exercise
-        from imukit.course.manifest import list_exercises
-        from imukit.course.workspace import current_exercise, require_workspace
-
-        ws = require_workspace()
-        todo = list_exercises() if all_ else [current_exercise(ws, exercise)]
-        con = console()
-        ok = True
-        for ex in todo:
-            res = check_exercise(ws, ex, lang)
-            _print_result(con, ex, res, lang, ws)
-            ok &= res.ok
-        if not ok:
-            raise typer.Exit(1)
-
-    @app.command("next")
-    def next_cmd(
-        edit: bool = typer.Option(False, "--edit", help="Open the file in $EDITOR."),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Show the next unsolved exercise: its lesson, file and first TODO.
-
-        Example: imukit next
-        """
-        import os
-        import shlex
-        import subprocess
-
-        from imukit.course.workspace import first_todo, next_unsolved, require_workspace
-        from imukit.i18n import Text, count, tr
-
-        ws = require_workspace()
-        ex = next_unsolved(ws)
-        con = console()
-        if ex is None:
-            con.print(
-                tr(
-                    "Every exercise passes its public tests. Well done!",
-                    "Все упражнения проходят открытые тесты. Отлично!",
-                    lang,
-                )
-            )
-            return
-        f = ws / ex.id / ex.files[0]
-        line = first_todo(f)
-        con.print(f"[bold]{ex.id}[/bold] — {ex.title(lang)}")
-        con.print(
-            Text(
-                "Lesson {n} (imukit lesson {n}), {points}.",
-                "Урок {n} (imukit lesson {n}), {points}.",
-                n=ex.lesson,
-                points=count(ex.points, ("point", "points"), ("балл", "балла", "баллов")),
-            ).render(lang)
-        )
-        con.print(
-            tr(
-                f"Edit {f.relative_to(ws)}" + (f" (first TODO at line {line})" if line else ""),
-                f"Правьте {f.relative_to(ws)}"
-                + (f" (первое TODO в строке {line})" if line else ""),
-                lang,
-            )
-        )
-        con.print(
-            tr(
-                f"Then: imukit check {ex.order:02d}   (or imukit watch)",
-                f"Затем: imukit check {ex.order:02d}   (или imukit watch)",
-                lang,
-            )
-        )
-        if edit:
-            editor = os.environ.get("VISUAL") or os.environ.get("EDITOR")
-            if not editor:
-                con.print(
-                    tr(
-                        "Set $EDITOR to open files automatically.",
-                        "Задайте $EDITOR, чтобы файлы открывались сами.",
-                        lang,
-                    )
-                )
-                return
-            subprocess.call([*shlex.split(editor), str(f)])
-
-    @app.command("watch")
-    def watch_cmd(
-        exercise: str = typer.Argument(
-            None, help="Exercise to start with (default: the next unsolved)."
-        ),
-        interval: float = typer.Option(
-            0.5, "--interval", help="Seconds between looks at the files."
-        ),
-        max_checks: int = typer.Option(
-            0, "--max-checks", help="Stop after this many checks (0: never)."
-        ),
-        once: bool = typer.Option(False, "--once", help="Check once and stop."),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Re-check the exercise every time you save it; moves on when it passes.
-
-        Example: imukit watch 03
-        """
-        from imukit.course.checker import check_exercise
-        from imukit.course.watch import watch
-        from imukit.course.workspace import current_exercise, next_unsolved, require_workspace
-        from imukit.i18n import tr
-
-        ws = require_workspace()
-        con = console()
-        state = {"ex": current_exercise(ws, exercise)}
-
-        def folder():
-            return None if state["ex"] is None else ws / state["ex"].id
-
-        def on_change() -> bool:
-            ex = state["ex"]
-            con.rule(ex.id)
-            res = check_exercise(ws, ex, lang)
-            _print_result(con, ex, res, lang, ws)
-            if res.ok:
-                state["ex"] = next_unsolved(ws)
-                if state["ex"] is None:
-                    con.print(tr("All exercises pass. Done!", "Все упражнения решены!", lang))
-                    return False
-                con.print(
-                    tr(f"Moving on to {state['ex'].id}.", f"Переходим к {state['ex'].id}.", lang)
-                )
-            else:
-                con.print(
-                    tr(
-                        "Waiting for you to save… (Ctrl-C stops)",
-                        "Жду сохранения… (Ctrl-C — выход)",
-                        lang,
-                    )
-                )
-            return True
-
-        limit = 1 if once else (max_checks or None)
-        try:
-            watch(folder, on_change, interval_s=interval, max_checks=limit)
-        except KeyboardInterrupt:
-            con.print(tr("Stopped.", "Остановлено.", lang))
-
-    @app.command("hint")
-    def hint_cmd(
-        exercise: str = typer.Argument(
-            None, help="Exercise id or number (default: the current one)."
-        ),
-        all_: bool = typer.Option(False, "--all", help="Show every hint at once."),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Show the next hint of an exercise (each one is noted in your progress).
-
-        Example: imukit hint 01
-        """
-        from imukit.course.hints import take_hint
-        from imukit.course.workspace import current_exercise, require_workspace
-        from imukit.i18n import tr
-
-        ws = require_workspace()
-        ex = current_exercise(ws, exercise)
-        from imukit.course.progress import load_progress
-
-        before = int(load_progress(ws)["exercises"].get(ex.id, {}).get("hints", 0))
-        shown, _, total = take_hint(ws, ex, lang, show_all=all_)
-        con = console()
-        for i, text in enumerate(shown, 1):
-            con.print(f"[bold]{tr('Hint', 'Подсказка', lang)} {i}/{total}[/bold]")
-            con.print(text, markup=False)
-        if len(shown) < total:
-            con.print(
-                tr(
-                    f"Run 'imukit hint {ex.order:02d}' again for the next one.",
-                    f"Следующая: снова 'imukit hint {ex.order:02d}'.",
-                    lang,
-                )
-            )
-        elif before >= total and not all_:
-            con.print(
-                tr(
-                    f"There are no more hints: those were all {total}. The theory is in "
-                    f"'imukit lesson {ex.lesson}'; the failing check says what differs: 'imukit check {ex.order:02d}'.",
-                    f"Больше подсказок нет: это были все {total}. Теория — в 'imukit lesson {ex.lesson}', "
-                    f"а что именно не сходится, покажет 'imukit check {ex.order:02d}'.",
-                    lang,
-                )
-            )
-        else:
-            con.print(tr("That was the last hint.", "Это была последняя подсказка.", lang))
-
-    @app.command("reset")
-    def reset_cmd(
-        exercise: str = typer.Argument(..., help="Exercise id or number."), lang: str = LANG_OPTION
-    ) -> None:
-        """Restore an exercise's starter file (your version is kept in .imukit/backup/).
-
-        Example: imukit reset 01
-        """
-        from imukit.course.manifest import get_exercise
-        from imukit.course.workspace import require_workspace, reset_exercise
-        from imukit.i18n import tr
-
-        ws = require_workspace()
-        ex = get_exercise(exercise)
-        backup = reset_exercise(ws, ex)
-        console().print(
-            tr(
-                f"{ex.id} is back to its starter; your files are in {backup.relative_to(ws)}",
-                f"{ex.id} возвращено к заготовке; ваши файлы — в {backup.relative_to(ws)}",
-                lang,
-            )
-        )
-
-    @app.command("solution")
-    def solution_cmd(
-        exercise: str = typer.Argument(..., help="Exercise id or number."),
-        plain: bool = typer.Option(
-            False, "--plain", help="The file as it is: no colours, no line numbers, no pager."
-        ),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Show the reference solution of an exercise your code solves.
-
-        Example: imukit solution 01
-        """
-        import sys
-
-        from imukit.course.checker import check_exercise
-        from imukit.course.manifest import get_exercise
-        from imukit.course.render import show
-        from imukit.course.workspace import require_workspace
-        from imukit.errors import CourseError
-
-        ws = require_workspace()
-        ex = get_exercise(exercise)
-        # The gate is the check itself, run now: progress.json is the student's own file.
-        if not check_exercise(ws, ex, lang).ok:
-            raise CourseError(
-                f"{ex.id}: your code does not pass its checks now; the solution opens once "
-                f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
-                "in .imukit/backup/)",
-                ru=f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
-                f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
-                "лежит в .imukit/backup/)",
-            )
-        files = [
-            (name, (ex.solution_dir() / name).read_text(encoding="utf-8")) for name in ex.files
-        ]
-        if plain or not sys.stdout.isatty():
-            show("".join(f"# ===== {name} =====\n{text}" for name, text in files), pager=False)
-            return
-        from rich.syntax import Syntax
-
-        con = console()
-        with con.capture() as captured:
-            for name, text in files:
-                con.rule(name)
-                # wrap long lines to the terminal instead of cutting them
-                con.print(Syntax(text, "python", line_numbers=True, word_wrap=True))
-        show(captured.get(), pager=True)
-
-    @app.command("grade")
-    def grade_cmd(
-        submissions: Path = typer.Argument(
-            ..., help="A folder of student workspaces (one subfolder each), or one workspace."
-        ),
-        out: Path = typer.Option(
-            Path("results"),
-            "--out",
-            "-o",
-            help="Folder for grades.csv, per-student JSON, JUnit XML, Gradescope JSON.",
-        ),
-        hidden: Path = typer.Option(
-            None,
-            "--hidden",
-            help="Extra instructor tests: DIR/NN-slug/test_*.py (default: the course's own).",
-        ),
-        jobs: int = typer.Option(
-            0, "--jobs", "-j", help="Parallel graders (default: the number of CPUs)."
-        ),
-        timeout: float = typer.Option(
-            0.0, "--timeout", help="Seconds per exercise (default: each exercise's own)."
-        ),
-        memory: int = typer.Option(
-            0, "--memory-mb", help="Memory limit per exercise in MB (default: each exercise's own)."
-        ),
-        only: str = typer.Option(
-            None, "--only", help="Comma-separated exercise ids or numbers to grade."
-        ),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Grade a class: every exercise of every workspace, isolated, with limits.
-
-        Example: imukit grade submissions/ --out results/
-        """
-        from imukit.course.grading import grade_class
-        from imukit.i18n import tr
-
-        summary = grade_class(
-            submissions,
-            out,
-            hidden=hidden,
-            jobs=jobs or None,
-            timeout_s=timeout or None,
-            memory_mb=memory or None,
-            only=only,
-            lang=lang,
-            progress=True,
-        )
-        con = console()
-        for w in summary.get("warnings", []):
-            typer.echo(w, err=True)
-        if summary["without_hidden"]:
-            n = len(summary["without_hidden"])
-            con.print(
-                tr(
-                    f"Note: {n} exercise(s) had no instructor tests, so only the public tests counted; "
-                    "pass --hidden DIR (e.g. the exercises/ folder of a checkout) to add them.",
-                    f"Внимание: тестов преподавателя не нашлось (упражнений без них: {n}), засчитаны только открытые тесты; "
-                    "добавьте их ключом --hidden ПАПКА (например, папка exercises/ из репозитория).",
-                    lang,
-                )
-            )
-        con.print(
-            Text(
-                "Graded {v2} × {v3} in {v4:.1f} s; {v5}. Results: {out}/grades.csv",
-                "Оценено за {v4:.1f} с: работ — {v6}, упражнений в каждой — {v7}; пометок: {v8}. Итоги: {out}/grades.csv",
-                v2=_count(summary["students"], "student"),
-                v3=_count(summary["exercises"], "exercise"),
-                v4=summary["seconds"],
-                v5=_count(summary["flagged"], "flag"),
-                out=out,
-                v6=summary["students"],
-                v7=summary["exercises"],
-                v8=summary["flagged"],
-            ).render(lang)
-        )
-
+    app.command("init")(init_cmd)
+    app.command("exercises")(exercises_cmd)
+    app.command("check")(check_cmd)
+    app.command("next")(next_cmd)
+    app.command("watch")(watch_cmd)
+    app.command("hint")(hint_cmd)
+    app.command("reset")(reset_cmd)
+    app.command("solution")(solution_cmd)
+    app.command("grade")(grade_cmd)
     dev = typer.Typer(
         help="Authoring tools for course writers. Example: imukit dev check", no_args_is_help=True
     )
-
-    @dev.command("check")
-    def dev_check_cmd(
-        only: str = typer.Option(None, "--only", help="Comma-separated exercise ids or numbers."),
-        jobs: int = typer.Option(
-            0, "--jobs", "-j", help="Parallel runs (default: the number of CPUs)."
-        ),
-        mutants: bool = typer.Option(
-            False,
-            "--mutants",
-            help="Also prove that every plausible wrong solution (mutants.toml) fails both the "
-            "public and the instructor tests.",
-        ),
-        lang: str = LANG_OPTION,
-    ) -> None:
-        """Prove every exercise: starters fail, solutions pass public and instructor tests, hints, TODOs.
-
-        Example: imukit dev check --mutants
-        """
-        from imukit.course.dev import dev_check
-        from imukit.i18n import tr
-
-        problems, n = dev_check(only=only, jobs=jobs or None, progress=True, lang=lang)
-        con = console()
-        if mutants:
-            from imukit.course.mutants import check_mutants
-
-            verdicts, found = check_mutants(only=only, jobs=jobs or None)
-            problems += found
-            caught = sum(v.caught for v in verdicts)
-            con.print(
-                tr(
-                    f"{caught} of {_count(len(verdicts), 'mutant')} fail both the public and the "
-                    "instructor tests.",
-                    f"Правдоподобных ошибочных решений: {len(verdicts)}; не проходят ни открытые, "
-                    f"ни закрытые тесты: {caught}.",
-                    lang,
-                )
-            )
-        for p in problems:
-            con.print("  ✗ " + p, markup=False)
-        if problems:
-            con.print(
-                tr(
-                    f"{_count(len(problems), 'problem')} in {_count(n, 'exercise')}.",
-                    f"Найдено проблем: {len(problems)}; проверено упражнений: {n}.",
-                    lang,
-                )
-            )
-            raise typer.Exit(1)
-        con.print(
-            tr(
-                f"All {_count(n, 'exercise')} are sound." if n != 1 else "The exercise is sound.",
-                f"Проверено упражнений: {n}; все в порядке.",
-                lang,
-            )
-        )
-
+    dev.command("check")(dev_check_cmd)
     app.add_typer(dev, name="dev")

@@ -270,3 +270,20 @@ def _function(path: Path, match):
         if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and match(n)
     ]
     return min(found, key=lambda n: (n.end_lineno or n.lineno) - n.lineno) if found else None
+
+
+def where_to_edit(ws: Path, ex: ExerciseInfo, res) -> tuple[Path, int | None]:
+    """The file and line a failed check (a CheckResult) points at: the place its report gives
+    as data (where the code raised, or the function the check called), else the first TODO."""
+    for place in res.places:
+        name = place.get("file")
+        if name not in ex.files:
+            continue
+        f = ws / ex.id / name
+        if place.get("line"):
+            line = int(place["line"])
+            return f, todo_in_function(f, line) if place.get("todo") else line
+        if place.get("function"):
+            return f, function_line(f, place["function"])
+    f = ws / ex.id / ex.files[0]
+    return f, first_todo(f)
