@@ -415,10 +415,11 @@ def drift(
     if not 0 < still <= rec.duration:
         raise AnalysisError(
             Text(
-                "--still {still:g} s must be positive and within the recording ({duration:.4g} s); give the seconds at rest at the start, e.g. --still 1",
-                "--still {still:g} с должно быть положительным и не длиннее записи ({duration:.4g} с); укажите, сколько секунд датчик покоился в начале, например --still 1",
+                "--still {still:g} s must be positive and within the recording ({duration:.4g} s); give the seconds at rest at the start, e.g. --still {hint:.2g}",
+                "--still {still:g} с должно быть положительным и не длиннее записи ({duration:.4g} с); укажите, сколько секунд датчик покоился в начале, например --still {hint:.2g}",
                 still=still,
                 duration=rec.duration,
+                hint=min(1.0, rec.duration / 4) if rec.duration > 0 else 1.0,
             ),
         )
     n0 = max(int(still * rec.sample_rate), 1)
