@@ -105,15 +105,28 @@ def main(argv: list[str] | None = None) -> None:
 
     The message is printed in the run's language (the command's --lang, else the locale).
     """
-    from imukit.cli import common
+    from imukit.cli import common, usage
     from imukit.errors import ImukitError
     from imukit.i18n import Text
 
     args = list(sys.argv[1:] if argv is None else argv)
     common.start_run()
+    commands = [c for names in COMMAND_MODULES.values() for c in names]
+    if (unknown := usage.unknown_command(args, commands)) is not None:
+        _fail(unknown, code=2, lang=usage.lang_in(args))
     try:
         register_commands(args)
-        app(args=args, prog_name="imukit", standalone_mode=True)
+        # not standalone: click's usage errors come here, to be one line in the reader's language
+        code = app(args=args, prog_name="imukit", standalone_mode=False)
+    except usage.click_exceptions().NoArgsIsHelpError as exc:
+        # typer has printed the help already (a rich console); plain click has it as the message
+        if exc.format_message().strip():
+            sys.stdout.write(exc.format_message() + "\n")
+        raise SystemExit(exc.exit_code) from None
+    except usage.click_exceptions().ClickException as exc:
+        _fail(usage.message(exc), code=exc.exit_code, lang=usage.lang_in(args))
+    except typer.Abort:  # a prompt answered with Ctrl-D or Ctrl-C
+        _fail(Text("interrupted", "прервано"), code=130)
     except ImukitError as exc:
         _fail(exc.text)
     except KeyboardInterrupt:
@@ -130,13 +143,16 @@ def main(argv: list[str] | None = None) -> None:
                 what=f"{exc.__class__.__name__}: {exc}",
             )
         )
+    else:
+        if isinstance(code, int) and code:  # typer.Exit(code) from a command
+            raise SystemExit(code)
 
 
-def _fail(message, code: int = 1) -> None:
+def _fail(message, code: int = 1, lang: str | None = None) -> None:
     from imukit.cli.common import run_lang
     from imukit.i18n import Text
 
-    line = Text("imukit: error: {m}", "imukit: ошибка: {m}", m=message).render(run_lang())
+    line = Text("imukit: error: {m}", "imukit: ошибка: {m}", m=message).render(lang or run_lang())
     sys.stderr.write(line + "\n")
     sys.stderr.flush()
     raise SystemExit(code)

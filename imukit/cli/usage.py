@@ -1,0 +1,120 @@
+"""A command line the parser refuses (unknown option, a word where a number goes, a missing
+argument) as one line in the reader's language, instead of click's English box.
+
+Only the standard library and typer's exceptions: this runs before any command's module.
+"""
+
+from __future__ import annotations
+
+import re
+
+from imukit.i18n import Text
+
+# click's own wording of the two usage errors that have no class of their own
+_EXTRA = re.compile(r"^Got unexpected extra argument(?:s|\(s\))? \((.*)\)$", re.S)
+_NO_COMMAND = re.compile(r"^No such command '(.*?)'\.(?: Did you mean .*)?$", re.S)
+
+
+def click_exceptions():
+    """typer >= 0.2x vendors click as typer._click; older typer uses click itself."""
+    try:
+        from typer._click import exceptions
+    except ImportError:  # typer < 0.2x
+        from click import exceptions
+    return exceptions
+
+
+def lang_in(args: list[str]) -> str | None:
+    """``--lang ru`` / ``--lang=ru`` among the words, for an error raised before it is parsed."""
+    for i, a in enumerate(args):
+        if a.startswith("--lang="):
+            value = a[len("--lang=") :]
+        else:
+            value = args[i + 1] if a == "--lang" and i + 1 < len(args) else None
+        if value in ("en", "ru"):
+            return value
+    return None
+
+
+def _no_command(name: str, commands: list[str]) -> Text:
+    import difflib  # only on this error: not on every start
+
+    near = difflib.get_close_matches(name, commands, n=1)
+    return Text(
+        "no command '{c}'{near}",
+        "нет команды '{c}'{near}",
+        c=name,
+        near=Text("; did you mean '{n}'?", "; может быть, '{n}'?", n=near[0]) if near else "",
+    )
+
+
+def unknown_command(args: list[str], commands: list[str]) -> Text | None:
+    """The first word when it names no command (``imukit lesons``), else None."""
+    first = next((a for a in args if not a.startswith("-")), None)
+    if first is None or first in commands:
+        return None
+    return Text(
+        "{w}; the commands: imukit --help",
+        "{w}; список команд: imukit --help",
+        w=_no_command(first, commands),
+    )
+
+
+def _name(param) -> str:
+    """--seconds for an option, FILE for an argument."""
+    opts = [o for o in getattr(param, "opts", []) if o.startswith("--")] or getattr(param, "opts", [])
+    if getattr(param, "param_type_name", "") == "option" and opts:
+        return opts[0]
+    return (getattr(param, "name", None) or "?").upper()
+
+
+def _bad_value(exc) -> Text:
+    """A value typer could not convert: say what was given and what is expected."""
+    cause = exc.__cause__
+    errors = cause.errors() if hasattr(cause, "errors") else []
+    kind = errors[0].get("type", "") if errors else ""
+    given = errors[0].get("input") if errors else None
+    expected = {
+        "float_parsing": Text("a number", "нужно число"),
+        "int_parsing": Text("a whole number", "нужно целое число"),
+        "int_from_float": Text("a whole number", "нужно целое число"),
+        "bool_parsing": Text("yes or no (true/false)", "нужно да или нет (true/false)"),
+    }.get(kind)
+    p = _name(exc.param) if exc.param is not None else "?"
+    if expected is None:  # a message typer wrote: English only
+        return Text("{p}: {m}", "{p}: {m}", p=p, m=exc.message)
+    if given is None:
+        return Text("{p}: expected {e}", "{p}: {e}", p=p, e=expected)
+    return Text("{p} '{v}': expected {e}", "{p} '{v}': {e}", p=p, v=given, e=expected)
+
+
+def message(exc) -> Text:
+    """One line for a click UsageError (or another ClickException), with where to get help."""
+    ex = click_exceptions()
+    ctx = getattr(exc, "ctx", None)
+    if isinstance(exc, ex.NoSuchOption):
+        near = exc.possibilities and Text(
+            "; did you mean {n}?", "; может быть, {n}?", n=exc.possibilities[0]
+        )
+        near = near or ""
+        what = Text("no option {o}{near}", "нет параметра {o}{near}", o=exc.option_name, near=near)
+    elif isinstance(exc, ex.MissingParameter) and exc.param is not None:
+        kind = getattr(exc.param, "param_type_name", "")
+        what = (
+            Text("{p} needs a value", "{p}: не указано значение", p=_name(exc.param))
+            if kind == "option"
+            else Text("missing argument {p}", "не указан аргумент {p}", p=_name(exc.param))
+        )
+    elif isinstance(exc, ex.BadOptionUsage) and exc.message.endswith("requires an argument."):
+        what = Text("{o} needs a value", "{o}: не указано значение", o=exc.option_name)
+    elif isinstance(exc, ex.BadParameter):
+        what = _bad_value(exc)
+    elif (m := _NO_COMMAND.match(exc.format_message())) and ctx is not None:
+        what = _no_command(m.group(1), list(ctx.command.list_commands(ctx)))
+    elif m := _EXTRA.match(exc.format_message()):
+        what = Text("unexpected extra argument(s): {a}", "лишние аргументы: {a}", a=m.group(1))
+    else:
+        what = Text("{m}", "{m}", m=exc.format_message().rstrip("."))
+    if ctx is None:
+        return what
+    return Text("{w}; help: {c} -h", "{w}; справка: {c} -h", w=what, c=ctx.command_path)
