@@ -143,9 +143,8 @@ def main(argv: list[str] | None = None) -> None:
                 what=f"{exc.__class__.__name__}: {exc}",
             )
         )
-    else:
-        if isinstance(code, int) and code:  # typer.Exit(code) from a command
-            raise SystemExit(code)
+    else:  # as click's standalone mode did: always exit, with typer.Exit's code if any
+        raise SystemExit(code if isinstance(code, int) else 0)
 
 
 def _fail(message, code: int = 1, lang: str | None = None) -> None:
