@@ -1,5 +1,8 @@
 """Phone exports into a Recording: phyphox and Sensor Logger, a zip, a folder or one CSV, in SI.
 
+Each CSV is read by the input layer (imukit/io/table.py: the recordings' dialects); this
+module knows what the apps' files mean. imukit.io.load sends phone exports here.
+
 - **phyphox** ("Export data" as CSV: comma, tab or semicolon; decimal point or comma; one
   file per sensor in a zip or folder, or one CSV). Two header styles: the experiment's
   ``"Time (s)","Acceleration x (m/s^2)",...`` (``Gyroscope x (rad/s)``, ``Magnetic field x
