@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -180,6 +181,27 @@ def test_calibration_report_in_russian_uses_russian_units_and_method(run_cli, tm
     assert code == 0, err
     assert "мкТл" in out and "µT" not in out and "uT" not in out
     assert "эллипсоид" in out or "сфера" in out
+    norm = next(line for line in out.splitlines() if line.startswith("|m|"))
+    assert re.search(r"\d\.\d", norm) is None and re.search(
+        r"после: \d+,\d+ ± \d,\d+ мкТл", norm
+    ), norm
+
+
+def test_faces_held_too_briefly_say_how_long_in_russian(run_cli, tmp_path):
+    # +z for 4 s, then +x for about 1 s only: +x is "too brief"
+    t = np.arange(525) / 100.0
+    acc = np.where((t < 4.0)[:, None], [0.0, 0.0, G], [G, 0.0, 0.0])
+    acc[400:425] = [G / 2**0.5, 0.0, G / 2**0.5]
+    rng = np.random.default_rng(1)
+    rec = Recording(
+        t, acc=acc + 0.005 * rng.standard_normal(acc.shape), meta={"sample_rate_hz": 100.0}
+    )
+    f = rec.save(tmp_path / "brief.csv")
+    code, _, err = run_cli("calibrate", "accel", f, "-o", tmp_path / "a.json", "--lang", "ru")
+    _one_line_error(code, err, "слишком коротко удерживались +x (")
+    assert re.search(r"\+x \(\d,\d с\)", err), err
+    code, _, err = run_cli("calibrate", "accel", f, "-o", tmp_path / "a.json", "--lang", "en")
+    assert re.search(r"face\(s\) \+x \(\d\.\d s\) held too briefly", err), err
 
 
 def test_lang_option_chooses_the_language_of_library_errors(run_cli, files, tmp_path):

@@ -83,17 +83,35 @@ def test_a_command_imports_only_its_own_module():
 
 # A command line the parser refuses: one line in the reader's language, exit code 2, not click's box.
 USAGE_CASES = [
-    (("simulate", "static", "--seconds", "abc", "-o", "x.csv"), "--seconds 'abc': expected a number", "--seconds 'abc': нужно число"),
+    (
+        ("simulate", "static", "--seconds", "abc", "-o", "x.csv"),
+        "--seconds 'abc': expected a number",
+        "--seconds 'abc': нужно число",
+    ),
     (("lesson", "7", "--html"), "--html needs a value", "--html: не указано значение"),
     (("info",), "missing argument FILE", "не указан аргумент FILE"),
-    (("info", "x.csv", "--lnag", "ru"), "no option --lnag; did you mean --lang?", "нет параметра --lnag; может быть, --lang?"),
+    (
+        ("info", "x.csv", "--lnag", "ru"),
+        "no option --lnag; did you mean --lang?",
+        "нет параметра --lnag; может быть, --lang?",
+    ),
     (("lesson", "7", "extra"), "unexpected extra argument(s): extra", "лишние аргументы: extra"),
-    (("lesons",), "no command 'lesons'; did you mean 'lesson'?", "нет команды 'lesons'; может быть, 'lesson'?"),
-    (("calibrate", "acel"), "no command 'acel'; did you mean 'accel'?", "нет команды 'acel'; может быть, 'accel'?"),
+    (
+        ("lesons",),
+        "no command 'lesons'; did you mean 'lesson'?",
+        "нет команды 'lesons'; может быть, 'lesson'?",
+    ),
+    (
+        ("calibrate", "acel"),
+        "no command 'acel'; did you mean 'accel'?",
+        "нет команды 'acel'; может быть, 'accel'?",
+    ),
 ]
 
 
-@pytest.mark.parametrize(("args", "en", "ru"), USAGE_CASES, ids=lambda v: " ".join(v) if isinstance(v, tuple) else None)
+@pytest.mark.parametrize(
+    ("args", "en", "ru"), USAGE_CASES, ids=lambda v: " ".join(v) if isinstance(v, tuple) else None
+)
 @pytest.mark.parametrize("lang", ["en", "ru"])
 def test_usage_errors_are_one_line_in_the_readers_language(run_cli, args, en, ru, lang):
     env = {"LANG": "ru_RU.UTF-8" if lang == "ru" else "C.UTF-8"}
@@ -105,7 +123,9 @@ def test_usage_errors_are_one_line_in_the_readers_language(run_cli, args, en, ru
 
 
 def test_lang_given_after_the_bad_option_still_chooses_the_language(run_cli):
-    code, _, err = run_cli("simulate", "static", "--seconds", "abc", "--lang", "ru", env={"LANG": "C.UTF-8"})
+    code, _, err = run_cli(
+        "simulate", "static", "--seconds", "abc", "--lang", "ru", env={"LANG": "C.UTF-8"}
+    )
     assert code == 2 and "нужно число; справка: imukit simulate -h" in err
 
 

@@ -20,7 +20,7 @@ from imukit.calib.lsq import levenberg_marquardt, sphere_algebraic
 from imukit.calib.model import TriadCalibration
 from imukit.calib.static import FACES, Pose, detect_static, faces, group_poses
 from imukit.errors import CalibrationError
-from imukit.i18n import Text
+from imukit.i18n import Text, join
 from imukit.sim.earth import gravity_at
 from imukit.units import G0
 
@@ -391,25 +391,28 @@ def _fit_poses(poses: list[Pose], method: str, g: float, min_face_s: float) -> T
         cal.fit["_pose_acc"] = acc
         return cal
     if missing or short:
-        parts, parts_ru = [], []
+        parts = []
         if missing:
-            parts.append(f"face(s) {', '.join(missing)} missing")
-            parts_ru.append(f"нет граней {', '.join(missing)}")
+            parts.append(Text("face(s) {f} missing", "нет граней {f}", f=", ".join(missing)))
         if short:
-            parts.append(f"face(s) {', '.join(short)} held too briefly")
-            parts_ru.append(f"слишком коротко удерживались {', '.join(short)}")
-        hint = " (or record 12+ arbitrary still poses for the orientation-free fit)"
-        hint_ru = " (или запишите 12+ произвольных неподвижных положений для калибровки без известных ориентаций)"
+            parts.append(
+                Text(
+                    "face(s) {f} held too briefly",
+                    "слишком коротко удерживались {f}",
+                    f=join(short),
+                )
+            )
         raise CalibrationError(
             Text(
-                "the six-position fit found {v2} of 6 faces ({v3}); hold the board still on each face for at least {min_face_s:g} s{hint}",
-                "при калибровке по шести положениям найдено граней: {v2} из 6 ({v4}); держите плату неподвижно на каждой грани не меньше {min_face_s:g} с{hint_ru}",
-                v2=len(found),
-                v3="; ".join(parts),
+                "the six-position fit found {n} of 6 faces ({why}); hold the board still on each "
+                "face for at least {min_face_s:g} s (or record 12+ arbitrary still poses for the "
+                "orientation-free fit)",
+                "при калибровке по шести положениям найдено граней: {n} из 6 ({why}); держите "
+                "плату неподвижно на каждой грани не меньше {min_face_s:g} с (или запишите 12+ "
+                "произвольных неподвижных положений для калибровки без известных ориентаций)",
+                n=len(found),
+                why=join(parts, "; "),
                 min_face_s=min_face_s,
-                hint=hint,
-                v4="; ".join(parts_ru),
-                hint_ru=hint_ru,
             ),
         )
     acc = np.array([found[f].acc for f in FACES])

@@ -15,6 +15,7 @@ import dataclasses
 import numpy as np
 
 from imukit.errors import CalibrationError
+from imukit.i18n import Text
 from imukit.io import timebase
 
 # Absolute floors of the noise variance per axis, so a quantised, noiseless-looking channel
@@ -253,11 +254,12 @@ def group_poses(
 
 def faces(
     poses: list[Pose], min_duration_s: float = 2.0
-) -> tuple[dict[str, Pose], list[str], list[str]]:
+) -> tuple[dict[str, Pose], list[str], list[Text]]:
     """The longest pose of each face, and the faces that are missing or too short.
 
     Returns (found, missing, too_short): found maps "+x" ... to its Pose (only those held at
-    least ``min_duration_s``); too_short lists faces seen but held for less.
+    least ``min_duration_s``); too_short lists faces seen but held for less, each with how
+    long (a Text: "+x (1.7 s)").
     """
     found: dict[str, Pose] = {}
     short: dict[str, float] = {}
@@ -270,5 +272,9 @@ def faces(
         else:
             short[p.face] = max(short.get(p.face, 0.0), p.duration)
     missing = [f for f in FACES if f not in found and f not in short]
-    too_short = [f"{f} ({short[f]:.1f} s)" for f in FACES if f in short and f not in found]
+    too_short = [
+        Text("{f} ({d:.1f} s)", "{f} ({d:.1f} с)", f=f, d=short[f])
+        for f in FACES
+        if f in short and f not in found
+    ]
     return found, missing, too_short

@@ -362,18 +362,16 @@ def mag(
     _report(cal, lang)
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     fld = cal.fit["field_ut"]
-    ut = tr("µT", "мкТл", lang)
     console().print(
-        tr("|m| before: ", "|m| до: ", lang)
-        + f"{b['mean']:.2f} ± {b['std']:.2f} {ut}"
-        + tr("; after: ", "; после: ", lang)
-        + f"{a['mean']:.2f} ± {a['std']:.3f} {ut}"
-        + Text(
-            " (field {fld:.2f} µT{v2})",
-            " (поле {fld:.2f} мкТл{v3})",
+        Text(
+            "|m| before: {b:.2f} ± {bs:.2f} µT; after: {a:.2f} ± {as_:.3f} µT (field {fld:.2f} µT{est})",
+            "|m| до: {b:.2f} ± {bs:.2f} мкТл; после: {a:.2f} ± {as_:.3f} мкТл (поле {fld:.2f} мкТл{est})",
+            b=b["mean"],
+            bs=b["std"],
+            a=a["mean"],
+            as_=a["std"],
             fld=fld,
-            v2=", estimated" if cal.fit["field_estimated"] else "",
-            v3=", оценка" if cal.fit["field_estimated"] else "",
+            est=Text(", estimated", ", оценка") if cal.fit["field_estimated"] else "",
         ).render(lang)
     )
     if "coverage" in cal.fit:

@@ -62,7 +62,9 @@ def unknown_command(args: list[str], commands: list[str]) -> Text | None:
 
 def _name(param) -> str:
     """--seconds for an option, FILE for an argument."""
-    opts = [o for o in getattr(param, "opts", []) if o.startswith("--")] or getattr(param, "opts", [])
+    opts = [o for o in getattr(param, "opts", []) if o.startswith("--")] or getattr(
+        param, "opts", []
+    )
     if getattr(param, "param_type_name", "") == "option" and opts:
         return opts[0]
     return (getattr(param, "name", None) or "?").upper()
