@@ -169,3 +169,37 @@ def test_sensors_refuses_an_unknown_kind_or_chip_in_russian(run_cli):
     assert code == 1 and "неизвестный вид датчика 'sonar'" in err and "baro" in err
     code, _, err = run_cli("sensors", "--chips", "nokia", "--lang", "ru")
     assert code == 1 and "неизвестная микросхема 'nokia'" in err and "bmp280" in err
+
+
+def test_simulate_refuses_nan_inf_and_runs_too_big_for_memory_in_one_line(run_cli, tmp_path):
+    out = tmp_path / "z.csv"
+    for args, words in [
+        (("--rate", "nan"), "rate must be positive"),
+        (("--rate", "inf"), "rate must be positive"),
+        (("--seconds", "nan"), "positive number of seconds"),
+        (("--seconds", "inf"), "positive number of seconds"),
+        (("--seconds", "1e9"), "100,000,000,000 samples do not fit"),
+    ]:
+        code, _, err = run_cli("simulate", "static", *args, "-o", out)
+        last = err.strip().splitlines()[-1]
+        assert code == 1 and last.startswith("imukit: error: ") and words in last, err
+        assert "internal error" not in err and not out.exists()
+
+
+def test_simulate_library_refuses_a_nan_duration():
+    import pytest
+
+    from imukit.errors import ImukitError
+    from imukit.sim import simulate, static
+
+    with pytest.raises(ImukitError, match="duration must be positive"):
+        simulate(static(), "course", duration=float("nan"))
+    with pytest.raises(ImukitError, match="sample rate must be positive"):
+        simulate(static(), "course", rate_hz=float("inf"))
+
+
+def test_record_refuses_a_nan_duration(run_cli, tmp_path):
+    code, _, err = run_cli(
+        "record", "--source", "sim", "--seconds", "nan", "-o", tmp_path / "r.csv"
+    )
+    assert code == 1 and "--seconds must be positive" in err

@@ -131,9 +131,14 @@ def simulate_cmd(
             ru=f"{motion}: значение --param неподходящего типа ({exc}); числа записывайте числами, например --param dwell=5",
         ) from None
     board = imu(sensor, errors=errors)
-    if rate <= 0:
+    if not 0 < rate < float("inf"):  # also refuses nan
         raise ImukitError("the rate must be positive (Hz)", ru="частота должна быть > 0 (Гц)")
     duration = m.duration if seconds is None else seconds
+    if not 0 < duration < float("inf"):
+        raise ImukitError(
+            "the duration must be a positive number of seconds, e.g. --seconds 60",
+            ru="длительность должна быть положительным числом секунд, например --seconds 60",
+        )
     notice(
         tr(
             f"simulator: a simulated {board.name} board "
@@ -144,11 +149,20 @@ def simulate_cmd(
         )
     )
     n = int(duration * rate)
-    if n >= _LONG_RUN:
-        rec = _simulate_with_progress(simulate, m, board, rate, duration, seed, output, lang)
-    else:
-        rec, _ = simulate(m, board, rate_hz=rate, duration=duration, rng=seed)
-        rec.save(output)
+    try:
+        if n >= _LONG_RUN:
+            rec = _simulate_with_progress(simulate, m, board, rate, duration, seed, output, lang)
+        else:
+            rec, _ = simulate(m, board, rate_hz=rate, duration=duration, rng=seed)
+            rec.save(output)
+    except MemoryError:  # the whole run is held in memory
+        raise ImukitError(
+            Text(
+                "{n:,} samples do not fit in this computer's memory; give fewer --seconds or a lower --rate",
+                "{n:,} отсчётов не помещаются в памяти этого компьютера; задайте меньше --seconds или меньшую --rate",
+                n=n,
+            )
+        ) from None
     console().print(
         Text(
             "saved {v2} samples ({v3}) at {rate:g} Hz, {duration:.1f} s, to {output}",

@@ -128,7 +128,7 @@ def record(
     from imukit.recording import RecordingWriter
 
     check_output(output, (".csv", ".csv.gz"))
-    if seconds <= 0:
+    if not seconds > 0:  # nan too (inf: until Ctrl-C)
         raise ImukitError("--seconds must be positive", ru="--seconds должно быть положительным")
     src = open_source(source, rate_hz=rate, seed=seed, notice=notice, realtime=realtime, lang=lang)
     if src.simulated and source.split(":")[0].lower() != "auto":

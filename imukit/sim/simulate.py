@@ -175,13 +175,13 @@ def simulate(
         motion = get_motion(motion)
     if isinstance(imu, str):
         imu = make_imu(imu)
-    if not rate_hz or rate_hz <= 0:
+    if not rate_hz or not 0 < rate_hz < np.inf:  # nan and inf too
         raise ImukitError(
             "the sample rate must be positive (Hz)",
             ru="частота дискретизации должна быть положительной (Гц)",
         )
     duration = motion.duration if duration is None else float(duration)
-    if duration <= 0:
+    if not 0 < duration < np.inf:
         raise ImukitError(
             "the duration must be positive (seconds)",
             ru="длительность должна быть положительной (секунды)",
