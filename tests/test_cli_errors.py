@@ -95,6 +95,11 @@ USAGE_CASES = [
         "no option --lnag; did you mean --lang?",
         "нет параметра --lnag; может быть, --lang?",
     ),
+    (
+        ("info", "x.csv", "--segment", "0"),
+        "--segment '0': expected a number of at least 1",
+        "--segment '0': нужно число не меньше 1",
+    ),
     (("lesson", "7", "extra"), "unexpected extra argument(s): extra", "лишние аргументы: extra"),
     (
         ("lesons",),

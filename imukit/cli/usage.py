@@ -82,6 +82,17 @@ def _bad_value(exc) -> Text:
         "int_from_float": Text("a whole number", "нужно целое число"),
         "bool_parsing": Text("yes or no (true/false)", "нужно да или нет (true/false)"),
     }.get(kind)
+    bound = errors[0].get("ctx", {}) if errors else {}
+    if kind in ("greater_than_equal", "greater_than", "less_than_equal", "less_than"):
+        key = {"greater_than_equal": "ge", "greater_than": "gt", "less_than_equal": "le"}.get(
+            kind, "lt"
+        )
+        expected = {
+            "ge": Text("a number of at least {b}", "нужно число не меньше {b}", b=bound.get(key)),
+            "gt": Text("a number above {b}", "нужно число больше {b}", b=bound.get(key)),
+            "le": Text("a number of at most {b}", "нужно число не больше {b}", b=bound.get(key)),
+            "lt": Text("a number below {b}", "нужно число меньше {b}", b=bound.get(key)),
+        }[key]
     p = _name(exc.param) if exc.param is not None else "?"
     if expected is None:  # a message typer wrote: English only
         return Text("{p}: {m}", "{p}: {m}", p=p, m=exc.message)
