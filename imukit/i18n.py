@@ -10,8 +10,8 @@ language (a decimal comma in Russian), so a sentence is never patched afterwards
 
 The language is resolved once at the edge: the command's ``--lang``, else the locale
 (LC_ALL, LC_MESSAGES, LANG in POSIX order). ``IMUKIT_LANG`` carries it to a child
-process (the exercise checker's pytest); nothing else reads it. See docs/DESIGN.md,
-"Languages".
+process (the exercise checker's pytest), where ``child_lang()`` reads it; the CLI's own
+process ignores it. See docs/DESIGN.md, "Languages".
 """
 
 from __future__ import annotations
@@ -153,16 +153,24 @@ def tr(en: str, ru: str, lang: str) -> str:
 
 
 def detect_lang(env: dict[str, str] | None = None) -> str:
-    """The locale's language: "ru" when it is Russian, else "en" (IMUKIT_LANG, set by a parent, first)."""
+    """The locale's language: "ru" when it is Russian, else "en" (IMUKIT_LANG plays no part)."""
     env = os.environ if env is None else env
-    forced = env.get(LANG_ENV, "").lower()
-    if forced in LANGS:
-        return forced
     for name in ("LC_ALL", "LC_MESSAGES", "LANG"):
         value = env.get(name, "")
         if value:
             return "ru" if value.lower().startswith("ru") else "en"
     return "en"
+
+
+def child_lang(env: dict[str, str] | None = None) -> str:
+    """In a child process: the language its parent handed down by IMUKIT_LANG, else the locale.
+
+    Only code that runs as such a child calls this (the exercise checker's pytest plugin,
+    ``course.expect``); the CLI's own process never reads IMUKIT_LANG.
+    """
+    env = os.environ if env is None else env
+    handed = env.get(LANG_ENV, "").lower()
+    return handed if handed in LANGS else detect_lang(env)
 
 
 def resolve_lang(lang: str | None) -> str:

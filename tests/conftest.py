@@ -74,8 +74,16 @@ def ws(tmp_path, monkeypatch):
     folder, added = init_workspace(tmp_path / "ws")
     assert added == len(list_exercises())
     monkeypatch.chdir(folder)
-    monkeypatch.setenv("IMUKIT_LANG", "en")
     return folder
+
+
+@pytest.fixture(autouse=True)
+def _english_locale(monkeypatch):
+    """Every test starts in an English locale with no language handed down by a parent
+    (IMUKIT_LANG); a test that wants Russian sets LANG or passes --lang ru."""
+    monkeypatch.setenv("LANG", "C.UTF-8")
+    for name in ("LC_ALL", "LC_MESSAGES", "IMUKIT_LANG"):
+        monkeypatch.delenv(name, raising=False)
 
 
 @pytest.fixture

@@ -80,7 +80,7 @@ def test_language_comes_from_the_locale(run_cli):
         str(lesson.number),
         "--plain",
         "--no-pager",
-        env={"LANG": "ru_RU.UTF-8", "IMUKIT_LANG": ""},
+        env={"LANG": "ru_RU.UTF-8"},
     )
     assert code == 0 and out.startswith(lesson.title("ru"))
 

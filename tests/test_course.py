@@ -70,7 +70,7 @@ def test_init_copies_starters_tests_and_not_the_hidden_tests(ws):
 def test_init_refuses_a_non_empty_folder_and_keeps_student_work(tmp_path, run_cli):
     (tmp_path / "other").mkdir()
     (tmp_path / "other" / "x.txt").write_text("mine")
-    code, _, err = run_cli("init", tmp_path / "other", env={"IMUKIT_LANG": "en"})
+    code, _, err = run_cli("init", tmp_path / "other", env={"LANG": "C.UTF-8"})
     assert code == 1 and "not empty" in err
     code, _, _ = run_cli("init", tmp_path / "w")
     (tmp_path / "w" / "01-hpa-to-altitude" / "altitude.py").write_text("# my work\n")
@@ -164,7 +164,7 @@ def test_exercises_and_next(ws, run_cli):
 def test_outside_a_workspace_says_what_to_do(tmp_path, monkeypatch, run_cli):
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("IMUKIT_WORKSPACE", raising=False)
-    code, _, err = run_cli("check", "01", env={"IMUKIT_LANG": "en"})
+    code, _, err = run_cli("check", "01", env={"LANG": "C.UTF-8"})
     assert code == 1 and "imukit init" in err and "Traceback" not in err
 
 
@@ -205,7 +205,7 @@ def test_russian_messages(ws, run_cli):
 
 def test_init_says_in_one_line_why_a_folder_cannot_be_made(tmp_path, run_cli):
     (tmp_path / "afile").write_text("x")
-    code, _, err = run_cli("init", tmp_path / "afile" / "ws", env={"IMUKIT_LANG": "ru"})
+    code, _, err = run_cli("init", tmp_path / "afile" / "ws", env={"LANG": "ru_RU.UTF-8"})
     assert code == 1 and "не удаётся создать рабочую папку" in err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 

@@ -52,7 +52,7 @@ def test_hints_are_stepped_in_both_languages():
 
 
 def test_dev_check_command(run_cli):
-    code, out, _ = run_cli("dev", "check", "--only", "1,4", env={"IMUKIT_LANG": "en"})
+    code, out, _ = run_cli("dev", "check", "--only", "1,4", env={"LANG": "C.UTF-8"})
     assert code == 0 and "All 2 exercises are sound" in out
 
 

@@ -248,7 +248,7 @@ def test_hidden_folder_without_instructor_tests_is_refused(tmp_path, run_cli):
         tmp_path / "empty",
         "--only",
         "01",
-        env={"IMUKIT_LANG": "en"},
+        env={"LANG": "C.UTF-8"},
     )
     assert code == 1 and "holds no instructor tests" in err and "NN-slug/hidden" in err
     assert not (tmp_path / "res").exists()
@@ -269,10 +269,10 @@ def test_grading_without_instructor_tests_says_so_and_how_to_add_them(
     monkeypatch.setattr(manifest, "exercises_root", lambda: wheel)
     init_workspace(tmp_path / "subs" / "ann")
     args = ["grade", tmp_path / "subs", "--out", tmp_path / "res", "--only", "01,02"]
-    code, out, _ = run_cli(*args, env={"IMUKIT_LANG": "en"})
+    code, out, _ = run_cli(*args, env={"LANG": "C.UTF-8"})
     text = " ".join(out.split())
     assert code == 0 and "2 exercise(s) had no instructor tests" in text and "--hidden" in text
-    code, out, _ = run_cli(*args, "--hidden", checkout, env={"IMUKIT_LANG": "en"})
+    code, out, _ = run_cli(*args, "--hidden", checkout, env={"LANG": "C.UTF-8"})
     assert code == 0 and "no instructor tests" not in " ".join(out.split())
 
 

@@ -128,8 +128,21 @@ def test_errors_survive_pickling_as_english():
 def test_locale_detection():
     assert detect_lang({"LANG": "ru_RU.UTF-8"}) == "ru"
     assert detect_lang({"LC_ALL": "C", "LANG": "ru_RU.UTF-8"}) == "en"
-    assert detect_lang({"IMUKIT_LANG": "ru", "LANG": "C"}) == "ru"
+    assert detect_lang({"IMUKIT_LANG": "ru", "LANG": "C"}) == "en"  # the CLI's own process ignores it
     assert detect_lang({}) == "en"
+
+
+def test_a_child_takes_the_language_its_parent_handed_down():
+    from imukit.i18n import child_lang
+
+    assert child_lang({"IMUKIT_LANG": "ru", "LANG": "C"}) == "ru"
+    assert child_lang({"IMUKIT_LANG": "xx", "LANG": "ru_RU.UTF-8"}) == "ru"
+    assert child_lang({"LANG": "C"}) == "en"
+
+
+def test_imukit_lang_in_the_shell_does_not_change_the_cli(run_cli, tmp_path):
+    code, _, err = run_cli("info", tmp_path / "none.csv", env={"IMUKIT_LANG": "ru"})
+    assert code == 1 and "no such file" in err
 
 
 def test_tick_formatter_gives_russian_commas():
@@ -276,6 +289,30 @@ def test_no_second_mechanism_for_bilingual_text():
             n = src.count("\n", 0, m.start()) + 1
             bad.append(f"{rel}:{n}: .replace('.', ','): give the number to Text or number()")
         bad += [f"{rel}:{n}: {why}" for n, why in _ast_problems(src)]
+    assert not bad, "\n".join(bad)
+
+
+# Who may find out the language: the CLI's edge (cli/common.py), and the code that runs in a
+# child process the checker or the judge started (it reads what IMUKIT_LANG hands down).
+_LANG_FINDERS = {
+    "detect_lang": {"i18n.py", "cli/common.py"},
+    "resolve_lang": {"cli/common.py"},
+    "child_lang": {"i18n.py", "course/pytest_plugin.py", "course/expect.py", "course/checker.py"},
+}
+
+
+def test_the_language_reaches_the_code_one_way():
+    """--lang (else the locale) is resolved once at the CLI's edge and passed down as ``lang``."""
+    bad = []
+    for path, src in _sources():
+        rel = path.relative_to(_PACKAGE).as_posix()
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, ast.Call):
+                name = getattr(node.func, "id", None) or getattr(node.func, "attr", None)
+                if name in _LANG_FINDERS and rel not in _LANG_FINDERS[name]:
+                    bad.append(f"imukit/{rel}:{node.lineno}: {name}(): take lang from the caller")
+        if "sys.argv" in src and rel != "cli/app.py":
+            bad.append(f"imukit/{rel}: reads sys.argv (the language comes from --lang's callback)")
     assert not bad, "\n".join(bad)
 
 

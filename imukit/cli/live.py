@@ -46,9 +46,8 @@ def live(
     """
     from imukit.cli.common import notice
     from imukit.errors import ImukitError
-    from imukit.i18n import resolve_lang, tr
+    from imukit.i18n import tr
 
-    lang = resolve_lang(lang)
     if seconds is not None and not seconds > 0:
         raise ImukitError("--seconds must be positive", ru="--seconds должно быть положительным")
     if not 1.0 <= fps <= 120.0:

@@ -19,7 +19,7 @@ from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
 from imukit.course.workspace import exercise_dir
 from imukit.errors import CourseError
-from imukit.i18n import detect_lang, tr
+from imukit.i18n import child_lang, tr
 
 OUTPUT_LIMIT = 20 * 1024 * 1024  # bytes a run may write (its output and its temporary files)
 
@@ -148,7 +148,7 @@ def run_pytest(
                 os.unlink(p)
             except OSError:
                 pass
-    lang = detect_lang(env)  # the child's language, as its own messages are in
+    lang = child_lang(env)  # the language the child was given: its own messages are in it
     res = summarise(exercise, report, proc.returncode, timed_out, tail, lang)
     res.seconds = seconds
     return res

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from imukit.i18n import Text, detect_lang, number
+from imukit.i18n import Text, child_lang, number
 
 Label = str | tuple[str, str]
 
 
 def _say(text: Text) -> str:
     """The message for the student: this pytest runs in a child given the language by IMUKIT_LANG."""
-    return text.render(detect_lang())
+    return text.render(child_lang())
 
 
 def _label(what: Label) -> Text:
@@ -50,7 +50,7 @@ def _unit(unit: str) -> Text:
 
 def num(x: float, spec: str = ".6g") -> str:
     """A number as the student's language writes it: ``1.5`` in English, ``1,5`` in Russian."""
-    return number(float(x), detect_lang(), spec)
+    return number(float(x), child_lang(), spec)
 
 
 def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False) -> None:

@@ -36,7 +36,7 @@ from imukit.course.results import write_results
 from imukit.course.worker import Worker
 from imukit.course.workspace import CONFTEST, PYTEST_INI, sha256
 from imukit.errors import CourseError
-from imukit.i18n import detect_lang, tr
+from imukit.i18n import tr
 from imukit.resources import data_dir
 
 
@@ -267,7 +267,7 @@ def grade_one(
             tr(
                 f"the workspace is a link to {link}: submit your own folder",
                 f"папка работы — ссылка на {link}: сдайте собственную папку",
-                detect_lang(),
+                lang or "en",
             )
         ]
         rec["flags"].append("symlinked-workspace")
@@ -275,7 +275,7 @@ def grade_one(
     d = _locate(ws, ex)
     if d is None:
         rec["messages"] = [
-            tr("the exercise folder is missing", "папки упражнения нет", lang or detect_lang())
+            tr("the exercise folder is missing", "папки упражнения нет", lang or "en")
         ]
         rec["flags"].append("missing")
         return rec
@@ -360,15 +360,15 @@ def _secret_lines(exercises: list[ExerciseInfo], extra_hidden: Path | None) -> s
     return lines
 
 
-def scrub(messages: list[str], secret: set[str]) -> list[str]:
-    """Messages without any line of the instructor tests' source."""
+def scrub(messages: list[str], secret: set[str], lang: str = "en") -> list[str]:
+    """Messages without any line of the instructor tests' source (the note that replaces one in ``lang``)."""
     out = []
     for m in messages:
         if any(s in m for s in secret):
             m = tr(
                 "a check failed (details are for the instructor)",
                 "проверка не пройдена (подробности у преподавателя)",
-                detect_lang(),
+                lang,
             )
         out.append(m)
     return out
@@ -513,9 +513,9 @@ def grade_class(
             }
         finally:
             free.put(w)
-        rec["messages"] = scrub(rec["messages"], secret)
+        rec["messages"] = scrub(rec["messages"], secret, lang)
         if rec.get("output_tail"):
-            rec["output_tail"] = scrub([rec["output_tail"]], secret)[0]
+            rec["output_tail"] = scrub([rec["output_tail"]], secret, lang)[0]
         return name, rec
 
     results: dict[str, dict[str, dict]] = {name: {} for name, _ in students}

@@ -24,7 +24,7 @@ from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
 from imukit.course.student import CallTimeout, ChildGone
-from imukit.i18n import Text, detect_lang
+from imukit.i18n import Text, child_lang
 
 _REPORT_PATH: str | None = None
 SINK = None  # the judge sets a function that takes the report instead of a file
@@ -32,7 +32,7 @@ _TIMEOUT = 20.0
 
 
 def _lang() -> str:
-    return detect_lang()
+    return child_lang()
 
 
 def _say(text: Text) -> str:

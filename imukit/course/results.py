@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from imukit.i18n import detect_lang, tr
+from imukit.i18n import tr
 
 
 @dataclass
@@ -57,13 +57,12 @@ def summarise(
     returncode: int | None,
     timed_out: bool,
     tail: str = "",
-    lang: str | None = None,
+    lang: str = "en",
 ) -> CheckResult:
     """Turn the plugin's JSON report (or its absence) into a CheckResult.
 
-    Its messages are in ``lang`` (default: the locale's), the language of the pytest child's own.
+    Its messages are in ``lang``, the language the pytest child was given.
     """
-    lang = lang or detect_lang()
 
     if timed_out:
         return CheckResult(
@@ -73,7 +72,7 @@ def summarise(
                 tr(
                     "the tests did not finish in time: is there an endless loop?",
                     "тесты не закончились вовремя: нет ли бесконечного цикла?",
-                    detect_lang(),
+                    lang,
                 )
             ],
             returncode=returncode,
@@ -92,7 +91,7 @@ def summarise(
                 "SIGKILL": tr(
                     " (killed: memory or time limit)",
                     " (снят: лимит памяти или времени)",
-                    detect_lang(),
+                    lang,
                 ),
                 "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
             }.get(name, "")
@@ -101,7 +100,7 @@ def summarise(
             why += tr(
                 f" (exit code {returncode}: sys.exit or os._exit in the code?)",
                 f" (код выхода {returncode}: sys.exit или os._exit в коде?)",
-                detect_lang(),
+                lang,
             )
         return CheckResult(
             exercise, "crashed", messages=[why], returncode=returncode, output_tail=tail
@@ -131,7 +130,7 @@ def summarise(
                 tr(
                     "no test ran: does the code call sys.exit() or exit() when imported?",
                     "ни один тест не запустился: не вызывает ли код sys.exit() или exit() при импорте?",
-                    detect_lang(),
+                    lang,
                 )
             ],
             returncode=returncode,
@@ -144,47 +143,47 @@ def summarise(
     )
 
 
-def _crash_reason(status: dict) -> str:
+def _crash_reason(status: dict, lang: str) -> str:
     why = tr(
         "the code's process ended before the tests did",
         "процесс с кодом завершился раньше тестов",
-        detect_lang(),
+        lang,
     )
     sig = status.get("signal")
     if status.get("killed") == "wall":
         return tr(
             "the tests did not finish in time: is the code waiting (sleep, input) or looping?",
             "тесты не закончились вовремя: не ждёт ли код (sleep, input), нет ли цикла?",
-            detect_lang(),
+            lang,
         )
     if sig:
         extra = {
-            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", detect_lang()),
-            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", detect_lang()),
+            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
+            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
             "SIGKILL": tr(
                 " (killed: memory or time limit)",
                 " (снят: лимит памяти или времени)",
-                detect_lang(),
+                lang,
             ),
-            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", detect_lang()),
+            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
         }.get(sig, "")
-        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}", detect_lang())
+        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}", lang)
     if status.get("rc") is not None:
         rc = status["rc"]
         return why + tr(
             f" (exit code {rc}: sys.exit or os._exit in the code?)",
             f" (код выхода {rc}: sys.exit или os._exit в коде?)",
-            detect_lang(),
+            lang,
         )
     return why
 
 
-def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
-    """One graded exercise: the judge's report, and how the student's process ended."""
+def from_run(exercise: str, judged: dict, status: dict, lang: str = "en") -> CheckResult:
+    """One graded exercise: the judge's report, and how the student's process ended, in ``lang``."""
     report = judged.get("report")
     tail = str(status.get("tail", ""))[-3000:]
     if judged.get("timed_out"):
-        return summarise(exercise, None, None, True, tail)
+        return summarise(exercise, None, None, True, tail, lang)
     if not isinstance(report, dict) or "judge_error" in report:
         detail = report.get("judge_error", "") if isinstance(report, dict) else ""
         return CheckResult(
@@ -194,14 +193,14 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
                 tr(
                     f"grader: the judge failed ({detail})",
                     f"оценщик: сбой судьи ({detail})",
-                    detect_lang(),
+                    lang,
                 )
             ],
         )
     gone = report.get("gone") or ""
     if gone == "wall":
         return CheckResult(
-            exercise, "timeout", messages=[_crash_reason({"killed": "wall"})], output_tail=tail
+            exercise, "timeout", messages=[_crash_reason({"killed": "wall"}, lang)], output_tail=tail
         )
     marker = "imukit-sandbox: set-up failed:"
     if gone and not status.get("error") and marker in tail:
@@ -214,7 +213,7 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
                 tr(
                     f"grader: the sandbox failed ({status['error']})",
                     f"оценщик: сбой песочницы ({status['error']})",
-                    detect_lang(),
+                    lang,
                 )
             ],
         )
@@ -227,8 +226,8 @@ def from_run(exercise: str, judged: dict, status: dict) -> CheckResult:
         )
         return CheckResult(exercise, "crashed", messages=[why], output_tail=tail)
     if gone:
-        return CheckResult(exercise, "crashed", messages=[_crash_reason(status)], output_tail=tail)
-    res = summarise(exercise, report, 0, False, tail)
+        return CheckResult(exercise, "crashed", messages=[_crash_reason(status, lang)], output_tail=tail)
+    res = summarise(exercise, report, 0, False, tail, lang)
     return res
 
 

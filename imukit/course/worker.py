@@ -244,7 +244,7 @@ class Worker:
                 status = {"error": "the sandbox worker ended"}
             else:
                 status = status.get("status", {})
-            res = from_run(ex.id, judged, status)
+            res = from_run(ex.id, judged, status, lang or "en")
             res.seconds = time.monotonic() - t0
             return res
         finally:

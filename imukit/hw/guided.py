@@ -26,7 +26,7 @@ from imukit.calib.mag import sphere_algebraic
 from imukit.errors import CalibrationError, DeviceError, ImukitError
 from imukit.hw.open import open_source
 from imukit.hw.source import concat
-from imukit.i18n import Text, resolve_lang, tr
+from imukit.i18n import Text, tr
 from imukit.recording import Recording
 from imukit.rotations import from_axis_angle, multiply
 from imukit.sim.motions import Kinematics, Motion, Segment, profile, tumble
@@ -139,7 +139,7 @@ def _window(parts: list[Recording], seconds: float) -> Recording | None:
 def guided_recording(
     kind: str,
     source: str,
-    lang: str | None = None,
+    lang: str = "en",
     prompt: Callable[[str], str] = input,
     out: Callable[[str], None] = print,
     dwell_s: float = 5.0,
@@ -156,9 +156,8 @@ def guided_recording(
     e.g. "sim", "serial:/dev/ttyACM0", "i2c:1:mpu6050"); returns the Recording to fit.
 
     ``prompt(text) -> str`` asks and waits (Enter to go on, "q" to stop); ``out(text)`` shows
-    progress. Times in seconds. ``source_obj`` (an open Source) replaces ``source`` in tests.
+    progress, in ``lang``. Times in seconds. ``source_obj`` (an open Source) replaces ``source`` in tests.
     """
-    lang = resolve_lang(lang)
     if kind not in ("accel", "gyro", "mag"):
         raise ImukitError(
             f"unknown guided capture {kind!r}: use accel, gyro or mag",
