@@ -222,7 +222,7 @@ def from_run(exercise: str, judged: dict, status: dict, lang: str = "en") -> Che
             "the code's process answered with something that is not a result "
             "(json or the connection tampered with?)",
             "процесс с кодом ответил не результатом (json или соединение подменены?)",
-            detect_lang(),
+            lang,
         )
         return CheckResult(exercise, "crashed", messages=[why], output_tail=tail)
     if gone:
