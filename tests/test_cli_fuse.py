@@ -93,7 +93,9 @@ def test_fuse_without_gyr_says_which_channel(run_cli, tilted, tmp_path):
 @pytest.mark.parametrize("lang, words", [("en", "too short"), ("ru", "слишком мало")])
 def test_fuse_too_short_is_one_line(run_cli, tilted, tmp_path, lang, words):
     rec, _ = tilted
-    path = rec.replace(t=rec.t[:1], acc=rec.acc[:1], gyr=rec.gyr[:1], mag=rec.mag[:1]).save(tmp_path / "one.csv")
+    path = rec.replace(t=rec.t[:1], acc=rec.acc[:1], gyr=rec.gyr[:1], mag=rec.mag[:1]).save(
+        tmp_path / "one.csv"
+    )
     code, _, err = run_cli("fuse", path, "--lang", lang)
     assert code == 1 and words in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
@@ -101,7 +103,9 @@ def test_fuse_too_short_is_one_line(run_cli, tilted, tmp_path, lang, words):
 
 def test_fuse_no_bias_switches_the_estimate_off(run_cli, tilted, tmp_path):
     rec, _ = tilted
-    path = rec.replace(gyr=np.tile(np.radians([15.0, -20.0, 25.0]), (len(rec), 1))).save(tmp_path / "off.csv")
+    path = rec.replace(gyr=np.tile(np.radians([15.0, -20.0, 25.0]), (len(rec), 1))).save(
+        tmp_path / "off.csv"
+    )
     code, on, _ = run_cli("fuse", path, "--filter", "vqf", "--lang", "en")
     assert code == 0 and "+14." in on  # 1.5 s of a 3 s record at rest: 14.6 of the 15 °/s
     code, off, _ = run_cli("fuse", path, "--filter", "vqf", "--no-bias", "--lang", "en")
@@ -151,3 +155,12 @@ def test_fuse_sim_stands_in_for_a_file(run_cli, tmp_path):
     assert code == 0, err
     assert "simulating" in err
     assert np.loadtxt(out, delimiter=",", comments="#", skiprows=3).shape == (6000, 8)
+
+
+def test_fuse_refuses_a_nan_setting_before_running(run_cli, tilted):
+    _, path = tilted
+    code, _, err = run_cli(
+        "fuse", path, "--filter", "madgwick", "--set", "beta=nan", "--lang", "ru"
+    )
+    assert code == 1 and err.count("\n") == 1
+    assert "--set 'beta=nan': 'nan' не подходит для beta" in err

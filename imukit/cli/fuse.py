@@ -220,6 +220,8 @@ def _parse_settings(items: list[str], settings_cls, lang: str) -> dict:
                 out[name] = math.inf
             else:
                 out[name] = float(value)
+                if math.isnan(out[name]):  # float() takes "nan"; no setting means it
+                    raise ValueError(value)
         except ValueError:
             raise ImukitError(
                 f"--set {item!r}: {value!r} is not a valid value for {name}",
