@@ -88,7 +88,11 @@ USAGE_CASES = [
         "--seconds 'abc': expected a number",
         "--seconds 'abc': нужно число",
     ),
-    (("lesson", "7", "--html"), "--html needs a value", "--html: не указано значение"),
+    (
+        ("lesson", "7", "--html"),
+        "--html needs a value; help: imukit lesson -h",
+        "--html: не указано значение; справка: imukit lesson -h",
+    ),
     (("info",), "missing argument FILE", "не указан аргумент FILE"),
     (
         ("info", "x.csv", "--lnag", "ru"),

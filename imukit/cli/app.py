@@ -124,7 +124,8 @@ def main(argv: list[str] | None = None) -> None:
             sys.stdout.write(exc.format_message() + "\n")
         raise SystemExit(exc.exit_code) from None
     except usage.click_exceptions().ClickException as exc:
-        _fail(usage.message(exc), code=exc.exit_code, lang=usage.lang_in(args))
+        path = usage.command_path(typer.main.get_command(app), args)
+        _fail(usage.message(exc, path), code=exc.exit_code, lang=usage.lang_in(args))
     except typer.Abort:  # a prompt answered with Ctrl-D or Ctrl-C
         _fail(Text("interrupted", "прервано"), code=130)
     except ImukitError as exc:

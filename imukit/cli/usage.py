@@ -101,8 +101,23 @@ def _bad_value(exc) -> Text:
     return Text("{p} '{v}': expected {e}", "{p} '{v}': {e}", p=p, v=given, e=expected)
 
 
-def message(exc) -> Text:
-    """One line for a click UsageError (or another ClickException), with where to get help."""
+def command_path(group, args: list[str]) -> str:
+    """``imukit calibrate gyro`` for the words of a command line: the commands named in it."""
+    path, cmd = ["imukit"], group
+    for word in args:
+        sub = getattr(cmd, "commands", {}).get(word)
+        if sub is None:
+            break
+        path.append(word)
+        cmd = sub
+    return " ".join(path)
+
+
+def message(exc, path: str | None = None) -> Text:
+    """One line for a click UsageError (or another ClickException), with where to get help.
+
+    ``path`` (the command's words) stands in when the error carries no click context.
+    """
     ex = click_exceptions()
     ctx = getattr(exc, "ctx", None)
     if isinstance(exc, ex.NoSuchOption):
@@ -128,6 +143,7 @@ def message(exc) -> Text:
         what = Text("unexpected extra argument(s): {a}", "лишние аргументы: {a}", a=m.group(1))
     else:
         what = Text("{m}", "{m}", m=exc.format_message().rstrip("."))
-    if ctx is None:
+    path = ctx.command_path if ctx is not None else path
+    if not path:
         return what
-    return Text("{w}; help: {c} -h", "{w}; справка: {c} -h", w=what, c=ctx.command_path)
+    return Text("{w}; help: {c} -h", "{w}; справка: {c} -h", w=what, c=path)
