@@ -143,6 +143,21 @@ def test_pager_only_for_a_terminal_and_a_long_text(monkeypatch, capsys):
     assert len(paged) == 1
 
 
+def test_the_pager_is_told_the_text_is_utf8(monkeypatch, tmp_path):
+    # under a locale that is named but not installed, less would show Cyrillic as <D0><A3>
+    pager = tmp_path / "pager.py"
+    pager.write_text(
+        "import os, sys\n"
+        f"open({str(tmp_path / 'seen')!r}, 'wb').write(os.environ.get('LESSCHARSET', '-').encode()"
+        " + b'|' + sys.stdin.buffer.read())\n"
+    )
+    monkeypatch.setenv("PAGER", f"{sys.executable} {pager}")
+    monkeypatch.delenv("LESSCHARSET", raising=False)
+    monkeypatch.setattr(render.sys, "stdout", type("Out", (), {"encoding": "utf-8"})())
+    assert render._page("Урок 5\n")
+    assert (tmp_path / "seen").read_bytes() == "utf-8|Урок 5\n".encode()
+
+
 def _imported_modules(*args: str) -> set[str]:
     """Modules imported by ``imukit ARGS`` in a fresh interpreter (python -X importtime)."""
     env = dict(os.environ, COLUMNS="100", MPLBACKEND="Agg")

@@ -477,10 +477,15 @@ def _page(text: str) -> bool:
     env = dict(os.environ)
     if "R" not in env.get("LESS", ""):  # less must pass the colour codes through
         env["LESS"] = (env.get("LESS", "") + " -R").strip()
+    encoding = sys.stdout.encoding or "utf-8"
+    if encoding.lower().replace("-", "") == "utf8" and not env.get("LESSCHARSET"):
+        # say what the bytes are: under a locale that is named but not installed (LANG=ru_RU.UTF-8
+        # in a container) less falls back to ASCII and shows Cyrillic as <D0><A3>
+        env["LESSCHARSET"] = "utf-8"
     try:
         proc = subprocess.Popen(shlex.split(cmd), stdin=subprocess.PIPE, env=env)
         try:
-            proc.communicate(text.encode(sys.stdout.encoding or "utf-8", errors="replace"))
+            proc.communicate(text.encode(encoding, errors="replace"))
         except (BrokenPipeError, KeyboardInterrupt):
             pass
         proc.wait()
