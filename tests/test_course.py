@@ -230,13 +230,14 @@ def test_solution_gate_rechecks_the_code_and_does_not_trust_progress_json(ws, ru
     path.write_text(json.dumps(data))
     code, _, err = run_cli("solution", "01")
     assert code == 1 and "does not pass its checks now" in err
+    assert "backup" not in err  # never reset: no earlier version to point to
     # after a pass and a reset, the code is the starter again: closed until it passes again
     solve(ws, "01")
     assert run_cli("solution", "01")[0] == 0
     assert run_cli("reset", "01")[0] == 0
     assert progress.status_of(ws, "01-hpa-to-altitude") == "new"
     code, _, err = run_cli("solution", "01")
-    assert code == 1 and ".imukit/backup/" in err
+    assert code == 1 and ".imukit/backup/01-hpa-to-altitude/" in err
 
 
 def test_solution_wraps_long_lines_instead_of_cutting_them(ws, run_cli):

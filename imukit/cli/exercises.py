@@ -411,13 +411,29 @@ def solution_cmd(
     ex = get_exercise(exercise)
     # The gate is the check itself, run now: progress.json is the student's own file.
     if not check_exercise(ws, ex, lang).ok:
+        from pathlib import Path
+
+        from imukit.course.progress import MARKER
+        from imukit.i18n import Text
+
+        backup = Path(MARKER) / "backup" / ex.id
+        kept = (Path(ws) / backup).is_dir()  # only then is there an earlier version to point to
         raise CourseError(
-            f"{ex.id}: your code does not pass its checks now; the solution opens once "
-            f"'imukit check {ex.order:02d}' passes (an earlier passing version you reset is "
-            "in .imukit/backup/)",
-            ru=f"{ex.id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
-            f"'imukit check {ex.order:02d}' (прежняя прошедшая версия, если вы делали reset, "
-            "лежит в .imukit/backup/)",
+            Text(
+                "{id}: your code does not pass its checks now; the solution opens once "
+                "'imukit check {n:02d}' passes{kept}",
+                "{id}: ваш код сейчас не проходит проверку; решение откроется, когда пройдёт "
+                "'imukit check {n:02d}'{kept}",
+                id=ex.id,
+                n=ex.order,
+                kept=Text(
+                    " (the versions you reset are in {b}/)",
+                    " (версии, которые вы сбросили командой reset, лежат в {b}/)",
+                    b=backup.as_posix(),
+                )
+                if kept
+                else "",
+            )
         )
     files = [(name, (ex.solution_dir() / name).read_text(encoding="utf-8")) for name in ex.files]
     if plain or not sys.stdout.isatty():
