@@ -203,3 +203,26 @@ def test_record_refuses_a_nan_duration(run_cli, tmp_path):
         "record", "--source", "sim", "--seconds", "nan", "-o", tmp_path / "r.csv"
     )
     assert code == 1 and "--seconds must be positive" in err
+
+
+def test_simulate_and_record_agree_the_noun_with_the_count(run_cli, tmp_path):
+    code, out, _ = run_cli(
+        "simulate", "static", "--seconds", "0.01", "-o", tmp_path / "a.csv", "--lang", "ru"
+    )
+    assert code == 0 and "сохранено: 1 отсчёт (" in out
+    code, out, _ = run_cli("simulate", "static", "--seconds", "0.01", "-o", tmp_path / "b.csv")
+    assert code == 0 and "saved 1 sample (" in out
+    code, out, _ = run_cli(
+        "record",
+        "--source",
+        "sim",
+        "--seconds",
+        "0.21",
+        "--rate",
+        "10",
+        "-o",
+        tmp_path / "r.csv",
+        "--lang",
+        "ru",
+    )
+    assert code == 0 and "сохранено: 3 отсчёта (" in out

@@ -23,7 +23,7 @@ from imukit.cli.common import (
     load_recording,
     notice,
 )
-from imukit.i18n import Text
+from imukit.i18n import Text, count
 
 # Rows written per progress step when saving a long simulation.
 _WRITE_BLOCK = 20_000
@@ -165,9 +165,9 @@ def simulate_cmd(
         ) from None
     console().print(
         Text(
-            "saved {v2} samples ({v3}) at {rate:g} Hz, {duration:.1f} s, to {output}",
-            "сохранено {v2} отсчётов ({v3}), {rate:g} Гц, {duration:.1f} с, в {output}",
-            v2=len(rec),
+            "saved {v2} ({v3}) at {rate:g} Hz, {duration:.1f} s, to {output}",
+            "сохранено: {v2} ({v3}), {rate:g} Гц, {duration:.1f} с, в {output}",
+            v2=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
             v3=", ".join(rec.channels),
             rate=rate,
             duration=rec.duration,

@@ -7,7 +7,7 @@ from pathlib import Path
 import typer
 
 from imukit.cli.common import EVEN_TIME_OPTION, LANG_OPTION, SEGMENT_OPTION, SKIP_BAD_OPTION
-from imukit.i18n import Text
+from imukit.i18n import Text, count
 
 SOURCE_HELP = (
     "auto | sim[:BOARD] | serial:PORT[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. "
@@ -189,9 +189,9 @@ def record(
         out.print(tr("stopped by Ctrl-C.", "остановлено по Ctrl-C.", lang))
     out.print(
         Text(
-            "saved {n} samples ({d:.2f} s; {chans}) to {out}",
-            "сохранено {n} отсчётов ({d:.2f} с; {chans}) в {out}",
-            n=rows,
+            "saved {n} ({d:.2f} s; {chans}) to {out}",
+            "сохранено: {n} ({d:.2f} с; {chans}) в {out}",
+            n=count(rows, ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
             d=last_t,
             chans=", ".join(writer.channels),
             out=str(output),
