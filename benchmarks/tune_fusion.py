@@ -33,13 +33,13 @@ CACHE = HERE / ".cache" / "tune_fusion.json"
 
 GRIDS = {
     "madgwick": {
-        "beta": [0.01, 0.02, 0.03, 0.05, 0.08, 0.12],
-        "motion_bias_ki": [0.0, 0.002, 0.01],
+        "beta": [0.03, 0.05, 0.08, 0.12, 0.2],
+        "mag_weight": [0.015625, 0.03125, 0.0625, 0.125, 0.25],
     },
-    "mahony": {"kp": [0.1, 0.2, 0.35, 0.5, 0.8, 1.2], "motion_bias_ki": [0.0, 0.002, 0.01]},
+    "mahony": {"kp": [0.3, 0.6, 0.8, 1.2, 1.6, 2.4], "mag_weight": [0.125, 0.25, 0.5, 1.0]},
     "complementary": {
-        "gain": [0.03, 0.06, 0.1, 0.15, 0.25, 0.4],
-        "motion_bias_ki": [0.0, 0.002, 0.01],
+        "gain": [0.8, 1.2, 1.6, 2.4, 3.2],
+        "mag_weight": [0.015625, 0.03125, 0.0625, 0.125, 0.25],
     },
     "vqf": {"tau_acc_s": [1.0, 2.0, 3.0, 5.0], "tau_mag_s": [3.0, 6.0, 9.0, 15.0, 25.0]},
 }
@@ -258,6 +258,13 @@ def loo_tables(cache, names) -> str:
             + ", ".join(f"{k} ∈ {{{', '.join(f'{x:g}' for x in v)}}}" for k, v in g.items())
             for n, g in GRIDS.items()
         ),
+        "",
+        "Fixed, not in the grids: the teaching filters' accelerometer low-pass `acc_tau_s` = 2 s (VQF's",
+        "tuned `tau_acc_s`) with the field's horizontal part only (`heading_only_mag`), and no in-motion",
+        "integral (`motion_bias_ki` = 0: in the tuning before the low-pass every K_i > 0 did worse). For the",
+        "teaching filters the error lies along a ridge of a constant heading rate (gain × mag_weight):",
+        "along it, toward higher tilt gains, it changes by hundredths of a degree, so a choice at a grid",
+        "edge there is the ridge, not a better setting beyond the grid.",
         "",
     ]
     data = {

@@ -142,8 +142,8 @@ def test_filters_track_truth_through_rotations(motion):
         else motions.tumble(40.0)
     )
     rec, truth = _sim(m)
-    # Mahony's field term weighs the heading by cos²(dip) (7 % at the simulator's 74.5°): the
-    # start's one-sample heading error (~σ_mag / B_horizontal ≈ 1.5°) decays in ~30 s
+    # the start's one-sample heading error (~σ_mag / B_horizontal ≈ 1.5°) decays slowly: the
+    # field's weight beside gravity (mag_weight, tuned on BROAD) is small
     limits = {"gyro": 1.0, "complementary": 2.0, "mahony": 2.5, "madgwick": 1.5}
     for name, lim in limits.items():
         # the integrator gets the true start: it tests the integration, not one noisy acc/mag sample
@@ -227,6 +227,10 @@ def test_madgwick_step_follows_the_paper_gradient():
         acc_rejection=math.inf,
         mag_rejection_norm=math.inf,
         mag_rejection_dip_deg=math.inf,
+        # the paper's filter: the raw accelerometer, the whole field at gravity's weight
+        acc_tau_s=0.0,
+        heading_only_mag=False,
+        mag_weight=1.0,
     )
     f.update([0.0, 0.0, 0.0], a * G0, m * 45.0, dt=dt)
     got = from_enu(f.q, 0.0)
@@ -354,11 +358,11 @@ def test_orientation_csv_round_trip(tmp_path):
 
 
 def test_gravity_reference_is_the_accelerometers_own_rest_norm():
-    # a 4 % scale error would put every sample outside the complementary filter's ±3 % window
+    # a 4 % scale error would put every sample outside a ±3 % window around the nominal g
     rec = _still(rotations.IDENTITY, n=400)
-    o = run(rec.replace(acc=rec.acc * 1.04), "complementary")
+    o = run(rec.replace(acc=rec.acc * 1.04), "complementary", acc_rejection=0.03)
     assert o.fraction(Flag.ACC_REJECTED) == 0.0
-    far = run(rec.replace(acc=rec.acc * 1.2), "complementary")
+    far = run(rec.replace(acc=rec.acc * 1.2), "complementary", acc_rejection=0.03)
     assert (far.flags[150:] & Flag.ACC_REJECTED).all()
 
 
@@ -424,3 +428,40 @@ def test_magnetic_recovery_adopts_a_new_place(name):
     b = run_batch(rec.gyr[None], rec.acc[None], rec.mag[None], 0.01, name, **new)
     assert (b.flags[0] == back.flags).all()
     assert np.degrees(rotations.angle_between(back.q[-1], q)) < 0.1
+
+
+# --- the teaching filters' accelerometer low-pass and heading-only field ---------------------
+def _tilt_deg(o) -> np.ndarray:
+    up = rotations.rotate_inverse(o.q, np.array([0.0, 0.0, 1.0]))
+    return np.degrees(np.arccos(np.clip(up[:, 2], -1.0, 1.0)))
+
+
+@pytest.mark.parametrize("name", FUSION)
+def test_back_and_forth_acceleration_does_not_tilt_a_level_board(name):
+    # level, not turning, shaken ±3 m/s² along x at 1 Hz (|a| within 5 % of g: not rejected)
+    rec = _still(rotations.IDENTITY, n=3000)
+    acc = rec.acc.copy()
+    acc[:, 0] += 3.0 * np.sin(2.0 * np.pi * rec.t)
+    rec = rec.replace(acc=acc)
+    after = rec.t >= 5.0
+    low = _tilt_deg(run(rec, name))[after].max()
+    raw = _tilt_deg(run(rec, name, acc_tau_s=0.0))[after].max()
+    assert low < 0.5 and raw > 4.0 * low, (name, low, raw)
+
+
+@pytest.mark.parametrize("name", FUSION)
+def test_a_bent_field_turns_the_heading_never_the_tilt(name):
+    # after 5 s the field turns 8° about north (its norm and dip stay: the detector lets it
+    # through; its heading moves 16°): a level board that trusts the whole field tilts (the
+    # papers' b = [b_x, 0, b_z] follows a dip change, not this); its horizontal part only turns it
+    rec = _still(rotations.IDENTITY, n=2000)
+    mag = rec.mag.copy()
+    bent = rotations.rotate(rotations.from_axis_angle([0.0, 1.0, 0.0], math.radians(8.0)), mag[0])
+    mag[500:] = bent
+    rec = rec.replace(mag=mag)
+    kw = {"rest_bias": False}  # the bent field is no reason to learn a bias
+    level = _tilt_deg(run(rec, name, **kw)).max()
+    assert level < 0.05, (name, level)
+    if name != "complementary":  # its blend never had a tilt from the field
+        whole = _tilt_deg(run(rec, name, heading_only_mag=False, mag_weight=1.0, **kw)).max()
+        assert whole > 0.5, (name, whole)

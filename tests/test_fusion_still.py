@@ -39,15 +39,20 @@ def _tilt_from_acc_level(rec, o) -> np.ndarray:
 def _check(seconds, seed):
     rec = _still(seconds, seed)
     t = rec.t - rec.t[0]
+    after = t >= 10.0
     offset = np.degrees(np.median(rec.gyr, axis=0))
     assert np.abs(offset).min() > 10.0  # the board really is uncalibrated
     for name in FILTERS:
         o = run(rec, name)
-        tilt = _tilt_from_acc_level(rec, o)
-        assert tilt[t >= 10.0].max() < 1.0, (name, seed, float(tilt[t >= 10.0].max()))
+        tilt = _tilt_from_acc_level(rec, o)[after].max()
+        assert tilt < 1.0, (name, seed, float(tilt))
         assert np.abs(np.degrees(o.bias) - offset).max() < 0.2, (name, np.degrees(o.bias))
+        # Without the estimate the bias check above fails, and the tilt is worse: off level by
+        # the offset over the gain at rest (beyond 1° for all but the complementary filter,
+        # whose 32 s⁻¹ at rest holds a 25 °/s offset to ~0.8°; in motion, at 3.2 s⁻¹, it is 8°).
         bad = run(rec, name, rest_bias=False, motion_bias=False)
-        assert _tilt_from_acc_level(rec, bad)[t >= 10.0].max() > 2.0, name  # without: off level
+        worse = _tilt_from_acc_level(rec, bad)[after].max()
+        assert worse > 0.5 and worse > 2.0 * tilt, (name, float(worse), float(tilt))
 
 
 def test_uncalibrated_still_board_stays_level_for_a_minute():
@@ -55,7 +60,7 @@ def test_uncalibrated_still_board_stays_level_for_a_minute():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [4242, 1, 7])
+@pytest.mark.parametrize("seed", [4242, 1, 7, 99])
 def test_uncalibrated_still_board_stays_level_for_ten_minutes(seed):
     _check(600.0, seed)
 

@@ -17,6 +17,9 @@ The shared machinery, in ``OrientationFilter._step``, for every filter:
   is still seen at rest; rest when both stay small for ``rest_s``;
 - gyro bias: a Kalman-like estimate (VQF's): at rest it follows the low-passed gyro,
   in motion the filter's own correction feeds it slowly;
+- the accelerometer, for the teaching filters: low-passed in an almost-inertial frame (the gyro
+  integrated; VQF's idea) and turned back into the body, so a back-and-forth acceleration
+  averages out; the field: its horizontal part only, so it turns the heading, never the tilt;
 - rejection: the accelerometer when |acc| is far from g (teaching filters), the
   magnetometer when its norm or dip leaves the reference (VQF's disturbance detector:
   rejected up to ``mag_max_rejection_s``, then trusted at a reduced gain; a new steady
@@ -68,6 +71,24 @@ class _FloatOps:
     def zeros_like(x):
         return 0.0
 
+    @staticmethod
+    def lowpass_start(x, k):
+        """The state of the low-pass ``lowpass`` holding the channels x steady."""
+        b0, _, b2, _, a2 = k
+        return [[v * (1.0 - b0) for v in x], [v * (b2 - a2) for v in x]]
+
+    @staticmethod
+    def lowpass(x, st, k):
+        """One sample of a second-order section (direct form II transposed) on each channel of x.
+
+        k = (b0, b1, b2, a1, a2) from ``butter_coeffs``; st = [s0, s1] is replaced, not edited.
+        """
+        b0, b1, b2, a1, a2 = k
+        y = [b0 * v + p for v, p in zip(x, st[0], strict=True)]
+        st[0] = [b1 * v - a1 * w + p for v, w, p in zip(x, y, st[1], strict=True)]
+        st[1] = [b2 * v - a2 * w for v, w in zip(x, y, strict=True)]
+        return y
+
 
 class _ArrayOps:
     """The same operations on numpy arrays over streams."""
@@ -83,6 +104,22 @@ class _ArrayOps:
     not_ = staticmethod(np.logical_not)
     any = staticmethod(np.any)
     zeros_like = staticmethod(np.zeros_like)
+
+    # the channels stacked into one (channels, S) array: one operation for all of them
+    @staticmethod
+    def lowpass_start(x, k):
+        x = np.asarray(x)
+        b0, _, b2, _, a2 = k
+        return [x * (1.0 - b0), x * (b2 - a2)]
+
+    @staticmethod
+    def lowpass(x, st, k):
+        x = np.asarray(x)
+        b0, b1, b2, a1, a2 = k
+        y = b0 * x + st[0]
+        st[0] = b1 * x - a1 * y + st[1]
+        st[1] = b2 * x - a2 * y
+        return y
 
 
 FLOAT = _FloatOps()
@@ -168,10 +205,21 @@ class FilterSettings:
     """Bias estimate: time in which its uncertainty grows by 0.1 °/s (the bias may wander)."""
     bias_max_dps: float = 60.0
     """Largest gyro offset the estimate may reach, °/s per axis (rest updates are not clipped below)."""
+    acc_tau_s: float = 2.0
+    """Teaching filters: the accelerometer is low-passed with this time constant, s, in an
+    almost-inertial frame (the gyro integrated: gravity is constant there, a back-and-forth
+    acceleration averages out; VQF's idea, lesson 12), then turned back into the body for the
+    correction; raw at rest and while initialising; 0: raw."""
+    heading_only_mag: bool = True
+    """Teaching filters: the field enters through its horizontal part only (perpendicular to the
+    estimate's up), so a disturbed field can turn the heading but never tilt the estimate."""
+    mag_weight: float = 1.0
+    """Teaching filters: the field's weight beside gravity's (1: equal unit vectors); scales the
+    heading correction."""
     motion_bias_ki: float = 0.0
     """Teaching filters: integral gain of the in-motion bias update from their error, rad/s² (Mahony's
-    K_i). Off by default: on BROAD's fast translations the acceleration winds it up (every grid
-    point with K_i > 0 did worse, benchmarks/fusion_broad.md); VQF's own in-motion update is on."""
+    K_i). Off by default: on BROAD's fast translations the acceleration wound it up (in the tuning
+    before ``acc_tau_s``, every K_i > 0 did worse); VQF's own in-motion update is on."""
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -345,7 +393,8 @@ def toward_measured(q, a, m, wm, xp):
     return measured_quaternion(a[0], a[1], a[2], fx, fy, fz, xp, unit=True)
 
 
-# --- second-order Butterworth low-pass (VQF's, for the rest detector and VQF's acc) -------
+# --- second-order Butterworth low-pass (VQF's, for the rest detector and the acc) -------
+# (run by the ops' ``lowpass``: one channel at a time on floats, all channels at once on arrays)
 def butter_coeffs(tau, dt: float):
     """(b0, b1, b2, a1, a2) of a 2nd-order Butterworth low-pass whose step response has time constant tau.
 
@@ -357,21 +406,6 @@ def butter_coeffs(tau, dt: float):
     b0 = c * c / d
     k = (b0, 2.0 * b0, b0, 2.0 * (c * c - 1.0) / d, (1.0 - math.sqrt(2.0) * c + c * c) / d)
     return tuple(float(v) for v in k) if np.ndim(tau) == 0 else k
-
-
-def butter_start(x, k):
-    """Filter state [s0, s1] holding x steady (its output is x from the first sample on)."""
-    b0, _, b2, _, a2 = k
-    return [x * (1.0 - b0), x * (b2 - a2)]
-
-
-def butter_step(x, st, k):
-    """One sample of the filter (direct form II transposed); updates st in place, returns y."""
-    b0, b1, b2, a1, a2 = k
-    y = b0 * x + st[0]
-    st[0] = b1 * x - a1 * y + st[1]
-    st[1] = b2 * x - a2 * y
-    return y
 
 
 # --- the gyro bias estimate: a 3×3 Kalman-like filter (VQF) -------------------------------
@@ -452,6 +486,7 @@ class OrientationFilter:
     name = "filter"
     Settings = FilterSettings
     uses_acc_rejection = True  # VQF low-passes acc instead of rejecting it
+    teaching = False  # Madgwick, Mahony, complementary: acc_tau_s and heading_only_mag apply
 
     def __init__(self, settings: FilterSettings | None = None, q0=None, **overrides):
         self.settings = _settings_from(self.Settings, settings, overrides)
@@ -472,6 +507,8 @@ class OrientationFilter:
         s.P = [p0, 0.0, 0.0, p0, 0.0, p0]
         s.bias_max = math.radians(st.bias_max_dps)
         s.rg = s.ra = s.rm = None  # rest detector low-pass states
+        s.ea = None  # almost-inertial acc low-pass state (teaching filters)
+        s.gq = (1.0, 0.0, 0.0, 0.0)  # body -> that frame, the gyro integrated
         s.glp = [0.0, 0.0, 0.0]
         s.rest_t = 0.0
         s.rest = False
@@ -606,6 +643,7 @@ class OrientationFilter:
             v,
             p_rest * p_rest / v + p_rest,
             1.0 - math.exp(-dt / st.mag_ref_tau_s),
+            butter_coeffs(np.maximum(st.acc_tau_s, 1e-3), dt),
         ) + self._core_coeffs(dt)
         return self._dt_k
 
@@ -634,19 +672,10 @@ class OrientationFilter:
         ax, ay, az = a
         # Rest: the spread of gyro and acc about their low-passes (the offset does not count).
         if s.rg is None:
-            s.rg = [butter_start(x, kb) for x in g]
-            s.ra = [butter_start(x, kb) for x in a]
-        rg, ra = s.rg, s.ra
-        lgx, lgy, lgz = (
-            butter_step(gx, rg[0], kb),
-            butter_step(gy, rg[1], kb),
-            butter_step(gz, rg[2], kb),
-        )
-        lax, lay, laz = (
-            butter_step(ax, ra[0], kb),
-            butter_step(ay, ra[1], kb),
-            butter_step(az, ra[2], kb),
-        )
+            s.rg = xp.lowpass_start(g, kb)
+            s.ra = xp.lowpass_start(a, kb)
+        lgx, lgy, lgz = xp.lowpass(g, s.rg, kb)
+        lax, lay, laz = xp.lowpass(a, s.ra, kb)
         s.glp = [lgx, lgy, lgz]
         dgx, dgy, dgz = gx - lgx, gy - lgy, gz - lgz
         dax, day, daz = ax - lax, ay - lay, az - laz
@@ -657,12 +686,10 @@ class OrientationFilter:
         still = still & (lgx * lgx + lgy * lgy + lgz * lgz < s.bias_max * s.bias_max)
         if m is not None and st.use_mag and st.rest_mag_ut < math.inf:
             if s.rm is None:
-                s.rm = [butter_start(x, kb) for x in m]
+                s.rm = xp.lowpass_start(m, kb)
                 s.rm2 = 0.0
-            rm = s.rm
-            dmx = m[0] - butter_step(m[0], rm[0], kb)
-            dmy = m[1] - butter_step(m[1], rm[1], kb)
-            dmz = m[2] - butter_step(m[2], rm[2], kb)
+            lmx, lmy, lmz = xp.lowpass(m, s.rm, kb)
+            dmx, dmy, dmz = m[0] - lmx, m[1] - lmy, m[2] - lmz
             # its square averaged over rest_tau_s: a magnetometer's noise is large next to
             # the slow swing of a turning field, the average of its square is not
             s.rm2 = s.rm2 + dt / (st.rest_tau_s + dt) * (dmx * dmx + dmy * dmy + dmz * dmz - s.rm2)
@@ -694,6 +721,18 @@ class OrientationFilter:
         if not init and self.uses_acc_rejection:
             acc_ok = acc_ok & (abs(na - s.g) <= st.acc_rejection * s.g)
         flags = flags + 2 * xp.not_(acc_ok)
+        if self.teaching and np.any(np.asarray(st.acc_tau_s) > 0.0):
+            # low-passed in an almost-inertial frame (the gyro alone: no feedback from the
+            # correction, whose lag would make it oscillate), back into the body
+            q = s.gq = rotate_first_order(s.gq, gx, gy, gz, dt, xp)
+            ex, ey, ez = qrotate(q, a)
+            ka = k[5]
+            if s.ea is None:
+                s.ea = xp.lowpass_start((ex, ey, ez), ka)
+            lx, ly, lz = qrotate((q[0], -q[1], -q[2], -q[3]), xp.lowpass((ex, ey, ez), s.ea, ka))
+            raw = s.rest | init | (st.acc_tau_s <= 0.0)
+            ax, ay, az = xp.where(raw, ax, lx), xp.where(raw, ay, ly), xp.where(raw, az, lz)
+            na = xp.sqrt(ax * ax + ay * ay + az * az)
         ina = 1.0 / xp.maximum(na, TINY)
         ux, uy, uz = ax * ina, ay * ina, az * ina
         # The magnetometer: a weight, 0 while disturbed (VQF's detector and rejection).
@@ -717,6 +756,14 @@ class OrientationFilter:
             else:
                 wm = self._mag_weight(s, st, nm, dip, good, dt, k_ref, xp)
             flags = flags + 4 * (wm <= 0.0)
+            if self.teaching and st.heading_only_mag:
+                # the horizontal part, as a unit vector (sin_dip is its vertical part)
+                vx, vy, vz = upx * sin_dip, upy * sin_dip, upz * sin_dip
+                hx, hy, hz = mx * inm + vx, my * inm + vy, mz * inm + vz
+                inm = 1.0 / xp.maximum(xp.sqrt(hx * hx + hy * hy + hz * hz), TINY)
+                mx, my, mz = hx, hy, hz
+            if self.teaching and not init:  # initialisation converges at full weight
+                wm = wm * st.mag_weight
             mu = (mx * inm * wm, my * inm * wm, mz * inm * wm)
         gain = st.init_gain if init else xp.where(rest, st.rest_gain, 1.0)
         self._correct((gx, gy, gz), (ux, uy, uz), na, acc_ok, mu, wm, dt, gain, init, xp)

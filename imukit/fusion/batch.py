@@ -106,10 +106,9 @@ def run_batch(
                 np.copyto(blk[i, :, :n], chunk[:, :n].transpose(2, 1, 0))
         G, A, M = blk
         for j in range(n):
-            m = None if mag is None else (M[0, j], M[1, j], M[2, j])
-            flags[lo + j] = step(
-                (G[0, j], G[1, j], G[2, j]), (A[0, j], A[1, j], A[2, j]), m, d[lo + j], ARRAY
-            )
+            # (3, S) rows: the algebra unpacks them, the low-passes take them whole
+            m = None if mag is None else M[:, j]
+            flags[lo + j] = step(G[:, j], A[:, j], m, d[lo + j], ARRAY)
             qi = internal()
             for k in range(4):
                 out[k, j] = qi[k]

@@ -3,8 +3,9 @@
 Each sample the gyro-propagated orientation is blended with the orientation measured
 from gravity and the field (tilt + tilt-compensated heading) by the weight
 k = gain·dt, a first-order high-pass on the gyro and low-pass on acc/mag with time
-constant 1/gain. While the field is rejected the heading of the measured orientation is
-taken from the estimate itself, so only the tilt is corrected. Rest detection, gyro
+constant 1/gain. The measured orientation's north mixes the field's with the estimate's
+own by the field's weight (``mag_weight``, 0 while the field is rejected), so the heading
+moves at gain·mag_weight and a rejected field corrects only the tilt. Rest detection, gyro
 bias and rejections are the shared machinery of base.OrientationFilter.
 """
 
@@ -25,16 +26,18 @@ from imukit.fusion.base import (
 class ComplementarySettings(FilterSettings):
     """The blend gain plus the common settings (FilterSettings)."""
 
-    gain: float = 0.15
-    """Blend rate toward acc/mag, 1/s (time constant 1/gain s); weight per sample gain·dt."""
-    acc_rejection: float = 0.03
-    """Stricter than the others: a blend toward a disturbed acc has no gradient step to temper it."""
+    gain: float = 3.2
+    """Blend rate toward acc/mag, 1/s (time constant 1/gain s); weight per sample gain·dt (tuned on
+    nine BROAD trials, benchmarks/fusion_broad.md; the accelerometer is already low-passed)."""
+    mag_weight: float = 0.03125
+    """The heading's share of the blend (tuned likewise): heading rate gain·mag_weight."""
 
 
 class Complementary(OrientationFilter):
     """The complementary filter (gyro high-passed, acc/mag low-passed)."""
 
     name = "complementary"
+    teaching = True
     Settings = ComplementarySettings
 
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:

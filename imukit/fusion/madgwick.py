@@ -20,14 +20,17 @@ from imukit.fusion.base import FilterSettings, OrientationFilter, rotate_first_o
 class MadgwickSettings(FilterSettings):
     """Madgwick's gain plus the common settings (FilterSettings)."""
 
-    beta: float = 0.02
+    beta: float = 0.08
     """Gradient-step gain (tuned on nine BROAD trials, benchmarks/fusion_broad.md), rad/s: the gyro error the correction can cancel (√¾·ω̃ in the paper)."""
+    mag_weight: float = 0.0625
+    """The field's weight beside gravity's in the objective (tuned likewise)."""
 
 
 class Madgwick(OrientationFilter):
     """Madgwick IMU / MARG. MARG where a field sample is given and trusted."""
 
     name = "madgwick"
+    teaching = True
     Settings = MadgwickSettings
 
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:

@@ -19,15 +19,19 @@ from imukit.fusion.base import FilterSettings, OrientationFilter, rotate_first_o
 class MahonySettings(FilterSettings):
     """Mahony's proportional gain plus the common settings (FilterSettings)."""
 
-    kp: float = 0.1
+    kp: float = 1.6
     """Proportional gain, rad/s per unit error (the correction bandwidth; tuned on nine BROAD
-    trials, benchmarks/fusion_broad.md)."""
+    trials, benchmarks/fusion_broad.md: high, because the accelerometer it corrects toward is
+    already low-passed, ``acc_tau_s``)."""
+    mag_weight: float = 0.25
+    """The field's weight beside gravity's (tuned likewise): the heading gain is kp·mag_weight."""
 
 
 class Mahony(OrientationFilter):
     """Mahony's filter; its integral term is the shared bias estimate (``bias``)."""
 
     name = "mahony"
+    teaching = True
     Settings = MahonySettings
 
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:

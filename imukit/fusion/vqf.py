@@ -36,8 +36,6 @@ from imukit.fusion.base import (
     FilterSettings,
     OrientationFilter,
     butter_coeffs,
-    butter_start,
-    butter_step,
     kalman_bias,
     qmul,
     qnormalize,
@@ -130,11 +128,10 @@ class VQF(OrientationFilter):
         # The accelerometer in I, low-passed there (skipped where it reads zero).
         ai = qrotate(s.gq, (a[0] * na, a[1] * na, a[2] * na))
         if s.alp is None:
-            s.alp = [butter_start(v, kacc) for v in ai]
-        old = [list(f) for f in s.alp]
-        lp = [butter_step(v, f, kacc) for v, f in zip(ai, s.alp, strict=True)]
-        for f, o in zip(s.alp, old, strict=True):
-            f[0], f[1] = xp.where(acc_ok, f[0], o[0]), xp.where(acc_ok, f[1], o[1])
+            s.alp = xp.lowpass_start(ai, kacc)
+        old = list(s.alp)
+        lp = xp.lowpass(ai, s.alp, kacc)
+        s.alp = [xp.where(acc_ok, s.alp[0], old[0]), xp.where(acc_ok, s.alp[1], old[1])]
         ex, ey, ez = qrotate(s.aq, lp)
         n = 1.0 / xp.maximum(xp.sqrt(ex * ex + ey * ey + ez * ez), TINY)
         ex, ey, ez = ex * n, ey * n, ez * n
@@ -177,10 +174,10 @@ class VQF(OrientationFilter):
         b = s.bg
         rb = (R[0] * b[0] + R[1] * b[1] + R[2] * b[2], R[3] * b[0] + R[4] * b[1] + R[5] * b[2])
         if s.Rlp is None:
-            s.Rlp = [butter_start(v, kacc) for v in R]
-            s.blp = [butter_start(v, kacc) for v in rb]
-        Rl = [butter_step(v, f, kacc) for v, f in zip(R, s.Rlp, strict=True)]
-        bl = [butter_step(v, f, kacc) for v, f in zip(rb, s.blp, strict=True)]
+            s.Rlp = xp.lowpass_start(R, kacc)
+            s.blp = xp.lowpass_start(rb, kacc)
+        Rl = xp.lowpass(R, s.Rlp, kacc)
+        bl = xp.lowpass(rb, s.blp, kacc)
         e = (
             -ey / dt + bl[0] - (Rl[0] * b[0] + Rl[1] * b[1] + Rl[2] * b[2]),
             ex / dt + bl[1] - (Rl[3] * b[0] + Rl[4] * b[1] + Rl[5] * b[2]),

@@ -37,7 +37,10 @@ from imukit.sim.motions import tumble
 SEED = 1
 FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 FUSED = ("complementary", "mahony", "madgwick", "vqf")
-TRIALS = {"32": "32_disturbed_attached_magnet_1cm.csv.gz"}
+TRIALS = {
+    "32": "32_disturbed_attached_magnet_1cm.csv.gz",
+    "15": "15_undisturbed_fast_translation_A.csv.gz",
+}
 # The example pose: roll 20°, pitch −10°, yaw 30° (counter-clockwise from east).
 POSE_DEG = (20.0, -10.0, 30.0)
 
@@ -52,7 +55,8 @@ def _realdata() -> Path | None:
 
 
 def _broad_keys() -> list[str]:
-    return [f"b32_{f}{s}" for f in FUSED for s in ("", "_off", "_head")]
+    keys = [f"b32_{f}{s}" for f in FUSED for s in ("", "_off", "_head")]
+    return keys + [f"b15_{f}{s}" for f in FUSED[:3] for s in ("", "_raw")]
 
 
 def _broad() -> dict[str, str]:
@@ -71,6 +75,12 @@ def _broad() -> dict[str, str]:
         out[f"b32_{f}_head"] = f"{e['heading_rmse_deg']:.2f}"
         e_off = broad_errors(run(trial.rec, f, **off).q, trial.q_ref, trial.movement)
         out[f"b32_{f}_off"] = f"{e_off['total_rmse_deg']:.2f}"
+    # trial 15 (fast translations): the teaching filters with the acc low-passed (default) and raw
+    trial = load_broad_trial(folder / TRIALS["15"])
+    for f in FUSED[:3]:
+        for key, kw in (("", {}), ("_raw", {"acc_tau_s": 0.0})):
+            e = broad_errors(run(trial.rec, f, **kw).q, trial.q_ref, trial.movement)
+            out[f"b15_{f}{key}"] = f"{e['total_rmse_deg']:.1f}"
     out.update(_xvqf(folder.parent))
     return out
 
@@ -111,8 +121,11 @@ def compute() -> dict[str, str]:
         "brake_tilt_deg": f"{math.degrees(math.atan(brake_g)):.0f}",
         # the filters' documented defaults (imukit.fusion settings dataclasses)
         "comp_gain": f"{comp.gain:.2f}",
-        "comp_tau_s": f"{1.0 / comp.gain:.1f}",
-        "comp_acc_rej_pct": f"{comp.acc_rejection * 100:.0f}",
+        "comp_tau_s": f"{1.0 / comp.gain:.2f}",
+        "teach_acc_tau": f"{base.acc_tau_s:g}",
+        "comp_mag_weight": f"{comp.mag_weight:g}",
+        "mahony_mag_weight": f"{MahonySettings().mag_weight:g}",
+        "madgwick_mag_weight": f"{MadgwickSettings().mag_weight:g}",
         "acc_rej_pct": f"{base.acc_rejection * 100:.0f}",
         "mag_rej_pct": f"{base.mag_rejection_norm * 100:.0f}",
         "mag_rej_dip": f"{base.mag_rejection_dip_deg:.0f}",
@@ -131,6 +144,7 @@ def compute() -> dict[str, str]:
         "tau_acc": f"{VQFSettings().tau_acc_s:g}",
         "tau_mag": f"{VQFSettings().tau_mag_s:g}",
         "beta": f"{MadgwickSettings().beta:g}",
+        "beta_dps": f"{math.degrees(MadgwickSettings().beta):.1f}",
     }
 
     # One still sample in a known pose: tilt from gravity, heading from the levelled field.
