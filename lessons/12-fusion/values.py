@@ -238,6 +238,6 @@ def _still() -> dict[str, str]:
             f"{np.abs(np.degrees(o.bias) - np.degrees(np.median(rec.gyr, axis=0))).max():.2f}"
         )
         e = tilt(run(rec, name, rest_bias=False, motion_bias=False))
-        out[f"still_{name}_nobias_end"] = f"{e[-1]:.0f}"
+        out[f"still_{name}_nobias_end"] = f"{e[-1]:.1f}"
         out[f"still_{name}_nobias_max"] = f"{e.max():.0f}"
     return out
