@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from imukit.errors import ImukitError
+from imukit.i18n import tr
 
 G0 = 9.80665
 """Standard gravity, m/s² (CGPM 1901; ISO 80000-3)."""
@@ -159,6 +160,16 @@ PRETTY = {
 }
 
 
-def pretty(unit: str) -> str:
-    """The unit as printed for people: ``pretty("deg/s") == "°/s"``."""
-    return PRETTY.get(unit, unit)
+# The display units that Russian text writes otherwise: (en, ru); the others read the same.
+PRETTY_PAIRS = {
+    "mg": ("mg", "мг"),
+    "deg/s": ("°/s", "°/с"),
+    "uT": ("µT", "мкТл"),
+    "hPa": ("hPa", "гПа"),
+}
+
+
+def pretty(unit: str, lang: str = "en") -> str:
+    """The unit as printed for people: ``pretty("deg/s") == "°/s"``, ``pretty("uT", "ru") == "мкТл"``."""
+    en = PRETTY.get(unit, unit)
+    return tr(*PRETTY_PAIRS.get(unit, (en, en)), lang)

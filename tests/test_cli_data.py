@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -226,3 +227,19 @@ def test_simulate_and_record_agree_the_noun_with_the_count(run_cli, tmp_path):
         "ru",
     )
     assert code == 0 and "сохранено: 3 отсчёта (" in out
+
+
+def test_info_in_russian_writes_russian_units_and_decimal_commas(run_cli, tmp_path):
+    from imukit.sensors.presets import imu
+    from imukit.sim import simulate, static
+
+    rec, _ = simulate(static(duration=2.0), imu("course"), rng=1)
+    f = rec.save(tmp_path / "s.csv")
+    code, out, _ = run_cli("info", f, "--lang", "ru")
+    assert code == 0
+    row = next(line for line in out.splitlines() if "pressure" in line)
+    assert "гПа" in row and re.search(r"\d,\d{3}", row) and not re.search(r"\d\.\d", row), row
+    assert any("gyr_x" in line and "°/с" in line for line in out.splitlines())
+    code, out, _ = run_cli("info", f, "--lang", "en")
+    row = next(line for line in out.splitlines() if "pressure" in line)
+    assert "hPa" in row and re.search(r"\d\.\d{3}", row), row

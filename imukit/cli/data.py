@@ -282,21 +282,21 @@ def info(
             v = values[:, k]
             table.add_row(
                 name,
-                pretty(unit),
-                _fmt(v.mean()),
-                _fmt(v.std()),
-                _fmt(v.min()),
-                _fmt(v.max()),
+                pretty(unit, lang),
+                _fmt(v.mean(), lang),
+                _fmt(v.std(), lang),
+                _fmt(v.min(), lang),
+                _fmt(v.max(), lang),
             )
     c.print(table)
 
 
-def _fmt(x: float) -> str:
+def _fmt(x: float, lang: str = "en") -> str:
     """Three decimals for every cell, so a column lines up; tiny or huge numbers in e-notation."""
+    from imukit.i18n import number
+
     ax = abs(x)
-    if ax != 0 and (ax < 1e-3 or ax >= 1e7):
-        return f"{x:.3e}"
-    return f"{x:.3f}"
+    return number(x, lang, ".3e" if ax != 0 and (ax < 1e-3 or ax >= 1e7) else ".3f")
 
 
 def plot(

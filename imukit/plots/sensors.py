@@ -24,20 +24,13 @@ _NAMES = {
     "pressure": ("pressure", "давление"),
     "temp": ("temperature", "температура"),
 }
-# Display units as Russian text writes them; the others read the same in both languages.
-_UNIT_NAMES = {
-    "mg": ("mg", "мг"),
-    "deg/s": ("°/s", "°/с"),
-    "uT": ("µT", "мкТл"),
-    "hPa": ("hPa", "гПа"),
-}
 _MAX_POINTS = 20_000
 _MIN_SPAN = {"temp": 1.0, "pressure": 0.2}  # °C, hPa: below this the ADC steps fill the panel
 
 
 def unit_label(unit: str, lang: str) -> str:
     """A display unit as printed on an axis, in the figure's language."""
-    return tr(*_UNIT_NAMES.get(unit, (pretty(unit), pretty(unit))), lang)
+    return pretty(unit, lang)
 
 
 def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
