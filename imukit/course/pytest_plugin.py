@@ -56,23 +56,28 @@ def _exercise_of(nodeid: str) -> str:
     return first.split("/", 1)[0] if "/" in first else ""
 
 
-def _student_frame(excinfo) -> str:
-    """' (in tilt.py, line 12)' for the deepest frame outside the tests and the libraries."""
+def _deepest_student_line(excinfo) -> tuple[str, int] | None:
+    """(file name, line) of the deepest frame in the workspace outside the tests and the
+    libraries, or None. The place is a courtesy: a traceback it cannot read gives None."""
     try:
         for entry in reversed(excinfo.traceback):
             p = Path(str(entry.path))
             if p.name.startswith("test_") or "site-packages" in p.parts or p.name == "expect.py":
                 continue
             if _STATE.rootdir and _STATE.rootdir in p.parents:
-                return _say(
-                    Text(
-                        f" (in {p.name}, line {entry.lineno + 1})",
-                        f" (в {p.name}, строка {entry.lineno + 1})",
-                    )
-                )
-    except Exception:  # the location is a courtesy; never let it break the report
+                return p.name, entry.lineno + 1
+    except Exception:  # noqa: BLE001 - never let the place break the report
+        return None
+    return None
+
+
+def _student_frame(excinfo) -> str:
+    """' (in tilt.py, line 12)' for the deepest frame outside the tests and the libraries."""
+    found = _deepest_student_line(excinfo)
+    if found is None:
         return ""
-    return ""
+    name, line = found
+    return _say(Text(f" (in {name}, line {line})", f" (в {name}, строка {line})"))
 
 
 def _explain(msg: str) -> str:
@@ -115,15 +120,9 @@ def _place(excinfo) -> dict:
         name, _, line = w.partition(", line ")
         if line.isdigit():
             return {"file": name, "line": int(line), **todo}
-    try:
-        for entry in reversed(excinfo.traceback):
-            p = Path(str(entry.path))
-            if p.name.startswith("test_") or "site-packages" in p.parts or p.name == "expect.py":
-                continue
-            if _STATE.rootdir and _STATE.rootdir in p.parents:
-                return {"file": p.name, "line": entry.lineno + 1, **todo}
-    except Exception:  # the place is a courtesy; never let it break the report
-        pass
+    found = _deepest_student_line(excinfo)
+    if found is not None:
+        return {"file": found[0], "line": found[1], **todo}
     if student.last_called is not None:
         module, function = student.last_called
         return {"file": f"{module}.py", "function": function}

@@ -85,17 +85,7 @@ def summarise(
                 name = signal.Signals(-returncode).name
             except ValueError:
                 name = str(-returncode)
-            extra = {
-                "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
-                "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
-                "SIGKILL": tr(
-                    " (killed: memory or time limit)",
-                    " (снят: лимит памяти или времени)",
-                    lang,
-                ),
-                "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
-            }.get(name, "")
-            why += tr(f": killed by {name}{extra}", f": снят сигналом {name}{extra}", lang)
+            why += _killed_by(name, lang)
         elif returncode is not None:
             why += tr(
                 f" (exit code {returncode}: sys.exit or os._exit in the code?)",
@@ -157,17 +147,7 @@ def _crash_reason(status: dict, lang: str) -> str:
             lang,
         )
     if sig:
-        extra = {
-            "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
-            "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
-            "SIGKILL": tr(
-                " (killed: memory or time limit)",
-                " (снят: лимит памяти или времени)",
-                lang,
-            ),
-            "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
-        }.get(sig, "")
-        return why + tr(f": killed by {sig}{extra}", f": снят сигналом {sig}{extra}", lang)
+        return why + _killed_by(sig, lang)
     if status.get("rc") is not None:
         rc = status["rc"]
         return why + tr(
@@ -338,3 +318,14 @@ def write_results(out: Path, students: list[dict], exercises: list, single: bool
         _write(out / "gradescope" / name / "results.json", text)
         if single:
             _write(out / "results.json", text)
+
+
+def _killed_by(signame: str, lang: str) -> str:
+    """': killed by SIGXCPU (CPU time limit)': the signal and, for the limits we set, which one."""
+    extra = {
+        "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
+        "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
+        "SIGKILL": tr(" (killed: memory or time limit)", " (снят: лимит памяти или времени)", lang),
+        "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
+    }.get(signame, "")
+    return tr(f": killed by {signame}{extra}", f": снят сигналом {signame}{extra}", lang)
