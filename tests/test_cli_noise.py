@@ -265,3 +265,10 @@ def test_noise_demos_draw_labelled_figures(name):
         assert labelled, "at least one axis states its unit"
         if lang == "ru":
             assert any(ch in "".join(ax.get_xlabel() for ax in fig.axes) for ch in "вмτ")
+
+
+def test_drift_lecture_table_in_russian_has_russian_units_and_commas(run_cli):
+    code, out, _ = run_cli("drift", "--lang", "ru")
+    assert code == 0
+    assert "│ 1 ч " in out and "0,7845 м/с" in out and "1,412 км" in out and "0,392 м" in out
+    assert "m/s" not in out and " km" not in out

@@ -363,15 +363,20 @@ def drift(
         table.add_column(tr("velocity error", "ошибка скорости", lang), justify="right")
         table.add_column(tr("position error", "ошибка координаты", lang), justify="right")
         for label, t in (
-            ("1 s", 1.0),
-            ("10 s", 10.0),
-            ("1 min", 60.0),
-            ("10 min", 600.0),
-            ("1 h", 3600.0),
+            (Text("1 s", "1 с"), 1.0),
+            (Text("10 s", "10 с"), 10.0),
+            (Text("1 min", "1 мин"), 60.0),
+            (Text("10 min", "10 мин"), 600.0),
+            (Text("1 h", "1 ч"), 3600.0),
         ):
             v, p = offset_drift(b, t)
-            ptxt = f"{p:.3g} m" if p < 1000 else f"{p / 1000:.4g} km"
-            table.add_row(label, f"{v:.4g} m/s", ptxt)
+            ptxt = (
+                Text("{p:.3g} m", "{p:.3g} м", p=float(p))
+                if p < 1000
+                else Text("{p:.4g} km", "{p:.4g} км", p=float(p) / 1000)
+            )
+            vtxt = Text("{v:.4g} m/s", "{v:.4g} м/с", v=float(v))
+            table.add_row(label.render(lang), vtxt.render(lang), ptxt.render(lang))
         out.print(table)
         b100 = float(offset_for_drift(100e3, 3600.0))
         out.print(
