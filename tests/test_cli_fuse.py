@@ -164,3 +164,12 @@ def test_fuse_refuses_a_nan_setting_before_running(run_cli, tilted):
     )
     assert code == 1 and err.count("\n") == 1
     assert "--set 'beta=nan': 'nan' не подходит для beta" in err
+
+
+def test_fuse_summary_in_russian_uses_decimal_commas(run_cli, tilted):
+    _, path = tilted
+    code, out, err = run_cli("fuse", path, "--filter", "tilt", "--lang", "ru")
+    assert code == 0, err
+    assert "300 (3,0 с)" in out and "20,0°; -10,0°; 30,0°" in out and "60,0°" in out
+    code, out, err = run_cli("fuse", path, "--filter", "tilt", "--lang", "en")
+    assert "300 (3.0 s)" in out and "20.0°, -10.0°, 30.0°" in out

@@ -256,7 +256,7 @@ def _summary(o, rec, lang: str) -> None:
 
     from imukit.cli.common import console
     from imukit.fusion.base import Flag
-    from imukit.i18n import tr
+    from imukit.i18n import Text, tr
 
     roll, pitch, yaw = np.degrees(o.euler[-1])
     head = float(np.degrees(o.heading[-1]))
@@ -264,34 +264,42 @@ def _summary(o, rec, lang: str) -> None:
         title=tr(f"orientation: {_filter_name(o)}", f"ориентация: {_filter_name(o)}", lang),
         show_header=False,
     )
+    # in Russian the numbers take decimal commas, so a list of them is separated by "; "
     t.add_row(
-        tr("samples", "отсчётов", lang), f"{len(o.t)} ({rec.duration:.1f} {tr('s', 'с', lang)})"
+        tr("samples", "отсчётов", lang),
+        Text("{n} ({d:.1f} s)", "{n} ({d:.1f} с)", n=len(o.t), d=rec.duration).render(lang),
     )
     t.add_row(
         tr("final roll, pitch, yaw", "крен, тангаж, рыскание в конце", lang),
-        f"{roll:.1f}°, {pitch:.1f}°, {yaw:.1f}°",
+        Text(
+            "{r:.1f}°, {p:.1f}°, {y:.1f}°", "{r:.1f}°; {p:.1f}°; {y:.1f}°", r=roll, p=pitch, y=yaw
+        ).render(lang),
     )
     t.add_row(
         tr("final heading (from north, clockwise)", "курс в конце (от севера по часовой)", lang),
-        f"{head:.1f}°",
+        Text("{h:.1f}°", h=head).render(lang),
     )
-    t.add_row(
-        tr("accelerometer rejected", "акселерометр отброшен", lang),
-        f"{100 * o.fraction(Flag.ACC_REJECTED):.1f} %",
-    )
+    rows = [(tr("accelerometer rejected", "акселерометр отброшен", lang), Flag.ACC_REJECTED)]
     if rec.mag is not None:
-        t.add_row(
-            tr("magnetometer rejected", "магнитометр отброшен", lang),
-            f"{100 * o.fraction(Flag.MAG_REJECTED):.1f} %",
+        rows.append((tr("magnetometer rejected", "магнитометр отброшен", lang), Flag.MAG_REJECTED))
+    rows.append(
+        (
+            tr("at rest (gyro bias updated)", "покой (уточнено смещение гироскопа)", lang),
+            Flag.AT_REST,
         )
-    t.add_row(
-        tr("at rest (gyro bias updated)", "покой (уточнено смещение гироскопа)", lang),
-        f"{100 * o.fraction(Flag.AT_REST):.1f} %",
     )
+    for label, flag in rows:
+        t.add_row(label, Text("{f:.1f} %", f=100 * o.fraction(flag)).render(lang))
     b = np.degrees(o.bias)
     t.add_row(
         tr("gyro bias estimate", "оценка смещения гироскопа", lang),
-        f"{b[0]:+.3f}, {b[1]:+.3f}, {b[2]:+.3f} {tr('°/s', '°/с', lang)}",
+        Text(
+            "{x:+.3f}, {y:+.3f}, {z:+.3f} °/s",
+            "{x:+.3f}; {y:+.3f}; {z:+.3f} °/с",
+            x=float(b[0]),
+            y=float(b[1]),
+            z=float(b[2]),
+        ).render(lang),
     )
     console().print(t)
 
