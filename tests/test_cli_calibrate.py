@@ -179,3 +179,17 @@ def test_calibrate_accel_takes_gravity_from_a_simulated_recording(run_cli, files
     assert code == 0, err
     ref = json.loads((d / "acc_lat.json").read_text())
     assert np.allclose(cal["scale"], ref["scale"], atol=1e-6)
+
+
+def test_accel_report_in_russian_writes_mg_and_decimal_commas(run_cli, tmp_path):
+    import re
+
+    from imukit.sensors.presets import imu
+    from imukit.sim import simulate, six_position
+
+    rec, _ = simulate(six_position(), imu("course"), rng=3)
+    f = rec.save(tmp_path / "six.csv")
+    code, out, err = run_cli("calibrate", "accel", f, "-o", tmp_path / "a.json", "--lang", "ru")
+    assert code == 0, err
+    assert re.search(r"\(мг\): \[[+-]\d+,\d{3}; [+-]\d+,\d{3}; [+-]\d+,\d{3}\]", out), out
+    assert "(mg)" not in out

@@ -24,8 +24,8 @@ from imukit.cli.common import (
     load_recording,
     notice,
 )
-from imukit.i18n import Text, tr
-from imukit.units import G0
+from imukit.i18n import Text, number, tr
+from imukit.units import G0, pretty
 
 calibrate_app = typer.Typer(
     name="calibrate",
@@ -76,8 +76,10 @@ def _recording(
 _UNITS = {"m/s^2": ("m/s²", "м/с²"), "rad/s": ("rad/s", "рад/с"), "uT": ("µT", "мкТл")}
 
 
-def _vec(v, fmt: str = "{:+.5f}") -> str:
-    return "[" + ", ".join(fmt.format(x) for x in v) + "]"
+def _vec(v, fmt: str = "{:+.5f}", lang: str = "en") -> str:
+    """``[+0.29420, -0.39229]``; in Russian ``[+0,29420; -0,39229]`` (the comma is the decimal sign)."""
+    spec = fmt[2:-1]  # "{:+.5f}" -> "+.5f"
+    return "[" + tr(", ", "; ", lang).join(number(float(x), lang, spec) for x in v) + "]"
 
 
 def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: str = "") -> None:
@@ -96,10 +98,11 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         )
     )
     unit = tr(*_UNITS.get(cal.units, (cal.units, cal.units)), lang)
-    con.print(tr("offset Z", "смещение нуля Z", lang) + f" ({unit}): {_vec(cal.offset)}")
+    con.print(tr("offset Z", "смещение нуля Z", lang) + f" ({unit}): {_vec(cal.offset, lang=lang)}")
     if conv is not None:
-        con.print(f"          ({conv[0]}): {_vec(np.asarray(cal.offset) / conv[1], '{:+.3f}')}")
-    con.print(tr("scale S", "масштаб S", lang) + f" (1): {_vec(cal.scale, '{:.6f}')}")
+        shown = _vec(np.asarray(cal.offset) / conv[1], "{:+.3f}", lang)
+        con.print(f"          ({pretty(conv[0], lang)}): {shown}")
+    con.print(tr("scale S", "масштаб S", lang) + f" (1): {_vec(cal.scale, '{:.6f}', lang)}")
     con.print(
         tr(
             "misalignment M (unit diagonal):",
@@ -108,13 +111,13 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         )
     )
     for row in cal.misalignment:
-        con.print("   " + _vec(row, "{:+.6f}"))
+        con.print("   " + _vec(row, "{:+.6f}", lang))
     if cal.g_sensitivity is not None:
         con.print(
             tr("g-sensitivity G (°/s per g):", "чувствительность к ускорению G (°/с на g):", lang)
         )
         for row in np.degrees(cal.g_sensitivity) * G0:
-            con.print("   " + _vec(row, "{:+.4f}"))
+            con.print("   " + _vec(row, "{:+.4f}", lang))
     extras = []
     if "condition_number" in fit:
         extras.append(
@@ -287,7 +290,7 @@ def gyro(
         **({"angle_deg": angle} if source is not None else {}),
     )
     cal = fit_gyro(rec, angle_deg=angle)
-    _report(cal, lang, conv=("°/s", np.pi / 180))
+    _report(cal, lang, conv=("deg/s", np.pi / 180))
     for i, t in enumerate(cal.fit.get("turns", []), 1):
         console().print(
             Text(
@@ -443,11 +446,11 @@ def thermal(
     k = cal.gain_at(temps)
     for T, zz, kk in zip(temps, z, k, strict=False):
         con.print(
-            f"  T = {T:6.1f} °C: Z = {_vec(zz)} {tr(*_UNITS.get(cal.units, (cal.units,) * 2), lang)}, k − 1 = {_vec((kk - 1) * 1e6, '{:+.0f}')} ppm"
+            f"  T = {number(T, lang, '6.1f')} °C: Z = {_vec(zz, lang=lang)} {tr(*_UNITS.get(cal.units, (cal.units,) * 2), lang)}, k − 1 = {_vec((kk - 1) * 1e6, '{:+.0f}', lang)} ppm"
         )
     con.print(
         tr("fit residual RMS per axis: ", "СКО остатков по осям: ", lang)
-        + _vec(cal.fit["residual_rms"], "{:.3g}")
+        + _vec(cal.fit["residual_rms"], "{:.3g}", lang)
         + f" {tr(*_UNITS.get(cal.units, (cal.units,) * 2), lang)}"
     )
     from imukit.calib.model import warnings_in
