@@ -243,3 +243,15 @@ def test_info_in_russian_writes_russian_units_and_decimal_commas(run_cli, tmp_pa
     code, out, _ = run_cli("info", f, "--lang", "en")
     row = next(line for line in out.splitlines() if "pressure" in line)
     assert "hPa" in row and re.search(r"\d\.\d{3}", row), row
+
+
+def test_sensors_in_russian_use_decimal_commas_as_the_lessons_do(run_cli):
+    from imukit.course.render import localize_number
+    from imukit.sensors.tables import comparison
+
+    _, rows = comparison("gyr", ["i3g4250d", "bno055_gyr"], "ru")
+    cells = [c for r in rows for c in r[1:] if re.search(r"\d\.\d", c)]
+    assert cells, "no decimal numbers in the table: the check could not fail"
+    code, out, _ = run_cli("sensors", "--chips", "i3g4250d,bno055_gyr", "--lang", "ru")
+    assert code == 0 and not re.search(r"\d\.\d", out)
+    assert all(localize_number(c, "ru").replace("−", "-").split()[0] in out for c in cells)

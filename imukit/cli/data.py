@@ -347,7 +347,7 @@ def sensors(
     from rich.table import Table
 
     from imukit.errors import ImukitError
-    from imukit.i18n import tr
+    from imukit.i18n import number_text, tr
     from imukit.sensors.presets import CHIPS
     from imukit.sensors.tables import DEFAULT_CHIPS, chips_of, comparison, kinds
 
@@ -383,8 +383,8 @@ def sensors(
         table = Table(title=tr(*titles[k], lang), show_header=True, header_style="bold")
         for h in header:
             table.add_column(h)
-        for r in rows:
-            table.add_row(*r)
+        for r in rows:  # decimal commas in Russian, as the lessons print the same tables
+            table.add_row(*(number_text(cell, lang) for cell in r))
         c.print(table)
     c.print(
         tr(
