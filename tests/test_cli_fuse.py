@@ -173,3 +173,11 @@ def test_fuse_summary_in_russian_uses_decimal_commas(run_cli, tilted):
     assert "300 (3,0 с)" in out and "20,0°; -10,0°; 30,0°" in out and "60,0°" in out
     code, out, err = run_cli("fuse", path, "--filter", "tilt", "--lang", "en")
     assert "300 (3.0 s)" in out and "20.0°, -10.0°, 30.0°" in out
+
+
+def test_fuse_no_mag_does_not_report_a_magnetometer_rejection(run_cli, tilted):
+    _, path = tilted
+    code, out, err = run_cli("fuse", path, "--filter", "madgwick")
+    assert code == 0 and "magnetometer rejected" in out, err
+    code, out, err = run_cli("fuse", path, "--filter", "madgwick", "--no-mag")
+    assert code == 0 and "magnetometer rejected" not in out, err

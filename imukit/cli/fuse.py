@@ -153,7 +153,7 @@ def fuse(
         task = bar.add_task(tr("fusing", "объединение", lang), total=len(rec))
         o = run(rec, f, on_progress=lambda done, total: bar.update(task, completed=done))
     o.meta["input"] = str(file)
-    _summary(o, rec, lang)
+    _summary(o, rec, lang, mag_used=rec.mag is not None and f.settings.use_mag)
     from imukit.fusion.base import Flag
 
     mag_cal = "triad:mag" in (rec.meta.get("calibrated") or {}).get("applied", [])
@@ -250,7 +250,7 @@ def _simulated(spec: str, lang: str):
     return rec
 
 
-def _summary(o, rec, lang: str) -> None:
+def _summary(o, rec, lang: str, mag_used: bool = True) -> None:
     import numpy as np
     from rich.table import Table
 
@@ -280,7 +280,7 @@ def _summary(o, rec, lang: str) -> None:
         Text("{h:.1f}°", h=head).render(lang),
     )
     rows = [(tr("accelerometer rejected", "акселерометр отброшен", lang), Flag.ACC_REJECTED)]
-    if rec.mag is not None:
+    if mag_used:  # with --no-mag "0 % rejected" would read as "all used"
         rows.append((tr("magnetometer rejected", "магнитометр отброшен", lang), Flag.MAG_REJECTED))
     rows.append(
         (
