@@ -272,3 +272,16 @@ def test_drift_lecture_table_in_russian_has_russian_units_and_commas(run_cli):
     assert code == 0
     assert "│ 1 ч " in out and "0,7845 м/с" in out and "1,412 км" in out and "0,392 м" in out
     assert "m/s" not in out and " km" not in out
+
+
+def test_reports_agree_the_noun_with_the_count_in_russian(run_cli, tmp_path):
+    from imukit.recording import Recording
+
+    n = 223  # 223 отсчёта (not отсчётов), 223 samples
+    t = np.arange(n) / 10.0
+    rec = Recording(t, pressure=101325.0 - 0.1 * t, meta={"sample_rate_hz": 10.0})
+    f = rec.save(tmp_path / "p.csv")
+    code, out, err = run_cli("altitude", f, "--lang", "ru")
+    assert code == 0 and "p.csv: 223 отсчёта," in out, err
+    code, out, err = run_cli("altitude", f, "--lang", "en")
+    assert code == 0 and "p.csv: 223 samples," in out, err

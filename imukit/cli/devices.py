@@ -275,11 +275,11 @@ def import_phone(
     where = ", ".join(x for x in (m.get("device"), m.get("platform")) if x)
     console().print(
         Text(
-            "{app}{where}: {n} samples, {d:.2f} s ({how}) -> {out}",
-            "{app}{where}: {n} отсчётов, {d:.2f} с ({how}) -> {out}",
+            "{app}{where}: {n}, {d:.2f} s ({how}) -> {out}",
+            "{app}{where}: {n}, {d:.2f} с ({how}) -> {out}",
             app=m.get("app") or m.get("source") or file.name,
             where=f" ({where})" if where else "",
-            n=len(rec),
+            n=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
             d=rec.duration,
             how=how,
             out=str(output),

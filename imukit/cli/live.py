@@ -93,7 +93,7 @@ def live(
         headless=headless,
         fps=fps,
     )
-    from imukit.i18n import number
+    from imukit.i18n import Text, count, number
 
     secs, rate_fps = number(stats.seconds, lang, ".1f"), number(stats.fps, lang, ".1f")
     cpu = f"{100 * stats.cpu_share:.0f}"
@@ -114,11 +114,13 @@ def live(
         )
     if output is not None:
         out.append(
-            tr(
-                f"saved {stats.written} samples ({number(stats.sensor_s, lang, '.2f')} s) to {output}",
-                f"сохранено {stats.written} отсчётов ({number(stats.sensor_s, lang, '.2f')} с) в {output}",
-                lang,
-            )
+            Text(
+                "saved {n} ({d:.2f} s) to {out}",
+                "сохранено: {n} ({d:.2f} с) в {out}",
+                n=count(stats.written, ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
+                d=stats.sensor_s,
+                out=str(output),
+            ).render(lang)
         )
     if save is not None:
         out.append(tr(f"saved the last frame to {save}", f"последний кадр сохранён в {save}", lang))

@@ -16,7 +16,7 @@ from imukit.cli.common import (
     STYLE_OPTION,
     figure_style,
 )
-from imukit.i18n import Text
+from imukit.i18n import Text, count
 
 
 def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool):
@@ -452,10 +452,10 @@ def drift(
     dist = float(np.linalg.norm(nav.pos[-1, :2]))
     out.print(
         Text(
-            "{name}: {v2} samples, {dur:.4g} s; gravity {gravity:.4f} m/s² from the first {still:g} s, attitude levelled there",
-            "{name}: {v2} отсчётов, {dur:.4g} с; g = {gravity:.4f} м/с² по первым {still:g} с, начальная ориентация выровнена по ним",
+            "{name}: {v2}, {dur:.4g} s; gravity {gravity:.4f} m/s² from the first {still:g} s, attitude levelled there",
+            "{name}: {v2}, {dur:.4g} с; g = {gravity:.4f} м/с² по первым {still:g} с, начальная ориентация выровнена по ним",
             name=file.name,
-            v2=len(rec),
+            v2=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
             dur=dur,
             gravity=gravity,
             still=still,
@@ -510,12 +510,12 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
     tk = res.track
     st = tk.stances
     say(
-        "{f}: {n} samples, {d:.4g} s at {r:.4g} Hz; {k} stances (SHOE detector, threshold learned "
+        "{f}: {n}, {d:.4g} s at {r:.4g} Hz; {k} stances (SHOE detector, threshold learned "
         "from the record: {g:.3g} × its noise floor)",
-        "{f}: {n} отсчётов, {d:.4g} с при {r:.4g} Гц; опор: {k} (детектор SHOE, порог найден по самой "
+        "{f}: {n}, {d:.4g} с при {r:.4g} Гц; опор: {k} (детектор SHOE, порог найден по самой "
         "записи: {g:.3g} × её уровень шума)",
         f=file.name,
-        n=len(rec),
+        n=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
         d=rec.duration,
         r=rec.sample_rate,
         k=tk.n_stances,
@@ -709,10 +709,10 @@ def altitude(
     )
     out.print(
         Text(
-            "{name}: {v2} samples, {duration:.4g} s; {kind}",
-            "{name}: {v2} отсчётов, {duration:.4g} с; {kind}",
+            "{name}: {v2}, {duration:.4g} s; {kind}",
+            "{name}: {v2}, {duration:.4g} с; {kind}",
             name=file.name,
-            v2=len(rec),
+            v2=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
             duration=rec.duration,
             kind=kind,
         ).render(lang)
