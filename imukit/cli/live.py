@@ -8,7 +8,7 @@ import typer
 
 from imukit.cli.common import LANG_OPTION
 
-SOURCE_HELP = "auto, sim[:BOARD], serial:PORT[@BAUD], i2c:BUS:CHIP or i2c-sim:CHIP."
+SOURCE_HELP = "auto, sim[:BOARD], serial:PORT[@BAUD], i2c:N:CHIP or i2c-sim:CHIP."  # not :BUS: (rich draws it as an emoji)
 
 
 def live(
