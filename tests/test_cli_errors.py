@@ -143,3 +143,21 @@ def test_help_and_no_arguments_still_show_the_help(run_cli):
     assert code == 0 and "lesson" in out
     code, out, _ = run_cli("calibrate")
     assert code == 2 and "accel" in out
+
+
+@pytest.mark.slow
+def test_plot_and_calibrate_word_a_saved_figure_as_the_others_do(run_cli, tmp_path):
+    from imukit.sensors.presets import imu
+    from imukit.sim import simulate, tumble
+
+    rec, _ = simulate(tumble(duration=20.0), imu("course"), rng=2)
+    f = rec.save(tmp_path / "tumble.csv")
+    for args in (
+        ("plot", f, "--save", tmp_path / "p.png"),
+        ("calibrate", "mag", f, "-o", tmp_path / "m.json", "--save", tmp_path / "m.png"),
+        ("altitude", f, "--save", tmp_path / "a.png"),
+    ):
+        code, out, err = run_cli(*args, "--lang", "en")
+        assert code == 0 and f"figure saved to {args[-1]}" in out, (args, out, err)
+    code, out, err = run_cli("plot", f, "--save", tmp_path / "p.png", "--lang", "ru")
+    assert code == 0 and f"рисунок сохранён в {tmp_path / 'p.png'}" in out

@@ -166,7 +166,7 @@ def _plot(draw, save: Path | None, default: str, lang: str) -> None:
     fig = draw()
     out = finish(fig, save, default_name=default, lang=lang)
     if out is not None:
-        console().print(tr(f"figure: {out}", f"рисунок: {out}", lang))
+        console().print(tr(f"figure saved to {out}", f"рисунок сохранён в {out}", lang))
 
 
 @calibrate_app.command("accel")

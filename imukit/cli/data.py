@@ -330,7 +330,7 @@ def plot(
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
     path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png", lang=lang)
     if path is not None:
-        console().print(tr(f"saved the figure to {path}", f"рисунок сохранён в {path}", lang))
+        console().print(tr(f"figure saved to {path}", f"рисунок сохранён в {path}", lang))
 
 
 def sensors(
