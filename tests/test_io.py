@@ -332,3 +332,12 @@ def test_the_plot_draws_no_line_across_a_gap():
     line = recording_figure(rec).axes[0].lines[0]
     x = np.asarray(line.get_xdata(), float)
     assert np.isnan(x).sum() == 1 and np.isnan(x[100])
+
+
+def test_a_text_file_named_npz_is_refused_without_pickle_advice(tmp_path):
+    path = tmp_path / "r.npz"
+    path.write_text("t,acc_x,acc_y,acc_z\n0,0,0,9.8\n0.01,0,0,9.8\n")
+    with pytest.raises(DataFormatError) as err:
+        load(path)
+    assert "not an .npz file" in str(err.value) and "rename it to .csv" in str(err.value)
+    assert "pickle" not in str(err.value)

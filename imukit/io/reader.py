@@ -661,6 +661,14 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
 
 
 def _load_npz(path: Path) -> Recording:
+    with open(path, "rb") as fh:
+        head = fh.read(4)
+    if head[:2] != b"PK":  # np.load would take it for a pickle and suggest allow_pickle: never
+        raise DataFormatError(
+            "not an .npz file (an .npz is a zip archive); if it is a CSV, rename it to .csv",
+            ru="это не файл .npz (.npz — это zip-архив); если это CSV, назовите его .csv",
+            path=path,
+        )
     try:
         with np.load(path, allow_pickle=False) as z:
             files = set(z.files)
