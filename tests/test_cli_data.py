@@ -121,8 +121,10 @@ def test_datasets_lists_names_and_descriptions(run_cli):
     assert code == 0, err
     for name in ("static", "six_position", "turntable", "tumble", "thermal_ramp", "walk", "stairs"):
         assert name in out
+    assert "42.6" in out  # the walk's duration
     code, out, _ = run_cli("datasets", "--lang", "ru")
     assert "для чего" in out
+    assert "42,6" in out and "42.6" not in out  # decimal commas in Russian
 
 
 def test_simulate_and_plot_check_the_output_path_before_working(run_cli, tmp_path, monkeypatch):

@@ -403,7 +403,7 @@ def datasets(lang: str = LANG_OPTION) -> None:
     from rich.table import Table
 
     from imukit.datasets import catalog
-    from imukit.i18n import tr
+    from imukit.i18n import number, tr
 
     table = Table(show_header=True, header_style="bold")
     for col in (
@@ -419,8 +419,8 @@ def datasets(lang: str = LANG_OPTION) -> None:
         table.add_row(
             d.name,
             d.motion,
-            f"{d.rate_hz:g}",
-            f"{d.duration:g}",
+            number(d.rate_hz, lang),
+            number(d.duration, lang, ".1f"),
             ", ".join(d.channels),
             tr(d.description, d.description_ru, lang),
         )
