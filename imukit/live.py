@@ -3,9 +3,9 @@ as a box, and the magnetometer's sphere of directions filling up.
 
 Two threads: a *reader* takes chunks from the source, writes each one to the recording
 (so nothing is lost however slow the screen is) and queues it; the *view* drains the queue
-once per frame, feeds the orientation filter sample by sample and redraws only what moves
-(blitting: the axes, ticks and labels are drawn once and copied back every frame). A
-simulated source is paced to the wall clock, as a real sensor is.
+once per frame, runs the orientation filter over the block received since then and redraws
+only what moves (blitting: the axes, ticks and labels are drawn once and copied back every
+frame). A simulated source is paced to the wall clock, as a real sensor is.
 
 Headless (no screen, or ``save``), the same frames are drawn off-screen at the sensor's
 pace and the last one is saved; :func:`run` returns the frame rate and CPU use achieved.
@@ -23,6 +23,7 @@ import numpy as np
 
 from imukit.analysis.baro import pressure_to_altitude
 from imukit.errors import DeviceError, ImukitError
+from imukit.fusion.base import FLOAT
 from imukit.fusion.run import make_filter
 from imukit.i18n import tr
 from imukit.plots.common import has_display, pyplot
@@ -33,7 +34,7 @@ from imukit.sim.motions import tumble
 from imukit.units import G0
 
 WINDOW_S = 10.0  # seconds of signal on the scrolling panels
-MAX_POINTS = 200  # per line and frame: more is invisible on a slide and costs time
+MAX_POINTS = 150  # per trace and frame (a point every 5 px of a slide): each costs ~2 µs to draw
 # equal-area cells on the sphere: bands of equal height in z times equal sectors in azimuth
 BANDS, SECTORS = 8, 24
 
@@ -146,6 +147,7 @@ class State:
         self.direction = None
         self.p0 = None
         self.last_t = None
+        self.count = 0  # samples fed so far
         self.rate_hz = rate_hz
         self.pending: list = []  # chunks received while the view is paused
 
@@ -157,6 +159,7 @@ class State:
     def feed(self, chunk) -> None:
         if not len(chunk):
             return
+        self.count += len(chunk)
         keep = int(WINDOW_S * max(self.rate_hz, 1.0) * 1.2)
         self.t = np.concatenate([self.t, chunk.t])[-keep:]
         for c in self.channels:
@@ -170,16 +173,23 @@ class State:
             self._cover(chunk.mag)
 
     def _filter(self, chunk) -> None:
-        t = chunk.t.tolist()
-        gyr, acc = chunk.gyr.tolist(), chunk.acc.tolist()
-        mag = chunk.mag.tolist() if chunk.mag is not None else [None] * len(t)
+        # the block since the last frame in one loop over the filter's step, as fusion.run
+        # does; the orientation is converted once, for the frame
         f = self.filter
-        for k in range(len(t)):
-            dt = t[k] - self.last_t if self.last_t is not None else 1.0 / self.rate_hz
-            self.last_t = t[k]
-            if not 0.0 < dt < 1.0:
-                dt = 1.0 / self.rate_hz  # a gap: integrate one nominal step, do not jump
-            f.update(gyr[k], acc[k], mag[k], dt)
+        t = chunk.t
+        dt = np.diff(t, prepend=self.last_t if self.last_t is not None else t[0] - 1 / self.rate_hz)
+        dt[~((dt > 0.0) & (dt < 1.0))] = 1.0 / self.rate_hz  # a gap: one nominal step, no jump
+        self.last_t = float(t[-1])
+        ok = np.isfinite(chunk.gyr).all(axis=1) & np.isfinite(chunk.acc).all(axis=1)
+        use_mag = chunk.mag is not None and f.settings.use_mag
+        mag_ok = np.isfinite(chunk.mag).all(axis=1) if use_mag else None
+        gyr, acc, dts = chunk.gyr.tolist(), chunk.acc.tolist(), dt.tolist()
+        mag = chunk.mag.tolist() if use_mag else None
+        for k in np.flatnonzero(ok).tolist():  # a non-finite sample is skipped, as update() does
+            m = mag[k] if use_mag and mag_ok[k] else None
+            if not f._ready:
+                f.initialise(acc[k], m)
+            f._step(gyr[k], acc[k], m, dts[k], FLOAT)
         self.q = f.q
 
     def _cover(self, mag) -> None:
@@ -224,6 +234,7 @@ def cell_index(u: np.ndarray) -> np.ndarray:
 # the board: 1.6 × 1.0 × 0.25 (x, y, z), seen from the south-east, 25° above the horizon
 _BOX = np.array([[x, y, z] for x in (-0.8, 0.8) for y in (-0.5, 0.5) for z in (-0.125, 0.125)])
 _FACES = [(0, 1, 3, 2), (4, 5, 7, 6), (0, 1, 5, 4), (2, 3, 7, 6), (0, 2, 6, 4), (1, 3, 7, 5)]
+_FACE_INDEX = np.array(_FACES)
 
 
 def _camera(azimuth_deg: float = -60.0, elevation_deg: float = 25.0) -> np.ndarray:
@@ -262,7 +273,7 @@ class View:
     """The figure and its moving artists; ``frame()`` updates them and returns them."""
 
     def __init__(self, state: State, title: str, lang: str, size=(13.33, 7.5), dpi: int = 96):
-        from matplotlib.collections import LineCollection
+        from matplotlib.collections import LineCollection, PolyCollection
         from matplotlib.ticker import MaxNLocator
 
         plt = pyplot()
@@ -278,6 +289,7 @@ class View:
             "alt": (tr("height,\nm", "высота,\nм", lang), 1.0, 1.0),
         }
         self.panels = {}
+        colors: list = []
         first = None
         rows = [c for c in ("acc", "gyr", "mag") if c in state.channels]
         if "pressure" in state.channels:
@@ -293,18 +305,22 @@ class View:
             ax.yaxis.set_major_locator(MaxNLocator(4, symmetric=key != "alt", prune="both"))
             ax.grid(True)
             n = 3 if key != "alt" else 1
-            colors = AXIS_COLORS if n == 3 else (PALETTE[3],)
-            # one collection per panel (one draw call for x, y, z), thinner than a figure's
-            # lines: they are redrawn 30 times a second
-            coll = LineCollection(
-                [np.zeros((0, 2))] * n, colors=colors[:n], linewidths=1.8, animated=True
-            )
-            ax.add_collection(coll)
-            self.panels[key] = (ax, [coll], factor)
+            colors += list(AXIS_COLORS[:n] if n == 3 else (PALETTE[3],))
+            self.panels[key] = (ax, n, factor)
             if r < len(rows) - 1:
                 ax.tick_params(labelbottom=False)
             else:
                 ax.set_xlabel(tr("time, s (0 = now)", "время, с (0 — сейчас)", lang))
+        # every trace of every panel in one collection (one draw call a frame), placed in
+        # figure coordinates by frame(); thinner than a figure's lines: redrawn 30 times a second
+        self.traces = LineCollection(
+            [np.zeros((0, 2))] * len(colors),
+            colors=colors,
+            linewidths=1.8,
+            animated=True,
+            transform=fig.transFigure,
+        )
+        fig.add_artist(self.traces)
         # the orientation box
         self.ax_box = fig.add_subplot(gs[0:2, 1:3])
         self.ax_box.set_aspect("equal")
@@ -316,23 +332,21 @@ class View:
             if state.filter is not None
             else tr("orientation: needs acc and gyro", "ориентация: нужны акс. и гиро", lang)
         )
-        self.faces = [
-            self.ax_box.add_patch(
-                plt.Polygon(
-                    np.zeros((4, 2)), closed=True, fc=_FACE_COLOR[a], ec="k", lw=1.5, animated=True
-                )
-            )
-            for a in _FACE_AXES
-        ]
-        self.axis_lines = [
-            self.ax_box.plot([], [], color=c, lw=3, animated=True)[0] for c in AXIS_COLORS
-        ]
+        # the box and its axes in one collection, painted far to near: the back axes, the faces
+        # turned towards the viewer, the front axes (one draw call instead of nine)
+        from matplotlib.collections import PathCollection
+        from matplotlib.colors import to_rgba
+
+        # sizes=None: the paths are drawn in data units, as given
+        self.box = PathCollection([], capstyle="projecting", joinstyle="miter", animated=True)
+        self.ax_box.add_collection(self.box, autolim=False)
+        self._face_rgba = [to_rgba(_FACE_COLOR[a]) for a in _FACE_AXES]
+        self._axis_rgba = [to_rgba(c) for c in AXIS_COLORS]
         self._ground(self.ax_box)
         # the sphere of directions: the upper and the lower hemisphere, equal-area discs
         self.ax_up = fig.add_subplot(gs[2:4, 1])
         self.ax_dn = fig.add_subplot(gs[2:4, 2])
         # every cell grey in the background (drawn once); the seen ones as one compound path
-        from matplotlib.collections import PolyCollection
         from matplotlib.patches import PathPatch
         from matplotlib.path import Path
 
@@ -363,16 +377,14 @@ class View:
         self.status = fig.text(0.01, 0.985, title, ha="left", va="top", animated=True)
         self.coverage_text = fig.text(0.84, 0.01, " ", ha="center", va="bottom", animated=True)
         apply(fig, lang)  # the lecture-hall look (text sizes, layout), once
-        for _, lines, _ in self.panels.values():
-            lines[0].set_linewidth(1.8)
         self._last_cells = None
         self.title = title
         self.paused = False
         self._background = None
         self._cache: dict = {}
-        # drawn every frame, far ones first (the box's faces get their zorder per frame)
-        self._moving = [a for _, lines, _ in self.panels.values() for a in lines]
-        self._moving += self.faces + self.axis_lines + self.dot
+        self._frames = 0
+        # drawn every frame
+        self._moving = [self.traces, self.box, *self.dot]
 
     @staticmethod
     def _ground(ax) -> None:
@@ -386,15 +398,7 @@ class View:
             ax.text(*p, name, color="0.4")
 
     def artists(self) -> list:
-        out = [a for _, lines, _ in self.panels.values() for a in lines]
-        return (
-            out
-            + self.faces
-            + self.axis_lines
-            + self.cells
-            + self.dot
-            + [self.status, self.coverage_text]
-        )
+        return [self.traces, self.box, *self.cells, *self.dot, self.status, self.coverage_text]
 
     def capture(self, _event=None) -> None:
         """After a full draw: the static figure is the new background; cached pieces are stale."""
@@ -414,9 +418,17 @@ class View:
         self.frame(status)
         canvas, fig = self.fig.canvas, self.fig
         canvas.restore_region(self._background)
+        self._frames += 1
+        seen = int(self.state.cells.sum())
+        # the box and the dot move at half the traces' rate (15 of 30 fps): smooth enough to
+        # follow a turned board, and between two of their updates their pixels are copied back
+        half = self._frames // 2
         keys = {
-            id(self.cells[0]): int(self.state.cells.sum()),
-            id(self.cells[1]): int(self.state.cells.sum()),
+            id(self.cells[0]): seen,
+            id(self.cells[1]): seen,
+            id(self.box): half,
+            id(self.dot[0]): (half, seen, self.dot[0].get_visible()),
+            id(self.dot[1]): (half, seen, self.dot[1].get_visible()),
             id(self.status): self.status.get_text(),
             id(self.coverage_text): self.coverage_text.get_text(),
         }
@@ -433,7 +445,9 @@ class View:
                 canvas.restore_region(cached[1])
             else:
                 fig.draw_artist(a)
-                box = Bbox.intersection(a.get_window_extent(renderer).padded(3), fig.bbox)
+                # a collection's extent is its data's; the box is clipped to its axes anyway
+                extent = self.ax_box.bbox if a is self.box else a.get_window_extent(renderer)
+                box = Bbox.intersection(extent.padded(3), fig.bbox)
                 if box is not None:
                     self._cache[id(a)] = (key, canvas.copy_from_bbox(box))
                     changed.append(box)
@@ -472,16 +486,7 @@ class View:
         """Update every moving artist from the state; returns them (for blitting)."""
         s = self.state
         if len(s.t):
-            now = s.t[-1]
-            step = max(1, len(s.t) // MAX_POINTS)
-            t = s.t[::step] - now
-            for key, (_, lines, _) in self.panels.items():
-                v = self._values(key)
-                if v is None:
-                    continue
-                v = v[::step]
-                v = v[:, None] if v.ndim == 1 else v
-                lines[0].set_segments([np.column_stack([t, v[:, k]]) for k in range(v.shape[1])])
+            self.traces.set_segments(self._trace_segments())
         self._box(s.q)
         if self._last_cells is None or (self._last_cells != s.cells).any():
             n = BANDS * SECTORS
@@ -496,8 +501,10 @@ class View:
             u = s.direction
             x, y = _lambert(u)
             up = u[2] >= 0
-            self.dot[0].set_data([x] if up else [], [y] if up else [])
-            self.dot[1].set_data([] if up else [x], [] if up else [y])
+            # one disc has the dot; the other's artist is hidden (drawing it empty costs)
+            self.dot[0 if up else 1].set_data([x], [y])
+            self.dot[0].set_visible(up)
+            self.dot[1].set_visible(not up)
         self.status.set_text(status)
         if "mag" in s.channels:
             self.coverage_text.set_text(
@@ -509,26 +516,74 @@ class View:
             )
         return self.artists()
 
+    def _trace_segments(self) -> list:
+        """Each trace's last WINDOW_S as at most MAX_POINTS points, in figure coordinates.
+
+        Thinned for drawing only (the recording keeps every sample): each bucket of samples
+        gives its lowest and its highest value in time order, so a spike stays visible.
+        Buckets are fixed to the sample count, so the trace scrolls without flickering.
+        """
+        s = self.state
+        now = float(s.t[-1])
+        i0 = int(np.searchsorted(s.t, now - WINDOW_S))
+        n = len(s.t)
+        m = max(1, (n - i0) // (MAX_POINTS // 2))  # samples per bucket
+        if m < 3:
+            start = nb = 0
+            head, tail = np.arange(i0, n), np.arange(n, n)
+        else:
+            start = i0 + (-(s.count - n + i0)) % m  # a bucket starts at a multiple of m
+            nb = (n - start) // m
+            head, tail = np.arange(i0, start), np.arange(start + nb * m, n)  # partial: as is
+        base = start + m * np.arange(nb)[:, None]
+        inverse = self.fig.transFigure.inverted()
+        out = []
+        for key, (ax, count, _) in self.panels.items():
+            v = self._values(key)
+            if v is None:
+                out += [np.zeros((0, 2))] * count
+                continue
+            v = v[:, None] if v.ndim == 1 else v
+            block = v[start : start + nb * m].reshape(nb, m, v.shape[1])
+            lo, hi = block.argmin(axis=1), block.argmax(axis=1)  # (buckets, channels)
+            pick = base[:, :, None] + np.sort(np.stack([lo, hi], axis=1), axis=1)
+            pick = pick.reshape(2 * nb, v.shape[1])  # the two of each bucket in time order
+            mat = (ax.transData + inverse).get_affine().get_matrix()
+            for k in range(v.shape[1]):
+                j = np.concatenate([head, pick[:, k], tail])
+                out.append(
+                    np.column_stack(
+                        [mat[0, 0] * (s.t[j] - now) + mat[0, 2], mat[1, 1] * v[j, k] + mat[1, 2]]
+                    )
+                )
+        return out
+
     def _box(self, q) -> None:
-        world = rotate(np.asarray(q, dtype=float), _BOX)
-        p = world @ _CAM.T
-        depth = []
-        for face, patch in zip(_FACES, self.faces, strict=True):
-            patch.set_xy(p[list(face), :2])
-            depth.append(p[list(face), 2].mean())
+        q = np.asarray(q, dtype=float)
+        p = rotate(q, _BOX) @ _CAM.T
         # a convex box: only the faces turned towards the viewer show, drawn far to near
-        normals = rotate(np.asarray(q, dtype=float), _FACE_NORMALS) @ _CAM[2]
-        order = np.argsort(depth)
-        for k, patch in enumerate(self.faces):
-            patch.set_visible(bool(normals[k] > 1e-6))
-        faces = [self.faces[k] for k in order]
-        lines = self._moving[: len(self._moving) - len(self.faces) - len(self.axis_lines) - 2]
-        axes = rotate(np.asarray(q, dtype=float), np.eye(3) * 1.1) @ _CAM.T
-        for k, line in enumerate(self.axis_lines):
-            line.set_data([0, axes[k, 0]], [0, axes[k, 1]])
-        back = [a for k, a in enumerate(self.axis_lines) if axes[k, 2] <= 0]
-        front = [a for k, a in enumerate(self.axis_lines) if axes[k, 2] > 0]
-        self._moving[:] = lines + back + faces + front + self.dot
+        toward = rotate(q, _FACE_NORMALS) @ _CAM[2]
+        depth = p[_FACE_INDEX, 2].mean(axis=1)
+        faces = [k for k in np.argsort(depth) if toward[k] > 1e-6]
+        axes = rotate(q, np.eye(3) * 1.1) @ _CAM.T
+        back = [k for k in range(3) if axes[k, 2] <= 0]
+        front = [k for k in range(3) if axes[k, 2] > 0]
+        Path, none, black = self._Path, (0.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)
+        paths, fc, ec, lw = [], [], [], []
+        for k in back:
+            paths.append(Path([[0.0, 0.0], axes[k, :2]]))
+            fc.append(none), ec.append(self._axis_rgba[k]), lw.append(3.0)
+        for k in faces:
+            xy = p[_FACE_INDEX[k], :2]
+            paths.append(Path(np.vstack([xy, xy[:1]]), closed=True))
+            fc.append(self._face_rgba[k]), ec.append(black), lw.append(1.5)
+        for k in front:
+            paths.append(Path([[0.0, 0.0], axes[k, :2]]))
+            fc.append(none), ec.append(self._axis_rgba[k]), lw.append(3.0)
+        self.box.set_paths(paths)
+        self.box.set_facecolor(fc)
+        self.box.set_edgecolor(ec)
+        self.box.set_linewidth(lw)
 
 
 def _lambert(u) -> tuple[float, float]:
@@ -619,6 +674,7 @@ def run(
         stats.coverage = state.coverage
         src.close()
     if save is not None and view is not None:
+        view.needs_rescale()  # the last chunks too: the traces are not clipped to their panels
         view.frame(_status(view, stats, state))
         for a in view.artists():
             a.set_animated(False)
