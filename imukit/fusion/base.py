@@ -102,7 +102,7 @@ class _ArrayOps:
     minimum = staticmethod(np.minimum)
     where = staticmethod(np.where)
     not_ = staticmethod(np.logical_not)
-    any = staticmethod(np.any)
+    any = staticmethod(np.logical_or.reduce)  # np.any's wrapper costs more than the test
     zeros_like = staticmethod(np.zeros_like)
 
     # the channels stacked into one (channels, S) array: one operation for all of them
@@ -442,17 +442,8 @@ def kalman_bias(s, e, R, w, mask, clip, xp):
     A00, A01, A02 = d * g - f * f, c * f - b * g, b * f - c * d
     A11, A12, A22 = a * g - c * c, b * c - a * f, a * d - b * b
     inv = 1.0 / (a * A00 + b * A01 + c * A02)
-    Si = (
-        A00 * inv,
-        A01 * inv,
-        A02 * inv,
-        A01 * inv,
-        A11 * inv,
-        A12 * inv,
-        A02 * inv,
-        A12 * inv,
-        A22 * inv,
-    )
+    i00, i01, i02, i11, i12, i22 = A00 * inv, A01 * inv, A02 * inv, A11 * inv, A12 * inv, A22 * inv
+    Si = (i00, i01, i02, i01, i11, i12, i02, i12, i22)
     K = _mm_t(PRt, Si)  # PRt Si (Si symmetric)
     m, lim = mask, s.bias_max
     b0, b1, b2 = s.bg
@@ -461,11 +452,17 @@ def kalman_bias(s, e, R, w, mask, clip, xp):
         xp.minimum(xp.maximum(b1 + m * (K[3] * e0 + K[4] * e1 + K[5] * e2), -lim), lim),
         xp.minimum(xp.maximum(b2 + m * (K[6] * e0 + K[7] * e1 + K[8] * e2), -lim), lim),
     ]
-    KRP = _mm_t(K, PRt)  # K (R P) = K (P Rᵀ)ᵀ
+    # K (R P) = K (P Rᵀ)ᵀ: only its upper triangle, P is symmetric
+    k0, k1, k2, k3, k4, k5, k6, k7, k8 = K
+    t0, t1, t2, t3, t4, t5, t6, t7, t8 = PRt
     s.P = [
-        p00 - m * KRP[0], p01 - m * KRP[1], p02 - m * KRP[2],
-        p11 - m * KRP[4], p12 - m * KRP[5], p22 - m * KRP[8],
-    ]  # fmt: skip
+        p00 - m * (k0 * t0 + k1 * t1 + k2 * t2),
+        p01 - m * (k0 * t3 + k1 * t4 + k2 * t5),
+        p02 - m * (k0 * t6 + k1 * t7 + k2 * t8),
+        p11 - m * (k3 * t3 + k4 * t4 + k5 * t5),
+        p12 - m * (k3 * t6 + k4 * t7 + k5 * t8),
+        p22 - m * (k6 * t6 + k7 * t7 + k8 * t8),
+    ]
 
 
 class State:
@@ -502,6 +499,10 @@ class OrientationFilter:
         self._t = 0.0
         self._init = st.init_s > 0.0
         self._dt_k = None
+        self._up_of = None
+        # settings tests made once, not per sample (settings are read here, see the class doc)
+        self._acc_lp = self.teaching and bool(np.any(np.asarray(st.acc_tau_s) > 0.0))
+        self._ki_on = st.motion_bias and not bool(np.all(np.asarray(st.motion_bias_ki) <= 0.0))
         s.bg = [0.0, 0.0, 0.0]
         p0 = (st.bias_sigma_init_dps * 100.0) ** 2  # in (0.01 °/s)², as VQF keeps it
         s.P = [p0, 0.0, 0.0, p0, 0.0, p0]
@@ -568,6 +569,11 @@ class OrientationFilter:
     def _up(self):
         """The estimate's up direction in body coordinates (for the dip and the gravity error)."""
         return up_in_body(self.s.q)
+
+    def _up_again(self, q):
+        """up_in_body(q), taken from this sample's _step when it computed it for this q."""
+        c = self._up_of
+        return c[1] if c is not None and c[0] is q else up_in_body(q)
 
     def initialise(self, acc, mag=None) -> None:
         """Set the orientation from one accelerometer (and magnetometer) sample."""
@@ -721,7 +727,7 @@ class OrientationFilter:
         if not init and self.uses_acc_rejection:
             acc_ok = acc_ok & (abs(na - s.g) <= st.acc_rejection * s.g)
         flags = flags + 2 * xp.not_(acc_ok)
-        if self.teaching and np.any(np.asarray(st.acc_tau_s) > 0.0):
+        if self._acc_lp:
             # low-passed in an almost-inertial frame (the gyro alone: no feedback from the
             # correction, whose lag would make it oscillate), back into the body
             q = s.gq = rotate_first_order(s.gq, gx, gy, gz, dt, xp)
@@ -744,7 +750,11 @@ class OrientationFilter:
             mx, my, mz = m
             nm = xp.sqrt(mx * mx + my * my + mz * mz)
             inm = 1.0 / xp.maximum(nm, TINY)
-            upx, upy, upz = self._up() if not init else (ux, uy, uz)
+            if init:
+                upx, upy, upz = ux, uy, uz
+            else:
+                upx, upy, upz = up = self._up()
+                self._up_of = (s.q, up)  # _correct reuses it while s.q is this very tuple
             sin_dip = -(upx * mx + upy * my + upz * mz) * inm
             dip = xp.asin(xp.minimum(xp.maximum(sin_dip, -1.0), 1.0))
             good = (nm > 0.0) & (na > 0.0)
@@ -778,7 +788,7 @@ class OrientationFilter:
         bad = bad | xp.not_(good)
         s.und_t = (s.und_t + dt) * xp.not_(bad)
         settled = s.und_t >= st.mag_min_undisturbed_s
-        s.dist = xp.where(bad, True, xp.where(settled, False, s.dist))
+        s.dist = bad | (xp.not_(settled) & s.dist)  # set by bad, cleared once settled
         follow = k_ref * settled
         s.ref_norm = s.ref_norm + follow * (nm - s.ref_norm)
         s.ref_dip = s.ref_dip + follow * (dip - s.ref_dip)
@@ -827,9 +837,9 @@ class OrientationFilter:
 
         Only with a trusted acc and off rest (at rest the rest update is better).
         """
-        st, s = self.settings, self.s
-        if not st.motion_bias or np.all(np.asarray(st.motion_bias_ki) <= 0.0):
+        if not self._ki_on:
             return
+        st, s = self.settings, self.s
         ex, ey, ez = gvec_err
         k = st.motion_bias_ki * dt * acc_ok
         if st.rest_bias:

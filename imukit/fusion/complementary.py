@@ -42,7 +42,7 @@ class Complementary(OrientationFilter):
 
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
         ax, ay, az = a
-        if not init:
+        if not init and self._ki_on:  # (the error is not computed for nothing)
             vx, vy, vz = self._up()
             self._motion_bias(
                 (ay * vz - az * vy, az * vx - ax * vz, ax * vy - ay * vx), acc_ok, dt, xp

@@ -37,10 +37,8 @@ class Madgwick(OrientationFilter):
         w, x, y, z = q = self.s.q
         ax, ay, az = a
         # Rotation matrix entries (body -> earth); row 2 is the predicted gravity direction.
-        r20 = 2.0 * (x * z - w * y)
-        r21 = 2.0 * (w * x + y * z)
-        r22 = 1.0 - 2.0 * (x * x + y * y)
-        if not init:
+        r20, r21, r22 = self._up_again(q)  # 2(xz − wy), 2(wx + yz), 1 − 2(x² + y²)
+        if not init and self._ki_on:  # (the error is not computed for nothing)
             self._motion_bias(
                 (ay * r22 - az * r21, az * r20 - ax * r22, ax * r21 - ay * r20), acc_ok, dt, xp
             )

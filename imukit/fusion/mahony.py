@@ -38,9 +38,7 @@ class Mahony(OrientationFilter):
         q0, q1, q2, q3 = q = self.s.q
         ax, ay, az = a
         # Estimated gravity direction in the body frame (third row of R).
-        vx = 2.0 * (q1 * q3 - q0 * q2)
-        vy = 2.0 * (q0 * q1 + q2 * q3)
-        vz = 1.0 - 2.0 * (q1 * q1 + q2 * q2)
+        vx, vy, vz = self._up_again(q)  # 2(q1q3 − q0q2), 2(q0q1 + q2q3), 1 − 2(q1² + q2²)
         ex = ay * vz - az * vy
         ey = az * vx - ax * vz
         ez = ax * vy - ay * vx
