@@ -48,6 +48,7 @@ def _check(run_cli, args):
 
 
 @pytest.mark.slow
+@pytest.mark.sweep  # about 80 s: run with `pytest -m sweep`
 def test_every_reading_command_works_or_refuses_in_one_line(tmp_path, run_cli):
     zipped = tmp_path / "export.zip"
     with zipfile.ZipFile(zipped, "w") as zf:

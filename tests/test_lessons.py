@@ -122,8 +122,18 @@ def test_renders_plain_and_rich(path, lang):
             assert b.text.split("{")[0].strip().split()[0] in plain
 
 
-@pytest.mark.slow  # runs every values.py; lessons 11 and 12 simulate for ~20 s and ~9 s here
-@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+# lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
+# board (about two minutes): a sweep, run with `pytest -m sweep` and by
+# `python -m imukit.course.lesson_values --check` whenever the filters change
+LONG_VALUES = {"12-fusion"}
+
+
+@pytest.mark.slow  # runs every values.py; lesson 11 simulates for ~8 s here
+@pytest.mark.parametrize(
+    "path",
+    [pytest.param(p, marks=pytest.mark.sweep) if p.name in LONG_VALUES else p for p in LESSON_DIRS],
+    ids=_ids(LESSON_DIRS),
+)
 def test_values_json_is_current(path):
     lesson = _lesson(path)
     out = lesson_values.process(lesson, check=True)
