@@ -1,4 +1,4 @@
-"""Reading a large recording: peak memory and time of imukit.io.load against np.loadtxt and NPZ.
+"""Reading a large recording: peak memory and time of imukit.io.reader.load against np.loadtxt and NPZ.
 
 The file: 1 hour at 1 kHz, 12 columns (t, acc, gyr, mag, pressure, temp) as the imukit CSV,
 ~400 MB, written to /tmp (never committed), plus the same data as .npz. Each reader runs in a
@@ -38,7 +38,7 @@ elif kind == "loadtxt":
     a = np.loadtxt(path, delimiter=",", comments="#", skiprows=3)
     n = a.size
 elif kind in ("imukit_csv", "imukit_npz"):
-    r = imukit.io.load(path, progress=False)
+    r = imukit.io.reader.load(path, progress=False)
     n = sum(getattr(r, c).size for c in r.channels) + r.t.size
 dt, cpu = time.perf_counter() - t0, time.process_time() - c0
 # VmHWM: this process's own peak (ru_maxrss would keep the parent's peak across exec)
@@ -52,7 +52,7 @@ def make_files(folder: Path, rows: int) -> tuple[Path, Path]:
     import numpy as np
 
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from imukit.io import load
+    from imukit.io.reader import load
     from imukit.recording import header_text
 
     csv = folder / f"imukit_bench_{rows}.csv"
@@ -142,8 +142,8 @@ def main() -> None:
     print("|---|---|---|---|---|---|")
     names = {
         "loadtxt": "`np.loadtxt` (whole file)",
-        "imukit_csv": "`imukit.io.load` CSV",
-        "imukit_npz": "`imukit.io.load` NPZ",
+        "imukit_csv": "`imukit.io.reader.load` CSV",
+        "imukit_npz": "`imukit.io.reader.load` NPZ",
     }
     for kind, s, cpu, rss, ratio in rows:
         print(

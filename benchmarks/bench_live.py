@@ -95,7 +95,7 @@ def pty_board(rate_hz: float, seconds: float, seed: int = 5):
 
 def one(spec: str, seconds: float, rate: float, folder: Path) -> dict:
     from imukit.hw.open import open_source
-    from imukit.io import load
+    from imukit.io.reader import load
     from imukit.live import run
 
     close, sent = None, None

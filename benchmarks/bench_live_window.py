@@ -28,7 +28,7 @@ def one(rate: float, seconds: float) -> dict:
 
     from imukit import live
     from imukit.hw.open import open_source
-    from imukit.io import load
+    from imukit.io.reader import load
 
     spent = {"draw": 0.0, "blit": 0.0, "n": 0}
     draw_frame, blit = live.View.draw_frame, tkagg.FigureCanvasTkAgg.blit

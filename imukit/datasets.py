@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from imukit.errors import ImukitError
-from imukit.io import load as load_file
+from imukit.io.reader import load as load_file
 from imukit.recording import header_text
 from imukit.resources import data_dir
 from imukit.sensors.presets import imu

@@ -1,7 +1,7 @@
 """Phone exports into a Recording: phyphox and Sensor Logger, a zip, a folder or one CSV, in SI.
 
 Each CSV is read by the input layer (imukit/io/table.py: the recordings' dialects); this
-module knows what the apps' files mean. imukit.io.load sends phone exports here.
+module knows what the apps' files mean. imukit.io.reader.load sends phone exports here.
 
 - **phyphox** ("Export data" as CSV: comma, tab or semicolon; decimal point or comma; one
   file per sensor in a zip or folder, or one CSV). Two header styles: the experiment's
@@ -398,7 +398,7 @@ def _is_sensor_logger(name: str, raw: bytes) -> bool:
 def is_phone_file(name: str, head: bytes) -> str | None:
     """"sensorlogger" or "phyphox" when one CSV (its name and first bytes) is that app's file.
 
-    For imukit.io.load, which reads other CSVs itself: Sensor Logger's by its
+    For imukit.io.reader.load, which reads other CSVs itself: Sensor Logger's by its
     ``seconds_elapsed`` column or its file name with its layout; phyphox's by ``Time (s)``.
     """
     cols = [c.strip() for c in re.split(r"[,;\t]", _head(head).lower().replace('"', ""))]

@@ -3,7 +3,7 @@
 Channels (SI units, DESIGN.md): ``acc`` (N, 3) m/s², ``gyr`` (N, 3) rad/s,
 ``mag`` (N, 3) µT, ``pressure`` (N,) Pa, ``temp`` (N,) °C; ``t`` (N,) s is required.
 Files: the imukit CSV (optionally gzipped, ``.csv.gz``) and ``.npz``, written by ``save``;
-read with :func:`imukit.io.load` (the input layer reads these and other tools' files).
+read with :func:`imukit.io.reader.load` (the input layer reads these and other tools' files).
 """
 
 from __future__ import annotations

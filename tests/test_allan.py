@@ -344,7 +344,7 @@ def test_lag1_noise_id_needs_thirty_means():
 def test_real_mpu6050_static_record_noise_is_plausible(realdata):
     # Datasheet (InvenSense PS-MPU-6000A-00 rev 3.4): gyro 0.005 °/s/√Hz, accel 400 µg/√Hz.
     # The board's filter setting is not recorded, so accept a factor of 3 either way.
-    from imukit.io import load
+    from imukit.io.reader import load
 
     rec = load(realdata / "sunsided_mpu6050_hmc5883l" / "static_10min_z_up_mpu6050.csv.gz")
     assert 98 < rec.sample_rate < 100.5  # bursty host stamps: the mean rate, not 1/median

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from imukit.calib.static import detect_static
-from imukit.io import load
+from imukit.io.reader import load
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, six_position, thermal_ramp, tumble, turntable
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from imukit.io import load
+from imukit.io.reader import load
 
 
 def test_simulate_info_plot_flow_works(run_cli, tmp_path):

@@ -7,7 +7,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from imukit.io import load
+from imukit.io.reader import load
 
 
 def test_devices_says_what_is_there_and_what_to_use_instead(run_cli):

@@ -63,7 +63,7 @@ def test_every_reading_command_works_or_refuses_in_one_line(tmp_path, run_cli):
     ]
     six = tmp_path / "six.csv"
     assert run_cli("simulate", "six_position", "-o", six, "--seed", "1")[0] == 0
-    from imukit.io import load
+    from imukit.io.reader import load
 
     (tmp_path / "d").mkdir()
     dialects = sorted(write_dialects(load(six), tmp_path / "d").values())

@@ -9,7 +9,7 @@ import pytest
 
 from imukit import datasets
 from imukit.errors import ImukitError
-from imukit.io import load
+from imukit.io.reader import load
 from imukit.recording import Recording
 from imukit.resources import data_dir
 

@@ -10,7 +10,7 @@ import pytest
 from imukit import rotations as rot
 from imukit import units
 from imukit.errors import DataFormatError
-from imukit.io import load
+from imukit.io.reader import load
 from imukit.recording import Recording, RecordingWriter
 
 

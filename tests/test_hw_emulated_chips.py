@@ -63,7 +63,7 @@ def test_the_ak09916_at_1_khz_repeats_nine_in_ten_samples_with_a_warning():
     "lang, text", [("en", "faster than the chip updates"), ("ru", "выше частоты обновления")]
 )
 def test_record_warns_once_in_the_users_language(run_cli, tmp_path, lang, text):
-    from imukit.io import load
+    from imukit.io.reader import load
 
     out_file = tmp_path / "mag.csv"
     code, out, err = run_cli(

@@ -183,7 +183,7 @@ def test_cli_library_error_in_russian_and_the_exception_in_english(run_cli, tmp_
     code, _, err = run_cli("info", bad, env={"LANG": "C.UTF-8"})
     assert code == 1 and "line 3" in err and "строка" not in err
 
-    from imukit.io import load
+    from imukit.io.reader import load
 
     with pytest.raises(ImukitError) as exc:
         load(bad)

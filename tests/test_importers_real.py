@@ -313,7 +313,7 @@ def _holed(tmp_path: Path) -> Path:
 
 
 def test_import_writes_every_segment_or_the_one_asked_for(tmp_path, run_cli):
-    from imukit.io import load
+    from imukit.io.reader import load
 
     folder = _holed(tmp_path)
     code, out, err = run_cli("import", folder, "-o", tmp_path / "all.csv", "--lang", "en")
@@ -333,7 +333,7 @@ def test_import_writes_every_segment_or_the_one_asked_for(tmp_path, run_cli):
 
 
 def test_import_even_time_evens_each_segment_and_keeps_the_gap(tmp_path, run_cli):
-    from imukit.io import load
+    from imukit.io.reader import load
 
     folder = _holed(tmp_path)
     assert run_cli("import", folder, "-o", tmp_path / "raw.csv")[0] == 0
@@ -362,8 +362,8 @@ def test_import_skips_bad_lines_only_when_asked(tmp_path, run_cli):
 
 
 def test_every_reading_command_takes_a_phone_export_directly(tmp_path, run_cli):
-    # imukit.io.load routes a phone export (zip, folder, one of its CSVs) through the importer
-    from imukit.io import load
+    # imukit.io.reader.load routes a phone export (zip, folder, one of its CSVs) through the importer
+    from imukit.io.reader import load
 
     z = tmp_path / "export.zip"
     with zipfile.ZipFile(z, "w") as zf:

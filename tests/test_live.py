@@ -16,7 +16,7 @@ import pytest
 
 from imukit import live
 from imukit.hw.open import open_source
-from imukit.io import load
+from imukit.io.reader import load
 
 
 def _run(src, tmp_path, seconds=1.5):

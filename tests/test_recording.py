@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from imukit.errors import DataFormatError
-from imukit.io import load
+from imukit.io.reader import load
 from imukit.recording import MAGIC, Recording, RecordingWriter
 
 

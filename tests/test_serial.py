@@ -194,7 +194,7 @@ def test_millis_wrap_is_unwrapped():
 
 
 def test_record_command_keeps_the_file_when_the_board_is_unplugged(board, run_cli, tmp_path):
-    from imukit.io import load
+    from imukit.io.reader import load
 
     board.play([HEADER + "\n"] + [line(i) + "\n" for i in range(150)], then_close=True)
     out_file = tmp_path / "unplugged.csv"
@@ -281,7 +281,7 @@ def test_a_header_change_keeps_what_was_read_with_the_old_header(board):
 def test_record_through_a_reset_writes_every_sample_and_the_drop_counts(
     board, run_cli, tmp_path, lang, saved, reset, checksum
 ):
-    from imukit.io import load
+    from imukit.io.reader import load
 
     chunks = [HEADER + "\n"] + [line(i) + "\n" for i in range(200)]
     chunks += ["12,not,a,number\n", line(9999).split("*")[0] + "*00\n", b"\xff\xfe\n"]

@@ -66,7 +66,7 @@ def _recording(
 
         rec = guided_recording(kind, source, lang, **guided)
         if (read or {}).get("even_time"):
-            from imukit.io import even_time
+            from imukit.io.reader import even_time
 
             rec = even_time(rec)
     rec.require({"accel": "acc", "gyro": "gyr", "mag": "mag"}[kind])

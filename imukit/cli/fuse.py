@@ -105,7 +105,7 @@ def fuse(
     if file.startswith("sim") and not Path(file).exists():
         rec = _simulated(file, lang)
         if even_time:
-            from imukit.io import even_time as place_evenly
+            from imukit.io.reader import even_time as place_evenly
 
             rec = place_evenly(rec)
     else:

@@ -1,20 +1,13 @@
-"""The input layer: every command that reads a recording calls :func:`load`.
+"""The input layer: every command that reads a recording calls :func:`imukit.io.reader.load`.
 
 - ``columns``  what a header cell means (quantity, axis, unit): the one table of names.
 - ``dialect``  how a CSV was written (encoding, separator, decimal mark, quotes, comments).
 - ``timebase`` the one sample-rate policy, time-stamp repair, gaps and segments.
 - ``reader``   ``load(path) -> Recording`` for imukit CSV/CSV.gz/NPZ and CSVs from other tools.
 
-The package imports nothing heavy until ``load`` is used (``imukit --help`` stays fast).
+The package itself imports nothing (``imukit --help`` stays fast), and it re-exports nothing from
+``reader``: the reader routes phone exports to ``imukit.importers``, which reads through this
+package's ``table`` and ``timebase``, so a re-export here would close a cycle.
 """
 
 from __future__ import annotations
-
-
-def __getattr__(name: str):
-    if name in ("load", "read_csv", "even_time", "choose_segment"):
-        # numpy with the reader, on first use: `import imukit.io` stays light
-        from imukit.io import reader
-
-        return getattr(reader, name)
-    raise AttributeError(name)
