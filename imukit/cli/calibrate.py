@@ -14,6 +14,7 @@ from imukit.cli.common import (
     DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
+    RATE_OPTION,
     SEGMENT_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
@@ -206,6 +207,7 @@ def accel(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -232,7 +234,7 @@ def accel(
         source,
         "accel",
         lang,
-        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
+        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment),
     )
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
@@ -279,6 +281,7 @@ def gyro(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -303,7 +306,13 @@ def gyro(
         source,
         "gyro",
         lang,
-        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment, continuous=True),
+        dict(
+            even_time=even_time,
+            skip_bad_lines=skip_bad_lines,
+            rate=rate,
+            segment=segment,
+            continuous=True,
+        ),
         **({"angle_deg": angle} if source is not None else {}),
     )
     cal = fit_gyro(rec, angle_deg=angle)
@@ -355,6 +364,7 @@ def mag(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -375,7 +385,7 @@ def mag(
         source,
         "mag",
         lang,
-        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment),
+        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment),
     )
     cal = fit_mag(rec.mag, method=method, field_ut=field)
     _report(cal, lang)
@@ -422,6 +432,7 @@ def thermal(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -440,7 +451,7 @@ def thermal(
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
     )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
     con = console()
@@ -493,6 +504,7 @@ def apply(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Apply calibration files to a recording (thermal corrections first, then triads).
@@ -517,7 +529,7 @@ def apply(
         )
     cals = [load_calibration(p) for p in cal_paths]
     rec = load_recording(
-        inp, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+        inp, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
     )
     out = apply_calibrations(rec, cals)
     say_calibration_warnings(out, lang)

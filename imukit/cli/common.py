@@ -137,6 +137,12 @@ SKIP_BAD_OPTION = typer.Option(
     "--skip-bad-lines",
     help="Leave out data lines that cannot be read (they are counted) instead of refusing the file.",
 )
+RATE_OPTION = typer.Option(
+    None,
+    "--rate",
+    help="The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s "
+    "(refused for a file that has its own time stamps).",
+)
 
 
 def load_recording(
@@ -145,6 +151,7 @@ def load_recording(
     *,
     even_time: bool = False,
     skip_bad_lines: bool = False,
+    rate: float | None = None,
     segment: int | None = None,
     continuous: bool = False,
     **phone,
@@ -159,7 +166,7 @@ def load_recording(
     from imukit.io.reader import choose_segment, load, notes
 
     _run["input"] = str(path)  # as the user gave it: named by an error that names no file
-    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines, **phone)
+    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, **phone)
     name = Path(path).name
     for en, ru in notes(rec):
         notice(f"{name}: {tr(en, ru, lang)}")

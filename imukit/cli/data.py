@@ -14,6 +14,7 @@ from imukit.cli.common import (
     DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
+    RATE_OPTION,
     SEGMENT_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
@@ -214,6 +215,7 @@ def info(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Show what a recording holds: channels, rate, duration and statistics in display units.
@@ -227,7 +229,7 @@ def info(
     from imukit.units import DISPLAY_UNITS, from_si, pretty
 
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
     )
     c = console()
     c.print(f"[bold]{file}[/bold]")
@@ -316,6 +318,7 @@ def plot(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -334,7 +337,7 @@ def plot(
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, segment=segment
+        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
     )
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
     path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png", lang=lang)

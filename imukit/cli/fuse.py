@@ -10,6 +10,7 @@ from imukit.cli.common import (
     DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
+    RATE_OPTION,
     SEGMENT_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
@@ -69,6 +70,7 @@ def fuse(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -122,6 +124,7 @@ def fuse(
             lang,
             even_time=even_time,
             skip_bad_lines=skip_bad_lines,
+            rate=rate,
             segment=segment,
             continuous=True,
         )

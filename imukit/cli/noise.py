@@ -10,6 +10,7 @@ from imukit.cli.common import (
     DPI_OPTION,
     EVEN_TIME_OPTION,
     LANG_OPTION,
+    RATE_OPTION,
     SEGMENT_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
@@ -21,7 +22,7 @@ from imukit.cli.common import (
 from imukit.i18n import Text, count, number_list
 
 
-def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool):
+def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate):
     """The recording, one segment of it: these analyses need continuous data."""
     from imukit.cli.common import load_recording
 
@@ -30,6 +31,7 @@ def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool)
         lang,
         even_time=even_time,
         skip_bad_lines=skip_bad_lines,
+        rate=rate,
         segment=segment,
         continuous=True,
     )
@@ -75,6 +77,7 @@ def allan(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     curve: bool = typer.Option(
         False, "--curve", help="Also print σ(τ) with its confidence interval per axis."
     ),
@@ -139,7 +142,7 @@ def allan(
     if kalibr is not None:
         check_output(kalibr, (".yaml", ".yml"))
     grid = parse_taus(taus)
-    rec = _load(file, lang, even_time, segment, skip_bad_lines)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
     out = console()
     from imukit.cli.common import progress
 
@@ -311,6 +314,7 @@ def drift(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw position against time and the track."),
     save: Path = typer.Option(
         None,
@@ -418,7 +422,7 @@ def drift(
             ).render(lang)
         )
         return
-    rec = _load(file, lang, even_time, segment, skip_bad_lines)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
     if rec.acc is None:
         raise AnalysisError(
             f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
@@ -640,6 +644,7 @@ def altitude(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw pressure and height against time."),
     save: Path = typer.Option(
         None,
@@ -703,7 +708,7 @@ def altitude(
                 ).render(lang)
             )
         return
-    rec = _load(file, lang, even_time, segment, skip_bad_lines)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
     rec.require("pressure", hint=("record with a barometer", "запишите с барометром"))
     if use_temp and rec.temp is None:
         raise AnalysisError("--use-temp needs a temp channel", ru="для --use-temp нужен канал temp")

@@ -57,6 +57,7 @@ def load(
     progress: bool | None = None,
     platform: str | None = None,
     uncalibrated: bool = False,
+    rate: float | None = None,
 ) -> Recording:
     """Read a recording file into a Recording in SI units; see the module docstring.
 
@@ -65,14 +66,26 @@ def load(
     ``progress``: show progress on stderr (None: on a terminal, or when the read is slow).
     A phone export (a zip or folder of phyphox or Sensor Logger CSVs, or one of their files)
     is read by imukit.importers.load_phone (``platform``, ``uncalibrated`` are its options);
-    its notes become the reader's. Every refusal is a DataFormatError naming the file and line.
+    its notes become the reader's. ``rate``: the sample rate, Hz, of a text file without a
+    time column (row k at k/rate s); a file that has one is refused with it, so that no
+    stamp of the file is overridden. Every refusal is a DataFormatError naming the file and line.
     """
     path = Path(path)
     if not path.exists():
         raise DataFormatError(
             "no such file; check the path", ru="нет такого файла; проверьте путь", path=path
         )
+    if rate is not None and not (math.isfinite(rate) and rate > 0.0):
+        raise DataFormatError(
+            f"the sample rate must be a positive number of Hz, not {rate}",
+            ru=f"частота отсчётов должна быть положительным числом герц, а не {rate}",
+            path=path,
+        )
     line_of = None
+    if rate is not None and (
+        path.is_dir() or path.name.lower().endswith((".zip", ".npz")) or _phone_csv(path, True)
+    ):
+        raise _has_time(path, "its own time stamps", "свои метки времени", None)
     if path.is_dir() or path.name.lower().endswith(".zip"):
         rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     elif path.name.lower().endswith(".npz"):
@@ -82,9 +95,9 @@ def load(
         rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     else:
         try:
-            rec, notes, line_of = _read_csv(path, skip_bad_lines, progress)
+            rec, notes, line_of = _read_csv(path, skip_bad_lines, progress, rate)
         except _NoSensorColumn:
-            if not _phone_csv(path, sensor_logger=False):
+            if rate is not None or not _phone_csv(path, sensor_logger=False):
                 raise
             rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     _check_time(rec, path, notes, line_of, bursts_note=not even_time)
@@ -93,6 +106,15 @@ def load(
     rec.meta["path"] = str(path)
     rec.meta["read"] = {**rec.meta.get("read", {}), "notes": notes}
     return rec.validate()
+
+
+def _has_time(path: Path, what: str, what_ru: str, line) -> DataFormatError:
+    return DataFormatError(
+        f"the file has {what}; leave out --rate (it is for files without a time column)",
+        ru=f"в файле есть {what_ru}; уберите --rate (он для файлов без столбца времени)",
+        path=path,
+        line=line,
+    )
 
 
 class _NoSensorColumn(DataFormatError):
@@ -310,17 +332,19 @@ def read_csv(
     return rec, notes
 
 
-def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None):
+def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None, rate: float | None = None):
     fh, raw = _open_binary(path)
     with raw:
         try:
             head = fh.read(HEAD_BYTES)
             d = sniff(head, path)
-            plan, ignored, notes = _plan(d, path)
+            plan, ignored, notes = _plan(d, path, rate)
             fh.seek(0)
             if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
                 fh = io.BytesIO(from_utf16(fh.read()))
-            return _read_rows(fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress)
+            return _read_rows(
+                fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate
+            )
         except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
             raise DataFormatError(
                 f"the gzip data is broken or truncated ({exc}); record it again or re-download",
@@ -329,8 +353,11 @@ def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None):
             ) from None
 
 
-def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
-    """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes."""
+def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list[str], list]:
+    """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes.
+
+    With ``rate`` the file must have no time column (the plan then has no "t").
+    """
     found: dict[str, dict] = {}
     ignored, unitless = [], []
     for j, (name, col) in enumerate(zip(d.names, d.columns, strict=True)):
@@ -351,16 +378,20 @@ def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
             continue
         slot[col.axis] = (j, unit)
     line = d.header_line
-    if "t" not in found:
+    if rate is not None and "t" in found:
+        t_name = d.names[found["t"][None][0]].strip()
+        raise _has_time(path, f"a time column ({t_name})", f"столбец времени ({t_name})", line)
+    if "t" not in found and rate is None:
         have = ", ".join(n for n in d.names if n) or "none"
         raise DataFormatError(
-            f"no time column in the header (found: {have[:200]}); add one named like t_s, 'Time (s)' or 'Время, с'",
+            f"no time column in the header (found: {have[:200]}); add one named like t_s, "
+            "'Time (s)' or 'Время, с', or give the sample rate with --rate HZ",
             ru=f"в заголовке нет столбца времени (есть: {have[:200]}); добавьте столбец с именем вроде t_s, "
-            "«Time (s)» или «Время, с»",
+            "«Time (s)» или «Время, с» либо укажите частоту отсчётов: --rate ГЦ",
             path=path,
             line=line,
         )
-    plan = {"t": [found.pop("t")[None]]}
+    plan = {"t": [found.pop("t")[None]]} if "t" in found else {}
     for ch in CHANNELS:
         if ch not in found:
             continue
@@ -377,7 +408,7 @@ def _plan(d: Dialect, path: Path) -> tuple[dict, list[str], list]:
             plan[ch] = [slot[a] for a in "xyz"]
         else:
             plan[ch] = [slot[None]]
-    if len(plan) == 1:
+    if len(plan) == ("t" in plan):
         hint = f" (not understood: {', '.join(ignored)})" if ignored else ""
         hint_ru = f" (не распознаны: {', '.join(ignored)})" if ignored else ""
         if unitless:
@@ -466,7 +497,7 @@ class _Bad(Exception):
         self.en, self.ru = en, ru
 
 
-def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress):
+def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress, rate=None):
     usecols = sorted({j for cols in plan.values() for j, _ in cols})
     pos = {j: k for k, j in enumerate(usecols)}
     ncells = max(usecols) + 1
@@ -492,12 +523,13 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
         if len(arr) == 0:
             continue
         if t_raw0 is None:
-            t_raw0 = float(arr[0, pos[plan["t"][0][0]]])
+            t_raw0 = float(arr[0, pos[plan["t"][0][0]]]) if rate is None else 0.0
         k = len(arr)
-        if not out or n_rows + k > len(out["t"]):
+        held = len(next(iter(out.values()))) if out else 0
+        if not out or n_rows + k > held:
             # rows per byte of the file so far, for the whole file, plus 5 %
             want = int((n_rows + k) * file_size / max(raw.tell(), 1) * 1.05) + k
-            _grow(out, plan, max(want, int(1.25 * len(out["t"])) if out else want))
+            _grow(out, plan, max(want, int(1.25 * held)))
         index.append((n_rows, line0, lines))
         rows = slice(n_rows, n_rows + k)
         for ch, cols in plan.items():
@@ -525,8 +557,32 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
             line=d.header_line,
         )
     _grow(out, plan, n_rows)  # give back what the estimate had over
-    t = out.pop("t")
-    t0 = to_si(t_raw0, plan["t"][0][1])
+    if rate is None:
+        t = out.pop("t")
+        t0 = to_si(t_raw0, plan["t"][0][1])
+    else:
+        if bad_lines or header_resets:
+            # row k at k/rate holds only if no row is missing: a skipped line would shift
+            # every later sample by a period
+            raise DataFormatError(
+                "--rate counts rows, and lines of this file were skipped (unreadable, or a "
+                "repeated header): the times after them would be wrong; mend those lines or "
+                "add a time column",
+                ru="--rate считает строки, а в файле пропущены строки (нечитаемые или повторный "
+                "заголовок): время после них было бы неверным; исправьте эти строки или "
+                "добавьте столбец времени",
+                path=path,
+                line=(bad_lines or [None])[0],
+            )
+        # row k at k/rate: the rate the user gave, the file's rows as they are
+        t, t0 = np.arange(n_rows) / rate, 0.0
+        notes.append(
+            Text(
+                "no time column: row k placed at k/{rate:g} s (--rate)",
+                "нет столбца времени: строка k отнесена к k/{rate:g} с (--rate)",
+                rate=rate,
+            ).pair()
+        )
     meta = dict(d.meta) if d.meta else {}
     if abs(t0) >= EPOCH_S:
         meta["time_origin_s"] = t0  # Unix time of the first sample: t counts from it
