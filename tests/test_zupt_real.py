@@ -1,7 +1,8 @@
 """Pedestrian ZUPT on REAL foot-mounted walks with a known closure, read from a folder outside the repo.
 
-The walks are not redistributed here (they are 1–4 MB each, too large to fetch for the repository):
-set IMUKIT_FOOTWALKS to a folder holding any of
+The walks are read as their authors publish them, with this module's own small readers: set
+IMUKIT_FOOTWALKS to a folder holding any of (x-io's two walks are also in tests/data/footwalk_xio,
+gzipped, and run through imukit's loader in tests/test_zupt_xio.py)
 
 - x-io Gait-Tracking (github.com/xioTechnologies/Gait-Tracking, MIT): ``short_walk.csv`` (a ~25 m
   loop) and ``long_walk.csv`` (a ~60 m loop), NGIMU on the shoe at 400 Hz; columns

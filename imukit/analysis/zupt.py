@@ -36,6 +36,7 @@ import numpy as np
 from imukit.analysis.drift import Navigation, check_triad, strapdown
 from imukit.errors import AnalysisError
 from imukit.i18n import Text
+from imukit.io import timebase
 from imukit.rotations import from_rotvec, integrate_rate, multiply, to_matrix
 
 # Defaults, each with the reason it has its value.
@@ -64,6 +65,9 @@ ZARU_SIGMA = math.radians(3.0)  # rad/s: how little it turns (heel-to-toe roll)
 GRAVITY_SIGMA = (
     3.0  # m/s² per 20 ms block: a shoe vibrates in a stance; a tighter σ lets that tilt the filter
 )
+MAX_GAP_S = 0.1  # a gap in the stamps up to this long is integrated over on the file's own times
+# (the next stance resets the velocity; x-io's NGIMU walks drop 7 samples at once); a longer one
+# may hide a step
 MAX_SWING_S = 3.0  # a walking foot stands still every 0.6–1.7 s (real walks); far longer: not on a foot
 CLIP_FRACTION = 0.001  # more samples than this at the range limit: shocks (and velocity) were lost
 
@@ -679,6 +683,22 @@ class Walk:
 def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
     """Check a foot-mounted recording (length, channels, units, clipping) and dead-reckon it."""
     t, acc, gyr = check_arrays(t, acc, gyr)
+    holes = timebase.find_gaps(t[np.r_[True, np.diff(t) > 0]])  # the reader's policy; repeats aside
+    long = [g for g in holes if g.duration > MAX_GAP_S]
+    if long:
+        g = max(long, key=lambda g: g.duration)
+        raise AnalysisError(
+            Text(
+                "the time stamps have a gap of {d:.3g} s (t = {a:.4g}–{b:.4g} s): the foot may have "
+                "stepped in it; navigate the part before or after it (imukit drift FILE --zupt "
+                "--segment N)",
+                "в метках времени разрыв {d:.3g} с (t = {a:.4g}–{b:.4g} с): в нём мог быть шаг; "
+                "считайте путь до или после него (imukit drift ФАЙЛ --zupt --segment N)",
+                d=g.duration,
+                a=g.t0,
+                b=g.t1,
+            )
+        )
     clipped = check_clipping(acc, gyr, allow=allow_clipping)
     stances = detect_stances(t, acc, gyr, **detector)
     runs = stances.runs
@@ -710,15 +730,12 @@ def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
             )
         )
     track = zupt_filter(t, acc, gyr, stances=stances)
-    dt = np.diff(t)
-    typical = 1.0 / sample_rate(t)
-    big = dt > max(5 * typical, 0.05)
     return Walk(
         track,
         clipped,
-        int(big.sum()),
-        float(dt[big].max()) if big.any() else 0.0,
-        int(np.sum(dt == 0)),
+        len(holes),
+        max((g.duration for g in holes), default=0.0),
+        int(np.sum(np.diff(t) == 0)),
     )
 
 

@@ -22,8 +22,9 @@ from imukit.cli.common import (
 from imukit.i18n import Text, count, number_list
 
 
-def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate):
-    """The recording, one segment of it: these analyses need continuous data."""
+def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate, bridge_s=0.0):
+    """The recording, one segment of it: these analyses need continuous data (gaps up to
+    ``bridge_s`` integrated over)."""
     from imukit.cli.common import load_recording
 
     return load_recording(
@@ -34,6 +35,7 @@ def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool,
         rate=rate,
         segment=segment,
         continuous=True,
+        bridge_s=bridge_s,
     )
 
 
@@ -422,7 +424,9 @@ def drift(
             ).render(lang)
         )
         return
-    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
+    if zupt:
+        from imukit.analysis.zupt import MAX_GAP_S
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, MAX_GAP_S if zupt else 0.0)
     if rec.acc is None:
         raise AnalysisError(
             f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
@@ -557,10 +561,10 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
         )
     if res.repeated or res.gaps:
         say(
-            "time stamps: {a} repeated, {b} gaps (the longest {c:.3g} s); integrated on the file's own times",
-            "отметки времени: повторов {a}, разрывов {b} (самый длинный {c:.3g} с); интегрировано по собственным отметкам файла",
+            "time stamps: {a} repeated, {b} (the longest {c:.3g} s); integrated on the file's own times",
+            "отметки времени: повторов {a}, {b} (самый длинный {c:.3g} с); интегрировано по собственным отметкам файла",
             a=res.repeated,
-            b=res.gaps,
+            b=count(res.gaps, ("gap", "gaps"), ("разрыв", "разрыва", "разрывов")),
             c=res.longest_gap,
         )
     for name, (frac, top) in res.clipped.items():

@@ -274,14 +274,18 @@ def even_time(rec: Recording) -> Recording:
 
 
 def choose_segment(
-    rec: Recording, number: int | None = None
+    rec: Recording, number: int | None = None, bridge_s: float = 0.0
 ) -> tuple[Recording, tuple[str, str] | None]:
     """The segment a command that needs continuous data works on, and a note saying which.
 
     ``number``: 1-based (``--segment N``); None: the longest. A recording of one segment
-    comes back as it is, with no note.
+    comes back as it is, with no note. ``bridge_s``: gaps up to this long do not end a
+    segment (for an analysis that integrates over them on the file's own times).
     """
     segs = rec.segments()
+    if bridge_s > 0.0:
+        long = [g for g in timebase.find_gaps(rec.t) if g.duration > bridge_s]
+        segs = timebase.segments(rec.t, rec.meta.get("resets", ()), long)
     if len(segs) <= 1 and number in (None, 1):
         return rec, None
     if number is not None and not 1 <= number <= len(segs):
@@ -306,7 +310,7 @@ def choose_segment(
         t1=s.t1,
         len=len(s),
     ).pair()
-    return rec.segment(k - 1), note
+    return rec.select(slice(s.start, s.stop)), note
 
 
 # --- CSV ------------------------------------------------------------------------------------
