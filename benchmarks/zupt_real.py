@@ -35,6 +35,7 @@ import numpy as np
 from common import cpu_name, load_average
 from imukit.analysis.zupt import navigate
 from imukit.errors import ImukitError
+from imukit.io.reader import load
 
 VERSION = "2.6.0"
 # gaitmap/example_data.py's registry (the files' sha256)
@@ -109,6 +110,16 @@ def heel(folder: Path, side: str) -> tuple[np.ndarray, np.ndarray]:
     return np.arange(len(m)) / 100.0, (m[:, 7:10] if side == "left" else m[:, 10:13]) / 1000
 
 
+XIO = Path(__file__).resolve().parents[1] / "tests" / "data" / "footwalk_xio"
+
+
+def xio_walks():
+    """(name, rate, t, acc, gyr) of x-io's two closed loops, through imukit's own loader."""
+    for fn, tag in (("short_walk.csv.gz", "x-io ~25 m loop"), ("long_walk.csv.gz", "x-io ~60 m loop")):
+        rec = load(XIO / fn)
+        yield tag, 400.0, rec.t, rec.acc, rec.gyr
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cache", type=Path, default=Path.home() / ".cache" / "imukit-footwalks")
@@ -119,7 +130,7 @@ def main(argv=None) -> None:
         "| walk | rate, Hz | s | stances | path, m | end, horizontal m | U, m | vs truth, m | CPU, s |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
     ]
-    for name, rate, t, acc, gyr in walks(folder):
+    for name, rate, t, acc, gyr in [*walks(folder), *xio_walks()]:
         c0 = time.process_time()
         try:
             tk = navigate(t, acc, gyr).track
@@ -128,7 +139,12 @@ def main(argv=None) -> None:
             print(lines[-1], flush=True)
             continue
         cpu = time.process_time() - c0
-        truth = f"{tk.end_error_to(*heel(folder, name.split()[-1])):.2f}" if name.startswith("2x20") else "—"
+        if name.startswith("2x20"):
+            truth = f"{tk.end_error_to(*heel(folder, name.split()[-1])):.2f}"
+        elif name.startswith("x-io"):  # a closed loop: the truth is the start
+            truth = f"{tk.end_error_h:.2f} (3-D {np.linalg.norm(tk.end_offset):.2f})"
+        else:
+            truth = "—"
         lines.append(
             f"| {name} | {rate:g} | {t[-1]:.0f} | {tk.n_stances} | {tk.path_length:.1f} | "
             f"{tk.end_error_h:.2f} | {tk.end_offset[2]:+.2f} | {truth} | {cpu:.1f} |"
@@ -140,14 +156,35 @@ def main(argv=None) -> None:
             "# Pedestrian ZUPT on real foot-mounted walks (`zupt_real.py`)\n\n"
             f"Written by `python benchmarks/zupt_real.py --write` on {cpu_name()}, Python "
             f"{platform.python_version()}, numpy {np.__version__}, load average {load_average():.1f}.\n"
-            "The walks are gaitmap 2.6.0's example data (PyPI sdist, MIT), each foot with the same rule;\n"
-            "see the script's docstring for what truth each has.\n\n"
+            "The walks are gaitmap 2.6.0's example data (PyPI sdist, MIT) and x-io Gait-Tracking's two\n"
+            "loops (tests/data/footwalk_xio, MIT), each with the same rule; see the script's docstring\n"
+            "for what truth each has.\n\n"
         )
         out.write_text(head + "\n".join(lines) + "\n\n" + NOTES)
         print(f"written {out}")
 
 
 NOTES = """Reading the table:
+
+- x-io loops (an NGIMU at 400 Hz; the walk ends where it began): issue 13's targets are 0.75 m for
+  ~25 m and 0.5 m for ~60 m (goals 0.1 m and 0.4 m); both targets and the 60 m goal are met
+  horizontally. imukit 0.1 ended 48.8 m and 462 m away. These two walks were not used while the
+  detector and filter were built; they were run once the gaitmap work was done, with nothing
+  changed for them except that `drift --zupt` now crosses the long walk's one 17.6 ms gap in the
+  stamps (it used to cut the walk at it, losing the last 17 s). x-io's own published method
+  (imufusion AHRS + |earth acceleration| threshold + linear velocity drift removal, its
+  gait_tracking.py, run here with imufusion 1.0.9) ends 0.082 m and 0.421 m away in 3-D (0.057 m and
+  0.360 m horizontally): the README's figures to the millimetre, which is how the copies were checked.
+- Height: every flat walk here ends too high, by 1–2.4 cm per stride (x-io +0.41 m and +0.64 m,
+  2x20 m +0.39 m and +0.19 m, L-shaped repeats +3.2 m), and the stairs read more going up than
+  down. So the 3-D errors of the loops are 0.43 m and 0.75 m, above x-io's. The gravity update's σ
+  (0.1–1000 m/s²), the stance edges (eroded by up to 40 ms) and zero velocity only at low rates
+  (5–20 °/s) change the height by less than they harm the horizontal on some walk. Reading the
+  gyro 5 ms later than the accelerometer lowers the height error on every walk of all three sensor
+  types (x-io +0.25/+0.38 m, 2x20 m +0.10/−0.22 m, L-shaped +2.2 m): a small delay of the
+  accelerometer behind the gyro, in each sensor's own filters, would explain it. It is not applied:
+  the delay is the sensor's, and a value chosen on these walks would be tuned to them; estimating
+  it from a record is left open.
 
 - 2x20 m (motion capture): the target for a 30–50 m walk is 0.5 m from the truth (goal 0.2 m). The
   left foot meets it; the right foot's metre is a heading error of about 4° picked up in the turn.
