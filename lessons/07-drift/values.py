@@ -1,7 +1,8 @@
 """Numbers quoted in lesson 07: drift of double integration, from imukit.analysis.drift (the
 analytic growth laws, a strapdown integration of a simulated still recording) and
 imukit.analysis.zupt (zero-velocity updates on a simulated realistic walk, and on two real
-walks with motion-capture truth: tests/data/footwalk_gaitmap, gaitmap's example data, MIT).
+walks with motion-capture truth: tests/data/footwalk_gaitmap, gaitmap's example data, MIT; and
+x-io's two closed loops: tests/data/footwalk_xio, MIT).
 """
 
 import csv
@@ -33,6 +34,7 @@ SIM_S = 60.0
 GYRO_BIAS_DPS = 0.1
 SEED = 7
 REAL = Path(__file__).resolve().parents[2] / "tests" / "data" / "footwalk_gaitmap"
+XIO = REAL.with_name("footwalk_xio")
 
 
 def _horizontal_error(pos: np.ndarray, truth_pos: np.ndarray) -> float:
@@ -127,6 +129,20 @@ def compute() -> dict[str, str]:
                 f"{float(np.degrees(np.linalg.norm(tk.bias[-1] - b.gyr.offset))):.2f}"
             )
     out.update(_real_walks())
+    out.update(_xio_loops())
+    return out
+
+
+def _xio_loops() -> dict[str, str]:
+    """x-io's two closed loops (tests/data/footwalk_xio): the end's distance from the start."""
+    out = {}
+    for name in ("short", "long"):
+        rec = load(XIO / f"{name}_walk.csv.gz")
+        tk = navigate(rec.t, rec.acc, rec.gyr).track
+        out[f"xio_{name}_m"] = f"{tk.end_error_h:.2f}"
+        out[f"xio_{name}_up_m"] = f"{tk.end_offset[2]:.2f}"
+        out[f"xio_{name}_path_m"] = f"{tk.path_length:.1f}"
+        out[f"xio_{name}_stances"] = f"{tk.n_stances}"
     return out
 
 
