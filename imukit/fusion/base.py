@@ -488,16 +488,18 @@ class _ArrayOps:
         """``lowpass`` over a block of samples x (channels, C, S), sample by sample; the input
         terms b·x, which need no state, once for the whole block."""
         b0, b1, b2, a1, a2 = k
+        # time first inside (C, channels, S): each sample's channels one contiguous slice
+        x = np.ascontiguousarray(x.transpose(1, 0, 2))
         x0, x1, x2 = b0 * x, b1 * x, b2 * x
-        y = _empty(x0.shape)
+        y = _empty(x.shape)
         s0, s1 = st
-        for j in range(x.shape[1]):
-            yj = y[:, j]
-            _add(x0[:, j], s0, out=yj)
-            s0 = x1[:, j] - a1 * yj + s1
-            s1 = x2[:, j] - a2 * yj
+        for j in range(len(x)):
+            yj = y[j]
+            _add(x0[j], s0, out=yj)
+            s0 = x1[j] - a1 * yj + s1
+            s1 = x2[j] - a2 * yj
         st[0], st[1] = s0, s1
-        return y
+        return y.transpose(1, 0, 2)
 
     @staticmethod
     def first(x):
@@ -633,13 +635,16 @@ def output_rotation(declination_deg: float) -> tuple[float, float]:
     return math.cos(half), math.sin(half)
 
 
-def to_enu(q_int: np.ndarray, declination_deg: float) -> np.ndarray:
-    """Internal body -> magnetic-NWU quaternions (..., 4) to body -> ENU, w >= 0."""
+def to_enu(q_int: np.ndarray, declination_deg: float, axis: int = -1) -> np.ndarray:
+    """Internal body -> magnetic-NWU quaternions (..., 4) to body -> ENU, w >= 0.
+
+    axis: the component axis (run_batch passes its (4, steps, streams) block: contiguous
+    rows are several times cheaper than a transposed view)."""
     c, s = output_rotation(declination_deg)
     q_int = np.asarray(q_int, dtype=float)
-    w, x, y, z = np.moveaxis(q_int, -1, 0)
-    out = np.stack([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w], axis=-1)
-    return np.where(out[..., :1] < 0, -out, out)
+    w, x, y, z = np.moveaxis(q_int, axis, 0)
+    out = np.stack([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w], axis=axis)
+    return np.where(np.take(out, [0], axis=axis) < 0, -out, out)
 
 
 def from_enu(q_enu: np.ndarray, declination_deg: float) -> np.ndarray:

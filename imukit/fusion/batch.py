@@ -121,7 +121,7 @@ def run_batch(
                     G[j], A[j], None if mag is None else M[j], d[lo + j], ARRAY, pre
                 )
                 out[:, j] = internal()
-        np.copyto(enu[:, :n], to_enu(out[:, :n].transpose(2, 1, 0), st.declination_deg))
+        np.copyto(enu[:, :n], to_enu(out[:, :n], st.declination_deg, axis=0).transpose(2, 1, 0))
         np.copyto(q[:, lo:hi], enu[:, :n])
     if not np.all(np.isfinite(q)):
         raise ImukitError(
