@@ -34,7 +34,10 @@ def _preexec() -> None:
         pass
 
 
-def _spawn(module: str) -> tuple[subprocess.Popen, socket.socket]:
+def _spawn(module: str, cwd: Path) -> tuple[subprocess.Popen, socket.socket]:
+    """Start ``python -m module`` in ``cwd``, an empty folder: ``-m`` puts the current folder
+    first on sys.path, and the grader's own may be a student's (a numpy.py there would shadow
+    numpy in the judge)."""
     mine, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTEST_", "IMUKIT_REPORT"))}
     env.update(OPENBLAS_NUM_THREADS="1", OMP_NUM_THREADS="1", MPLBACKEND="Agg")
@@ -47,6 +50,7 @@ def _spawn(module: str) -> tuple[subprocess.Popen, socket.socket]:
         env=env | {"IMUKIT_CTL_FD": str(theirs.fileno())},
         preexec_fn=_preexec if sys.platform.startswith("linux") else None,
         start_new_session=True,
+        cwd=str(cwd),
     )
     theirs.close()
     return proc, mine
@@ -93,6 +97,9 @@ class Worker:
         self.stage = self.base / "stage"
         self.stage.mkdir()
         os.chmod(self.stage, 0o755)
+        self.home = self.base / "home"  # the processes' start folder: empty, nothing to import
+        self.home.mkdir()
+        os.chmod(self.home, 0o555)
         self.sandbox = self.judge = None
         self.isolated = False
         self.why_not = ""
@@ -103,7 +110,7 @@ class Worker:
     # --- processes ---------------------------------------------------------------------
 
     def _start_judge(self) -> None:
-        self.judge = _spawn("imukit.course.judge")
+        self.judge = _spawn("imukit.course.judge", self.home)
         wire.send_json(self.judge[1], {"tests": str(self.tests)})
         self.judge[1].settimeout(300)
         wire.recv_json(self.judge[1])
@@ -118,7 +125,7 @@ class Worker:
         else:
             attempts = ("isolated", "plain") if self.fallback else ("isolated",)
         for attempt in attempts:
-            proc, ctl = _spawn("imukit.course.sandbox")
+            proc, ctl = _spawn("imukit.course.sandbox", self.home)
             root = self.base / "root"
             root.mkdir(exist_ok=True)
             os.chmod(root, 0o755)
