@@ -181,10 +181,11 @@ NOTES = """Reading the table:
   (0.1–1000 m/s²), the stance edges (eroded by up to 40 ms) and zero velocity only at low rates
   (5–20 °/s) change the height by less than they harm the horizontal on some walk. Reading the
   gyro 5 ms later than the accelerometer lowers the height error on every walk of all three sensor
-  types (x-io +0.25/+0.38 m, 2x20 m +0.10/−0.22 m, L-shaped +2.2 m): a small delay of the
-  accelerometer behind the gyro, in each sensor's own filters, would explain it. It is not applied:
-  the delay is the sensor's, and a value chosen on these walks would be tuned to them; estimating
-  it from a record is left open.
+  types (x-io +0.25/+0.38 m, 2x20 m +0.10/−0.22 m, L-shaped +2.2 m), as a delay of the
+  accelerometer behind the gyro would; but the shift that zeroes it differs by sensor (x-io about
+  12 ms, gaitmap about 6 ms), and it makes the vertical velocity error the filter finds at each
+  stance start larger, not smaller (x-io 0.07 -> 0.14 m/s, 2x20 m 0.20 -> 0.26 m/s), so that is
+  not shown to be the cause. Nothing is applied; the height error's cause is open.
 
 - 2x20 m (motion capture): the target for a 30–50 m walk is 0.5 m from the truth (goal 0.2 m). The
   left foot meets it; the right foot's metre is a heading error of about 4° picked up in the turn.
