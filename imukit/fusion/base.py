@@ -213,18 +213,6 @@ class _FloatOps:
         st[0], st[1] = s0, s1
         return y
 
-    @staticmethod
-    def shepperd(b0, b1, b2, k):
-        """Column 0 of the symmetric K (ten entries k, row by row) where b0, else 1 where b1,
-        else 2 where b2, else 3 (measured_quaternion)."""
-        if b0:
-            return k[0], k[1], k[2], k[3]
-        if b1:
-            return k[1], k[4], k[5], k[6]
-        if b2:
-            return k[2], k[5], k[7], k[8]
-        return k[3], k[6], k[8], k[9]
-
     # one sample is a block of one (OrientationFilter._inputs)
     lowpass_run = lowpass
 
@@ -239,7 +227,8 @@ _mul, _add, _sub, _empty = np.multiply, np.add, np.subtract, np.empty
 
 # Row permutations by take(): cheaper than slices assigned into a buffer, and rows are taken
 # by index throughout (unpacking an array by iteration costs as much as three products).
-_P1, _P2 = np.array([1, 2, 0]), np.array([2, 0, 1])  # a × b = a[P1] b[P2] − a[P2] b[P1]
+# a × b = (a1 b2, a2 b0, a0 b1) − (a2 b1, a0 b2, a1 b0): one product of six rows
+_CA, _CB = np.array([1, 2, 0, 2, 0, 1]), np.array([2, 0, 1, 1, 2, 0])
 # R(q) from the nine products q_i q_j (xx yy zz xy xz yz wx wy wz): entry = C + D (A + sign B),
 # A, B, sign as rotmat writes each entry, so the rounding is the float form's
 _QI, _QJ = np.array([1, 2, 3, 1, 1, 2, 0, 0, 0]), np.array([1, 2, 3, 2, 3, 3, 1, 2, 3])
@@ -248,8 +237,15 @@ _RS = np.array([1.0, -1, 1, 1, 1, -1, -1, 1, 1])[:, None]
 _RD = np.array([-2.0, 2, 2, 2, -2, 2, 2, 2, -2])[:, None]
 _RC = np.array([1.0, 0, 0, 0, 1, 0, 0, 0, 1])[:, None]
 _WIDE: dict = {}
-# K's column b (Shepperd) as rows of its ten entries (k00 k01 k02 k03 k11 k12 k13 k22 k23 k33)
-_SHEP = np.array([[0, 1, 2, 3], [1, 4, 5, 6], [2, 5, 7, 8], [3, 6, 8, 9]]).T.copy()
+# Shepperd's K (``shepperd``), its ten entries diagonal first (k00 k11 k22 k33 k01 k02 k03 k12
+# k13 k23), each a sum of terms taken from V = (n, e, u, −n, −e, −u, 1) (rows 0-8, 9-17, 18),
+# added in the float form's order: the first two terms of every entry, then the diagonal's
+# third and fourth
+_K1 = np.array([18, 18, 18, 18, 7, 2, 12, 1, 2, 7])
+_K2 = np.array([0, 0, 9, 9, 5, 15, 10, 12, 6, 14])
+_K3, _K4 = np.array([13, 4, 13, 4]), np.array([8, 17, 17, 8])
+# column b of K as rows of its entries' positions
+_SHEP = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]]).T.copy()
 _AR: dict = {}
 
 
@@ -338,7 +334,8 @@ class _ArrayOps:
 
     @staticmethod
     def cross(a, b):
-        return a.take(_P1, 0) * b.take(_P2, 0) - a.take(_P2, 0) * b.take(_P1, 0)
+        p = a.take(_CA, 0) * b.take(_CB, 0)
+        return p[0:3] - p[3:6]
 
     @staticmethod
     def vclip(v, lim):
@@ -405,12 +402,13 @@ class _ArrayOps:
     @staticmethod
     def qrotate(q, v):
         # v + w t + r × t with t = 2 r × v, r = (x, y, z): as the float form
-        r = q[1:4]
-        r1, r2 = r.take(_P1, 0), r.take(_P2, 0)
-        t = r1 * v.take(_P2, 0) - r2 * v.take(_P1, 0)
+        r = q[1:4].take(_CA, 0)  # r's rows for both cross products (``cross``)
+        p = r * v.take(_CB, 0)
+        t = p[0:3] - p[3:6]
         t *= 2.0
         o = v + q[0] * t
-        o += r1 * t.take(_P2, 0) - r2 * t.take(_P1, 0)
+        p = r * t.take(_CB, 0)
+        o += p[0:3] - p[3:6]
         return o
 
     @staticmethod
@@ -469,15 +467,26 @@ class _ArrayOps:
         return y
 
     @staticmethod
-    def shepperd(b0, b1, b2, k):
-        # the column's number per stream, then its four entries gathered: cheaper than
-        # building four quaternions and choosing among them with where()
-        S = b0.shape[0]
-        K = _empty((10, S))
-        for i in range(10):
-            K[i] = k[i]
-        nb1 = ~b1
-        c = ~b0 * (1 + nb1 * (1 + ~b2))
+    def shepperd(n, e, u):
+        # K's entries all at once from the signed rows (_K1.._K4, in the float form's order)
+        S = n.shape[1]
+        V = _empty((19, S))
+        V[0:3], V[3:6], V[6:9] = n, e, u
+        np.negative(V[0:9], out=V[9:18])
+        V[18] = 1.0
+        K = V.take(_K1, 0)
+        K += V.take(_K2, 0)
+        d = K[0:4]
+        d += V.take(_K3, 0)
+        d += V.take(_K4, 0)
+        b0 = K[0] > 1.0
+        b1 = (K[1] > K[2]) & (K[1] > K[3])
+        b2 = K[2] > K[3]
+        # the column's number per stream (as the float form chooses), then its four entries
+        # gathered: cheaper than four quaternions and where(); the masks viewed as int8 0/1
+        # (arithmetic on bools would convert them first)
+        n0, n1, n2 = (~b0).view(np.int8), (~b1).view(np.int8), (~b2).view(np.int8)
+        c = n0 * (1 + n1 * (1 + n2))
         flat = _SHEP.take(c, 1)
         flat *= S
         flat += _ar(S)
@@ -710,6 +719,34 @@ def rotate_exact(q, g, dt, xp):
     return xp.qnormalize(xp.qmul(q, xp.qv(c, xp.vscale(g, k))))
 
 
+def shepperd(n, e, u):
+    """The rotation whose matrix has rows n (north), −e (west), u (up), as 4·q_b·q: column b
+    of Shepperd's symmetric K (measured_quaternion normalises it); the float form."""
+    nx, ny, nz = n
+    ex, ey, ez = e
+    ux, uy, uz = u
+    # Rows of R (body -> NWU): north, west = −east, up. Column b of K is 4·q_b·q
+    # (Shepperd): take the column of the largest diagonal element, no cancellation.
+    r00, r11, r22 = nx, -ey, uz
+    k00 = 1.0 + r00 + r11 + r22
+    k11 = 1.0 + r00 - r11 - r22
+    k22 = 1.0 - r00 + r11 - r22
+    k33 = 1.0 - r00 - r11 + r22
+    k01 = uy + ez  # r21 − r12
+    k02 = nz - ux  # r02 − r20
+    k03 = -ex - ny  # r10 − r01
+    k12 = ny - ex  # r01 + r10
+    k13 = nz + ux  # r02 + r20
+    k23 = uy - ez  # r12 + r21
+    if k00 > 1.0:
+        return k00, k01, k02, k03
+    if k11 > k22 and k11 > k33:
+        return k01, k11, k12, k13
+    if k22 > k33:
+        return k02, k12, k22, k23
+    return k03, k13, k23, k33
+
+
 def measured_quaternion(a, f, xp=FLOAT, unit=False):
     """Body -> magnetic NWU from up (acc a) and a northward vector f, and whether it is defined.
 
@@ -729,30 +766,12 @@ def measured_quaternion(a, f, xp=FLOAT, unit=False):
     valid = (ne > 0.0) & (na > 0.0)
     ne = xp.maximum(ne, TINY)
     e = xp.vdiv(e, ne)
-    ex, ey, ez = xp.rows(e)
-    ux, uy, uz = xp.rows(u)
-    nx, ny, nz = xp.rows(xp.cross(u, e))
-    # Rows of R (body -> NWU): north, west = −east, up. Column b of K is 4·q_b·q
-    # (Shepperd): take the column of the largest diagonal element, no cancellation.
-    r00, r11, r22 = nx, -ey, uz
-    k00 = 1.0 + r00 + r11 + r22
-    k11 = 1.0 + r00 - r11 - r22
-    k22 = 1.0 - r00 + r11 - r22
-    k33 = 1.0 - r00 - r11 + r22
-    k01 = uy + ez  # r21 − r12
-    k02 = nz - ux  # r02 − r20
-    k03 = -ex - ny  # r10 − r01
-    k12 = ny - ex  # r01 + r10
-    k13 = nz + ux  # r02 + r20
-    k23 = uy - ez  # r12 + r21
-    b0 = k00 > 1.0
-    b1 = (k11 > k22) & (k11 > k33)
-    b2 = k22 > k33
-    q = xp.shepperd(b0, b1, b2, (k00, k01, k02, k03, k11, k12, k13, k22, k23, k33))
+    q = xp.shepperd(xp.cross(u, e), e, u)
     return xp.qscale(q, 1.0 / xp.maximum(xp.sqrt(xp.qdot(q, q)), TINY)), valid
 
 
 _FloatOps.qmul = staticmethod(qmul)
+_FloatOps.shepperd = staticmethod(shepperd)
 _FloatOps.qrotate = staticmethod(qrotate)
 _FloatOps.rotmat = staticmethod(rotmat)
 _FloatOps.up_in_body = staticmethod(up_in_body)
