@@ -270,6 +270,10 @@ def _wide(c, S):
     return w
 
 _QC = np.array([1.0, -1.0, -1.0, -1.0])[:, None]
+# q ⊗ (0, g): row r is Σ_t sign · q[_FQ] g[_FG] at 4t + r (rotate_first_order)
+_FQ = np.array([1, 0, 0, 0, 2, 2, 1, 1, 3, 3, 3, 2])
+_FG = np.array([0, 0, 1, 2, 1, 2, 2, 1, 2, 1, 0, 0])
+_FS = np.array([-1.0, 1, 1, 1, -1, 1, -1, 1, -1, -1, 1, -1])[:, None]
 
 
 class _ArrayOps:
@@ -385,6 +389,8 @@ class _ArrayOps:
 
     @staticmethod
     def qmul(a, b):
+        # (row by row: a stacked form, b's signed permutations times a's rows, cost more
+        # with b built from qv's rows)
         aw, ax, ay, az = a[0], a[1], a[2], a[3]
         bw, bx, by, bz = b[0], b[1], b[2], b[3]
         o = _empty((4,) + np.shape(aw))
@@ -434,14 +440,24 @@ class _ArrayOps:
         return u
 
     @staticmethod
-    def rotate_first_order(q, g, dt, c=None):
+    def north_in_body(q):
         w, x, y, z = q[0], q[1], q[2], q[3]
-        gx, gy, gz = g[0], g[1], g[2]
-        d = _empty(q.shape)
-        _sub(-x * gx - y * gy, z * gz, d[0])
-        _sub(w * gx + y * gz, z * gy, d[1])
-        _add(w * gy - x * gz, z * gx, d[2])
-        _sub(w * gz + x * gy, y * gx, d[3])
+        n = _empty((3,) + w.shape)
+        _add(y * y, z * z, n[0])
+        _sub(x * y, w * z, n[1])
+        _add(x * z, w * y, n[2])
+        n *= 2.0
+        n[0] = 1.0 - n[0]
+        return n
+
+    @staticmethod
+    def rotate_first_order(q, g, dt, c=None):
+        # q ⊗ (0, g): each row the sum of three signed products (_FQ, _FG, _FS), in the
+        # float form's order
+        p = q.take(_FQ, 0) * g.take(_FG, 0)
+        p *= _wide(_FS, q.shape[1])
+        d = p[0:4] + p[4:8]
+        d += p[8:12]
         d *= 0.5 * dt
         d += q
         if c is not None:
@@ -711,11 +727,18 @@ def up_in_body(q):
     return 2.0 * (x * z - w * y), 2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y)
 
 
+def north_in_body(q):
+    """The frame's x axis (north) in body coordinates: the first row of R(q)."""
+    w, x, y, z = q
+    return 1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - w * z), 2.0 * (x * z + w * y)
+
+
 def rotate_exact(q, g, dt, xp):
     """q ⊗ exp(ω dt / 2), normalised: exact for a rate g constant over the step."""
     ang = xp.sqrt(xp.dot(g, g)) * dt
-    c = xp.cos(0.5 * ang)
-    k = xp.where(ang < 1e-9, 0.5 * dt, xp.sin(0.5 * ang) / xp.maximum(ang, TINY) * dt)
+    h = 0.5 * ang
+    c = xp.cos(h)
+    k = xp.where(ang < 1e-9, 0.5 * dt, xp.sin(h) / xp.maximum(ang, TINY) * dt)
     return xp.qnormalize(xp.qmul(q, xp.qv(c, xp.vscale(g, k))))
 
 
@@ -775,11 +798,12 @@ _FloatOps.shepperd = staticmethod(shepperd)
 _FloatOps.qrotate = staticmethod(qrotate)
 _FloatOps.rotmat = staticmethod(rotmat)
 _FloatOps.up_in_body = staticmethod(up_in_body)
+_FloatOps.north_in_body = staticmethod(north_in_body)
 
 
 def toward_measured(q, a, m, wm, xp):
     """The acc/mag orientation, the field mixed with the estimate's own north by its weight wm."""
-    n = xp.rotmat(q)[0:3]  # the frame's x axis (magnetic north) in the body
+    n = xp.north_in_body(q)  # the frame's x axis (magnetic north) in the body
     f = n if m is None else xp.vadd(m, xp.vscale(n, 1.0 - wm))  # m is the unit field times wm
     return measured_quaternion(a, f, xp, unit=True)
 

@@ -34,6 +34,10 @@ class Complementary(OrientationFilter):
     teaching = True
     Settings = ComplementarySettings
 
+    def _up(self, xp):
+        # its row alone: no R(q) to share, _correct turns q before it needs one
+        return xp.up_in_body(self.s.q)
+
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
         if not init and self._ki_on:  # (the error is not computed for nothing)
             self._motion_bias(xp.cross(a, self._up(xp)), acc_ok, dt, xp)
