@@ -125,6 +125,11 @@ def count(n: float, en: tuple[str, str], ru: tuple[str, str, str]) -> Text:
     return Text("{n:g} " + (en[0] if n == 1 else en[1]), "{n:g} " + plural(n, *ru), n=n)
 
 
+def percent(v: float) -> Text:
+    """A share in per cent to two significant digits, without an exponent: 0.68, 41, 102."""
+    return Text("{v:.2g}" if abs(v) < 100 else "{v:.0f}", v=v)
+
+
 def number_list(values, fmt: str = "g") -> Text:
     """A list of numbers: "1.5, 2" in English, "1,5; 2" in Russian (the comma is the decimal one)."""
     fields = {f"x{i}": float(v) for i, v in enumerate(values)}

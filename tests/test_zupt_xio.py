@@ -74,7 +74,36 @@ def test_cli_navigates_the_whole_long_walk(run_cli, tmp_path):
     code, out, err = run_cli("drift", DATA / "long_walk.csv.gz", "--zupt", "-o", out_csv)
     assert code == 0, err
     assert "using segment" not in err  # a 17.6 ms gap does not cut the walk
-    assert "1 gap (the longest 0.0176 s); integrated on the file's own times" in " ".join(out.split())
+    assert "1 gap of up to 0.0176 s, integrated over on the file's own times" in " ".join(out.split())
     rows = out_csv.read_text().splitlines()
     assert rows[0] == "t,E,N,U,vE,vN,vU,stance"
     assert float(rows[-1].split(",")[0]) == pytest.approx(70.73, abs=0.01)
+
+
+@pytest.mark.slow
+def test_cli_refuses_a_long_hole_instead_of_cutting_the_loop(run_cli, tmp_path):
+    # a 1 s hole while walking: the loop cut to its longest segment would no longer end where it
+    # began (it "ended" 6.3 m away); the command says so in one line and exits non-zero
+    rec = load(DATA / "short_walk.csv.gz")
+    t = rec.t.copy()
+    t[t > 20.0] += 1.0
+    bad = tmp_path / "hole.csv"
+    rec.replace(t=t).save(bad)
+    code, out, err = run_cli("drift", bad, "--zupt", "--lang", "ru")
+    assert code == 1 and "Traceback" not in err
+    last = err.strip().splitlines()[-1]
+    assert "разрыв 1 с" in last and "--segment N" in last
+    code, out, err = run_cli("drift", bad, "--zupt", "--segment", "1")
+    assert code == 0 and "using segment 1 of 2" in err
+
+
+@pytest.mark.slow
+def test_cli_warns_when_the_recording_ends_mid_step(run_cli, tmp_path):
+    rec = load(DATA / "short_walk.csv.gz")
+    cut = tmp_path / "cut.csv"
+    rec.between(None, 30.0).save(cut)  # stopped in the middle of the walk
+    code, out, err = run_cli("drift", cut, "--zupt")
+    flat = " ".join(out.split())
+    assert code == 0 and "warning: the recording ends" in flat and "mid-step" in flat
+    code, out, _ = run_cli("drift", DATA / "short_walk.csv.gz", "--zupt")
+    assert code == 0 and "mid-step" not in out

@@ -154,14 +154,12 @@ def load_recording(
     rate: float | None = None,
     segment: int | None = None,
     continuous: bool = False,
-    bridge_s: float = 0.0,
     **phone,
 ):
     """Open a recording with the input layer and print its notes (one line each, on stderr).
 
     ``continuous``: the command needs data without gaps, so it works on one segment
     (``segment``, 1-based, or the longest) and says which; ``segment`` alone picks one too.
-    ``bridge_s``: gaps up to this long do not end a segment (io.reader.choose_segment).
     ``phone``: the phone importer's options (``platform``, ``uncalibrated``).
     """
     from imukit.i18n import tr
@@ -173,7 +171,7 @@ def load_recording(
     for en, ru in notes(rec):
         notice(f"{name}: {tr(en, ru, lang)}")
     if continuous or segment is not None:
-        rec, note = choose_segment(rec, segment, bridge_s)
+        rec, note = choose_segment(rec, segment)
         if note:
             notice(f"{name}: {tr(*note, lang)}")
     return rec

@@ -19,12 +19,12 @@ from imukit.cli.common import (
     file_value,
     say_figure_saved,
 )
-from imukit.i18n import Text, count, number_list
+from imukit.i18n import Text, count, number_list, percent
 
 
-def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate, bridge_s=0.0):
-    """The recording, one segment of it: these analyses need continuous data (gaps up to
-    ``bridge_s`` integrated over)."""
+def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate, whole=False):
+    """The recording, one segment of it: these analyses need continuous data (``whole``: all
+    of it unless --segment picks one; the analysis deals with the gaps itself)."""
     from imukit.cli.common import load_recording
 
     return load_recording(
@@ -34,8 +34,7 @@ def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool,
         skip_bad_lines=skip_bad_lines,
         rate=rate,
         segment=segment,
-        continuous=True,
-        bridge_s=bridge_s,
+        continuous=not whole,
     )
 
 
@@ -424,9 +423,9 @@ def drift(
             ).render(lang)
         )
         return
-    if zupt:
-        from imukit.analysis.zupt import MAX_GAP_S
-    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, MAX_GAP_S if zupt else 0.0)
+    # --zupt crosses short gaps on the file's own times and refuses long ones (navigate):
+    # a loop cut to one segment would no longer end where it began
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, whole=zupt)
     if rec.acc is None:
         raise AnalysisError(
             f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
@@ -464,6 +463,13 @@ def drift(
                 "смещение гироскопа вычтено (среднее за первые {still:g} с): {v2} °/с",
                 still=still,
                 v2=", ".join(f"{v:.3g}" for v in np.degrees(bias)),
+            ).render(lang)
+        )
+    if gyr is None:
+        out.print(
+            Text(
+                "no gyro channel: the attitude is held at its start (only the accelerometer drifts)",
+                "нет канала гироскопа: ориентация остаётся начальной (дрейфует только акселерометр)",
             ).render(lang)
         )
     from imukit.cli.common import progress
@@ -533,16 +539,15 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
     tk = res.track
     st = tk.stances
     say(
-        "{f}: {n}, {d:.4g} s at {r:.4g} Hz; {k} stances (SHOE detector, threshold learned "
-        "from the record: {g:.3g} × its noise floor)",
+        "{f}: {n}, {d:.4g} s at {r:.4g} Hz; {k} stances (SHOE detector, its threshold learned "
+        "from this record)",
         "{f}: {n}, {d:.4g} с при {r:.4g} Гц; опор: {k} (детектор SHOE, порог найден по самой "
-        "записи: {g:.3g} × её уровень шума)",
+        "этой записи)",
         f=file.name,
         n=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
         d=rec.duration,
         r=rec.sample_rate,
         k=tk.n_stances,
-        g=st.threshold,
     )
     if st.rest.any():
         say(
@@ -559,11 +564,16 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
             "(откалибруйте гироскоп или постойте секунду перед ходьбой)",
             s=REST_S,
         )
-    if res.repeated or res.gaps:
+    if res.repeated:
         say(
-            "time stamps: {a} repeated, {b} (the longest {c:.3g} s); integrated on the file's own times",
-            "отметки времени: повторов {a}, {b} (самый длинный {c:.3g} с); интегрировано по собственным отметкам файла",
-            a=res.repeated,
+            "time stamps: {a} repeated (such samples advance no time)",
+            "отметки времени: {a} (такие отсчёты не продвигают время)",
+            a=count(res.repeated, ("repeat", "repeats"), ("повтор", "повтора", "повторов")),
+        )
+    if res.gaps:
+        say(
+            "time stamps: {b} of up to {c:.3g} s, integrated over on the file's own times",
+            "отметки времени: {b} до {c:.3g} с, проинтегрировано по собственным отметкам файла",
             b=count(res.gaps, ("gap", "gaps"), ("разрыв", "разрыва", "разрывов")),
             c=res.longest_gap,
         )
@@ -604,8 +614,16 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
         "пройденного (для прогулки с возвратом в начало)",
         d=dist,
         x=err,
-        p=Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—",
+        p=percent(100 * err / dist) if dist > 0 else "—",
     )
+    if not tk.stance[-1]:
+        say(
+            "warning: the recording ends {s:.2g} s after the last stance, mid-step: the end point is "
+            "not where the foot came to rest (record until you stand still again)",
+            "внимание: запись кончается через {s:.2g} с после последней опоры, посреди шага: конечная "
+            "точка — не там, где встала стопа (записывайте, пока снова не встанете неподвижно)",
+            s=float(tk.t[-1] - tk.t[np.flatnonzero(tk.stance)[-1]]),
+        )
     free = free_integration(tk, rec.t, rec.acc, rec.gyr)
     say(
         "without the updates (the same start, the same gyro offset removed) the end would be {x:.4g} m away",

@@ -77,8 +77,11 @@ def load(
         )
     if rate is not None and not (math.isfinite(rate) and rate > 0.0):
         raise DataFormatError(
-            f"the sample rate must be a positive number of Hz, not {rate}",
-            ru=f"частота отсчётов должна быть положительным числом герц, а не {rate}",
+            Text(
+                "the sample rate must be a positive number of Hz, not {r:g}",
+                "частота отсчётов должна быть положительным числом герц, а не {r:g}",
+                r=rate,
+            ),
             path=path,
         )
     line_of = None
@@ -184,11 +187,14 @@ def _check_time(
     if moved:
         notes.append(
             Text(
-                "{n} repeated or out-of-order time stamps repaired (moved between their neighbours; "
-                "the rest are regular at {rate:.4g} Hz)",
-                "исправлено {n} повторяющихся или перепутанных меток времени (поставлены между соседними; "
-                "остальные идут равномерно, {rate:.4g} Гц)",
-                n=moved,
+                "{n} repaired (moved between their neighbours; the rest are regular at {rate:.4g} Hz)",
+                "исправлено повторяющихся или перепутанных меток времени: {n} (поставлены между "
+                "соседними; остальные идут равномерно, {rate:.4g} Гц)",
+                n=Text(
+                    "{k} repeated or out-of-order time stamp" + ("" if moved == 1 else "s"),
+                    "{k}",
+                    k=moved,
+                ),
                 rate=rate,
             ).pair()
         )
@@ -274,18 +280,14 @@ def even_time(rec: Recording) -> Recording:
 
 
 def choose_segment(
-    rec: Recording, number: int | None = None, bridge_s: float = 0.0
+    rec: Recording, number: int | None = None
 ) -> tuple[Recording, tuple[str, str] | None]:
     """The segment a command that needs continuous data works on, and a note saying which.
 
     ``number``: 1-based (``--segment N``); None: the longest. A recording of one segment
-    comes back as it is, with no note. ``bridge_s``: gaps up to this long do not end a
-    segment (for an analysis that integrates over them on the file's own times).
+    comes back as it is, with no note.
     """
     segs = rec.segments()
-    if bridge_s > 0.0:
-        long = [g for g in timebase.find_gaps(rec.t) if g.duration > bridge_s]
-        segs = timebase.segments(rec.t, rec.meta.get("resets", ()), long)
     if len(segs) <= 1 and number in (None, 1):
         return rec, None
     if number is not None and not 1 <= number <= len(segs):
@@ -310,7 +312,7 @@ def choose_segment(
         t1=s.t1,
         len=len(s),
     ).pair()
-    return rec.select(slice(s.start, s.stop)), note
+    return rec.segment(k - 1), note
 
 
 # --- CSV ------------------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from imukit.analysis.drift import (
 )
 from imukit.analysis.noise import identify_noise, model_deviation, unit_text
 from imukit.analysis.zupt import free_integration, zupt_filter
-from imukit.i18n import Text, number, tr
+from imukit.i18n import Text, number, percent, tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
 from imukit.plots.registry import get
@@ -372,28 +372,21 @@ def drift(lang: str = "en"):
 
 
 def end_error_text(track, lang: str = "en", truth_pos=None) -> str:
-    """The end error of a track, horizontal when the walk stays on one level (its stances within
-    0.5 m of height), 3-D otherwise; against the truth's end when given, else against the start."""
+    """The end error of a track as the command prints it: horizontal (against the truth's end
+    when given, else against the start), with the height the end is off."""
     end = track.pos[-1] - track.pos[0]
     if truth_pos is not None:
         end = end - (truth_pos[-1] - truth_pos[0])
-    sp = track.stance_positions
-    flat = len(sp) == 0 or float(np.ptp(sp[:, 2])) < 0.5
-    err = float(np.hypot(*end[:2])) if flat else float(np.linalg.norm(end))
-
+    err = float(np.hypot(*end[:2]))
     dist = track.path_length
-    pct = Text("{v:.2g}", v=100 * err / dist) if dist > 0 else "—"
-    kw = dict(n=track.n_stances, d=dist, e=err, p=pct)
-    if flat:
-        return Text(
-            "{n} stances, {d:.1f} m walked;\nend error, horizontal:\n{e:.2f} m ({p} %)",
-            "опор: {n}, пройдено {d:.1f} м;\nошибка конца по гориз.:\n{e:.2f} м ({p} %)",
-            **kw,
-        ).render(lang)
     return Text(
-        "{n} stances, {d:.1f} m walked;\nend error, 3-D:\n{e:.2f} m ({p} %)",
-        "опор: {n}, пройдено {d:.1f} м;\nошибка конца в пространстве:\n{e:.2f} м ({p} %)",
-        **kw,
+        "{n} stances, {d:.1f} m walked;\nend error, horizontal:\n{e:.2f} m ({p} %),\nheight {u:+.2f} m",
+        "опор: {n}, пройдено {d:.1f} м;\nошибка конца по гориз.:\n{e:.2f} м ({p} %),\nпо высоте {u:+.2f} м",
+        n=track.n_stances,
+        d=dist,
+        e=err,
+        p=percent(100 * err / dist) if dist > 0 else "—",
+        u=float(end[2]),
     ).render(lang)
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from imukit import datasets
 from imukit.analysis.drift import (
     gyro_bias_drift,
     offset_drift,
@@ -128,6 +129,11 @@ def compute() -> dict[str, str]:
             out["raw_offset_err_dps"] = (
                 f"{float(np.degrees(np.linalg.norm(tk.bias[-1] - b.gyr.offset))):.2f}"
             )
+    # the walk dataset itself: one more recording of the same walk (the raw board, its own seed)
+    ds = datasets.load("walk")
+    tk = navigate(ds.t, ds.acc, ds.gyr).track
+    out["dataset_zupt_m"] = f"{tk.end_error_h:.2f}"
+    out["dataset_pct"] = f"{100 * tk.end_error_h / tk.path_length:.2g}"
     out.update(_real_walks())
     out.update(_xio_loops())
     return out
