@@ -39,6 +39,8 @@ def test_unwritable_figure_path_is_one_clear_line(run_cli, tmp_path):
 def test_internal_errors_are_still_one_line(run_cli, monkeypatch):
     import imukit.cli.app as app_module
 
+    app_module.register_commands(["info"])  # registered on the real app, whatever ran before
+
     def boom(*a, **k):
         raise RuntimeError("simulated bug")
 

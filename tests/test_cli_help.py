@@ -29,3 +29,18 @@ def test_the_check_finds_what_rich_draws():
     buf = StringIO()
     Console(file=buf, width=80).print("i2c:BUS:CHIP")
     assert EMOJI.search(buf.getvalue())
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_flags_show_no_value(run_cli, command):
+    # a flag takes no value: "--zupt <bool>" read as if it wanted "--zupt true", which fails
+    code, out, _ = run_cli(*command.split(), "--help")
+    assert code == 0 and "<bool>" not in out
+
+
+def test_paragraphs_flow_to_the_terminal(run_cli):
+    # the docstring's own line breaks fell mid-sentence at other widths
+    code, out, _ = run_cli("drift", "--help", env={"COLUMNS": "200"})
+    assert code == 0
+    line = next(ln for ln in out.splitlines() if "With --zupt" in ln)
+    assert len(line.strip()) > 150  # the source breaks it at about 95 characters

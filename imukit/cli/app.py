@@ -9,6 +9,7 @@ matplotlib) happen inside the commands.
 from __future__ import annotations
 
 import importlib
+import inspect
 import os
 import sys
 
@@ -72,10 +73,47 @@ def register_commands(argv: list[str] | None = None) -> None:
     wanted = [m for m, names in COMMAND_MODULES.items() if first in names] or list(COMMAND_MODULES)
     if len(wanted) == 1 and _registered and _registered != {wanted[0]}:
         wanted = list(COMMAND_MODULES)  # keep --help order stable once several are in
-    for name in wanted:
-        if name not in _registered:
-            importlib.import_module(name).register(app)
-            _registered.add(name)
+    new = [name for name in wanted if name not in _registered]
+    for name in new:
+        importlib.import_module(name).register(app)
+        _registered.add(name)
+    if new:
+        _tidy_help(app)
+
+
+def _reflow(text: str) -> str:
+    """Docstring paragraphs as flowing text: typer's rich mode keeps the source's line breaks,
+    which then fall mid-sentence at another terminal width. Lists and indented lines stay."""
+    out = []
+    for para in inspect.cleandoc(text).split("\n\n"):
+        lines = para.split("\n")
+        if any(ln.startswith((" ", "-", "*", "•", "\b")) for ln in lines):
+            out.append(para)
+        else:
+            out.append(" ".join(ln.strip() for ln in lines))
+    return "\n\n".join(out)
+
+
+def _flag_type(option, ctx):
+    # typer shows "<bool>" after a flag, which takes no value ("--zupt", not "--zupt true")
+    return None if option.is_flag else _option_type(option, ctx)
+
+
+_option_type = typer.core.TyperOption.display_type_rich
+typer.core.TyperOption.display_type_rich = _flag_type
+
+
+def _tidy_help(typer_app: typer.Typer) -> None:
+    """Reflow every command's help (``_reflow``)."""
+    infos = list(typer_app.registered_commands)
+    if typer_app.registered_callback is not None:
+        infos.append(typer_app.registered_callback)
+    for info in infos:
+        doc = info.help or inspect.getdoc(info.callback)
+        if doc:
+            info.help = _reflow(doc)
+    for group in typer_app.registered_groups:
+        _tidy_help(group.typer_instance)
 
 
 def _os_message(exc: OSError):
