@@ -105,10 +105,7 @@ typer.core.TyperOption.display_type_rich = _flag_type
 
 def _tidy_help(typer_app: typer.Typer) -> None:
     """Reflow every command's help (``_reflow``)."""
-    infos = list(typer_app.registered_commands)
-    if typer_app.registered_callback is not None:
-        infos.append(typer_app.registered_callback)
-    for info in infos:
+    for info in typer_app.registered_commands:  # (the root's help is the app's own help=)
         doc = info.help or inspect.getdoc(info.callback)
         if doc:
             info.help = _reflow(doc)
