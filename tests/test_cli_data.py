@@ -257,3 +257,10 @@ def test_sensors_in_russian_use_decimal_commas_as_the_lessons_do(run_cli):
     code, out, _ = run_cli("sensors", "--chips", "i3g4250d,bno055_gyr", "--lang", "ru")
     assert code == 0 and not re.search(r"\d\.\d", out)
     assert all(localize_number(c, "ru").replace("−", "-").split()[0] in out for c in cells)
+
+
+def test_datasets_names_whole_at_80_columns(run_cli):
+    # a name cut to "six_positi…" cannot be typed; the listing says where the files are
+    code, out, _ = run_cli("datasets", env={"COLUMNS": "80"})
+    assert code == 0 and "six_position " in out and "thermal_ramp " in out and "…" not in out.split("what")[0]
+    assert "walk.csv.gz --zupt" in " ".join(out.split())

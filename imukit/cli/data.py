@@ -418,25 +418,34 @@ def datasets(lang: str = LANG_OPTION) -> None:
     from imukit.i18n import number, tr
 
     table = Table(show_header=True, header_style="bold")
-    for col in (
-        tr("name", "имя", lang),
-        tr("motion", "движение", lang),
-        tr("rate, Hz", "частота, Гц", lang),
-        tr("duration, s", "длит., с", lang),
-        tr("channels", "каналы", lang),
-        tr("what it is for", "для чего", lang),
+    # the short columns whole (a name cut to "six_positi…" cannot be typed); the text takes the rest
+    for col, wrap in (
+        (tr("name", "имя", lang), False),
+        (tr("rate, Hz", "частота, Гц", lang), False),
+        (tr("duration, s", "длит., с", lang), False),
+        (tr("channels", "каналы", lang), True),
+        (tr("what it is for", "для чего", lang), True),
     ):
-        table.add_column(col)
+        table.add_column(col, no_wrap=not wrap)
+    table.columns[-1].ratio = 1  # the description takes what the others leave
     for d in catalog():
         table.add_row(
-            d.name,
-            d.motion,
+            d.name if d.motion == d.name else f"{d.name} ({d.motion})",
             number(d.rate_hz, lang),
             number(d.duration, lang, ".1f"),
             ", ".join(d.channels),
             tr(d.description, d.description_ru, lang),
         )
     console().print(table)
+    from imukit.datasets import folder
+
+    console().print(
+        Text(
+            "The files: {f}/NAME.csv.gz (e.g. imukit drift {f}/walk.csv.gz --zupt).",
+            "Файлы: {f}/ИМЯ.csv.gz (например, imukit drift {f}/walk.csv.gz --zupt).",
+            f=str(folder()),
+        ).render(lang)
+    )
     console().print(
         tr(
             "Open one with imukit.datasets.load(name); true parameters: imukit.datasets.truth(name).",
