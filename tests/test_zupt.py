@@ -218,3 +218,10 @@ def test_the_offset_is_learned_standing_not_from_the_rolling_stances():
     assert np.abs(np.degrees(np.median(rec.gyr[walking], axis=0))).max() > 8.0
     assert np.abs(np.degrees(st.gyr_offset)).max() < 0.2  # the calibrated IMU has none
     assert st.rest[: int(2.5 * 200)].all()  # the three seconds standing at the start
+
+
+def test_track_csv_has_no_negative_zero(tmp_path):
+    f = tmp_path / "t.csv"
+    write_track(f, np.array([0.0, 0.01]), np.array([[-1e-7, 0.0, -0.0], [1, 2, 3]]),
+                np.array([[-0.0, -4e-6, 0.0], [0, 0, 0]]), [1, 0])  # fmt: skip
+    assert "-0.00000" not in f.read_text() and "1.00000,2.00000,3.00000" in f.read_text()

@@ -756,7 +756,9 @@ def write_track(path, t, pos, vel, stance) -> None:
     from pathlib import Path
 
     path = Path(path)
-    data = np.column_stack([t, pos, vel, np.asarray(stance, dtype=float)])
+    # rounded to the written digits first, and + 0.0: no "-0.00000" for a value that is 0 there
+    kin = np.round(np.column_stack([pos, vel]), 5) + 0.0
+    data = np.column_stack([t, kin, np.asarray(stance, dtype=float)])
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     try:
         with os.fdopen(fd, "w", newline="") as fh:
