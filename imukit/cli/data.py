@@ -109,7 +109,13 @@ def simulate_cmd(
 ) -> None:
     """Simulate a sensor board going through a motion and save the recording.
 
+    Each motion has parameters of its own, given with -p NAME=VALUE; a wrong name lists them
+    (e.g. walk: steps, stride, shape, gait). A foot-mounted walk needs -r 200 or more (its
+    heel-strike shocks last 16–32 ms); then navigate it with imukit drift walk.csv --zupt.
+
     Example: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv
+
+    Example: imukit simulate walk -r 200 -p steps=20 -o walk.csv
     """
     from imukit.cli.common import check_output
     from imukit.i18n import tr
