@@ -240,16 +240,15 @@ def info(
     c = console()
     c.print(f"[bold]{file}[/bold]")
     source = rec.meta.get("source", tr("unknown", "неизвестен", lang))
-    c.print(
-        Text(
-            "source: {source}   samples: {v2}   rate: {sample_rate:g} Hz   duration: {duration:.2f} s",
-            "источник: {source}   отсчётов: {v2}   частота: {sample_rate:g} Гц   длительность: {duration:.2f} с",
-            source=source,
-            v2=len(rec),
-            sample_rate=rec.sample_rate,
-            duration=rec.duration,
-        ).render(lang)
-    )
+    fields = [
+        Text("source: {s}", "источник: {s}", s=source),
+        Text("samples: {n}", "отсчётов: {n}", n=len(rec)),
+        Text("rate: {r:g} Hz", "частота: {r:g} Гц", r=rec.sample_rate),
+        Text("duration: {d:.2f} s", "длительность: {d:.2f} с", d=rec.duration),
+    ]
+    line = "   ".join(f.render(lang) for f in fields)
+    # one field a line on a narrow terminal, rather than a value wrapped away from its name
+    c.print(line if len(line) <= c.width else "\n".join(f.render(lang) for f in fields))
     if "motion" in rec.meta:
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
     read = rec.meta.get("read", {})
