@@ -388,19 +388,23 @@ def test_next_step_of_an_untouched_starter_is_its_first_todo(ws, run_cli):
     assert code == 1 and f"altitude.py:{first_todo(f)};" in out
 
 
-def test_check_warns_that_edited_tests_are_not_the_ones_graded(ws, run_cli):
+def test_check_does_not_count_a_pass_against_edited_tests(ws, run_cli):
+    # a student replaced the test with "assert True": it used to pass, mark the exercise solved
+    # and unlock the reference solution
     t = ws / "01-hpa-to-altitude" / "test_altitude.py"
     t.write_text("def test_fine():\n    pass\n")
     code, out, _ = run_cli("check", "01")
     text = " ".join(out.split())
-    assert (
-        code == 0
-        and "test_altitude.py differs from the course's; grading runs the original" in text
-    )
+    assert code == 1 and "test_altitude.py differs from the course's; grading runs the original" in text
+    assert "not counted" in text and "✓" not in text
+    code, out, err = run_cli("solution", "01")
+    assert code != 0 and "def " not in out
     t.unlink()
+    code, out, _ = run_cli("check", "01", "--lang", "ru")
+    assert code == 1 and "нет файла test_altitude.py" in out and "sys.exit" not in out
     assert run_cli("init", ".")[0] == 0
     code, out, _ = run_cli("check", "01")
-    assert code == 1 and "differs" not in out
+    assert code == 1 and "differs" not in out and "not counted" not in out
 
 
 def test_check_warns_about_the_library_call_grading_flags(ws, run_cli):

@@ -24,7 +24,7 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
     from imukit.i18n import tr
 
     title = ex.title(lang)
-    from imukit.course.grading import edited_tests, forbidden_uses
+    from imukit.course.grading import forbidden_uses
 
     for name in ex.files:
         hits = forbidden_uses(ws / ex.id / name, ex.forbidden)
@@ -38,14 +38,25 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
                     lang,
                 )
             )
-    edited = edited_tests(ws / ex.id, ex)
-    if edited:
+    missing = [n for n in res.edited if not (ws / ex.id / n).is_file()]
+    changed = [n for n in res.edited if n not in missing]
+    if missing:
         con.print(
             tr(
-                f"[yellow]![/yellow] {ex.id}: your copy of {', '.join(edited)} differs from the course's; "
-                "grading runs the original (delete your copy and run 'imukit init .' to get it back).",
-                f"[yellow]![/yellow] {ex.id}: ваша копия {', '.join(edited)} отличается от курсовой; "
-                "при оценке запустится исходная (удалите свою копию и выполните 'imukit init .', чтобы её вернуть).",
+                f"[yellow]![/yellow] {ex.id}: {', '.join(missing)} is missing; run 'imukit init .' to get it back.",
+                f"[yellow]![/yellow] {ex.id}: нет файла {', '.join(missing)}; выполните 'imukit init .', чтобы его вернуть.",
+                lang,
+            )
+        )
+    if changed:
+        con.print(
+            tr(
+                f"[yellow]![/yellow] {ex.id}: your copy of {', '.join(changed)} differs from the course's; "
+                "grading runs the original, and a pass with your copy is not counted here either "
+                "(delete your copy and run 'imukit init .' to get it back).",
+                f"[yellow]![/yellow] {ex.id}: ваша копия {', '.join(changed)} отличается от курсовой; "
+                "при оценке запустится исходная, и прохождение с вашей копией не засчитывается и здесь "
+                "(удалите свою копию и выполните 'imukit init .', чтобы её вернуть).",
                 lang,
             )
         )
@@ -65,10 +76,15 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
             f"{res.passed}/{res.total} checks pass", f"пройдено {res.passed}/{res.total}", lang
         ),
         "error": tr("the tests could not start", "тесты не запустились", lang),
+        "edited": tr(
+            "not counted: the course's tests are not there", "не засчитано: курсовых тестов нет", lang
+        ),
         "timeout": tr("time limit", "превышено время", lang),
         "crashed": tr("the test run crashed", "запуск тестов аварийно завершился", lang),
     }.get(res.status, res.status)
     con.print(f"[red]✗ {ex.id}[/red] — {title}: {head}")
+    if res.status == "edited":
+        return  # what to do was said above
     for m in res.messages[:6]:
         con.print("  • " + m, markup=False)
     if len(res.messages) > 6:

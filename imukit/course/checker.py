@@ -15,6 +15,7 @@ import tempfile
 from pathlib import Path
 
 from imukit.course.manifest import ExerciseInfo
+from imukit.course.workspace import edited_tests
 from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
 from imukit.course.workspace import exercise_dir
@@ -203,5 +204,11 @@ def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> Check
         },
         preexec=_limits(ex.memory_mb) if os.name == "posix" else None,
     )
+    res.edited = edited_tests(d, ex)
+    missing = [n for n in res.edited if not (d / n).is_file()]
+    if res.edited and (res.ok or missing):
+        # a pass against edited tests, or a run without them, says nothing about the solution:
+        # not counted (and so the reference solution stays locked)
+        res.status = "edited"
     record_result(ws, ex.id, res.ok, "; ".join(res.messages)[:300])
     return res

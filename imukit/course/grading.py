@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import ast
 import contextlib
-import json
 import os
 import queue
 import re
@@ -34,7 +33,7 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.results import write_results
 from imukit.course.worker import Worker
-from imukit.course.workspace import CONFTEST, PYTEST_INI, sha256
+from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests, sha256
 from imukit.errors import CourseError
 from imukit.i18n import tr
 from imukit.resources import data_dir
@@ -290,29 +289,6 @@ def _locate(ws: Path, ex: ExerciseInfo) -> Path | None:
         if sub.is_dir() and (sub / ex.id).is_dir():
             return sub / ex.id
     return None
-
-
-def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
-    """Public tests whose content matches neither this course version nor the one the
-    workspace was made with (``imukit init`` records their hashes). Edits never change
-    the grade (fresh tests are used); the flag tells the instructor someone tried."""
-
-    recorded: dict = {}
-    try:
-        data = json.loads((d.parent / ".imukit" / "progress.json").read_text(encoding="utf-8"))
-        recorded = data.get("test_hashes", {}) if isinstance(data, dict) else {}
-    except (OSError, ValueError):
-        recorded = {}
-    out = []
-    for t in ex.public_tests():
-        mine = d / t.name
-        if not mine.is_file():
-            out.append(t.name)
-            continue
-        h = sha256(mine)
-        if h != sha256(t) and h != recorded.get(f"{ex.id}/{t.name}"):
-            out.append(t.name)
-    return out
 
 
 def grade_one(

@@ -26,7 +26,8 @@ class CheckResult:
     """What one run of an exercise's tests gave.
 
     status: passed | failed | error (collection failed: e.g. a syntax error) |
-    timeout | crashed (the interpreter died: os._exit, a signal, a memory limit).
+    timeout | crashed (the interpreter died: os._exit, a signal, a memory limit) |
+    edited (a local check whose public tests were edited or deleted: not counted).
     """
 
     exercise: str
@@ -40,6 +41,8 @@ class CheckResult:
     output_tail: str = ""
     # where to look, as data ({"file", "line"} or {"file", "function"}), failed tests first
     places: list[dict] = field(default_factory=list)
+    # public tests of the workspace that are not the course's (edited or missing)
+    edited: list[str] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:

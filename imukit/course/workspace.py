@@ -14,6 +14,7 @@ The installed package is only read, never written.
 from __future__ import annotations
 
 import hashlib
+import json
 import shutil
 import time
 from pathlib import Path
@@ -82,6 +83,29 @@ def _copy_exercise(ex: ExerciseInfo, dest: Path, overwrite: bool) -> list[Path]:
             shutil.copyfile(src, target)
             written.append(target)
     return written
+
+
+def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
+    """Public tests whose content matches neither this course version nor the one the
+    workspace was made with (``imukit init`` records their hashes). Edits never change
+    the grade (fresh tests are used); the flag tells the instructor someone tried."""
+
+    recorded: dict = {}
+    try:
+        data = json.loads((d.parent / ".imukit" / "progress.json").read_text(encoding="utf-8"))
+        recorded = data.get("test_hashes", {}) if isinstance(data, dict) else {}
+    except (OSError, ValueError):
+        recorded = {}
+    out = []
+    for t in ex.public_tests():
+        mine = d / t.name
+        if not mine.is_file():
+            out.append(t.name)
+            continue
+        h = sha256(mine)
+        if h != sha256(t) and h != recorded.get(f"{ex.id}/{t.name}"):
+            out.append(t.name)
+    return out
 
 
 def _refresh_unedited_tests(ex: ExerciseInfo, folder: Path, hashes: dict[str, str]) -> None:
