@@ -237,25 +237,23 @@ _RS = np.array([1.0, -1, 1, 1, 1, -1, -1, 1, 1])[:, None]
 _RD = np.array([-2.0, 2, 2, 2, -2, 2, 2, 2, -2])[:, None]
 _RC = np.array([1.0, 0, 0, 0, 1, 0, 0, 0, 1])[:, None]
 _WIDE: dict = {}
-# Shepperd's K (``shepperd``), its ten entries diagonal first (k00 k11 k22 k33 k01 k02 k03 k12
-# k13 k23), each a sum of terms taken from V = (n, e, u, −n, −e, −u, 1) (rows 0-8, 9-17, 18),
-# added in the float form's order: the first two terms of every entry, then the diagonal's
-# third and fourth
-_K1 = np.array([18, 18, 18, 18, 7, 2, 12, 1, 2, 7])
-_K2 = np.array([0, 0, 9, 9, 5, 15, 10, 12, 6, 14])
+# Shepperd's K (``shepperd``) as its sixteen entries column after column (a column's four
+# entries contiguous: the gather index is arithmetic), each a sum of terms taken from
+# V = (n, e, u, −n, −e, −u, 1) (rows 0-8, 9-17, 18), added in the float form's order: the
+# first two terms of every entry, then the diagonal's (rows 0, 5, 10, 15) third and fourth
+_K1 = np.array([18, 7, 2, 12, 7, 18, 1, 2, 2, 1, 18, 7, 12, 2, 7, 18])
+_K2 = np.array([0, 5, 15, 10, 5, 0, 12, 6, 15, 12, 9, 14, 10, 6, 14, 9])
 _K3, _K4 = np.array([13, 4, 13, 4]), np.array([8, 17, 17, 8])
-# column b of K as rows of its entries' positions
-_SHEP = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]]).T.copy()
-_AR: dict = {}
+_BASE: dict = {}
 
 
-def _ar(S):
-    """arange(S), kept (the stream index of a gather)."""
-    a = _AR.get(S)
+def _column_base(S):
+    """The flat index of entry r, stream i of K's column 0: r S + i (kept per S)."""
+    a = _BASE.get(S)
     if a is None:
-        if len(_AR) > 16:
-            _AR.clear()
-        a = _AR[S] = np.arange(S)
+        if len(_BASE) > 16:
+            _BASE.clear()
+        a = _BASE[S] = np.arange(4)[:, None] * S + np.arange(S)
     return a
 
 
@@ -492,21 +490,18 @@ class _ArrayOps:
         V[18] = 1.0
         K = V.take(_K1, 0)
         K += V.take(_K2, 0)
-        d = K[0:4]
+        d = K[0::5]  # the diagonal
         d += V.take(_K3, 0)
         d += V.take(_K4, 0)
         b0 = K[0] > 1.0
-        b1 = (K[1] > K[2]) & (K[1] > K[3])
-        b2 = K[2] > K[3]
+        b1 = (K[5] > K[10]) & (K[5] > K[15])
+        b2 = K[10] > K[15]
         # the column's number per stream (as the float form chooses), then its four entries
         # gathered: cheaper than four quaternions and where(); the masks viewed as int8 0/1
         # (arithmetic on bools would convert them first)
         n0, n1, n2 = (~b0).view(np.int8), (~b1).view(np.int8), (~b2).view(np.int8)
         c = n0 * (1 + n1 * (1 + n2))
-        flat = _SHEP.take(c, 1)
-        flat *= S
-        flat += _ar(S)
-        return K.take(flat)
+        return K.take(c * np.intp(4 * S) + _column_base(S))
 
     @staticmethod
     def lowpass_run(x, st, k):
@@ -663,13 +658,13 @@ def output_rotation(declination_deg: float) -> tuple[float, float]:
 def to_enu(q_int: np.ndarray, declination_deg: float, axis: int = -1) -> np.ndarray:
     """Internal body -> magnetic-NWU quaternions (..., 4) to body -> ENU, w >= 0.
 
-    axis: the component axis (run_batch passes its (4, steps, streams) block: contiguous
-    rows are several times cheaper than a transposed view)."""
+    axis: the component axis, -1 or 0 (run_batch passes its (4, steps, streams) block:
+    contiguous rows are several times cheaper than a transposed view)."""
     c, s = output_rotation(declination_deg)
     q_int = np.asarray(q_int, dtype=float)
     w, x, y, z = np.moveaxis(q_int, axis, 0)
     out = np.stack([c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w], axis=axis)
-    return np.where(np.take(out, [0], axis=axis) < 0, -out, out)
+    return np.where((out[..., :1] if axis == -1 else out[:1]) < 0, -out, out)
 
 
 def from_enu(q_enu: np.ndarray, declination_deg: float) -> np.ndarray:
