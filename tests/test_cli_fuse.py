@@ -181,3 +181,24 @@ def test_fuse_no_mag_does_not_report_a_magnetometer_rejection(run_cli, tilted):
     assert code == 0 and "magnetometer rejected" in out, err
     code, out, err = run_cli("fuse", path, "--filter", "madgwick", "--no-mag")
     assert code == 0 and "magnetometer rejected" not in out, err
+
+
+def test_fuse_scores_a_file_with_an_optical_reference(run_cli, tmp_path):
+    # a BROAD trial carries its optical reference (opt_q*, movement): fuse prints BROAD's scores,
+    # the same as imukit.fusion.evaluate_broad on the trial
+    from conftest import realdata_dir
+
+    root = realdata_dir()
+    trial = None if root is None else root / "broad" / "02_undisturbed_slow_rotation_B.csv.gz"
+    if trial is None or not trial.exists():
+        pytest.skip("no BROAD trials here (../shared/realdata/broad or $IMUKIT_REALDATA)")
+    from imukit.fusion.evaluate import evaluate_broad, load_broad_trial
+
+    want = evaluate_broad(load_broad_trial(trial), "mahony")
+    code, out, err = run_cli("fuse", trial, "--filter", "mahony", "--lang", "ru")
+    assert code == 0, err
+    flat = " ".join(out.split())
+    got = f"полная {want['total_rmse_deg']:.2f}°".replace(".", ",")
+    assert "оптического эталона" in flat and got in flat
+    code, out, _ = run_cli("fuse", "sim", "--filter", "mahony")
+    assert code == 0 and "optical reference" not in out

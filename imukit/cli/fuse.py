@@ -80,6 +80,10 @@ def fuse(
 
     Output columns: t (s); qw, qx, qy, qz (Hamilton, body -> ENU); roll_deg, pitch_deg, yaw_deg (Z-Y-X, yaw counter-clockwise from east; compass heading = 90 - yaw).
 
+    A file that carries an optical reference in BROAD's columns (opt_qw…opt_qz, movement) is also
+    scored against it the way BROAD scores (total, heading and inclination RMSE in the movement
+    phases).
+
     Example: imukit fuse walk.csv --filter madgwick --cal mag.json -o orientation.csv --plot
     """
     from imukit.cli.common import check_output, console, load_recording, notice
@@ -187,6 +191,21 @@ def fuse(
                 ),
                 lang,
             )
+        )
+    from imukit.fusion.evaluate import has_reference, reference_errors
+
+    if has_reference(file):
+        e = reference_errors(o.q, o.t, file)
+        console().print(
+            Text(
+                "against the file's optical reference (BROAD's scoring, movement phases): total "
+                "{a:.2f}°, heading {h:.2f}°, inclination {i:.2f}° RMSE",
+                "относительно оптического эталона файла (оценка BROAD, фазы движения): полная "
+                "{a:.2f}°, курс {h:.2f}°, наклон {i:.2f}° (СКО)",
+                a=e["total_rmse_deg"],
+                h=e["heading_rmse_deg"],
+                i=e["inclination_rmse_deg"],
+            ).render(lang)
         )
     if output is not None:
         o.save(output)

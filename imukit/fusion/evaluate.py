@@ -112,6 +112,38 @@ def evaluate_broad(trial: BroadTrial, filter: str = "madgwick", **settings) -> d
     return broad_errors(o.q, trial.q_ref, trial.movement)
 
 
+REFERENCE_COLUMNS = ("opt_qw", "opt_qx", "opt_qy", "opt_qz", "movement")
+
+
+def has_reference(path: str | Path) -> bool:
+    """Whether a recording file carries an optical reference in BROAD's columns (opt_q*, movement)."""
+    import gzip
+
+    path = Path(path)
+    if not path.is_file():
+        return False
+    try:
+        with open(path, "rb") as raw:
+            gz = raw.read(2) == b"\x1f\x8b"
+        opener = gzip.open if gz else open
+        with opener(path, "rt", encoding="utf-8", errors="replace") as fh:
+            header = {c.strip() for c in fh.readline().split(",")}
+    except (OSError, EOFError, ValueError):
+        return False
+    return all(c in header for c in REFERENCE_COLUMNS)
+
+
+def reference_errors(q, t, path: str | Path) -> dict[str, float]:
+    """BROAD's scores (``broad_errors``) of orientations ``q`` (N, 4) at times ``t`` (N,) s
+    against the optical reference of the file at ``path``; the samples are matched by time
+    stamp (the fused part may be one segment of the file, or calibrated)."""
+    trial = load_broad_trial(path)
+    ref_t = trial.rec.t
+    k = np.clip(np.searchsorted(ref_t, t), 0, len(ref_t) - 1)
+    same = np.abs(ref_t[k] - t) <= 1e-6
+    return broad_errors(np.asarray(q)[same], trial.q_ref[k[same]], trial.movement[k[same]])
+
+
 def broad_trials(folder: str | Path) -> list[BroadTrial]:
     """Every trial CSV in a folder (realdata/broad), sorted by name."""
     files = sorted(Path(folder).glob("*.csv.gz"))
