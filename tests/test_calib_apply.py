@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -151,3 +152,17 @@ def test_apply_then_fuse_equals_fuse_cal(run_cli, tmp_path, reverse):
     assert code == 0, err
     uncal = np.loadtxt(tmp_path / "raw.csv", delimiter=",", comments="#", skiprows=3)
     assert np.max(np.abs(uncal[:, 1:5] - direct[:, 1:5])) > 1e-3
+
+
+def test_a_mag_calibration_that_spreads_the_field_is_warned_about(tmp_path, run_cli):
+    # fitted on the HMC5883L sphere: on its own data |m| gets steadier (no warning); applied to
+    # another sensor's rotation (a calibrated simulated tumble, |m| steady) it spreads |m| out
+    data = Path(__file__).parent / "data" / "sunsided_mpu6050_hmc5883l" / "full_sphere_hmc5883l.csv"
+    cal = tmp_path / "mag.json"
+    assert run_cli("calibrate", "mag", data, "-o", cal)[0] == 0
+    code, out, err = run_cli("apply", cal, data, "-o", tmp_path / "own.csv")
+    assert code == 0 and "less steady" not in out + err
+    sim = tmp_path / "tumble.csv"
+    assert run_cli("simulate", "tumble", "--errors", "none", "-o", sim, "--seed", "3")[0] == 0
+    code, out, err = run_cli("apply", cal, sim, "-o", tmp_path / "other.csv", "--lang", "ru")
+    assert code == 0 and "менее постоянен" in " ".join((out + err).split())

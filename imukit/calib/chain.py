@@ -11,7 +11,8 @@ Each calibration class says what it needs besides its own channel (``needs``: "t
 correction, "acc" for g-sensitivity) and applies itself (``apply_in(channels, raw)``).
 
 A calibration whose file records another sensor than the recording states (``calib.identity``) is
-still applied, with a warning in the result's ``meta["calibrated"]["warnings"]`` (``warnings_of``).
+still applied, with a warning in the result's ``meta["calibrated"]["warnings"]`` (``warnings_of``);
+so is a magnetometer calibration that leaves the field strength less steady than it was.
 """
 
 from __future__ import annotations
@@ -69,10 +70,40 @@ def apply(recording: Recording, calibrations: Iterable) -> Recording:
     meta = dict(recording.meta)
     meta["calibrated"] = {**before, "applied": [*(before.get("applied") or []), *applied]}
     other = [m.to_dict() for m in (mismatch(c, recording.meta) for c in cals) if m is not None]
+    if any(c.sensor == "mag" and c.stage == 1 for c in cals):
+        worse = _field_spread_grew(recording.mag, channels["mag"])
+        if worse is not None:
+            other.append(worse.to_dict())
     if other:
         meta["calibrated"]["warnings"] = [*(before.get("warnings") or []), *other]
     changed = {c.sensor: channels[c.sensor] for c in cals}
     return recording.replace(meta=meta, **changed)
+
+
+SPREAD_GROWTH = 1.5
+"""A magnetometer calibration that leaves |m| this many times as spread as it found it (and by
+more than 1 % of the field) is warned about: on its own sensor it makes |m| steadier."""
+
+
+def _field_spread_grew(raw, calibrated) -> Text | None:
+    import numpy as np
+
+    before, after = np.linalg.norm(raw, axis=1), np.linalg.norm(calibrated, axis=1)
+    s0, s1 = float(np.std(before)), float(np.std(after))
+    if s1 > SPREAD_GROWTH * s0 and s1 > 0.01 * float(np.median(after)):
+        return Text(
+            "the field strength is less steady after the magnetometer calibration (spread "
+            "{s0:.2f} -> {s1:.2f} µT, median {m0:.1f} -> {m1:.1f} µT): it may be another "
+            "sensor's calibration, or iron near this recording",
+            "после калибровки магнитометра модуль поля менее постоянен (разброс {s0:.2f} -> "
+            "{s1:.2f} мкТл, медиана {m0:.1f} -> {m1:.1f} мкТл): возможно, калибровка от другого "
+            "датчика или рядом с этой записью было железо",
+            s0=s0,
+            s1=s1,
+            m0=float(np.median(before)),
+            m1=float(np.median(after)),
+        )
+    return None
 
 
 def warnings_of(recording: Recording) -> list[Text]:
