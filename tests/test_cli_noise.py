@@ -285,3 +285,15 @@ def test_reports_agree_the_noun_with_the_count_in_russian(run_cli, tmp_path):
     assert code == 0 and "p.csv: 223 отсчёта," in out, err
     code, out, err = run_cli("altitude", f, "--lang", "en")
     assert code == 0 and "p.csv: 223 samples," in out, err
+
+
+def test_allan_warns_on_a_moving_recording(run_cli, tmp_path):
+    # the Allan deviation of a sensor that turned measures the turns: said in one line
+    moving = tmp_path / "tumble.csv"
+    assert run_cli("simulate", "tumble", "-o", moving, "--seed", "2")[0] == 0
+    code, out, _ = run_cli("allan", moving, "--channel", "gyr", "--lang", "ru")
+    assert code == 0 and "датчик поворачивался" in " ".join(out.split())
+    still = tmp_path / "static.csv"
+    assert run_cli("simulate", "static", "-t", "60", "-o", still, "--seed", "2")[0] == 0
+    code, out, _ = run_cli("allan", still, "--channel", "gyr")
+    assert code == 0 and "warning" not in out

@@ -487,6 +487,39 @@ def parse_taus(text: str) -> str | list[float]:
         ) from None
 
 
+STILL_GYR_STD_DPS = 5.0
+"""A gyro axis spread wider than this (°/s; a still MEMS gyro's noise is 0.01–0.5 °/s at 100 Hz)
+means the sensor turned during the recording."""
+STILL_ACC_STD_G = 0.05
+"""|acc| spread wider than this (g; a still accelerometer's noise is ~1–5 mg) means it moved."""
+
+
+def motion_warning(rec) -> Text | None:
+    """A warning when a recording given for noise analysis is not still (it turned or moved):
+    the Allan deviation of a moving sensor measures the motion, not the noise."""
+    if rec.gyr is not None:
+        std = np.degrees(np.std(rec.gyr, axis=0))
+        if float(std.max()) > STILL_GYR_STD_DPS:
+            return Text(
+                "warning: the sensor turned during the recording (gyro spread up to {s:.3g} °/s): "
+                "the Allan deviation describes the motion, not the noise; record it lying still",
+                "внимание: датчик поворачивался во время записи (разброс гироскопа до {s:.3g} °/с): "
+                "девиация Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
+                s=float(std.max()),
+            )
+    if rec.acc is not None:
+        s = float(np.std(np.linalg.norm(rec.acc, axis=1))) / 9.80665
+        if s > STILL_ACC_STD_G:
+            return Text(
+                "warning: the sensor moved during the recording (|acc| spread {s:.3g} g): the Allan "
+                "deviation describes the motion, not the noise; record it lying still",
+                "внимание: датчик двигался во время записи (разброс |acc| {s:.3g} g): девиация "
+                "Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
+                s=s,
+            )
+    return None
+
+
 def allan_recording(
     rec,
     channel: str = "gyr",

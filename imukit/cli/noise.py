@@ -145,7 +145,12 @@ def allan(
     grid = parse_taus(taus)
     rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
     out = console()
+    from imukit.analysis.allan import motion_warning
     from imukit.cli.common import progress
+
+    moving = motion_warning(rec)
+    if moving is not None:
+        out.print(moving.render(lang))
 
     with progress() as bar:
         task = bar.add_task(
