@@ -129,7 +129,10 @@ def load_phone(
                 "(phyphox, Sensor Logger: its zip or folder)",
                 "{what} нет CSV-файлов; укажите один файл записи или CSV-экспорт приложения "
                 "на телефоне (phyphox, Sensor Logger: его zip или папку)",
-                what=Text("this is a folder with", "это папка, в ней")
+                what=Text(
+                    "this is a folder with (in it or one folder down)",
+                    "это папка, в ней (или в папке на уровень ниже)",
+                )
                 if path.is_dir()
                 else Text("the zip holds", "в zip-файле"),
             ),
@@ -188,10 +191,13 @@ def _is_gz_text(name: str) -> bool:
 
 def _read_files(path: Path) -> dict[str, bytes]:
     """{relative name: bytes} of every CSV in a zip, a folder, or the one file; a gzipped CSV
-    (``Gyroscope.csv.gz``) is unpacked and named as gunzip would name it."""
+    (``Gyroscope.csv.gz``) is unpacked and named as gunzip would name it. In a folder only its
+    own files and those one folder down count (an export unpacked into a folder of its own):
+    ``imukit info /tmp`` must not read whatever lies deep below."""
     if path.is_dir():
         files = {}
-        for p in sorted(path.rglob("*")):
+        near = [*path.glob("*"), *path.glob("*/*")]
+        for p in sorted(near):
             if not p.is_file() or "__MACOSX" in p.parts:
                 continue
             rel = p.relative_to(path).as_posix()

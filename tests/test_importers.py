@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import shutil
 import zipfile
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -266,3 +268,19 @@ def test_xio_style_headers_import_every_sensor_and_name_the_columns_left_out(tmp
     np.testing.assert_allclose(rec.mag, mag, rtol=1e-8)  # µT is imukit's unit
     notes = " ".join(n["en"] for n in rec.meta["notes"])
     assert "columns not used: Temperature (degC)" in notes
+
+
+def test_a_folder_is_read_two_levels_deep_only(tmp_path):
+    # "imukit info /tmp" read a phone export found anywhere below (and failed on a broken one
+    # from another program); an export unpacked into a folder of its own is still found
+    from imukit.errors import DataFormatError
+    from imukit.io.reader import load
+
+    src = Path(__file__).parent / "data" / "phones" / "samsung_a520f_sensorlogger"
+    one_down = tmp_path / "a" / "export"
+    shutil.copytree(src, one_down)
+    assert load(tmp_path / "a").meta["source"].startswith("phone:")
+    deep = tmp_path / "b" / "x" / "y" / "export"
+    shutil.copytree(src, deep)
+    with pytest.raises(DataFormatError, match="one folder down"):
+        load(tmp_path / "b")
