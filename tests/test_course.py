@@ -448,3 +448,17 @@ def test_a_huge_array_in_check_is_a_memory_error_not_a_swapped_machine(ws, run_c
     f.write_text(f.read_text() + "\nbig = np.ones((40000, 40000))\n")  # 12 GB
     code, out, _ = run_cli("check", "01")
     assert code == 1 and "MemoryError: the code asks for more memory" in " ".join(out.split())
+
+
+def test_one_folder_too_high_names_the_workspace(tmp_path, run_cli, monkeypatch):
+    # the student is in the folder that holds the workspace: "cd imu-course", not a second init
+    assert run_cli("init", tmp_path / "imu-course")[0] == 0
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("IMUKIT_WORKSPACE", raising=False)
+    code, out, err = run_cli("check", "01", "--lang", "ru")
+    assert code == 1 and "cd imu-course" in err and "init" not in err
+    monkeypatch.chdir(tmp_path / "imu-course" / "..")
+    (tmp_path / "empty").mkdir()
+    monkeypatch.chdir(tmp_path / "empty")
+    code, out, err = run_cli("check", "01")
+    assert code == 1 and "imukit init imukit-exercises" in err

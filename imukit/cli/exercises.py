@@ -105,12 +105,12 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
 
 
 def init_cmd(
-    folder: Path = typer.Argument(Path("imukit-exercises"), help="Folder to create (or complete)."),
+    folder: Path = typer.Argument(Path("imukit-exercises"), help="Folder to create (or complete)."),  # workspace.DEFAULT_FOLDER
     lang: str = LANG_OPTION,
 ) -> None:
     """Create an exercise workspace: starters, public tests, progress.
 
-    Example: imukit init exercises
+    Example: imukit init imukit-exercises
     """
     import shlex
 
@@ -183,8 +183,8 @@ def exercises_cmd(lang: str = LANG_OPTION) -> None:
     else:
         con.print(
             tr(
-                "Not in a workspace: run 'imukit init exercises' to start.",
-                "Вы не в рабочей папке: начните с 'imukit init exercises'.",
+                "Not in a workspace: run 'imukit init imukit-exercises' to start.",
+                "Вы не в рабочей папке: начните с 'imukit init imukit-exercises'.",
                 lang,
             )
         )

@@ -23,6 +23,7 @@ from imukit import __version__
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import (
     MARKER,
+    PROGRESS_FILE,
     exercise_state,
     find_workspace,
     load_progress,
@@ -182,13 +183,30 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
     return folder, added
 
 
+DEFAULT_FOLDER = "imukit-exercises"
+"""The folder ``imukit init`` makes when given none (the lessons' name for it)."""
+
+
 def require_workspace(ws: Path | None = None) -> Path:
     """The workspace around the current folder, or a clear error saying how to make one."""
     found = find_workspace(ws)
     if found is None:
+        here = Path(ws) if ws is not None else Path.cwd()
+        # a workspace just below (the student is one folder too high) is the likely one
+        try:
+            below = sorted(p.name for p in here.iterdir() if (p / MARKER / PROGRESS_FILE).is_file())
+        except OSError:
+            below = []
+        if below:
+            raise CourseError(
+                f"this folder is not an exercise workspace, but {below[0]} is: cd {below[0]}",
+                ru=f"эта папка — не рабочая папка упражнений, а {below[0]} — рабочая: cd {below[0]}",
+            )
         raise CourseError(
-            "this folder is not an exercise workspace; run 'imukit init exercises' and then 'cd exercises'",
-            ru="эта папка — не рабочая папка упражнений; выполните 'imukit init exercises', затем 'cd exercises'",
+            f"this folder is not an exercise workspace; run 'imukit init {DEFAULT_FOLDER}' and then "
+            f"'cd {DEFAULT_FOLDER}'",
+            ru=f"эта папка — не рабочая папка упражнений; выполните 'imukit init {DEFAULT_FOLDER}', "
+            f"затем 'cd {DEFAULT_FOLDER}'",
         )
     return found
 
