@@ -462,3 +462,16 @@ def test_one_folder_too_high_names_the_workspace(tmp_path, run_cli, monkeypatch)
     monkeypatch.chdir(tmp_path / "empty")
     code, out, err = run_cli("check", "01")
     assert code == 1 and "imukit init imukit-exercises" in err
+
+
+def test_check_shows_what_the_code_printed_in_a_failed_check(ws, run_cli):
+    # a student debugs with print(): check shows the last lines of the first failed check
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    f.write_text(
+        f.read_text().replace(
+            'raise NotImplementedError("TODO: hpa_to_pa")',
+            'print("debug: got", p_hpa)\n    return p_hpa * 10',
+        )
+    )
+    code, out, _ = run_cli("check", "01")
+    assert code == 1 and "your code printed" in out and "debug: got 1013.25" in out

@@ -91,6 +91,17 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
         con.print(
             tr(f"  … and {len(res.messages) - 6} more", f"  … и ещё {len(res.messages) - 6}", lang)
         )
+    if res.printed:
+        lines = res.printed.rstrip("\n").splitlines()
+        con.print(
+            tr(
+                "  your code printed (in the first failed check, the last lines):",
+                "  ваш код напечатал (в первой непройденной проверке, последние строки):",
+                lang,
+            )
+        )
+        for ln in lines[-8:]:
+            con.print("    " + ln[:200], markup=False)
     from imukit.course.workspace import where_to_edit
 
     f, line = where_to_edit(ws, ex, res)

@@ -300,6 +300,8 @@ def pytest_runtest_makereport(item, call):
         if report.failed and call.excinfo is not None:
             rec["message"] = short_message(call.excinfo)
             rec["place"] = _place(call.excinfo)
+            if report.capstdout:  # what the student's code printed: their way of debugging
+                rec["printed"] = report.capstdout[-2000:]
         elif report.skipped and call.excinfo is not None:
             rec["message"] = str(call.excinfo.value)[:200]
         if call.when == "call" or report.failed:

@@ -41,6 +41,8 @@ class CheckResult:
     output_tail: str = ""
     # where to look, as data ({"file", "line"} or {"file", "function"}), failed tests first
     places: list[dict] = field(default_factory=list)
+    # what the code printed during the first failed test (a local check: the student's prints)
+    printed: str = ""
     # public tests of the workspace that are not the course's (edited or missing)
     edited: list[str] = field(default_factory=list)
 
@@ -131,8 +133,18 @@ def summarise(
     status = "passed" if not bad else "failed"
     msgs = [f"{t['name']}: {t['message']}" for t in bad]
     places = [t["place"] for t in bad if t.get("place")]
+    printed = next((t["printed"] for t in bad if t.get("printed")), "")
     return CheckResult(
-        exercise, status, passed, total, tests, msgs, returncode, output_tail=tail, places=places
+        exercise,
+        status,
+        passed,
+        total,
+        tests,
+        msgs,
+        returncode,
+        output_tail=tail,
+        places=places,
+        printed=printed,
     )
 
 
