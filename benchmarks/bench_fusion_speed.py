@@ -203,13 +203,16 @@ def main() -> None:
         "the separate batch code did; that code also did its bias and rejections per block, and its filters did",
         "less per sample (no almost-inertial acc low-pass, no dip-based field check).",
         "",
-        "Instructions per batch step, S = 1000, past initialisation (valgrind callgrind, N = 205 minus N = 105",
-        "steps; deterministic to a few %, unlike the times above on this shared machine; measured by hand at",
-        "commit cfbd994, not by this script): separate batch code 1680 / 1554 / 1835 k (complementary / mahony /",
-        "madgwick); before the block work (10208a8) 4269 / 3237 / 3815 k; now 4109–4122 / 3095–3116 / 3467 k:",
-        "2.45× / 2.0× / 1.89× the separate code's, so by instructions madgwick is within 2×, mahony at the",
-        "limit, complementary not. Where the times above say otherwise (they swing by tens of % with the load),",
-        "these counts are the verdict: item 4 (issue 13) is met for madgwick only.",
+        "Instructions per batch step, S = 1000, past initialisation (valgrind callgrind, N = 305 minus N = 105",
+        "steps, PYTHONHASHSEED=0: with a random hash seed the same code's count moves by ±3 %; measured by hand",
+        "at commit 3ea9959, not by this script): separate batch code 1670 / 1555 / 1691 k (complementary /",
+        "mahony / madgwick); before the call-count work (371219d) 4053 / 3077 / 3531 k; now 3750 / 2865 / 3327 k:",
+        "2.25× / 1.84× / 1.97× the separate code's. By instructions mahony and madgwick are within 2×,",
+        "complementary is not: its step holds two trigonometric calls (rotate_exact, ~170 k), the acc/mag",
+        "orientation (measured_quaternion, ~650 k, ~400 k of it Shepperd's K and its column) and the",
+        "almost-inertial acc low-pass (~500 k), which the separate code did not have. Where the times above say",
+        "otherwise (they swing by tens of % with the load), these counts are the verdict: item 4 (issue 13) is",
+        "met for mahony and madgwick, not for complementary.",
     ]
     text = "\n".join(lines) + "\n"
     print(text)
