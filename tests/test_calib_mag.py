@@ -258,3 +258,19 @@ def test_determined_directions_never_builds_the_sample_by_sample_matrix():
     np.testing.assert_allclose(np.abs(drop[:, 0]), [0, 0, 1, 0], atol=1e-3)
     wide_keep, wide_drop = determined_directions(J[:2], sigma=1e-9, tol=1.0)  # n < m still works
     assert wide_keep.shape[1] + wide_drop.shape[1] == 4 and wide_keep.shape[1] <= 2
+
+
+def test_a_field_far_from_the_earths_is_warned_about():
+    # raw counts under a plain mag_x header: the fit is fine, the unit is not µT
+    from imukit.calib.mag import fit_mag
+
+    rng = np.random.default_rng(5)
+    d = rng.standard_normal((2000, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    for scale, warned in ((48.0, False), (336.0, True), (8.0, True)):
+        m = (d + np.array([0.06, -0.04, 0.02]) + 0.004 * rng.standard_normal(d.shape)) * scale
+        cal = fit_mag(m)
+        said = " ".join(w["en"] for w in cal.fit["warnings"])
+        assert ("outside the Earth's" in said) == warned, (scale, said)
+    cal = fit_mag((d + 0.004 * rng.standard_normal(d.shape)) * 336.0, field_ut=50.0)  # the user gave the local field: nothing to say
+    assert not any("outside the Earth's" in w["en"] for w in cal.fit["warnings"])

@@ -357,10 +357,29 @@ def fit_mag(
                 "поворачивайте плату во всех ориентациях (и вверх ногами тоже)",
             )
     cal.fit["flatness"] = flat
+    B_fit = float(cal.fit["field_ut"])
+    if field_ut is None and not EARTH_FIELD_UT[0] <= B_fit <= EARTH_FIELD_UT[1]:
+        add_warning(
+            notes,
+            Text(
+                "the fitted field is {b:.1f} µT, outside the Earth's {lo:g}–{hi:g} µT: are the "
+                "columns in µT (not raw counts or gauss)? Give the unit in the header, or the local "
+                "field with --field",
+                "найденное поле {b:.1f} мкТл — вне земных {lo:g}–{hi:g} мкТл: столбцы точно в мкТл "
+                "(а не в отсчётах АЦП или гауссах)? Укажите единицы в заголовке или местное поле "
+                "через --field",
+                b=B_fit,
+                lo=EARTH_FIELD_UT[0],
+                hi=EARTH_FIELD_UT[1],
+            ),
+        )
     _check_field_stationary(m, cal)
     cal.fit["warnings"] = notes.get("warnings", []) + cal.fit.get("warnings", [])
     return cal
 
+
+EARTH_FIELD_UT = (20.0, 70.0)
+"""The Earth's field strength anywhere on its surface, µT (about 22–67 µT, IGRF)."""
 
 DETERMINED_TOL = 0.005
 """A hard-iron combination is fitted when the data give it to within this fraction of the field…"""
