@@ -192,10 +192,12 @@ def fuse(
                 lang,
             )
         )
-    from imukit.fusion.evaluate import has_reference, reference_errors
+    from imukit.fusion.evaluate import broad_errors, file_reference, has_reference
 
+    truth = None
     if has_reference(file):
-        e = reference_errors(o.q, o.t, file)
+        truth, movement = file_reference(o.t, file)
+        e = broad_errors(o.q, truth, movement)
         console().print(
             Text(
                 "against the file's optical reference (BROAD's scoring, movement phases): total "
@@ -216,7 +218,9 @@ def fuse(
         from imukit.plots.common import finish
         from imukit.plots.fusion import orientation_figure
 
-        fig = orientation_figure(o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}")
+        fig = orientation_figure(
+            o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}", truth=truth
+        )
         path = finish(fig, save, default_name="orientation.png", lang=lang)
         if path is not None:
             say_figure_saved(path, lang)

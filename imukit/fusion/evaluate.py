@@ -133,15 +133,17 @@ def has_reference(path: str | Path) -> bool:
     return all(c in header for c in REFERENCE_COLUMNS)
 
 
-def reference_errors(q, t, path: str | Path) -> dict[str, float]:
-    """BROAD's scores (``broad_errors``) of orientations ``q`` (N, 4) at times ``t`` (N,) s
-    against the optical reference of the file at ``path``; the samples are matched by time
-    stamp (the fused part may be one segment of the file, or calibrated)."""
+def file_reference(t, path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """The optical reference of the file at ``path`` at the times ``t`` (N,) s: (q_ref (N, 4),
+    movement (N,) bool), matched by time stamp (the fused part may be one segment of the file,
+    or a calibrated copy); NaN and False where the file has no such stamp."""
     trial = load_broad_trial(path)
     ref_t = trial.rec.t
+    t = np.asarray(t, dtype=float)
     k = np.clip(np.searchsorted(ref_t, t), 0, len(ref_t) - 1)
     same = np.abs(ref_t[k] - t) <= 1e-6
-    return broad_errors(np.asarray(q)[same], trial.q_ref[k[same]], trial.movement[k[same]])
+    q = np.where(same[:, None], trial.q_ref[k], np.nan)
+    return q, same & trial.movement[k]
 
 
 def broad_trials(folder: str | Path) -> list[BroadTrial]:

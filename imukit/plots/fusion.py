@@ -29,7 +29,7 @@ def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None
     names = [
         tr("roll", "крен", lang),
         tr("pitch", "тангаж", lang),
-        tr("yaw (CCW from east)", "рыскание\n(от востока против ч. с.)", lang),
+        tr("yaw\n(from east)", "рыскание\n(от востока)", lang),
     ]
     ref = np.degrees(rotations.to_euler(truth)) if truth is not None else None
     mag_rej = (o.flags & int(Flag.MAG_REJECTED)) != 0
