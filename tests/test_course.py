@@ -475,3 +475,12 @@ def test_check_shows_what_the_code_printed_in_a_failed_check(ws, run_cli):
     )
     code, out, _ = run_cli("check", "01")
     assert code == 1 and "your code printed" in out and "debug: got 1013.25" in out
+
+
+def test_a_missing_exercise_file_is_named_with_the_way_back(ws, run_cli):
+    f = ws / "05-gyro-angle" / "gyro_angle.py"
+    f.rename(ws / "elsewhere.py")
+    code, out, _ = run_cli("check", "05", "--lang", "ru")
+    flat = " ".join(out.split())
+    assert code == 1 and "нет файла gyro_angle.py" in flat and "imukit reset 05" in flat
+    assert "ModuleNotFoundError" not in flat

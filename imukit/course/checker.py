@@ -15,10 +15,9 @@ import tempfile
 from pathlib import Path
 
 from imukit.course.manifest import ExerciseInfo
-from imukit.course.workspace import edited_tests
 from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
-from imukit.course.workspace import exercise_dir
+from imukit.course.workspace import edited_tests, exercise_dir
 from imukit.errors import CourseError
 from imukit.i18n import child_lang, tr
 
@@ -192,6 +191,24 @@ def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> Check
     """Run the public tests of one exercise in the workspace and record the result."""
     d = exercise_dir(ws, ex)
     check_pytest(lang or "en")
+    gone = [n for n in ex.files if not (d / n).is_file()]
+    if gone:
+        # the tests would only say "No module named ..."
+        res = CheckResult(
+            ex.id,
+            "error",
+            messages=[
+                tr(
+                    f"{', '.join(gone)} is missing from {d.name}; 'imukit reset {ex.order:02d}' "
+                    "brings back the starter (or restore your own copy)",
+                    f"в {d.name} нет файла {', '.join(gone)}; 'imukit reset {ex.order:02d}' вернёт "
+                    "заготовку (или верните свою копию)",
+                    lang or "en",
+                )
+            ],
+        )
+        record_result(ws, ex.id, False, res.messages[0][:300])
+        return res
     res = run_pytest(
         Path(ws),
         [str(d.relative_to(ws))],
