@@ -279,3 +279,21 @@ def test_orientation_free_uncertainty_matches_monte_carlo():
     est = np.array(est)
     assert np.all(np.abs(est.mean(axis=0) - truth) < 4 * est.std(axis=0) / np.sqrt(300))  # unbiased
     assert np.all(np.abs(est.std(axis=0) / np.mean(std, axis=0) - 1) < 0.2)
+
+
+def test_faces_that_are_not_level_are_warned_about():
+    # the six-position fit on faces tilted by 8°: the residual says so, with the way out
+    board = imu("course").only("offset", "scale", "noise")
+    rec, tr = simulate(six_position(dwell=5.0), board, rng=2, earth=Earth())
+    cal = fit_accel(rec, method="six", gravity=tr.gravity)
+    assert not any("not level" in w["en"] for w in cal.fit.get("warnings", []))
+    rng = np.random.default_rng(1)
+    acc = rec.acc.copy()
+    k = np.argmax(np.abs(acc), axis=1)
+    face = k * 2 + (acc[np.arange(len(acc)), k] > 0)  # which face is up, sample by sample
+    for f in np.unique(face):  # each face tilted its own 8°
+        axis = rng.standard_normal(3)
+        R = to_matrix(from_rotvec(np.radians(8.0) * axis / np.linalg.norm(axis)))
+        acc[face == f] = acc[face == f] @ R.T
+    cal = fit_accel(Recording(rec.t, acc=acc), method="six", gravity=tr.gravity)
+    assert any("not level" in w["en"] for w in cal.fit.get("warnings", [])), cal.fit["residual_rms"]

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from imukit.calib.lsq import levenberg_marquardt, sphere_algebraic
-from imukit.calib.model import TriadCalibration
+from imukit.calib.model import TriadCalibration, add_warning
 from imukit.calib.static import FACES, Pose, detect_static, faces, group_poses
 from imukit.errors import CalibrationError
 from imukit.i18n import Text, join
@@ -376,6 +376,11 @@ def fit_accel(
     return best
 
 
+SIX_RESIDUAL_WARN = 0.25
+"""m/s² (about 25 mg) left by a six-position fit: faces several degrees off level (faces tilted
+by 3° leave ~0.15 m/s², hand-held ones 0.14, a table 0.001; the 12-term model absorbs part)."""
+
+
 def _fit_poses(poses: list[Pose], method: str, g: float, min_face_s: float) -> TriadCalibration:
     found, missing, short = faces(poses, min_face_s)
     long_poses = [p for p in poses if p.duration >= min(min_face_s, 1.0)]
@@ -421,4 +426,21 @@ def _fit_poses(poses: list[Pose], method: str, g: float, min_face_s: float) -> T
     cal.fit["faces"] = list(FACES)
     cal.fit["face_samples"] = {f: int(found[f].n) for f in FACES}
     cal.fit["_pose_acc"] = acc
+    r = cal.fit["residual_rms"]
+    if r > SIX_RESIDUAL_WARN:
+        add_warning(
+            cal.fit,
+            Text(
+                "the six faces are not level: the fit leaves {mg:.0f} mg (faces several degrees "
+                "off); lay the board flat on each face, or record 12+ still poses and use "
+                "--method free{n}",
+                "шесть граней стояли не ровно: подгонка оставляет {mg:.0f} mg (грани наклонены на "
+                "несколько градусов); кладите плату плашмя на каждую грань или запишите 12+ "
+                "неподвижных положений и используйте --method free{n}",
+                mg=r / g * 1000,
+                n=Text(" (this recording has {k})", " (в этой записи их {k})", k=len(long_poses))
+                if len(long_poses) >= 12
+                else "",
+            ),
+        )
     return cal
