@@ -484,3 +484,13 @@ def test_a_missing_exercise_file_is_named_with_the_way_back(ws, run_cli):
     flat = " ".join(out.split())
     assert code == 1 and "нет файла gyro_angle.py" in flat and "imukit reset 05" in flat
     assert "ModuleNotFoundError" not in flat
+
+
+def test_an_exercise_is_found_by_its_file_and_an_ambiguous_name_lists_the_choices():
+    from imukit.course.manifest import get_exercise
+    from imukit.errors import CourseError
+
+    assert get_exercise("tilt").id == "04-tilt-from-gravity"  # tilt.py
+    assert get_exercise("altitude").id == "01-hpa-to-altitude"
+    with pytest.raises(CourseError, match=r"'gyro' matches several exercises \(05-gyro-angle"):
+        get_exercise("gyro")

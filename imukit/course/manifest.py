@@ -151,9 +151,19 @@ def get_exercise(ref: str, root: Path | None = None) -> ExerciseInfo:
         for e in items:
             if e.order == int(ref):
                 return e
+    # the file a student edits (tilt.py: "check tilt"), then a part of the id
+    by_file = [e for e in items if ref and any(Path(f).stem == ref for f in e.files)]
+    if len(by_file) == 1:
+        return by_file[0]
     matches = [e for e in items if ref and ref in e.id]
     if len(matches) == 1:
         return matches[0]
+    if len(matches) > 1:
+        ids = ", ".join(e.id for e in matches)
+        raise CourseError(
+            f"{ref!r} matches several exercises ({ids}); give its number",
+            ru=f"{ref!r} подходит к нескольким упражнениям ({ids}); укажите номер",
+        )
 
     raise CourseError(
         f"no exercise {ref!r}; run 'imukit exercises' to see the list",
