@@ -98,8 +98,8 @@ USAGE_CASES = [
     (("info",), "missing argument FILE", "не указан аргумент FILE"),
     (
         ("info", "x.csv", "--lnag", "ru"),
-        "no option --lnag; did you mean --lang?",
-        "нет параметра --lnag; может быть, --lang?",
+        "no option --lnag (did you mean --lang?)",
+        "нет параметра --lnag (может быть, --lang?)",
     ),
     (
         ("info", "x.csv", "--segment", "0"),
@@ -109,13 +109,13 @@ USAGE_CASES = [
     (("lesson", "7", "extra"), "unexpected extra argument(s): extra", "лишние аргументы: extra"),
     (
         ("lesons",),
-        "no command 'lesons'; did you mean 'lesson'?",
-        "нет команды 'lesons'; может быть, 'lesson'?",
+        "no command 'lesons' (did you mean 'lesson'?)",
+        "нет команды 'lesons' (может быть, 'lesson'?)",
     ),
     (
         ("calibrate", "acel"),
-        "no command 'acel'; did you mean 'accel'?",
-        "нет команды 'acel'; может быть, 'accel'?",
+        "no command 'acel' (did you mean 'accel'?)",
+        "нет команды 'acel' (может быть, 'accel'?)",
     ),
 ]
 

@@ -44,7 +44,7 @@ def _no_command(name: str, commands: list[str]) -> Text:
         "no command '{c}'{near}",
         "нет команды '{c}'{near}",
         c=name,
-        near=Text("; did you mean '{n}'?", "; может быть, '{n}'?", n=near[0]) if near else "",
+        near=Text(" (did you mean '{n}'?)", " (может быть, '{n}'?)", n=near[0]) if near else "",
     )
 
 
@@ -122,7 +122,7 @@ def message(exc, path: str | None = None) -> Text:
     ctx = getattr(exc, "ctx", None)
     if isinstance(exc, ex.NoSuchOption):
         near = exc.possibilities and Text(
-            "; did you mean {n}?", "; может быть, {n}?", n=exc.possibilities[0]
+            " (did you mean {n}?)", " (может быть, {n}?)", n=exc.possibilities[0]
         )
         near = near or ""
         what = Text("no option {o}{near}", "нет параметра {o}{near}", o=exc.option_name, near=near)
