@@ -202,3 +202,11 @@ def test_fuse_scores_a_file_with_an_optical_reference(run_cli, tmp_path):
     assert "оптического эталона" in flat and got in flat
     code, out, _ = run_cli("fuse", "sim", "--filter", "mahony")
     assert code == 0 and "optical reference" not in out
+
+
+def test_tilt_reports_no_gyro_bias(run_cli):
+    # the tilt filter reads no gyro: "gyro bias estimate" and "at rest (gyro bias updated)" were noise
+    code, out, _ = run_cli("fuse", "sim", "--filter", "tilt")
+    assert code == 0 and "gyro bias" not in out
+    code, out, _ = run_cli("fuse", "sim", "--filter", "mahony")
+    assert code == 0 and "gyro bias estimate" in out

@@ -169,7 +169,9 @@ def fuse(
         task = bar.add_task(tr("fusing", "объединение", lang), total=len(rec))
         o = run(rec, f, on_progress=lambda done, total: bar.update(task, completed=done))
     o.meta["input"] = str(file)
-    _summary(o, rec, lang, mag_used=rec.mag is not None and f.settings.use_mag)
+    _summary(
+        o, rec, lang, mag_used=rec.mag is not None and f.settings.use_mag, gyro_used=f.name != "tilt"
+    )
     from imukit.fusion.base import Flag
 
     mag_cal = "triad:mag" in (rec.meta.get("calibrated") or {}).get("applied", [])
@@ -285,7 +287,7 @@ def _simulated(spec: str, lang: str):
     return rec
 
 
-def _summary(o, rec, lang: str, mag_used: bool = True) -> None:
+def _summary(o, rec, lang: str, mag_used: bool = True, gyro_used: bool = True) -> None:
     import numpy as np
     from rich.table import Table
 
@@ -317,14 +319,18 @@ def _summary(o, rec, lang: str, mag_used: bool = True) -> None:
     rows = [(tr("accelerometer rejected", "акселерометр отброшен", lang), Flag.ACC_REJECTED)]
     if mag_used:  # with --no-mag "0 % rejected" would read as "all used"
         rows.append((tr("magnetometer rejected", "магнитометр отброшен", lang), Flag.MAG_REJECTED))
-    rows.append(
-        (
-            tr("at rest (gyro bias updated)", "покой (уточнено смещение гироскопа)", lang),
-            Flag.AT_REST,
+    if gyro_used:  # the tilt filter reads no gyro: no bias is estimated
+        rows.append(
+            (
+                tr("at rest (gyro bias updated)", "покой (уточнено смещение гироскопа)", lang),
+                Flag.AT_REST,
+            )
         )
-    )
     for label, flag in rows:
         t.add_row(label, Text("{f:.1f} %", f=100 * o.fraction(flag)).render(lang))
+    if not gyro_used:
+        console().print(t)
+        return
     b = np.degrees(o.bias)
     t.add_row(
         tr("gyro bias estimate", "оценка смещения гироскопа", lang),
