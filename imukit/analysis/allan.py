@@ -537,7 +537,7 @@ def allan_recording(
         )
     data = getattr(rec, channel, None)
     if data is None:
-        have = ", ".join(rec.channels) or "none"
+        have = ", ".join(c for c in rec.channels if c in RATE_UNITS) or "none"
         raise AnalysisError(
             f"this recording has no {channel} channel (it has: {have}): pick one of those with --channel",
             ru=f"в этой записи нет канала {channel} (есть: {have}): выберите один из них через --channel",

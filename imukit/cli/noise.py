@@ -66,7 +66,7 @@ def allan(
         ...,
         help="A recording at rest (.csv, .csv.gz, .npz), or a plain CSV with unit-suffixed columns.",
     ),
-    channel: str = typer.Option("gyr", "--channel", "-c", help="gyr, acc, mag or pressure."),
+    channel: str = typer.Option("gyr", "--channel", "-c", help="gyr, acc, mag, pressure or temp."),
     kind: str = typer.Option(
         "overlapping", "--kind", help="overlapping, non-overlapping or modified."
     ),
@@ -131,10 +131,10 @@ def allan(
     from imukit.i18n import tr
 
     figure_style(style, size, dpi)
-    if channel not in ("gyr", "acc", "mag", "pressure"):
+    if channel not in ("gyr", "acc", "mag", "pressure", "temp"):  # allan.RATE_UNITS
         raise AnalysisError(
-            f"unknown channel {channel!r}: use gyr, acc, mag or pressure",
-            ru=f"неизвестный канал {channel!r}: используйте gyr, acc, mag или pressure",
+            f"unknown channel {channel!r}: use gyr, acc, mag, pressure or temp",
+            ru=f"неизвестный канал {channel!r}: используйте gyr, acc, mag, pressure или temp",
         )
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
