@@ -163,3 +163,12 @@ def test_plot_and_calibrate_word_a_saved_figure_as_the_others_do(run_cli, tmp_pa
         assert code == 0 and f"figure saved to {args[-1]}" in out, (args, out, err)
     code, out, err = run_cli("plot", f, "--save", tmp_path / "p.png", "--lang", "ru")
     assert code == 0 and f"рисунок сохранён в {tmp_path / 'p.png'}" in out
+
+
+@pytest.mark.parametrize("first", [["--lang", "ru"], ["--lang=ru"]])
+def test_lang_before_the_command(run_cli, first):
+    # "imukit --lang ru info" read "ru" as the command
+    code, out, err = run_cli(*first, "datasets")
+    assert code == 0 and "для чего" in out
+    code, out, err = run_cli(*first, "calibrate", "mag", "nofile.csv", "-o", "x.json")
+    assert code == 1 and "нет такого файла" in err

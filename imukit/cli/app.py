@@ -113,6 +113,17 @@ def _tidy_help(typer_app: typer.Typer) -> None:
         _tidy_help(group.typer_instance)
 
 
+def _lang_after_command(args: list[str]) -> list[str]:
+    """``imukit --lang ru info f.csv`` as ``imukit info f.csv --lang ru``: every command takes
+    --lang (a group's, such as calibrate's, on its subcommands), and the root has no options of
+    its own but --help and --version; at the end it reaches the command whatever its depth."""
+    if len(args) >= 3 and args[0] == "--lang" and not args[2].startswith("-"):
+        return [*args[2:], *args[:2]]
+    if len(args) >= 2 and args[0].startswith("--lang=") and not args[1].startswith("-"):
+        return [*args[1:], args[0]]
+    return args
+
+
 def _os_message(exc: OSError):
     """A missing file, a folder where a file was expected, no permission: one line each."""
     from imukit.i18n import Text
@@ -145,6 +156,7 @@ def main(argv: list[str] | None = None) -> None:
     from imukit.i18n import Text
 
     args = list(sys.argv[1:] if argv is None else argv)
+    args = _lang_after_command(args)
     common.start_run()
     commands = [c for names in COMMAND_MODULES.values() for c in names]
     if (unknown := usage.unknown_command(args, commands)) is not None:
