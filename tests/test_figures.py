@@ -396,3 +396,16 @@ def test_every_save_takes_size_dpi_and_style(command, run_cli, tmp_path):
         style.configure()  # in-process: leave the default look to the tests that follow
     assert code == 0, err
     assert mpimg.imread(out).shape[:2] == (200, 300)
+
+
+def test_recording_title_names_the_file_once():
+    import numpy as np
+
+    from imukit.plots.sensors import recording_figure
+    from imukit.recording import Recording
+
+    rec = Recording(np.arange(10) * 0.01, acc=np.zeros((10, 3)), meta={"source": "CSV walk.csv"})
+    fig = recording_figure(rec, title="walk.csv")
+    assert fig._suptitle.get_text() == "walk.csv"
+    fig = recording_figure(rec)
+    assert fig._suptitle.get_text().endswith("(CSV walk.csv)")

@@ -82,7 +82,9 @@ def recording_figure(rec, title: str = "", lang: str = "en", channels=None):
                 ax.set_xlabel(tr("time, s", "время, с", lang))
     source = rec.meta.get("source")
     head = title or (tr("Recording", "Запись", lang))
-    head = f"{head} ({source})" if source else head
+    # "walk.csv (CSV walk.csv)" says the name twice, and a long one then runs off the figure
+    if source and not (title and title in source):
+        head = f"{head} ({source})"
     if vec:
         lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
         style.top_legend(fig, lines, ["x", "y", "z"], title=head)
