@@ -144,7 +144,8 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
         )
     if "n_samples" in fit:
         extras.append(f"n = {fit['n_samples']}")
-    if "residual_rms" in fit and np.isscalar(fit["residual_rms"]):
+    # a residual at rounding level (a bias from one still pose: as many numbers as unknowns) says nothing
+    if "residual_rms" in fit and np.isscalar(fit["residual_rms"]) and abs(fit["residual_rms"]) > 1e-12:
         r, ru = fit["residual_rms"], fit.get("residual_units", cal.units)
         if ru == "rad":
             r, ru = np.degrees(r), "°"
