@@ -409,3 +409,22 @@ def test_recording_title_names_the_file_once():
     assert fig._suptitle.get_text() == "walk.csv"
     fig = recording_figure(rec)
     assert fig._suptitle.get_text().endswith("(CSV walk.csv)")
+
+
+def test_many_poses_are_numbered_not_piled_up():
+    # the orientation-free fit's 40 poses: no value on each bar, the poses numbered
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from imukit.plots.calib import MAX_LABELLED_BARS, _bars
+
+    fig, ax = plt.subplots()
+    assert not _bars(ax, ["+z"] * 40, np.linspace(-1, 1, 40), "C0", "en", 2)
+    assert len(ax.texts) == 0 and len(ax.get_xticks()) <= MAX_LABELLED_BARS
+    fig, ax = plt.subplots()
+    assert _bars(ax, ["+x", "-x", "+y", "-y", "+z", "-z"], np.arange(6.0), "C0", "en", 1)
+    assert len(ax.texts) == 6
+    plt.close("all")

@@ -36,14 +36,25 @@ def _face(mean) -> str:
     return ("+" if mean[k] > 0 else "−") + "xyz"[k]
 
 
-def _bars(ax, labels, values, color, lang: str, digits: int) -> None:
-    """Bars with their value written on each: a tiny bar must not read as missing data."""
+MAX_LABELLED_BARS = 12
+"""More bars than this (the orientation-free fit's many poses) get no value written on each
+and are numbered instead of named by face: the labels would pile up."""
+
+
+def _bars(ax, labels, values, color, lang: str, digits: int) -> bool:
+    """Bars with their value written on each: a tiny bar must not read as missing data.
+
+    Returns whether the bars are labelled by ``labels`` (else by pose number, 1…N)."""
     k = np.arange(len(values))
     ax.bar(k, values, 0.6, color=color)
     ax.axhline(0, color="k", lw=1.0)
-    ax.set_xticks(k, labels)
     span = max(float(np.max(np.abs(values))), 1e-12)
     ax.set_ylim(-1.35 * span, 1.35 * span)
+    if len(values) > MAX_LABELLED_BARS:
+        step = int(np.ceil(len(values) / MAX_LABELLED_BARS))
+        ax.set_xticks(k[::step], [str(i + 1) for i in k[::step]])
+        return False
+    ax.set_xticks(k, labels)
     for x, v in zip(k, values, strict=True):
         ax.text(
             x,
@@ -52,11 +63,13 @@ def _bars(ax, labels, values, color, lang: str, digits: int) -> None:
             ha="center",
             va="bottom" if v >= 0 else "top",
         )
+    return True
 
 
 def plot_accel(rec, cal, lang: str = "en"):
     """Accelerometer: the recording with its still segments, and |a| − g on each face before
-    and after (mg), each on its own scale with the values written on the bars."""
+    and after (mg), each on its own scale with the values written on the bars (up to
+    MAX_LABELLED_BARS of them)."""
     plt = pyplot()
     g = cal.fit.get("gravity", G0)
     segs = detect_static(rec, min_duration_s=0.5, k=cal.fit.get("k", 4.0))
@@ -79,7 +92,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     after = (np.linalg.norm(cal.apply(means), axis=1) - g) / MG
     faces = [_face(m) for m in means]
     mg = tr("mg", "мг", lang)
-    _bars(ax2, faces, before, style.PALETTE[1], lang, 1)
+    named = _bars(ax2, faces, before, style.PALETTE[1], lang, 1)
     _bars(ax3, faces, after, style.PALETTE[2], lang, 2 if np.abs(after).max() >= 0.1 else 3)
     method = method_name(cal.fit.get("method", ""), lang)
     rms_b = float(np.sqrt(np.mean(before**2)))
@@ -102,7 +115,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     )
     ax2.set_ylabel(f"|a| − g, {mg}")
     for ax in (ax2, ax3):
-        ax.set_xlabel(tr("face up", "грань вверх", lang))
+        ax.set_xlabel(tr("face up", "грань вверх", lang) if named else tr("pose", "положение", lang))
         ax.grid(True, axis="y")
     lines = [plt.Line2D([], [], color=c) for c in style.AXIS_COLORS]
     style.top_legend(
