@@ -494,3 +494,9 @@ def test_an_exercise_is_found_by_its_file_and_an_ambiguous_name_lists_the_choice
     assert get_exercise("altitude").id == "01-hpa-to-altitude"
     with pytest.raises(CourseError, match=r"'gyro' matches several exercises \(05-gyro-angle"):
         get_exercise("gyro")
+
+
+def test_reset_of_an_untouched_exercise_keeps_no_backup(ws, run_cli):
+    code, out, _ = run_cli("reset", "05")
+    assert code == 0 and "nothing to keep" in " ".join(out.split()) and "backup" not in out
+    assert not (ws / ".imukit" / "backup" / "05-gyro-angle").exists()

@@ -406,6 +406,15 @@ def reset_cmd(
     ws = require_workspace()
     ex = get_exercise(exercise)
     backup = reset_exercise(ws, ex)
+    if backup is None:
+        console().print(
+            tr(
+                f"{ex.id} is back to its starter (it had not been changed: nothing to keep)",
+                f"{ex.id} возвращено к заготовке (оно не менялось: сохранять нечего)",
+                lang,
+            )
+        )
+        return
     console().print(
         tr(
             f"{ex.id} is back to its starter; your files are in {backup.relative_to(ws)}",

@@ -244,18 +244,25 @@ def next_unsolved(ws: Path) -> ExerciseInfo | None:
     return None
 
 
-def reset_exercise(ws: Path, ex: ExerciseInfo) -> Path:
-    """Put the starter and the public tests back; the replaced files go to .imukit/backup/ID/TIME/."""
+def reset_exercise(ws: Path, ex: ExerciseInfo) -> Path | None:
+    """Put the starter and the public tests back; the replaced files that differ from the
+    course's go to .imukit/backup/ID/TIME/ (returned; None when none differed)."""
     d = exercise_dir(ws, ex)
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    backup = Path(ws) / MARKER / "backup" / ex.id / stamp
-    n = 1
-    while backup.exists():
-        n += 1
-        backup = backup.with_name(f"{stamp}-{n}")
-    backup.mkdir(parents=True)
-    for name in (*ex.files, *(p.name for p in ex.public_tests())):
-        if (d / name).exists():
+    originals = {name: ex.starter_dir() / name for name in ex.files}
+    originals.update({p.name: p for p in ex.public_tests()})
+    changed = [
+        n for n, src in originals.items() if (d / n).is_file() and sha256(d / n) != sha256(src)
+    ]
+    backup = None
+    if changed:
+        stamp = time.strftime("%Y%m%d-%H%M%S")
+        backup = Path(ws) / MARKER / "backup" / ex.id / stamp
+        n = 1
+        while backup.exists():
+            n += 1
+            backup = backup.with_name(f"{stamp}-{n}")
+        backup.mkdir(parents=True)
+        for name in changed:
             shutil.copy2(d / name, backup / name)
     _copy_exercise(ex, d, overwrite=True)
     data = load_progress(ws)
