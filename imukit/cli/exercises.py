@@ -77,7 +77,9 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
         ),
         "error": tr("the tests could not start", "тесты не запустились", lang),
         "edited": tr(
-            "not counted: the course's tests are not there", "не засчитано: курсовых тестов нет", lang
+            "not counted: the tests that ran are not the course's",
+            "не засчитано: запускались не курсовые тесты",
+            lang,
         ),
         "timeout": tr("time limit", "превышено время", lang),
         "crashed": tr("the test run crashed", "запуск тестов аварийно завершился", lang),
