@@ -500,3 +500,12 @@ def test_reset_of_an_untouched_exercise_keeps_no_backup(ws, run_cli):
     code, out, _ = run_cli("reset", "05")
     assert code == 0 and "nothing to keep" in " ".join(out.split()) and "backup" not in out
     assert not (ws / ".imukit" / "backup" / "05-gyro-angle").exists()
+
+
+def test_init_again_in_the_workspace_says_what_it_did(ws, run_cli, monkeypatch):
+    monkeypatch.chdir(ws)
+    (ws / "01-hpa-to-altitude" / "test_altitude.py").unlink()
+    code, out, _ = run_cli("init", ".")
+    flat = " ".join(out.split())
+    assert code == 0 and "complete again" in flat and "Next: imukit next" in flat and "cd ." not in flat
+    assert (ws / "01-hpa-to-altitude" / "test_altitude.py").is_file()

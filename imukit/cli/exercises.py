@@ -137,13 +137,20 @@ def init_cmd(
             f"Workspace {ws} is ready ({added} exercises added).",
             f"Рабочая папка {ws} готова (добавлено упражнений: {added}).",
             lang,
+        )
+        if added
+        else tr(
+            f"Workspace {ws} is complete again (every exercise was there; missing files restored).",
+            f"Рабочая папка {ws} снова полная (все упражнения были на месте; недостающие файлы восстановлены).",
+            lang,
         ),
         markup=False,
     )
     # The command on a line of its own, never wrapped, so it can be copied as it is.
+    here = Path(folder).resolve() == Path.cwd().resolve()
     con.print(
         tr("Next:", "Дальше:", lang),
-        f"cd {shlex.quote(str(folder))} && imukit next",
+        "imukit next" if here else f"cd {shlex.quote(str(folder))} && imukit next",
         soft_wrap=True,
         markup=False,
     )
