@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
+import numpy as np
+
 from imukit.calib.identity import mismatch
 from imukit.errors import CalibrationError
 from imukit.i18n import Text
@@ -86,8 +88,6 @@ more than 1 % of the field) is warned about: on its own sensor it makes |m| stea
 
 
 def _field_spread_grew(raw, calibrated) -> Text | None:
-    import numpy as np
-
     before, after = np.linalg.norm(raw, axis=1), np.linalg.norm(calibrated, axis=1)
     s0, s1 = float(np.std(before)), float(np.std(after))
     if s1 > SPREAD_GROWTH * s0 and s1 > 0.01 * float(np.median(after)):

@@ -170,7 +170,7 @@ def fuse(
         o = run(rec, f, on_progress=lambda done, total: bar.update(task, completed=done))
     o.meta["input"] = str(file)
     _summary(
-        o, rec, lang, mag_used=rec.mag is not None and f.settings.use_mag, gyro_used=f.name != "tilt"
+        o, rec, lang, mag_used=rec.mag is not None and f.settings.use_mag, gyro_used=f.uses_gyro
     )
     from imukit.fusion.base import Flag
 
@@ -197,7 +197,7 @@ def fuse(
     from imukit.fusion.evaluate import broad_errors, file_reference, has_reference
 
     truth = None
-    if has_reference(file):
+    if has_reference(rec):
         truth, movement = file_reference(o.t, file)
         e = broad_errors(o.q, truth, movement)
         console().print(

@@ -192,8 +192,7 @@ def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> Check
     d = exercise_dir(ws, ex)
     check_pytest(lang or "en")
     gone = [n for n in ex.files if not (d / n).is_file()]
-    if gone:
-        # the tests would only say "No module named ..."
+    if gone:  # the tests would only say "No module named ..."
         res = CheckResult(
             ex.id,
             "error",
@@ -207,25 +206,24 @@ def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> Check
                 )
             ],
         )
-        record_result(ws, ex.id, False, res.messages[0][:300])
-        return res
-    res = run_pytest(
-        Path(ws),
-        [str(d.relative_to(ws))],
-        ex.id,
-        ex.timeout_s,
-        env_extra={
-            "IMUKIT_GRADING": "1",
-            "IMUKIT_TEST_TIMEOUT": str(per_test_timeout(ex.timeout_s)),
-            **({"IMUKIT_LANG": lang} if lang else {}),
-        },
-        preexec=_limits(ex.memory_mb) if os.name == "posix" else None,
-    )
-    res.edited = edited_tests(d, ex)
-    missing = [n for n in res.edited if not (d / n).is_file()]
-    if res.edited and (res.ok or missing):
-        # a pass against edited tests, or a run without them, says nothing about the solution:
-        # not counted (and so the reference solution stays locked)
-        res.status = "edited"
+    else:
+        res = run_pytest(
+            Path(ws),
+            [str(d.relative_to(ws))],
+            ex.id,
+            ex.timeout_s,
+            env_extra={
+                "IMUKIT_GRADING": "1",
+                "IMUKIT_TEST_TIMEOUT": str(per_test_timeout(ex.timeout_s)),
+                **({"IMUKIT_LANG": lang} if lang else {}),
+            },
+            preexec=_limits(ex.memory_mb) if os.name == "posix" else None,
+        )
+        res.edited = edited_tests(d, ex)
+        missing = [n for n in res.edited if not (d / n).is_file()]
+        if res.edited and (res.ok or missing):
+            # a pass against edited tests, or a run without them, says nothing about the
+            # solution: not counted (and so the reference solution stays locked)
+            res.status = "edited"
     record_result(ws, ex.id, res.ok, "; ".join(res.messages)[:300])
     return res

@@ -93,7 +93,7 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
 
     recorded: dict = {}
     try:
-        data = json.loads((d.parent / ".imukit" / "progress.json").read_text(encoding="utf-8"))
+        data = json.loads((d.parent / MARKER / PROGRESS_FILE).read_text(encoding="utf-8"))
         recorded = data.get("test_hashes", {}) if isinstance(data, dict) else {}
     except (OSError, ValueError):
         recorded = {}

@@ -905,6 +905,7 @@ class OrientationFilter:
     name = "filter"
     Settings = FilterSettings
     uses_acc_rejection = True  # VQF low-passes acc instead of rejecting it
+    uses_gyro = True  # the tilt filter is a snapshot from acc/mag: it estimates no gyro bias
     teaching = False  # Madgwick, Mahony, complementary: acc_tau_s and heading_only_mag apply
 
     def __init__(self, settings: FilterSettings | None = None, q0=None, **overrides):

@@ -115,22 +115,11 @@ def evaluate_broad(trial: BroadTrial, filter: str = "madgwick", **settings) -> d
 REFERENCE_COLUMNS = ("opt_qw", "opt_qx", "opt_qy", "opt_qz", "movement")
 
 
-def has_reference(path: str | Path) -> bool:
-    """Whether a recording file carries an optical reference in BROAD's columns (opt_q*, movement)."""
-    import gzip
-
-    path = Path(path)
-    if not path.is_file():
-        return False
-    try:
-        with open(path, "rb") as raw:
-            gz = raw.read(2) == b"\x1f\x8b"
-        opener = gzip.open if gz else open
-        with opener(path, "rt", encoding="utf-8", errors="replace") as fh:
-            header = {c.strip() for c in fh.readline().split(",")}
-    except (OSError, EOFError, ValueError):
-        return False
-    return all(c in header for c in REFERENCE_COLUMNS)
+def has_reference(rec: Recording) -> bool:
+    """Whether the file a recording was read from carries an optical reference in BROAD's
+    columns (opt_q*, movement): the reader lists them among the columns it did not use."""
+    ignored = set((rec.meta.get("read") or {}).get("ignored_columns") or ())
+    return set(REFERENCE_COLUMNS) <= ignored
 
 
 def file_reference(t, path: str | Path) -> tuple[np.ndarray, np.ndarray]:

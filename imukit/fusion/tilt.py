@@ -42,6 +42,7 @@ class TiltFilter(OrientationFilter):
     """
 
     name = "tilt"
+    uses_gyro = False
 
     def _correct(self, g, a, na, acc_ok, m, wm, dt, gain, init, xp) -> None:
         q = self.s.q
