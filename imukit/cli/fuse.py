@@ -196,10 +196,10 @@ def fuse(
         )
     from imukit.fusion.evaluate import broad_errors, file_reference, has_reference
 
-    truth = None
+    reference = None
     if has_reference(rec):
-        truth, movement = file_reference(o.t, file)
-        e = broad_errors(o.q, truth, movement)
+        reference, movement = file_reference(o.t, file)
+        e = broad_errors(o.q, reference, movement)
         console().print(
             Text(
                 "against the file's optical reference (BROAD's scoring, movement phases): total "
@@ -221,7 +221,7 @@ def fuse(
         from imukit.plots.fusion import orientation_figure
 
         fig = orientation_figure(
-            o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}", truth=truth
+            o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}", reference=reference
         )
         path = finish(fig, save, default_name="orientation.png", lang=lang)
         if path is not None:

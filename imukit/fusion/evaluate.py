@@ -12,6 +12,7 @@ frame), so no heading offset is removed, as in BROAD's own evaluation.
 from __future__ import annotations
 
 import dataclasses
+import gzip
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,7 @@ import numpy as np
 from imukit import rotations
 from imukit.errors import DataFormatError
 from imukit.fusion.run import run
+from imukit.io.columns import REFERENCE_COLUMNS
 from imukit.recording import Recording
 
 BROAD_RATE_HZ = 285.7142857142857
@@ -38,20 +40,24 @@ def load_broad_trial(path: str | Path) -> BroadTrial:
     """Read a BROAD trial CSV (see realdata/broad/SOURCE.txt for the columns)."""
     path = Path(path)
     try:
-        d = np.genfromtxt(path, delimiter=",", names=True)
-    except (OSError, ValueError) as exc:
+        opener = gzip.open if path.suffix == ".gz" else open
+        with opener(path, "rt") as fh:
+            names = fh.readline().strip().split(",")
+            table = np.loadtxt(fh, delimiter=",", ndmin=2)
+    except (OSError, ValueError, EOFError, UnicodeDecodeError) as exc:
         raise DataFormatError(
             f"not a BROAD trial CSV ({exc})",
             path=path,
             ru=f"это не CSV-файл опыта BROAD ({exc})",
         ) from None
     need = ("t_s", "gyr_x_rad_s", "acc_x_m_s2", "mag_x_uT", "opt_qw", "movement")
-    if d.dtype.names is None or any(n not in d.dtype.names for n in need):
+    if table.shape[1] != len(names) or any(n not in names for n in need):
         raise DataFormatError(
             "not a BROAD trial CSV: missing columns t_s, gyr_*, acc_*, mag_*, opt_*, movement",
             path=path,
             ru="это не CSV-файл опыта BROAD: нет столбцов t_s, gyr_*, acc_*, mag_*, opt_*, movement",
         )
+    d = {n: table[:, k] for k, n in enumerate(names)}
 
     def triad(prefix, unit):
         return np.column_stack([d[f"{prefix}_{a}_{unit}"] for a in "xyz"])
@@ -110,9 +116,6 @@ def evaluate_broad(trial: BroadTrial, filter: str = "madgwick", **settings) -> d
     """Run a filter on a BROAD trial (start from the first acc/mag sample) and score it."""
     o = run(trial.rec, filter, **settings)
     return broad_errors(o.q, trial.q_ref, trial.movement)
-
-
-REFERENCE_COLUMNS = ("opt_qw", "opt_qx", "opt_qy", "opt_qz", "movement")
 
 
 def has_reference(rec: Recording) -> bool:

@@ -74,6 +74,9 @@ DEFAULT_UNITS = CHANNEL_UNITS
 TRIADS = ("acc", "gyr", "mag")
 # The imukit CSV's own names: the only ones whose missing unit means SI, not "unknown".
 CANONICAL = {"t", "pressure", "temp"} | {f"{c}_{a}" for c in TRIADS for a in "xyz"}
+# Not a sensor channel, but columns a command uses: BROAD's optical reference orientation and
+# its movement-phase mask (Laidig et al., Data 6(7), 2021), which `imukit fuse` scores against.
+REFERENCE_COLUMNS = ("opt_qw", "opt_qx", "opt_qy", "opt_qz", "movement")
 CHANNELS = ("t",) + TRIADS + ("pressure", "temp")
 
 # Cyrillic letters that look like the axis letters (х, у in a Russian header).

@@ -31,7 +31,7 @@ from imukit.errors import DataFormatError
 from imukit.i18n import Text
 from imukit.importers import is_phone_file, load_phone
 from imukit.io import timebase
-from imukit.io.columns import CANONICAL, DEFAULT_UNITS, TRIADS
+from imukit.io.columns import CANONICAL, DEFAULT_UNITS, REFERENCE_COLUMNS, TRIADS
 from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
@@ -432,6 +432,16 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         )
     notes = list(d.notes)
     skipped = ignored + [f"{n} (no unit)" for n in unitless]
+    if set(REFERENCE_COLUMNS) <= set(ignored):
+        notes.append(
+            (
+                "an optical reference in BROAD's columns (opt_qw…opt_qz, movement): "
+                "imukit fuse scores the orientation against it",
+                "оптический эталон в столбцах BROAD (opt_qw…opt_qz, movement): "
+                "imukit fuse оценивает по нему ориентацию",
+            )
+        )
+        skipped = [c for c in skipped if c not in REFERENCE_COLUMNS]
     if skipped:
         notes.append(
             (

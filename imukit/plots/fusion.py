@@ -18,10 +18,11 @@ from imukit.sim import Earth, simulate
 from imukit.sim.motions import tumble
 
 
-def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None):
+def orientation_figure(o, lang: str = "en", title: str | None = None, reference=None):
     """Roll, pitch, yaw (°) against time of an Orientation; shaded where acc/mag were rejected.
 
-    ``truth``: optional (N, 4) body -> ENU quaternions drawn dashed for comparison.
+    ``reference``: optional (N, 4) body -> ENU quaternions of an optical reference (a
+    measurement too, not the truth), drawn dashed for comparison.
     """
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
@@ -31,7 +32,7 @@ def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None
         tr("pitch", "тангаж", lang),
         tr("yaw\n(from east)", "рыскание\n(от востока)", lang),
     ]
-    ref = np.degrees(rotations.to_euler(truth)) if truth is not None else None
+    ref = np.degrees(rotations.to_euler(reference)) if reference is not None else None
     mag_rej = (o.flags & int(Flag.MAG_REJECTED)) != 0
     acc_rej = (o.flags & int(Flag.ACC_REJECTED)) != 0
     for k, ax in enumerate(axes):
@@ -49,7 +50,7 @@ def orientation_figure(o, lang: str = "en", title: str | None = None, truth=None
                 _break_wraps(ref[:, k]),
                 "k--",
                 lw=0.8,
-                label=tr("truth", "истина", lang) if first else None,
+                label=tr("optical reference", "оптический эталон", lang) if first else None,
             )
         _shade(
             ax,
