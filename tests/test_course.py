@@ -290,6 +290,25 @@ def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli):
     assert code == 1 and f"took more than {limit:g} s of CPU time" in " ".join(out.split())
 
 
+def test_an_endless_loop_costs_check_one_time_limit_not_one_per_test(ws, run_cli):
+    # pressure_to_altitude loops; four of the five checks call it: the first one that does
+    # waits out its limit, the others fail at once, naming it (they cost 4 × 2.5 s before)
+    from imukit.course.checker import per_test_timeout
+
+    ex = get_exercise("01")
+    f = ws / ex.id / "altitude.py"
+    f.write_text(
+        f.read_text().replace(
+            'raise NotImplementedError("TODO: pressure_to_altitude")', "while True:\n        pass"
+        )
+    )
+    limit = per_test_timeout(ex.timeout_s)
+    code, out, _ = run_cli("check", "01")
+    flat = " ".join(out.split())
+    assert code == 1 and flat.count(f"took more than {limit:g} s of CPU time") == 1, out
+    assert flat.count("not run: altitude.pressure_to_altitude ran out of time") == 3, out
+
+
 def test_an_import_error_seen_by_two_test_files_is_reported_once():
     from imukit.course.checker import summarise
 

@@ -23,7 +23,7 @@ from imukit.course import student
 from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
-from imukit.course.student import CallTimeout, ChildGone
+from imukit.course.student import CallTimeout, ChildGone, EndlessBefore
 from imukit.i18n import Text, child_lang
 
 _REPORT_PATH: str | None = None
@@ -142,6 +142,14 @@ def short_message(excinfo) -> str:
                 t=_TIMEOUT,
             )
         )
+    if isinstance(exc, EndlessBefore):
+        return _say(
+            Text(
+                "not run: {text} ran out of time in an earlier check; fix that first",
+                "не проверено: {text} не уложился во время в одной из проверок выше; сначала исправьте это",
+                text=text,
+            )
+        )
     if isinstance(exc, ChildGone):
         return _say(
             Text(
@@ -221,6 +229,10 @@ def _limited():
     signal.setitimer(signal.ITIMER_REAL, _TIMEOUT * WALL_FACTOR)
     try:
         return (yield)
+    except _TestTimeout:
+        if student.last_called is not None:
+            student.endless.add(student.last_called)
+        raise
     finally:
         signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
@@ -272,6 +284,7 @@ def pytest_configure(config):
         _TIMEOUT = 20.0
     _STATE = _State()
     _STATE.rootdir = Path(str(config.rootpath)).resolve()
+    student.endless.clear()
 
 
 def pytest_deselected(items):

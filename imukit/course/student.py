@@ -28,8 +28,17 @@ _channel = None  # set by the judge: a Remote; None means the calls run here
 last_called: tuple[str, str] | None = None
 
 
+# (module, function) that ran out of a test's time at home: a later test's call to it fails
+# at once instead of costing its whole limit again (the pytest plugin fills and clears it)
+endless: set[tuple[str, str]] = set()
+
+
 class CallTimeout(Exception):
     """A call that used up the test's CPU time (raised where the student's code ran)."""
+
+
+class EndlessBefore(Exception):
+    """A call to a function that ran out of time in an earlier test of this run (at home)."""
 
 
 class Remote:
@@ -110,6 +119,8 @@ class Function:
                 {"args": list(args), "kwargs": kwargs},
             )
             return _answer(reply, f"{self._module._name}.{self._name}")
+        if last_called in endless:
+            raise EndlessBefore(f"{self._module._name}.{self._name}")
         fn = getattr(self._module._load(), self._name)
         a = _roundtrip({"args": list(args), "kwargs": kwargs})
         return _roundtrip(fn(*a["args"], **a["kwargs"]))
