@@ -7,6 +7,13 @@ its rotation angle, the heading error 2·atan(|z/w|), the inclination error
 2·acos(√(w² + z²)); each RMSE is taken over the samples of the movement phase only.
 The dataset's reference is already expressed in ENU (the authors aligned the optical
 frame), so no heading offset is removed, as in BROAD's own evaluation.
+
+Other optical references (``align_reference``) come in the markers' own frames: the
+rotation from the sensor to the marker body is found from the gyro against the rates of the
+reference (a least-squares fit of the two sets of rate vectors, Kabsch/Wahba), the vertical
+of the camera frame from the accelerometer, and the heading offset between the camera frame
+and magnetic north, which no sensor-side quantity fixes, is removed per filter as the circular
+mean of its heading error (``remove_heading_offset``).
 """
 
 from __future__ import annotations
@@ -148,3 +155,107 @@ def broad_trials(folder: str | Path) -> list[BroadTrial]:
             ru="здесь нет файлов опытов BROAD (*.csv.gz)",
         )
     return [load_broad_trial(f) for f in files]
+
+
+# --- references in their own frames ------------------------------------------------------
+
+
+def reference_at(t_ref, q_ref, t) -> np.ndarray:
+    """The reference orientation (N, 4) at times ``t`` by slerp between its samples; NaN
+    outside its span and next to a lost sample (the reference is never extrapolated)."""
+    t_ref = np.asarray(t_ref, dtype=float)
+    q_ref = rotations.normalize(np.asarray(q_ref, dtype=float))
+    t = np.asarray(t, dtype=float)
+    k = np.searchsorted(t_ref, t, side="right") - 1
+    inside = (k >= 0) & (k < len(t_ref) - 1) | (t == t_ref[-1])
+    k = np.clip(k, 0, len(t_ref) - 2)
+    q0, q1 = q_ref[k], q_ref[k + 1]
+    q1 = np.where(np.sum(q0 * q1, axis=-1, keepdims=True) < 0, -q1, q1)
+    u = (t - t_ref[k]) / (t_ref[k + 1] - t_ref[k])
+    step = rotations.to_rotvec(rotations.multiply(rotations.conjugate(q0), q1))
+    q = rotations.multiply(q0, rotations.from_rotvec(u[:, None] * step))
+    q[~inside] = np.nan
+    return q
+
+
+def body_rates(t, q) -> np.ndarray:
+    """Angular rate (N, 3) rad/s in the body frame of an orientation series, by central
+    differences (one-sided at the ends)."""
+    t = np.asarray(t, dtype=float)
+    q = np.asarray(q, dtype=float)
+    i0 = np.r_[0, np.arange(len(t) - 2), len(t) - 2]
+    i1 = np.r_[1, np.arange(2, len(t)), len(t) - 1]
+    rel = rotations.multiply(rotations.conjugate(q[i0]), q[i1])
+    return rotations.to_rotvec(rel) / (t[i1] - t[i0])[:, None]
+
+
+def sensor_to_body(gyr, rates, min_rate: float = 0.2) -> np.ndarray:
+    """The fixed rotation (quaternion) from the sensor frame to the reference's body frame
+    that best maps the gyro's rates onto the reference's (N, 3 each, rad/s), by Kabsch over
+    the samples where the reference turns faster than ``min_rate`` rad/s. The gyro's offset
+    is its mean where the reference stands still (0.02 rad/s), when it does."""
+    gyr = np.asarray(gyr, dtype=float)
+    rates = np.asarray(rates, dtype=float)
+    speed = np.linalg.norm(rates, axis=1)
+    still = np.isfinite(speed) & (speed < 0.02)
+    if still.sum() >= 10:
+        gyr = gyr - gyr[still].mean(axis=0)
+    use = np.isfinite(speed) & (speed > min_rate)
+    if use.sum() < 10:
+        raise DataFormatError(
+            "the reference hardly turns: the sensor's mounting on the markers cannot be found",
+            ru="эталон почти не поворачивается: нельзя найти, как датчик стоит на маркерах",
+        )
+    h = gyr[use].T @ rates[use]
+    u, _, vt = np.linalg.svd(h)
+    d = np.sign(np.linalg.det(vt.T @ u.T))
+    return rotations.from_matrix(vt.T @ np.diag([1.0, 1.0, d]) @ u.T)
+
+
+def reference_lag(t, gyr, t_ref, q_ref, max_lag: float = 0.5) -> float:
+    """The shift (s) to add to the reference's time stamps that best lines up the magnitude of
+    its angular rate with the gyro's (magnitudes do not depend on the mounting): a 10 ms grid
+    over ±``max_lag``, then 0.5 ms steps around the best."""
+    t = np.asarray(t, dtype=float)
+    t_ref = np.asarray(t_ref, dtype=float)
+    w = np.linalg.norm(gyr, axis=1)
+    r = np.linalg.norm(body_rates(t_ref, q_ref), axis=1)
+    ok_ref = np.isfinite(r)
+
+    def score(lag):
+        x = np.interp(t, t_ref[ok_ref] + lag, r[ok_ref], left=np.nan, right=np.nan)
+        ok = np.isfinite(x)
+        return np.corrcoef(w[ok], x[ok])[0, 1] if ok.sum() > 10 else -np.inf
+
+    coarse = np.arange(-max_lag, max_lag + 1e-9, 0.01)
+    best = coarse[np.argmax([score(x) for x in coarse])]
+    fine = best + np.arange(-0.01, 0.01 + 1e-9, 0.0005)
+    return float(fine[np.argmax([score(x) for x in fine])])
+
+
+def align_reference(rec: Recording, t_ref, q_ref, lag: float = 0.0) -> np.ndarray:
+    """An optical reference (marker body -> camera frame, sampled at ``t_ref``) turned into
+    the sensor's orientation (sensor -> a frame with z up) at the recording's times; its
+    heading is still the camera's (see ``remove_heading_offset``)."""
+    q_body = reference_at(np.asarray(t_ref, dtype=float) + lag, q_ref, rec.t)
+    q_s = sensor_to_body(rec.gyr, body_rates(rec.t, q_body))
+    q_sensor = rotations.multiply(q_body, q_s)
+    ok = np.all(np.isfinite(q_sensor), axis=1)
+    # over a bounded motion the accelerations average out: the mean specific force is up
+    up = np.mean(rotations.rotate(q_sensor[ok], rec.acc[ok]), axis=0)
+    up /= np.linalg.norm(up)
+    axis = np.cross(up, [0.0, 0.0, 1.0])
+    tilt = rotations.from_axis_angle(axis, np.arctan2(np.linalg.norm(axis), up[2]))
+    return rotations.multiply(tilt, q_sensor)
+
+
+def remove_heading_offset(q_est, q_ref, mask=None) -> np.ndarray:
+    """``q_ref`` turned about the vertical by the circular mean (over ``mask``) of the
+    heading error of ``q_est`` against it: the constant offset between the reference's
+    heading and magnetic north (or the start heading, without a magnetometer)."""
+    e = rotations.multiply(q_est, rotations.conjugate(q_ref))
+    psi = 2 * np.arctan2(e[:, 3], e[:, 0])
+    ok = np.isfinite(psi) if mask is None else np.isfinite(psi) & mask
+    offset = np.arctan2(np.mean(np.sin(psi[ok])), np.mean(np.cos(psi[ok])))
+    turn = rotations.from_axis_angle(np.array([0.0, 0.0, 1.0]), np.array(offset))
+    return rotations.multiply(turn, q_ref)
