@@ -1,0 +1,168 @@
+"""Fusion on real recordings with an optical reference that no setting was tuned on.
+
+    python benchmarks/fusion_heldout.py DIR [--write]
+
+DIR holds one trial of the RING validation data (imu_rigid.csv, omc.csv): a kinematic chain of
+five segments, each with an IMU (gyro, acc, mag) rigidly on it, 40 Hz, and optical motion
+capture of each segment (marker-frame quaternions, 30 Hz), from the supplementary material of
+Bachhuber et al., "Recurrent Inertial Graph-based Estimator (RING)" (GitHub
+anonymous-sup-material/ring_supplementary_material, data/dataset/trial1). The repository states
+no licence, so the files are not committed; see benchmarks/fusion_heldout.md for how they were
+obtained and checked.
+
+Each segment's IMU is one 9-axis recording. The reference is put into the sensor's frame with
+``imukit.fusion.evaluate``: the clock offset from the rate magnitudes, the sensor's mounting on
+the markers from the gyro against the reference's rates (Kabsch), the vertical from the mean
+specific force, and the camera frame's heading offset from magnetic north removed per filter
+(the circular mean of its heading error, the same rule for every filter and for vqf). The
+error is BROAD's: total / heading / inclination RMSE of q_est ⊗ q_ref*, from the first motion to
+the end. Every filter runs with its defaults (tuned on the nine BROAD trials in shared/, which
+these recordings are not among); vqf (the authors' package, online and offline) likewise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from common import cpu_name
+from imukit.fusion import run
+from imukit.fusion.base import Flag
+from imukit.fusion.evaluate import (
+    align_reference,
+    broad_errors,
+    reference_lag,
+    remove_heading_offset,
+)
+from imukit.recording import Recording
+
+NAMES = ("complementary", "mahony", "madgwick", "vqf")
+MOTION_RAD_S = 0.3  # the first motion: the first sample the gyro turns faster than this
+
+
+def _table(path: Path) -> tuple[float, list[str], np.ndarray]:
+    """(sampling frequency, column names, values) of one of RING's CSVs ('# sampling
+    frequency: 40' and a units line, then the header)."""
+    with open(path) as fh:
+        rate = float(fh.readline().split(":")[1])
+        fh.readline()
+        names = fh.readline().strip().split(",")
+        # an empty cell: the cameras lost the segment's markers
+        values = np.loadtxt(fh, delimiter=",", ndmin=2, converters=lambda x: float(x or "nan"))
+    return rate, names, values
+
+
+def segments(folder: Path):
+    """(name, Recording, reference times, reference quaternions) for each segment."""
+    rate, names, imu = _table(folder / "imu_rigid.csv")
+    rate_ref, names_ref, omc = _table(folder / "omc.csv")
+    col = {n: k for k, n in enumerate(names)}
+    col_ref = {n: k for k, n in enumerate(names_ref)}
+    t = np.arange(len(imu)) / rate
+    t_ref = np.arange(len(omc)) / rate_ref
+    for seg in range(1, 6):
+        p = f"seg{seg}_"
+        tri = {
+            ch: imu[:, [col[f"{p}{ch}_{a}"] for a in "xyz"]]
+            for ch in ("acc", "gyr", "mag")
+        }
+        rec = Recording(t, **tri, meta={"sample_rate_hz": rate, "source": f"ring:trial1:seg{seg}"})
+        q = omc[:, [col_ref[f"{p}quat_{c}"] for c in "wxyz"]]
+        yield f"seg{seg}", rec, t_ref, q
+
+
+def references(rec, nine: bool):
+    """vqf online / offline (the authors' package) on the recording, or {} without it."""
+    try:
+        import vqf
+    except ImportError:
+        return {}
+    Ts = float(np.median(np.diff(rec.t)))
+    g, a = np.ascontiguousarray(rec.gyr), np.ascontiguousarray(rec.acc)
+    m = np.ascontiguousarray(rec.mag) if nine else None
+    key = "quat9D" if nine else "quat6D"
+    online = vqf.VQF(Ts).updateBatch(g, a, m) if nine else vqf.VQF(Ts).updateBatch(g, a)
+    return {"vqf online": online[key], "vqf offline": vqf.offlineVQF(g, a, m, Ts)[key]}
+
+
+def evaluate(folder: Path) -> tuple[dict, dict]:
+    """{(axes, filter): {segment: errors}} and {segment: (lag s, scored s, mag rejected %)}."""
+    out, info = {}, {}
+    for name, rec, t_ref, q_omc in segments(folder):
+        lag = reference_lag(rec.t, rec.gyr, t_ref, q_omc)
+        q_ref = align_reference(rec, t_ref, q_omc, lag)
+        moving = np.linalg.norm(rec.gyr, axis=1) > MOTION_RAD_S
+        mask = np.arange(len(rec)) >= int(np.argmax(moving))
+        mask &= np.all(np.isfinite(q_ref), axis=1)
+        rejected = 0.0
+        for axes, nine in (("9-axis", True), ("6-axis", False)):
+            est = {}
+            for n in NAMES:
+                o = run(rec, n, use_mag=nine)
+                est[f"imukit {n}"] = o.q
+                if nine and n == "vqf":
+                    rejected = 100 * np.mean((o.flags & int(Flag.MAG_REJECTED)) != 0)
+            est |= references(rec, nine)
+            for f, q in est.items():
+                out.setdefault((axes, f), {})[name] = broad_errors(
+                    q, remove_heading_offset(q, q_ref, mask), mask
+                )
+        info[name] = (lag, mask.sum() / rec.sample_rate, rejected)
+    return out, info
+
+
+def markdown(out: dict, info: dict) -> str:
+    segs = list(info)
+    lines = []
+    for axes in ("9-axis", "6-axis"):
+        lines += [
+            f"**{axes}**, total RMSE (°) after the heading offset:",
+            "",
+            "| filter | " + " | ".join(segs) + " | mean | max | inclination RMSE, mean |",
+            "|---|" + "---:|" * (len(segs) + 3),
+        ]
+        for (ax, f), per in out.items():
+            if ax != axes:
+                continue
+            v = [per[s]["total_rmse_deg"] for s in segs]
+            inc = np.mean([per[s]["inclination_rmse_deg"] for s in segs])
+            lines.append(
+                f"| {f} | " + " | ".join(f"{x:.2f}" for x in v)
+                + f" | **{np.mean(v):.2f}** | {max(v):.2f} | {inc:.2f} |"
+            )
+        lines.append("")
+    lines.append(
+        "Per segment: the reference's clock offset (s), seconds scored, and the share of samples in "
+        "which imukit vqf rejected the magnetometer: "
+        + "; ".join(f"{s} {info[s][0]:+.3f} s, {info[s][1]:.0f} s, {info[s][2]:.0f} %" for s in segs)
+        + "."
+    )
+    return "\n".join(lines)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("folder", type=Path)
+    ap.add_argument("--write", action="store_true", help="replace benchmarks/fusion_heldout.md's table")
+    args = ap.parse_args(argv)
+    out, info = evaluate(args.folder)
+    text = markdown(out, info)
+    print(text)
+    if args.write:  # the table between its markers; the text around it stays
+        md = Path(__file__).with_name("fusion_heldout.md")
+        head, _, rest = md.read_text().partition("<!-- table -->")
+        _, _, tail = rest.partition("<!-- /table -->")
+        md.write_text(
+            head + "<!-- table -->\n"
+            f"Written by `python benchmarks/fusion_heldout.py DIR --write` on {cpu_name()}, "
+            f"Python {platform.python_version()}, numpy {np.__version__}.\n\n" + text + "\n<!-- /table -->" + tail
+        )
+        print(f"written {md}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
