@@ -15,10 +15,10 @@ def test_missing_file_is_one_line_in_english(run_cli, tmp_path):
 @pytest.mark.parametrize("how", [["--lang", "ru"], ["--lang=ru"]])
 def test_lang_option_chooses_the_language_of_library_errors(run_cli, tmp_path, how):
     bad = tmp_path / "back.csv"
-    bad.write_text("t,temp\n0,1\n0,2\n")
+    bad.write_text("t,temp\n0,1\n0.2,2\n0.1,2\n")
     code, _, err = run_cli("info", bad, *how, env={"LANG": "C.UTF-8"})
     assert code == 1
-    assert "ошибка" in err and "строка 3" in err and "время не возрастает" in err
+    assert "ошибка" in err and "строка 4" in err and "время не возрастает" in err
 
 
 def test_russian_locale_chooses_russian(run_cli, tmp_path):

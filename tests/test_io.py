@@ -178,6 +178,37 @@ def test_repeated_and_swapped_host_stamps_are_repaired(tmp_path):
     assert note.startswith(f"{(np.diff(host_stamps(t)) <= 0).sum()} ") or "repaired" in note
 
 
+def test_a_coarse_clock_is_named_and_even_time_spreads_its_repeats(tmp_path, run_cli):
+    # a logger whose clock ticks every 20 ms, sampling at 100 Hz: every stamp written twice
+    t = np.arange(6000) * 0.01
+    coarse = np.floor(t / 0.02 + 1e-9) * 0.02
+    coarse[3000:] += 2.0  # and a 2 s hole, which must stay a hole
+    path = _gyro_file(tmp_path, coarse)
+    with pytest.raises(DataFormatError, match="repeat the one before") as exc:
+        load(path)
+    assert "--even-time" in str(exc.value)
+    rec = load(path, even_time=True)  # what the refusal advises must work
+    assert len(rec) == 6000
+    want = t.copy()
+    want[3000:] += 2.0
+    np.testing.assert_allclose(rec.t, want, atol=1e-9)
+    assert [s.reason for s in rec.segments()] == ["start", "gap"]
+    assert any("coarser" in en for en, _ in rec.meta["read"]["notes"])
+    code, _, err = run_cli("info", path, "--lang", "ru")
+    assert code == 1 and "Traceback" not in err and err.strip().count("\n") == 0
+    assert "повторяют предыдущую" in err and "--even-time" in err
+    code, out, err = run_cli("info", path, "--even-time", "--lang", "ru")
+    assert code == 0, err
+
+
+def test_even_time_does_not_advise_itself_on_shuffled_stamps(tmp_path):
+    t = np.random.default_rng(1).permutation(np.arange(500) * 0.01)
+    path = _gyro_file(tmp_path, t)
+    with pytest.raises(DataFormatError, match="too disordered") as exc:
+        load(path, even_time=True)
+    assert "--even-time" not in str(exc.value)
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

@@ -111,7 +111,7 @@ BAD = {
         r"line 5.*NaN or infinite value 'inf' in column temp",
     ),
     "time-back": (HEADER + "t,temp\n0,20\n0.2,20\n0.1,20\n", r"line 6.*time does not increase"),
-    "time-repeat": (HEADER + "t,temp\n0,20\n0,20\n", r"line 5.*time does not increase"),
+    "time-repeat": (HEADER + "t,temp\n0,20\n0,20\n", r"line 5.*1 of 2 time stamps repeat the one before"),
     "no-rows": (HEADER + "t,temp\n", "no data rows"),
 }
 
@@ -124,6 +124,13 @@ def test_bad_csv_raises_data_format_error_naming_the_file(tmp_path, case):
     with pytest.raises(DataFormatError, match=pattern) as info:
         load(path)
     assert str(path) in str(info.value)
+
+
+def test_even_time_on_stamps_that_are_all_equal_is_refused_cleanly(tmp_path):
+    path = tmp_path / "same.csv"
+    path.write_text(BAD["time-repeat"][0])
+    with pytest.raises(DataFormatError, match="sort the rows by time"):
+        load(path, even_time=True)
 
 
 def test_binary_garbage(tmp_path):

@@ -103,7 +103,7 @@ def load(
             if rate is not None or not _phone_csv(path, sensor_logger=False):
                 raise
             rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
-    _check_time(rec, path, notes, line_of, bursts_note=not even_time)
+    _check_time(rec, path, notes, line_of, even_time=even_time)
     if even_time:
         rec = _even(rec, notes)
     rec.meta["path"] = str(path)
@@ -153,29 +153,31 @@ def notes(rec: Recording) -> list[tuple[str, str]]:
 
 
 def _check_time(
-    rec: Recording, path: Path, notes: list, line_of=None, bursts_note: bool = True
+    rec: Recording, path: Path, notes: list, line_of=None, even_time: bool = False
 ) -> None:
     """Repair the stamps, find resets and gaps, and say so (in place)."""
     try:
         t, moved, resets = timebase.repair(rec.t)
     except timebase.TimeOrderError as exc:
-        where = line_of(exc.index) if line_of else None
-        sample = "" if where else f" (sample {exc.index})"
-        raise DataFormatError(
+        repeated = timebase.repeats(rec.t)
+        if repeated is None or not even_time:
+            raise _time_order_error(exc, repeated, len(rec), path, line_of, even_time) from None
+        # a coarse clock, and the user asked to place the samples evenly: spread its repeats
+        rec.t = timebase.spread_repeats(rec.t)
+        notes.append(
             Text(
-                "time does not increase{sample}: t = {a:g} s after {b:g} s, and the stamps are too "
-                "disordered to repair; sort the rows by time, or use --even-time to ignore the stamps",
-                "время не возрастает{sample_ru}: t = {a:g} с после {b:g} с, "
-                "а метки времени слишком перепутаны, чтобы их исправить; отсортируйте строки по времени "
-                "или задайте --even-time, чтобы не использовать метки",
-                sample=sample,
-                sample_ru=sample.replace("sample", "отсчёт"),
-                a=exc.t_here,
-                b=exc.t_prev,
-            ),
-            path=path,
-            line=where,
-        ) from None
+                "{n} of {total} time stamps repeat the one before (a clock coarser than the "
+                "samples): spread evenly up to the next stamp (--even-time)",
+                "меток времени, повторяющих предыдущую: {n} из {total} (часы грубее отсчётов): "
+                "отсчёты размещены равномерно до следующей метки (--even-time)",
+                n=repeated,
+                total=len(rec),
+            ).pair()
+        )
+        try:
+            t, moved, resets = timebase.repair(rec.t)
+        except timebase.TimeOrderError as again:  # all stamps equal: nothing to spread them by
+            raise _time_order_error(again, None, len(rec), path, line_of, even_time) from None
     if moved or resets:
         rec.t = t
     old = [int(i) for i in rec.meta.get("resets", [])]
@@ -239,7 +241,7 @@ def _check_time(
         )
     d = np.diff(rec.t)
     if (
-        bursts_note
+        not even_time
         and len(d) > 16
         and "sample_rate_hz" not in rec.meta
         and np.median(d) < 0.5 / rate
@@ -253,6 +255,48 @@ def _check_time(
                 rate=rate,
             ).pair()
         )
+
+
+def _time_order_error(exc, repeated, total, path, line_of, even_time) -> DataFormatError:
+    """The refusal of stamps that cannot be repaired: a coarse clock by name, else disorder."""
+    where = line_of(exc.index) if line_of else None
+    sample = "" if where else f" (sample {exc.index})"
+    if repeated is not None:
+        return DataFormatError(
+            Text(
+                "{n} of {total} time stamps repeat the one before (a clock coarser than the "
+                "samples?); use --even-time to place the samples evenly, or log a finer clock",
+                "меток времени, которые повторяют предыдущую: {n} из {total} (часы грубее "
+                "отсчётов?); задайте --even-time, чтобы разместить отсчёты равномерно, "
+                "или записывайте более точное время",
+                n=repeated,
+                total=total,
+            ),
+            path=path,
+            line=where,
+        )
+    advice = ("sort the rows by time", "отсортируйте строки по времени")
+    if not even_time:
+        advice = (
+            advice[0] + ", or use --even-time to ignore the stamps",
+            advice[1] + " или задайте --even-time, чтобы не использовать метки",
+        )
+    return DataFormatError(
+        Text(
+            "time does not increase{sample}: t = {a:g} s after {b:g} s, and the stamps are too "
+            "disordered to repair; {advice}",
+            "время не возрастает{sample_ru}: t = {a:g} с после {b:g} с, "
+            "а метки времени слишком перепутаны, чтобы их исправить; {advice_ru}",
+            sample=sample,
+            sample_ru=sample.replace("sample", "отсчёт"),
+            a=exc.t_here,
+            b=exc.t_prev,
+            advice=advice[0],
+            advice_ru=advice[1],
+        ),
+        path=path,
+        line=where,
+    )
 
 
 def _even(rec: Recording, notes: list) -> Recording:

@@ -12,7 +12,9 @@
   neighbouring stamps do not catch up, as they do after a burst) ends a segment; it is
   reported and kept, never filled.
 - **Even time** (``--even-time``): each segment's samples placed evenly between its first
-  and last stamp; gaps keep their length.
+  and last stamp; gaps keep their length. Stamps of a clock coarser than the samples (too
+  many repeats to repair, time never going back) are first spread between their distinct
+  values, so its gaps are still found; without the option such a file is refused, by name.
 """
 
 from __future__ import annotations
@@ -140,6 +142,28 @@ def repair(t: np.ndarray) -> tuple[np.ndarray, int, list[int]]:
         k = int(np.argmax(d <= 0)) if (d <= 0).any() else int(np.argmax(moved))
         raise TimeOrderError(k + 1, n_moved, float(t[k]), float(t[min(k + 1, len(t) - 1)]))
     return t, n_moved, resets
+
+
+def repeats(t: np.ndarray) -> int | None:
+    """How many stamps repeat the one before, when time never goes back; None when it does."""
+    d = np.diff(np.asarray(t, float))
+    return None if (d < 0).any() else int((d == 0).sum())
+
+
+def spread_repeats(t: np.ndarray) -> np.ndarray:
+    """A coarse clock's stamps (never going back) with each run of k equal stamps spread
+    evenly up to the next distinct stamp, but never further than k sample periods (the
+    median over the runs): a run before a gap, and the last run, do not reach into it."""
+    t = np.asarray(t, float)
+    first = np.r_[True, np.diff(t) > 0]
+    starts = np.flatnonzero(first)
+    steps = np.diff(t[starts])
+    run = np.cumsum(first) - 1
+    length = np.diff(np.r_[starts, len(t)])
+    p = float(np.median(steps / length[:-1])) if len(steps) else 0.0
+    span = np.minimum(np.r_[steps, np.inf], length * p)
+    within = np.arange(len(t)) - starts[run]
+    return t + within / length[run] * span[run]
 
 
 def find_gaps(t: np.ndarray, p: float | None = None) -> list[Gap]:
