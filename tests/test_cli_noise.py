@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import math
 
+import re
+
 import numpy as np
 import pytest
 
@@ -156,6 +158,20 @@ def test_drift_of_an_offset_recording(run_cli, tmp_path):
     assert east == pytest.approx(expected, rel=2e-3)
 
 
+def test_drift_of_a_recording_in_russian_has_decimal_commas_and_russian_units(run_cli, tmp_path):
+    n = 3001
+    t = np.arange(n) / RATE
+    acc = np.tile([0.0, 0.0, G0], (n, 1))
+    acc[100:, 0] += 10 * G0 * 1e-3
+    gyr = np.tile(np.radians([15.046, -20.14, 0.25]), (n, 1))  # an offset the command removes
+    f = write(tmp_path, "offset.csv", t, acc=acc, gyr=gyr)
+    code, out, err = run_cli("drift", f, "--lang", "ru")
+    assert code == 0, err
+    assert "15; -20,1; 0,25 °/с" in out
+    assert not re.search(r"\d\.\d", out.replace(str(tmp_path), "")), out
+    assert " mg" not in out and " мг " in out
+
+
 def test_drift_zupt_on_a_simulated_walk(run_cli, tmp_path):
     sim = pytest.importorskip("imukit.sim")
     from imukit.sensors.presets import imu
@@ -271,7 +287,7 @@ def test_drift_lecture_table_in_russian_has_russian_units_and_commas(run_cli):
     code, out, _ = run_cli("drift", "--lang", "ru")
     assert code == 0
     assert "│ 1 ч " in out and "0,7845 м/с" in out and "1,412 км" in out and "0,392 м" in out
-    assert "m/s" not in out and " km" not in out
+    assert "m/s" not in out and " km" not in out and " mg" not in out
 
 
 def test_reports_agree_the_noun_with_the_count_in_russian(run_cli, tmp_path):

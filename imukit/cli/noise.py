@@ -380,7 +380,7 @@ def drift(
         table = Table(
             title=Text(
                 "a constant offset of {offset_mg:g} mg, integrated twice",
-                "постоянное смещение {offset_mg:g} mg, проинтегрированное дважды",
+                "постоянное смещение {offset_mg:g} мг, проинтегрированное дважды",
                 offset_mg=offset_mg,
             ).render(lang)
         )
@@ -407,7 +407,7 @@ def drift(
         out.print(
             Text(
                 "100 km in an hour takes an offset of only {b100:.4f} m/s² = {v2:.2f} mg (b = 2·s/t²).",
-                "100 км за час даёт смещение всего {b100:.4f} м/с² = {v2:.2f} mg (b = 2·s/t²).",
+                "100 км за час даёт смещение всего {b100:.4f} м/с² = {v2:.2f} мг (b = 2·s/t²).",
                 b100=b100,
                 v2=b100 / G0 * 1e3,
             ).render(lang)
@@ -467,7 +467,7 @@ def drift(
                 "gyro offset removed (mean of the first {still:g} s): {v2} °/s",
                 "смещение гироскопа вычтено (среднее за первые {still:g} с): {v2} °/с",
                 still=still,
-                v2=", ".join(f"{v:.3g}" for v in np.degrees(bias)),
+                v2=number_list(np.degrees(bias), ".3g"),
             ).render(lang)
         )
     if gyr is None:
@@ -510,7 +510,7 @@ def drift(
     out.print(
         Text(
             "that is what a constant offset of {v2:.3g} mg would do in {dur:.4g} s (½·b·t²)",
-            "столько же дало бы постоянное смещение {v2:.3g} mg за {dur:.4g} с (½·b·t²)",
+            "столько же дало бы постоянное смещение {v2:.3g} мг за {dur:.4g} с (½·b·t²)",
             v2=b_eq / G0 * 1e3,
             dur=dur,
         ).render(lang)
