@@ -1,12 +1,12 @@
 """Fusion on real recordings with an optical reference that no setting was tuned on.
 
-    python benchmarks/fusion_heldout.py DIR [--write]
+    python benchmarks/fusion_heldout.py DIR [DIR ...] [--write]
 
-DIR holds one trial of the RING validation data (imu_rigid.csv, omc.csv): a kinematic chain of
+Each DIR holds one trial of the RING validation data (imu_rigid.csv, omc.csv): a kinematic chain of
 five segments, each with an IMU (gyro, acc, mag) rigidly on it, 40 Hz, and optical motion
 capture of each segment (marker-frame quaternions, 30 Hz), from the supplementary material of
 Bachhuber et al., "Recurrent Inertial Graph-based Estimator (RING)" (GitHub
-anonymous-sup-material/ring_supplementary_material, data/dataset/trial1). The repository states
+anonymous-sup-material/ring_supplementary_material, data/dataset/trial1 and trial2). The repository states
 no licence, so the files are not committed; see benchmarks/fusion_heldout.md for how they were
 obtained and checked.
 
@@ -23,6 +23,7 @@ these recordings are not among); vqf (the authors' package, online and offline) 
 from __future__ import annotations
 
 import argparse
+import json
 import platform
 import sys
 from pathlib import Path
@@ -70,9 +71,9 @@ def segments(folder: Path):
             ch: imu[:, [col[f"{p}{ch}_{a}"] for a in "xyz"]]
             for ch in ("acc", "gyr", "mag")
         }
-        rec = Recording(t, **tri, meta={"sample_rate_hz": rate, "source": f"ring:trial1:seg{seg}"})
+        rec = Recording(t, **tri, meta={"sample_rate_hz": rate, "source": f"ring:{folder.name}:seg{seg}"})
         q = omc[:, [col_ref[f"{p}quat_{c}"] for c in "wxyz"]]
-        yield f"seg{seg}", rec, t_ref, q
+        yield f"{folder.name[-1]}.{seg}", rec, t_ref, q
 
 
 def references(rec, nine: bool):
@@ -89,10 +90,11 @@ def references(rec, nine: bool):
     return {"vqf online": online[key], "vqf offline": vqf.offlineVQF(g, a, m, Ts)[key]}
 
 
-def evaluate(folder: Path) -> tuple[dict, dict]:
-    """{(axes, filter): {segment: errors}} and {segment: (lag s, scored s, mag rejected %)}."""
+def evaluate(folders: list[Path]) -> tuple[dict, dict]:
+    """{(axes, filter): {segment: errors}} and {segment: (lag s, scored s, mag rejected %)};
+    a segment is named trial.segment (the folder name's last character: trial1 -> 1.3)."""
     out, info = {}, {}
-    for name, rec, t_ref, q_omc in segments(folder):
+    for name, rec, t_ref, q_omc in (x for f in folders for x in segments(f)):
         lag = reference_lag(rec.t, rec.gyr, t_ref, q_omc)
         q_ref = align_reference(rec, t_ref, q_omc, lag)
         moving = np.linalg.norm(rec.gyr, axis=1) > MOTION_RAD_S
@@ -146,10 +148,10 @@ def markdown(out: dict, info: dict) -> str:
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("folder", type=Path)
+    ap.add_argument("folders", type=Path, nargs="+")
     ap.add_argument("--write", action="store_true", help="replace benchmarks/fusion_heldout.md's table")
     args = ap.parse_args(argv)
-    out, info = evaluate(args.folder)
+    out, info = evaluate(args.folders)
     text = markdown(out, info)
     print(text)
     if args.write:  # the table between its markers; the text around it stays
@@ -158,10 +160,19 @@ def main(argv=None) -> None:
         _, _, tail = rest.partition("<!-- /table -->")
         md.write_text(
             head + "<!-- table -->\n"
-            f"Written by `python benchmarks/fusion_heldout.py DIR --write` on {cpu_name()}, "
+            f"Written by `python benchmarks/fusion_heldout.py DIR... --write` on {cpu_name()}, "
             f"Python {platform.python_version()}, numpy {np.__version__}.\n\n" + text + "\n<!-- /table -->" + tail
         )
-        print(f"written {md}", file=sys.stderr)
+        js = md.with_suffix(".json")  # the numbers lesson 12 quotes (its values.py reads them)
+        rows = {
+            f"{axes} {f}": {
+                "total": [per[s]["total_rmse_deg"] for s in info],
+                "inclination": [per[s]["inclination_rmse_deg"] for s in info],
+            }
+            for (axes, f), per in out.items()
+        }
+        js.write_text(json.dumps({"segments": list(info), "rows": rows}, indent=1) + "\n")
+        print(f"written {md} and {js.name}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -35,7 +35,7 @@ def scores():
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
     import fusion_heldout
 
-    out, info = fusion_heldout.evaluate(FOLDER)
+    out, info = fusion_heldout.evaluate([FOLDER])
     return out, info
 
 

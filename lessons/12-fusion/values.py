@@ -192,7 +192,22 @@ def compute() -> dict[str, str]:
     out["sim_duration"] = "60"
     out.update(_broad())
     out.update(_loo())
+    out.update(_heldout())
     out.update(_still())
+    return out
+
+
+def _heldout() -> dict[str, str]:
+    """Recordings no setting saw (benchmarks/fusion_heldout.json, by fusion_heldout.py): the mean
+    total error per filter, 9- and 6-axis, and how many recordings."""
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "fusion_heldout.json"
+    d = json.loads(path.read_text(encoding="utf-8"))
+    out = {"ho_n": str(len(d["segments"]))}
+    for key, row in d["rows"].items():
+        axes, _, name = key.partition(" ")
+        name = name.replace("imukit ", "").replace(" ", "_")
+        out[f"ho{axes[0]}_{name}"] = f"{np.mean(row['total']):.2f}"
+        out[f"ho{axes[0]}_{name}_incl"] = f"{np.mean(row['inclination']):.2f}"
     return out
 
 
