@@ -58,6 +58,9 @@ def dialects(six, tmp_path_factory):
         ("Магнитное поле Y, мкТл", ("mag", "y", "uT")),
         ("Давление, гПа", ("pressure", None, "hPa")),
         ("acc_x", ("acc", "x", None)),
+        ("millis", ("t", None, "ms")),
+        ("ms", ("t", None, "ms")),
+        ("micros", ("t", None, "us")),
     ],
 )
 def test_column_names_in_every_spelling(cell, want):
@@ -207,6 +210,26 @@ def test_even_time_does_not_advise_itself_on_shuffled_stamps(tmp_path):
     with pytest.raises(DataFormatError, match="too disordered") as exc:
         load(path, even_time=True)
     assert "--even-time" not in str(exc.value)
+
+
+def test_an_arduino_log_with_start_up_garbage_reads_and_says_what_it_skipped(tmp_path, run_cli):
+    # what a serial terminal saves: noise at reset (NUL and high bytes), the sketch's
+    # messages, then the header with millis() and the data
+    rows = "".join(f"{10 * k},0.01,-0.02,1.00{k % 10},1.5,-2,0.25\n" for k in range(300))
+    head = "millis,ax_g,ay_g,az_g,gx_dps,gy_dps,gz_dps\n"
+    path = tmp_path / "serial.csv"
+    path.write_bytes(b"\x00\xff\xfe\x00?\nMPU6050 init...\nOK\n" + (head + rows).encode())
+    rec = load(path)
+    assert len(rec) == 300 and rec.t[-1] == pytest.approx(2.99)
+    assert rec.gyr[0, 0] == pytest.approx(np.radians(1.5))
+    assert any("1–3 before the header skipped" in en for en, _ in rec.meta["read"]["notes"])
+    code, out, err = run_cli("info", path, "--lang", "ru")
+    assert code == 0 and "строки до заголовка пропущены (не данные): 1–3" in err, err
+    # NUL bytes further down are not a start-up: still binary
+    bad = tmp_path / "bad.csv"
+    bad.write_bytes((head + rows).encode() * 2 + b"\x00" * 40 + rows.encode())
+    with pytest.raises(DataFormatError, match="binary"):
+        load(bad)
 
 
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):

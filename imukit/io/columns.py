@@ -30,6 +30,9 @@ QUANTITY_NAMES: dict[str, str] = {
     **dict.fromkeys(("temp", "temperature", "температура"), "temp"),
 }
 
+# A time column named by its unit alone, or by the Arduino function that reads the clock.
+TIME_NAMES = {"ms": "ms", "millis": "ms", "мс": "ms", "us": "us", "µs": "us", "micros": "us"}
+
 # Spelling of a unit (lower case, spaces removed) -> unit key of imukit.units.
 UNIT_NAMES: dict[str, str] = {
     **dict.fromkeys(("s", "sec", "secs", "seconds", "с", "сек"), "s"),
@@ -145,6 +148,8 @@ def parse_column(cell: str) -> Column | None:
         if unit is None or channel is None:
             return None
         return _checked(channel, axis, unit)
+    if text.lower() in TIME_NAMES:  # an Arduino's millis() or micros() column
+        return Column("t", None, TIME_NAMES[text.lower()])
     channel, axis = _name_part(text)
     if channel is not None:
         implied = "s" if channel == "t" and "second" in text.lower() else None  # seconds_elapsed

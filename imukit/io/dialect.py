@@ -80,6 +80,20 @@ def from_utf16(raw: bytes) -> bytes:
     return raw[: len(raw) // 2 * 2].decode("utf-16", errors="ignore").encode("utf-8")
 
 
+JUNK_LINES = 10
+"""NUL bytes within this many first lines, with text after, are a serial line's noise at reset."""
+
+
+def _binary(body: bytes) -> bool:
+    """Binary data: NUL bytes, except in the first few lines of a longer text (a board's
+    garbage at power-up before its log starts; those lines come before the header)."""
+    if b"\x00" not in body:
+        return False
+    lines = body.split(b"\n")
+    last = max(i for i, line in enumerate(lines) if b"\x00" in line)
+    return last >= JUNK_LINES or len(lines) - last <= JUNK_LINES
+
+
 def decode_head(raw: bytes, path, whole: bool = False) -> tuple[str, str, int]:
     """(text of the whole lines in ``raw``, codec, BOM length); ``whole``: all of ``raw``.
 
@@ -92,7 +106,7 @@ def decode_head(raw: bytes, path, whole: bool = False) -> tuple[str, str, int]:
     cut = body.rfind(b"\n")
     if cut >= 0 and len(raw) >= HEAD_BYTES and not whole:
         body = body[: cut + 1]  # do not split a character at the end of the sample
-    if b"\x00" in body:
+    if _binary(body):
         raise DataFormatError(
             "binary data, not a CSV text file; give a recording (.csv, .csv.gz, .npz) or a CSV export",
             ru="двоичные данные, а не текстовый CSV; укажите запись (.csv, .csv.gz, .npz) или CSV-экспорт",
@@ -211,6 +225,15 @@ def sniff(raw: bytes, path) -> Dialect:
         utf16=utf16,
     )
     _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
+    junk = [i for i in content if i < hi]
+    if junk:  # a board's start-up messages before its log: not data, but said
+        span = f"{junk[0] + 1}" if len(junk) == 1 else f"{junk[0] + 1}–{junk[-1] + 1}"
+        d.notes.append(
+            (
+                f"line(s) {span} before the header skipped (not data)",
+                f"строки до заголовка пропущены (не данные): {span}",
+            )
+        )
     return d
 
 
