@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import re
+
 import numpy as np
 import pytest
 
@@ -109,6 +111,7 @@ def test_calibrate_mag_and_apply_two_files(run_cli, files, tmp_path):
     )
     assert code == 0, err
     assert "ellipsoid" in out and "|m| before" in out and "(field 55.00 µT)" in out
+    assert re.search(r"sphere coverage: \d+ %", out), out  # a space before %, as everywhere
     run_cli("calibrate", "accel", files["six"], "-o", tmp_path / "a.json")
     code, out, err = run_cli(
         "apply",

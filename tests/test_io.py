@@ -232,6 +232,17 @@ def test_an_arduino_log_with_start_up_garbage_reads_and_says_what_it_skipped(tmp
         load(bad)
 
 
+def test_a_time_column_without_a_unit_is_named(tmp_path, run_cli):
+    path = tmp_path / "excel.csv"
+    rows = "".join(f"{k},0;01;-0,02;1,00\r\n".replace(",0;", ";0,") for k in range(50))
+    path.write_bytes(("Время;Ускорение X, g;Ускорение Y, g;Ускорение Z, g\r\n" + rows).encode("cp1251"))
+    with pytest.raises(DataFormatError, match="the time column 'Время' has no unit"):
+        load(path)
+    code, _, err = run_cli("info", path, "--lang", "ru")
+    assert code == 1 and "у столбца времени «Время» не указаны единицы" in err, err
+    assert "«Время, мс»" in err and err.strip().count("\n") == 0
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

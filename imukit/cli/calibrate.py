@@ -407,7 +407,7 @@ def mag(
     if "coverage" in cal.fit:
         console().print(
             Text(
-                "sphere coverage: {v2:.0%}", "покрытие сферы: {v2:.0%}", v2=cal.fit["coverage"]
+                "sphere coverage: {v2:.0f} %", "покрытие сферы: {v2:.0f} %", v2=100 * cal.fit["coverage"]
             ).render(lang)
         )
     _save(cal, rec, output, lang)

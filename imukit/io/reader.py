@@ -432,6 +432,16 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         t_name = d.names[found["t"][None][0]].strip()
         raise _has_time(path, f"a time column ({t_name})", f"столбец времени ({t_name})", line)
     if "t" not in found and rate is None:
+        bare = [n.strip() for n, c in zip(d.names, d.columns, strict=True) if c and c.channel == "t"]
+        if bare:  # 'Время' or 'time' without a unit: seconds or milliseconds cannot be told
+            raise DataFormatError(
+                f"the time column '{bare[0]}' has no unit; write it in the header, e.g. "
+                f"'{bare[0]} (s)' or '{bare[0]} (ms)', or give the sample rate with --rate HZ",
+                ru=f"у столбца времени «{bare[0]}» не указаны единицы; допишите их в заголовок, "
+                f"например «{bare[0]}, с» или «{bare[0]}, мс», либо укажите частоту отсчётов: --rate ГЦ",
+                path=path,
+                line=line,
+            )
         have = ", ".join(n for n in d.names if n) or "none"
         raise DataFormatError(
             f"no time column in the header (found: {have[:200]}); add one named like t_s, "
