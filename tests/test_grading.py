@@ -155,6 +155,41 @@ def test_flags(graded):
     assert rows["good"]["flags"] == []
 
 
+def test_each_flag_says_what_it_means_for_the_grade(graded):
+    _, out, rows = graded
+    edited = rows["edited"]["exercises"]["01-hpa-to-altitude"]
+    assert edited["flag_notes"] == [
+        "the student's copy of test_altitude.py was edited or deleted: grading ran the "
+        "course's own tests, so the points stand"
+    ]
+    forbidden = rows["forbidden"]["exercises"]["01-hpa-to-altitude"]["flag_notes"][0]
+    assert forbidden.startswith("uses imukit.analysis.baro") and "decide whether" in forbidden
+    gs = json.loads((out / "gradescope" / "edited" / "results.json").read_text())
+    assert "so the points stand" in gs["tests"][0]["output"]
+    assert "flag_notes" not in rows["good"]["exercises"]["01-hpa-to-altitude"]
+
+
+def test_the_grade_command_explains_each_flag_and_names_a_linked_file(tmp_path, run_cli):
+    subs = tmp_path / "subs"
+    honest, _ = init_workspace(subs / "honest")
+    _solve(honest, "01")
+    edited, _ = init_workspace(subs / "edited")
+    _solve(edited, "01")
+    (edited / "01-hpa-to-altitude" / "test_altitude.py").unlink()
+    linked, _ = init_workspace(subs / "linked")
+    own = linked / "01-hpa-to-altitude" / "altitude.py"
+    own.unlink()
+    own.symlink_to(honest / "01-hpa-to-altitude" / "altitude.py")
+    code, out, err = run_cli("grade", subs, "-o", tmp_path / "res", "--only", "01", "-j", "1", "--lang", "ru")
+    assert code == 0, err
+    text = " ".join(out.split())
+    assert "edited 01-hpa-to-altitude: копия test_altitude.py у студента изменена или удалена" in text
+    assert "linked 01-hpa-to-altitude: файл или папка упражнения — ссылка" in text
+    per = json.loads((tmp_path / "res" / "students" / "linked.json").read_text())
+    (msg,) = per["exercises"]["01-hpa-to-altitude"]["messages"]
+    assert msg.startswith("altitude.py — ссылка на ") and "сдайте сам файл" in msg
+
+
 def test_junit_and_gradescope_files(graded):
     kinds, out, rows = graded
     tree = ET.parse(out / "junit.xml")

@@ -572,6 +572,13 @@ def grade_cmd(
             v8=summary["flagged"],
         ).render(lang)
     )
+    from imukit.course.grading import explain_flag
+
+    for row in summary["rows"]:  # each flag said once, with what it means for the grade
+        for r in row["exercises"].values():
+            for f in r["flags"]:
+                if f != "missing":
+                    con.print(f"  {row['student']} {r['exercise']}: {explain_flag(f, lang)}")
 
 
 def dev_check_cmd(

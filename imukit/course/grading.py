@@ -269,6 +269,48 @@ def find_students(submissions: Path) -> tuple[list[tuple[str, Path]], list[str]]
     return out, dotted
 
 
+_FLAG_TEXTS = {
+    "symlinked-workspace": (
+        "the workspace is a link to another folder (a copy of someone's work?): not graded, 0 points",
+        "папка работы — ссылка на другую папку (копия чужой работы?): не оценивалась, 0 баллов",
+    ),
+    "symlink": (
+        "a file or the folder of the exercise is a link (to someone else's work?): links are not "
+        "followed, so it was graded without it",
+        "файл или папка упражнения — ссылка (на чужую работу?): по ссылкам оценка не идёт, "
+        "упражнение оценено без них",
+    ),
+    "forbidden": (
+        "uses {what}, which the exercise asks the student to write: the points are what the "
+        "tests gave; decide whether they count",
+        "использует {what}, хотя упражнение просит написать это самому: баллы — те, что дали "
+        "тесты; решите, засчитывать ли их",
+    ),
+    "grader-internals": (
+        "reaches into the grader or a library ({what}): the tests ran isolated, so the points "
+        "are what the code earned; read the code",
+        "вмешивается в проверку или библиотеку ({what}): тесты шли изолированно, баллы — те, "
+        "что заработал код; посмотрите код",
+    ),
+    "tests-edited": (
+        "the student's copy of {what} was edited or deleted: grading ran the course's own "
+        "tests, so the points stand",
+        "копия {what} у студента изменена или удалена: при оценке шли тесты курса, баллы верны",
+    ),
+}
+
+
+def explain_flag(flag: str, lang: str = "en") -> str:
+    """What a flag (``kind`` or ``kind:details``, as grades.csv writes it) means for the grade."""
+    kind, _, what = flag.partition(":")
+    texts = _FLAG_TEXTS.get(kind)
+    if texts is None:
+        return flag
+    en, ru = texts
+    what = what.replace(",", ", ")
+    return tr(en.replace("{what}", what), ru.replace("{what}", what), lang or "en")
+
+
 def linked_outside(ws: Path) -> str | None:
     """Where a workspace that is (or reaches through) a symlink leads, or None.
 
@@ -363,6 +405,17 @@ def grade_one(
             rec["status"] = "partial"
     if res.status in ("timeout", "crashed") and res.output_tail:
         rec["output_tail"] = res.output_tail[-1000:]
+    links = [n for n in ex.files if (d / n).is_symlink()]
+    if links and res.status == "error":  # the file was left out, so its import failed
+        rec["messages"] = [
+            tr(
+                f"{links[0]} is a link to {os.readlink(d / links[0])}, not a file: hand in the file itself",
+                f"{links[0]} — ссылка на {os.readlink(d / links[0])}, а не файл: сдайте сам файл",
+                lang or "en",
+            )
+        ]
+    if rec["flags"]:
+        rec["flag_notes"] = [explain_flag(f, lang) for f in rec["flags"]]
     return rec
 
 

@@ -325,7 +325,13 @@ def write_results(out: Path, students: list[dict], exercises: list, single: bool
                     "score": r["points"],
                     "max_score": r["max"],
                     "status": "passed" if r["status"] == "passed" else "failed",
-                    "output": "\n".join(r["messages"] + [f"flag: {f}" for f in r["flags"]]),
+                    "output": "\n".join(
+                        r["messages"]
+                        + [
+                            f"flag: {f}: {n}"
+                            for f, n in zip(r["flags"], r.get("flag_notes", r["flags"]), strict=False)
+                        ]
+                    ),
                 }
                 for r in s["exercises"].values()
             ],
