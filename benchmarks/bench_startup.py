@@ -26,6 +26,7 @@ COMMANDS = [
     ("python -c pass (the floor)", [sys.executable, "-c", "pass"]),
     ("python -c 'import typer'", [sys.executable, "-c", "import typer"]),
     ("imukit --help", [sys.executable, "-m", "imukit", "--help"]),
+    ("imukit --help --lang ru", [sys.executable, "-m", "imukit", "--help", "--lang", "ru"]),
     ("imukit lesson", [sys.executable, "-m", "imukit", "lesson"]),
     (
         "imukit lesson 1 --plain --no-pager",

@@ -113,6 +113,42 @@ def _tidy_help(typer_app: typer.Typer) -> None:
         _tidy_help(group.typer_instance)
 
 
+def _help_texts(typer_app: typer.Typer):
+    """Every help text of the app as (holder, attribute): the app's own (a group's), each
+    command's, each parameter's (the root's --version too)."""
+    yield typer_app.info, "help"
+    callbacks = [typer_app.registered_callback, *typer_app.registered_commands]
+    for info in filter(None, callbacks):
+        if info is not typer_app.registered_callback:
+            yield info, "help"
+        for p in inspect.signature(info.callback).parameters.values():
+            if getattr(p.default, "help", None):
+                yield p.default, "help"
+    for group in typer_app.registered_groups:
+        yield from _help_texts(group.typer_instance)
+
+
+def localise_help(lang: str) -> None:
+    """Show --help in ``lang``: every help text of the registered commands from the table in
+    ``cli/help_ru.py`` (the English is kept, so a later run in English gets it back)."""
+    from imukit.i18n import tr
+
+    if tr("en", "ru", lang) == getattr(app, "_help_lang", "en"):
+        return  # already in that language (an English run never imports the table)
+    from imukit.cli import help_ru
+
+    for holder, attr in _help_texts(app):
+        en = getattr(holder, "_help_en", None)
+        if en is None:
+            en = getattr(holder, attr)
+            if not isinstance(en, str) or not en:
+                continue  # none, or typer's placeholder for "not given"
+            holder._help_en = en
+        setattr(holder, attr, tr(en, help_ru.RU.get(en, en), lang))
+    help_ru.panels(lang)
+    app._help_lang = tr("en", "ru", lang)
+
+
 def _lang_after_command(args: list[str]) -> list[str]:
     """``imukit --lang ru info f.csv`` as ``imukit info f.csv --lang ru``: every command takes
     --lang (a group's, such as calibrate's, on its subcommands), and the root has no options of
@@ -122,6 +158,23 @@ def _lang_after_command(args: list[str]) -> list[str]:
     if len(args) >= 2 and args[0].startswith("--lang=") and not args[1].startswith("-"):
         return [*args[1:], args[0]]
     return args
+
+
+def _help_without_lang(args: list[str]) -> list[str]:
+    """``imukit --help --lang ru``, ``imukit calibrate -h --lang ru``: the help's language is
+    read from the words (localise_help), so --lang leaves them; the root and the groups
+    (calibrate, dev) take no --lang of their own and would refuse it."""
+    if not {"--help", "-h"} & set(args):
+        return args
+    out, skip = [], False
+    for a in args:
+        if skip or a.startswith("--lang="):
+            skip = False
+        elif a == "--lang":
+            skip = True
+        else:
+            out.append(a)
+    return out
 
 
 def _os_message(exc: OSError):
@@ -158,11 +211,14 @@ def main(argv: list[str] | None = None) -> None:
     args = list(sys.argv[1:] if argv is None else argv)
     args = _lang_after_command(args)
     common.start_run()
+    help_lang = usage.lang_in(args) or common.run_lang()
+    args = _help_without_lang(args)
     commands = [c for names in COMMAND_MODULES.values() for c in names]
     if (unknown := usage.unknown_command(args, commands)) is not None:
         _fail(unknown, code=2, lang=usage.lang_in(args))
     try:
         register_commands(args)
+        localise_help(help_lang)
         # not standalone: click's usage errors come here, to be one line in the reader's language
         code = app(args=args, prog_name="imukit", standalone_mode=False)
     except usage.click_exceptions().NoArgsIsHelpError as exc:

@@ -15,8 +15,9 @@ from imukit.cli.common import (
 )
 from imukit.i18n import Text, count
 
+# \\[: rich takes "[@BAUD]" for a markup tag and drops it
 SOURCE_HELP = (
-    "auto | sim[:BOARD] | serial:PORT[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. "
+    "auto | sim[:BOARD] | serial:PORT\\[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. "
     "auto uses an attached sensor, else the simulator."
 )
 

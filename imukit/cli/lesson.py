@@ -185,6 +185,7 @@ def demo_cmd(
     """Draw a demo figure for the lecture hall, or list the demos.
 
     Example: imukit demo altitude --save altitude.png --lang ru
+
     Every figure for slides: imukit demo --all --save-dir slides/ --lang ru
     """
 

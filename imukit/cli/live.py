@@ -8,7 +8,8 @@ import typer
 
 from imukit.cli.common import LANG_OPTION, file_value
 
-SOURCE_HELP = "auto, sim[:BOARD], serial:PORT[@BAUD], i2c:N:CHIP or i2c-sim:CHIP."  # not :BUS: (rich draws it as an emoji)
+# not :BUS: (rich draws it as an emoji); \\[ as rich would take "[@BAUD]" for a tag and drop it
+SOURCE_HELP = "auto, sim[:BOARD], serial:PORT\\[@BAUD], i2c:N:CHIP or i2c-sim:CHIP."
 
 
 def live(
