@@ -32,7 +32,7 @@ RU: dict[str, str] = {
     "Recording (.csv, .csv.gz, .npz); omit it with --source.":
         "Запись (.csv, .csv.gz, .npz); с --source её не указывают.",
     "Calibration file to write (.json).":
-        "Файл калибровки, который нужно записать (.json).",
+        "Куда записать калибровку (.json).",
     "Capture a guided recording from this source instead of FILE (auto, sim, serial:PORT, i2c:N:CHIP).":
         "Записать данные с этого источника, следуя подсказкам, вместо готового файла (auto, sim, serial:PORT, i2c:N:CHIP).",
     "Draw the fit (shown, or saved when there is no screen).":
@@ -63,14 +63,14 @@ RU: dict[str, str] = {
     "Write the figure to FILE.png, .svg or .pdf instead of showing it.":
         "Сохранить рисунок в FILE.png, .svg или .pdf вместо показа на экране.",
     "Draw every demo into --save-dir, with a contact sheet index.html.":
-        "Нарисовать все демонстрации в папку --save-dir, с обзорной страницей index.html.",
+        "Сохранить все демонстрации в папку --save-dir вместе с обзорной страницей index.html.",
     "The folder for --all (created if missing).":
         "Папка для --all (создаётся, если её нет).",
     "File type for --all: png, svg or pdf.":
         "Тип файлов для --all: png, svg или pdf.",
     # simulate
     "Simulate a sensor board going through a motion and save the recording.\n\nEach motion has parameters of its own, given with -p NAME=VALUE; a wrong name lists them (e.g. walk: steps, stride, shape, gait). A foot-mounted walk needs -r 200 or more (its heel-strike shocks last 16–32 ms); then navigate it with imukit drift walk.csv --zupt.\n\nExample: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nExample: imukit simulate walk -r 200 -p steps=20 -o walk.csv":
-        "Смоделировать плату с датчиками, совершающую заданное движение, и сохранить запись.\n\nУ каждого движения свои параметры, они задаются через -p NAME=VALUE; неверное имя выводит их список (например, у walk: steps, stride, shape, gait). Для ходьбы с датчиком на ботинке нужна частота -r 200 или выше (удары пятки длятся 16–32 мс); пройденный путь затем восстанавливает imukit drift walk.csv --zupt.\n\nПример: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nПример: imukit simulate walk -r 200 -p steps=20 -o walk.csv",
+        "Смоделировать плату с датчиками, совершающую заданное движение, и сохранить запись.\n\nУ каждого движения свои параметры, они задаются через -p NAME=VALUE; при неверном имени выводится их список (например, у walk: steps, stride, shape, gait). Для ходьбы с датчиком на ботинке нужна частота -r 200 или выше (удары пятки длятся 16–32 мс); пройденный путь затем восстанавливает imukit drift walk.csv --zupt.\n\nПример: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nПример: imukit simulate walk -r 200 -p steps=20 -o walk.csv",
     "Motion: static, six_position, turntable, tumble, poses, thermal_ramp, walk, stairs.":
         "Движение: static, six_position, turntable, tumble, poses, thermal_ramp, walk, stairs.",
     "Board preset: course, bno055, mpu6050, icm20948.":
@@ -78,7 +78,7 @@ RU: dict[str, str] = {
     "Sensor errors: typical (datasheet) or none (ideal).":
         "Погрешности датчиков: typical (типичные, по документации) или none (идеальные датчики).",
     "Duration, s (default: the motion's own length).":
-        "Длительность, с (по умолчанию — собственная длительность движения).",
+        "Длительность, с (по умолчанию — длительность самого движения).",
     "Sample rate, Hz.":
         "Частота дискретизации, Гц.",
     "Random seed, for a repeatable recording.":
@@ -155,7 +155,7 @@ RU: dict[str, str] = {
     "Reference (sea-level or start) pressure, hPa; 'start' is used with --relative.":
         "Опорное давление (на уровне моря), гПа; с --relative опорой служит давление в начале записи.",
     "Height above the first second of the record (default) or altitude above --p0.":
-        "--relative: высота над точкой первой секунды записи (по умолчанию); --absolute: высота над уровнем давления --p0.",
+        "--relative: высота относительно начала записи (по среднему давлению первой секунды; по умолчанию); --absolute: высота над уровнем давления --p0.",
     "Use the recording's temperature in the hypsometric formula instead of the ISA one.":
         "Брать в гипсометрической формуле температуру из записи, а не из стандартной атмосферы (ISA).",
     "Draw pressure and height against time.":
@@ -229,7 +229,7 @@ RU: dict[str, str] = {
     "Also record every sample to FILE.csv (or .csv.gz).":
         "Также записывать все отсчёты в FILE.csv (или .csv.gz).",
     "Stop after this many seconds of samples (needed headless).":
-        "Остановиться через столько секунд данных (без экрана обязательно).",
+        "Остановиться, получив столько секунд данных (без экрана этот параметр обязателен).",
     "Draw off-screen and save the last frame (.png); implies headless.":
         "Рисовать в памяти и сохранить последний кадр (.png); экран тогда не нужен.",
     "Frames per second to draw.":
@@ -262,9 +262,9 @@ RU: dict[str, str] = {
     "Exercise to start with (default: the next unsolved).":
         "С какого упражнения начать (по умолчанию — со следующего нерешённого).",
     "Seconds between looks at the files.":
-        "Секунды между просмотрами файлов.",
+        "Пауза между просмотрами файлов, с.",
     "Stop after this many checks (0: never).":
-        "Остановиться после стольких проверок (0 — никогда).",
+        "Остановиться после этого числа проверок (0 — не останавливаться).",
     "Check once and stop.":
         "Проверить один раз и остановиться.",
     # hint
@@ -339,7 +339,7 @@ RU: dict[str, str] = {
         "Инструменты для авторов курса. Пример: imukit dev check",
     # dev check
     "Prove every exercise: starters fail, solutions pass public and instructor tests, hints, TODOs.\n\nExample: imukit dev check --mutants":
-        "Проверить каждое упражнение: заготовки не проходят тесты, решения проходят открытые тесты и тесты преподавателя; подсказки, TODO.\n\nПример: imukit dev check --mutants",
+        "Проверить каждое упражнение: заготовки не проходят тесты, решения проходят открытые тесты и тесты преподавателя; проверяются также подсказки и TODO.\n\nПример: imukit dev check --mutants",
     "Comma-separated exercise ids or numbers.":
         "Идентификаторы или номера упражнений через запятую.",
     "Parallel runs (default: the number of CPUs).":
