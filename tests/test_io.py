@@ -243,6 +243,22 @@ def test_a_time_column_without_a_unit_is_named(tmp_path, run_cli):
     assert "«Время, мс»" in err and err.strip().count("\n") == 0
 
 
+def test_a_serial_monitor_copy_reads_as_the_board_sent_it(tmp_path, run_cli):
+    # the Arduino IDE's Serial Monitor with "Show timestamp": the host's receive time first
+    rows = ["millis,ax_g,ay_g,az_g"] + [f"{10 * k},0.01,-0.02,1.0{k % 10}" for k in range(200)]
+    stamped = "".join(f"20:06:{21 + k * 0.01:06.3f} -> {r}\r\n" for k, r in enumerate(rows))
+    path = tmp_path / "monitor.txt"
+    path.write_text(stamped, newline="")
+    plain = tmp_path / "plain.csv"
+    plain.write_text("\n".join(rows) + "\n")
+    a, b = load(path), load(plain)
+    np.testing.assert_array_equal(a.t, b.t)  # the board's millis, not the receive times
+    np.testing.assert_array_equal(a.acc, b.acc)
+    assert "Serial Monitor" in a.meta["read"]["dialect"]
+    code, out, err = run_cli("info", path, "--lang", "ru")
+    assert code == 0 and "время приёма Serial Monitor в начале строк отброшено" in out, err
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

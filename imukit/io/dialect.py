@@ -50,6 +50,7 @@ class Dialect:
     imukit: bool = False  # the file starts with the imukit magic line
     notes: list[tuple[str, str]] = field(default_factory=list)
     utf16: bool = False  # the file is UTF-16, read converted to UTF-8 (``encoding`` is then utf-8)
+    monitor: bool = False  # each line starts with the Arduino Serial Monitor's '12:00:01.250 -> '
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
@@ -68,10 +69,26 @@ class Dialect:
         if self.units_row:
             en.append("units row")
             ru.append("строка единиц")
+        if self.monitor:
+            en.append("the Serial Monitor's receive times before each line left out")
+            ru.append("время приёма Serial Monitor в начале строк отброшено")
         return ", ".join(en), ", ".join(ru)
 
 
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
+# The Arduino IDE's Serial Monitor with "Show timestamp" on: the host's receive time, then " -> ".
+_MONITOR = re.compile(rb"^\d\d:\d\d:\d\d\.\d{3} -> ?", re.M)
+
+
+def from_monitor(raw: bytes) -> bytes:
+    """A Serial Monitor copy without its receive times: the board's own lines as it sent them."""
+    return _MONITOR.sub(b"", raw)
+
+
+def is_monitor(raw: bytes) -> bool:
+    """Whether every one of the first lines starts with a Serial Monitor receive time."""
+    lines = [ln for ln in raw[:4096].split(b"\n")[:20] if ln.strip()]
+    return len(lines) > 1 and all(_MONITOR.match(ln) for ln in lines[:-1])
 
 
 def from_utf16(raw: bytes) -> bytes:
@@ -171,13 +188,17 @@ def is_number(cell: str, decimal: str = ".") -> bool:
 def sniff(raw: bytes, path) -> Dialect:
     """Find the dialect from the first HEAD_BYTES of a file (decompressed).
 
-    UTF-16 is sniffed converted to UTF-8 (``utf16`` set); ``data_offset`` then counts in
-    the converted bytes, so the reader converts the file the same way.
+    UTF-16 is sniffed converted to UTF-8 (``utf16`` set), a Serial Monitor copy without its
+    receive times (``monitor``); ``data_offset`` then counts in the converted bytes, so the
+    reader converts the file the same way.
     """
     sampled = len(raw) >= HEAD_BYTES  # the file goes on: the last line may be cut
     utf16 = raw.startswith(UTF16_BOMS)
     if utf16:
         raw = from_utf16(raw)
+    monitor = is_monitor(raw)
+    if monitor:
+        raw = from_monitor(raw)
     text, encoding, bom = decode_head(raw, path)
     lines = text.split("\n")
     if sampled and len(lines) > 1:
@@ -223,6 +244,7 @@ def sniff(raw: bytes, path) -> Dialect:
         columns=cols,
         units_row=units_row,
         utf16=utf16,
+        monitor=monitor,
     )
     _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
     junk = [i for i in content if i < hi]

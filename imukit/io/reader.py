@@ -35,6 +35,7 @@ from imukit.io.columns import CANONICAL, DEFAULT_UNITS, REFERENCE_COLUMNS, TRIAD
 from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
+    from_monitor,
     from_utf16,
     is_comment,
     point_decimals,
@@ -392,6 +393,8 @@ def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None, rate: flo
             fh.seek(0)
             if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
                 fh = io.BytesIO(from_utf16(fh.read()))
+            if d.monitor:  # a Serial Monitor copy: as small, read without its receive times
+                fh = io.BytesIO(from_monitor(fh.read()))
             return _read_rows(
                 fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate
             )

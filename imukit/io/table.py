@@ -22,6 +22,7 @@ from imukit.io.dialect import (
     Dialect,
     decode,
     first_separator,
+    from_monitor,
     from_utf16,
     is_comment,
     point_decimals,
@@ -51,6 +52,8 @@ def read_table(
     d = sniff(raw[:HEAD_BYTES], path)
     if d.utf16:
         raw = from_utf16(raw)
+    if d.monitor:
+        raw = from_monitor(raw)
     lines = _lines(decode(raw, path))
     names = list(d.names)
     while names and not names[-1]:
