@@ -190,6 +190,25 @@ def test_the_grade_command_explains_each_flag_and_names_a_linked_file(tmp_path, 
     assert msg.startswith("altitude.py — ссылка на ") and "сдайте сам файл" in msg
 
 
+def test_a_submission_handed_in_as_an_archive_is_named_not_dropped(tmp_path, run_cli):
+    subs = tmp_path / "subs"
+    ws, _ = init_workspace(subs / "ivanov")
+    _solve(ws, "01")
+    shutil.make_archive(str(subs / "sidorov"), "zip", ws)
+    (subs / "notes.txt").write_text("not a submission")
+    code, out, err = run_cli("grade", subs, "-o", tmp_path / "res", "--only", "01", "-j", "1")
+    assert code == 0, err
+    assert "not graded: 1 archive(s), sidorov.zip" in err and "unzip sidorov.zip -d sidorov" in err
+    rows = list(csv.DictReader((tmp_path / "res" / "grades.csv").open()))
+    assert [r["student"] for r in rows] == ["ivanov"]
+    only = tmp_path / "only_zips"
+    only.mkdir()
+    shutil.copy(subs / "sidorov.zip", only)
+    code, out, err = run_cli("grade", only, "-o", tmp_path / "res2", "--lang", "ru")
+    assert code == 1 and "архивы, а не папки студентов (sidorov.zip)" in err
+    assert err.strip().count("\n") == 0 and not (tmp_path / "res2").exists()
+
+
 def test_junit_and_gradescope_files(graded):
     kinds, out, rows = graded
     tree = ET.parse(out / "junit.xml")

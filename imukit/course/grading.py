@@ -262,6 +262,8 @@ def find_students(submissions: Path) -> tuple[list[tuple[str, Path]], list[str]]
             dotted.append(p.name)
             continue
         out.append((p.name, p))
+    if not out and archives(submissions):
+        return [], dotted  # the caller says what to do with the archives
     if not out:
         raise CourseError(
             f"{submissions} holds no student folders", ru=f"в {submissions} нет папок студентов"
@@ -309,6 +311,18 @@ def explain_flag(flag: str, lang: str = "en") -> str:
     en, ru = texts
     what = what.replace(",", ", ")
     return tr(en.replace("{what}", what), ru.replace("{what}", what), lang or "en")
+
+
+ARCHIVES = (".zip", ".tar", ".tar.gz", ".tgz", ".tar.bz2", ".tar.xz", ".7z", ".rar")
+
+
+def archives(submissions: Path) -> list[str]:
+    """The archives lying among the student folders (submissions handed in packed)."""
+    return sorted(
+        p.name
+        for p in Path(submissions).iterdir()
+        if p.is_file() and p.name.lower().endswith(ARCHIVES)
+    )
 
 
 def linked_outside(ws: Path) -> str | None:
@@ -537,6 +551,27 @@ def grade_class(
                 "(rename them to grade them)",
                 f"пропущены папки, чьё имя начинается с точки ({len(dotted)}): {', '.join(dotted)} "
                 "(переименуйте их, чтобы оценить)",
+                lang,
+            )
+        )
+    single_ws = len(found) == 1 and found[0][1] == submissions
+    packed = [] if single_ws else archives(submissions)
+    if packed:  # a submission handed in as an archive is not graded: say so, never drop it
+        names = ", ".join(packed)
+        stem = re.sub(r"(\.tar)?\.[^.]+$", "", packed[0])
+        advice = (
+            f"unpack each into a folder of its own (e.g. unzip {packed[0]} -d {stem}) and grade again",
+            f"распакуйте каждый в отдельную папку (например, unzip {packed[0]} -d {stem}) и оцените снова",
+        )
+        if not students:
+            raise CourseError(
+                f"{submissions} holds archives, not student folders ({names}); {advice[0]}",
+                ru=f"в {submissions} архивы, а не папки студентов ({names}); {advice[1]}",
+            )
+        warnings.append(
+            tr(
+                f"not graded: {len(packed)} archive(s), {names}; {advice[0]}",
+                f"не оценены архивы ({len(packed)}): {names}; {advice[1]}",
                 lang,
             )
         )
