@@ -259,6 +259,37 @@ def test_a_serial_monitor_copy_reads_as_the_board_sent_it(tmp_path, run_cli):
     assert code == 0 and "время приёма Serial Monitor в начале строк отброшено" in out, err
 
 
+def _clock(s):
+    s %= 86400.0
+    return f"{int(s // 3600):02d}:{int(s % 3600 // 60):02d}:{s % 60:06.3f}"
+
+
+def test_clock_times_in_an_excel_export_read_as_seconds_from_zero(tmp_path, run_cli):
+    # Excel in a Russian locale: a time-of-day column without a unit, decimal commas, cp1251
+    start = 20 * 3600 + 6 * 60 + 21.12
+    rows = "".join(
+        f"{_clock(start + k * 0.01)};0,01;-0,02;1,00\r\n".replace(".", ",") for k in range(300)
+    )
+    path = tmp_path / "excel.csv"
+    head = "Время;Ускорение X, g;Ускорение Y, g;Ускорение Z, g\r\n"
+    path.write_bytes((head + rows).encode("cp1251"))
+    rec = load(path)
+    assert len(rec) == 300 and rec.t[0] == 0.0
+    np.testing.assert_allclose(rec.t, np.arange(300) * 0.01, atol=1e-6)
+    notes = [en for en, _ in rec.meta["read"]["notes"]]
+    assert "t = 0 s at the first clock time, 20:06:21.120" in notes
+    assert "clock times (hh:mm:ss) read as seconds" in rec.meta["read"]["dialect"]
+    code, out, err = run_cli("info", path, "--lang", "ru")
+    assert code == 0 and "20:06:21,120" in err, err
+    # past midnight the day goes on: no reset, no segment
+    late = tmp_path / "midnight.csv"
+    lines = [f"{_clock(86398.0 + k * 0.01)},0.01,-0.02,1.0" for k in range(400)]
+    late.write_text("time,acc_x_g,acc_y_g,acc_z_g\n" + "\n".join(lines) + "\n")
+    rec = load(late)
+    np.testing.assert_allclose(rec.t, np.arange(400) * 0.01, atol=1e-6)
+    assert len(rec.segments()) == 1 and "resets" not in rec.meta
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

@@ -51,6 +51,7 @@ class Dialect:
     notes: list[tuple[str, str]] = field(default_factory=list)
     utf16: bool = False  # the file is UTF-16, read converted to UTF-8 (``encoding`` is then utf-8)
     monitor: bool = False  # each line starts with the Arduino Serial Monitor's '12:00:01.250 -> '
+    clock: bool = False  # the time column holds clock times, hh:mm:ss[.fff] (read as seconds)
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
@@ -69,6 +70,9 @@ class Dialect:
         if self.units_row:
             en.append("units row")
             ru.append("строка единиц")
+        if self.clock:
+            en.append("clock times (hh:mm:ss) read as seconds")
+            ru.append("время суток (чч:мм:сс) прочитано в секундах")
         if self.monitor:
             en.append("the Serial Monitor's receive times before each line left out")
             ru.append("время приёма Serial Monitor в начале строк отброшено")
@@ -78,6 +82,17 @@ class Dialect:
 UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 # The Arduino IDE's Serial Monitor with "Show timestamp" on: the host's receive time, then " -> ".
 _MONITOR = re.compile(rb"^\d\d:\d\d:\d\d\.\d{3} -> ?", re.M)
+
+
+# A clock time as a spreadsheet writes a time-of-day cell: 20:06:21, 20:06:21.120, 20:06:21,120.
+_CLOCK = re.compile(r"(?<![\d.:])(\d{1,2}):([0-5]\d):([0-5]\d(?:[.,]\d+)?)(?![\d:])")
+
+
+def clock_seconds(text: str) -> str:
+    """Clock times in ``text`` as seconds of the day: '20:06:21.5' -> '72381.5'."""
+    return _CLOCK.sub(
+        lambda m: repr(int(m[1]) * 3600 + int(m[2]) * 60 + float(m[3].replace(",", "."))), text
+    )
 
 
 def from_monitor(raw: bytes) -> bytes:
@@ -231,6 +246,10 @@ def sniff(raw: bytes, path) -> Dialect:
     ):
         decimal = ","
     quoted = any('"' in lines[j] for j in content if j >= data_i)
+    tj = next((j for j, c in enumerate(cols) if c is not None and c.channel == "t"), None)
+    clock = tj is not None and bool(sample) and all(
+        len(row) > tj and _CLOCK.fullmatch(row[tj].strip().strip('"')) for row in sample
+    )
     d = Dialect(
         encoding=encoding,
         sep=sep,
@@ -245,6 +264,7 @@ def sniff(raw: bytes, path) -> Dialect:
         units_row=units_row,
         utf16=utf16,
         monitor=monitor,
+        clock=clock,
     )
     _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
     junk = [i for i in content if i < hi]

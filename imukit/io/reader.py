@@ -35,6 +35,7 @@ from imukit.io.columns import CANONICAL, DEFAULT_UNITS, REFERENCE_COLUMNS, TRIAD
 from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
+    clock_seconds,
     from_monitor,
     from_utf16,
     is_comment,
@@ -420,6 +421,8 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
             ignored.append(name)
             continue
         unit = col.unit
+        if col.channel == "t" and d.clock:
+            unit = "s"  # hh:mm:ss, whatever the header says
         if unit is None:
             if name.strip().lower() not in CANONICAL and not (col.channel == "t" and d.imukit):
                 unitless.append(name)
@@ -587,6 +590,8 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     for chunk, line0 in _chunks(fh, d.data_offset, d.data_line):
         text = chunk.decode(codec, errors="replace")
         text = point_decimals(text, d)
+        if d.clock:
+            text = clock_seconds(text)
         arr, lines = _parse_fast(text, d, usecols, ncells)
         if arr is None:
             arr, lines, resets_here = _parse_slow(
@@ -633,6 +638,8 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     if rate is None:
         t = out.pop("t")
         t0 = to_si(t_raw0, plan["t"][0][1])
+        if d.clock:  # past midnight the clock starts the day again: the day goes on
+            t[1:] += 86400.0 * np.cumsum(np.diff(t) < -43200.0)
     else:
         if bad_lines or header_resets:
             # row k at k/rate holds only if no row is missing: a skipped line would shift
@@ -659,6 +666,15 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     meta = dict(d.meta) if d.meta else {}
     if abs(t0) >= EPOCH_S:
         meta["time_origin_s"] = t0  # Unix time of the first sample: t counts from it
+    elif d.clock:  # seconds of the day are no origin to keep: t = 0 at the first clock time
+        h, m = divmod(t0, 3600.0)
+        first = f"{int(h):02d}:{int(m // 60):02d}:{m % 60:06.3f}"
+        notes.append(
+            (
+                f"t = 0 s at the first clock time, {first}",
+                f"t = 0 с в первой отметке времени суток, {first.replace('.', ',')}",
+            )
+        )
     elif t0 != 0.0:
         t += t0
     if not d.imukit:
