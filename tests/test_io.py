@@ -290,6 +290,25 @@ def test_clock_times_in_an_excel_export_read_as_seconds_from_zero(tmp_path, run_
     assert len(rec.segments()) == 1 and "resets" not in rec.meta
 
 
+@pytest.mark.parametrize(
+    "date, sep, comma",
+    [("2023-5-9 ", "\t", False), ("17.12.2026 ", ";", True)],  # WitMotion; Russian Excel
+)
+def test_a_date_before_the_clock_time_is_left_out(tmp_path, date, sep, comma):
+    start = 14 * 3600 + 22 * 60 + 1.123
+    rows = []
+    for k in range(300):
+        stamp, gz = date + _clock(start + k * 0.01), "0.25"
+        if comma:  # decimal commas everywhere; the date's points must not hide them
+            stamp, gz = stamp[:-4] + "," + stamp[-3:], "0,25"
+        rows.append(sep.join([stamp, "0", gz, "-" + gz]))
+    path = tmp_path / "dated.csv"
+    path.write_text(sep.join(["time", "gyr_x_dps", "gyr_y_dps", "gyr_z_dps"]) + "\n" + "\n".join(rows) + "\n")
+    rec = load(path)
+    np.testing.assert_allclose(rec.t, np.arange(300) * 0.01, atol=1e-6)
+    np.testing.assert_allclose(rec.gyr[0], np.radians([0.0, 0.25, -0.25]))
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

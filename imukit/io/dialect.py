@@ -85,7 +85,11 @@ _MONITOR = re.compile(rb"^\d\d:\d\d:\d\d\.\d{3} -> ?", re.M)
 
 
 # A clock time as a spreadsheet writes a time-of-day cell: 20:06:21, 20:06:21.120, 20:06:21,120.
-_CLOCK = re.compile(r"(?<![\d.:])(\d{1,2}):([0-5]\d):([0-5]\d(?:[.,]\d+)?)(?![\d:])")
+# A date before it (2023-5-9, 17.12.2026) is left out: past midnight the day goes on anyway.
+_CLOCK = re.compile(
+    r"(?<![\d.:/-])(?:(?:\d{4}-\d{1,2}-\d{1,2}|\d{1,2}[./]\d{1,2}[./]\d{2,4})[ T])?"
+    r"(\d{1,2}):([0-5]\d):([0-5]\d(?:[.,]\d+)?)(?![\d:])"
+)
 
 
 def clock_seconds(text: str) -> str:
@@ -239,17 +243,18 @@ def sniff(raw: bytes, path) -> Dialect:
         _refuse_layout(lines, content, path)
     hi, sep, names, cols, units_row, data_i = found
     sample = [split(lines[j], sep) for j in content if j >= data_i][:50]
-    cells = [c for row in sample for c in row]
+    tj = next((j for j, c in enumerate(cols) if c is not None and c.channel == "t"), None)
+    clock = tj is not None and bool(sample) and all(
+        len(row) > tj and _CLOCK.fullmatch(row[tj].strip().strip('"')) for row in sample
+    )
+    # the decimal mark from the numbers, not from a date's points (17.12.2026)
+    cells = [c for row in sample for k, c in enumerate(row) if not (clock and k == tj)]
     decimal = "."
     if any(_DECIMAL_COMMA.match(c) for c in cells) and not any(
         re.match(r"^\s*-?\d+\.\d+", c) for c in cells
     ):
         decimal = ","
     quoted = any('"' in lines[j] for j in content if j >= data_i)
-    tj = next((j for j, c in enumerate(cols) if c is not None and c.channel == "t"), None)
-    clock = tj is not None and bool(sample) and all(
-        len(row) > tj and _CLOCK.fullmatch(row[tj].strip().strip('"')) for row in sample
-    )
     d = Dialect(
         encoding=encoding,
         sep=sep,
