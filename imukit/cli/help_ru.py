@@ -152,8 +152,8 @@ RU: dict[str, str] = {
         "Запись с каналом давления (Па).",
     "Convert these pressures (hPa) instead of a file; repeat the option.":
         "Пересчитать в высоту эти давления (гПа) вместо файла; параметр можно повторять.",
-    "Reference (sea-level or start) pressure, hPa; 'start' is used with --relative.":
-        "Опорное давление (на уровне моря), гПа; с --relative опорой служит давление в начале записи.",
+    "Reference pressure, hPa (the sea-level one for altitude); with --relative the mean pressure of the record's first second is the reference instead.":
+        "Опорное давление, гПа (для высоты над морем — давление на уровне моря); с --relative опорой служит среднее давление первой секунды записи.",
     "Height above the first second of the record (default) or altitude above --p0.":
         "--relative: высота относительно начала записи (по среднему давлению первой секунды; по умолчанию); --absolute: высота над уровнем давления --p0.",
     "Use the recording's temperature in the hypsometric formula instead of the ISA one.":

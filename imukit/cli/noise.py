@@ -656,7 +656,7 @@ def altitude(
     p0_hpa: float = typer.Option(
         1013.25,
         "--p0",
-        help="Reference (sea-level or start) pressure, hPa; 'start' is used with --relative.",
+        help="Reference pressure, hPa (the sea-level one for altitude); with --relative the mean pressure of the record's first second is the reference instead.",
     ),
     relative: bool = typer.Option(
         True,
