@@ -231,6 +231,7 @@ def test_common_analysis_and_device_errors_in_russian(run_cli, files, tmp_path):
         "record", "--source", "i2c:7:mpu6050", "-o", tmp_path / "r.csv", "-t", "1", env=ru
     )
     _one_line_error(code, err, "шины I2C 7 нет")
+    assert "none" not in err  # no English word in the Russian line
     code, _, err = run_cli("fuse", files["still"], "--filter", "kalman", env=ru)
     _one_line_error(code, err, "неизвестный фильтр")
 

@@ -48,11 +48,12 @@ class SMBusBus:
         self.number = number
         path = f"/dev/i2c-{number}"
         if not os.path.exists(path):
-            have = ", ".join(str(n) for n in bus_numbers()) or "none"
+            have = ", ".join(str(n) for n in bus_numbers())
             raise DeviceError(
-                f"there is no I2C bus {number} ({path} is missing; buses here: {have}); "
+                f"there is no I2C bus {number} ({path} is missing; buses here: {have or 'none'}); "
                 "on a Raspberry Pi enable I2C with raspi-config, or use --source i2c-sim:CHIP",
-                ru=f"шины I2C {number} нет ({path} отсутствует; здесь есть шины: {have}); "
+                ru=f"шины I2C {number} нет ({path} отсутствует; "
+                f"{'здесь есть шины: ' + have if have else 'шин I2C здесь нет'}); "
                 "на Raspberry Pi включите I2C в raspi-config или используйте --source i2c-sim:CHIP",
             )
         try:
