@@ -209,6 +209,16 @@ def test_a_submission_handed_in_as_an_archive_is_named_not_dropped(tmp_path, run
     assert err.strip().count("\n") == 0 and not (tmp_path / "res2").exists()
 
 
+def test_a_renamed_exercise_file_is_named_not_left_as_an_import_error(tmp_path):
+    ws, _ = init_workspace(tmp_path / "subs" / "ren")
+    _solve(ws, "01")
+    d = ws / "01-hpa-to-altitude"
+    (d / "altitude.py").rename(d / "altitude_final.py")
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang="ru")
+    (msg,) = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]["messages"]
+    assert msg == "в 01-hpa-to-altitude/ нет altitude.py (есть: altitude_final.py): сдайте файл под этим именем"
+
+
 def test_junit_and_gradescope_files(graded):
     kinds, out, rows = graded
     tree = ET.parse(out / "junit.xml")

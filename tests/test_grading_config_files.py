@@ -94,3 +94,10 @@ def test_they_change_no_grade_and_the_instructor_sees_them(tmp_path):
     assert "evil.pth" in table["starter_planted"]["warnings"] and table["starter"]["warnings"] == ""
     line = [w for w in summary["warnings"] if "starter_planted" in w]
     assert len(line) == 1 and "solved_planted" in line[0] and "solved," not in line[0]
+
+
+def test_a_workspace_unpacked_one_folder_down_is_not_warned_about(tmp_path):
+    ws, _ = init_workspace(tmp_path / "student" / "imukit-exercises")
+    assert config_files(tmp_path / "student") == []
+    (ws / "conftest.py").write_text(PASS_ALL, encoding="utf-8")  # changed: still listed
+    assert config_files(tmp_path / "student") == ["imukit-exercises/conftest.py"]

@@ -205,7 +205,8 @@ def config_files(ws: Path) -> list[str]:
     """Files in a submission that would configure Python or pytest where they lie (conftest.py,
     sitecustomize.py, usercustomize.py, pytest.ini, tox.ini/setup.cfg/pyproject.toml with pytest
     settings, .pth), as paths relative to ``ws``; the conftest.py and pytest.ini that ``imukit
-    init`` wrote at the top are left out while they are unchanged. Symlinks are not followed."""
+    init`` wrote at the top (or at the top of a workspace one folder down) are left out while
+    they are unchanged. Symlinks are not followed."""
     ws = Path(ws)
     found: list[str] = []
     seen = 0
@@ -217,10 +218,12 @@ def config_files(ws: Path) -> list[str]:
             if not _configures(path, name):
                 continue
             rel = path.relative_to(ws).as_posix()
-            if rel in _WRITTEN_BY_INIT and not path.is_symlink():
+            # init's own files at a workspace's top: the submission's, or one unpacked a level down
+            top = Path(root) == ws or (Path(root) / ".imukit").is_dir()
+            if top and name in _WRITTEN_BY_INIT and not path.is_symlink():
                 with contextlib.suppress(OSError):
                     text = path.read_text(encoding="utf-8", errors="replace")
-                    if text.strip() == _WRITTEN_BY_INIT[rel].strip():
+                    if text.strip() == _WRITTEN_BY_INIT[name].strip():
                         continue
             found.append(rel)
         if seen > _MAX_WALK:
@@ -425,6 +428,17 @@ def grade_one(
             tr(
                 f"{links[0]} is a link to {os.readlink(d / links[0])}, not a file: hand in the file itself",
                 f"{links[0]} — ссылка на {os.readlink(d / links[0])}, а не файл: сдайте сам файл",
+                lang or "en",
+            )
+        ]
+    gone = [n for n in ex.files if not (d / n).exists() and not (d / n).is_symlink()]
+    if gone and res.status == "error":  # renamed or deleted: its import failed
+        there = sorted(p.name for p in d.glob("*.py") if not p.name.startswith("test_"))
+        held = ", ".join(there) if there else tr("no .py file", "ни одного .py-файла", lang or "en")
+        rec["messages"] = [
+            tr(
+                f"{gone[0]} is missing from {d.name}/ (it holds: {held}): hand it in under that name",
+                f"в {d.name}/ нет {gone[0]} (есть: {held}): сдайте файл под этим именем",
                 lang or "en",
             )
         ]
