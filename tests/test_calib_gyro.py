@@ -84,10 +84,21 @@ def test_no_turn_and_nan_raise():
         fit_gyro(rec.replace(gyr=bad), angle_deg=90.0)
 
 
+def test_turns_without_an_angle_are_said_to_be_unused():
+    board = imu("course").only("offset", "scale", "noise")
+    rec, _ = simulate(turntable(), board, rng=2)
+    cal = fit_gyro(rec)
+    assert cal.fit["method"] == "static offset" and np.allclose(cal.scale, 1.0)
+    (w,) = cal.fit["warnings"]
+    assert w["en"].startswith("6 turn(s) found") and "--angle 360" in w["en"]
+    assert "--angle 360" in w["ru"] and "масштаб остаётся 1" in w["ru"]
+
+
 def test_offset_only_and_g_sensitivity_from_the_six_faces():
     board = imu("course").only("offset", "g_sensitivity", "noise")
     rec, tr = simulate(six_position(dwell=30.0), board, rng=4)
     cal = fit_gyro(rec)
+    assert not cal.fit.get("warnings")  # turns of 90° and 180°: not a known-angle session
     truth = true_calibration(board.gyr)
     assert cal.fit["g_sensitivity_axes"] == ["x", "y", "z"]
     # Each column of G is the ±1 g offset difference / 2g: σ = σ_sample/√n · √2 / (2g).

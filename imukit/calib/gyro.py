@@ -58,6 +58,21 @@ def _turn_axis_check(g1: np.ndarray, g2: np.ndarray, axis: int, angle: float) ->
     return float(np.arccos(c))
 
 
+def _turns(rec, segs, Z, G, min_turn_deg: float) -> list:
+    """(still before, still after, turned angle vector, rad) for each turn of at least
+    ``min_turn_deg`` between consecutive still segments, offset and g-sensitivity removed."""
+    out = []
+    for s1, s2 in zip(segs[:-1], segs[1:], strict=False):
+        i0, i1 = s1.i1 - 1, s2.i0 + 1
+        w = rec.gyr[i0:i1] - Z
+        if rec.acc is not None:
+            w = w - rec.acc[i0:i1] @ G.T
+        th = _trapz(w, rec.t[i0:i1])
+        if np.linalg.norm(th) >= np.radians(min_turn_deg):
+            out.append((s1, s2, th))
+    return out
+
+
 def fit_gyro(
     rec,
     angle_deg: float | None = None,
@@ -100,6 +115,24 @@ def fit_gyro(
         ).tolist(),
     }
     if angle_deg is None:
+        turns = _turns(rec, segs, Z, G, min_turn_deg)
+        sizes = np.array([np.linalg.norm(th) for _, _, th in turns])
+        # turns all of one size were made for a scale fit (a six-face session's are not)
+        if len(sizes) and np.all(np.abs(sizes / np.median(sizes) - 1) < angle_tolerance):
+            add_warning(
+                fit,
+                Text(
+                    "{n} turn(s) found between the still segments ({deg:.0f}° the largest), but "
+                    "without --angle only the offset is fitted and the scale stays 1; give the "
+                    "known angle of the turns, e.g. --angle {hint:g}",
+                    "между участками покоя найдено поворотов: {n} (наибольший {deg:.0f}°), но без "
+                    "--angle оценивается только смещение, масштаб остаётся 1; укажите известный "
+                    "угол поворотов, например --angle {hint:g}",
+                    n=len(turns),
+                    deg=np.degrees(sizes.max()),
+                    hint=90 * max(1, round(np.degrees(np.median(sizes)) / 90)),
+                ),
+            )
         cal = TriadCalibration(
             Z, np.ones(3), np.eye(3), "gyr", "rad/s", fit, G if g_axes else None, _acc_input(rec)
         )
@@ -121,17 +154,9 @@ def fit_gyro(
             f"the turn angle {angle_deg}° is not plausible; give the known angle of each turn in degrees, e.g. --angle 90",
             ru=f"угол поворота {angle_deg}° неправдоподобен; укажите известный угол каждого поворота в градусах, например --angle 90",
         )
-    acc = rec.acc
     meas, true, info = [], [], []
-    for s1, s2 in zip(segs[:-1], segs[1:], strict=False):
-        i0, i1 = s1.i1 - 1, s2.i0 + 1
-        w = rec.gyr[i0:i1] - Z
-        if acc is not None:
-            w = w - acc[i0:i1] @ G.T
-        th = _trapz(w, rec.t[i0:i1])
+    for s1, s2, th in _turns(rec, segs, Z, G, min_turn_deg):
         mag = np.linalg.norm(th)
-        if mag < np.radians(min_turn_deg):
-            continue
         j = int(np.argmax(np.abs(th)))
         where = Text("the turn at {a:.1f}–{b:.1f} s", "поворот на {a:.1f}–{b:.1f} с", a=s1.t1, b=s2.t0)
         if abs(th[j]) < 0.9 * mag:
