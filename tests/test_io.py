@@ -309,6 +309,19 @@ def test_a_date_before_the_clock_time_is_left_out(tmp_path, date, sep, comma):
     np.testing.assert_allclose(rec.gyr[0], np.radians([0.0, 0.25, -0.25]))
 
 
+@pytest.mark.parametrize("space", ["\u00a0", " ", "\u202f"])
+def test_digit_grouping_of_a_russian_spreadsheet_is_read(tmp_path, space):
+    # Excel's number format with a 1000 separator: 101 325,50 (a no-break space in cp1251)
+    grouped = [f"{101325 + k / 2:,.2f}".replace(",", space).replace(".", ",") for k in range(100)]
+    rows = [f"{k / 10:.1f}".replace(".", ",") + f";{g};25,1" for k, g in enumerate(grouped)]
+    path = tmp_path / "baro.csv"
+    text = "Время, с;Давление, Па;Температура, °C\r\n" + "\r\n".join(rows) + "\r\n"
+    path.write_bytes(text.encode("utf-8" if space == "\u202f" else "cp1251"))
+    rec = load(path)
+    np.testing.assert_allclose(rec.pressure, 101325 + np.arange(100) / 2)
+    np.testing.assert_allclose(rec.t, np.arange(100) / 10)
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

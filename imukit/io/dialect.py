@@ -166,10 +166,21 @@ def decode(raw: bytes, path) -> str:
     return decode_head(raw, path, whole=True)[0]
 
 
+# A spreadsheet's digit grouping in a decimal-comma locale: 101 325,5 (no-break or thin space;
+# a plain space too where cells are split by ';' or tabs).
+_GROUPING = re.compile("(?<=\\d)[\u00a0\u202f](?=\\d{3}(?!\\d))")
+_GROUPING_SPACE = re.compile("(?<=\\d)[ \u00a0\u202f](?=\\d{3}(?!\\d))")
+
+
 def point_decimals(text: str, d: Dialect) -> str:
-    """Decimal commas written as points, for float() and numpy (a ',' file quotes them)."""
+    """Decimal commas written as points, for float() and numpy (a ',' file quotes them);
+    digit groups joined (``101 325,5`` -> ``101325.5``)."""
     if d.decimal != ",":
         return text
+    if d.sep in (";", "\t") and (" " in text or "\u00a0" in text or "\u202f" in text):
+        text = _GROUPING_SPACE.sub("", text)
+    elif "\u00a0" in text or "\u202f" in text:
+        text = _GROUPING.sub("", text)
     return _QUOTED_DECIMAL.sub(r"\1.\2", text) if d.sep == "," else text.replace(",", ".")
 
 
