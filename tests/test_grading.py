@@ -219,6 +219,14 @@ def test_a_renamed_exercise_file_is_named_not_left_as_an_import_error(tmp_path):
     assert msg == "в 01-hpa-to-altitude/ нет altitude.py (есть: altitude_final.py): сдайте файл под этим именем"
 
 
+@pytest.mark.parametrize("lang, words", [("en", "an endless loop"), ("ru", "бесконечный цикл")])
+def test_a_process_out_of_cpu_time_suggests_an_endless_loop(lang, words):
+    from imukit.course.results import _crash_reason
+
+    why = _crash_reason({"signal": "SIGXCPU"}, lang)
+    assert "SIGXCPU" in why and words in why
+
+
 def test_junit_and_gradescope_files(graded):
     kinds, out, rows = graded
     tree = ET.parse(out / "junit.xml")

@@ -346,7 +346,11 @@ def _killed_by(signame: str, lang: str) -> str:
     """': killed by SIGXCPU (CPU time limit)': the signal and, for the limits we set, which one."""
     extra = {
         "SIGXFSZ": tr(" (too much output)", " (слишком много вывода)", lang),
-        "SIGXCPU": tr(" (CPU time limit)", " (лимит процессорного времени)", lang),
+        "SIGXCPU": tr(
+            " (CPU time limit: an endless loop, or code far too slow?)",
+            " (лимит процессорного времени: бесконечный цикл или слишком медленный код?)",
+            lang,
+        ),
         "SIGKILL": tr(" (killed: memory or time limit)", " (снят: лимит памяти или времени)", lang),
         "SIGSEGV": tr(" (segmentation fault)", " (ошибка сегментации)", lang),
     }.get(signame, "")
