@@ -322,6 +322,23 @@ def test_digit_grouping_of_a_russian_spreadsheet_is_read(tmp_path, space):
     np.testing.assert_allclose(rec.t, np.arange(100) / 10)
 
 
+def test_a_slower_sensor_in_a_shared_log_is_refused_by_name(tmp_path, run_cli):
+    # a logger that writes the magnetometer on every 10th line only, empty cells between
+    rows = [f"{k / 100:.2f},0.01,0.02,1.0," + ("20,5,-40" if k % 10 == 0 else ",,") for k in range(500)]
+    path = tmp_path / "sparse.csv"
+    path.write_text("t_s,acc_x_g,acc_y_g,acc_z_g,mag_x_uT,mag_y_uT,mag_z_uT\n" + "\n".join(rows) + "\n")
+    with pytest.raises(DataFormatError, match="column mag_x_uT is empty on 450 of the 500 lines"):
+        load(path)
+    code, _, err = run_cli("info", path, "--lang", "ru")
+    assert code == 1 and "столбец mag_x_uT пуст в 450 из 500 строк" in err and err.count("\n") == 1
+    # one empty cell is still that one line's problem
+    one = tmp_path / "one.csv"
+    rows[7] = rows[7].replace("0.02,", ",")
+    one.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n" + "\n".join(r.rsplit(",", 3)[0] for r in rows) + "\n")
+    with pytest.raises(DataFormatError, match="line 9: empty cell in column acc_y_g"):
+        load(one)
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

@@ -569,8 +569,8 @@ def _chunks(fh, offset: int, first_line: int):
 
 
 class _Bad(Exception):
-    def __init__(self, en: str, ru: str):
-        self.en, self.ru = en, ru
+    def __init__(self, en: str, ru: str, empty: int | None = None):
+        self.en, self.ru, self.empty = en, ru, empty  # empty: the column of an empty cell
 
 
 def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress, rate=None):
@@ -774,6 +774,7 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
                     raise _Bad(
                         f"empty cell in column {header_cells[j] or j + 1}",
                         f"пустая ячейка в столбце {header_cells[j] or j + 1}",
+                        empty=j,
                     )
                 try:
                     v = float(cell)
@@ -792,6 +793,8 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
             if skip_bad:
                 bad_lines.append(line0 + k)
                 continue
+            if bad.empty is not None:
+                _refuse_sparse(text, d, bad.empty, header_cells, path, line0, line0 + k)
             raise DataFormatError(
                 f"{bad.en}; fix or delete the line, or read the rest with --skip-bad-lines",
                 ru=f"{bad.ru}; исправьте или удалите строку либо прочтите остальное с --skip-bad-lines",
@@ -803,6 +806,28 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
     del names
     arr = np.array(rows, dtype=float).reshape(len(rows), len(usecols))
     return arr, np.array(lines, dtype=np.int64), resets
+
+
+def _refuse_sparse(text, d: Dialect, j: int, header_cells, path, first: int, line: int) -> None:
+    """Refuse a column that is empty on many lines (a slower sensor in a shared log) by
+    saying so: skipping its empty lines would also drop the other channels' samples."""
+    rows = [split(ln.rstrip("\r"), d.sep) for ln in text.split("\n") if ln.strip() and not is_comment(ln)]
+    empty = sum(len(r) > j and not r[j].strip().strip('"').strip() for r in rows)
+    if empty < 2 or empty < 0.1 * len(rows):
+        return
+    name = header_cells[j] or str(j + 1)
+    raise DataFormatError(
+        f"column {name} is empty on {empty} of the {len(rows)} lines from line {first} (a sensor logged at a lower rate "
+        f"than the others?); every channel must be on every line: --skip-bad-lines keeps only the "
+        f"{len(rows) - empty} complete lines, or delete that sensor's columns to keep the others "
+        "at their full rate",
+        ru=f"столбец {name} пуст в {empty} из {len(rows)} строк начиная со строки {first} (датчик писал реже остальных?); "
+        f"каждый канал должен быть в каждой строке: --skip-bad-lines оставит только полные строки "
+        f"({len(rows) - empty}), или удалите столбцы этого датчика, чтобы остальные сохранили "
+        "свою частоту",
+        path=path,
+        line=line,
+    )
 
 
 # --- NPZ ------------------------------------------------------------------------------------
