@@ -339,6 +339,25 @@ def test_a_slower_sensor_in_a_shared_log_is_refused_by_name(tmp_path, run_cli):
         load(one)
 
 
+@pytest.mark.parametrize(
+    "unit, scale, other",
+    [("g", 1.0, "m/s²"), ("m_s2", 1 / G0, "g"), ("g", 1000 / G0, "mg")],  # values in m/s², g, mg
+)
+def test_an_accelerometer_unit_that_reads_far_from_1_g_is_questioned(tmp_path, unit, scale, other):
+    acc = np.array([0.3, -0.2, G0]) * scale
+    rows = "".join(f"{k / 100:.2f},{acc[0]:.5g},{acc[1]:.5g},{acc[2]:.6g}\n" for k in range(200))
+    path = tmp_path / "a.csv"
+    path.write_text(f"t_s,acc_x_{unit},acc_y_{unit},acc_z_{unit}\n" + rows)
+    rec = load(path)
+    assert len(rec) == 200  # kept as labelled
+    (note,) = [(en, ru) for en, ru in rec.meta["read"]["notes"] if "check the unit" in en]
+    assert f"in {other} it would be 1 g" in note[0] and "проверьте единицы" in note[1]
+    right = tmp_path / "b.csv"
+    right.write_text("t_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n" + "".join(
+        f"{k / 100:.2f},0.3,-0.2,9.9\n" for k in range(200)))
+    assert not any("check the unit" in en for en, _ in load(right).meta["read"]["notes"])
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

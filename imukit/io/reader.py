@@ -44,7 +44,7 @@ from imukit.io.dialect import (
     split,
 )
 from imukit.recording import CHANNELS, Recording
-from imukit.units import to_si
+from imukit.units import G0, pretty, to_si
 
 CHUNK_BYTES = 2 << 20
 EPOCH_S = 1e6
@@ -694,7 +694,39 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
         )
     if header_resets:
         meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
+    if "acc" in out and not d.imukit:
+        _check_acc_unit(out["acc"], plan["acc"][0][1], notes)
     return Recording(t, meta=meta, **out), notes, _line_lookup(index)
+
+
+# Another unit of acceleration that would turn the typical |a| into 1 g: (unit, its factor).
+_ACC_UNITS = (("m/s^2", 1.0), ("g", G0), ("mg", G0 * 1e-3))
+
+
+def _check_acc_unit(acc: np.ndarray, unit: str, notes: list) -> None:
+    """A note when the header's unit of acceleration makes the typical |a| far from 1 g while
+    another unit would make it 1 g (m/s² labelled g reads 9.8 g): the data are kept as labelled."""
+    norm = float(np.median(np.linalg.norm(acc[:: max(1, len(acc) // 20000)], axis=1))) / G0
+    if not norm > 0 or 0.5 < norm < 2.0:
+        return
+    have = to_si(1.0, unit)
+    for other, f in _ACC_UNITS:
+        if other != unit and 0.9 < norm * f / have < 1.1:
+            ru = {"m/s^2": "м/с²", "mg": "мг"}
+            notes.append(
+                Text(
+                    "the accelerometer reads {n:.3g} g typically, as its header's unit ({u}) "
+                    "has it; in {o} it would be 1 g: check the unit in the header",
+                    "акселерометр показывает обычно {n:.3g} g при единицах заголовка ({u_ru}); "
+                    "в {o_ru} было бы 1 g: проверьте единицы в заголовке",
+                    n=norm,
+                    u=pretty(unit),
+                    o=pretty(other),
+                    u_ru=ru.get(unit, unit),
+                    o_ru=ru.get(other, other),
+                ).pair()
+            )
+            return
 
 
 def _grow(out: dict, plan: dict, rows: int) -> None:
