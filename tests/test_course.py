@@ -426,6 +426,19 @@ def test_check_does_not_count_a_pass_against_edited_tests(ws, run_cli):
     assert code == 1 and "differs" not in out and "not counted" not in out
 
 
+def test_tests_with_windows_line_ends_are_not_taken_for_edited(ws, run_cli, tmp_path):
+    # a workspace that went through Windows (git autocrlf, a zip made there): CRLF and a BOM
+    ex = solve(ws, "01")
+    t = ws / ex.id / "test_altitude.py"
+    t.write_bytes(b"\xef\xbb\xbf" + t.read_bytes().replace(b"\n", b"\r\n"))
+    code, out, _ = run_cli("check", "01")
+    assert code == 0 and "differs" not in out and "not counted" not in out, out
+    from imukit.course.grading import grade_class
+
+    summary = grade_class(ws, tmp_path / "res", jobs=1, only="01")
+    assert summary["rows"][0]["flags"] == [] and summary["rows"][0]["total"] == 1
+
+
 def test_check_warns_about_the_library_call_grading_flags(ws, run_cli):
     ex = solve(ws, "01")
     f = ws / ex.id / "altitude.py"

@@ -63,6 +63,13 @@ def sha256(path: Path) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+def text_sha256(path: Path) -> str:
+    """The hash of a text file as written on any system: a BOM and CRLF line ends (Windows,
+    git's autocrlf, a zip made there) do not count as an edit."""
+    raw = Path(path).read_bytes().removeprefix(b"\xef\xbb\xbf").replace(b"\r\n", b"\n")
+    return hashlib.sha256(raw).hexdigest()
+
+
 def test_hashes(ex: ExerciseInfo) -> dict[str, str]:
     """Hashes of an exercise's public tests, keyed by workspace-relative path."""
     return {f"{ex.id}/{p.name}": sha256(p) for p in ex.public_tests()}
@@ -103,8 +110,8 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
         if not mine.is_file():
             out.append(t.name)
             continue
-        h = sha256(mine)
-        if h != sha256(t) and h != recorded.get(f"{ex.id}/{t.name}"):
+        h = text_sha256(mine)
+        if h != text_sha256(t) and h != recorded.get(f"{ex.id}/{t.name}"):
             out.append(t.name)
     return out
 
@@ -116,7 +123,7 @@ def _refresh_unedited_tests(ex: ExerciseInfo, folder: Path, hashes: dict[str, st
         key, target = f"{ex.id}/{src.name}", folder / ex.id / src.name
         if not target.is_file() or key not in hashes:
             continue
-        now, course = sha256(target), sha256(src)
+        now, course = text_sha256(target), sha256(src)
         if now == hashes[key] and now != course:
             shutil.copyfile(src, target)
             hashes[key] = course
