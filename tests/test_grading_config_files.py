@@ -101,3 +101,11 @@ def test_a_workspace_unpacked_one_folder_down_is_not_warned_about(tmp_path):
     assert config_files(tmp_path / "student") == []
     (ws / "conftest.py").write_text(PASS_ALL, encoding="utf-8")  # changed: still listed
     assert config_files(tmp_path / "student") == ["imukit-exercises/conftest.py"]
+
+
+def test_init_files_with_windows_line_ends_are_init_files(tmp_path):
+    ws, _ = init_workspace(tmp_path / "student")
+    for name in ("conftest.py", "pytest.ini"):
+        f = ws / name
+        f.write_bytes(b"\xef\xbb\xbf" + f.read_bytes().replace(b"\n", b"\r\n"))
+    assert config_files(ws) == []

@@ -222,8 +222,8 @@ def config_files(ws: Path) -> list[str]:
             top = Path(root) == ws or (Path(root) / ".imukit").is_dir()
             if top and name in _WRITTEN_BY_INIT and not path.is_symlink():
                 with contextlib.suppress(OSError):
-                    text = path.read_text(encoding="utf-8", errors="replace")
-                    if text.strip() == _WRITTEN_BY_INIT[name].strip():
+                    text = path.read_text(encoding="utf-8-sig", errors="replace")
+                    if text.replace("\r\n", "\n").strip() == _WRITTEN_BY_INIT[name].strip():
                         continue
             found.append(rel)
         if seen > _MAX_WALK:
