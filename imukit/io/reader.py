@@ -668,12 +668,14 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
         meta["time_origin_s"] = t0  # Unix time of the first sample: t counts from it
     elif d.clock:  # seconds of the day are no origin to keep: t = 0 at the first clock time
         h, m = divmod(t0, 3600.0)
-        first = f"{int(h):02d}:{int(m // 60):02d}:{m % 60:06.3f}"
         notes.append(
-            (
-                f"t = 0 s at the first clock time, {first}",
-                f"t = 0 с в первой отметке времени суток, {first.replace('.', ',')}",
-            )
+            Text(
+                "t = 0 s at the first clock time, {h:02d}:{m:02d}:{s:06.3f}",
+                "t = 0 с в первой отметке времени суток, {h:02d}:{m:02d}:{s:06.3f}",
+                h=int(h),
+                m=int(m // 60),
+                s=m % 60,
+            ).pair()
         )
     elif t0 != 0.0:
         t += t0
