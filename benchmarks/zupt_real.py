@@ -188,7 +188,14 @@ NOTES = """Reading the table:
   not shown to be the cause. Nothing is applied; the height error's cause is open.
 
 - 2x20 m (motion capture): the target for a 30–50 m walk is 0.5 m from the truth (goal 0.2 m). The
-  left foot meets it; the right foot's metre is a heading error of about 4° picked up in the turn.
+  left foot meets it; the right foot's metre is a heading error of about 4°. It is not the turn: stride
+  by stride against the cameras, the right foot's stride directions agree to ±1.5° for eight strides,
+  then turn away by 3.5–4° over strides 9–13 of the first straight, and keep that offset through the
+  turn and back (the left foot stays within ±2° throughout). Its gyro offset estimate stays within
+  0.15 °/s (a drift of 0.8 °/s would be needed), no gyro axis clips (peaks 720 °/s), and both feet
+  clip the same 6–7 acc samples at 16 g. Letting no stance update change the heading (the yaw row of
+  the Kalman gain zeroed) gives 0.92 m on the right foot but 0.37 m on the left and 0.43 m on x-io's
+  60 m loop, so it was not applied.
   The paths are 3.5 % shorter than the heel's (41.3 m): the velocity removed at each stance start
   includes some of the foot's last motion.
 - stairs: no positions are given; both feet of one walk should agree, and the height should be the

@@ -71,7 +71,7 @@ def test_left_walk_ends_within_half_a_metre_of_the_truth(walks):
 
 @pytest.mark.slow
 def test_right_walk_stays_within_its_measured_error(walks):
-    # measured 1.17 m (a 4° heading error picked up in the turn): a guard against getting worse
+    # measured 1.17 m (a 4° heading error gathered on the first straight): a guard against getting worse
     err = walks["right"].end_error_to(*_heel("right"))
     assert err < 1.5, err
 
