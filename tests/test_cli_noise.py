@@ -172,6 +172,13 @@ def test_drift_of_a_recording_in_russian_has_decimal_commas_and_russian_units(ru
     assert " mg" not in out and " мг " in out
 
 
+def test_drift_of_a_single_sample_says_it_is_too_short(run_cli, tmp_path):
+    f = tmp_path / "one.csv"
+    f.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n")
+    code, _, err = run_cli("drift", f, "--lang", "ru")
+    assert code == 1 and "one.csv: 1 отсчёт — интегрировать нечего" in err and "--still" not in err
+
+
 def test_drift_zupt_on_a_simulated_walk(run_cli, tmp_path):
     sim = pytest.importorskip("imukit.sim")
     from imukit.sensors.presets import imu

@@ -444,6 +444,15 @@ def drift(
             )
         _drift_zupt(file, rec, output, allow_clipping, plot, save, lang)
         return
+    if len(rec) < 2:
+        raise AnalysisError(
+            Text(
+                "{name}: {n} is nothing to integrate; record at least a few seconds",
+                "{name}: {n} — интегрировать нечего; запишите хотя бы несколько секунд",
+                name=file.name,
+                n=count(len(rec), ("sample", "samples"), ("отсчёт", "отсчёта", "отсчётов")),
+            )
+        )
     if not 0 < still <= rec.duration:
         raise AnalysisError(
             Text(
