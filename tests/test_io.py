@@ -358,6 +358,17 @@ def test_an_accelerometer_unit_that_reads_far_from_1_g_is_questioned(tmp_path, u
     assert not any("check the unit" in en for en, _ in load(right).meta["read"]["notes"])
 
 
+def test_raw_accelerometer_counts_under_a_unit_are_questioned(tmp_path):
+    # an MPU-6050 at ±2 g logged as counts (16384 per g) under a header that says g
+    rows = "".join(f"{k / 100:.2f},120,-340,16200\n" for k in range(200))
+    path = tmp_path / "raw.csv"
+    path.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n" + rows)
+    rec = load(path)
+    (en, ru) = [n for n in rec.meta["read"]["notes"] if "raw ADC counts" in n[0]][0]
+    assert "16384 LSB/g" in en and "сырые отсчёты АЦП" in ru
+    assert rec.acc[0, 2] == pytest.approx(16200 * G0)  # kept as labelled
+
+
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):
     t = np.r_[np.arange(300) * 0.01, np.arange(400) * 0.01]  # the board reset after 300
     rec = load(_gyro_file(tmp_path, t))

@@ -729,6 +729,18 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list) -> None:
                 ).pair()
             )
             return
+    if norm > 50.0:  # no unit makes it 1 g: an ADC's raw counts, most likely
+        notes.append(
+            Text(
+                "the accelerometer reads {n:.4g} g typically: raw ADC counts? divide them by "
+                "the sensitivity from the datasheet (an MPU-6050 at ±2 g: 16384 LSB/g) and name "
+                "the unit in the header",
+                "акселерометр показывает обычно {n:.4g} g: это сырые отсчёты АЦП? разделите их "
+                "на чувствительность из документации (MPU-6050 при ±2 g: 16384 МЗР/g) и укажите "
+                "единицы в заголовке",
+                n=norm,
+            ).pair()
+        )
 
 
 def _grow(out: dict, plan: dict, rows: int) -> None:
