@@ -275,34 +275,27 @@ def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):
     assert str(e.value) == "altitude: expected 500 m ± 1 m, got 495.6 m"
 
 
-def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli):
+def _endless(ws, function: str) -> float:
+    """Make exercise 01's ``function`` loop forever; returns the per-test limit check gives."""
     from imukit.course.checker import per_test_timeout
 
     ex = get_exercise("01")
     f = ws / ex.id / "altitude.py"
-    f.write_text(
-        f.read_text().replace(
-            'raise NotImplementedError("TODO: hpa_to_pa")', "while True:\n        pass"
-        )
-    )
+    todo = f'raise NotImplementedError("TODO: {function}")'
+    f.write_text(f.read_text().replace(todo, "while True:\n        pass"))
+    return per_test_timeout(ex.timeout_s)
+
+
+def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli):
+    limit = _endless(ws, "hpa_to_pa")
     code, out, _ = run_cli("check", "01")
-    limit = per_test_timeout(ex.timeout_s)
     assert code == 1 and f"took more than {limit:g} s of CPU time" in " ".join(out.split())
 
 
 def test_an_endless_loop_costs_check_one_time_limit_not_one_per_test(ws, run_cli):
     # pressure_to_altitude loops; four of the five checks call it: the first one that does
     # waits out its limit, the others fail at once, naming it (they cost 4 × 2.5 s before)
-    from imukit.course.checker import per_test_timeout
-
-    ex = get_exercise("01")
-    f = ws / ex.id / "altitude.py"
-    f.write_text(
-        f.read_text().replace(
-            'raise NotImplementedError("TODO: pressure_to_altitude")', "while True:\n        pass"
-        )
-    )
-    limit = per_test_timeout(ex.timeout_s)
+    limit = _endless(ws, "pressure_to_altitude")
     code, out, _ = run_cli("check", "01")
     flat = " ".join(out.split())
     assert code == 1 and flat.count(f"took more than {limit:g} s of CPU time") == 1, out
@@ -361,18 +354,9 @@ def test_next_step_points_at_the_function_whose_check_failed(ws, run_cli):
 
 
 def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
-
-    from imukit.course.checker import per_test_timeout
-
-    ex = get_exercise("01")
-    f = ws / ex.id / "altitude.py"
-    f.write_text(
-        f.read_text().replace(
-            'raise NotImplementedError("TODO: hpa_to_pa")', "while True:\n        pass"
-        )
-    )
-    run = plain_pytest(ws, ex.id)
-    assert f"took more than {per_test_timeout(ex.timeout_s):g} s of CPU time" in run.stdout
+    limit = _endless(ws, "hpa_to_pa")
+    run = plain_pytest(ws, get_exercise("01").id)
+    assert f"took more than {limit:g} s of CPU time" in run.stdout
 
 
 def test_init_inside_a_workspace_points_to_it_instead_of_nesting(ws, run_cli):
