@@ -170,3 +170,18 @@ def test_attitude_is_exact_for_a_rate_that_grows_linearly():
     exact = from_axis_angle([0.0, 0.0, 1.0], alpha * t**2 / 2)
     # arccos near 1 resolves ~1e-6°; the start-rate rule would be 0.5° off
     assert np.degrees(angle_between(q, exact)).max() < 1e-4
+
+
+def test_a_recording_without_channels_is_named_so_in_both_languages():
+    # the Russian messages ended in an English "none" when the recording had no channel at all
+    from imukit.analysis.allan import allan_recording
+    from imukit.analysis.drift import strapdown_recording
+    from imukit.errors import ImukitError
+    from imukit.recording import Recording
+
+    rec = Recording(np.arange(10) * 0.1)
+    for call in (lambda: allan_recording(rec, "gyr"), lambda: strapdown_recording(rec)):
+        with pytest.raises(ImukitError) as e:
+            call()
+        ru = e.value.text.render("ru")
+        assert "none" not in ru and "канал" in ru, ru

@@ -537,7 +537,12 @@ def allan_recording(
         )
     data = getattr(rec, channel, None)
     if data is None:
-        have = ", ".join(c for c in rec.channels if c in RATE_UNITS) or "none"
+        have = ", ".join(c for c in rec.channels if c in RATE_UNITS)
+        if not have:
+            raise AnalysisError(
+                f"this recording has no {channel} channel, and no other sensor channel either",
+                ru=f"в этой записи нет канала {channel}, как и других каналов датчиков",
+            )
         raise AnalysisError(
             f"this recording has no {channel} channel (it has: {have}): pick one of those with --channel",
             ru=f"в этой записи нет канала {channel} (есть: {have}): выберите один из них через --channel",

@@ -147,10 +147,14 @@ def strapdown(
 def strapdown_recording(rec, q0=None, gravity: float = G0) -> Navigation:
     """:func:`strapdown` on a Recording with acc (and gyr, if present)."""
     if rec.acc is None:
-        have = ", ".join(rec.channels) or "none"
+        have = ", ".join(rec.channels)
         raise AnalysisError(
-            f"drift needs the acc channel, and this recording has only: {have}",
-            ru=f"для дрейфа нужен канал acc, а в этой записи есть только: {have}",
+            f"drift needs the acc channel, and this recording has only: {have}"
+            if have
+            else "drift needs the acc channel, and this recording has no channel at all",
+            ru=f"для дрейфа нужен канал acc, а в этой записи есть только: {have}"
+            if have
+            else "для дрейфа нужен канал acc, а в этой записи нет ни одного канала",
         )
     return strapdown(rec.acc, rec.gyr, t=rec.t, q0=q0, gravity=gravity)
 
