@@ -456,6 +456,19 @@ def test_a_bad_line_names_file_and_line_and_skip_bad_lines_counts(tmp_path):
             "Время, с;Скорость, м/с\n0;1\n",
             "no sensor column understood (not understood: Скорость, м/с)",
         ),
+        # several sensors in one file (RING's imu_rigid.csv, a logger with two IMUs)
+        (
+            "seg1_acc_x,seg1_acc_y,seg1_acc_z,seg2_acc_x,seg2_acc_y,seg2_acc_z\n1,2,3,4,5,6\n",
+            "the file holds 2 sensors (seg1, seg2: columns such as seg1_acc_x); imukit reads one sensor per file",
+        ),
+        (
+            "IMU1 Gyro X;IMU1 Gyro Y;IMU1 Gyro Z;IMU2 Gyro X;IMU2 Gyro Y;IMU2 Gyro Z\n1;2;3;4;5;6\n",
+            "the file holds 2 sensors (IMU1, IMU2: columns such as IMU1 Gyro X)",
+        ),
+        (  # with a time column and units: the reader's own refusal says it too
+            "t (s),IMU1 Gyro X (deg/s),IMU1 Gyro Y (deg/s),IMU1 Gyro Z (deg/s),IMU2 Gyro X (deg/s)\n0,1,2,3,4\n",
+            "the file holds 2 sensors (IMU1, IMU2: columns such as IMU1 Gyro X (deg/s))",
+        ),
     ],
 )
 def test_unknown_layouts_say_what_was_found(tmp_path, text, words):

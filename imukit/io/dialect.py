@@ -381,6 +381,42 @@ def _read_comments(d: Dialect, comment_lines: list[str], sep, path) -> None:
                 d.meta = meta
 
 
+_PREFIXED = re.compile(r"^(.+?)[ _.:-]+(acc|accel|gyr|gyro|mag)[ _.:-]*([xyz])\b", re.IGNORECASE)
+
+
+def _sensor_prefixes(cells) -> tuple[list[str], str]:
+    """The prefixes of a header that names several sensors' triads (seg1_acc_x, …, seg5_mag_z;
+    "IMU2 gyro x"), in order, and the first such cell; fewer than two: not such a header."""
+    found: list[str] = []
+    example = ""
+    for cell in cells:
+        m = _PREFIXED.match(cell.strip().strip('"'))
+        if m and m.group(1) not in found:
+            found.append(m.group(1))
+            example = example or cell.strip().strip('"')
+    return found, example
+
+
+def refuse_several_sensors(cells, path, line: int, error=DataFormatError) -> None:
+    """Raise ``error`` when a header no sensor column of which was understood names several
+    sensors' triads: imukit reads one sensor per file (say so, rather than list the columns as
+    unknown)."""
+    sensors, example = _sensor_prefixes(cells)
+    if len(sensors) < 2:
+        return
+    listed = ", ".join(sensors[:6]) + (", …" if len(sensors) > 6 else "")
+    raise error(
+        f"the file holds {len(sensors)} sensors ({listed}: columns such as {example}); "
+        "imukit reads one sensor per file: save one sensor's columns to a file of their own, "
+        "named without the prefix and with their units (t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT)",
+        ru=f"в файле {len(sensors)} датчиков ({listed}: столбцы вида {example}); imukit читает "
+        "по одному датчику из файла: сохраните столбцы одного датчика в отдельный файл, без приставки "
+        "и с единицами (t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT)",
+        path=path,
+        line=line,
+    )
+
+
 def _refuse_layout(lines, content, path) -> None:
     first = lines[content[0]]
     best = max(SEPARATORS, key=lambda s: len(split(first, s)))
@@ -394,6 +430,7 @@ def _refuse_layout(lines, content, path) -> None:
             "есть имя и единицы, например t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
             path=path,
         )
+    refuse_several_sensors(cells, path, content[0] + 1)
     raise DataFormatError(
         f"no column imukit knows in the header (found {shown}); name the columns with their units, "
         "e.g. 'Time (s)', 'Accelerometer X (g)', 'Gyroscope X (deg/s)', or t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT",

@@ -40,6 +40,7 @@ from imukit.io.dialect import (
     from_utf16,
     is_comment,
     point_decimals,
+    refuse_several_sensors,
     sniff,
     split,
 )
@@ -482,6 +483,7 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
                 f" (without units: {', '.join(unitless)}; write the unit, e.g. '{unitless[0]} (g)')"
             )
             hint_ru += f" (без единиц: {', '.join(unitless)}; укажите единицы, например «{unitless[0]} (g)»)"
+        refuse_several_sensors(ignored + unitless, path, line, error=_NoSensorColumn)
         raise _NoSensorColumn(
             f"no sensor column understood{hint}; name the columns with their units, e.g. "
             "acc_x_g, gyr_x_dps, mag_x_uT, 'Accelerometer X (m/s^2)', 'Gyroscope X (deg/s)'",
