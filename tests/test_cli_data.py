@@ -264,3 +264,11 @@ def test_datasets_names_whole_at_80_columns(run_cli):
     code, out, _ = run_cli("datasets", env={"COLUMNS": "80"})
     assert code == 0 and "six_position " in out and "thermal_ramp " in out and "…" not in out.split("what")[0]
     assert "walk.csv.gz --zupt" in " ".join(out.split())
+
+
+def test_plot_of_one_sample_is_refused_not_an_empty_figure(run_cli, tmp_path):
+    path = tmp_path / "one.csv"
+    path.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n")
+    png = tmp_path / "one.png"
+    code, out, err = run_cli("plot", path, "--save", png)
+    assert code == 1 and "draws nothing against time" in err and not png.exists(), (out, err)

@@ -344,6 +344,18 @@ def plot(
     rec = load_recording(
         file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
     )
+    if len(rec) < 2:  # one point draws no line: the figure came out empty
+        from imukit.errors import ImukitError
+        from imukit.i18n import Text
+
+        raise ImukitError(
+            Text(
+                "{file}: {n} sample(s) draws nothing against time; record at least two",
+                "{file}: {n} отсч. — по времени рисовать нечего; нужно хотя бы два отсчёта",
+                file=Path(file).name,
+                n=len(rec),
+            )
+        )
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
     path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png", lang=lang)
     if path is not None:
