@@ -140,6 +140,18 @@ def from_axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     return np.concatenate([np.cos(half), np.sin(half) * axis], axis=-1)
 
 
+def tilt_to_up(v: np.ndarray) -> np.ndarray:
+    """The shortest rotation (4,) that turns the vector ``v`` (3,) onto +z (ENU up): a tilt
+    about a horizontal axis, no turn about the vertical; ``v`` straight down turns by π about x."""
+    u = np.asarray(v, dtype=float)
+    u = u / np.linalg.norm(u)
+    s = float(np.hypot(u[0], u[1]))
+    if s < 1e-12:
+        return IDENTITY.copy() if u[2] > 0 else np.array([0.0, 1.0, 0.0, 0.0])
+    axis = np.array([u[1], -u[0], 0.0])  # u × z
+    return from_axis_angle(axis, np.array(np.arctan2(s, u[2])))
+
+
 def from_rotvec(rv: np.ndarray) -> np.ndarray:
     """Quaternion from rotation vectors (..., 3), angle = |rv| in rad; exact near zero."""
     rv = np.asarray(rv, dtype=float)

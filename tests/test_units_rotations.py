@@ -59,3 +59,14 @@ def test_integrate_rate_is_exact_for_a_constant_rate():
     rate = np.tile([0.0, 0.0, np.radians(10.0)], (900, 1))  # 10 °/s for 9 s
     q = rot.integrate_rate(rot.IDENTITY, rate, 0.01)
     assert np.degrees(rot.to_euler(q[-1])[2]) == pytest.approx(90.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_tilt_to_up_turns_a_vector_onto_up_without_a_turn_about_it(seed):
+    from imukit.rotations import rotate, tilt_to_up
+
+    rng = np.random.default_rng(seed)
+    for v in [*rng.normal(size=(200, 3)), np.array([0.0, 0.0, 2.0]), np.array([0.0, 0.0, -3.0])]:
+        q = tilt_to_up(v)
+        assert np.allclose(rotate(q, v / np.linalg.norm(v)), [0.0, 0.0, 1.0], atol=1e-12)
+        assert abs(q[3]) < 1e-15  # a horizontal axis: the heading is left alone

@@ -37,7 +37,7 @@ from imukit.analysis.drift import Navigation, check_triad, strapdown
 from imukit.errors import AnalysisError
 from imukit.i18n import Text
 from imukit.io import timebase
-from imukit.rotations import from_rotvec, integrate_rate, multiply, to_matrix
+from imukit.rotations import from_rotvec, integrate_rate, multiply, tilt_to_up, to_matrix
 
 # Defaults, each with the reason it has its value.
 WINDOW_S = 0.025  # SHOE window: shorter than the shortest stance (0.1 s), several samples at 100 Hz
@@ -447,20 +447,6 @@ def _skew(v):
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
-def _level_quaternion(f: np.ndarray) -> tuple[float, float, float, float]:
-    """Tilt-only quaternion (yaw 0) that turns the body vector f to ENU up."""
-    u = f / np.linalg.norm(f)
-    axis = np.cross(u, [0.0, 0.0, 1.0])
-    s = float(np.linalg.norm(axis))
-    c = float(u[2])
-    if s < 1e-12:
-        return (1.0, 0.0, 0.0, 0.0) if c > 0 else (0.0, 1.0, 0.0, 0.0)
-    ang = math.atan2(s, c)
-    ax = axis / s
-    h = math.sin(ang / 2)
-    return (math.cos(ang / 2), ax[0] * h, ax[1] * h, ax[2] * h)
-
-
 ALL_ROWS = np.arange(8)  # zero velocity, zero rate, gravity's direction
 WALK_ROWS = np.array([0, 1, 2, 6, 7])  # the same without zero rate
 UPDATE_S = 0.02  # stance updates once per 20 ms block: as good as every sample, far fewer steps
@@ -524,7 +510,7 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
     m = max(int(round(UPDATE_S * rate)), 1)
 
     a, b = runs[0]
-    q = np.array(_level_quaternion(acc[a : b + 1].mean(axis=0)))
+    q = tilt_to_up(acc[a : b + 1].mean(axis=0))  # level, yaw 0
     bias = np.array(stances.gyr_offset, dtype=float)
     v = np.zeros(3)
     p = np.zeros(3)

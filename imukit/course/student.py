@@ -119,7 +119,7 @@ class Function:
                 {"args": list(args), "kwargs": kwargs},
             )
             return _answer(reply, f"{self._module._name}.{self._name}")
-        if last_called in endless:
+        if (self._module._name, self._name) in endless:
             raise EndlessBefore(f"{self._module._name}.{self._name}")
         fn = getattr(self._module._load(), self._name)
         a = _roundtrip({"args": list(args), "kwargs": kwargs})

@@ -243,10 +243,7 @@ def align_reference(rec: Recording, t_ref, q_ref, lag: float = 0.0) -> np.ndarra
     ok = np.all(np.isfinite(q_sensor), axis=1)
     # over a bounded motion the accelerations average out: the mean specific force is up
     up = np.mean(rotations.rotate(q_sensor[ok], rec.acc[ok]), axis=0)
-    up /= np.linalg.norm(up)
-    axis = np.cross(up, [0.0, 0.0, 1.0])
-    tilt = rotations.from_axis_angle(axis, np.arctan2(np.linalg.norm(axis), up[2]))
-    return rotations.multiply(tilt, q_sensor)
+    return rotations.multiply(rotations.tilt_to_up(up), q_sensor)
 
 
 def remove_heading_offset(q_est, q_ref, mask=None) -> np.ndarray:

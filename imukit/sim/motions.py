@@ -20,7 +20,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from imukit.errors import ImukitError
-from imukit.rotations import IDENTITY, conjugate, from_axis_angle, multiply, rotate, to_rotvec
+from imukit.rotations import (
+    IDENTITY,
+    conjugate,
+    from_axis_angle,
+    multiply,
+    rotate,
+    tilt_to_up,
+    to_rotvec,
+)
 
 AXES = {
     "x": np.array([1.0, 0.0, 0.0]),
@@ -475,15 +483,7 @@ def sphere_directions(n: int, rng=None) -> np.ndarray:
 def up_quaternion(up, heading_deg: float = 0.0) -> np.ndarray:
     """Orientation with the body vector ``up`` (3,) pointing up (ENU z), turned by
     ``heading_deg`` about the vertical: the shortest tilt from ``up`` to z, then the heading."""
-    u = np.asarray(up, dtype=float)
-    u = u / np.linalg.norm(u)
-    c = float(np.clip(u[2], -1.0, 1.0))
-    axis = np.array([u[1], -u[0], 0.0])  # u × z
-    if np.linalg.norm(axis) < 1e-12:
-        tilt = IDENTITY if c > 0 else from_axis_angle(AXES["x"], math.pi)
-    else:
-        tilt = from_axis_angle(axis, math.acos(c))
-    return multiply(from_axis_angle(AXES["z"], math.radians(heading_deg)), tilt)
+    return multiply(from_axis_angle(AXES["z"], math.radians(heading_deg)), tilt_to_up(up))
 
 
 def poses(
