@@ -35,7 +35,7 @@ from imukit.course.results import write_results
 from imukit.course.worker import Worker
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests, sha256
 from imukit.errors import CourseError
-from imukit.i18n import tr
+from imukit.i18n import Text, tr
 from imukit.resources import data_dir
 
 
@@ -311,9 +311,7 @@ def explain_flag(flag: str, lang: str = "en") -> str:
     texts = _FLAG_TEXTS.get(kind)
     if texts is None:
         return flag
-    en, ru = texts
-    what = what.replace(",", ", ")
-    return tr(en.replace("{what}", what), ru.replace("{what}", what), lang or "en")
+    return Text(*texts, what=what.replace(",", ", ")).render(lang or "en")
 
 
 ARCHIVES = (".zip", ".tar", ".tar.gz", ".tgz", ".tar.bz2", ".tar.xz", ".7z", ".rar")
