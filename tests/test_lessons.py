@@ -122,6 +122,23 @@ def test_renders_plain_and_rich(path, lang):
             assert b.text.split("{")[0].strip().split()[0] in plain
 
 
+@pytest.mark.parametrize("lang", LANGS)
+@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+def test_code_and_formulas_are_never_broken_in_a_narrow_terminal(path, lang):
+    # A code line wrapped inside its box no longer runs when copied (a │ and a newline in
+    # the middle of a call); a formula wrapped at a space loses its layout. At 60 and 80
+    # columns every line of every code and formula block must come out whole.
+    lesson = _lesson(path)
+    values = _values_or_skip(lesson)
+    blocks = [b for b in parse(lesson.text(lang)) if b.kind in ("code", "math")]
+    for width in (60, 80):
+        out = render_rich(lesson, lang, width=width, color=False).split("\n")
+        for b in blocks:
+            text = fill_values(b.text, values, lesson, None if b.kind == "code" else lang)
+            for line in filter(str.strip, text.split("\n")):
+                assert any(line.rstrip() in o for o in out), (width, b.kind, line)
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change

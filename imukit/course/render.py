@@ -265,6 +265,32 @@ def _plain_placeholder(b: Block, lesson: Lesson, lang: str, width: int) -> list[
 # --------------------------------------------------------------------------- rich
 
 
+def _fits(block: str, room: int) -> bool:
+    """Whether every line of a code or formula block fits in ``room`` terminal cells."""
+    from rich.cells import cell_len
+
+    return all(cell_len(line) <= room for line in block.split("\n"))
+
+
+def _code_style(line: str) -> str:
+    if line.startswith("$ "):
+        return "bold green"
+    return "dim" if line.lstrip().startswith("#") else "green"
+
+
+def _print_unwrapped(con, block: str, indent: str, style) -> None:
+    """A code or formula block too wide for a box: each line whole, never broken by us.
+
+    A line broken inside a box is no longer code (the copy holds │ and a newline in the
+    middle of a call); a long line left whole is wrapped by the terminal, and copies whole.
+    """
+    from rich.text import Text
+
+    for line in block.split("\n"):
+        con.print(Text(indent + line, style=style(line)), soft_wrap=True)
+    con.print()
+
+
 def _rich_inline(text: str, base: str = ""):
     from rich.text import Text
 
@@ -367,30 +393,34 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
             rows = [[fill_values(c, values, lesson, lang) for c in r] for r in b.items]
             con.print(Padding(_rich_table(rows), (0, 0, 1, 2), expand=False))
         elif b.kind == "math":
-            con.print(
-                Padding(
-                    Panel(
-                        Text(fill_values(b.text, values, lesson, lang), style="bold cyan"),
-                        box=box.ROUNDED,
-                        border_style="blue",
+            formula = fill_values(b.text, values, lesson, lang)
+            if _fits(formula, width - 8):  # indent 4, borders 2, padding 2
+                con.print(
+                    Padding(
+                        Panel(
+                            Text(formula, style="bold cyan"),
+                            box=box.ROUNDED,
+                            border_style="blue",
+                            expand=False,
+                        ),
+                        (0, 0, 1, 4),
                         expand=False,
-                    ),
-                    (0, 0, 1, 4),
-                    expand=False,
+                    )
                 )
-            )
+            else:
+                _print_unwrapped(con, formula, "    ", lambda line: "bold cyan")
         elif b.kind == "code":
             code = fill_values(b.text, values, lesson)
+            label = b.info.get("lang") or ""
+            if not _fits(code, width - 6):  # indent 2, borders 2, padding 2
+                if label:
+                    con.print(Text("  " + label, style="dim"))
+                _print_unwrapped(con, code, "  ", _code_style)
+                continue
             text = Text()
             for line in code.split("\n"):
-                style = (
-                    "bold green"
-                    if line.startswith("$ ")
-                    else ("dim" if line.lstrip().startswith("#") else "green")
-                )
-                text.append(line + "\n", style=style)
+                text.append(line + "\n", style=_code_style(line))
             text.rstrip()
-            label = b.info.get("lang") or ""
             con.print(
                 Padding(
                     Panel(
