@@ -132,6 +132,42 @@ def test_errors_in_student_code_are_located(ws, run_cli):
     assert code == 1 and "could not start" in out and "SyntaxError" in out
 
 
+@pytest.mark.parametrize(
+    "lang, words",
+    [
+        ("en", "altitude.py has no function pressure_to_altitude: the tests call it by this name"),
+        ("ru", "в altitude.py нет функции pressure_to_altitude: тесты вызывают её по этому имени"),
+    ],
+)
+def test_a_misspelled_function_is_named_in_the_students_language(ws, run_cli, lang, words):
+    ex = solve(ws, "01")
+    f = ws / ex.id / "altitude.py"
+    f.write_text(f.read_text().replace("def pressure_to_altitude(", "def pressure_to_altitud("))
+    code, out, _ = run_cli("check", "01", "--lang", lang)
+    text = " ".join(out.split())
+    assert code == 1 and words in text and "AttributeError" not in text and "E " not in text
+
+
+@pytest.mark.parametrize(
+    "lang, words",
+    [
+        ("en", "altitude.py is not saved in UTF-8 (line 1): save it again in the UTF-8 encoding"),
+        ("ru", "altitude.py сохранён не в кодировке UTF-8 (строка 1): сохраните его заново в UTF-8"),
+    ],
+)
+def test_a_file_saved_in_cp1251_is_named_with_its_line(ws, run_cli, lang, words):
+    ex = solve(ws, "01")
+    f = ws / ex.id / "altitude.py"
+    src = f.read_text(encoding="utf-8").replace(
+        '"""Exercise 01', '"""Упражнение 01:\nвысота по давлению.\n\nExercise 01', 1
+    )
+    f.write_bytes(src.encode("cp1251", errors="replace"))
+    code, out, _ = run_cli("check", "01", "--lang", lang)
+    text = " ".join(out.split())
+    assert code == 1 and words in text and "codec" not in text
+    assert "altitude.py:1" in text  # Python names the end of the string; the file says line 1
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

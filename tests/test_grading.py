@@ -219,6 +219,25 @@ def test_a_renamed_exercise_file_is_named_not_left_as_an_import_error(tmp_path):
     assert msg == "в 01-hpa-to-altitude/ нет altitude.py (есть: altitude_final.py): сдайте файл под этим именем"
 
 
+def test_a_misspelled_function_and_a_cp1251_file_are_named_when_graded(tmp_path):
+    ws, _ = init_workspace(tmp_path / "subs" / "typo")
+    for ref in ("01", "02"):
+        _solve(ws, ref)
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    f.write_text(f.read_text().replace("def pressure_to_altitude(", "def pressure_to_altitud("))
+    g = ws / "02-bmp280-temperature" / "bmp280.py"
+    g.write_bytes(("# температура\n" + g.read_text(encoding="utf-8")).encode("cp1251", "replace"))
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01,02", lang="ru")
+    row = summary["rows"][0]["exercises"]
+    msgs = row["01-hpa-to-altitude"]["messages"]
+    assert msgs and all(
+        "в altitude.py нет функции pressure_to_altitude: тесты вызывают её по этому имени" in m
+        for m in msgs
+    ), msgs
+    (msg,) = row["02-bmp280-temperature"]["messages"]
+    assert msg.startswith("bmp280.py сохранён не в кодировке UTF-8"), msg
+
+
 @pytest.mark.parametrize("lang, words", [("en", "an endless loop"), ("ru", "бесконечный цикл")])
 def test_a_process_out_of_cpu_time_suggests_an_endless_loop(lang, words):
     from imukit.course.results import _crash_reason

@@ -23,7 +23,7 @@ from imukit.course import student
 from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
-from imukit.course.student import CallTimeout, ChildGone, EndlessBefore
+from imukit.course.student import CallTimeout, ChildGone, EndlessBefore, MissingFunctionError
 from imukit.i18n import Text, child_lang
 
 _REPORT_PATH: str | None = None
@@ -160,7 +160,7 @@ def short_message(excinfo) -> str:
     if isinstance(exc, NotImplementedError):
         what = text or "TODO"
         return _say(Text(f"not written yet: {what}", f"ещё не написано: {what}")) + _where(excinfo)
-    if isinstance(exc, _TestTimeout):
+    if isinstance(exc, (_TestTimeout, MissingFunctionError)):
         return text
     if isinstance(exc, AssertionError):
         first = text.split("\nassert ", 1)[0].strip()
@@ -322,6 +322,36 @@ def pytest_runtest_makereport(item, call):
     return report
 
 
+_NOT_UTF8 = re.compile(r"codec can't decode byte 0x|Non-UTF-8 code starting with")
+
+
+def _not_utf8(msg: str, path: Path | None) -> tuple[str, dict]:
+    """A file saved in another encoding (cp1251 from a Windows editor): say so and where.
+
+    Python names the line where the string holding the byte ends; the file itself says
+    which line the first byte that is not UTF-8 is on (at home, where it can be read)."""
+    name = path.name if path else next(iter(re.findall(r"[\w.-]+\.py", msg)), "")
+    line = None
+    if path is not None:
+        try:
+            data = path.read_bytes()
+            data.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            line = data[: exc.start].count(b"\n") + 1
+        except OSError:
+            pass
+    where = Text(" (line {n})", " (строка {n})", n=line) if line else ""
+    text = Text(
+        "{file} is not saved in UTF-8{where}: save it again in the UTF-8 encoding "
+        "(an editor set to Windows-1251 writes Cyrillic that Python cannot read)",
+        "{file} сохранён не в кодировке UTF-8{where}: сохраните его заново в UTF-8 "
+        "(редактор с кодировкой Windows-1251 пишет кириллицу, которую Python не читает)",
+        file=name or "the file",
+        where=where,
+    )
+    return _say(text), ({"file": name, "line": line} if name and line else {"file": name} if name else {})
+
+
 def pytest_collectreport(report):
     if report.failed:
         text = str(report.longrepr)
@@ -331,11 +361,12 @@ def pytest_collectreport(report):
         named = [e for e in errs if re.match(r"^[\w.]*(Error|Exception|Exit|Timeout)\b", e)]
         if named:
             msg = re.sub(r"^[\w.]+\.(\w+:)", r"\1", named[-1])
-            msg = msg.removeprefix("_TestTimeout: ")
-        place = {}
+            msg = msg.removeprefix("_TestTimeout: ").removeprefix("MissingFunctionError: ")
+        place, path = {}, None
         for e in errs:
             m = re.match(r'File "(.+)", line (\d+)', e)
             if m and not Path(m.group(1)).name.startswith("test_"):
+                path = Path(m.group(1))
                 place = {"file": Path(m.group(1)).name, "line": int(m.group(2))}
                 msg += _say(
                     Text(
@@ -345,6 +376,8 @@ def pytest_collectreport(report):
                 )
                 break
         msg = _explain(msg)
+        if _NOT_UTF8.search(msg):
+            msg, place = _not_utf8(msg, path)
         if msg.startswith(("CallTimeout", "ChildGone")):  # the sandboxed import (grading)
             msg = (
                 _say(

@@ -22,6 +22,7 @@ import importlib
 import time
 
 from imukit.course import wire
+from imukit.i18n import Text, child_lang
 
 _channel = None  # set by the judge: a Remote; None means the calls run here
 # (module, function) of the latest call a test made: a failed check points the student there
@@ -39,6 +40,23 @@ class CallTimeout(Exception):
 
 class EndlessBefore(Exception):
     """A call to a function that ran out of time in an earlier test of this run (at home)."""
+
+
+class MissingFunctionError(AttributeError):
+    """The student's module has no function of the name the tests call (renamed, misspelled)."""
+
+    def __init__(self, module: str, name: str) -> None:
+        self.module, self.name = module, name
+        super().__init__(
+            Text(
+                "{file} has no function {name}: the tests call it by this name "
+                "(was it renamed or misspelled?)",
+                "в {file} нет функции {name}: тесты вызывают её по этому имени "
+                "(не переименована ли она, нет ли опечатки?)",
+                file=f"{module}.py",
+                name=name,
+            ).render(child_lang())
+        )
 
 
 class Remote:
@@ -92,6 +110,9 @@ def _answer(reply: dict, where_call: str):
         wire.raise_remote(reply["value"])
     if kind == "timeout":
         raise CallTimeout(where_call)
+    if kind == "missing":
+        module, _, name = where_call.rpartition(".")
+        raise MissingFunctionError(module, name)
     raise ChildGone(f"unexpected reply to {where_call}")
 
 
@@ -155,8 +176,8 @@ class Module:
         if name.startswith("_"):
             raise AttributeError(name)
         if name not in self._functions:
-            if _channel is None and not callable(getattr(self._load(), name)):
-                raise AttributeError(f"{self._name}.{name} is not a function")
+            if _channel is None and not callable(getattr(self._load(), name, None)):
+                raise MissingFunctionError(self._name, name)
             self._functions[name] = Function(self, name)
         return self._functions[name]
 
@@ -208,7 +229,9 @@ def serve(sock, modules: list[str], cpu_timer) -> None:
                 mod = loaded.get(op.get("module"))
                 if mod is None:
                     raise ImportError(f"{op.get('module')!r} was not imported")
-                fn = getattr(mod, str(op["call"]))
+                fn = getattr(mod, str(op["call"]), None)
+                if not callable(fn):
+                    raise MissingFunctionError(str(op.get("module")), str(op["call"]))
                 a = msg.get("args") or {}
                 cpu_timer(float(budget))
                 value = fn(*a.get("args", ()), **a.get("kwargs", {}))
@@ -221,6 +244,8 @@ def serve(sock, modules: list[str], cpu_timer) -> None:
         except CallTimeout:
             cpu_timer(0)
             reply = {"kind": "timeout", "value": None}
+        except MissingFunctionError:  # the judge words it, in the student's language
+            reply = {"kind": "missing", "value": None}
         except BaseException as exc:  # noqa: BLE001 - the student's exception is data
             cpu_timer(0)
             if isinstance(exc, CallTimeout):
