@@ -311,6 +311,31 @@ def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):
     assert str(e.value) == "altitude: expected 500 m ± 1 m, got 495.6 m"
 
 
+def test_a_result_in_the_wrong_unit_is_named_as_such(monkeypatch):
+    # the right numbers in another unit: degrees for radians, hPa for Pa, g for m/s²
+    import numpy as np
+
+    from imukit.course.expect import close
+
+    def message(got, want, tol, unit, lang="en"):
+        monkeypatch.setenv("IMUKIT_LANG", lang)
+        with pytest.raises(AssertionError) as e:
+            close("x", got, want, tol, unit)
+        return str(e.value)
+
+    assert message([30.0, 0.0], np.radians([30.0, 0.0]), 1e-9, "rad").endswith(
+        "got 30 rad — degrees, not radians?"
+    )
+    assert message(np.radians(45.0), 45.0, 0.1, "°", "ru").endswith("— радианы, а не градусы?")
+    assert message(1013.25, 101325.0, 1e-6, "Pa").endswith("— hPa, not Pa?")
+    assert message([0.0, 0.0, 1.0], [0.0, 0.0, 9.80665], 1e-3, "m/s²", "ru").endswith(
+        "— в g, а не в м/с²?"
+    )
+    # a result wrong otherwise, or all zeros, gets no such guess
+    assert message(31.0, np.radians(30.0), 1e-9, "rad").endswith("got 31 rad")
+    assert message(1.0, 0.0, 1e-9, "rad").endswith("got 1 rad")
+
+
 def _endless(ws, function: str) -> float:
     """Make exercise 01's ``function`` loop forever; returns the per-test limit check gives."""
     from imukit.course.checker import per_test_timeout

@@ -44,6 +44,35 @@ _RU_UNITS = {
 }
 
 
+# Slips of units that give a wrong result by a known factor: (factor got/want, note).
+_DEG = 180.0 / np.pi
+_G0 = 9.80665
+_SLIPS: dict[str, list[tuple[float, Text]]] = {
+    "rad": [(_DEG, Text("degrees, not radians?", "градусы, а не радианы?"))],
+    "rad/s": [(_DEG, Text("°/s, not rad/s?", "°/с, а не рад/с?"))],
+    "°": [(1 / _DEG, Text("radians, not degrees?", "радианы, а не градусы?"))],
+    "°/s": [(1 / _DEG, Text("rad/s, not °/s?", "рад/с, а не °/с?"))],
+    "Pa": [(0.01, Text("hPa, not Pa?", "гПа, а не Па?"))],
+    "hPa": [(100.0, Text("Pa, not hPa?", "Па, а не гПа?"))],
+    "m/s²": [
+        (1 / _G0, Text("in g, not m/s²?", "в g, а не в м/с²?")),
+        (1000 / _G0, Text("in mg, not m/s²?", "в mg, а не в м/с²?")),
+    ],
+    "g": [(_G0, Text("in m/s², not g?", "в м/с², а не в g?"))],
+    "mg": [(_G0 / 1000, Text("in m/s², not mg?", "в м/с², а не в mg?"))],
+}
+
+
+def _slip(got: np.ndarray, want: np.ndarray, tol: np.ndarray, unit: str) -> Text | None:
+    """The note for a result that is the right one in another unit (30 for 0.5236 rad)."""
+    if not np.any(np.abs(want) > tol):  # zeros are zero in every unit: nothing to tell
+        return None
+    for factor, note in _SLIPS.get(unit, ()):
+        if np.all(np.abs(got - want * factor) <= np.maximum(tol * factor, 1e-6 * np.abs(got))):
+            return note
+    return None
+
+
 def _unit(unit: str) -> Text:
     return Text(unit, _RU_UNITS.get(unit, unit))
 
@@ -118,17 +147,19 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
             else ""
         )
         u = Text(" {u}", u=_unit(unit)) if unit else ""
+        slip = _slip(g, w, bound, unit)
         raise AssertionError(
             _say(
                 Text(
-                    "{what}{where}: expected {want:.6g}{u} ± {tol:.6g}{u}, got {got:.6g}{u}",
-                    "{what}{where}: ожидалось {want:.6g}{u} ± {tol:.6g}{u}, получено {got:.6g}{u}",
+                    "{what}{where}: expected {want:.6g}{u} ± {tol:.6g}{u}, got {got:.6g}{u}{slip}",
+                    "{what}{where}: ожидалось {want:.6g}{u} ± {tol:.6g}{u}, получено {got:.6g}{u}{slip}",
                     what=what,
                     where=where,
                     want=float(wi),
                     tol=float(bi),
                     got=float(gi),
                     u=u,
+                    slip=Text(" — {n}", " — {n}", n=slip) if slip else "",
                 )
             )
         )
