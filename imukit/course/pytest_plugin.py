@@ -160,7 +160,9 @@ def short_message(excinfo) -> str:
     if isinstance(exc, NotImplementedError):
         what = text or "TODO"
         return _say(Text(f"not written yet: {what}", f"ещё не написано: {what}")) + _where(excinfo)
-    if isinstance(exc, (_TestTimeout, MissingFunctionError)):
+    if isinstance(exc, MissingFunctionError):
+        return _say(exc.text)
+    if isinstance(exc, _TestTimeout):
         return text
     if isinstance(exc, AssertionError):
         first = text.split("\nassert ", 1)[0].strip()
@@ -361,7 +363,10 @@ def pytest_collectreport(report):
         named = [e for e in errs if re.match(r"^[\w.]*(Error|Exception|Exit|Timeout)\b", e)]
         if named:
             msg = re.sub(r"^[\w.]+\.(\w+:)", r"\1", named[-1])
-            msg = msg.removeprefix("_TestTimeout: ").removeprefix("MissingFunctionError: ")
+            msg = msg.removeprefix("_TestTimeout: ")
+            if msg.startswith("MissingFunctionError: "):
+                missing = MissingFunctionError.from_message(msg.split(": ", 1)[1])
+                msg = _say(missing.text) if missing else msg
         place, path = {}, None
         for e in errs:
             m = re.match(r'File "(.+)", line (\d+)', e)

@@ -19,10 +19,11 @@ syntax error is a collection error in both cases.
 from __future__ import annotations
 
 import importlib
+import re
 import time
 
 from imukit.course import wire
-from imukit.i18n import Text, child_lang
+from imukit.i18n import Text
 
 _channel = None  # set by the judge: a Remote; None means the calls run here
 # (module, function) of the latest call a test made: a failed check points the student there
@@ -47,16 +48,21 @@ class MissingFunctionError(AttributeError):
 
     def __init__(self, module: str, name: str) -> None:
         self.module, self.name = module, name
-        super().__init__(
-            Text(
-                "{file} has no function {name}: the tests call it by this name "
-                "(was it renamed or misspelled?)",
-                "в {file} нет функции {name}: тесты вызывают её по этому имени "
-                "(не переименована ли она, нет ли опечатки?)",
-                file=f"{module}.py",
-                name=name,
-            ).render(child_lang())
+        self.text = Text(
+            "{file} has no function {name}: the tests call it by this name "
+            "(was it renamed or misspelled?)",
+            "в {file} нет функции {name}: тесты вызывают её по этому имени "
+            "(не переименована ли она, нет ли опечатки?)",
+            file=f"{module}.py",
+            name=name,
         )
+        super().__init__(str(self.text))  # English; the plugin renders .text for the student
+
+    @classmethod
+    def from_message(cls, message: str) -> MissingFunctionError | None:
+        """Back from the English message (a collection error reaches the plugin as text)."""
+        m = re.match(r"(\S+)\.py has no function (\w+): ", message)
+        return cls(m.group(1), m.group(2)) if m else None
 
 
 class Remote:
