@@ -175,17 +175,26 @@ NOTES = """Reading the table:
   (imufusion AHRS + |earth acceleration| threshold + linear velocity drift removal, its
   gait_tracking.py, run here with imufusion 1.0.9) ends 0.082 m and 0.421 m away in 3-D (0.057 m and
   0.360 m horizontally): the README's figures to the millimetre, which is how the copies were checked.
-- Height: every flat walk here ends too high, by 1–2.4 cm per stride (x-io +0.41 m and +0.64 m,
-  2x20 m +0.39 m and +0.19 m, L-shaped repeats +3.2 m), and the stairs read more going up than
-  down. So the 3-D errors of the loops are 0.43 m and 0.75 m, above x-io's. The gravity update's σ
-  (0.1–1000 m/s²), the stance edges (eroded by up to 40 ms) and zero velocity only at low rates
-  (5–20 °/s) change the height by less than they harm the horizontal on some walk. Reading the
-  gyro 5 ms later than the accelerometer lowers the height error on every walk of all three sensor
-  types (x-io +0.25/+0.38 m, 2x20 m +0.10/−0.22 m, L-shaped +2.2 m), as a delay of the
-  accelerometer behind the gyro would; but the shift that zeroes it differs by sensor (x-io about
-  12 ms, gaitmap about 6 ms), and it makes the vertical velocity error the filter finds at each
-  stance start larger, not smaller (x-io 0.07 -> 0.14 m/s, 2x20 m 0.20 -> 0.26 m/s), so that is
-  not shown to be the cause. Nothing is applied; the height error's cause is open.
+- Height: the vertical drift of each swing is removed in proportion to the accumulated ‖f‖² dt,
+  not as a ramp in time (imukit/analysis/zupt.py, step 3: a tilt error leaves no vertical velocity
+  error once the foot stops, so what remains is the accelerometer's own error, which grows with
+  what it reads). On every walk the filter's vertical velocity at the first sample of a stance is
+  downward (−0.04 to −0.16 m/s on average; on the L-shaped repeats −0.156 ± 0.013 m/s over 199
+  strides), and a ramp in time spread its removal over the swing, which lifted every flat walk by
+  1–2.4 cm per stride (x-io +0.41/+0.64 m, 2x20 m +0.39/+0.19 m, L-shaped +3.22 m). Now they end
+  +0.33/+0.53, +0.07/+0.09 and +1.11 m high, the two feet on the stairs agree better going up
+  (4.68/4.90 m, were 4.78/5.51) and a little worse going down (3.79/4.01 m, were 3.80/3.78), and
+  the horizontal track is the same to the millimetre. Eight weightings were tried on all these
+  walks at once (time, the old ramp; |‖f‖ − g|, (‖f‖ − g)² and ‖f‖², on all axes or on the vertical
+  only; ‖ω‖ on all axes);
+  the one applied is the one the error model gives, with nothing to tune; weighting the horizontal
+  by the acceleration as well made x-io's loops worse (0.11 → 0.14 m, 0.38 → 0.40–0.44 m). The
+  height is still the weakest axis (x-io's 3-D ends 0.34 and 0.65 m from the start, its own method
+  0.08 and 0.42 m). Earlier looks, unchanged: the gravity update's σ, eroded stance edges and
+  zero velocity only at low rates each moved the height by less than they harmed the horizontal
+  on some walk; reading the gyro 5 ms later than the accelerometer lowers the height too, but the
+  shift that zeroes it differs by sensor (x-io about 12 ms, gaitmap about 6 ms), so it is not
+  applied.
 
 - 2x20 m (motion capture): the target for a 30–50 m walk is 0.5 m from the truth (goal 0.2 m). The
   left foot meets it; the right foot's metre is a heading error of about 4°. It is not the turn: stride

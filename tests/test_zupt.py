@@ -225,3 +225,29 @@ def test_track_csv_has_no_negative_zero(tmp_path):
     write_track(f, np.array([0.0, 0.01]), np.array([[-1e-7, 0.0, -0.0], [1, 2, 3]]),
                 np.array([[-0.0, -4e-6, 0.0], [0, 0, 0]]), [1, 0])  # fmt: skip
     assert "-0.00000" not in f.read_text() and "1.00000,2.00000,3.00000" in f.read_text()
+
+
+def test_swing_drift_is_removed_as_it_grew():
+    # one swing between two stances: the filter's velocity drifts to (0.3, -0.2, -0.1) m/s
+    from imukit.analysis.zupt import _remove_swing_drift
+
+    t = np.arange(11) * 0.1
+    stance = np.array([True] * 2 + [False] * 7 + [True] * 2)
+    err = np.array([0.3, -0.2, -0.1])
+    pre_v = np.zeros((11, 3))
+    pre_v[2:10] = (np.arange(1, 9) / 8)[:, None] * err  # any path, ending at err
+    g = [0.0, 0.0, 9.81]
+    steady = np.tile(g, (11, 1))
+    vel = _remove_swing_drift(t, pre_v, pre_v, stance, steady)
+    ramp = (t[2:10] - t[1]) / (t[9] - t[1])
+    # a steady specific force: every axis a ramp in time
+    np.testing.assert_allclose(vel[2:10], pre_v[2:10] - ramp[:, None] * err, atol=1e-15)
+    assert np.all(vel[9] == 0.0) and np.all(vel[[0, 1, 10]] == pre_v[[0, 1, 10]])
+    # a heel strike of 10 g in the last step: the vertical error is removed mostly there,
+    # the horizontal still as a ramp in time
+    strike = steady.copy()
+    strike[9] = [0.0, 0.0, 98.1]
+    vel = _remove_swing_drift(t, pre_v, pre_v, stance, strike)
+    np.testing.assert_allclose(vel[2:10, :2], pre_v[2:10, :2] - ramp[:, None] * err[:2], atol=1e-15)
+    share = (pre_v[8, 2] - vel[8, 2]) / err[2]  # the part removed before the strike
+    assert share == pytest.approx(7 / (7 + 100), rel=1e-12)

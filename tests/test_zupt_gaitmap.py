@@ -64,6 +64,15 @@ def test_gyro_offset_is_learned_standing_not_in_rolling_stances(walks, side):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_flat_walk_ends_level(walks, side):
+    # a flat 2x20 m walk of ~33 strides; the vertical drift removed as a ramp in time left
+    # +0.39 / +0.19 m (a centimetre per stride), removed as ‖f‖² grows it leaves 0.07 / 0.09 m
+    up = walks[side].end_offset[2]
+    assert abs(up) < 0.15, up
+
+
+@pytest.mark.slow
 def test_left_walk_ends_within_half_a_metre_of_the_truth(walks):
     err = walks["left"].end_error_to(*_heel("left"))
     assert err < 0.5, err

@@ -19,8 +19,16 @@ body → ENU, m/s², rad/s, m):
    zero angular rate only while standing still (so the gyro offset is learned there, not from
    a rolling foot).
 3. **Drift removal between stances**: the velocity error the filter finds at the start of a stance
-   grew during the swing before it; it is removed as a ramp over that swing, and the position is
-   integrated again from the corrected velocity (what the filter's own jump at the stance leaves).
+   grew during the swing before it; it is removed over that swing as it grew, and the position
+   is integrated again from the corrected velocity (what the filter's own jump at the stance
+   leaves). Horizontally the error is mostly a tilt error times gravity, which grows in
+   proportion to time: it is removed as a ramp. Vertically a tilt error leaves no velocity error
+   once the foot has stopped (its vertical part is δθ × v, and v is 0 again), so what remains is
+   the accelerometer's own error, which grows with what it reads: it is removed in proportion to
+   the accumulated ‖f‖² dt (the mean of a Brownian bridge whose noise power is ∝ ‖f‖²), most of
+   it around the heel strike. On every real walk in benchmarks/zupt_real.md this lowers the
+   height error at the end (a time ramp there left 1–2.4 cm too much per stride); the
+   horizontal track is the ramp's.
 
 Heading is not observable without a magnetometer: the track starts with yaw 0 (the body x axis's
 horizontal projection points east) at the first stance.
@@ -590,23 +598,30 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
         out_q[b], out_v[b], out_p[b], out_b[b] = q, v, p, bias
 
     sl = slice(s0, n)
-    vel = _remove_swing_drift(t[sl], out_v[sl], pre_v[sl], stance[sl])
+    vel = _remove_swing_drift(t[sl], out_v[sl], pre_v[sl], stance[sl], acc[sl])
     pos = _integrate(t[sl], vel)
     return Track(t[sl], pos, vel, out_q[sl], stance[sl], out_b[sl], stances, s0)
 
 
-def _remove_swing_drift(t, v, pre_v, stance) -> np.ndarray:
-    """Each swing's velocity minus a ramp from 0 at the previous stance's last sample to the
-    velocity error the filter found at the next stance's first sample; stances keep v."""
+def _remove_swing_drift(t, v, pre_v, stance, acc) -> np.ndarray:
+    """Each swing's velocity minus its drift, from 0 at the previous stance's last sample to the
+    velocity error the filter found at the next stance's first sample: horizontally in
+    proportion to time, vertically to the accumulated ‖f‖² dt (module docstring, step 3);
+    stances keep v."""
     vel = v.copy()
     runs = _runs(stance)
+    # ‖f‖² dt summed from the start (a repeated stamp adds nothing, as it adds no time)
+    power = np.concatenate([[0.0], np.cumsum(np.einsum("ij,ij->i", acc[1:], acc[1:]) * np.diff(t))])
     for (_a0, b0), (a1, _b1) in zip(runs[:-1], runs[1:], strict=True):
         e, s = b0, a1
         span = t[s] - t[e]
         if span <= 0:
             continue
-        frac = (t[e + 1 : s + 1] - t[e]) / span
-        vel[e + 1 : s + 1] = pre_v[e + 1 : s + 1] - frac[:, None] * pre_v[s]
+        frac = np.empty((s - e, 3))
+        frac[:, :2] = ((t[e + 1 : s + 1] - t[e]) / span)[:, None]
+        grown = power[s] - power[e]  # 0 only if the accelerometer read nothing all swing
+        frac[:, 2] = (power[e + 1 : s + 1] - power[e]) / grown if grown > 0 else frac[:, 0]
+        vel[e + 1 : s + 1] = pre_v[e + 1 : s + 1] - frac * pre_v[s]
         vel[s] = 0.0
     # after the last stance no later stance tells the error: keep the filter's velocity
     return vel

@@ -163,6 +163,7 @@ def _real_walks() -> dict[str, str]:
         out[f"real_{side}_m"] = f"{tk.end_error_to(heel[:, 0], heel[:, cols]):.2f}"
         out[f"real_{side}_path_m"] = f"{tk.path_length:.1f}"
         out[f"real_{side}_stances"] = f"{tk.n_stances}"
+        out[f"real_{side}_up_m"] = f"{tk.end_offset[2]:.2f}"
         st = tk.stances  # over the whole record (the track starts at its first stance)
         rolling = np.degrees(np.median(rec.gyr[st.stance & ~st.rest], axis=0))
         out[f"real_{side}_roll_dps"] = f"{float(np.linalg.norm(rolling)):.0f}"
