@@ -274,6 +274,20 @@ def test_quoted_datasheet_figures_equal_the_presets(path):
         )
 
 
+def test_lesson_2_quotes_the_reading_exercise_03_turns_back_into_its_force():
+    # The example's raw x reading must be the one a driver (and exercise 03, 3.9 mg per LSB)
+    # reads, not the one of the table's rounded 4 mg step: converted back, it gives f_x.
+    import importlib.util
+
+    values = find_lesson("02").values()
+    path = REPO / "exercises" / "03-accel-counts" / "solution" / "accel_units.py"
+    spec = importlib.util.spec_from_file_location("accel_units_reference", path)
+    ref = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ref)
+    mg = float(ref.ms2_to_mg(ref.counts_to_ms2(int(values["ex_fx_lsb"]))))
+    assert abs(mg - float(values["ex_fx_mg"])) <= 3.9 / 2, (values["ex_fx_lsb"], mg)
+
+
 def test_renderer_draws_a_table_from_a_fake_tables_module(monkeypatch):
     import imukit.sensors.tables
 

@@ -55,5 +55,6 @@ def compute() -> dict[str, str]:
         "ex_fy_mg": f"{f_mg[1] + 0.0:.1f}",
         "ex_fz_mg": f"{f_mg[2]:.1f}",
         "ex_tilt_deg": f"{tilt:.2f}",
-        "ex_fx_lsb": f"{f[0] / adxl_lsb_si:.0f}",
+        # the reading a driver gets: the datasheet step, not the rounded one of the table
+        "ex_fx_lsb": f"{f[0] / (g0 / LSB_PER_G):.0f}",
     }
