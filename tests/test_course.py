@@ -292,6 +292,15 @@ def test_exercises_lists_ids_a_student_can_type(ws, run_cli):
     assert "…" not in out
 
 
+@pytest.mark.parametrize("lang", ["en", "ru"])
+def test_exercises_in_a_60_column_terminal_cuts_no_title(ws, run_cli, lang):
+    code, out, _ = run_cli("exercises", "--lang", lang, env={"COLUMNS": "60"})
+    lines = out.splitlines()
+    assert code == 0 and "…" not in out and max(len(ln) for ln in lines) <= 60
+    for n in range(1, 19):
+        assert any(ln.startswith(f"{n:02d} ") for ln in lines), n
+
+
 def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):
     from imukit.course.expect import close, true
 

@@ -169,7 +169,18 @@ def exercises_cmd(lang: str = LANG_OPTION) -> None:
 
     ws = find_workspace()
     done = load_progress(ws)["exercises"] if ws else {}
+    con = console()
     table = Table(title=tr("Exercises", "Упражнения", lang))
+    if con.width < 80:  # no side borders: the titles get the room and are not cut to "…"
+        from rich import box
+
+        table = Table(
+            title=table.title,
+            box=box.SIMPLE_HEAD,
+            padding=(0, 1, 0, 0),
+            pad_edge=False,
+            show_edge=False,
+        )
     # the number is what a student types (imukit check 02); it never wraps or gets cut
     table.add_column("ID", no_wrap=True)
     for col in (tr("Lesson", "Урок", lang), tr("Points", "Баллы", lang)):
@@ -189,7 +200,6 @@ def exercises_cmd(lang: str = LANG_OPTION) -> None:
             got += ex.points if st == "passed" else 0
         total += ex.points
         table.add_row(*row)
-    con = console()
     con.print(table)
     if ws:
         con.print(
