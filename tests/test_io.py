@@ -459,7 +459,7 @@ def test_a_bad_line_names_file_and_line_and_skip_bad_lines_counts(tmp_path):
         # several sensors in one file (RING's imu_rigid.csv, a logger with two IMUs)
         (
             "seg1_acc_x,seg1_acc_y,seg1_acc_z,seg2_acc_x,seg2_acc_y,seg2_acc_z\n1,2,3,4,5,6\n",
-            "the file holds 2 sensors (seg1, seg2: columns such as seg1_acc_x); imukit reads one sensor per file",
+            "the file holds 2 sensors (seg1, seg2: columns such as seg1_acc_x); imukit reads one at a time: choose it with --sensor seg1",
         ),
         (
             "IMU1 Gyro X;IMU1 Gyro Y;IMU1 Gyro Z;IMU2 Gyro X;IMU2 Gyro Y;IMU2 Gyro Z\n1;2;3;4;5;6\n",

@@ -16,9 +16,11 @@ from imukit.cli.common import (
     LANG_OPTION,
     RATE_OPTION,
     SEGMENT_OPTION,
+    SENSOR_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
+    UNITS_OPTION,
     check_output,
     console,
     figure_style,
@@ -209,6 +211,8 @@ def accel(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -235,7 +239,14 @@ def accel(
         source,
         "accel",
         lang,
-        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment),
+        dict(
+            even_time=even_time,
+            skip_bad_lines=skip_bad_lines,
+            rate=rate,
+            segment=segment,
+            sensor=sensor_name,
+            units=units,
+        ),
     )
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
@@ -283,6 +294,8 @@ def gyro(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -313,6 +326,8 @@ def gyro(
             rate=rate,
             segment=segment,
             continuous=True,
+            sensor=sensor_name,
+            units=units,
         ),
         **({"angle_deg": angle} if source is not None else {}),
     )
@@ -366,6 +381,8 @@ def mag(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -386,7 +403,14 @@ def mag(
         source,
         "mag",
         lang,
-        dict(even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment),
+        dict(
+            even_time=even_time,
+            skip_bad_lines=skip_bad_lines,
+            rate=rate,
+            segment=segment,
+            sensor=sensor_name,
+            units=units,
+        ),
     )
     cal = fit_mag(rec.mag, method=method, field_ut=field)
     _report(cal, lang)
@@ -424,6 +448,13 @@ def thermal(
     ),
     output: Path = OUT_OPT,
     sensor: str = typer.Option("acc", "--sensor", help="Which triad: acc, gyr or mag."),
+    imu: str | None = typer.Option(
+        None,
+        "--imu",
+        metavar="NAME",
+        help="Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z), read sensor NAME's "
+        "columns (--sensor is the triad here).",
+    ),
     degree: int = typer.Option(
         2, "--degree", help="Polynomial degree of offset and sensitivity in temperature."
     ),
@@ -434,6 +465,7 @@ def thermal(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -452,7 +484,15 @@ def thermal(
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
+        file,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        rate=rate,
+        segment=segment,
+        sensor=imu,
+        units=units,
+        sensor_flag="--imu",
     )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
     con = console()
@@ -506,6 +546,8 @@ def apply(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Apply calibration files to a recording (thermal corrections first, then triads).
@@ -530,7 +572,14 @@ def apply(
         )
     cals = [load_calibration(p) for p in cal_paths]
     rec = load_recording(
-        inp, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
+        inp,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        rate=rate,
+        segment=segment,
+        sensor=sensor_name,
+        units=units,
     )
     out = apply_calibrations(rec, cals)
     say_calibration_warnings(out, lang)

@@ -143,6 +143,20 @@ RATE_OPTION = typer.Option(
     help="The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s "
     "(refused for a file that has its own time stamps).",
 )
+SENSOR_OPTION = typer.Option(
+    None,
+    "--sensor",
+    metavar="NAME",
+    help="Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z, 'IMU2 Gyro X'), read "
+    "sensor NAME's columns as if the name were absent; shared time columns are kept.",
+)
+UNITS_OPTION = typer.Option(
+    None,
+    "--units",
+    metavar="CH=UNIT,...",
+    help="Units of the CSV columns that state none, e.g. acc=m/s2,gyr=rad/s,mag=uT (mag=au: "
+    "arbitrary units, direction only); a unit the header states always wins.",
+)
 
 
 def load_recording(
@@ -154,19 +168,35 @@ def load_recording(
     rate: float | None = None,
     segment: int | None = None,
     continuous: bool = False,
+    sensor: str | None = None,
+    units: list[str] | None = None,
+    sensor_flag: str = "--sensor",
     **phone,
 ):
     """Open a recording with the input layer and print its notes (one line each, on stderr).
 
     ``continuous``: the command needs data without gaps, so it works on one segment
     (``segment``, 1-based, or the longest) and says which; ``segment`` alone picks one too.
-    ``phone``: the phone importer's options (``platform``, ``uncalibrated``).
+    ``sensor``, ``units``: --sensor and --units (``sensor_flag``: the option's name where
+    --sensor means something else). ``phone``: the phone importer's options (``platform``,
+    ``uncalibrated``).
     """
     from imukit.i18n import tr
+    from imukit.io.columns import parse_units
     from imukit.io.reader import choose_segment, load, notes
 
+    given = parse_units(units)  # before the file: a mistyped option is no fault of the file's
     _run["input"] = str(path)  # as the user gave it: named by an error that names no file
-    rec = load(path, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, **phone)
+    rec = load(
+        path,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        rate=rate,
+        sensor=sensor,
+        units=given,
+        sensor_flag=sensor_flag,
+        **phone,
+    )
     name = Path(path).name
     for en, ru in notes(rec):
         notice(f"{name}: {tr(en, ru, lang)}")

@@ -15,10 +15,12 @@ from imukit.cli.common import (
     EVEN_TIME_OPTION,
     LANG_OPTION,
     RATE_OPTION,
+    SENSOR_OPTION,
     SEGMENT_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
+    UNITS_OPTION,
     console,
     figure_style,
     file_value,
@@ -222,6 +224,8 @@ def info(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Show what a recording holds: channels, rate, duration and statistics in display units.
@@ -235,7 +239,14 @@ def info(
     from imukit.units import DISPLAY_UNITS, from_si, pretty
 
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
+        file,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        rate=rate,
+        segment=segment,
+        sensor=sensor_name,
+        units=units,
     )
     c = console()
     c.print(f"[bold]{file}[/bold]")
@@ -251,6 +262,16 @@ def info(
     c.print(line if len(line) <= c.width else "\n".join(f.render(lang) for f in fields))
     if "motion" in rec.meta:
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
+    if "sensor_name" in rec.meta:
+        c.print(tr("sensor: ", "датчик: ", lang) + str(rec.meta["sensor_name"]))
+    if "mag_au_scale_uT" in rec.meta:  # --units mag=au: a direction, not a field strength
+        c.print(
+            Text(
+                "mag: arbitrary units × {k:.4g}, a nominal median |m| of 50 µT (not a measurement)",
+                "mag: относительные единицы × {k:.4g}, условная медиана |m| 50 мкТл (не измерение)",
+                k=rec.meta["mag_au_scale_uT"],
+            ).render(lang)
+        )
     read = rec.meta.get("read", {})
     if "dialect" in read:
         c.print(
@@ -324,6 +345,8 @@ def plot(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -342,7 +365,14 @@ def plot(
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     rec = load_recording(
-        file, lang, even_time=even_time, skip_bad_lines=skip_bad_lines, rate=rate, segment=segment
+        file,
+        lang,
+        even_time=even_time,
+        skip_bad_lines=skip_bad_lines,
+        rate=rate,
+        segment=segment,
+        sensor=sensor_name,
+        units=units,
     )
     if len(rec) < 2:  # one point draws no line: the figure came out empty
         from imukit.errors import ImukitError

@@ -9,8 +9,11 @@ import typer
 from imukit.cli.common import (
     EVEN_TIME_OPTION,
     LANG_OPTION,
+    RATE_OPTION,
     SEGMENT_OPTION,
+    SENSOR_OPTION,
     SKIP_BAD_OPTION,
+    UNITS_OPTION,
     file_value,
 )
 from imukit.i18n import Text, count
@@ -238,14 +241,20 @@ def import_phone(
     even_time: bool = EVEN_TIME_OPTION,
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
+    rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
 ) -> None:
     """Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.
 
     Every choice is printed as one line: a sensor left out and why, repaired time stamps, gaps
-    kept as gaps (all segments are written; --segment N writes one).
+    kept as gaps (all segments are written; --segment N writes one). Any other file the commands
+    read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say.
 
     Example: imukit import phyphox_export.zip -o phone.csv
+
+    Example: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv
     """
     from imukit.cli.common import check_output, console, load_recording
     from imukit.errors import DataFormatError
@@ -265,7 +274,10 @@ def import_phone(
         lang,
         even_time=even_time,
         skip_bad_lines=skip_bad_lines,
+        rate=rate,
         segment=segment,
+        sensor=sensor_name,
+        units=units,
         platform=platform,
         uncalibrated=uncalibrated,
     )

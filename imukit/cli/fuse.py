@@ -12,9 +12,11 @@ from imukit.cli.common import (
     LANG_OPTION,
     RATE_OPTION,
     SEGMENT_OPTION,
+    SENSOR_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
+    UNITS_OPTION,
     figure_style,
     file_value,
     say_calibration_warnings,
@@ -71,6 +73,8 @@ def fuse(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     lang: str = LANG_OPTION,
     size: str = SIZE_OPTION,
     dpi: int = DPI_OPTION,
@@ -117,6 +121,11 @@ def fuse(
     f = cls(**overrides)
 
     if file.startswith("sim") and not Path(file).exists():
+        if sensor_name is not None or units:
+            raise ImukitError(
+                "--sensor and --units are for a recording file, not a simulated tumble",
+                ru="--sensor и --units — для файла записи, а не для моделируемого кувыркания",
+            )
         rec = _simulated(file, lang)
         if even_time:
             from imukit.io.reader import even_time as place_evenly
@@ -131,6 +140,8 @@ def fuse(
             rate=rate,
             segment=segment,
             continuous=True,
+            sensor=sensor_name,
+            units=units,
         )
     rec.require(
         "gyr",

@@ -27,6 +27,12 @@ RU: dict[str, str] = {
         "Пропускать нечитаемые строки данных (их число сообщается), а не отвергать весь файл.",
     "The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s (refused for a file that has its own time stamps).":
         "Частота дискретизации, Гц, для CSV без столбца времени: строка k получает время k/HZ с (не принимается для файла со своими метками времени).",
+    "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z, 'IMU2 Gyro X'), read sensor NAME's columns as if the name were absent; shared time columns are kept.":
+        "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z, «IMU2 Gyro X») прочитать столбцы датчика NAME так, будто имени в них нет; общие столбцы времени сохраняются.",
+    "Units of the CSV columns that state none, e.g. acc=m/s2,gyr=rad/s,mag=uT (mag=au: arbitrary units, direction only); a unit the header states always wins.":
+        "Единицы столбцов CSV, у которых они не указаны, например acc=m/s2,gyr=rad/s,mag=uT (mag=au: относительные единицы, только направление); единицы, указанные в заголовке, всегда главнее.",
+    "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z), read sensor NAME's columns (--sensor is the triad here).":
+        "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z) прочитать столбцы датчика NAME (--sensor здесь выбирает триаду).",
     "Save the figure (.png, .svg, .pdf); implies --plot.":
         "Сохранить рисунок (.png, .svg, .pdf); включает --plot.",
     "Recording (.csv, .csv.gz, .npz); omit it with --source.":
@@ -209,8 +215,8 @@ RU: dict[str, str] = {
     "Pace an i2c-sim source in real time, as the chip would.":
         "Выдавать данные источника i2c-sim в реальном времени, как настоящая микросхема.",
     # import
-    "Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.\n\nEvery choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps (all segments are written; --segment N writes one).\n\nExample: imukit import phyphox_export.zip -o phone.csv":
-        "Преобразовать экспорт с телефона (phyphox, Sensor Logger) в запись imukit в единицах СИ.\n\nКаждое решение выводится одной строкой: какой датчик пропущен и почему, какие метки времени исправлены, что разрывы оставлены разрывами (записываются все участки; --segment N записывает один).\n\nПример: imukit import phyphox_export.zip -o phone.csv",
+    "Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.\n\nEvery choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps (all segments are written; --segment N writes one). Any other file the commands read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say.\n\nExample: imukit import phyphox_export.zip -o phone.csv\n\nExample: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv":
+        "Преобразовать экспорт с телефона (phyphox, Sensor Logger) в запись imukit в единицах СИ.\n\nКаждое решение выводится одной строкой: какой датчик пропущен и почему, какие метки времени исправлены, что разрывы оставлены разрывами (записываются все участки; --segment N записывает один). Преобразуется и любой другой файл, который читают команды: например, один датчик из CSV с несколькими датчиками сохраняется в отдельный файл.\n\nПример: imukit import phyphox_export.zip -o phone.csv\n\nПример: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv",
     "A phyphox or Sensor Logger export (a .zip, its unpacked folder, or one .csv), or any file the other commands read.":
         "Экспорт phyphox или Sensor Logger (.zip, его распакованная папка или один .csv) либо любой файл, который читают другие команды.",
     "The imukit recording to write: .csv, .csv.gz or .npz.":

@@ -12,9 +12,11 @@ from imukit.cli.common import (
     LANG_OPTION,
     RATE_OPTION,
     SEGMENT_OPTION,
+    SENSOR_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
+    UNITS_OPTION,
     figure_style,
     file_value,
     say_figure_saved,
@@ -22,7 +24,17 @@ from imukit.cli.common import (
 from imukit.i18n import Text, count, number_list, percent
 
 
-def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool, rate, whole=False):
+def _load(
+    file: Path,
+    lang: str,
+    even_time: bool,
+    segment,
+    skip_bad_lines: bool,
+    rate,
+    whole=False,
+    sensor=None,
+    units=None,
+):
     """The recording, one segment of it: these analyses need continuous data (``whole``: all
     of it unless --segment picks one; the analysis deals with the gaps itself)."""
     from imukit.cli.common import load_recording
@@ -35,6 +47,8 @@ def _load(file: Path, lang: str, even_time: bool, segment, skip_bad_lines: bool,
         rate=rate,
         segment=segment,
         continuous=not whole,
+        sensor=sensor,
+        units=units,
     )
 
 
@@ -79,6 +93,8 @@ def allan(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     curve: bool = typer.Option(
         False, "--curve", help="Also print σ(τ) with its confidence interval per axis."
     ),
@@ -143,7 +159,7 @@ def allan(
     if kalibr is not None:
         check_output(kalibr, (".yaml", ".yml"))
     grid = parse_taus(taus)
-    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, sensor=sensor_name, units=units)
     out = console()
     from imukit.analysis.allan import motion_warning
     from imukit.cli.common import progress
@@ -321,6 +337,8 @@ def drift(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw position against time and the track."),
     save: Path = typer.Option(
         None,
@@ -430,7 +448,9 @@ def drift(
         return
     # --zupt crosses short gaps on the file's own times and refuses long ones (navigate):
     # a loop cut to one segment would no longer end where it began
-    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, whole=zupt)
+    rec = _load(
+        file, lang, even_time, segment, skip_bad_lines, rate, zupt, sensor_name, units
+    )
     if rec.acc is None:
         raise AnalysisError(
             f"{file.name}: drift needs the acc channel (it has: {', '.join(rec.channels) or 'none'})",
@@ -681,6 +701,8 @@ def altitude(
     segment: int = SEGMENT_OPTION,
     skip_bad_lines: bool = SKIP_BAD_OPTION,
     rate: float | None = RATE_OPTION,
+    sensor_name: str | None = SENSOR_OPTION,
+    units: list[str] | None = UNITS_OPTION,
     plot: bool = typer.Option(False, "--plot", help="Draw pressure and height against time."),
     save: Path = typer.Option(
         None,
@@ -744,7 +766,7 @@ def altitude(
                 ).render(lang)
             )
         return
-    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate)
+    rec = _load(file, lang, even_time, segment, skip_bad_lines, rate, sensor=sensor_name, units=units)
     rec.require("pressure", hint=("record with a barometer", "запишите с барометром"))
     if use_temp and rec.temp is None:
         raise AnalysisError("--use-temp needs a temp channel", ru="для --use-temp нужен канал temp")

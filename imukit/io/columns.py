@@ -11,6 +11,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from imukit.errors import ImukitError
+from imukit.i18n import Text
 from imukit.units import CHANNEL_UNITS
 
 # Spelling of a quantity (lower case; words joined by one space) -> channel.
@@ -175,8 +177,8 @@ def parse_column(cell: str) -> Column | None:
 
 
 def _checked(channel: str, axis: str | None, unit: str) -> Column | None:
-    if channel == "mag" and unit == "g":
-        unit = "G"
+    if channel == "mag" and unit in ("g", "mg"):  # a field in g or mg: gauss, milligauss
+        unit = {"g": "G", "mg": "mG"}[unit]
     if channel == "t" and unit == "C":  # 'T, C' is a temperature in a Russian header
         return Column("temp", None, unit)
     if _QUANTITY_OF_UNIT.get(unit) != channel:
@@ -188,3 +190,83 @@ def is_unit_cell(cell: str) -> bool:
     """True when a cell of a units row is a unit spelling (``(m/s^2)``, ``[g]``, ``°/с``)."""
     text = cell.strip().strip('"').strip().strip("()[]").strip()
     return unit_key(text) is not None
+
+
+# --- units given on the command line (--units acc=m/s2,gyr=rad/s,mag=uT) ---------------------
+
+ARBITRARY = "au"
+"""A magnetometer's arbitrary unit (a.u.): its direction is read, its magnitude is not µT."""
+_ARBITRARY_NAMES = ("au", "a.u.", "a.u", "arb", "arbitrary", "у.е.", "отн.ед.")
+# What --units lists as the units it knows for each channel (spellings unit_key reads).
+KNOWN_UNITS = {
+    "acc": ("m/s2", "g", "mg"),
+    "gyr": ("deg/s", "rad/s"),
+    "mag": ("uT", "nT", "mT", "G", "mG", ARBITRARY),
+    "t": ("s", "ms", "us", "ns"),
+    "pressure": ("Pa", "hPa", "mbar", "kPa", "mmHg"),
+    "temp": ("C", "K"),
+}
+
+
+def parse_units(spec) -> dict[str, str]:
+    """``--units`` as {channel: unit key}: ``"acc=m/s2,gyr=rad/s"`` (or a list of such items,
+    the option repeated) -> ``{"acc": "m/s^2", "gyr": "rad/s"}``. The magnetometer may be
+    ``au``. One clear refusal (en/ru) for a malformed item, an unknown channel or unit, or a
+    channel given twice."""
+    items = [spec] if isinstance(spec, str) else list(spec or [])
+    out: dict[str, str] = {}
+    for item in (p.strip() for s in items for p in str(s).split(",")):
+        if not item:
+            continue
+        name, eq, value = item.partition("=")
+        if not eq or not name.strip() or not value.strip():
+            raise ImukitError(
+                Text(
+                    "--units {item!r}: write each as channel=unit, e.g. --units acc=m/s2,gyr=rad/s,mag=uT",
+                    "--units {item!r}: записывайте каждую как канал=единица, например "
+                    "--units acc=m/s2,gyr=rad/s,mag=uT",
+                    item=item,
+                )
+            )
+        channel = QUANTITY_NAMES.get(name.strip().lower())
+        if channel is None:
+            raise ImukitError(
+                Text(
+                    "--units {item}: no channel {name!r}; the channels are {known}",
+                    "--units {item}: нет канала {name!r}; каналы: {known}",
+                    item=item,
+                    name=name.strip(),
+                    known=", ".join(KNOWN_UNITS),
+                )
+            )
+        text = value.strip()
+        if channel == "mag" and text.lower() in _ARBITRARY_NAMES:
+            unit = ARBITRARY
+        else:
+            unit = unit_key(text)
+            if unit is not None:
+                col = _checked(channel, "x" if channel in TRIADS else None, unit)
+                unit = col.unit if col is not None and col.channel == channel else None
+        if unit is None:
+            raise ImukitError(
+                Text(
+                    "--units {item}: imukit does not know the unit {u!r} for {ch}; it knows {known}",
+                    "--units {item}: единица {u!r} для {ch} imukit неизвестна; известны: {known}",
+                    item=item,
+                    u=text,
+                    ch=channel,
+                    known=", ".join(KNOWN_UNITS[channel]),
+                )
+            )
+        if out.get(channel, unit) != unit:
+            raise ImukitError(
+                Text(
+                    "--units gives {ch} twice ({a}, {b}); give it once",
+                    "--units задаёт {ch} дважды ({a}, {b}); задайте один раз",
+                    ch=channel,
+                    a=out[channel],
+                    b=unit,
+                )
+            )
+        out[channel] = unit
+    return out

@@ -15,7 +15,7 @@ import re
 from dataclasses import dataclass, field
 
 from imukit.errors import DataFormatError
-from imukit.io.columns import Column, is_unit_cell, parse_column
+from imukit.io.columns import TRIADS, Column, is_unit_cell, parse_column
 
 MAGIC = "imukit-recording"
 SEPARATORS = (";", "\t", ",")  # in this order: a ';' file with decimal commas has ',' too
@@ -52,6 +52,10 @@ class Dialect:
     utf16: bool = False  # the file is UTF-16, read converted to UTF-8 (``encoding`` is then utf-8)
     monitor: bool = False  # each line starts with the Arduino Serial Monitor's '12:00:01.250 -> '
     clock: bool = False  # the time column holds clock times, hh:mm:ss[.fff] (read as seconds)
+    sensor: str | None = None  # the one sensor read of a file that holds several (--sensor)
+    sensors: list[str] = field(default_factory=list)  # all the sensors the header names
+    others: set[int] = field(default_factory=set)  # the other sensors' columns, left out
+    sensor_flag: str = "--sensor"  # the option that chooses the sensor, for the refusals
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
@@ -215,8 +219,12 @@ def is_number(cell: str, decimal: str = ".") -> bool:
     return True
 
 
-def sniff(raw: bytes, path) -> Dialect:
+def sniff(raw: bytes, path, sensor: str | None = None, flag: str = "--sensor") -> Dialect:
     """Find the dialect from the first HEAD_BYTES of a file (decompressed).
+
+    ``sensor``: read the columns of this one sensor of a header that names several
+    (seg2_acc_x read as acc_x; see :func:`sensor_columns`); ``flag`` is the option that gave
+    it, for the refusals.
 
     UTF-16 is sniffed converted to UTF-8 (``utf16`` set), a Serial Monitor copy without its
     receive times (``monitor``); ``data_offset`` then counts in the converted bytes, so the
@@ -246,13 +254,16 @@ def sniff(raw: bytes, path) -> Dialect:
         )
     found = None
     for i in content[:40]:
-        hit = _try_header(lines, content, i)
+        hit = _try_header(lines, content, i, sensor)
         if hit:
             found = hit
             break
     if found is None:
-        _refuse_layout(lines, content, path)
-    hi, sep, names, cols, units_row, data_i = found
+        _refuse_layout(lines, content, path, sensor, flag)
+    hi, sep, names, cols, units_row, data_i, others = found
+    chosen, sensors = (None, [])
+    if sensor is not None:
+        chosen, sensors = check_sensor(names, sensor, path, hi + 1, flag)
     sample = [split(lines[j], sep) for j in content if j >= data_i][:50]
     tj = next((j for j, c in enumerate(cols) if c is not None and c.channel == "t"), None)
     clock = tj is not None and bool(sample) and all(
@@ -281,6 +292,10 @@ def sniff(raw: bytes, path) -> Dialect:
         utf16=utf16,
         monitor=monitor,
         clock=clock,
+        sensor=chosen,
+        sensors=sensors,
+        others=others,
+        sensor_flag=flag,
     )
     _read_comments(d, [lines[i] for i in comments if i < hi], sep, path)
     junk = [i for i in content if i < hi]
@@ -295,21 +310,27 @@ def sniff(raw: bytes, path) -> Dialect:
     return d
 
 
-def _try_header(lines, content, i):
-    """(header index, sep, names, columns, units row?, first data index) or None."""
+def _try_header(lines, content, i, sensor: str | None = None):
+    """(header index, sep, names, columns, units row?, first data index, the other sensors'
+    column indices) or None; ``sensor``: the columns read are this sensor's."""
     rest = [j for j in content if j > i][:20]
     for sep in SEPARATORS + (None,):
         names = split(lines[i], sep)
         if len(names) < 2 or all(is_number(c) or not c.strip() for c in names):
             continue
-        cols = [parse_column(n) for n in names]
+        read_as, others = names, set()
+        if sensor is not None:
+            chosen, sensors = match_sensor(names, sensor)
+            if chosen is not None:
+                read_as, others = sensor_columns(names, chosen, sensors)
+        cols = [None if k in others else parse_column(n) for k, n in enumerate(read_as)]
         data_i = rest[0] if rest else i + 1
         units_row = False
         if rest and _is_units_row(split(lines[rest[0]], sep)):
             units = split(lines[rest[0]], sep)
             cols = [
                 _with_unit(n, u, c)
-                for n, u, c in zip(names, units + [""] * len(names), cols, strict=False)
+                for n, u, c in zip(read_as, units + [""] * len(names), cols, strict=False)
             ]
             units_row = True
             data_i = rest[1] if len(rest) > 1 else rest[0] + 1
@@ -323,7 +344,7 @@ def _try_header(lines, content, i):
             is_number(b[k], ",") for b in body for k, c in enumerate(cols) if c and k < len(b)
         ):
             continue
-        return i, sep, [n.strip() for n in names], cols, units_row, data_i
+        return i, sep, [n.strip() for n in names], cols, units_row, data_i, others
     return None
 
 
@@ -381,43 +402,115 @@ def _read_comments(d: Dialect, comment_lines: list[str], sep, path) -> None:
                 d.meta = meta
 
 
-_PREFIXED = re.compile(r"^(.+?)[ _.:-]+(acc|accel|gyr|gyro|mag)[ _.:-]*([xyz])\b", re.IGNORECASE)
+_SEP_RUN = re.compile(r"[ _.:\-]+")
 
 
-def _sensor_prefixes(cells) -> tuple[list[str], str]:
-    """The prefixes of a header that names several sensors' triads (seg1_acc_x, …, seg5_mag_z;
-    "IMU2 gyro x"), in order, and the first such cell; fewer than two: not such a header."""
+def _split_prefix(cell: str) -> tuple[str, str] | None:
+    """(sensor name, the rest) of a cell that names a column after a sensor's name, the rest
+    being a column imukit knows: seg2_acc_x -> ("seg2", "acc_x"), "IMU2 Gyro X (deg/s)" ->
+    ("IMU2", "Gyro X (deg/s)"); None for a cell understood as it is, or not at all."""
+    text = cell.strip().strip('"').strip()
+    if not text or parse_column(text) is not None:
+        return None
+    for m in _SEP_RUN.finditer(text):
+        rest = text[m.end() :]
+        if m.start() > 0 and rest and parse_column(rest) is not None:
+            return text[: m.start()], rest
+    return None
+
+
+def sensor_prefixes(cells) -> tuple[list[str], str]:
+    """The sensors a header names before their triads (seg1_acc_x, …, seg5_mag_z;
+    "IMU2 Gyro X (deg/s)"), in order, and the first such cell."""
     found: list[str] = []
     example = ""
     for cell in cells:
-        m = _PREFIXED.match(cell.strip().strip('"'))
-        if m and m.group(1) not in found:
-            found.append(m.group(1))
-            example = example or cell.strip().strip('"')
+        hit = _split_prefix(cell)
+        if hit and parse_column(hit[1]).channel in TRIADS and hit[0] not in found:
+            found.append(hit[0])
+            example = example or cell.strip().strip('"').strip()
     return found, example
 
 
-def refuse_several_sensors(cells, path, line: int, error=DataFormatError) -> None:
+def _owner(text: str, sensors: list[str]) -> str | None:
+    """The sensor whose name and a separator start a cell (the longest: IMU10 before IMU1)."""
+    for p in sorted(sensors, key=len, reverse=True):
+        if text.startswith(p) and len(text) > len(p) and text[len(p)] in " _.:-":
+            return p
+    return None
+
+
+def sensor_columns(cells, sensor: str, sensors: list[str]) -> tuple[list[str], set[int]]:
+    """The header as one sensor's: that sensor's cells without its name (seg2_acc_x -> acc_x),
+    the other sensors' cells (their indices, left out), every other cell (a shared time
+    column) as it is."""
+    names, others = [], set()
+    for k, cell in enumerate(cells):
+        text = cell.strip().strip('"').strip()
+        owner = _owner(text, sensors)
+        if owner is None:
+            names.append(cell)
+        elif owner == sensor:
+            names.append(text[len(owner) :].lstrip(" _.:-"))
+        else:
+            names.append("")
+            others.add(k)
+    return names, others
+
+
+def match_sensor(cells, sensor: str) -> tuple[str | None, list[str]]:
+    """(the file's spelling of ``sensor`` or None, the sensors the header names)."""
+    sensors, _ = sensor_prefixes(cells)
+    want = sensor.strip()
+    hit = [p for p in sensors if p == want] or [p for p in sensors if p.casefold() == want.casefold()]
+    return (hit[0] if hit else None), sensors
+
+
+def check_sensor(cells, sensor: str, path, line: int, flag: str = "--sensor") -> tuple[str, list[str]]:
+    """``sensor`` as the header spells it, and all its sensors; a one-line refusal when the
+    header names no sensor (one sensor per file: the option has nothing to choose) or not
+    this one (the names it has)."""
+    chosen, sensors = match_sensor(cells, sensor)
+    if not sensors:
+        raise DataFormatError(
+            f"{flag} {sensor}: the file holds one sensor (no column names a sensor before its "
+            f"quantity, as seg2_acc_x or 'IMU2 Gyro X' do); leave out {flag}",
+            ru=f"{flag} {sensor}: в файле один датчик (ни один столбец не называет датчик перед "
+            f"величиной, как seg2_acc_x или «IMU2 Gyro X»); уберите {flag}",
+            path=path,
+            line=line,
+        )
+    if chosen is None:
+        raise DataFormatError(
+            f"{flag} {sensor}: no such sensor in the file; its sensors are {', '.join(sensors)}",
+            ru=f"{flag} {sensor}: такого датчика в файле нет; в нём датчики {', '.join(sensors)}",
+            path=path,
+            line=line,
+        )
+    return chosen, sensors
+
+
+def refuse_several_sensors(
+    cells, path, line: int, error=DataFormatError, flag: str = "--sensor"
+) -> None:
     """Raise ``error`` when a header no sensor column of which was understood names several
-    sensors' triads: imukit reads one sensor per file (say so, rather than list the columns as
+    sensors' triads: say so, and how to read one of them (rather than list the columns as
     unknown)."""
-    sensors, example = _sensor_prefixes(cells)
+    sensors, example = sensor_prefixes(cells)
     if len(sensors) < 2:
         return
     listed = ", ".join(sensors[:6]) + (", …" if len(sensors) > 6 else "")
     raise error(
         f"the file holds {len(sensors)} sensors ({listed}: columns such as {example}); "
-        "imukit reads one sensor per file: save one sensor's columns to a file of their own, "
-        "named without the prefix and with their units (t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT)",
+        f"imukit reads one at a time: choose it with {flag} {sensors[0]}",
         ru=f"в файле {len(sensors)} датчиков ({listed}: столбцы вида {example}); imukit читает "
-        "по одному датчику из файла: сохраните столбцы одного датчика в отдельный файл, без приставки "
-        "и с единицами (t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT)",
+        f"их по одному: выберите датчик, например {flag} {sensors[0]}",
         path=path,
         line=line,
     )
 
 
-def _refuse_layout(lines, content, path) -> None:
+def _refuse_layout(lines, content, path, sensor=None, flag="--sensor") -> None:
     first = lines[content[0]]
     best = max(SEPARATORS, key=lambda s: len(split(first, s)))
     cells = [c.strip() for c in split(first, best)]
@@ -430,7 +523,10 @@ def _refuse_layout(lines, content, path) -> None:
             "есть имя и единицы, например t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
             path=path,
         )
-    refuse_several_sensors(cells, path, content[0] + 1)
+    if sensor is not None:
+        check_sensor(cells, sensor, path, content[0] + 1, flag)
+    else:
+        refuse_several_sensors(cells, path, content[0] + 1, flag=flag)
     raise DataFormatError(
         f"no column imukit knows in the header (found {shown}); name the columns with their units, "
         "e.g. 'Time (s)', 'Accelerometer X (g)', 'Gyroscope X (deg/s)', or t_s, acc_x_m_s2, gyr_x_rad_s, mag_x_uT",

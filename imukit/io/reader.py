@@ -31,7 +31,14 @@ from imukit.errors import DataFormatError
 from imukit.i18n import Text
 from imukit.importers import is_phone_file, load_phone
 from imukit.io import timebase
-from imukit.io.columns import CANONICAL, DEFAULT_UNITS, REFERENCE_COLUMNS, TRIADS
+from imukit.io.columns import (
+    ARBITRARY,
+    CANONICAL,
+    DEFAULT_UNITS,
+    REFERENCE_COLUMNS,
+    TRIADS,
+    parse_units,
+)
 from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
@@ -61,6 +68,9 @@ def load(
     platform: str | None = None,
     uncalibrated: bool = False,
     rate: float | None = None,
+    sensor: str | None = None,
+    units=None,
+    sensor_flag: str = "--sensor",
 ) -> Recording:
     """Read a recording file into a Recording in SI units; see the module docstring.
 
@@ -71,9 +81,16 @@ def load(
     is read by imukit.importers.load_phone (``platform``, ``uncalibrated`` are its options);
     its notes become the reader's. ``rate``: the sample rate, Hz, of a text file without a
     time column (row k at k/rate s); a file that has one is refused with it, so that no
-    stamp of the file is overridden. Every refusal is a DataFormatError naming the file and line.
+    stamp of the file is overridden. ``sensor``: of a CSV whose header names several sensors
+    (seg1_acc_x … seg5_mag_z), read this one's columns as if its name were absent
+    (``sensor_flag``: the option that gave it, for the refusals). ``units``: {channel: unit}
+    or ``--units`` text (columns.parse_units): the unit of the CSV's columns that state none;
+    a unit the header states always wins (a different one is refused); a magnetometer in
+    ``au`` is scaled to a nominal field (_nominal_field). Every refusal is a DataFormatError
+    naming the file and line.
     """
     path = Path(path)
+    given = dict(units) if isinstance(units, dict) else parse_units(units)
     if not path.exists():
         raise DataFormatError(
             "no such file; check the path", ru="нет такого файла; проверьте путь", path=path
@@ -92,6 +109,10 @@ def load(
         path.is_dir() or path.name.lower().endswith((".zip", ".npz")) or _phone_csv(path, True)
     ):
         raise _has_time(path, "its own time stamps", "свои метки времени", None)
+    if (sensor is not None or given) and (
+        path.is_dir() or path.name.lower().endswith((".zip", ".npz")) or _phone_csv(path, True)
+    ):
+        raise _own_columns(path, sensor, given, sensor_flag)
     if path.is_dir() or path.name.lower().endswith(".zip"):
         rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     elif path.name.lower().endswith(".npz"):
@@ -101,10 +122,14 @@ def load(
         rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     else:
         try:
-            rec, notes, line_of = _read_csv(path, skip_bad_lines, progress, rate)
+            rec, notes, line_of = _read_csv(
+                path, skip_bad_lines, progress, rate, sensor, given, sensor_flag
+            )
         except _NoSensorColumn:
             if rate is not None or not _phone_csv(path, sensor_logger=False):
                 raise
+            if sensor is not None or given:
+                raise _own_columns(path, sensor, given, sensor_flag) from None
             rec, notes = _load_phone(path, platform, uncalibrated, skip_bad_lines)
     _check_time(rec, path, notes, line_of, even_time=even_time)
     if even_time:
@@ -120,6 +145,25 @@ def _has_time(path: Path, what: str, what_ru: str, line) -> DataFormatError:
         ru=f"в файле есть {what_ru}; уберите --rate (он для файлов без столбца времени)",
         path=path,
         line=line,
+    )
+
+
+def _own_columns(path: Path, sensor, given, flag: str) -> DataFormatError:
+    """The refusal of --sensor or --units for a file that names its own (an .npz, a phone export)."""
+    if sensor is not None:
+        return DataFormatError(
+            f"{flag} {sensor}: this file holds one sensor's channels (an imukit .npz or a phone "
+            f"export); leave out {flag}",
+            ru=f"{flag} {sensor}: в этом файле каналы одного датчика (.npz imukit или экспорт "
+            f"телефона); уберите {flag}",
+            path=path,
+        )
+    return DataFormatError(
+        "--units: this file states the units of its channels (an imukit .npz or a phone "
+        "export); leave out --units",
+        ru="--units: в этом файле единицы каналов уже указаны (.npz imukit или экспорт "
+        "телефона); уберите --units",
+        path=path,
     )
 
 
@@ -385,13 +429,21 @@ def read_csv(
     return rec, notes
 
 
-def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None, rate: float | None = None):
+def _read_csv(
+    path: Path,
+    skip_bad_lines: bool,
+    progress: bool | None,
+    rate: float | None = None,
+    sensor: str | None = None,
+    given: dict | None = None,
+    flag: str = "--sensor",
+):
     fh, raw = _open_binary(path)
     with raw:
         try:
             head = fh.read(HEAD_BYTES)
-            d = sniff(head, path)
-            plan, ignored, notes = _plan(d, path, rate)
+            d = sniff(head, path, sensor, flag)
+            plan, ignored, notes = _plan(d, path, rate, given or {})
             fh.seek(0)
             if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
                 fh = io.BytesIO(from_utf16(fh.read()))
@@ -408,15 +460,20 @@ def _read_csv(path: Path, skip_bad_lines: bool, progress: bool | None, rate: flo
             ) from None
 
 
-def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list[str], list]:
+def _plan(
+    d: Dialect, path: Path, rate: float | None = None, given: dict | None = None
+) -> tuple[dict, list[str], list]:
     """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes.
 
-    With ``rate`` the file must have no time column (the plan then has no "t").
+    With ``rate`` the file must have no time column (the plan then has no "t"). ``given``:
+    --units, {channel: unit} for the columns whose header states no unit.
     """
+    given = given or {}
     found: dict[str, dict] = {}
     ignored, unitless = [], []
+    took: dict[str, list[str]] = {}  # channel of --units -> the columns it gave a unit to
     for j, (name, col) in enumerate(zip(d.names, d.columns, strict=True)):
-        if not name:
+        if not name or j in d.others:  # another sensor's column (--sensor)
             continue
         if col is None:
             ignored.append(name)
@@ -424,6 +481,15 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         unit = col.unit
         if col.channel == "t" and d.clock:
             unit = "s"  # hh:mm:ss, whatever the header says
+        # an imukit CSV's own names state SI; elsewhere a bare acc_x is only taken to be SI
+        canonical = d.imukit and (name.strip().lower() in CANONICAL or col.channel == "t")
+        want = given.get(col.channel)
+        if want is not None:
+            if unit is not None or canonical:
+                _check_stated(name, col.channel, unit or DEFAULT_UNITS[col.channel], want, path, d)
+            else:
+                unit = want
+            took.setdefault(col.channel, []).append(name)
         if unit is None:
             if name.strip().lower() not in CANONICAL and not (col.channel == "t" and d.imukit):
                 unitless.append(name)
@@ -435,6 +501,16 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
             continue
         slot[col.axis] = (j, unit)
     line = d.header_line
+    for ch, want in given.items():
+        if ch not in took:
+            whose = f" of sensor {d.sensor}" if d.sensor else ""
+            whose_ru = f" у датчика {d.sensor}" if d.sensor else ""
+            raise DataFormatError(
+                f"--units {ch}={want}: the file has no {ch} column{whose}; leave {ch} out of --units",
+                ru=f"--units {ch}={want}: в файле нет столбца {ch}{whose_ru}; уберите {ch} из --units",
+                path=path,
+                line=line,
+            )
     if rate is not None and "t" in found:
         t_name = d.names[found["t"][None][0]].strip()
         raise _has_time(path, f"a time column ({t_name})", f"столбец времени ({t_name})", line)
@@ -442,10 +518,12 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         bare = [n.strip() for n, c in zip(d.names, d.columns, strict=True) if c and c.channel == "t"]
         if bare:  # 'Время' or 'time' without a unit: seconds or milliseconds cannot be told
             raise DataFormatError(
-                f"the time column '{bare[0]}' has no unit; write it in the header, e.g. "
-                f"'{bare[0]} (s)' or '{bare[0]} (ms)', or give the sample rate with --rate HZ",
-                ru=f"у столбца времени «{bare[0]}» не указаны единицы; допишите их в заголовок, "
-                f"например «{bare[0]}, с» или «{bare[0]}, мс», либо укажите частоту отсчётов: --rate ГЦ",
+                f"the time column '{bare[0]}' has no unit; give it with --units t=s (or t=ms), "
+                f"write it in the header, e.g. '{bare[0]} (s)' or '{bare[0]} (ms)', or give the "
+                "sample rate with --rate HZ",
+                ru=f"у столбца времени «{bare[0]}» не указаны единицы; задайте их: --units t=s "
+                f"(или t=ms), допишите в заголовок, например «{bare[0]}, с» или «{bare[0]}, мс», "
+                "либо укажите частоту отсчётов: --rate ГЦ",
                 path=path,
                 line=line,
             )
@@ -479,11 +557,18 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         hint = f" (not understood: {', '.join(ignored)})" if ignored else ""
         hint_ru = f" (не распознаны: {', '.join(ignored)})" if ignored else ""
         if unitless:
+            ex = _units_example(unitless, d)
             hint += (
-                f" (without units: {', '.join(unitless)}; write the unit, e.g. '{unitless[0]} (g)')"
+                f" (without units: {', '.join(unitless)}; give their units, e.g. {ex}, "
+                f"or write them in the header, e.g. '{unitless[0]} (g)')"
             )
-            hint_ru += f" (без единиц: {', '.join(unitless)}; укажите единицы, например «{unitless[0]} (g)»)"
-        refuse_several_sensors(ignored + unitless, path, line, error=_NoSensorColumn)
+            hint_ru += (
+                f" (без единиц: {', '.join(unitless)}; задайте их единицы, например {ex}, "
+                f"или укажите в заголовке, например «{unitless[0]} (g)»)"
+            )
+        if d.sensor is None:
+            # not a phone file's to try: a phone app writes one sensor per column name
+            refuse_several_sensors(ignored + unitless, path, line, flag=d.sensor_flag)
         raise _NoSensorColumn(
             f"no sensor column understood{hint}; name the columns with their units, e.g. "
             "acc_x_g, gyr_x_dps, mag_x_uT, 'Accelerometer X (m/s^2)', 'Gyroscope X (deg/s)'",
@@ -505,13 +590,77 @@ def _plan(d: Dialect, path: Path, rate: float | None = None) -> tuple[dict, list
         )
         skipped = [c for c in skipped if c not in REFERENCE_COLUMNS]
     if skipped:
+        ex = ru_ex = ""
+        if unitless:
+            ex = f"; --units gives the unit of those without one (e.g. {_units_example(unitless, d)})"
+            ru_ex = f"; единицы столбцов без них задаёт --units (например, {_units_example(unitless, d)})"
         notes.append(
             (
-                f"columns not used: {', '.join(skipped)}",
-                f"не используются столбцы: {', '.join(s.replace('(no unit)', '(нет единиц)') for s in skipped)}",
+                f"columns not used: {', '.join(skipped)}{ex}",
+                f"не используются столбцы: {', '.join(s.replace('(no unit)', '(нет единиц)') for s in skipped)}{ru_ex}",
+            )
+        )
+    if d.sensor is not None:
+        n_other = len(d.others)
+        notes.append(
+            Text(
+                "sensor {s} of the file's {n} ({all}): the other sensors' {k} columns left out",
+                "датчик {s} из {n} в файле ({all}): столбцы остальных датчиков ({k}) не читаются",
+                s=d.sensor,
+                n=len(d.sensors),
+                all=", ".join(d.sensors),
+                k=n_other,
+            ).pair()
+        )
+    if given:
+        shown = ", ".join(
+            f"{ch} {'a.u.' if u == ARBITRARY else pretty(u)}" for ch, u in given.items()
+        )
+        shown_ru = ", ".join(
+            f"{ch} {'отн. ед.' if u == ARBITRARY else pretty(u, 'ru')}" for ch, u in given.items()
+        )
+        notes.append(
+            (
+                f"units given by --units to the columns that state none: {shown}",
+                f"единицы из --units для столбцов без единиц: {shown_ru}",
             )
         )
     return plan, ignored + unitless, notes
+
+
+def _check_stated(name: str, channel: str, have: str, want: str, path: Path, d: Dialect) -> None:
+    """Refuse --units giving a column another unit than its header states: the header wins."""
+    if have == want:
+        return
+    why = " (an imukit CSV's columns are SI)" if d.imukit else ""
+    why_ru = " (столбцы CSV imukit — в СИ)" if d.imukit else ""
+    raise DataFormatError(
+        Text(
+            "--units {ch}={want}: the header states {have} for {name}{why}, and a header's own "
+            "unit always wins; leave {ch} out of --units, or correct the header",
+            "--units {ch}={want}: в заголовке для {name} указано {have_ru}{why_ru}, а единицы "
+            "заголовка всегда главнее; уберите {ch} из --units или исправьте заголовок",
+            ch=channel,
+            want=want,
+            have=pretty(have),
+            have_ru=pretty(have, "ru"),
+            name=name.strip(),
+            why=why,
+            why_ru=why_ru,
+        ),
+        path=path,
+        line=d.header_line,
+    )
+
+
+def _units_example(unitless: list[str], d: Dialect) -> str:
+    """--units for the channels of these unitless columns, in the channels' SI spellings."""
+    order = []
+    for n, c in zip(d.names, d.columns, strict=True):
+        if n in unitless and c is not None and c.channel not in order:
+            order.append(c.channel)
+    si = {"acc": "m/s2", "gyr": "rad/s", "mag": "uT", "t": "s", "pressure": "Pa", "temp": "C"}
+    return "--units " + ",".join(f"{c}={si[c]}" for c in order)
 
 
 class _Progress:
@@ -620,7 +769,8 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
                 dest *= to_si(1.0, unit)
             elif len(cols) == 3:
                 for a, (j, unit) in enumerate(cols):
-                    dest[:, a] = to_si(arr[:, pos[j]], unit)
+                    # a.u. as they are: _nominal_field scales them once all are read
+                    dest[:, a] = to_si(arr[:, pos[j]], "uT" if unit == ARBITRARY else unit)
             else:
                 j, unit = cols[0]
                 dest[:] = to_si(arr[:, pos[j]], unit)
@@ -683,6 +833,10 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
         t += t0
     if not d.imukit:
         meta.setdefault("source", f"CSV {path.name}")
+    if d.sensor is not None:
+        meta["sensor_name"] = d.sensor  # the one read of the file's several (--sensor)
+    if "mag" in out and plan["mag"][0][1] == ARBITRARY:
+        meta["mag_au_scale_uT"] = _nominal_field(out["mag"], path, notes)
     dialect_en, dialect_ru = d.describe()
     meta["read"] = {"dialect": dialect_en, "dialect_ru": dialect_ru}
     if ignored:
@@ -701,6 +855,41 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     if "acc" in out and not d.imukit:
         _check_acc_unit(out["acc"], plan["acc"][0][1], notes)
     return Recording(t, meta=meta, **out), notes, _line_lookup(index)
+
+
+NOMINAL_FIELD_UT = 50.0
+"""The field strength a magnetometer in arbitrary units is scaled to read (its median |m|), µT:
+mid-range of the Earth's 22–67 µT, so that the µT thresholds of fusion and calibrate mag,
+made for real fields, apply to it as to a real one."""
+
+
+def _nominal_field(mag: np.ndarray, path: Path, notes: list) -> float:
+    """Scale a magnetometer in arbitrary units (in place) so its median |m| is NOMINAL_FIELD_UT;
+    the factor, µT per a.u., is returned (kept in the metadata) and said in a note."""
+    norm = float(np.median(np.linalg.norm(mag, axis=1)))
+    if not norm > 0.0:
+        raise DataFormatError(
+            "the magnetometer (--units mag=au) reads zero in most samples: there is no field "
+            "direction to read; leave mag out of --units",
+            ru="магнитометр (--units mag=au) в большинстве отсчётов показывает ноль: направления "
+            "поля нет; уберите mag из --units",
+            path=path,
+        )
+    k = NOMINAL_FIELD_UT / norm
+    mag *= k
+    notes.append(
+        Text(
+            "mag in arbitrary units (--units mag=au): scaled by {k:.4g} so that its median |m| "
+            "reads {b:g} µT; its direction is the file's, its strength is no measurement "
+            "(fusion uses the direction; calibrate mag's field is this nominal one)",
+            "mag в относительных единицах (--units mag=au): умножен на {k:.4g}, чтобы медиана |m| "
+            "была {b:g} мкТл; направление поля — из файла, а величина — не измерение "
+            "(фильтрам нужно направление; поле в calibrate mag — это условное)",
+            k=k,
+            b=NOMINAL_FIELD_UT,
+        ).pair()
+    )
+    return k
 
 
 # Another unit of acceleration that would turn the typical |a| into 1 g: (unit, its factor).
