@@ -364,3 +364,19 @@ def test_real_ring_every_sensor_reads_its_own_columns(trial, run_cli, tmp_path):
     for cmd in (["info"], ["fuse", "--filter", "vqf", "-o", tmp_path / "q.csv"], ["plot", "--save", tmp_path / "p.png"]):
         code, _, err = run_cli(cmd[0], path, *cmd[1:], *args)
         assert code == 0, err
+
+
+def test_a_rate_comment_is_offered_not_taken(ring):
+    path, _ = ring  # '# sampling frequency: 40' above the header
+    with pytest.raises(DataFormatError) as exc:
+        load(path, sensor="seg1", units=SI)
+    msg = str(exc.value)
+    assert "(a comment says 'sampling frequency: 40': --rate 40)" in msg
+    assert "seg2_acc_x" not in msg  # the other sensors' columns are not listed as found
+    assert "--rate 40" in exc.value.message("ru")
+
+
+def test_an_acceleration_unit_that_reads_wrong_blames_the_option(ring):
+    path, _ = ring  # m/s² given as g: 9.7 g at rest
+    rec = load(path, sensor="seg1", units={"acc": "g", "gyr": "rad/s"}, rate=40)
+    assert "in the unit --units gives (g); in m/s² it would be 1 g: check --units" in _notes(rec)

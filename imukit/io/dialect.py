@@ -56,6 +56,7 @@ class Dialect:
     sensors: list[str] = field(default_factory=list)  # all the sensors the header names
     others: set[int] = field(default_factory=set)  # the other sensors' columns, left out
     sensor_flag: str = "--sensor"  # the option that chooses the sensor, for the refusals
+    rate_comment: tuple[str, float] | None = None  # a comment line giving the rate, and the rate
 
     def describe(self) -> tuple[str, str]:
         """One phrase, en and ru: 'semicolon-separated, decimal comma, cp1251, units row'."""
@@ -375,6 +376,15 @@ def _with_unit(name: str, unit: str, col: Column | None) -> Column | None:
     return parse_column(f"{name.strip()} ({u})") or col
 
 
+# A comment that states the sample rate ('# sampling frequency: 40', '# rate = 100 Hz', 'fs: 50'):
+# offered for --rate, never taken on its own
+_RATE_COMMENT = re.compile(
+    r"(?:sampling (?:frequency|rate)|sample rate|samplerate|rate|fs)\s*[:=]\s*(\d+(?:\.\d+)?)"
+    r"\s*(?:hz)?\s*$",
+    re.IGNORECASE,
+)
+
+
 def _read_comments(d: Dialect, comment_lines: list[str], sep, path) -> None:
     """The imukit magic and its one line of JSON metadata, also after a spreadsheet split it."""
     for line in comment_lines:
@@ -385,6 +395,9 @@ def _read_comments(d: Dialect, comment_lines: list[str], sep, path) -> None:
                 cells.pop()
             body = ",".join(cells)  # the cells a spreadsheet split at commas, joined again
         body = body.strip().rstrip(";\t").strip().lstrip("#").strip()
+        rate = _RATE_COMMENT.search(body)
+        if rate and d.rate_comment is None and float(rate.group(1)) > 0:
+            d.rate_comment = (body, float(rate.group(1)))
         if body.startswith(MAGIC):
             d.imukit = True
         elif body.startswith("{"):

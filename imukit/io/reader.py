@@ -450,7 +450,7 @@ def _read_csv(
             if d.monitor:  # a Serial Monitor copy: as small, read without its receive times
                 fh = io.BytesIO(from_monitor(fh.read()))
             return _read_rows(
-                fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate
+                fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate, given
             )
         except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
             raise DataFormatError(
@@ -527,12 +527,16 @@ def _plan(
                 path=path,
                 line=line,
             )
-        have = ", ".join(n for n in d.names if n) or "none"
+        have = ", ".join(n for j, n in enumerate(d.names) if n and j not in d.others) or "none"
+        said = said_ru = ""
+        if d.rate_comment:  # offered, not taken: the user says whether the comment is right
+            said = f" (a comment says '{d.rate_comment[0]}': --rate {d.rate_comment[1]:g})"
+            said_ru = f" (в комментарии сказано «{d.rate_comment[0]}»: --rate {d.rate_comment[1]:g})"
         raise DataFormatError(
             f"no time column in the header (found: {have[:200]}); add one named like t_s, "
-            "'Time (s)' or 'Время, с', or give the sample rate with --rate HZ",
+            f"'Time (s)' or 'Время, с', or give the sample rate with --rate HZ{said}",
             ru=f"в заголовке нет столбца времени (есть: {have[:200]}); добавьте столбец с именем вроде t_s, "
-            "«Time (s)» или «Время, с» либо укажите частоту отсчётов: --rate ГЦ",
+            f"«Time (s)» или «Время, с» либо укажите частоту отсчётов: --rate ГЦ{said_ru}",
             path=path,
             line=line,
         )
@@ -724,7 +728,9 @@ class _Bad(Exception):
         self.en, self.ru, self.empty = en, ru, empty  # empty: the column of an empty cell
 
 
-def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress, rate=None):
+def _read_rows(
+    fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress, rate=None, given=None
+):
     usecols = sorted({j for cols in plan.values() for j, _ in cols})
     pos = {j: k for k, j in enumerate(usecols)}
     ncells = max(usecols) + 1
@@ -853,7 +859,7 @@ def _read_rows(fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progre
     if header_resets:
         meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
     if "acc" in out and not d.imukit:
-        _check_acc_unit(out["acc"], plan["acc"][0][1], notes)
+        _check_acc_unit(out["acc"], plan["acc"][0][1], notes, "acc" in (given or {}))
     return Recording(t, meta=meta, **out), notes, _line_lookup(index)
 
 
@@ -896,9 +902,10 @@ def _nominal_field(mag: np.ndarray, path: Path, notes: list) -> float:
 _ACC_UNITS = (("m/s^2", 1.0), ("g", G0), ("mg", G0 * 1e-3))
 
 
-def _check_acc_unit(acc: np.ndarray, unit: str, notes: list) -> None:
-    """A note when the header's unit of acceleration makes the typical |a| far from 1 g while
-    another unit would make it 1 g (m/s² labelled g reads 9.8 g): the data are kept as labelled."""
+def _check_acc_unit(acc: np.ndarray, unit: str, notes: list, by_option: bool = False) -> None:
+    """A note when the header's unit of acceleration (``by_option``: the one --units gave) makes
+    the typical |a| far from 1 g while another unit would make it 1 g (m/s² labelled g reads
+    9.8 g): the data are kept as labelled."""
     norm = float(np.median(np.linalg.norm(acc[:: max(1, len(acc) // 20000)], axis=1))) / G0
     if not norm > 0 or 0.5 < norm < 2.0:
         return
@@ -906,12 +913,22 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list) -> None:
     for other, f in _ACC_UNITS:
         if other != unit and 0.9 < norm * f / have < 1.1:
             ru = {"m/s^2": "м/с²", "mg": "мг"}
+            if by_option:
+                whose, where = "in the unit --units gives", "--units"
+                whose_ru, where_ru = "при единицах из --units", "--units"
+            else:
+                whose, where = "as its header's unit has it", "the unit in the header"
+                whose_ru, where_ru = "при единицах заголовка", "единицы в заголовке"
             notes.append(
                 Text(
-                    "the accelerometer reads {n:.3g} g typically, as its header's unit ({u}) "
-                    "has it; in {o} it would be 1 g: check the unit in the header",
-                    "акселерометр показывает обычно {n:.3g} g при единицах заголовка ({u_ru}); "
-                    "в {o_ru} было бы 1 g: проверьте единицы в заголовке",
+                    "the accelerometer reads {n:.3g} g typically, {whose} ({u}); "
+                    "in {o} it would be 1 g: check {where}",
+                    "акселерометр показывает обычно {n:.3g} g {whose_ru} ({u_ru}); "
+                    "в {o_ru} было бы 1 g: проверьте {where_ru}",
+                    whose=whose,
+                    where=where,
+                    whose_ru=whose_ru,
+                    where_ru=where_ru,
                     n=norm,
                     u=pretty(unit),
                     o=pretty(other),
