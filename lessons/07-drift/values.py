@@ -156,11 +156,17 @@ def _real_walks() -> dict[str, str]:
     """The 2x20 m walks of both feet against the motion-capture heel (heading aligned)."""
     with gzip.open(REAL / "mocap_heel.csv.gz", "rt") as fh:
         heel = np.array(list(csv.reader(fh))[1:], dtype=float)
-    out = {}
+    out, heel_steps, heel_ends = {}, [], []
     for side, cols in (("left", slice(1, 4)), ("right", slice(4, 7))):
         rec = load(REAL / f"walk_2x20m_{side}.csv.gz")
         tk = navigate(rec.t, rec.acc, rec.gyr).track
         out[f"real_{side}_m"] = f"{tk.end_error_to(heel[:, 0], heel[:, cols]):.2f}"
+        out[f"real_{side}_cmd_m"] = f"{tk.end_error_h:.2f}"  # what `imukit drift --zupt` prints
+        # the cameras' heel measured the way the command measures its path: stance to stance
+        mid = np.array([rec.t[a : b + 1].mean() for a, b in tk.stances.runs])
+        hx, hy = (np.interp(mid, heel[:, 0], heel[:, c]) for c in (cols.start, cols.start + 1))
+        heel_steps.append(float(np.sum(np.hypot(np.diff(hx), np.diff(hy)))))
+        heel_ends.append(float(np.hypot(*(heel[-1, cols][:2] - heel[0, cols][:2]))))
         out[f"real_{side}_path_m"] = f"{tk.path_length:.1f}"
         out[f"real_{side}_stances"] = f"{tk.n_stances}"
         out[f"real_{side}_up_m"] = f"{tk.end_offset[2]:.2f}"
@@ -169,4 +175,6 @@ def _real_walks() -> dict[str, str]:
         out[f"real_{side}_roll_dps"] = f"{float(np.linalg.norm(rolling)):.0f}"
     truth = heel[::10]
     out["real_truth_path_m"] = f"{float(np.sum(np.hypot(*np.diff(truth[:, 1:3], axis=0).T))):.1f}"
+    out["real_truth_stance_path_m"] = f"{np.mean(heel_steps):.1f}"
+    out["real_heel_end_m"] = f"{max(heel_ends):.2f}"
     return out
