@@ -380,3 +380,15 @@ def test_an_acceleration_unit_that_reads_wrong_blames_the_option(ring):
     path, _ = ring  # m/s² given as g: 9.7 g at rest
     rec = load(path, sensor="seg1", units={"acc": "g", "gyr": "rad/s"}, rate=40)
     assert "in the unit --units gives (g); in m/s² it would be 1 g: check --units" in _notes(rec)
+
+
+def test_the_chosen_sensor_s_own_quantity_wins_over_an_unnamed_one(tmp_path):
+    p = tmp_path / "two.csv"
+    p.write_text("t_s,acc_x_g,acc_y_g,acc_z_g,temp_C,imu2_acc_x_g,imu2_acc_y_g,imu2_acc_z_g\n"
+                 "0,0,0,1,20,1,0,0\n0.01,0,0,1,20,1,0,0\n")  # fmt: skip
+    plain = load(p)  # one named sensor is not several: the unnamed one is read, imu2 noted
+    np.testing.assert_allclose(plain.acc[0], [0, 0, 9.80665])
+    two = load(p, sensor="imu2")
+    np.testing.assert_allclose(two.acc[0], [9.80665, 0, 0])
+    assert two.temp[0] == 20.0  # a quantity imu2 lacks stays shared
+    assert "the other sensors' 3 columns left out" in _notes(two)

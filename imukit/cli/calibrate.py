@@ -78,6 +78,11 @@ def _recording(
         )
     if file is not None:
         rec = load_recording(file, lang, **(read or {}))
+    elif (read or {}).get("sensor") is not None or (read or {}).get("units"):
+        raise ImukitError(
+            "--sensor and --units are for a recording FILE, not a guided capture (--source)",
+            ru="--sensor и --units — для готового файла записи FILE, а не для записи с источника по подсказкам (--source)",
+        )
     else:
         from imukit.hw.guided import guided_recording
 

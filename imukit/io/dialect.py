@@ -456,8 +456,9 @@ def _owner(text: str, sensors: list[str]) -> str | None:
 def sensor_columns(cells, sensor: str, sensors: list[str]) -> tuple[list[str], set[int]]:
     """The header as one sensor's: that sensor's cells without its name (seg2_acc_x -> acc_x),
     the other sensors' cells (their indices, left out), every other cell (a shared time
-    column) as it is."""
-    names, others = [], set()
+    column) as it is, unless it names a quantity the sensor has itself (an unnamed sensor's
+    acc_x beside IMU2's: the chosen sensor's own is read)."""
+    names, others, own = [], set(), set()
     for k, cell in enumerate(cells):
         text = cell.strip().strip('"').strip()
         owner = _owner(text, sensors)
@@ -465,8 +466,17 @@ def sensor_columns(cells, sensor: str, sensors: list[str]) -> tuple[list[str], s
             names.append(cell)
         elif owner == sensor:
             names.append(text[len(owner) :].lstrip(" _.:-"))
+            col = parse_column(names[-1])
+            own |= {col.channel} if col else set()
         else:
             names.append("")
+            others.add(k)
+    for k, cell in enumerate(cells):
+        if k in others or names[k] != cell:
+            continue  # another sensor's cell, or the chosen one's
+        col = parse_column(cell)
+        if col is not None and col.channel in own:
+            names[k] = ""
             others.add(k)
     return names, others
 
