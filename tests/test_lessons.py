@@ -139,6 +139,22 @@ def test_code_and_formulas_are_never_broken_in_a_narrow_terminal(path, lang):
                 assert any(line.rstrip() in o for o in out), (width, b.kind, line)
 
 
+@pytest.mark.parametrize("lang", LANGS)
+@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+def test_tables_cut_no_word_in_a_narrow_terminal(path, lang):
+    # A number cut to "1.…" is lost; a table wider than the terminal comes out in parts
+    # (the row names repeated), and each column is at least as wide as its longest word.
+    import re
+
+    lesson = _lesson(path)
+    _values_or_skip(lesson)
+    source = lesson.text(lang)
+    for width in (60, 80):
+        out = render_rich(lesson, lang, width=width, color=False)
+        cut = [m.group(0) for m in re.finditer(r"\S+…", out) if m.group(0) not in source]
+        assert not cut, (width, cut[:5])
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change

@@ -318,11 +318,58 @@ def _rich_table(rows: list[list[str]]):
         box=box.SIMPLE_HEAVY, show_header=True, header_style="bold", pad_edge=False, show_edge=False
     )
     n = max(len(r) for r in rows)
+    need = _longest_words(rows)
     for j, h in enumerate(rows[0] + [""] * (n - len(rows[0]))):
-        table.add_column(_rich_inline(h), style="cyan" if j == 0 else None)
+        # rich narrows the widest column first, down into its words; a floor keeps them whole
+        table.add_column(_rich_inline(h), style="cyan" if j == 0 else None, min_width=need[j])
     for r in rows[1:]:
         table.add_row(*[_rich_inline(c) for c in r + [""] * (n - len(r))])
     return table
+
+
+def _longest_words(rows: list[list[str]]) -> list[int]:
+    """Per column, the terminal cells of its longest word (header included)."""
+    from rich.cells import cell_len
+
+    n = max(len(r) for r in rows)
+    return [
+        max((cell_len(w) for r in rows if j < len(r) for w in _plain_inline(r[j]).split()), default=1)
+        for j in range(n)
+    ]
+
+
+def _column_groups(rows: list[list[str]], room: int) -> list[list[int]]:
+    """Columns of a table in groups that each fit ``room`` cells with no word cut to "…".
+
+    A table fits when every column is at least as wide as its longest word (rich wraps at
+    spaces and cuts only a word longer than its column). One too wide for the terminal is
+    printed in parts, as R and pandas print a wide frame: the first column (the row names)
+    and as many further columns as fit, then the next ones.
+    """
+    n = max(len(r) for r in rows)
+    need = _longest_words(rows)
+    gap = 3  # a column's padding on both sides and the divider
+
+    def width(cols: list[int]) -> int:
+        return sum(need[j] for j in cols) + gap * (len(cols) - 1)
+
+    if width(list(range(n))) <= room or n < 3:
+        return [list(range(n))]
+    groups, cur = [], [0]
+    for j in range(1, n):
+        if len(cur) > 1 and width([*cur, j]) > room:
+            groups.append(cur)
+            cur = [0]
+        cur.append(j)
+    return [*groups, cur]
+
+
+def _print_rich_table(con, rows: list[list[str]], width: int) -> None:
+    from rich.padding import Padding
+
+    for cols in _column_groups(rows, width - 2):  # the table is indented by 2
+        part = [[r[j] if j < len(r) else "" for j in cols] for r in rows]
+        con.print(Padding(_rich_table(part), (0, 0, 1, 2), expand=False))
 
 
 def _rich_items(items, ordered: bool):
@@ -391,7 +438,7 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
             )
         elif b.kind == "table":
             rows = [[fill_values(c, values, lesson, lang) for c in r] for r in b.items]
-            con.print(Padding(_rich_table(rows), (0, 0, 1, 2), expand=False))
+            _print_rich_table(con, rows, width)
         elif b.kind == "math":
             formula = fill_values(b.text, values, lesson, lang)
             if _fits(formula, width - 8):  # indent 4, borders 2, padding 2
@@ -439,7 +486,7 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
             kind, arg = b.info["kind"], b.info["arg"]
             if kind == "table":
                 header, rows = comparison_table(arg, lang)
-                con.print(Padding(_rich_table([header, *rows]), (0, 0, 1, 2), expand=False))
+                _print_rich_table(con, [header, *rows], width)
             elif kind == "demo":
                 con.print(
                     Padding(
