@@ -42,6 +42,16 @@ def test_lesson_lists_every_lesson_in_both_languages(run_cli):
         assert lesson.title("ru") in out
 
 
+@pytest.mark.parametrize("lang", ["en", "ru"])
+def test_lesson_list_fits_a_60_column_terminal(run_cli, lang):
+    code, out, _ = run_cli("lesson", "--lang", lang, env={"COLUMNS": "60"})
+    assert code == 0 and max(len(line) for line in out.splitlines()) <= 60
+    words = set(out.split())
+    for lesson in list_lessons():
+        assert set(lesson.title(lang).split()) <= words  # wrapped, not cut
+    assert "imukit lesson 1 --demo" in out
+
+
 def test_lesson_list_shows_demos_and_progress(run_cli, monkeypatch):
     import imukit.course.progress as progress
 

@@ -134,16 +134,20 @@ def _list_lessons(lessons, lang: str, plain: bool) -> None:
             solved, total = progress.get(le.number, (0, 0))
             row.append(f"{solved}/{total}" if total else "—")
         rows.append(row)
+    # two short lines: each command whole in a terminal of 60 columns
     footer = tr(
-        "Read one: imukit lesson 1 (or imukit lesson barometer); draw its figure: imukit lesson 1 --demo",
-        "Откройте урок: imukit lesson 1 (или imukit lesson barometer); рисунок к нему: imukit lesson 1 --demo",
+        "Read one: imukit lesson 1 (or imukit lesson barometer)\n"
+        "Draw its figure: imukit lesson 1 --demo",
+        "Откройте урок: imukit lesson 1 (или imukit lesson barometer)\n"
+        "Рисунок к нему: imukit lesson 1 --demo",
         lang,
     )
     if plain or not sys.stdout.isatty():
-        from imukit.course.render import _plain_table, show
+        from imukit.course.render import _plain_table, _width, show
 
+        table = _plain_table([header, *rows], indent="", width=_width())
         show(
-            "\n".join(_plain_table([header, *rows], indent="")) + "\n\n" + footer + "\n",
+            "\n".join(table) + "\n\n" + footer + "\n",
             pager=False,
         )
         return
