@@ -15,7 +15,7 @@ from imukit.analysis.zupt import (
     write_track,
     zupt_filter,
 )
-from imukit.errors import AnalysisError
+from imukit.errors import AnalysisError, DataFormatError
 from imukit.sensors.presets import imu
 from imukit.sim import Earth, simulate, truth_of
 from imukit.sim.motions import walk
@@ -251,3 +251,20 @@ def test_swing_drift_is_removed_as_it_grew():
     np.testing.assert_allclose(vel[2:10, :2], pre_v[2:10, :2] - ramp[:, None] * err[:2], atol=1e-15)
     share = (pre_v[8, 2] - vel[8, 2]) / err[2]  # the part removed before the strike
     assert share == pytest.approx(7 / (7 + 100), rel=1e-12)
+
+
+def test_a_written_track_reads_back(tmp_path):
+    from imukit.analysis.zupt import read_track
+
+    _, rec, _ = _walk(steps=6)
+    tk = zupt_filter(rec.t, rec.acc, rec.gyr)
+    path = tmp_path / "track.csv"
+    write_track(path, tk.t, tk.pos, tk.vel, tk.stance)
+    back = read_track(path)
+    np.testing.assert_allclose(back.pos, tk.pos, atol=5e-6)
+    np.testing.assert_array_equal(back.stance, tk.stance)
+    assert back.n_stances == tk.n_stances
+    assert back.path_length == pytest.approx(tk.path_length, abs=1e-4)
+    path.write_text("t,E,N,U,vE,vN,vU,stance\n0,1,2\n")
+    with pytest.raises(DataFormatError, match="8 columns"):
+        read_track(path)

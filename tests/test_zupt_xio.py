@@ -81,6 +81,18 @@ def test_cli_navigates_the_whole_long_walk(run_cli, tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("lang, words", [("en", "figure saved"), ("ru", "рисунок сохранён")])
+def test_plot_draws_the_track_drift_wrote(run_cli, tmp_path, lang, words):
+    # plot used to refuse it: 'no sensor column understood (not understood: E, N, U, ...)'
+    track = tmp_path / "track.csv"
+    code, _, err = run_cli("drift", DATA / "short_walk.csv.gz", "--zupt", "-o", track)
+    assert code == 0, err
+    png = tmp_path / "track.png"
+    code, out, err = run_cli("plot", track, "--save", png, "--lang", lang)
+    assert code == 0 and words in out and png.stat().st_size > 10_000, (out, err)
+
+
+@pytest.mark.slow
 def test_cli_refuses_a_long_hole_instead_of_cutting_the_loop(run_cli, tmp_path):
     # a 1 s hole while walking: the loop cut to its longest segment would no longer end where it
     # began (it "ended" 6.3 m away); the command says so in one line and exits non-zero

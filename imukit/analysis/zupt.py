@@ -42,7 +42,7 @@ import math
 import numpy as np
 
 from imukit.analysis.drift import Navigation, check_triad, strapdown
-from imukit.errors import AnalysisError
+from imukit.errors import AnalysisError, DataFormatError
 from imukit.i18n import Text
 from imukit.io import timebase
 from imukit.rotations import from_rotvec, integrate_rate, multiply, tilt_to_up, to_matrix
@@ -749,6 +749,9 @@ def free_integration(track: Track, t, acc, gyr) -> Navigation:
     )
 
 
+TRACK_HEADER = "t,E,N,U,vE,vN,vU,stance"
+
+
 def write_track(path, t, pos, vel, stance) -> None:
     """Write ``t,E,N,U,vE,vN,vU,stance`` (s, m, m/s, 0/1) to ``path`` atomically: a reader (or a
     crash) never sees half a file, and an existing file stays as it was until the new one is whole."""
@@ -763,7 +766,7 @@ def write_track(path, t, pos, vel, stance) -> None:
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
     try:
         with os.fdopen(fd, "w", newline="") as fh:
-            fh.write("t,E,N,U,vE,vN,vU,stance\n")
+            fh.write(TRACK_HEADER + "\n")
             np.savetxt(fh, data, fmt=["%.6f"] + ["%.5f"] * 6 + ["%d"], delimiter=",")
         os.replace(tmp, path)
     except BaseException:
@@ -772,7 +775,29 @@ def write_track(path, t, pos, vel, stance) -> None:
         raise
 
 
+def read_track(path) -> Track:
+    """A track that :func:`write_track` wrote, to draw it again: time, position, velocity and
+    stances as written (the file holds no orientation, gyro offset or detector: those are None)."""
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    except ValueError as exc:
+        raise DataFormatError(
+            f"not a whole track: {exc}; write it again with imukit drift FILE --zupt -o TRACK.csv",
+            ru=f"траектория повреждена: {exc}; запишите её заново: imukit drift ФАЙЛ --zupt -o TRACK.csv",
+            path=path,
+        ) from None
+    if data.shape[1] != 8 or len(data) < 2:
+        raise DataFormatError(
+            f"a track needs the 8 columns {TRACK_HEADER} and two rows at least",
+            ru=f"траектории нужны 8 столбцов {TRACK_HEADER} и хотя бы две строки",
+            path=path,
+        )
+    t, pos, vel, stance = data[:, 0], data[:, 1:4], data[:, 4:7], data[:, 7] > 0.5
+    return Track(t, pos, vel, None, stance, None, None, 0)
+
+
 __all__ = [
+    "TRACK_HEADER",
     "Stances",
     "Track",
     "Walk",
@@ -780,6 +805,7 @@ __all__ = [
     "clipping",
     "detect_stances",
     "navigate",
+    "read_track",
     "sample_rate",
     "shoe_statistic",
     "write_track",

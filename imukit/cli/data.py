@@ -353,6 +353,7 @@ def plot(
     style: str = STYLE_OPTION,
 ) -> None:
     """Draw every channel of a recording against time (saves a PNG when there is no screen).
+    A track written by drift --zupt -o is drawn as the walk seen from above.
 
     Example: imukit plot six.csv --save six.png
     """
@@ -364,6 +365,16 @@ def plot(
     figure_style(style, size, dpi)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
+    default_name = f"{Path(file).name.split('.')[0]}.png"
+    if _is_track(file):
+        from imukit.analysis.zupt import read_track
+        from imukit.plots.noise import zupt_figure
+
+        fig = zupt_figure(read_track(file), lang=lang, title=Path(file).name)
+        path = finish(fig, save, default_name=default_name, lang=lang)
+        if path is not None:
+            say_figure_saved(path, lang)
+        return
     rec = load_recording(
         file,
         lang,
@@ -387,9 +398,19 @@ def plot(
             )
         )
     fig = recording_figure(rec, title=Path(file).name, lang=lang)
-    path = finish(fig, save, default_name=f"{Path(file).name.split('.')[0]}.png", lang=lang)
+    path = finish(fig, save, default_name=default_name, lang=lang)
     if path is not None:
         say_figure_saved(path, lang)
+
+
+def _is_track(file: Path) -> bool:
+    """Whether the file is a track that drift --zupt -o wrote (its first line is the track's)."""
+    from imukit.analysis.zupt import TRACK_HEADER
+
+    if not (Path(file).is_file() and Path(file).suffix.lower() == ".csv"):
+        return False
+    with open(file, encoding="utf-8", errors="replace") as fh:
+        return fh.readline().strip() == TRACK_HEADER
 
 
 def sensors(
