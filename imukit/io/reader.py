@@ -530,8 +530,9 @@ def _plan(
         have = ", ".join(n for j, n in enumerate(d.names) if n and j not in d.others) or "none"
         said = said_ru = ""
         if d.rate_comment:  # offered, not taken: the user says whether the comment is right
-            said = f" (a comment says '{d.rate_comment[0]}': --rate {d.rate_comment[1]:g})"
-            said_ru = f" (в комментарии сказано «{d.rate_comment[0]}»: --rate {d.rate_comment[1]:g})"
+            hz = f"{d.rate_comment[1]:g}"  # an option's value: a decimal point in Russian too
+            said = f" (a comment says '{d.rate_comment[0]}': --rate {hz})"
+            said_ru = f" (в комментарии сказано «{d.rate_comment[0]}»: --rate {hz})"
         raise DataFormatError(
             f"no time column in the header (found: {have[:200]}); add one named like t_s, "
             f"'Time (s)' or 'Время, с', or give the sample rate with --rate HZ{said}",
