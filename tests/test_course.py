@@ -168,6 +168,27 @@ def test_a_file_saved_in_cp1251_is_named_with_its_line(ws, run_cli, lang, words)
     assert "altitude.py:1" in text  # Python names the end of the string; the file says line 1
 
 
+@pytest.mark.parametrize(
+    "lang, words",
+    [
+        ("en", "integrate_angle changed its argument rate in place"),
+        ("ru", "integrate_angle изменила свой аргумент rate на месте"),
+    ],
+)
+def test_a_function_that_changes_its_argument_in_place_fails(ws, run_cli, lang, words):
+    # the result is right, but the caller's array is overwritten: a bug the copies that
+    # cross to the student's code would otherwise hide
+    ex = solve(ws, "05")
+    f = ws / ex.id / "gyro_angle.py"
+    src = f.read_text()
+    line = "    steps = (rate[1:] + rate[:-1]) * 0.5 * dt\n"
+    f.write_text(src.replace(line, line + "    rate[:] = 0.0  # the buffer reused\n", 1))
+    assert f.read_text() != src
+    code, out, _ = run_cli("check", "05", "--lang", lang)
+    text = " ".join(out.split())
+    assert code == 1 and words in text and "2/4" in text
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

@@ -238,6 +238,18 @@ def test_a_misspelled_function_and_a_cp1251_file_are_named_when_graded(tmp_path)
     assert msg.startswith("bmp280.py сохранён не в кодировке UTF-8"), msg
 
 
+def test_a_function_that_changes_its_argument_in_place_is_named_when_graded(tmp_path):
+    ws, _ = init_workspace(tmp_path / "subs" / "inplace")
+    _solve(ws, "05")
+    f = ws / "05-gyro-angle" / "gyro_angle.py"
+    line = "    steps = (rate[1:] + rate[:-1]) * 0.5 * dt\n"
+    f.write_text(f.read_text().replace(line, line + "    rate[:] = 0.0\n", 1))
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="05", lang="en")
+    row = summary["rows"][0]["exercises"]["05-gyro-angle"]
+    said = [m for m in row["messages"] if "integrate_angle changed its argument rate in place" in m]
+    assert len(said) == 4, row["messages"]  # every test that calls integrate_angle
+
+
 @pytest.mark.parametrize("lang, words", [("en", "an endless loop"), ("ru", "бесконечный цикл")])
 def test_a_process_out_of_cpu_time_suggests_an_endless_loop(lang, words):
     from imukit.course.results import _crash_reason

@@ -23,7 +23,13 @@ from imukit.course import student
 from imukit.course.checker import per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
-from imukit.course.student import CallTimeout, ChildGone, EndlessBefore, MissingFunctionError
+from imukit.course.student import (
+    CallTimeout,
+    ChildGone,
+    EndlessBefore,
+    MissingFunctionError,
+    MutatedArgumentError,
+)
 from imukit.i18n import Text, child_lang
 
 _REPORT_PATH: str | None = None
@@ -160,7 +166,7 @@ def short_message(excinfo) -> str:
     if isinstance(exc, NotImplementedError):
         what = text or "TODO"
         return _say(Text(f"not written yet: {what}", f"ещё не написано: {what}")) + _where(excinfo)
-    if isinstance(exc, MissingFunctionError):
+    if isinstance(exc, (MissingFunctionError, MutatedArgumentError)):
         return _say(exc.text)
     if isinstance(exc, _TestTimeout):
         return text

@@ -65,6 +65,58 @@ class MissingFunctionError(AttributeError):
         return cls(m.group(1), m.group(2)) if m else None
 
 
+class MutatedArgumentError(AssertionError):
+    """The student's function changed an argument in place (``acc /= norm`` on the caller's array)."""
+
+    def __init__(self, function: str, names: list[str]) -> None:
+        self.function, self.names = function, list(names)
+        self.text = Text(
+            "{function} changed its argument {names} in place; the caller's data must stay as "
+            "it was: work on a copy (np.array(x, dtype=float) copies, np.asarray does not)",
+            "{function} изменила свой аргумент {names} на месте, а данные вызывающего должны "
+            "остаться прежними: работайте с копией (np.array(x, dtype=float) копирует, "
+            "np.asarray — нет)",
+            function=function,
+            names=", ".join(self.names),
+        )
+        super().__init__(str(self.text))  # English; the plugin renders .text for the student
+
+
+def _encoded_arguments(call: dict) -> list[tuple[str | int, bytes]]:
+    """Each argument of a call as wire bytes, to tell afterwards whether the call changed it."""
+    out: list[tuple[str | int, bytes]] = []
+    for key, value in [*enumerate(call.get("args", ())), *call.get("kwargs", {}).items()]:
+        try:
+            out.append((key, wire.encode(value)))
+        except wire.WireError:
+            continue
+    return out
+
+
+def changed_arguments(fn, call: dict, before: list[tuple[str | int, bytes]]) -> list[str]:
+    """Names of the arguments of ``fn`` that ``call`` holds changed since ``before``."""
+    import inspect
+
+    try:
+        params = list(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        params = []
+    args, kwargs = call.get("args", ()), call.get("kwargs", {})
+    changed = []
+    for key, data in before:
+        value = args[key] if isinstance(key, int) else kwargs[key]
+        try:
+            same = wire.encode(value) == data
+        except wire.WireError:
+            same = False
+        if not same:
+            if isinstance(key, int):
+                changed.append(params[key] if key < len(params) else f"#{key + 1}")
+            else:
+                changed.append(key)
+    return changed
+
+
 class Remote:
     """The judge's side of the connection to one sandboxed student process."""
 
@@ -119,6 +171,8 @@ def _answer(reply: dict, where_call: str):
     if kind == "missing":
         module, _, name = where_call.rpartition(".")
         raise MissingFunctionError(module, name)
+    if kind == "mutated" and isinstance(reply.get("value"), list):
+        raise MutatedArgumentError(where_call.rpartition(".")[2], [str(n) for n in reply["value"]])
     raise ChildGone(f"unexpected reply to {where_call}")
 
 
@@ -150,7 +204,12 @@ class Function:
             raise EndlessBefore(f"{self._module._name}.{self._name}")
         fn = getattr(self._module._load(), self._name)
         a = _roundtrip({"args": list(args), "kwargs": kwargs})
-        return _roundtrip(fn(*a["args"], **a["kwargs"]))
+        before = _encoded_arguments(a)
+        result = fn(*a["args"], **a["kwargs"])
+        changed = changed_arguments(fn, a, before)
+        if changed:
+            raise MutatedArgumentError(self._name, changed)
+        return _roundtrip(result)
 
 
 class Module:
@@ -239,10 +298,12 @@ def serve(sock, modules: list[str], cpu_timer) -> None:
                 if not callable(fn):
                     raise MissingFunctionError(str(op.get("module")), str(op["call"]))
                 a = msg.get("args") or {}
+                before = _encoded_arguments(a)
                 cpu_timer(float(budget))
                 value = fn(*a.get("args", ()), **a.get("kwargs", {}))
                 cpu_timer(0)
-                reply = {"kind": "ok", "value": value}
+                changed = changed_arguments(fn, a, before)
+                reply = {"kind": "mutated", "value": changed} if changed else {"kind": "ok", "value": value}
             elif op.get("bye"):
                 return
             else:
