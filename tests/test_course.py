@@ -356,7 +356,9 @@ def test_a_result_in_the_wrong_unit_is_named_as_such(monkeypatch):
     assert message([30.0, 0.0], np.radians([30.0, 0.0]), 1e-9, "rad").endswith(
         "got 30 rad — degrees, not radians?"
     )
-    assert message(np.radians(45.0), 45.0, 0.1, "°", "ru").endswith("— радианы, а не градусы?")
+    assert message(np.radians(45.0), 45.0, 0.1, "°", "ru").endswith(
+        "ожидалось 45° ± 0,1°, получено 0,785398° — радианы, а не градусы?"
+    )
     assert message(1013.25, 101325.0, 1e-6, "Pa").endswith("— hPa, not Pa?")
     assert message([0.0, 0.0, 1.0], [0.0, 0.0, 9.80665], 1e-3, "m/s²", "ru").endswith(
         "— в g, а не в м/с²?"

@@ -146,7 +146,8 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
             if w.ndim
             else ""
         )
-        u = Text(" {u}", u=_unit(unit)) if unit else ""
+        # the degree sign of an angle follows the number with no space (350°), other units a space
+        u = "°" if unit == "°" else (Text(" {u}", u=_unit(unit)) if unit else "")
         slip = _slip(g, w, bound, unit)
         raise AssertionError(
             _say(
