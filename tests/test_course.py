@@ -189,6 +189,22 @@ def test_a_function_that_changes_its_argument_in_place_fails(ws, run_cli, lang, 
     assert code == 1 and words in text and "2/4" in text
 
 
+@pytest.mark.parametrize("lang, stuck", [("en", "Stuck? imukit hint 01"), ("ru", "Не выходит? imukit hint 01")])
+def test_a_failed_check_reads_well_in_60_columns(ws, run_cli, lang, stuck):
+    # a message that wraps stays under its bullet, and the command to type is never split
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    f.write_text(
+        f.read_text().replace('raise NotImplementedError("TODO: hpa_to_pa")', "return p_hpa * 10.0")
+    )
+    code, out, _ = run_cli("check", "01", "--lang", lang, env={"COLUMNS": "60"})
+    lines = out.splitlines()
+    assert code == 1 and stuck in lines
+    first = next(i for i, ln in enumerate(lines) if ln.startswith(" • "))
+    end = next(i for i, ln in enumerate(lines) if ln.startswith(("Next:", "Дальше:")))
+    assert end - first > 1  # the messages did wrap at 60 columns
+    assert all(ln.startswith((" • ", "   ")) for ln in lines[first:end]), lines[first:end]
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")
@@ -426,7 +442,7 @@ def test_next_step_points_at_the_line_of_the_error(ws, run_cli):
     n = len(f.read_text().splitlines())
     f.write_text(f.read_text() + "def broken(:\n")
     code, out, _ = run_cli("check", "01")
-    assert code == 1 and f"Next: edit {ex.id}/altitude.py:{n + 1};" in out
+    assert code == 1 and f"Next: edit {ex.id}/altitude.py:{n + 1}\n" in out
 
 
 def test_next_step_points_at_the_function_whose_check_failed(ws, run_cli):
@@ -441,9 +457,9 @@ def test_next_step_points_at_the_function_whose_check_failed(ws, run_cli):
         if t.startswith("def complementary_filter")
     )
     code, out, _ = run_cli("check", "17")
-    assert code == 1 and f"Next: edit {ex.id}/complementary.py:{line};" in out
+    assert code == 1 and f"Next: edit {ex.id}/complementary.py:{line}\n" in out
     code, out, _ = run_cli("check", "17", "--lang", "ru")
-    assert code == 1 and f"Дальше: правьте {ex.id}/complementary.py:{line};" in out
+    assert code == 1 and f"Дальше: правьте {ex.id}/complementary.py:{line}\n" in out
 
 
 def test_plain_pytest_gives_each_test_the_limit_check_gives_it(ws):
@@ -481,7 +497,7 @@ def test_next_step_of_an_untouched_starter_is_its_first_todo(ws, run_cli):
 
     f = ws / "01-hpa-to-altitude" / "altitude.py"
     code, out, _ = run_cli("check", "01")
-    assert code == 1 and f"altitude.py:{first_todo(f)};" in out
+    assert code == 1 and f"altitude.py:{first_todo(f)}\n" in out
 
 
 def test_check_does_not_count_a_pass_against_edited_tests(ws, run_cli):

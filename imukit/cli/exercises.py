@@ -87,8 +87,16 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
     con.print(f"[red]✗ {ex.id}[/red] — {title}: {head}")
     if res.status == "edited":
         return  # what to do was said above
-    for m in res.messages[:6]:
-        con.print("  • " + m, markup=False)
+    if res.messages:
+        from rich.table import Table
+        from rich.text import Text as RichText
+
+        items = Table.grid(padding=(0, 1))  # a wrapped message keeps its indent under the bullet
+        items.add_column(no_wrap=True)
+        items.add_column()
+        for m in res.messages[:6]:
+            items.add_row(" •", RichText(m))
+        con.print(items)
     if len(res.messages) > 6:
         con.print(
             tr(f"  … and {len(res.messages) - 6} more", f"  … и ещё {len(res.messages) - 6}", lang)
@@ -108,12 +116,15 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
 
     f, line = where_to_edit(ws, ex, res)
     where = f"{f.relative_to(ws)}" + (f":{line}" if line else "")
+    # two lines, each never wrapped: the file and the command can be copied as they are
+    con.print(tr(f"Next: edit {where}", f"Дальше: правьте {where}", lang), soft_wrap=True)
     con.print(
         tr(
-            f"Next: edit {where}; stuck? imukit hint {ex.order:02d}",
-            f"Дальше: правьте {where}; не выходит? imukit hint {ex.order:02d}",
+            f"Stuck? imukit hint {ex.order:02d}",
+            f"Не выходит? imukit hint {ex.order:02d}",
             lang,
-        )
+        ),
+        soft_wrap=True,
     )
 
 
