@@ -155,6 +155,26 @@ def test_tables_cut_no_word_in_a_narrow_terminal(path, lang):
         assert not cut, (width, cut[:5])
 
 
+@pytest.mark.parametrize("lang", LANGS)
+@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+def test_plain_tables_break_no_word_in_a_narrow_terminal(path, lang):
+    from imukit.course.render import _plain_inline
+
+    lesson = _lesson(path)
+    values = _values_or_skip(lesson)
+    cells = [
+        _plain_inline(fill_values(c, values, lesson, lang))
+        for b in parse(lesson.text(lang))
+        if b.kind == "table"
+        for row in b.items
+        for c in row
+    ]
+    for width in (60, 80):
+        words = set(render_plain(lesson, lang, width=width).split())
+        broken = {w for c in cells for w in c.split()} - words
+        assert not broken, (width, sorted(broken)[:5])
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change

@@ -169,9 +169,14 @@ def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = 
     rows = [r + [""] * (n - len(r)) for r in rows]
     widths = [max(len(r[j]) for r in rows) for j in range(n)]
     if width is not None:
-        # narrow the widest column until the table fits (a column keeps at least 8 characters)
-        while len(indent) + sum(widths) + 2 * (n - 1) > width and max(widths) > 8:
-            widths[widths.index(max(widths))] -= 1
+        # narrow the widest column until the table fits; none gets narrower than its longest
+        # word (a word wider than its column would be broken: "complement / ary", "1.3 / 5")
+        need = _longest_words(rows, len)
+        while len(indent) + sum(widths) + 2 * (n - 1) > width:
+            wider = [j for j in range(n) if widths[j] > need[j]]
+            if not wider:
+                break
+            widths[max(wider, key=lambda j: widths[j])] -= 1
     out = []
     for k, r in enumerate(rows):
         cells = [
@@ -186,6 +191,15 @@ def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = 
             out.append((indent + "  ".join(parts)).rstrip())
         if k == 0:
             out.append(indent + "  ".join("─" * w for w in widths))
+    return out
+
+
+def _plain_table_parts(rows: list[list[str]], width: int) -> list[str]:
+    """A table, in parts when it is too wide (see _column_groups), each part and a blank line."""
+    out: list[str] = []
+    for cols in _column_groups(rows, width - 2, gap=2, measure=len):  # indent 2, gap 2
+        out += _plain_table([[r[j] if j < len(r) else "" for j in cols] for r in rows], width=width)
+        out.append("")
     return out
 
 
@@ -231,7 +245,7 @@ def render_plain(lesson: Lesson, lang: str, width: int | None = None) -> str:
             rows = [
                 [_plain_inline(fill_values(c, values, lesson, lang)) for c in r] for r in b.items
             ]
-            out += _plain_table(rows, width=width) + [""]
+            out += _plain_table_parts(rows, width)
         elif b.kind == "math":
             out += [
                 "    " + line for line in fill_values(b.text, values, lesson, lang).split("\n")
@@ -251,7 +265,7 @@ def _plain_placeholder(b: Block, lesson: Lesson, lang: str, width: int) -> list[
     kind, arg = b.info["kind"], b.info["arg"]
     if kind == "table":
         header, rows = comparison_table(arg, lang)
-        return _plain_table([header, *rows], width=width)
+        return _plain_table_parts([header, *rows], width)[:-1]
     if kind == "demo":
         return _wrap(_plain_inline(demo_line(arg, lang)), width, "▶ ", "  ")
     if kind == "exercises":
@@ -317,8 +331,10 @@ def _rich_table(rows: list[list[str]]):
     table = Table(
         box=box.SIMPLE_HEAVY, show_header=True, header_style="bold", pad_edge=False, show_edge=False
     )
+    from rich.cells import cell_len
+
     n = max(len(r) for r in rows)
-    need = _longest_words(rows)
+    need = _longest_words(rows, cell_len)
     for j, h in enumerate(rows[0] + [""] * (n - len(rows[0]))):
         # rich narrows the widest column first, down into its words; a floor keeps them whole
         table.add_column(_rich_inline(h), style="cyan" if j == 0 else None, min_width=need[j])
@@ -327,18 +343,16 @@ def _rich_table(rows: list[list[str]]):
     return table
 
 
-def _longest_words(rows: list[list[str]]) -> list[int]:
-    """Per column, the terminal cells of its longest word (header included)."""
-    from rich.cells import cell_len
-
+def _longest_words(rows: list[list[str]], measure=len) -> list[int]:
+    """Per column, the width of its longest word (header included); rich measures in cells."""
     n = max(len(r) for r in rows)
     return [
-        max((cell_len(w) for r in rows if j < len(r) for w in _plain_inline(r[j]).split()), default=1)
+        max((measure(w) for r in rows if j < len(r) for w in _plain_inline(r[j]).split()), default=1)
         for j in range(n)
     ]
 
 
-def _column_groups(rows: list[list[str]], room: int) -> list[list[int]]:
+def _column_groups(rows: list[list[str]], room: int, gap: int = 3, measure=len) -> list[list[int]]:
     """Columns of a table in groups that each fit ``room`` cells with no word cut to "…".
 
     A table fits when every column is at least as wide as its longest word (rich wraps at
@@ -347,8 +361,7 @@ def _column_groups(rows: list[list[str]], room: int) -> list[list[int]]:
     and as many further columns as fit, then the next ones.
     """
     n = max(len(r) for r in rows)
-    need = _longest_words(rows)
-    gap = 3  # a column's padding on both sides and the divider
+    need = _longest_words(rows, measure)
 
     def width(cols: list[int]) -> int:
         return sum(need[j] for j in cols) + gap * (len(cols) - 1)
@@ -367,7 +380,10 @@ def _column_groups(rows: list[list[str]], room: int) -> list[list[int]]:
 def _print_rich_table(con, rows: list[list[str]], width: int) -> None:
     from rich.padding import Padding
 
-    for cols in _column_groups(rows, width - 2):  # the table is indented by 2
+    from rich.cells import cell_len
+
+    # indented by 2; a column's padding on both sides and the divider make a gap of 3
+    for cols in _column_groups(rows, width - 2, gap=3, measure=cell_len):
         part = [[r[j] if j < len(r) else "" for j in cols] for r in rows]
         con.print(Padding(_rich_table(part), (0, 0, 1, 2), expand=False))
 
