@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from imukit.io.reader import load
 
@@ -257,6 +258,25 @@ def test_sensors_in_russian_use_decimal_commas_as_the_lessons_do(run_cli):
     code, out, _ = run_cli("sensors", "--chips", "i3g4250d,bno055_gyr", "--lang", "ru")
     assert code == 0 and not re.search(r"\d\.\d", out)
     assert all(localize_number(c, "ru").replace("−", "-").split()[0] in out for c in cells)
+
+
+@pytest.mark.parametrize("lang", ["en", "ru"])
+def test_sensors_tables_lose_no_figure_at_60_columns(run_cli, lang):
+    # at 60 columns rich cut '2.375–3.46' to '2.375–3.…' and 'ICM-20948' to 'ICM-209…', or
+    # cropped the last column at the edge; the chips that do not fit come in a second table
+    from imukit.course.render import localize_number
+    from imukit.sensors.tables import DEFAULT_CHIPS, chips_of, comparison, kinds
+
+    code, out, _ = run_cli("sensors", "--lang", lang, env={"COLUMNS": "60"})
+    assert code == 0 and max(len(line) for line in out.splitlines()) <= 60
+    words = set(out.split())
+    for k in kinds():
+        ids = DEFAULT_CHIPS[k] + [x for x in chips_of(k) if x not in DEFAULT_CHIPS[k]]
+        header, rows = comparison(k, ids, lang)
+        for cell in [*header, *(c for r in rows for c in r)]:
+            assert set(localize_number(cell, lang).replace("−", "-").split()) <= {
+                w.replace("−", "-") for w in words
+            }, cell
 
 
 def test_datasets_names_whole_at_80_columns(run_cli):

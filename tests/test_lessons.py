@@ -146,13 +146,25 @@ def test_tables_cut_no_word_in_a_narrow_terminal(path, lang):
     # (the row names repeated), and each column is at least as wide as its longest word.
     import re
 
+    from imukit.course.render import _plain_inline
+
     lesson = _lesson(path)
-    _values_or_skip(lesson)
+    values = _values_or_skip(lesson)
     source = lesson.text(lang)
+    cells = []
+    for b in parse(source):
+        if b.kind == "table":
+            cells += [_plain_inline(fill_values(c, values, lesson, lang)) for r in b.items for c in r]
+        elif b.kind == "placeholder" and b.info["kind"] == "table":
+            header, rows = comparison_table(b.info["arg"], lang)
+            cells += [c for r in [header, *rows] for c in r]
     for width in (60, 80):
         out = render_rich(lesson, lang, width=width, color=False)
         cut = [m.group(0) for m in re.finditer(r"\S+…", out) if m.group(0) not in source]
         assert not cut, (width, cut[:5])
+        # nor cut off silently at the right edge
+        lost = {w for c in cells for w in c.split()} - set(out.split())
+        assert not lost, (width, sorted(lost)[:5])
 
 
 @pytest.mark.parametrize("lang", LANGS)

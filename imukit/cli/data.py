@@ -454,18 +454,33 @@ def sensors(
                     ru=f"неизвестная микросхема {p!r}; известные: {', '.join(CHIPS)}",
                 )
         todo = [k for k in todo if any(CHIPS[p].kind == k for p in picked)]
+    from rich.cells import cell_len
+
+    from imukit.course.render import column_groups, fit_widths
+
     c = console()
     for k in todo:
         ids = [p for p in picked if CHIPS[p].kind == k] if picked else None
         if ids is None:
             ids = DEFAULT_CHIPS[k] + [x for x in chips_of(k) if x not in DEFAULT_CHIPS[k]]
         header, rows = comparison(k, ids, lang)
-        table = Table(title=tr(*titles[k], lang), show_header=True, header_style="bold")
-        for h in header:
-            table.add_column(h)
-        for r in rows:  # decimal commas in Russian, as the lessons print the same tables
-            table.add_row(*(number_text(cell, lang) for cell in r))
-        c.print(table)
+        # decimal commas in Russian, as the lessons print the same tables
+        cells = [header, *[[number_text(cell, lang) for cell in r] for r in rows]]
+        # no figure cut to "3.…": a column is as wide as its longest word, and chips that do
+        # not fit beside each other come in a second table (the edges take 4, a rule 3)
+        for part, cols in enumerate(column_groups(cells, c.width - 4, gap=3, measure=cell_len)):
+            sub = [[r[j] for j in cols] for r in cells]
+            widths = fit_widths(sub, c.width - 4, gap=3, measure=cell_len) or [None] * len(cols)
+            table = Table(
+                title=tr(*titles[k], lang) if part == 0 else None,
+                show_header=True,
+                header_style="bold",
+            )
+            for h, w in zip(sub[0], widths, strict=True):
+                table.add_column(h, width=w)
+            for r in sub[1:]:
+                table.add_row(*r)
+            c.print(table)
     c.print(
         tr(
             "Figures from the datasheets (sources: imukit.sensors.presets.CHIPS[...].source).",

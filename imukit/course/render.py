@@ -171,7 +171,7 @@ def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = 
     if width is not None:
         # narrow the widest column until the table fits; none gets narrower than its longest
         # word (a word wider than its column would be broken: "complement / ary", "1.3 / 5")
-        need = _longest_words(rows, len)
+        need = longest_words(rows, len)
         while len(indent) + sum(widths) + 2 * (n - 1) > width:
             wider = [j for j in range(n) if widths[j] > need[j]]
             if not wider:
@@ -195,9 +195,9 @@ def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = 
 
 
 def _plain_table_parts(rows: list[list[str]], width: int) -> list[str]:
-    """A table, in parts when it is too wide (see _column_groups), each part and a blank line."""
+    """A table, in parts when it is too wide (see column_groups), each part and a blank line."""
     out: list[str] = []
-    for cols in _column_groups(rows, width - 2, gap=2, measure=len):  # indent 2, gap 2
+    for cols in column_groups(rows, width - 2, gap=2, measure=len):  # indent 2, gap 2
         out += _plain_table([[r[j] if j < len(r) else "" for j in cols] for r in rows], width=width)
         out.append("")
     return out
@@ -324,26 +324,50 @@ def _rich_inline(text: str, base: str = ""):
     return t
 
 
-def _rich_table(rows: list[list[str]]):
+def _rich_table(rows: list[list[str]], room: int):
     from rich import box
+    from rich.cells import cell_len
     from rich.table import Table
 
     table = Table(
         box=box.SIMPLE_HEAVY, show_header=True, header_style="bold", pad_edge=False, show_edge=False
     )
-    from rich.cells import cell_len
-
     n = max(len(r) for r in rows)
-    need = _longest_words(rows, cell_len)
+    widths = fit_widths(rows, room, gap=3, measure=cell_len) or [None] * n
     for j, h in enumerate(rows[0] + [""] * (n - len(rows[0]))):
-        # rich narrows the widest column first, down into its words; a floor keeps them whole
-        table.add_column(_rich_inline(h), style="cyan" if j == 0 else None, min_width=need[j])
+        table.add_column(_rich_inline(h), style="cyan" if j == 0 else None, width=widths[j])
     for r in rows[1:]:
         table.add_row(*[_rich_inline(c) for c in r + [""] * (n - len(r))])
     return table
 
 
-def _longest_words(rows: list[list[str]], measure=len) -> list[int]:
+def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[int] | None:
+    """Column widths that fit ``room`` with every word whole, or None when the table fits as it is.
+
+    rich shrinks a table that is too wide by narrowing its widest columns evenly, which can
+    leave a narrow column below its longest word ("1.…", or a cell cut off at the right
+    edge) while a wide one keeps room to spare; these widths start from each column's
+    longest word and share what is left by what each column would still like to have.
+    """
+    n = max(len(r) for r in rows)
+    need = longest_words(rows, measure)
+    natural = [
+        max([need[j], *(measure(_plain_inline(r[j])) for r in rows if j < len(r))]) for j in range(n)
+    ]
+    if sum(natural) + gap * (n - 1) <= room:
+        return None
+    widths = list(need)
+    spare = room - sum(widths) - gap * (n - 1)
+    while spare > 0:
+        j = max(range(n), key=lambda k: natural[k] - widths[k])
+        if natural[j] <= widths[j]:
+            break
+        widths[j] += 1
+        spare -= 1
+    return widths
+
+
+def longest_words(rows: list[list[str]], measure=len) -> list[int]:
     """Per column, the width of its longest word (header included); rich measures in cells."""
     n = max(len(r) for r in rows)
     return [
@@ -352,7 +376,7 @@ def _longest_words(rows: list[list[str]], measure=len) -> list[int]:
     ]
 
 
-def _column_groups(rows: list[list[str]], room: int, gap: int = 3, measure=len) -> list[list[int]]:
+def column_groups(rows: list[list[str]], room: int, gap: int = 3, measure=len) -> list[list[int]]:
     """Columns of a table in groups that each fit ``room`` cells with no word cut to "…".
 
     A table fits when every column is at least as wide as its longest word (rich wraps at
@@ -361,7 +385,7 @@ def _column_groups(rows: list[list[str]], room: int, gap: int = 3, measure=len) 
     and as many further columns as fit, then the next ones.
     """
     n = max(len(r) for r in rows)
-    need = _longest_words(rows, measure)
+    need = longest_words(rows, measure)
 
     def width(cols: list[int]) -> int:
         return sum(need[j] for j in cols) + gap * (len(cols) - 1)
@@ -378,14 +402,13 @@ def _column_groups(rows: list[list[str]], room: int, gap: int = 3, measure=len) 
 
 
 def _print_rich_table(con, rows: list[list[str]], width: int) -> None:
+    from rich.cells import cell_len
     from rich.padding import Padding
 
-    from rich.cells import cell_len
-
     # indented by 2; a column's padding on both sides and the divider make a gap of 3
-    for cols in _column_groups(rows, width - 2, gap=3, measure=cell_len):
+    for cols in column_groups(rows, width - 2, gap=3, measure=cell_len):
         part = [[r[j] if j < len(r) else "" for j in cols] for r in rows]
-        con.print(Padding(_rich_table(part), (0, 0, 1, 2), expand=False))
+        con.print(Padding(_rich_table(part, width - 2), (0, 0, 1, 2), expand=False))
 
 
 def _rich_items(items, ordered: bool):
