@@ -162,7 +162,6 @@ PRETTY = {
 
 # The display units that Russian text writes otherwise: (en, ru); the others read the same.
 PRETTY_PAIRS = {
-    "mg": ("mg", "мг"),
     "deg/s": ("°/s", "°/с"),
     "uT": ("µT", "мкТл"),
     "hPa": ("hPa", "гПа"),

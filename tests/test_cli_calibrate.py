@@ -194,5 +194,5 @@ def test_accel_report_in_russian_writes_mg_and_decimal_commas(run_cli, tmp_path)
     f = rec.save(tmp_path / "six.csv")
     code, out, err = run_cli("calibrate", "accel", f, "-o", tmp_path / "a.json", "--lang", "ru")
     assert code == 0, err
-    assert re.search(r"\(мг\): \[[+-]\d+,\d{3}; [+-]\d+,\d{3}; [+-]\d+,\d{3}\]", out), out
-    assert "(mg)" not in out
+    assert re.search(r"\(mg\): \[[+-]\d+,\d{3}; [+-]\d+,\d{3}; [+-]\d+,\d{3}\]", out), out
+    assert "мг" not in out  # a milligram

@@ -169,7 +169,8 @@ def test_drift_of_a_recording_in_russian_has_decimal_commas_and_russian_units(ru
     assert code == 0, err
     assert "15; -20,1; 0,25 °/с" in out
     assert not re.search(r"\d\.\d", out.replace(str(tmp_path), "")), out
-    assert " mg" not in out and " мг " in out
+    # a fraction of g stays mg, as the lecture writes it in Russian: мг would be a milligram
+    assert " mg " in out and "мг" not in out
 
 
 def test_drift_of_a_single_sample_says_it_is_too_short(run_cli, tmp_path):
@@ -294,7 +295,7 @@ def test_drift_lecture_table_in_russian_has_russian_units_and_commas(run_cli):
     code, out, _ = run_cli("drift", "--lang", "ru")
     assert code == 0
     assert "│ 1 ч " in out and "0,7845 м/с" in out and "1,412 км" in out and "0,392 м" in out
-    assert "m/s" not in out and " km" not in out and " mg" not in out
+    assert "m/s" not in out and " km" not in out and "мг" not in out
 
 
 def test_reports_agree_the_noun_with_the_count_in_russian(run_cli, tmp_path):

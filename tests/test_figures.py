@@ -100,9 +100,13 @@ def _svg_problems(root, lang: str) -> list[str]:
         pointed = [t for _, t in texts if re.search(r"\d\.\d", t)]
         if pointed:
             bad.append(f"Russian numbers with a decimal point: {pointed[:5]}")
-        latin = [t for _, t in texts if re.search(r"\d ?mg\b|мg|мкg|µT|°/s\b", t)]
+        latin = [t for _, t in texts if re.search(r"µT|°/s\b", t)]
         if latin:
             bad.append(f"Latin unit symbols in a Russian figure: {latin[:5]}")
+        # g's fractions stay mg and µg, as the lecture writes them: мг and мкг are masses
+        mass = [t for _, t in texts if re.search(r"(?<![а-яё])мк?г(?![а-яё])", t)]
+        if mass:
+            bad.append(f"мг/мкг (a mass) for a fraction of g in a Russian figure: {mass[:5]}")
     return bad
 
 
@@ -115,8 +119,8 @@ def test_demo_text_is_readable_from_the_back_row(name, lang, tmp_path):
 
 
 def test_the_svg_checks_can_fail(tmp_path):
-    """A figure saved without the style, with a point, a Latin unit, an underscore and a
-    thin line in 'Russian', breaks every rule above."""
+    """A figure saved without the style, with a point, a Latin unit, a mass for a fraction of g,
+    an underscore and a thin line in 'Russian', breaks every rule above."""
     import matplotlib
 
     from imukit.plots.common import pyplot
@@ -124,12 +128,12 @@ def test_the_svg_checks_can_fail(tmp_path):
     plt = pyplot(headless=True)
     fig, ax = plt.subplots(figsize=(8, 6))
     ax.plot([0, 1], [0, 0.5], lw=1.0)
-    ax.set_ylabel("θ_M − θ_A, 0.5 mg")
+    ax.set_ylabel("θ_M − θ_A, 0.5 °/s, 2 мг")
     with matplotlib.rc_context({"svg.fonttype": "none"}):
         fig.savefig(tmp_path / "bad.svg")
     plt.close(fig)
     bad = _svg_problems(ET.parse(tmp_path / "bad.svg").getroot(), "ru")
-    assert len(bad) == 5, bad
+    assert len(bad) == 6, bad
     # and the paper style is finer than a slide: the check tells them apart
     root = _saved_svg("altitude", "en", tmp_path, style="paper")
     assert any("1/30" in b for b in _svg_problems(root, "en"))

@@ -374,8 +374,6 @@ _GENERIC = {
 _RU_UNIT_TOKENS = (
     ("Hz", "Гц"),
     ("µT", "мкТл"),
-    ("µg", "мкг"),
-    ("mg", "мг"),
     ("Pa", "Па"),
     ("m/s", "м/с"),
     ("/s", "/с"),
@@ -386,7 +384,7 @@ _RU_UNIT_TOKENS = (
 
 
 def unit_text(unit: str, lang: str = "en") -> str:
-    """A display unit (°/√h, m/s/√h, µg/√Hz, ...) as written in ``lang`` (°/√ч, м/с/√ч, мкг/√Гц)."""
+    """A display unit (°/√h, m/s/√h, µg/√Hz, ...) as written in ``lang`` (°/√ч, м/с/√ч, µg/√Гц)."""
     ru = unit
     for en_token, ru_token in _RU_UNIT_TOKENS:
         ru = ru.replace(en_token, ru_token)

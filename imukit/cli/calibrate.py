@@ -271,7 +271,7 @@ def accel(
     console().print(
         Text(
             "|a| − g RMS over the still poses: before {b:.2f} mg, after {a:.3f} mg",
-            "СКО |a| − g по неподвижным положениям: до {b:.2f} мг, после {a:.3f} мг",
+            "СКО |a| − g по неподвижным положениям: до {b:.2f} mg, после {a:.3f} mg",
             b=b["rms_error"] / (G0 * 1e-3),
             a=a["rms_error"] / (G0 * 1e-3),
         ).render(lang)

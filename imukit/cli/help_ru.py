@@ -115,7 +115,7 @@ RU: dict[str, str] = {
         "Вывести список встроенных наборов данных (смоделированных записей с их истинными параметрами).\n\nПример: imukit datasets",
     # allan
     "Allan deviation of a still recording and its noise terms (IEEE Std 952), per axis.\n\nPrints quantization Q, white-noise random walk N (read at τ = 1 s), bias instability B (minimum / 0.664), rate random walk K (read at τ = 3 s) and rate ramp R in display units (gyr: °/√h, °/h, …; acc: m/s/√h, µg, …), beside a least-squares fit of the whole model. A dash means the curve does not show that slope in the τ range of the record.\n\nExample: imukit allan static.csv --channel gyr --plot --json allan.json":
-        "Девиация Аллана записи в покое и составляющие шума (IEEE Std 952) по каждой оси.\n\nВыводит квантование Q, случайное блуждание от белого шума N (читается при τ = 1 с), нестабильность смещения B (минимум ÷ 0,664), случайное блуждание скорости K (читается при τ = 3 с) и линейный дрейф скорости R в наглядных единицах (gyr: °/√ч, °/ч, …; acc: м/с/√ч, мкг, …), а рядом — подгонку всей модели методом наименьших квадратов. Прочерк означает, что в диапазоне τ этой записи на кривой нет участка с таким наклоном.\n\nПример: imukit allan static.csv --channel gyr --plot --json allan.json",
+        "Девиация Аллана записи в покое и составляющие шума (IEEE Std 952) по каждой оси.\n\nВыводит квантование Q, случайное блуждание от белого шума N (читается при τ = 1 с), нестабильность смещения B (минимум ÷ 0,664), случайное блуждание скорости K (читается при τ = 3 с) и линейный дрейф скорости R в наглядных единицах (gyr: °/√ч, °/ч, …; acc: м/с/√ч, µg, …), а рядом — подгонку всей модели методом наименьших квадратов. Прочерк означает, что в диапазоне τ этой записи на кривой нет участка с таким наклоном.\n\nПример: imukit allan static.csv --channel gyr --plot --json allan.json",
     "A recording at rest (.csv, .csv.gz, .npz), or a plain CSV with unit-suffixed columns.":
         "Запись в покое (.csv, .csv.gz, .npz) или простой CSV, в именах столбцов которого указаны единицы.",
     "gyr, acc, mag, pressure or temp.":
@@ -148,7 +148,7 @@ RU: dict[str, str] = {
     "With --zupt: navigate even when the accelerometer or gyro clips at its range limit.":
         "С --zupt: вести навигацию, даже когда акселерометр или гироскоп упирается в предел диапазона.",
     "Offset for the table printed without a file, mg.":
-        "Смещение для таблицы, которая выводится без файла, мг.",
+        "Смещение для таблицы, которая выводится без файла, mg.",
     "Draw position against time and the track.":
         "Построить графики координат по времени и траекторию.",
     # altitude

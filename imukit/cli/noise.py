@@ -398,7 +398,7 @@ def drift(
         table = Table(
             title=Text(
                 "a constant offset of {offset_mg:g} mg, integrated twice",
-                "постоянное смещение {offset_mg:g} мг, проинтегрированное дважды",
+                "постоянное смещение {offset_mg:g} mg, проинтегрированное дважды",
                 offset_mg=offset_mg,
             ).render(lang)
         )
@@ -425,7 +425,7 @@ def drift(
         out.print(
             Text(
                 "100 km in an hour takes an offset of only {b100:.4f} m/s² = {v2:.2f} mg (b = 2·s/t²).",
-                "100 км за час даёт смещение всего {b100:.4f} м/с² = {v2:.2f} мг (b = 2·s/t²).",
+                "100 км за час даёт смещение всего {b100:.4f} м/с² = {v2:.2f} mg (b = 2·s/t²).",
                 b100=b100,
                 v2=b100 / G0 * 1e3,
             ).render(lang)
@@ -439,7 +439,7 @@ def drift(
         out.print(
             Text(
                 "White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
-                "Один белый шум {nd_ug:.0f} мкg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
+                "Один белый шум {nd_ug:.0f} µg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
                 nd_ug=nd_ug,
                 sv=sv,
                 sp=sp,
@@ -539,7 +539,7 @@ def drift(
     out.print(
         Text(
             "that is what a constant offset of {v2:.3g} mg would do in {dur:.4g} s (½·b·t²)",
-            "столько же дало бы постоянное смещение {v2:.3g} мг за {dur:.4g} с (½·b·t²)",
+            "столько же дало бы постоянное смещение {v2:.3g} mg за {dur:.4g} с (½·b·t²)",
             v2=b_eq / G0 * 1e3,
             dur=dur,
         ).render(lang)

@@ -913,7 +913,7 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list, by_option: bool = F
     have = to_si(1.0, unit)
     for other, f in _ACC_UNITS:
         if other != unit and 0.9 < norm * f / have < 1.1:
-            ru = {"m/s^2": "м/с²", "mg": "мг"}
+            ru = {"m/s^2": "м/с²"}
             if by_option:
                 whose, where = "in the unit --units gives", "--units"
                 whose_ru, where_ru = "при единицах из --units", "--units"

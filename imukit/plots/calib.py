@@ -91,7 +91,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     before = (np.linalg.norm(means, axis=1) - g) / MG
     after = (np.linalg.norm(cal.apply(means), axis=1) - g) / MG
     faces = [_face(m) for m in means]
-    mg = tr("mg", "мг", lang)
+    mg = "mg"  # as the lecture writes it in Russian too (мг is a milligram)
     named = _bars(ax2, faces, before, style.PALETTE[1], lang, 1)
     _bars(ax3, faces, after, style.PALETTE[2], lang, 2 if np.abs(after).max() >= 0.1 else 3)
     method = method_name(cal.fit.get("method", ""), lang)
@@ -100,7 +100,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     ax2.set_title(
         tr(
             f"before: RMS {number(rms_b, lang, '.1f')} mg",
-            f"до: СКО {number(rms_b, lang, '.1f')} мг",
+            f"до: СКО {number(rms_b, lang, '.1f')} mg",
             lang,
         ),
         loc="left",
@@ -108,7 +108,7 @@ def plot_accel(rec, cal, lang: str = "en"):
     ax3.set_title(
         tr(
             f"after: RMS {number(rms, lang, '.3f')} mg",
-            f"после: СКО {number(rms, lang, '.3f')} мг",
+            f"после: СКО {number(rms, lang, '.3f')} mg",
             lang,
         ),
         loc="left",
@@ -291,7 +291,7 @@ def plot_thermal(rec, cal, lang: str = "en"):
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(13.33, 7.0))
     dz = cal.offset_at(T) - cal.offset[:, 0]
     unit, f = (
-        (tr("mg", "мг", lang), MG)
+        ("mg", MG)
         if cal.sensor == "acc"
         else (tr("°/s", "°/с", lang), np.pi / 180)
         if cal.sensor == "gyr"

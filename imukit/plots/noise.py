@@ -31,7 +31,7 @@ from imukit.units import G0
 # Allan deviation axis units per channel: (label, factor from SI)
 _DEV_UNITS = {
     "gyr": ("°/h", 180.0 / math.pi * 3600.0),
-    "acc": ("mg", 1.0 / (G0 * 1e-3)),  # unit_text gives мг in Russian
+    "acc": ("mg", 1.0 / (G0 * 1e-3)),  # mg in Russian too, as the lecture writes it
     "mag": ("µT", 1.0),
     "pressure": ("Pa", 1.0),
 }
@@ -313,7 +313,7 @@ def drift(lang: str = "en"):
         t,
         offset_drift(b80, t)[1],
         lw=1.5,
-        label=tr("offset 80 mg: ½·b·t²", "смещение 80 мг: ½·b·t²", lang),
+        label=tr("offset 80 mg: ½·b·t²", "смещение 80 mg: ½·b·t²", lang),
     )
     ax.loglog(
         t,
@@ -321,7 +321,7 @@ def drift(lang: str = "en"):
         lw=1.5,
         label=tr(
             f"offset {number(b100 / G0 * 1e3, lang, '.2f')} mg: 100 km in 1 h",
-            f"смещение {number(b100 / G0 * 1e3, lang, '.2f')} мг: 100 км за 1 ч",
+            f"смещение {number(b100 / G0 * 1e3, lang, '.2f')} mg: 100 км за 1 ч",
             lang,
         ),
     )
@@ -342,7 +342,7 @@ def drift(lang: str = "en"):
         t,
         white_noise_drift(density, t)[1],
         lw=1.2,
-        label=tr("white noise 400 µg/√Hz: σ·√(t³/3)", "белый шум 400 мкг/√Гц: σ·√(t³/3)", lang),
+        label=tr("white noise 400 µg/√Hz: σ·√(t³/3)", "белый шум 400 µg/√Гц: σ·√(t³/3)", lang),
     )
     # a strapdown run of a still sensor with the 80 mg offset lands on the formula
     n = 6001
@@ -355,7 +355,7 @@ def drift(lang: str = "en"):
         "ko",
         ms=5,
         label=tr(
-            "strapdown of a still sensor, 80 mg", "интегрирование датчика в покое, 80 мг", lang
+            "strapdown of a still sensor, 80 mg", "интегрирование датчика в покое, 80 mg", lang
         ),
     )
     ax.axhline(100e3, color="k", ls=":", lw=2.0)

@@ -211,7 +211,7 @@ def errors(lang: str = "en"):
     true = np.column_stack([x, 0.5 * G0 * np.cos(2 * np.pi * t / 10.0), np.full_like(t, G0)])
     temp = 25.0 + 4.0 * t
     cases = [
-        ("offset 80 mg", "смещение нуля 80 мг", TriadModel(offset=[0.08 * G0, 0, 0])),
+        ("offset 80 mg", "смещение нуля 80 mg", TriadModel(offset=[0.08 * G0, 0, 0])),
         (
             "scale error 5 %",
             "погрешность масштаба 5 %",
@@ -237,7 +237,7 @@ def errors(lang: str = "en"):
         ),
         (
             "offset 1 mg/°C, +40 °C",
-            "смещение 1 мг/°C, +40 °C",
+            "смещение 1 mg/°C, +40 °C",
             TriadModel(offset_tc=[1e-3 * G0, 0, 0]),
         ),
     ]
@@ -254,7 +254,7 @@ def errors(lang: str = "en"):
         ax.plot(t, from_si(y[:, 0] - x, "mg"), color=colors[k], label=tr(en, ru, lang))
     ax.axhline(0, color="k", lw=1.0)
     ax.set_xlabel(tr("time, s", "время, с", lang))
-    ax.set_ylabel(tr("error on x, mg", "ошибка по оси x, мг", lang))
+    ax.set_ylabel(tr("error on x, mg", "ошибка по оси x, mg", lang))
     # outside the axes: inside, it would hide the 80 mg offset line and the scale-error peak
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.02))
     ax.grid(True)
