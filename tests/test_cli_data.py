@@ -286,6 +286,24 @@ def test_datasets_names_whole_at_80_columns(run_cli):
     assert "walk.csv.gz --zupt" in " ".join(out.split())
 
 
+@pytest.mark.parametrize("lang", ["en", "ru"])
+def test_info_and_datasets_cut_nothing_at_60_columns(run_cli, tmp_path, lang):
+    # at 60 columns info showed -1016.0… and 1013.3…, datasets 'instabilit…'
+    from imukit.sim import simulate
+    from imukit.sim.motions import six_position
+
+    rec, _ = simulate(six_position(), "course", rng=1)
+    path = tmp_path / "six.csv"
+    rec.save(path)
+    for args in (("info", path), ("datasets",)):
+        code, out, err = run_cli(*args, "--lang", lang, env={"COLUMNS": "60"})
+        assert code == 0, err
+        assert "…" not in out.replace("0.1…", "") and max(map(len, out.splitlines())) <= 60, out
+    code, out, _ = run_cli("info", path, "--lang", lang, env={"COLUMNS": "60"})
+    mean = load(path).acc[:, 0].min() / 9.80665e-3  # mg, three decimals in the table
+    assert f"{mean:.3f}".replace(".", "," if lang == "ru" else ".") in out
+
+
 def test_plot_of_one_sample_is_refused_not_an_empty_figure(run_cli, tmp_path):
     path = tmp_path / "one.csv"
     path.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n")

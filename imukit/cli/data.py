@@ -298,7 +298,7 @@ def info(
             c.print(
                 tr(f"… {len(segs) - 10} more segments", f"… и ещё участков: {len(segs) - 10}", lang)
             )
-    table = Table(show_header=True, header_style="bold")
+    table = Table(show_header=True, header_style="bold", **_compact_below_80(c))
     for col in (
         tr("column", "столбец", lang),
         tr("unit", "ед.", lang),
@@ -323,6 +323,16 @@ def info(
                 _fmt(v.max(), lang),
             )
     c.print(table)
+
+
+def _compact_below_80(con) -> dict:
+    """Table options for a narrow terminal: no side borders, one space between columns, so
+    that the figures keep their digits (at 60 columns info cut -1016.000 to -1016.0…)."""
+    if con.width >= 80:
+        return {}
+    from rich import box
+
+    return {"box": box.SIMPLE_HEAD, "padding": (0, 1, 0, 0), "pad_edge": False, "show_edge": False}
 
 
 def _fmt(x: float, lang: str = "en") -> str:
@@ -500,24 +510,29 @@ def datasets(lang: str = LANG_OPTION) -> None:
     from imukit.datasets import catalog
     from imukit.i18n import number, tr
 
-    table = Table(show_header=True, header_style="bold")
+    narrow = console().width < 80
+    table = Table(show_header=True, header_style="bold", **_compact_below_80(console()))
     # the short columns whole (a name cut to "six_positi…" cannot be typed); the text takes the rest
-    for col, wrap in (
+    cols = [
         (tr("name", "имя", lang), False),
         (tr("rate, Hz", "частота, Гц", lang), False),
         (tr("duration, s", "длит., с", lang), False),
         (tr("channels", "каналы", lang), True),
         (tr("what it is for", "для чего", lang), True),
-    ):
+    ]
+    if narrow:  # the channels go into the text, which then has room for its words
+        cols.pop(3)
+    for col, wrap in cols:
         table.add_column(col, no_wrap=not wrap)
     table.columns[-1].ratio = 1  # the description takes what the others leave
     for d in catalog():
+        what = tr(d.description, d.description_ru, lang)
+        channels = ", ".join(d.channels)
         table.add_row(
             d.name if d.motion == d.name else f"{d.name} ({d.motion})",
             number(d.rate_hz, lang),
             number(d.duration, lang, ".1f"),
-            ", ".join(d.channels),
-            tr(d.description, d.description_ru, lang),
+            *([f"{channels}: {what}"] if narrow else [channels, what]),
         )
     console().print(table)
     from imukit.datasets import folder
