@@ -205,6 +205,20 @@ def test_a_failed_check_reads_well_in_60_columns(ws, run_cli, lang, stuck):
     assert all(ln.startswith((" • ", "   ")) for ln in lines[first:end]), lines[first:end]
 
 
+def test_a_damaged_progress_file_is_kept_not_written_over(ws, run_cli):
+    # a sync tool's conflict or an edit by hand: the record starts again, but what the file
+    # held (hints taken, first passes) is not thrown away in silence
+    solve(ws, "01")
+    run_cli("check", "01")
+    prog = ws / ".imukit" / "progress.json"
+    damaged = prog.read_bytes()[:150]
+    prog.write_bytes(damaged)
+    code, _, _ = run_cli("check", "01")
+    assert code == 0 and (ws / ".imukit" / "progress.damaged.json").read_bytes() == damaged
+    code, out, _ = run_cli("exercises", "--lang", "ru")
+    assert code == 0 and ".imukit/progress.damaged.json" in " ".join(out.split())
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

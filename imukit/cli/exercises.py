@@ -213,6 +213,19 @@ def exercises_cmd(lang: str = LANG_OPTION) -> None:
         table.add_row(*row)
     con.print(table)
     if ws:
+        from imukit.course.progress import damaged_copy
+
+        if damaged_copy(ws).is_file():
+            con.print(
+                Text(
+                    "! The progress file could not be read and started again; what it held "
+                    "is kept in {f}.",
+                    "! Файл прогресса не читался и начат заново; его прежнее содержимое "
+                    "сохранено в {f}.",
+                    f=str(damaged_copy(ws).relative_to(ws)),
+                ).render(lang),
+                markup=False,
+            )
         con.print(
             Text(
                 "Solved: {got:g} of {total:g} points (public tests).",

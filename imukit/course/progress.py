@@ -38,14 +38,36 @@ def progress_path(ws: Path) -> Path:
     return Path(ws) / MARKER / PROGRESS_FILE
 
 
+def damaged_copy(ws: Path) -> Path:
+    """Where a progress file that could not be read is kept (see load_progress)."""
+    return Path(ws) / MARKER / "progress.damaged.json"
+
+
 def load_progress(ws: Path) -> dict:
-    """The progress record of a workspace (an empty one if the file is damaged)."""
+    """The progress record of a workspace (an empty one if the file is damaged).
+
+    A damaged file (a sync tool's conflict, an edit by hand) is copied to
+    progress.damaged.json before anything can write over it: the record starts again, and
+    what it held is kept for the student or the instructor to look at.
+    """
+    path = progress_path(ws)
     try:
-        data = json.loads(progress_path(ws).read_text(encoding="utf-8"))
+        raw = path.read_bytes()
+    except OSError:
+        raw = None
+    try:
+        if raw is None:
+            raise ValueError
+        data = json.loads(raw.decode("utf-8"))
         if not isinstance(data, dict):
             raise ValueError
-    except (OSError, ValueError):
+    except ValueError:  # UnicodeDecodeError and JSONDecodeError are ValueErrors
         data = {}
+        if raw:
+            try:
+                damaged_copy(ws).write_bytes(raw)
+            except OSError:
+                pass
     data.setdefault("format", FORMAT)
     data.setdefault("version", 1)
     ex = data.get("exercises")
