@@ -219,6 +219,18 @@ def test_a_damaged_progress_file_is_kept_not_written_over(ws, run_cli):
     assert code == 0 and ".imukit/progress.damaged.json" in " ".join(out.split())
 
 
+@pytest.mark.slow
+def test_check_all_is_one_line_per_exercise_and_a_total(ws, run_cli):
+    solve(ws, "01")
+    solve(ws, "03")
+    code, out, _ = run_cli("check", "--all", "--lang", "ru")
+    text = " ".join(out.split())
+    assert code == 1 and "ещё не написано" not in text  # no wall of every failed check
+    assert sum(line.startswith(("✓", "✗")) for line in out.splitlines()) == 18
+    assert "Проходят: 2 из 18 упражнений (2 из 32 баллов" in text
+    assert "imukit check 02" in out.splitlines()[-1]
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

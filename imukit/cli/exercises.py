@@ -20,7 +20,8 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
-def _print_result(con, ex, res, lang: str, ws: Path) -> None:
+def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> None:
+    """What a check found; ``brief`` (check --all): the one line of each exercise."""
     from imukit.i18n import tr
 
     title = ex.title(lang)
@@ -63,10 +64,10 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
     if res.ok:
         con.print(
             tr(
-                f"[green]✓ {ex.id}[/green] — {title}: {res.passed}/{res.total} checks pass. "
-                "Public tests pass; more run at grading.",
-                f"[green]✓ {ex.id}[/green] — {title}: пройдено {res.passed}/{res.total}. "
-                "Открытые тесты пройдены; при оценке будут и закрытые.",
+                f"[green]✓ {ex.id}[/green] — {title}: {res.passed}/{res.total} checks pass."
+                + ("" if brief else " Public tests pass; more run at grading."),
+                f"[green]✓ {ex.id}[/green] — {title}: пройдено {res.passed}/{res.total}."
+                + ("" if brief else " Открытые тесты пройдены; при оценке будут и закрытые."),
                 lang,
             )
         )
@@ -85,8 +86,8 @@ def _print_result(con, ex, res, lang: str, ws: Path) -> None:
         "crashed": tr("the test run crashed", "запуск тестов аварийно завершился", lang),
     }.get(res.status, res.status)
     con.print(f"[red]✗ {ex.id}[/red] — {title}: {head}")
-    if res.status == "edited":
-        return  # what to do was said above
+    if res.status == "edited" or brief:
+        return  # what to do was said above, or check --all sums it up at the end
     if res.messages:
         from rich.table import Table
         from rich.text import Text as RichText
@@ -261,10 +262,38 @@ def check_cmd(
     todo = list_exercises() if all_ else [current_exercise(ws, exercise)]
     con = console()
     ok = True
+    failed = []
     for ex in todo:
         res = check_exercise(ws, ex, lang)
-        _print_result(con, ex, res, lang, ws)
+        _print_result(con, ex, res, lang, ws, brief=all_)
         ok &= res.ok
+        if not res.ok:
+            failed.append(ex)
+    if all_:  # 18 exercises' messages in a row are a wall: one line each, then where to go
+        from imukit.i18n import Text
+
+        passed = [ex for ex in todo if ex not in failed]
+        con.print(
+            Text(
+                "Passing: {n} of {total} exercises ({got:g} of {pts:g} points, public tests; "
+                "more run at grading).",
+                "Проходят: {n} из {total} упражнений ({got:g} из {pts:g} баллов по открытым "
+                "тестам; при оценке будут и закрытые).",
+                n=len(passed),
+                total=len(todo),
+                got=sum(ex.points for ex in passed),
+                pts=sum(ex.points for ex in todo),
+            ).render(lang)
+        )
+        if failed:
+            con.print(
+                Text(
+                    "What to fix in the first one: imukit check {id}",
+                    "Что исправить в первом из них: imukit check {id}",
+                    id=f"{failed[0].order:02d}",
+                ).render(lang),
+                soft_wrap=True,
+            )
     if not ok:
         raise typer.Exit(1)
 
