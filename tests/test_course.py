@@ -231,6 +231,21 @@ def test_check_all_is_one_line_per_exercise_and_a_total(ws, run_cli):
     assert "imukit check 02" in out.splitlines()[-1]
 
 
+def test_a_timeout_while_printing_a_lot_names_the_printing(ws, run_cli):
+    ex = solve(ws, "08")
+    f = ws / ex.id / "quantization.py"
+    f.write_text(
+        f.read_text().replace(
+            "    return lsb / np.sqrt(12.0)",
+            "    for i in range(10**7):\n        print('debug', i)\n    return lsb / np.sqrt(12.0)",
+        )
+    )
+    assert "10**7" in f.read_text()
+    code, out, _ = run_cli("check", "08")
+    text = " ".join(out.split())
+    assert code == 1 and "CPU time" in text and "(or the printing:" in text, text
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

@@ -30,7 +30,7 @@ from imukit.course.student import (
     MissingFunctionError,
     MutatedArgumentError,
 )
-from imukit.i18n import Text, child_lang
+from imukit.i18n import Text, child_lang, plural
 
 _REPORT_PATH: str | None = None
 SINK = None  # the judge sets a function that takes the report instead of a file
@@ -183,6 +183,9 @@ class _TestTimeout(Exception):
     pass
 
 
+# A test that ran out of time while printing more lines than this is told the printing counts
+_MANY_LINES = 10_000
+
 # A test's limit is CPU time (the same on a busy machine as on an idle one); a wall-clock
 # limit this many times longer catches code that waits instead of computing (sleep, input).
 WALL_FACTOR = 10.0
@@ -323,6 +326,18 @@ def pytest_runtest_makereport(item, call):
             rec["place"] = _place(call.excinfo)
             if report.capstdout:  # what the student's code printed: their way of debugging
                 rec["printed"] = report.capstdout[-2000:]
+                if isinstance(call.excinfo.value, (_TestTimeout, CallTimeout)) and (
+                    report.capstdout.count("\n") > _MANY_LINES
+                ):
+                    n = report.capstdout.count("\n")
+                    rec["message"] += _say(
+                        Text(
+                            " (or the printing: {n} lines; a print in a loop costs time too)",
+                            " (или печать: {n} {lines}; print в цикле тоже отнимает время)",
+                            n=str(n),
+                            lines=plural(n, "строка", "строки", "строк"),
+                        )
+                    )
         elif report.skipped and call.excinfo is not None:
             rec["message"] = str(call.excinfo.value)[:200]
         if call.when == "call" or report.failed:
