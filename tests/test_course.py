@@ -246,6 +246,12 @@ def test_a_timeout_while_printing_a_lot_names_the_printing(ws, run_cli):
     assert code == 1 and "CPU time" in text and "(or the printing:" in text, text
 
 
+def test_next_edit_with_an_editor_that_is_not_there_says_what_to_do(ws, run_cli):
+    code, _, err = run_cli("next", "--edit", env={"EDITOR": "no-such-editor-here", "VISUAL": ""})
+    assert code == 1 and "$EDITOR is 'no-such-editor-here', which cannot be started" in err
+    assert "export EDITOR=nano" in err and err.strip().count("\n") == 0
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

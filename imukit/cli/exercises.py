@@ -361,7 +361,19 @@ def next_cmd(
                 )
             )
             return
-        subprocess.call([*shlex.split(editor), str(f)])
+        try:
+            subprocess.call([*shlex.split(editor), str(f)])
+        except OSError:
+            from imukit.errors import CourseError
+
+            name = "VISUAL" if os.environ.get("VISUAL") else "EDITOR"
+            raise CourseError(
+                f"${name} is {editor!r}, which cannot be started; set it to an editor you have "
+                f"(e.g. export {name}=nano) or open {f.relative_to(ws)} yourself",
+                ru=f"${name} = {editor!r}, а такую программу не запустить; укажите редактор, "
+                f"который у вас есть (например, export {name}=nano), или откройте "
+                f"{f.relative_to(ws)} сами",
+            ) from None
 
 
 def watch_cmd(
