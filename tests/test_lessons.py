@@ -187,6 +187,25 @@ def test_plain_tables_break_no_word_in_a_narrow_terminal(path, lang):
         assert not broken, (width, sorted(broken)[:5])
 
 
+@pytest.mark.parametrize("lang", LANGS)
+@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+def test_code_fits_its_box_in_80_columns(path, lang):
+    # a Python line over 74 characters pushes its block out of the box at 80 columns (the
+    # indent, borders and padding take 6); a command is never split: it fits a line of 80
+    from rich.cells import cell_len
+
+    lesson = _lesson(path)
+    values = _values_or_skip(lesson)
+    too_long = [
+        line
+        for b in parse(lesson.text(lang))
+        if b.kind == "code"
+        for line in fill_values(b.text, values, lesson).split("\n")
+        if cell_len(line) > (78 if line.startswith("$ ") else 74)
+    ]
+    assert not too_long, too_long
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change
