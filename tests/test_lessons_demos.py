@@ -63,3 +63,24 @@ def test_svg_output(run_cli, tmp_path, monkeypatch):
     code, _, err = run_cli("demo", demo.name, "--save", str(out))
     assert code == 0, err
     assert out.read_text(encoding="utf-8").lstrip().startswith(("<?xml", "<svg"))
+
+
+@pytest.mark.slow
+def test_the_zupt_demo_shows_the_walk_lesson_7_quotes():
+    # the figure projected next to lesson 7 carries the numbers its text gives (it was a
+    # shorter walk of its own: 25 stances, 33.3 m, next to the text's 41 and 55.9 m)
+    import json
+    from pathlib import Path
+
+    from imukit.plots.noise import zupt
+
+    values = json.loads(
+        (Path(__file__).parents[1] / "lessons" / "07-drift" / "values.json").read_text()
+    )
+    fig = zupt("en")
+    titles = " ".join(
+        leg.get_title().get_text() for ax in fig.axes if (leg := ax.get_legend()) is not None
+    )
+    words = " ".join(titles.split())
+    for key in ("walk_stances", "walk_path_m", "walk_zupt_m", "walk_pct"):
+        assert values[key] in words, (key, values[key], words)

@@ -471,11 +471,12 @@ def zupt_figure(track, lang: str = "en", title: str | None = None, free=None, tr
 
 def zupt(lang: str = "en"):
     """Demo: a simulated foot-mounted walk (a closed square, a realistic gait at 200 Hz), free and
-    with zero-velocity updates."""
+    with zero-velocity updates: lesson 7's walk, with its board and seed (lessons/07-drift/values.py),
+    so the figure shows the numbers the lesson quotes."""
     board = imu("course").only(
         "noise", "flicker", "random_walk", "quantization", "g_sensitivity", "saturation"
     )
-    rec, truth = simulate(walk(steps=24, gait_seed=2), board, rate_hz=200.0, rng=2)
+    rec, truth = simulate(walk(), board, rate_hz=200.0, rng=7)
     tk = zupt_filter(rec.t, rec.acc, rec.gyr)
     free = free_integration(tk, rec.t, rec.acc, rec.gyr)
     return zupt_figure(
