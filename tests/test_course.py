@@ -252,6 +252,17 @@ def test_next_edit_with_an_editor_that_is_not_there_says_what_to_do(ws, run_cli)
     assert "export EDITOR=nano" in err and err.strip().count("\n") == 0
 
 
+def test_a_students_own_test_file_does_not_decide_the_check(ws, run_cli):
+    # grading runs the course's tests only; at home a failing test of the student's own kept
+    # a solved exercise from passing
+    ex = solve(ws, "01")
+    (ws / ex.id / "test_mine.py").write_text("def test_idea():\n    assert 1 == 2\n")
+    code, out, _ = run_cli("check", "01")
+    text = " ".join(out.split())
+    assert code == 0 and "5/5 checks pass" in text
+    assert "test_mine.py — your own tests, not part of the check" in text
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

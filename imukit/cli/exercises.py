@@ -39,6 +39,19 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
                     lang,
                 )
             )
+    public = {t.name for t in ex.public_tests()}
+    own = sorted(p.name for p in (ws / ex.id).glob("test_*.py") if p.name not in public)
+    if own and not brief:
+        con.print(
+            tr(
+                f"· {ex.id}: {', '.join(own)} — your own tests, not part of the check "
+                "(plain pytest runs them)",
+                f"· {ex.id}: {', '.join(own)} — ваши собственные тесты, в проверку не входят "
+                "(их запускает обычный pytest)",
+                lang,
+            ),
+            markup=False,
+        )
     missing = [n for n in res.edited if not (ws / ex.id / n).is_file()]
     changed = [n for n in res.edited if n not in missing]
     if missing:
