@@ -104,7 +104,7 @@ def test_cli_refuses_a_long_hole_instead_of_cutting_the_loop(run_cli, tmp_path):
     code, out, err = run_cli("drift", bad, "--zupt", "--lang", "ru")
     assert code == 1 and "Traceback" not in err
     last = err.strip().splitlines()[-1]
-    assert "разрыв 1 с" in last and "--segment N" in last
+    assert "пропуск 1 с" in last and "--segment N" in last
     code, out, err = run_cli("drift", bad, "--zupt", "--segment", "1")
     assert code == 0 and "using segment 1 of 2" in err
 

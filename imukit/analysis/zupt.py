@@ -216,7 +216,7 @@ def check_arrays(t, acc, gyr) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     if not np.all(np.isfinite(t)):
         raise AnalysisError(
             "the time stamps contain NaN or infinite values",
-            ru="в отметках времени есть NaN или бесконечные значения",
+            ru="в метках времени есть NaN или бесконечные значения",
         )
     back = np.flatnonzero(np.diff(t) < 0)
     if len(back):
@@ -240,7 +240,7 @@ def sample_rate(t: np.ndarray) -> float:
     if not len(dt):
         raise AnalysisError(
             "all time stamps are equal: the file has no time axis",
-            ru="все отметки времени одинаковы: во файле нет оси времени",
+            ru="все метки времени одинаковы: в файле нет оси времени",
         )
     return 1.0 / float(np.median(dt))
 
@@ -693,7 +693,7 @@ def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
                 "the time stamps have a gap of {d:.3g} s (t = {a:.4g}–{b:.4g} s): the foot may have "
                 "stepped in it; navigate the part before or after it (imukit drift FILE --zupt "
                 "--segment N)",
-                "в метках времени разрыв {d:.3g} с (t = {a:.4g}–{b:.4g} с): в нём мог быть шаг; "
+                "в метках времени пропуск {d:.3g} с (t = {a:.4g}–{b:.4g} с): в нём мог быть шаг; "
                 "считайте путь до или после него (imukit drift ФАЙЛ --zupt --segment N)",
                 d=g.duration,
                 a=g.t0,

@@ -601,14 +601,16 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
     if res.repeated:
         say(
             "time stamps: {a} repeated (such samples advance no time)",
-            "отметки времени: {a} (такие отсчёты не продвигают время)",
+            "метки времени: {a} (такие отсчёты не продвигают время)",
             a=count(res.repeated, ("repeat", "repeats"), ("повтор", "повтора", "повторов")),
         )
     if res.gaps:
         say(
-            "time stamps: {b} of up to {c:.3g} s, integrated over on the file's own times",
-            "отметки времени: {b} до {c:.3g} с, проинтегрировано по собственным отметкам файла",
-            b=count(res.gaps, ("gap", "gaps"), ("разрыв", "разрыва", "разрывов")),
+            "time stamps: {b} of up to {c:.3g} s, integrated over on the file's own times "
+            "(--zupt navigates across a gap this short)",
+            "метки времени: {b} до {c:.3g} с, проинтегрировано по собственным меткам файла "
+            "(через такой короткий пропуск --zupt ведёт счисление)",
+            b=count(res.gaps, ("gap", "gaps"), ("пропуск", "пропуска", "пропусков")),
             c=res.longest_gap,
         )
     for name, (frac, top) in res.clipped.items():
