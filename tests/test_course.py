@@ -263,6 +263,14 @@ def test_a_students_own_test_file_does_not_decide_the_check(ws, run_cli):
     assert "test_mine.py — your own tests, not part of the check" in text
 
 
+def test_the_file_to_edit_is_named_from_where_the_student_is(ws, run_cli, monkeypatch):
+    monkeypatch.chdir(ws / "09-allan-deviation")
+    code, out, _ = run_cli("next")
+    assert code == 0 and "Edit ../01-hpa-to-altitude/altitude.py" in out
+    code, out, _ = run_cli("check", "01")
+    assert code == 1 and "Next: edit ../01-hpa-to-altitude/altitude.py:" in out
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

@@ -20,6 +20,16 @@ def _count(n: int, noun: str) -> str:
     return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
+def _shown(path: Path) -> str:
+    """A file as the student can open it from where they are (../01-x/a.py inside 09-y/)."""
+    import os
+
+    try:
+        return os.path.relpath(path, Path.cwd())
+    except ValueError:  # another drive (Windows)
+        return str(path)
+
+
 def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> None:
     """What a check found; ``brief`` (check --all): the one line of each exercise."""
     from imukit.i18n import tr
@@ -129,7 +139,7 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
     from imukit.course.workspace import where_to_edit
 
     f, line = where_to_edit(ws, ex, res)
-    where = f"{f.relative_to(ws)}" + (f":{line}" if line else "")
+    where = _shown(f) + (f":{line}" if line else "")
     # two lines, each never wrapped: the file and the command can be copied as they are
     con.print(tr(f"Next: edit {where}", f"Дальше: правьте {where}", lang), soft_wrap=True)
     con.print(
@@ -351,8 +361,8 @@ def next_cmd(
     )
     con.print(
         tr(
-            f"Edit {f.relative_to(ws)}" + (f" (first TODO at line {line})" if line else ""),
-            f"Правьте {f.relative_to(ws)}" + (f" (первое TODO в строке {line})" if line else ""),
+            f"Edit {_shown(f)}" + (f" (first TODO at line {line})" if line else ""),
+            f"Правьте {_shown(f)}" + (f" (первое TODO в строке {line})" if line else ""),
             lang,
         )
     )
