@@ -691,6 +691,8 @@ def test_reset_of_an_untouched_exercise_keeps_no_backup(ws, run_cli):
     code, out, _ = run_cli("reset", "05")
     assert code == 0 and "nothing to keep" in " ".join(out.split()) and "backup" not in out
     assert not (ws / ".imukit" / "backup" / "05-gyro-angle").exists()
+    code, out, _ = run_cli("reset", "05", "--lang", "ru")
+    assert code == 0 and out.startswith("Упражнение 05-gyro-angle возвращено к заготовке")
 
 
 def test_init_again_in_the_workspace_says_what_it_did(ws, run_cli, monkeypatch):

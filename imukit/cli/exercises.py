@@ -517,7 +517,7 @@ def reset_cmd(
         console().print(
             tr(
                 f"{ex.id} is back to its starter (it had not been changed: nothing to keep)",
-                f"{ex.id} возвращено к заготовке (оно не менялось: сохранять нечего)",
+                f"Упражнение {ex.id} возвращено к заготовке (оно не менялось: сохранять нечего)",
                 lang,
             )
         )
@@ -525,7 +525,7 @@ def reset_cmd(
     console().print(
         tr(
             f"{ex.id} is back to its starter; your files are in {backup.relative_to(ws)}",
-            f"{ex.id} возвращено к заготовке; ваши файлы — в {backup.relative_to(ws)}",
+            f"Упражнение {ex.id} возвращено к заготовке; ваши файлы — в {backup.relative_to(ws)}",
             lang,
         )
     )
