@@ -206,6 +206,36 @@ def test_code_fits_its_box_in_80_columns(path, lang):
     assert not too_long, too_long
 
 
+@pytest.mark.parametrize("lang", LANGS)
+@pytest.mark.parametrize("path", LESSON_DIRS, ids=_ids(LESSON_DIRS))
+def test_inline_commands_are_never_split_across_lines(path, lang):
+    # `imukit demo drift --save drift.png` broken after "demo" no longer runs when copied;
+    # a span that fits a line must come out on one line, in the rich and the plain text
+    import re
+
+    from imukit.course.render import demo_line
+
+    lesson = _lesson(path)
+    values = _values_or_skip(lesson)
+    texts = []
+    for b in parse(lesson.text(lang)):
+        if b.kind in ("para", "quote"):
+            texts.append(fill_values(b.text, values, lesson, lang))
+        elif b.kind == "list":
+            texts += [fill_values(item, values, lesson, lang) for item in b.items]
+        elif b.kind == "placeholder" and b.info["kind"] == "demo":
+            texts.append(demo_line(b.info["arg"], lang))
+    spans = {s for t in texts for s in re.findall(r"`([^`]+)`", t) if " " in s}
+    for width in (60, 80):
+        for out in (
+            render_rich(lesson, lang, width=width, color=False),
+            render_plain(lesson, lang, width=width),
+        ):
+            lines = out.split("\n")
+            split = [s for s in spans if len(s) < width - 8 and not any(s in ln for ln in lines)]
+            assert not split, (width, split[:3])
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change

@@ -117,7 +117,8 @@ def exercise_lines(number: int, lang: str) -> list[str]:
     for ex in items:
         title = ex.title(lang) or ex.id
         points = getattr(ex, "points", None)
-        pts = " (" + _points(points).render(lang) + ")" if points else ""
+        # a no-break space: "(1 point)" is not split across two lines
+        pts = " (" + _points(points).render(lang).replace(" ", "\u00a0") + ")" if points else ""
         lines.append(f"`{ex.id}` — {title}{pts}")
     progress = None
     try:
@@ -159,6 +160,41 @@ def _plain_inline(text: str) -> str:
         return s[1:-1]
 
     return _INLINE.sub(sub, text)
+
+
+_WORD = re.compile(r"(?:`[^`]*`|[^ \t\n`])+")
+
+
+def _split_marks(m: re.Match) -> str:
+    """**a b** -> **a** **b**: a line may then break between the words of a bold phrase."""
+    span = m.group(0)
+    if span.startswith("`"):
+        return span
+    mark = "**" if span.startswith("**") else "*"
+    return " ".join(f"{mark}{w}{mark}" for w in span[len(mark) : -len(mark)].split())
+
+
+def lines_of(text: str, width: int, measure=len) -> list[str]:
+    """A paragraph (inline markup kept) in lines of at most ``width`` cells, never breaking
+    inside a `code span` nor at a no-break space (a number and its unit).
+
+    rich and textwrap break a line at any space, also inside `imukit demo drift --save
+    drift.png`, which then no longer runs when copied; a span longer than a line stands on
+    a line of its own.
+    """
+    words = _WORD.findall(_INLINE.sub(_split_marks, text))
+    lines: list[str] = []
+    cur, used = [], 0
+    for w in words:
+        n = measure(_plain_inline(w))
+        if cur and used + 1 + n > width:
+            lines.append(" ".join(cur))
+            cur, used = [], 0
+        used += n + (1 if cur else 0)
+        cur.append(w)
+    if cur:
+        lines.append(" ".join(cur))
+    return lines or [""]
 
 
 def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = None) -> list[str]:
@@ -204,11 +240,9 @@ def _plain_table_parts(rows: list[list[str]], width: int) -> list[str]:
 
 
 def _wrap(text: str, width: int, first: str = "", rest: str = "") -> list[str]:
-    import textwrap
-
-    return textwrap.wrap(
-        text, width=width, initial_indent=first, subsequent_indent=rest, break_on_hyphens=False
-    ) or [first]
+    """Plain lines of a marked-up paragraph: the markup dropped, code spans never broken."""
+    body = lines_of(text, max(10, width - max(len(first), len(rest))))
+    return [(first if k == 0 else rest) + _plain_inline(line) for k, line in enumerate(body)]
 
 
 def render_plain(lesson: Lesson, lang: str, width: int | None = None) -> str:
@@ -226,16 +260,14 @@ def render_plain(lesson: Lesson, lang: str, width: int | None = None) -> str:
         elif b.kind == "subheading":
             out += [_plain_inline(fill_values(b.text, values, lesson, lang)), ""]
         elif b.kind == "para":
-            out += _wrap(_plain_inline(fill_values(b.text, values, lesson, lang)), width) + [""]
+            out += _wrap(fill_values(b.text, values, lesson, lang), width) + [""]
         elif b.kind == "quote":
-            out += _wrap(
-                _plain_inline(fill_values(b.text, values, lesson, lang)), width, "  │ ", "  │ "
-            ) + [""]
+            out += _wrap(fill_values(b.text, values, lesson, lang), width, "  │ ", "  │ ") + [""]
         elif b.kind == "list":
             for k, item in enumerate(b.items, 1):
                 mark = f"{k}. " if b.info.get("ordered") else "• "
                 out += _wrap(
-                    _plain_inline(fill_values(item, values, lesson, lang)),
+                    fill_values(item, values, lesson, lang),
                     width,
                     "  " + mark,
                     "  " + " " * len(mark),
@@ -267,11 +299,11 @@ def _plain_placeholder(b: Block, lesson: Lesson, lang: str, width: int) -> list[
         header, rows = comparison_table(arg, lang)
         return _plain_table_parts([header, *rows], width)[:-1]
     if kind == "demo":
-        return _wrap(_plain_inline(demo_line(arg, lang)), width, "▶ ", "  ")
+        return _wrap(demo_line(arg, lang), width, "▶ ", "  ")
     if kind == "exercises":
         out = []
         for line in exercise_lines(lesson.number, lang):
-            out += _wrap(_plain_inline(line), width, "  • ", "    ")
+            out += _wrap(line, width, "  • ", "    ")
         return out
     raise CourseError(f"lesson {lesson.name}: unknown placeholder {b.text}; see lessons/FORMAT.md")
 
@@ -433,6 +465,8 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
     from rich.rule import Rule
     from rich.text import Text
 
+    from rich.cells import cell_len
+
     width = width or _width()
     buf = io.StringIO()
     con = Console(
@@ -450,6 +484,12 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
     def inline(s: str, base: str = ""):
         return _rich_inline(fill_values(s, values, lesson, lang), base)
 
+    def wrapped(s: str, room: int, base: str = "", filled: bool = False):
+        """Text already broken into lines that keep code spans whole (see lines_of); rich
+        leaves a line that fits as it is, and folds only a span longer than a line."""
+        text = s if filled else fill_values(s, values, lesson, lang)
+        return _rich_inline("\n".join(lines_of(text, room, cell_len)), base)
+
     for b in parse(lesson.text(lang)):
         if b.kind == "title":
             con.print(
@@ -460,17 +500,24 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
             con.print(Rule(inline(b.text, "bold yellow"), align="left", style="yellow"))
         elif b.kind == "subheading":
             con.print(inline(b.text, "bold underline"))
-        elif b.kind == "para":
-            con.print(inline(b.text))
+        elif b.kind == "para":  # soft: a span longer than a line is left whole for the terminal
+            con.print(wrapped(b.text, width), soft_wrap=True)
             con.print()
-        elif b.kind == "quote":
+        elif b.kind == "quote":  # the panel's borders and padding take 4
             con.print(
-                Panel(inline(b.text, "italic"), box=box.MINIMAL, border_style="dim", expand=True)
+                Panel(
+                    wrapped(b.text, width - 4, "italic"),
+                    box=box.MINIMAL,
+                    border_style="dim",
+                    expand=True,
+                )
             )
         elif b.kind == "list":
+            ordered = b.info.get("ordered", False)
+            room = width - 3 - (len(f"{len(b.items)}.") if ordered else 1)  # indent 2, gap 1
             con.print(
                 Padding(
-                    _rich_items([inline(s) for s in b.items], b.info.get("ordered", False)),
+                    _rich_items([wrapped(s, room) for s in b.items], ordered),
                     (0, 0, 1, 2),
                     expand=False,
                 )
@@ -527,23 +574,11 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
                 header, rows = comparison_table(arg, lang)
                 _print_rich_table(con, [header, *rows], width)
             elif kind == "demo":
-                con.print(
-                    Padding(
-                        _rich_inline("▶ " + demo_line(arg, lang), "magenta"),
-                        (0, 0, 1, 0),
-                        expand=False,
-                    )
-                )
+                con.print(wrapped("▶ " + demo_line(arg, lang), width, "magenta", filled=True), soft_wrap=True)
+                con.print()
             elif kind == "exercises":
-                con.print(
-                    Padding(
-                        _rich_items(
-                            [_rich_inline(s) for s in exercise_lines(lesson.number, lang)], False
-                        ),
-                        (0, 0, 1, 2),
-                        expand=False,
-                    )
-                )
+                items = [wrapped(x, width - 4, filled=True) for x in exercise_lines(lesson.number, lang)]
+                con.print(Padding(_rich_items(items, False), (0, 0, 1, 2), expand=False))
             else:
                 raise CourseError(
                     f"lesson {lesson.name}: unknown placeholder {b.text}; see lessons/FORMAT.md"
