@@ -2,6 +2,8 @@
 
 Channels (SI units, DESIGN.md): ``acc`` (N, 3) m/s², ``gyr`` (N, 3) rad/s,
 ``mag`` (N, 3) µT, ``pressure`` (N,) Pa, ``temp`` (N,) °C; ``t`` (N,) s is required.
+``extra``: the file's other numeric columns (a reference, a battery voltage), (N,) each,
+as they were recorded: carried along by every view and written back by ``save``.
 Files: the imukit CSV (optionally gzipped, ``.csv.gz``) and ``.npz``, written by ``save``;
 read with :func:`imukit.io.reader.load` (the input layer reads these and other tools' files).
 """
@@ -42,6 +44,9 @@ class Recording:
 
     Build one with keyword arrays, e.g. ``Recording(t, acc=a, gyr=w, meta={...})``.
     ``meta`` is free JSON-able metadata; ``sample_rate_hz`` and ``source`` are customary.
+    ``extra``: column name -> (N,) float array, in the file's order: columns imukit does not
+    use (BROAD's optical reference, a logger's battery voltage), kept as they are (NaN allowed)
+    so that a command that writes the recording again loses none of them.
     """
 
     t: np.ndarray
@@ -51,6 +56,7 @@ class Recording:
     pressure: np.ndarray | None = None
     temp: np.ndarray | None = None
     meta: dict = dataclasses.field(default_factory=dict)
+    extra: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self.t = np.asarray(self.t, dtype=float)
@@ -73,6 +79,7 @@ class Recording:
                 )
             setattr(self, name, value)
         self.meta = dict(self.meta or {})
+        self.extra = _check_extra(self.extra, n)
 
     # --- what it holds -------------------------------------------------------------------
     @property
@@ -187,7 +194,8 @@ class Recording:
             kept = np.arange(len(self.t))[index]
             where = np.searchsorted(kept, np.asarray(meta["resets"], int))
             meta["resets"] = sorted({int(w) for w in where if 0 < w < len(kept)})
-        return Recording(self.t[index], meta=meta, **kw)
+        extra = {k: v[index] for k, v in self.extra.items()}
+        return Recording(self.t[index], meta=meta, extra=extra, **kw)
 
     def between(self, t0: float | None = None, t1: float | None = None) -> Recording:
         """Samples with t0 <= t < t1 (seconds, either may be None)."""
@@ -196,16 +204,17 @@ class Recording:
         return self.select(slice(lo, hi))
 
     def replace(self, **changes) -> Recording:
-        """A copy with some channels (or t, meta) replaced; pass None to drop a channel."""
+        """A copy with some channels (or t, meta, extra) replaced; pass None to drop a channel."""
         kw = {c: getattr(self, c) for c in CHANNELS}
         kw.update(changes)
         t = kw.pop("t", self.t)
         meta = kw.pop("meta", dict(self.meta))
-        return Recording(t, meta=meta, **kw)
+        extra = kw.pop("extra", dict(self.extra))
+        return Recording(t, meta=meta, extra=extra, **kw)
 
     def columns(self) -> list[str]:
-        """The CSV column names for this recording."""
-        return ["t"] + [c for ch in self.channels for c in channel_columns(ch)]
+        """The CSV column names for this recording: t, the channels', then ``extra``'s."""
+        return ["t"] + [c for ch in self.channels for c in channel_columns(ch)] + list(self.extra)
 
     def as_table(self) -> np.ndarray:
         """All columns side by side, shape (N, len(columns()))."""
@@ -213,6 +222,7 @@ class Recording:
         for ch in self.channels:
             v = getattr(self, ch)
             parts.append(v if v.ndim == 2 else v[:, None])
+        parts += [v[:, None] for v in self.extra.values()]
         return np.hstack(parts)
 
     # --- files ---------------------------------------------------------------------------
@@ -226,21 +236,93 @@ class Recording:
         }  # where and how it was read
         if kind == "npz":
             arrays = {c: getattr(self, c) for c in self.channels}
+            arrays.update({EXTRA_PREFIX + k: v for k, v in self.extra.items()})
             with open(tmp, "wb") as fh:
                 np.savez_compressed(fh, t=self.t, meta=np.array(json.dumps(meta)), **arrays)
         else:
             opener = gzip.open if kind == "csv.gz" else open
             with opener(tmp, "wt", encoding="utf-8", newline="\n") as fh:
                 fh.write(header_text(self.columns(), meta))
-                np.savetxt(fh, self.as_table(), fmt="%.10g", delimiter=",")
+                write_rows(fh, self)
         os.replace(tmp, path)
         return path
+
+
+CHANNEL_FORMAT = "%.10g"
+"""The channels' 10 significant digits: beyond any MEMS sensor's resolution."""
+ROWS_PER_BLOCK = 1 << 16
+
+
+def exact_text(x: float) -> str:
+    """An extra column's cell: the fewest digits that read back as exactly ``x`` (Python's
+    repr: what a logger printed comes back as printed, 55.7558261 or 1734567890.123), and a
+    whole number without its ".0"."""
+    s = repr(x)
+    return s[:-2] if s.endswith(".0") else s
+
+
+def write_rows(fh, rec: Recording) -> None:
+    """The CSV rows of ``rec``: t and the channels with CHANNEL_FORMAT, ``extra`` with
+    exact_text; formatted a column at a time, in blocks of rows (bounded memory)."""
+    cols = [rec.t]
+    for ch in rec.channels:
+        v = getattr(rec, ch)
+        cols += list(v.T) if v.ndim == 2 else [v]
+    n_chan = len(cols)
+    cols += list(rec.extra.values())
+    fmt = CHANNEL_FORMAT.__mod__
+    for a in range(0, len(rec), ROWS_PER_BLOCK):
+        part = [c[a : a + ROWS_PER_BLOCK].tolist() for c in cols]
+        cells = [list(map(fmt, c)) for c in part[:n_chan]] + [
+            list(map(exact_text, c)) for c in part[n_chan:]
+        ]
+        fh.write("\n".join(map(",".join, zip(*cells))))
+        fh.write("\n")
+EXTRA_PREFIX = "extra:"
+"""An .npz holds ``extra``'s columns under this prefix, apart from the channels' arrays."""
+
+
+def _check_extra(extra, n: int) -> dict:
+    """``extra`` as {name: (n,) float array}, or a DataFormatError saying what is wrong."""
+    out = {}
+    for name, value in dict(extra or {}).items():
+        _check_extra_name(name)
+        value = np.asarray(value, dtype=float)
+        if value.shape != (n,):
+            raise DataFormatError(
+                f"extra column {name} has shape {value.shape}, expected ({n},)",
+                ru=f"дополнительный столбец {name} имеет форму {value.shape}, ожидалась ({n},)",
+            )
+        out[name] = value
+    return out
+
+
+def _check_extra_name(name) -> None:
+    """An extra column's name is one line of text, not one of the channels' column names."""
+    if not isinstance(name, str) or not name.strip() or "\n" in name or "\r" in name:
+        raise DataFormatError(
+            f"extra column name {name!r} must be a non-empty one-line text",
+            ru=f"имя дополнительного столбца {name!r} должно быть непустым текстом в одну строку",
+        )
+    if name in ALL_COLUMNS:
+        raise DataFormatError(
+            f"extra column {name} has the name of a channel column; rename it",
+            ru=f"дополнительный столбец {name} назван как столбец канала; переименуйте его",
+        )
+
+
+def _cell(name: str) -> str:
+    """A header cell, quoted when it holds the separator or a quote (the reader unquotes it)."""
+    if any(c in name for c in ',"'):
+        return '"' + name.replace('"', '""') + '"'
+    return name
 
 
 def header_text(columns: Iterable[str], meta: dict) -> str:
     """The three header lines of the CSV contract."""
     return (
-        f"{MAGIC}\n# {json.dumps(meta, ensure_ascii=False, sort_keys=True)}\n{','.join(columns)}\n"
+        f"{MAGIC}\n# {json.dumps(meta, ensure_ascii=False, sort_keys=True)}\n"
+        f"{','.join(map(_cell, columns))}\n"
     )
 
 
@@ -265,10 +347,16 @@ class RecordingWriter:
     Rows go to ``<path>.part`` and are flushed every ``flush_every`` rows, so a crash
     keeps what was recorded; ``close()`` renames the file into place. Use as a context
     manager: on an exception (Ctrl-C included) the rows so far are still finished.
+    ``extra``: the names of ``Recording.extra`` columns written after the channels.
     """
 
     def __init__(
-        self, path: str | os.PathLike, channels: list[str], meta: dict, flush_every: int = 100
+        self,
+        path: str | os.PathLike,
+        channels: list[str],
+        meta: dict,
+        flush_every: int = 100,
+        extra: Iterable[str] = (),
     ):
         self.path = Path(path)
         kind = _kind(self.path)
@@ -279,7 +367,11 @@ class RecordingWriter:
                 path=self.path,
             )
         self.channels = [c for c in CHANNELS if c in channels]
+        self.extra = list(extra)
+        for k in self.extra:
+            _check_extra_name(k)
         self.columns = ["t"] + [c for ch in self.channels for c in channel_columns(ch)]
+        self.columns += self.extra
         self.part = self.path.with_name(self.path.name + ".part")
         opener = gzip.open if kind == "csv.gz" else open
         self._fh = opener(self.part, "wt", encoding="utf-8", newline="\n")
@@ -290,11 +382,13 @@ class RecordingWriter:
         self.rows = 0
 
     def write(self, t: float, **values) -> None:
-        """Append one sample; triads as 3 numbers, scalars as one."""
+        """Append one sample; triads as 3 numbers, scalars as one; an extra column by its name
+        (``write(t, acc=a, **{"battery (V)": 3.7})``)."""
         cells = [repr(float(t))]
         for ch in self.channels:
             v = values[ch]
-            cells.extend(f"{float(x):.10g}" for x in (v if ch in TRIADS else [v]))
+            cells.extend(CHANNEL_FORMAT % float(x) for x in (v if ch in TRIADS else [v]))
+        cells.extend(exact_text(float(values[k])) for k in self.extra)
         self._fh.write(",".join(cells) + "\n")
         self.rows += 1
         self._pending += 1
@@ -302,10 +396,19 @@ class RecordingWriter:
             self.flush()
 
     def write_block(self, rec: Recording) -> None:
-        """Append every sample of a Recording with the same channels."""
+        """Append every sample of a Recording with the same channels (and extra columns)."""
         rec.require(*self.channels)
-        only = rec.replace(**{c: None for c in CHANNELS if c not in self.channels})
-        np.savetxt(self._fh, only.as_table(), fmt="%.10g", delimiter=",")
+        missing = [k for k in self.extra if k not in rec.extra]
+        if missing:
+            raise DataFormatError(
+                f"the block has no extra column {', '.join(missing)}",
+                ru=f"в блоке нет дополнительного столбца {', '.join(missing)}",
+            )
+        only = rec.replace(
+            extra={k: rec.extra[k] for k in self.extra},
+            **{c: None for c in CHANNELS if c not in self.channels},
+        )
+        write_rows(self._fh, only)
         self.rows += len(rec)
         self.flush()
 

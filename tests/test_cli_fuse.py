@@ -200,10 +200,10 @@ def test_fuse_scores_a_file_with_an_optical_reference(run_cli, tmp_path):
     flat = " ".join(out.split())
     got = f"полная {want['total_rmse_deg']:.2f}°".replace(".", ",")
     assert "оптического эталона" in flat and got in flat
-    # the reference columns are named as used, not among the "columns not used"
+    # the reference columns are named as used, not among the columns kept and not used
     notes = " ".join(err.split())
     assert "оптический эталон в столбцах BROAD" in notes, err
-    assert "не используются столбцы: opt_pos_x_m, opt_pos_y_m, opt_pos_z_m" in notes, err
+    assert "сохранены как есть, но не используются: opt_pos_x_m, opt_pos_y_m, opt_pos_z_m" in notes, err
     code, out, _ = run_cli("fuse", "sim", "--filter", "mahony")
     assert code == 0 and "optical reference" not in out
 

@@ -90,7 +90,9 @@ def test_dialect_notes(dialects):
     def notes(name):
         return " | ".join(en for en, _ in load(dialects[name]).meta["read"]["notes"])
 
-    assert "columns not used: sample, label, operator" in notes("10_extra_columns_text.csv")
+    said = notes("10_extra_columns_text.csv")  # numbers kept as they are, text left out
+    assert "columns kept as they are, not used: sample |" in said
+    assert "columns not used, not numbers on every line (left out): label, operator" in said
     assert "Примечание" in notes("15_ru_units_row_cp1251.csv")
     assert "repeated or out-of-order time stamps repaired" in notes("04_xio_repeated_stamps.csv")
     read = load(dialects["05_excel_ru_cp1251.csv"]).meta["read"]

@@ -63,7 +63,8 @@ def test_one_sensor_is_read_as_if_its_name_were_absent(ring):
     assert rec.meta["sensor_name"] == "seg2"
     notes = _notes(rec)
     assert "sensor seg2 of the file's 3 (seg1, seg2, seg3): the other sensors' 18 columns left out" in notes
-    assert "columns not used: seg2_mag_x (no unit)" in notes and "--units mag=uT" in notes
+    assert "columns kept as they are, not used: seg2_mag_x (no unit)" in notes
+    assert "--units mag=uT" in notes and list(rec.extra) == ["seg2_mag_x", "seg2_mag_y", "seg2_mag_z"]
     assert rec.t[-1] == pytest.approx(199 / 40)
 
 

@@ -211,7 +211,8 @@ def _simulate_with_progress(simulate, m, board, rate, duration, seed, output, la
         progress.update(
             task, description=tr("writing", "запись", lang), completed=0, total=len(rec)
         )
-        with RecordingWriter(output, rec.channels, {k: v for k, v in rec.meta.items()}) as w:
+        meta = {k: v for k, v in rec.meta.items()}
+        with RecordingWriter(output, rec.channels, meta, extra=list(rec.extra)) as w:
             for a in range(0, len(rec), _WRITE_BLOCK):
                 w.write_block(rec.select(slice(a, a + _WRITE_BLOCK)))
                 progress.update(task, completed=min(a + _WRITE_BLOCK, len(rec)))

@@ -205,11 +205,11 @@ def fuse(
                 lang,
             )
         )
-    from imukit.fusion.evaluate import broad_errors, file_reference, has_reference
+    from imukit.fusion.evaluate import broad_errors, has_reference, reference_of
 
     reference = None
     if has_reference(rec):
-        reference, movement = file_reference(o.t, file)
+        reference, movement = reference_of(rec, o.t)
         e = broad_errors(o.q, reference, movement)
         console().print(
             Text(

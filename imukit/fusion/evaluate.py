@@ -126,23 +126,23 @@ def evaluate_broad(trial: BroadTrial, filter: str = "madgwick", **settings) -> d
 
 
 def has_reference(rec: Recording) -> bool:
-    """Whether the file a recording was read from carries an optical reference in BROAD's
-    columns (opt_q*, movement): the reader lists them among the columns it did not use."""
-    ignored = set((rec.meta.get("read") or {}).get("ignored_columns") or ())
-    return set(REFERENCE_COLUMNS) <= ignored
+    """Whether a recording carries an optical reference in BROAD's columns (opt_q*, movement):
+    the reader keeps them in ``rec.extra``, and ``apply``/``import`` write them back."""
+    return set(REFERENCE_COLUMNS) <= set(rec.extra)
 
 
-def file_reference(t, path: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """The optical reference of the file at ``path`` at the times ``t`` (N,) s: (q_ref (N, 4),
-    movement (N,) bool), matched by time stamp (the fused part may be one segment of the file,
-    or a calibrated copy); NaN and False where the file has no such stamp."""
-    trial = load_broad_trial(path)
-    ref_t = trial.rec.t
+def reference_of(rec: Recording, t) -> tuple[np.ndarray, np.ndarray]:
+    """The optical reference ``rec`` carries (``has_reference``) at the times ``t`` (N,) s:
+    (q_ref (N, 4), movement (N,) bool), matched by time stamp (the fused part may be one
+    segment of it); NaN and False where ``rec`` has no such stamp or the markers were lost."""
+    x = rec.extra
+    q_all = np.column_stack([x[c] for c in REFERENCE_COLUMNS[:4]])
+    moving = np.isfinite(x["movement"]) & (x["movement"] != 0)
     t = np.asarray(t, dtype=float)
-    k = np.clip(np.searchsorted(ref_t, t), 0, len(ref_t) - 1)
-    same = np.abs(ref_t[k] - t) <= 1e-6
-    q = np.where(same[:, None], trial.q_ref[k], np.nan)
-    return q, same & trial.movement[k]
+    k = np.clip(np.searchsorted(rec.t, t), 0, len(rec.t) - 1)
+    same = np.abs(rec.t[k] - t) <= 1e-6
+    q = np.where(same[:, None], q_all[k], np.nan)
+    return q, same & moving[k]
 
 
 def broad_trials(folder: str | Path) -> list[BroadTrial]:

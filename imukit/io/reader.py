@@ -2,8 +2,9 @@
 
 - ``.npz``: the imukit arrays. Anything else is text (``.gz`` decompressed on the fly):
   the imukit CSV, or a CSV whose header names its quantities and units (see columns.py),
-  in any dialect dialect.py recognises. Values are converted to SI; columns imukit does
-  not use are ignored and named in one note.
+  in any dialect dialect.py recognises. Values are converted to SI; the columns imukit does
+  not use are kept as they are in ``Recording.extra`` when they hold a number on every line
+  (NaN included), named in one note; the others (text, empty cells) are left out and named.
 - Large files are read in chunks of CHUNK_BYTES (2 MB), each parsed by numpy's C reader
   (``np.loadtxt``) straight into the final per-channel arrays, sized from the rows per byte
   so far and grown in place: memory ≈ the final arrays × 1.05 + a chunk.
@@ -51,7 +52,7 @@ from imukit.io.dialect import (
     sniff,
     split,
 )
-from imukit.recording import CHANNELS, Recording
+from imukit.recording import ALL_COLUMNS, CHANNELS, EXTRA_PREFIX, Recording
 from imukit.units import G0, pretty, to_si
 
 CHUNK_BYTES = 2 << 20
@@ -443,14 +444,14 @@ def _read_csv(
         try:
             head = fh.read(HEAD_BYTES)
             d = sniff(head, path, sensor, flag)
-            plan, ignored, notes = _plan(d, path, rate, given or {})
+            plan, ignored, notes, extras = _plan(d, path, rate, given or {})
             fh.seek(0)
             if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
                 fh = io.BytesIO(from_utf16(fh.read()))
             if d.monitor:  # a Serial Monitor copy: as small, read without its receive times
                 fh = io.BytesIO(from_monitor(fh.read()))
             return _read_rows(
-                fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate, given
+                fh, raw, d, plan, ignored, notes, path, skip_bad_lines, progress, rate, given, extras
             )
         except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
             raise DataFormatError(
@@ -462,8 +463,9 @@ def _read_csv(
 
 def _plan(
     d: Dialect, path: Path, rate: float | None = None, given: dict | None = None
-) -> tuple[dict, list[str], list]:
-    """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes.
+) -> tuple[dict, list[str], list, _Extras]:
+    """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes; the
+    columns to keep in ``extra`` if they hold numbers (their note is made once they are read).
 
     With ``rate`` the file must have no time column (the plan then has no "t"). ``given``:
     --units, {channel: unit} for the columns whose header states no unit.
@@ -471,12 +473,14 @@ def _plan(
     given = given or {}
     found: dict[str, dict] = {}
     ignored, unitless = [], []
+    candidates: list[tuple[int, str]] = []  # (column index, header name) of the columns not used
     took: dict[str, list[str]] = {}  # channel of --units -> the columns it gave a unit to
     for j, (name, col) in enumerate(zip(d.names, d.columns, strict=True)):
         if not name or j in d.others:  # another sensor's column (--sensor)
             continue
         if col is None:
             ignored.append(name)
+            candidates.append((j, name))
             continue
         unit = col.unit
         if col.channel == "t" and d.clock:
@@ -493,11 +497,13 @@ def _plan(
         if unit is None:
             if name.strip().lower() not in CANONICAL and not (col.channel == "t" and d.imukit):
                 unitless.append(name)
+                candidates.append((j, name))
                 continue
             unit = DEFAULT_UNITS[col.channel]
         slot = found.setdefault(col.channel, {})
         if col.axis in slot:
             ignored.append(name)  # a second copy of the same quantity: the first one is used
+            candidates.append((j, name))
             continue
         slot[col.axis] = (j, unit)
     line = d.header_line
@@ -583,28 +589,7 @@ def _plan(
             line=line,
         )
     notes = list(d.notes)
-    skipped = ignored + [f"{n} (no unit)" for n in unitless]
-    if set(REFERENCE_COLUMNS) <= set(ignored):
-        notes.append(
-            (
-                "an optical reference in BROAD's columns (opt_qw…opt_qz, movement): "
-                "imukit fuse scores the orientation against it",
-                "оптический эталон в столбцах BROAD (opt_qw…opt_qz, movement): "
-                "imukit fuse оценивает по нему ориентацию",
-            )
-        )
-        skipped = [c for c in skipped if c not in REFERENCE_COLUMNS]
-    if skipped:
-        ex = ru_ex = ""
-        if unitless:
-            ex = f"; --units gives the unit of those without one (e.g. {_units_example(unitless, d)})"
-            ru_ex = f"; единицы столбцов без них задаёт --units (например, {_units_example(unitless, d)})"
-        notes.append(
-            (
-                f"columns not used: {', '.join(skipped)}{ex}",
-                f"не используются столбцы: {', '.join(s.replace('(no unit)', '(нет единиц)') for s in skipped)}{ru_ex}",
-            )
-        )
+    extras = _Extras(candidates, unitless, _units_example(unitless, d), len(notes))
     if d.sensor is not None:
         n_other = len(d.others)
         notes.append(
@@ -630,7 +615,77 @@ def _plan(
                 f"единицы из --units для столбцов без единиц: {shown_ru}",
             )
         )
-    return plan, ignored + unitless, notes
+    return plan, ignored + unitless, notes, extras
+
+
+class _Extras:
+    """The columns not used as channels, to be kept in ``Recording.extra`` (``keys``: their
+    names there, made unique) unless a line shows one is not a number (``drop``)."""
+
+    def __init__(self, candidates, unitless, units_example: str, note_at: int):
+        self.unitless, self.units_example, self.note_at = set(unitless), units_example, note_at
+        self.header = {j: name for j, name in candidates}
+        taken = set(ALL_COLUMNS)
+        self.keys: dict[int, str] = {}
+        for j, name in candidates:
+            key, k = name, 1
+            while key in taken:  # a second 'temp', or two 'battery': the file's name, numbered
+                k += 1
+                key = f"{name}_{k}"
+            taken.add(key)
+            self.keys[j] = key
+        self.active = list(self.keys)  # column indices still kept, in the file's order
+        self.dropped: list[int] = []
+
+    def drop(self, bad) -> None:
+        for j in bad:
+            if j in self.active:
+                self.active.remove(j)
+                self.dropped.append(j)
+
+    def notes(self) -> list:
+        """What happened to the columns not used: BROAD's reference, kept, left out."""
+        out = []
+
+        def shown(js, ru=False):
+            no_unit = " (нет единиц)" if ru else " (no unit)"
+            return ", ".join(self.header[j] + (no_unit if self.header[j] in self.unitless else "") for j in js)
+
+        kept = list(self.active)
+        if set(REFERENCE_COLUMNS) <= {self.keys[j] for j in kept}:
+            out.append(
+                (
+                    "an optical reference in BROAD's columns (opt_qw…opt_qz, movement): "
+                    "imukit fuse scores the orientation against it",
+                    "оптический эталон в столбцах BROAD (opt_qw…opt_qz, movement): "
+                    "imukit fuse оценивает по нему ориентацию",
+                )
+            )
+            kept = [j for j in kept if self.keys[j] not in REFERENCE_COLUMNS]
+        ex = ru_ex = ""
+        if self.unitless:
+            ex = f"; --units gives the unit of those without one (e.g. {self.units_example})"
+            ru_ex = f"; единицы столбцов без них задаёт --units (например, {self.units_example})"
+        if kept:
+            out.append(
+                (
+                    f"columns kept as they are, not used: {shown(kept)}"
+                    + (ex if any(self.header[j] in self.unitless for j in kept) else ""),
+                    f"столбцы сохранены как есть, но не используются: {shown(kept, True)}"
+                    + (ru_ex if any(self.header[j] in self.unitless for j in kept) else ""),
+                )
+            )
+        if self.dropped:
+            out.append(
+                (
+                    f"columns not used, not numbers on every line (left out): {shown(self.dropped)}"
+                    + (ex if any(self.header[j] in self.unitless for j in self.dropped) else ""),
+                    f"не используются столбцы, где не везде числа (не сохранены): "
+                    f"{shown(self.dropped, True)}"
+                    + (ru_ex if any(self.header[j] in self.unitless for j in self.dropped) else ""),
+                )
+            )
+        return out
 
 
 def _check_stated(name: str, channel: str, have: str, want: str, path: Path, d: Dialect) -> None:
@@ -730,13 +785,26 @@ class _Bad(Exception):
 
 
 def _read_rows(
-    fh, raw, d: Dialect, plan, ignored, notes, path, skip_bad, progress, rate=None, given=None
+    fh,
+    raw,
+    d: Dialect,
+    plan,
+    ignored,
+    notes,
+    path,
+    skip_bad,
+    progress,
+    rate=None,
+    given=None,
+    ex: _Extras | None = None,
 ):
     usecols = sorted({j for cols in plan.values() for j, _ in cols})
-    pos = {j: k for k, j in enumerate(usecols)}
+    nchan = len(usecols)
     ncells = max(usecols) + 1
+    ex = ex or _Extras([], [], "", len(notes))
     codec = d.encoding.replace("-sig", "")
     out: dict[str, np.ndarray] = {}  # the final arrays, grown in place (see _grow)
+    xout: dict[int, np.ndarray] = {}  # the extra columns' arrays, by column index
     file_size = os.fstat(raw.fileno()).st_size
     t_raw0 = None
     n_rows = 0
@@ -750,12 +818,22 @@ def _read_rows(
         text = point_decimals(text, d)
         if d.clock:
             text = clock_seconds(text)
-        arr, lines = _parse_fast(text, d, usecols, ncells)
+        if t_raw0 is None and ex.active:  # the first rows tell most text columns cheaply
+            _drop_bad_extras(_first_lines(text, 256), d, usecols, ex)
+        cols = usecols + ex.active
+        arr, lines = _parse_fast(text, d, cols, nchan)
+        if arr is None and ex.active and _drop_bad_extras(text, d, usecols, ex):
+            cols = usecols + ex.active
+            arr, lines = _parse_fast(text, d, cols, nchan)
         if arr is None:
-            arr, lines, resets_here = _parse_slow(
-                text, line0, d, usecols, ncells, header_cells, path, skip_bad, bad_lines
+            arr, lines, resets_here, bad_extras = _parse_slow(
+                text, line0, d, usecols, ncells, header_cells, path, skip_bad, bad_lines, ex.active
             )
+            ex.drop(bad_extras)
             header_resets += [n_rows + r for r in resets_here]
+        for j in ex.dropped:
+            xout.pop(j, None)
+        pos = {j: k for k, j in enumerate(cols)}
         if len(arr) == 0:
             continue
         if t_raw0 is None:
@@ -765,7 +843,7 @@ def _read_rows(
         if not out or n_rows + k > held:
             # rows per byte of the file so far, for the whole file, plus 5 %
             want = int((n_rows + k) * file_size / max(raw.tell(), 1) * 1.05) + k
-            _grow(out, plan, max(want, int(1.25 * held)))
+            _grow(out, plan, max(want, int(1.25 * held)), xout, ex.active)
         index.append((n_rows, line0, lines))
         rows = slice(n_rows, n_rows + k)
         for ch, cols in plan.items():
@@ -782,6 +860,8 @@ def _read_rows(
                 j, unit = cols[0]
                 dest[:] = to_si(arr[:, pos[j]], unit)
             del dest
+        for j in ex.active:
+            xout[j][rows] = arr[:, pos[j]]
         n_rows += len(arr)
         del arr
         meter.update(raw.tell())
@@ -793,7 +873,9 @@ def _read_rows(
             path=path,
             line=d.header_line,
         )
-    _grow(out, plan, n_rows)  # give back what the estimate had over
+    _grow(out, plan, n_rows, xout, ex.active)  # give back what the estimate had over
+    extra = {ex.keys[j]: xout[j] for j in ex.active}
+    notes[ex.note_at : ex.note_at] = ex.notes()
     if rate is None:
         t = out.pop("t")
         t0 = to_si(t_raw0, plan["t"][0][1])
@@ -861,7 +943,7 @@ def _read_rows(
         meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
     if "acc" in out and not d.imukit:
         _check_acc_unit(out["acc"], plan["acc"][0][1], notes, "acc" in (given or {}))
-    return Recording(t, meta=meta, **out), notes, _line_lookup(index)
+    return Recording(t, meta=meta, extra=extra, **out), notes, _line_lookup(index)
 
 
 NOMINAL_FIELD_UT = 50.0
@@ -952,8 +1034,9 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list, by_option: bool = F
         )
 
 
-def _grow(out: dict, plan: dict, rows: int) -> None:
-    """Make every channel's array ``rows`` long, keeping what it holds.
+def _grow(out: dict, plan: dict, rows: int, xout: dict, active) -> None:
+    """Make every channel's array (and each extra column's in ``xout``) ``rows`` long, keeping
+    what it holds.
 
     ``ndarray.resize`` reallocates in place (mremap for large arrays): no second copy, so
     the peak stays near the final size, unlike joining blocks at the end.
@@ -964,6 +1047,11 @@ def _grow(out: dict, plan: dict, rows: int) -> None:
             out[ch] = np.empty(shape)
         else:
             out[ch].resize(shape, refcheck=False)
+    for j in active:
+        if j not in xout:
+            xout[j] = np.empty(rows)
+        else:
+            xout[j].resize(rows, refcheck=False)
 
 
 def _line_lookup(index):
@@ -979,8 +1067,30 @@ def _line_lookup(index):
     return line_of
 
 
-def _parse_fast(text: str, d: Dialect, usecols, ncells):
-    """numpy's C reader on a chunk; (None, None) when it refuses or finds NaN/inf."""
+def _first_lines(text: str, n: int) -> str:
+    cut = -1
+    for _ in range(n):
+        cut = text.find("\n", cut + 1)
+        if cut < 0:
+            return text
+    return text[: cut + 1]
+
+
+def _drop_bad_extras(text: str, d: Dialect, usecols, ex: _Extras) -> bool:
+    """When numpy's reader refuses ``text`` with the extra columns and reads the channels
+    alone, leave out the extra columns it refuses on their own (text, empty cells); whether
+    the channels alone read."""
+    if _parse_fast(text, d, usecols + ex.active, len(usecols))[0] is not None:
+        return True
+    if _parse_fast(text, d, usecols, len(usecols))[0] is None:
+        return False  # the channels' own trouble: the line-by-line reader names it
+    ex.drop([j for j in ex.active if _parse_fast(text, d, [j], 0)[0] is None])
+    return True
+
+
+def _parse_fast(text: str, d: Dialect, usecols, nchan: int):
+    """numpy's C reader on a chunk; (None, None) when it refuses or finds NaN/inf in the
+    first ``nchan`` columns (the channels'; the extra columns after them may hold NaN)."""
     try:
         arr = np.loadtxt(
             io.StringIO(text),
@@ -993,7 +1103,7 @@ def _parse_fast(text: str, d: Dialect, usecols, ncells):
         )
     except (ValueError, IndexError):
         return None, None
-    if not np.isfinite(arr).all():
+    if not np.isfinite(arr[:, :nchan]).all():
         return None, None
     n_lines = text.count("\n") + (0 if text.endswith("\n") else 1)
     if len(arr) != n_lines:  # comment or blank lines inside: number the rows one by one
@@ -1004,9 +1114,16 @@ def _parse_fast(text: str, d: Dialect, usecols, ncells):
     return arr, None
 
 
-def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, skip_bad, bad_lines):
-    """Line by line: name the first bad line (or skip it), and spot a repeated header."""
+def _parse_slow(
+    text, line0, d: Dialect, usecols, ncells, header_cells, path, skip_bad, bad_lines, extras=()
+):
+    """Line by line: name the first bad line (or skip it), and spot a repeated header.
+
+    ``extras``: the extra columns, read after ``usecols`` where they are numbers (NaN
+    included); the ones that are not on some line read come back as a set, to leave out.
+    """
     rows, lines, resets = [], [], []
+    bad_extras: set[int] = set()
     names = {c: k for k, c in enumerate(header_cells)}
     for k, ln in enumerate(text.split("\n")):
         ln = ln.rstrip("\r")
@@ -1044,6 +1161,12 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
                         f"NaN или бесконечность {cell!r} в столбце {header_cells[j] or j + 1}",
                     )
                 row.append(v)
+            for j in extras:
+                try:
+                    row.append(float(cells[j].strip().strip('"').strip()))
+                except (IndexError, ValueError):  # short line, empty cell, text
+                    bad_extras.add(j)
+                    row.append(math.nan)
         except _Bad as bad:
             if skip_bad:
                 bad_lines.append(line0 + k)
@@ -1059,8 +1182,8 @@ def _parse_slow(text, line0, d: Dialect, usecols, ncells, header_cells, path, sk
         rows.append(row)
         lines.append(line0 + k)
     del names
-    arr = np.array(rows, dtype=float).reshape(len(rows), len(usecols))
-    return arr, np.array(lines, dtype=np.int64), resets
+    arr = np.array(rows, dtype=float).reshape(len(rows), len(usecols) + len(extras))
+    return arr, np.array(lines, dtype=np.int64), resets, bad_extras
 
 
 def _refuse_sparse(text, d: Dialect, j: int, header_cells, path, first: int, line: int) -> None:
@@ -1105,16 +1228,19 @@ def _load_npz(path: Path) -> Recording:
                     "the array t (time, s) is missing", ru="нет массива t (время, с)", path=path
                 )
             unknown = files - set(CHANNELS) - {"t", "meta"}
+            unknown = {f for f in unknown if not f.startswith(EXTRA_PREFIX)}
             if unknown:
                 raise DataFormatError(
                     f"unknown array(s) {', '.join(sorted(unknown))}; an imukit .npz holds t, "
-                    f"{', '.join(CHANNELS)} and meta",
+                    f"{', '.join(CHANNELS)}, meta and {EXTRA_PREFIX}NAME (a column kept as it is)",
                     ru=f"неизвестные массивы {', '.join(sorted(unknown))}; в .npz imukit есть только t, "
-                    f"{', '.join(CHANNELS)} и meta",
+                    f"{', '.join(CHANNELS)}, meta и {EXTRA_PREFIX}ИМЯ (столбец, сохранённый как есть)",
                     path=path,
                 )
             meta = json.loads(str(z["meta"])) if "meta" in files else {}
             kw = {c: z[c] for c in CHANNELS if c in files}
+            # in the order they were saved (the zip's order)
+            extra = {f[len(EXTRA_PREFIX) :]: z[f] for f in z.files if f.startswith(EXTRA_PREFIX)}
             t = z["t"]
     except DataFormatError:
         raise
@@ -1124,4 +1250,4 @@ def _load_npz(path: Path) -> Recording:
             ru=f"это не читаемая запись .npz ({exc.__class__.__name__}: {exc})",
             path=path,
         ) from None
-    return Recording(t, meta=meta, **kw)
+    return Recording(t, meta=meta, extra=extra, **kw)
