@@ -250,32 +250,32 @@ class Recording:
 
 CHANNEL_FORMAT = "%.10g"
 """The channels' 10 significant digits: beyond any MEMS sensor's resolution."""
-ROWS_PER_BLOCK = 1 << 16
+ROWS_PER_BLOCK = 1 << 14  # ~20 MB of cell strings at 18 columns
 
 
-def exact_text(x: float) -> str:
-    """An extra column's cell: the fewest digits that read back as exactly ``x`` (Python's
-    repr: what a logger printed comes back as printed, 55.7558261 or 1734567890.123), and a
-    whole number without its ".0"."""
-    s = repr(x)
-    return s[:-2] if s.endswith(".0") else s
+def _extra_format(v: np.ndarray):
+    """How to write one extra column exactly: whole numbers (a mask, a counter) as integers,
+    as a logger prints them, when every value is one (below 2^53, no -0); else Python's repr,
+    the fewest digits that read back as exactly the value (what a logger printed comes back
+    as printed: 55.7558261, 1734567890.123, nan)."""
+    whole = np.isfinite(v).all() and (v == np.trunc(v)).all() and (np.abs(v) < 2.0**53).all()
+    if whole and not np.signbit(v[v == 0]).any():
+        return "%d".__mod__
+    return float.__repr__
 
 
 def write_rows(fh, rec: Recording) -> None:
-    """The CSV rows of ``rec``: t and the channels with CHANNEL_FORMAT, ``extra`` with
-    exact_text; formatted a column at a time, in blocks of rows (bounded memory)."""
+    """The CSV rows of ``rec``: t and the channels with CHANNEL_FORMAT, ``extra`` exactly
+    (_extra_format); formatted a column at a time, in blocks of rows (bounded memory)."""
     cols = [rec.t]
     for ch in rec.channels:
         v = getattr(rec, ch)
         cols += list(v.T) if v.ndim == 2 else [v]
-    n_chan = len(cols)
+    fmts = [CHANNEL_FORMAT.__mod__] * len(cols) + [_extra_format(v) for v in rec.extra.values()]
     cols += list(rec.extra.values())
-    fmt = CHANNEL_FORMAT.__mod__
     for a in range(0, len(rec), ROWS_PER_BLOCK):
         part = [c[a : a + ROWS_PER_BLOCK].tolist() for c in cols]
-        cells = [list(map(fmt, c)) for c in part[:n_chan]] + [
-            list(map(exact_text, c)) for c in part[n_chan:]
-        ]
+        cells = [list(map(f, c)) for f, c in zip(fmts, part, strict=True)]
         fh.write("\n".join(map(",".join, zip(*cells))))
         fh.write("\n")
 EXTRA_PREFIX = "extra:"
@@ -388,7 +388,7 @@ class RecordingWriter:
         for ch in self.channels:
             v = values[ch]
             cells.extend(CHANNEL_FORMAT % float(x) for x in (v if ch in TRIADS else [v]))
-        cells.extend(exact_text(float(values[k])) for k in self.extra)
+        cells.extend(repr(float(values[k])) for k in self.extra)  # exact, as write_rows
         self._fh.write(",".join(cells) + "\n")
         self.rows += 1
         self._pending += 1

@@ -819,7 +819,9 @@ def _read_rows(
         if d.clock:
             text = clock_seconds(text)
         if t_raw0 is None and ex.active:  # the first rows tell most text columns cheaply
-            _drop_bad_extras(_first_lines(text, 256), d, usecols, ex)
+            head = _first_lines(text, 256)
+            if _parse_fast(head, d, usecols + ex.active, nchan)[0] is None:
+                _drop_bad_extras(head, d, usecols, ex)
         cols = usecols + ex.active
         arr, lines = _parse_fast(text, d, cols, nchan)
         if arr is None and ex.active and _drop_bad_extras(text, d, usecols, ex):
@@ -1077,11 +1079,9 @@ def _first_lines(text: str, n: int) -> str:
 
 
 def _drop_bad_extras(text: str, d: Dialect, usecols, ex: _Extras) -> bool:
-    """When numpy's reader refuses ``text`` with the extra columns and reads the channels
-    alone, leave out the extra columns it refuses on their own (text, empty cells); whether
-    the channels alone read."""
-    if _parse_fast(text, d, usecols + ex.active, len(usecols))[0] is not None:
-        return True
+    """numpy's reader refused ``text`` with the extra columns: if it reads the channels alone,
+    leave out the extra columns it refuses on their own (text, empty cells); whether the
+    channels alone read."""
     if _parse_fast(text, d, usecols, len(usecols))[0] is None:
         return False  # the channels' own trouble: the line-by-line reader names it
     ex.drop([j for j in ex.active if _parse_fast(text, d, [j], 0)[0] is None])
