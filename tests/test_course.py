@@ -271,6 +271,21 @@ def test_the_file_to_edit_is_named_from_where_the_student_is(ws, run_cli, monkey
     assert code == 1 and "Next: edit ../01-hpa-to-altitude/altitude.py:" in out
 
 
+def test_hints_never_split_their_code_at_60_columns(ws, run_cli):
+    import re
+
+    from imukit.course.hints import load_hints
+
+    for lang in ("en", "ru"):
+        code, out, _ = run_cli("hint", "12", "--all", "--lang", lang, env={"COLUMNS": "60"})
+        lines = out.splitlines()
+        spans = [s for h in load_hints(get_exercise("12"), lang) for s in re.findall(r"`[^`]+`", h)]
+        long_spans = [s for s in spans if len(s) > 60]  # each of these stands on a line alone
+        assert code == 0 and spans
+        assert all(len(ln) <= 60 or any(s in ln for s in long_spans) for ln in lines), lang
+        assert all(any(s in ln for ln in lines) for s in spans if len(s) <= 60), lang
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

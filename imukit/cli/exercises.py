@@ -473,10 +473,16 @@ def hint_cmd(
 
     before = int(load_progress(ws)["exercises"].get(ex.id, {}).get("hints", 0))
     shown, _, total = take_hint(ws, ex, lang, show_all=all_)
+    from rich.cells import cell_len
+
+    from imukit.course.render import lines_of
+
     con = console()
     for i, text in enumerate(shown, 1):
         con.print(f"[bold]{tr('Hint', 'Подсказка', lang)} {i}/{total}[/bold]")
-        con.print(text, markup=False)
+        # a `code` span of a hint is code to copy: lines break outside it, never inside
+        lines = lines_of(text, con.width, cell_len, markup=False)
+        con.print("\n".join(lines), markup=False, soft_wrap=True)
     if len(shown) < total:
         con.print(
             tr(

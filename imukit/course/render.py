@@ -174,19 +174,19 @@ def _split_marks(m: re.Match) -> str:
     return " ".join(f"{mark}{w}{mark}" for w in span[len(mark) : -len(mark)].split())
 
 
-def lines_of(text: str, width: int, measure=len) -> list[str]:
+def lines_of(text: str, width: int, measure=len, markup: bool = True) -> list[str]:
     """A paragraph (inline markup kept) in lines of at most ``width`` cells, never breaking
     inside a `code span` nor at a no-break space (a number and its unit).
 
     rich and textwrap break a line at any space, also inside `imukit demo drift --save
     drift.png`, which then no longer runs when copied; a span longer than a line stands on
-    a line of its own.
+    a line of its own. ``markup=False``: the text is printed as it is, backticks included.
     """
-    words = _WORD.findall(_INLINE.sub(_split_marks, text))
+    words = _WORD.findall(_INLINE.sub(_split_marks, text) if markup else text)
     lines: list[str] = []
     cur, used = [], 0
     for w in words:
-        n = measure(_plain_inline(w))
+        n = measure(_plain_inline(w) if markup else w)
         if cur and used + 1 + n > width:
             lines.append(" ".join(cur))
             cur, used = [], 0
