@@ -261,6 +261,10 @@ def test_a_students_own_test_file_does_not_decide_the_check(ws, run_cli):
     text = " ".join(out.split())
     assert code == 0 and "5/5 checks pass" in text
     assert "test_mine.py — your own tests, not part of the check" in text
+    run = plain_pytest(ws, ex.id)  # runs it, and it fails, but the progress is the course's
+    assert "1 failed, 5 passed" in run.stdout and f"{ex.id}: public tests pass" in run.stdout
+    data = json.loads((ws / ".imukit" / "progress.json").read_text())["exercises"]
+    assert data[ex.id]["status"] == "passed"
 
 
 def test_the_file_to_edit_is_named_from_where_the_student_is(ws, run_cli, monkeypatch):

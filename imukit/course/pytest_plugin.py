@@ -467,12 +467,23 @@ def _by_exercise(payload: dict) -> dict[str, list[dict]]:
     return out
 
 
+def _course_tests(ex: str, tests: list[dict]) -> list[dict]:
+    """The results of the course's public tests of ``ex``: as in imukit check, a test file of
+    the student's own does not decide the exercise (grading never runs it)."""
+    try:
+        ours = {t.name for t in get_exercise(ex).public_tests()}
+    except Exception:  # noqa: BLE001 - a folder that is not a course exercise
+        return []
+    return [t for t in tests if Path((t.get("nodeid") or "").split("::", 1)[0]).name in ours]
+
+
 def _record_progress(payload: dict) -> None:
     ws = find_workspace(_STATE.rootdir) if _STATE.rootdir else None
     if ws is None:
         return
     for ex, tests in _by_exercise(payload).items():
-        if (ws / ex).is_dir():
+        tests = _course_tests(ex, tests)
+        if (ws / ex).is_dir() and tests:
             ok = all(t["outcome"] in ("passed", "skipped") for t in tests)
             record_result(ws, ex, ok)
 
@@ -484,6 +495,9 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     tw = terminalreporter
     tw.section("imukit")
     for ex, tests in sorted(groups.items()):
+        tests = _course_tests(ex, tests)
+        if not tests:
+            continue
         bad = [t for t in tests if t["outcome"] in ("failed", "error")]
         if not bad:
             tw.write_line(
