@@ -140,6 +140,19 @@ def test_an_extra_column_with_empty_cells_is_left_out_not_refused(tmp_path):
     assert len(rec) == N and "label" not in rec.extra and "(left out): label" in _notes(rec)
 
 
+def test_a_line_short_of_an_extra_cell_keeps_its_channels(tmp_path):
+    # the last cell missing on one line (a logger cut off mid-line, after the sensor cells):
+    # main read that line, as its channels are whole; so does this, leaving the column out
+    cols = _maker_rows()
+    path = _write_maker(tmp_path / "short.csv", cols, label=lambda i: "7")
+    lines = path.read_text().splitlines()
+    lines[151] = lines[151].rsplit(",", 1)[0]
+    path.write_text("\n".join(lines) + "\n")
+    rec = load(path)
+    assert len(rec) == N and "label" not in rec.extra and "(left out): label" in _notes(rec)
+    np.testing.assert_array_equal(rec.extra["lat"], cols["lat"])
+
+
 def test_bad_lines_and_repeated_headers_keep_extra_in_step(tmp_path):
     # the line-by-line reader: a skipped line takes its extra cells with it
     cols = _maker_rows()

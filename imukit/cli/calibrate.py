@@ -557,6 +557,9 @@ def apply(
 ) -> None:
     """Apply calibration files to a recording (thermal corrections first, then triads).
 
+    The file's columns that are not channels (an optical reference, a battery voltage) are written
+    back as they were recorded.
+
     Example: imukit apply acc.json mag.json raw.csv -o calibrated.csv
     """
     from imukit.calib import apply as apply_calibrations

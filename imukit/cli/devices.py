@@ -250,7 +250,9 @@ def import_phone(
 
     Every choice is printed as one line: a sensor left out and why, repaired time stamps, gaps
     kept as gaps (all segments are written; --segment N writes one). Any other file the commands
-    read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say.
+    read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say. A
+    CSV's numeric columns that are not channels (an optical reference, a battery voltage) are
+    written as they were recorded.
 
     Example: imukit import phyphox_export.zip -o phone.csv
 

@@ -167,8 +167,8 @@ RU: dict[str, str] = {
     "Draw pressure and height against time.":
         "Построить графики давления и высоты по времени.",
     # apply
-    "Apply calibration files to a recording (thermal corrections first, then triads).\n\nExample: imukit apply acc.json mag.json raw.csv -o calibrated.csv":
-        "Применить файлы калибровки к записи (сначала температурные поправки, затем поправки триад).\n\nПример: imukit apply acc.json mag.json raw.csv -o calibrated.csv",
+    "Apply calibration files to a recording (thermal corrections first, then triads).\n\nThe file's columns that are not channels (an optical reference, a battery voltage) are written back as they were recorded.\n\nExample: imukit apply acc.json mag.json raw.csv -o calibrated.csv":
+        "Применить файлы калибровки к записи (сначала температурные поправки, затем поправки триад).\n\nСтолбцы файла, которые не являются каналами (оптический эталон, напряжение батареи), записываются обратно такими, какими были записаны.\n\nПример: imukit apply acc.json mag.json raw.csv -o calibrated.csv",
     "Calibration file(s) (.json), then the input recording.":
         "Файлы калибровки (.json), затем исходная запись.",
     "Calibrated recording to write (.csv, .csv.gz, .npz).":
@@ -215,8 +215,8 @@ RU: dict[str, str] = {
     "Pace an i2c-sim source in real time, as the chip would.":
         "Выдавать данные источника i2c-sim в реальном времени, как настоящая микросхема.",
     # import
-    "Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.\n\nEvery choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps (all segments are written; --segment N writes one). Any other file the commands read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say.\n\nExample: imukit import phyphox_export.zip -o phone.csv\n\nExample: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv":
-        "Преобразовать экспорт с телефона (phyphox, Sensor Logger) в запись imukit в единицах СИ.\n\nКаждое решение выводится одной строкой: какой датчик пропущен и почему, какие метки времени исправлены, что разрывы оставлены разрывами (записываются все участки; --segment N записывает один). Преобразуется и любой другой файл, который читают команды: например, один датчик из CSV с несколькими датчиками сохраняется в отдельный файл.\n\nПример: imukit import phyphox_export.zip -o phone.csv\n\nПример: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv",
+    "Convert a phone export (phyphox, Sensor Logger) into an imukit recording, in SI units.\n\nEvery choice is printed as one line: a sensor left out and why, repaired time stamps, gaps kept as gaps (all segments are written; --segment N writes one). Any other file the commands read is converted too: one sensor of a multi-sensor CSV saved to a file of its own, say. A CSV's numeric columns that are not channels (an optical reference, a battery voltage) are written as they were recorded.\n\nExample: imukit import phyphox_export.zip -o phone.csv\n\nExample: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv":
+        "Преобразовать экспорт с телефона (phyphox, Sensor Logger) в запись imukit в единицах СИ.\n\nКаждое решение выводится одной строкой: какой датчик пропущен и почему, какие метки времени исправлены, что разрывы оставлены разрывами (записываются все участки; --segment N записывает один). Преобразуется и любой другой файл, который читают команды: например, один датчик из CSV с несколькими датчиками сохраняется в отдельный файл. Числовые столбцы CSV, которые не являются каналами (оптический эталон, напряжение батареи), записываются такими, какими были записаны.\n\nПример: imukit import phyphox_export.zip -o phone.csv\n\nПример: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv",
     "A phyphox or Sensor Logger export (a .zip, its unpacked folder, or one .csv), or any file the other commands read.":
         "Экспорт phyphox или Sensor Logger (.zip, его распакованная папка или один .csv) либо любой файл, который читают другие команды.",
     "The imukit recording to write: .csv, .csv.gz or .npz.":
