@@ -290,6 +290,26 @@ def test_hints_never_split_their_code_at_60_columns(ws, run_cli):
         assert all(any(s in ln for ln in lines) for s in spans if len(s) <= 60), lang
 
 
+@pytest.mark.parametrize(
+    "error, words",
+    [
+        ("TypeError: can't multiply sequence by non-int of type 'float'", "a list (or tuple) is not an array"),
+        ("TypeError: unsupported operand type(s) for -: 'list' and 'float'", "np.asarray(x, dtype=float) first"),
+        (
+            "ValueError: operands could not be broadcast together with shapes (7,) (3,) ",
+            "the shapes (7,) (3,) do not fit together",
+        ),
+    ],
+)
+def test_numpy_beginners_errors_are_explained(monkeypatch, error, words):
+    from imukit.course.pytest_plugin import _explain
+
+    monkeypatch.setenv("IMUKIT_LANG", "en")
+    assert _explain(error).startswith(error.strip()) and words in _explain(error)
+    monkeypatch.setenv("IMUKIT_LANG", "ru")
+    assert "—" in _explain(error)[len(error.strip()):] and "не" in _explain(error)
+
+
 def test_plain_pytest_in_the_workspace_gives_the_same_result(ws):
     solve(ws, "02")
     env_run = plain_pytest(ws, "01-hpa-to-altitude", "02-bmp280-temperature")

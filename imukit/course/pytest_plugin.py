@@ -95,6 +95,27 @@ def _explain(msg: str) -> str:
                 "код вызывает input(): проверяемые функции получают данные через аргументы, а не с клавиатуры",
             )
         )
+    # a list where an array was meant: list * 0.5, list - list, list / number
+    if re.search(r"can't multiply sequence by non-int|unsupported operand type\(s\) for .*'list'", msg):
+        return msg + _say(
+            Text(
+                " — a list (or tuple) is not an array: np.asarray(x, dtype=float) first, then "
+                "the arithmetic",
+                " — список (или кортеж) — не массив: сначала np.asarray(x, dtype=float), потом "
+                "арифметика",
+            )
+        )
+    shapes = re.search(r"operands could not be broadcast together with shapes (.+?)\s*$", msg)
+    if shapes:
+        return msg + _say(
+            Text(
+                " — the shapes {s} do not fit together: print(x.shape) for each, and check "
+                "the axis (axis=0 runs down the columns, axis=1 along each row)",
+                " — формы {s} не согласуются: выведите x.shape каждого и проверьте ось "
+                "(axis=0 — вдоль столбцов, axis=1 — вдоль каждой строки)",
+                s=shapes.group(1).strip(),
+            )
+        )
     name, _, rest = msg.partition(":")
     if name.strip().endswith("MemoryError"):  # numpy raises its own _ArrayMemoryError
         return _say(
