@@ -236,6 +236,37 @@ def test_inline_commands_are_never_split_across_lines(path, lang):
             assert not split, (width, split[:3])
 
 
+@pytest.mark.slow
+def test_lesson_6_commands_print_its_worked_example(tmp_path, run_cli):
+    # the table of lesson 6 is the recording its Try-it commands make: a student who runs
+    # them reads the same terms (it was another seed, and the gyroscope alone)
+    import json
+    import math
+    import re
+
+    lesson = find_lesson("06")
+    values = lesson.values()
+    sim = next(
+        line[2:].split()[1:]
+        for line in lesson.text("en").splitlines()
+        if line.startswith("$ imukit simulate static")
+    )
+    sim[sim.index("-o") + 1] = str(tmp_path / "still.npz")
+    code, _, err = run_cli(*sim)
+    assert code == 0, err
+    code, _, err = run_cli("allan", tmp_path / "still.npz", "--json", tmp_path / "a.json")
+    assert code == 0, err
+    terms = json.loads((tmp_path / "a.json").read_text())["terms"]
+    for ax in "xyz":
+        b = terms[ax]["bias_instability"]
+        shown = "—" if b is None else f"{math.degrees(b) * 3600:.1f}"
+        assert shown == values[f"bi_{ax}"], (ax, shown, values[f"bi_{ax}"])
+        n = math.degrees(terms[ax]["random_walk"]) * 60
+        assert f"{n:.2f}" == values[f"arw_{ax}"]
+    assert re.fullmatch(r"\d+", values["tau_min_s"])
+    assert f"{terms['x']['bias_instability_tau']:.0f}" == values["tau_min_s"]
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change

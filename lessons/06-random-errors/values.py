@@ -9,7 +9,7 @@ import numpy as np
 
 from imukit.analysis.allan import allan_recording
 from imukit.analysis.noise import identify_noise
-from imukit.sensors.models import IMUModel, TriadModel
+from imukit.sensors.models import TriadModel
 from imukit.sensors.presets import imu
 from imukit.sim import simulate
 from imukit.sim.motions import static
@@ -18,6 +18,9 @@ from imukit.units import from_si, to_si
 HOURS = 6.0
 RATE_HZ = 10.0
 SEED = 6
+# the seed of the lesson's command, imukit simulate static -t 21600 -r 10 --seed 1: the student
+# who runs it and imukit allan reads this table's numbers
+ALLAN_SEED = 1
 
 
 def _fmt(x: float, digits: int) -> str:
@@ -26,9 +29,9 @@ def _fmt(x: float, digits: int) -> str:
 
 
 def compute() -> dict[str, str]:
-    gyr = imu("course").gyr
-    board = IMUModel(name="course", gyr=gyr)
-    rec, _ = simulate(static(duration=HOURS * 3600.0), board, rate_hz=RATE_HZ, rng=SEED)
+    board = imu("course")  # the whole board, as the command simulates it
+    gyr = board.gyr
+    rec, _ = simulate(static(duration=HOURS * 3600.0), board, rate_hz=RATE_HZ, rng=ALLAN_SEED)
     result = allan_recording(rec, "gyr")
     terms = identify_noise(result)
 
