@@ -246,13 +246,20 @@ def _still() -> dict[str, str]:
 
     for name in FUSED:
         o = run(rec, name)
+        if name == "vqf":  # what `imukit fuse still.csv -f vqf` prints (the Try-it commands)
+            roll, pitch, _ = np.degrees(rotations.to_euler(o.q[-1]))
+            out["still_vqf_roll"], out["still_vqf_pitch"] = f"{roll:.1f}", f"{pitch:.1f}"
         e = tilt(o)
         out[f"still_{name}_max"] = f"{e[t >= 10.0].max():.2f}"
         out[f"still_{name}_end"] = f"{e[-1]:.2f}"
         out[f"still_{name}_bias_err"] = (
             f"{np.abs(np.degrees(o.bias) - np.degrees(np.median(rec.gyr, axis=0))).max():.2f}"
         )
-        e = tilt(run(rec, name, rest_bias=False, motion_bias=False))
+        bad = run(rec, name, rest_bias=False, motion_bias=False)
+        if name == "vqf":
+            roll, pitch, _ = np.degrees(rotations.to_euler(bad.q[-1]))
+            out["still_vqf_nobias_roll"], out["still_vqf_nobias_pitch"] = f"{roll:.1f}", f"{pitch:.1f}"
+        e = tilt(bad)
         out[f"still_{name}_nobias_end"] = f"{e[-1]:.1f}"
         out[f"still_{name}_nobias_max"] = f"{e.max():.0f}"
     return out
