@@ -278,6 +278,8 @@ def write_rows(fh, rec: Recording) -> None:
         cells = [list(map(f, c)) for f, c in zip(fmts, part, strict=True)]
         fh.write("\n".join(map(",".join, zip(*cells))))
         fh.write("\n")
+
+
 EXTRA_PREFIX = "extra:"
 """An .npz holds ``extra``'s columns under this prefix, apart from the channels' arrays."""
 
