@@ -741,3 +741,23 @@ def test_init_again_in_the_workspace_says_what_it_did(ws, run_cli, monkeypatch):
     flat = " ".join(out.split())
     assert code == 0 and "complete again" in flat and "Next: imukit next" in flat and "cd ." not in flat
     assert (ws / "01-hpa-to-altitude" / "test_altitude.py").is_file()
+
+
+@pytest.mark.parametrize("lang", ["en", "ru"])
+def test_solution_and_reset_take_the_exercise_from_its_folder_as_check_and_hint_do(
+    ws, run_cli, monkeypatch, lang
+):
+    ex = get_exercise("03")
+    monkeypatch.chdir(ws / ex.id)
+    code, _, err = run_cli("solution", "--lang", lang)  # the starter: closed, and says so
+    assert code == 1 and err.startswith("imukit: ") and ex.id in err and "EXERCISE" not in err
+    solve(ws, "03")
+    mine = (ws / ex.id / ex.files[0]).read_text()
+    code, out, _ = run_cli("solution", "--plain", "--lang", lang)
+    assert code == 0 and "def counts_to_ms2" in out
+    code, out, _ = run_cli("reset", "--lang", lang)
+    assert code == 0 and ex.id in out
+    assert (ws / ex.id / ex.files[0]).read_text() == (ex.starter_dir() / ex.files[0]).read_text()
+    kept = list((ws / ".imukit" / "backup" / ex.id).glob("*/" + ex.files[0]))
+    assert len(kept) == 1 and kept[0].read_text() == mine
+    assert get_exercise("01").id not in out  # the folder decides, not the next unsolved

@@ -506,18 +506,18 @@ def hint_cmd(
 
 
 def reset_cmd(
-    exercise: str = typer.Argument(..., help="Exercise id or number."), lang: str = LANG_OPTION
+    exercise: str = typer.Argument(None, help="Exercise id or number (default: the current one)."),
+    lang: str = LANG_OPTION,
 ) -> None:
     """Restore an exercise's starter file (your version is kept in .imukit/backup/).
 
     Example: imukit reset 01
     """
-    from imukit.course.manifest import get_exercise
-    from imukit.course.workspace import require_workspace, reset_exercise
+    from imukit.course.workspace import current_exercise, require_workspace, reset_exercise
     from imukit.i18n import tr
 
     ws = require_workspace()
-    ex = get_exercise(exercise)
+    ex = current_exercise(ws, exercise)
     backup = reset_exercise(ws, ex)
     if backup is None:
         console().print(
@@ -538,7 +538,7 @@ def reset_cmd(
 
 
 def solution_cmd(
-    exercise: str = typer.Argument(..., help="Exercise id or number."),
+    exercise: str = typer.Argument(None, help="Exercise id or number (default: the current one)."),
     plain: bool = typer.Option(
         False, "--plain", help="The file as it is: no colours, no line numbers, no pager."
     ),
@@ -551,13 +551,12 @@ def solution_cmd(
     import sys
 
     from imukit.course.checker import check_exercise
-    from imukit.course.manifest import get_exercise
     from imukit.course.render import show
-    from imukit.course.workspace import require_workspace
+    from imukit.course.workspace import current_exercise, require_workspace
     from imukit.errors import CourseError
 
     ws = require_workspace()
-    ex = get_exercise(exercise)
+    ex = current_exercise(ws, exercise)
     # The gate is the check itself, run now: progress.json is the student's own file.
     if not check_exercise(ws, ex, lang).ok:
         from pathlib import Path

@@ -281,8 +281,6 @@ RU: dict[str, str] = {
     # reset
     "Restore an exercise's starter file (your version is kept in .imukit/backup/).\n\nExample: imukit reset 01":
         "Вернуть заготовку упражнения (ваша версия сохраняется в .imukit/backup/).\n\nПример: imukit reset 01",
-    "Exercise id or number.":
-        "Идентификатор или номер упражнения.",
     # solution
     "Show the reference solution of an exercise your code solves.\n\nExample: imukit solution 01":
         "Показать эталонное решение упражнения, которое ваш код уже решает.\n\nПример: imukit solution 01",
