@@ -29,8 +29,8 @@ import sys
 from pathlib import Path
 
 import numpy as np
-
 from common import cpu_name
+
 from imukit.fusion import run
 from imukit.fusion.base import Flag
 from imukit.fusion.evaluate import (

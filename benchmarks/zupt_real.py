@@ -31,8 +31,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from common import cpu_name, load_average
+
 from imukit.analysis.zupt import navigate
 from imukit.errors import ImukitError
 from imukit.io.reader import load

@@ -276,7 +276,7 @@ def write_rows(fh, rec: Recording) -> None:
     for a in range(0, len(rec), ROWS_PER_BLOCK):
         part = [c[a : a + ROWS_PER_BLOCK].tolist() for c in cols]
         cells = [list(map(f, c)) for f, c in zip(fmts, part, strict=True)]
-        fh.write("\n".join(map(",".join, zip(*cells))))
+        fh.write("\n".join(map(",".join, zip(*cells, strict=True))))
         fh.write("\n")
 
 

@@ -11,7 +11,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from resave import write_dialects
 
 DATA = Path(__file__).parent / "data"

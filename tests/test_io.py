@@ -11,8 +11,8 @@ from resave import host_stamps, write_dialects
 
 from imukit.errors import DataFormatError
 from imukit.io import timebase
-from imukit.io.reader import load
 from imukit.io.columns import Column, parse_column
+from imukit.io.reader import load
 from imukit.recording import Recording
 from imukit.units import DEG, G0
 

@@ -30,7 +30,7 @@ def messy_stream(seed: int):
         kind = rng.integers(0, 40) if i > 5 else 0
         line = format_line(row, with_checksum=bool(rng.integers(0, 4)))
         if kind == 1:  # a wrong checksum
-            out.append(format_line(row, with_checksum=False) + "*" + "%02X" % 0 + "\n")
+            out.append(format_line(row, with_checksum=False) + "*" + f"{0:02X}" + "\n")
             if format_line(row, with_checksum=True).endswith("*00"):
                 rows.append(row)  # by chance the right one
             else:
@@ -60,7 +60,7 @@ def messy_stream(seed: int):
             n["time"] += 1
             continue
         if kind == 7:  # a message, a "?" echo, an empty line, a CRLF
-            out.append("# note %d\n?\n\n" % i)
+            out.append(f"# note {i}\n?\n\n")
             n["messages"] += 1
             out.append(line + "\r\n")
             rows.append(row)

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from imukit.analysis.zupt import MAX_SWING_S, navigate
 from imukit.errors import AnalysisError
 from imukit.io.reader import load

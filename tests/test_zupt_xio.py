@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from imukit.analysis.zupt import navigate
 from imukit.errors import AnalysisError
 from imukit.io.reader import load

@@ -15,8 +15,8 @@ from imukit.cli.common import (
     EVEN_TIME_OPTION,
     LANG_OPTION,
     RATE_OPTION,
-    SENSOR_OPTION,
     SEGMENT_OPTION,
+    SENSOR_OPTION,
     SIZE_OPTION,
     SKIP_BAD_OPTION,
     STYLE_OPTION,
@@ -369,7 +369,6 @@ def plot(
     Example: imukit plot six.csv --save six.png
     """
     from imukit.cli.common import check_output
-    from imukit.i18n import tr
     from imukit.plots.common import finish
     from imukit.plots.sensors import recording_figure
 

@@ -281,7 +281,6 @@ def _draw(name: str, save, lang: str, default_name: str) -> None:
             f"no demo named {name!r}; the demos are: {names}",
             ru=f"нет демонстрации {name!r}; есть такие: {names}",
         )
-    from imukit.cli.common import notice
     from imukit.plots.common import finish
     from imukit.plots.registry import draw
 

@@ -33,7 +33,7 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.results import write_results
 from imukit.course.worker import Worker
-from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests, sha256
+from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
 from imukit.i18n import Text, tr
 from imukit.resources import data_dir

@@ -459,13 +459,12 @@ def render_rich(lesson: Lesson, lang: str, width: int | None = None, color: bool
     import io
 
     from rich import box
+    from rich.cells import cell_len
     from rich.console import Console
     from rich.padding import Padding
     from rich.panel import Panel
     from rich.rule import Rule
     from rich.text import Text
-
-    from rich.cells import cell_len
 
     width = width or _width()
     buf = io.StringIO()

@@ -205,7 +205,7 @@ class _FloatOps:
         """
         b0, b1, b2, a1, a2 = k
         y, s0, s1 = [], [], []
-        for v, p, r in zip(x, st[0], st[1]):  # (one loop: this runs for every sample)
+        for v, p, r in zip(x, st[0], st[1], strict=True):  # (one loop: this runs for every sample)
             w = b0 * v + p
             y.append(w)
             s0.append(b1 * v - a1 * w + r)
