@@ -761,3 +761,37 @@ def test_solution_and_reset_take_the_exercise_from_its_folder_as_check_and_hint_
     kept = list((ws / ".imukit" / "backup" / ex.id).glob("*/" + ex.files[0]))
     assert len(kept) == 1 and kept[0].read_text() == mine
     assert get_exercise("01").id not in out  # the folder decides, not the next unsolved
+
+
+@pytest.mark.parametrize(
+    "lang, nothing, restored, updated",
+    [
+        ("en", "nothing was missing", "restored: ", "updated to this course version: "),
+        ("ru", "ничего не пропало", "восстановлено: ", "обновлены до этой версии курса: "),
+    ],
+)
+def test_init_again_names_what_it_restored_and_says_when_nothing_was_missing(
+    ws, run_cli, lang, nothing, restored, updated
+):
+    from imukit.course.workspace import sha256
+
+    def init():
+        code, out, _ = run_cli("init", ".", "--lang", lang)
+        assert code == 0
+        return " ".join(out.split())
+
+    said = init()
+    assert nothing in said and restored not in said and updated not in said
+    solve(ws, "01")  # the student's own code is never put back or named
+    (ws / "02-bmp280-temperature" / "test_bmp280.py").unlink()
+    (ws / "conftest.py").unlink()
+    t = ws / "03-accel-counts" / "test_accel_units.py"  # as an older course version made it
+    t.write_text("def test_old():\n    pass\n")
+    data = json.loads((ws / ".imukit" / "progress.json").read_text())
+    data["test_hashes"][f"03-accel-counts/{t.name}"] = sha256(t)
+    (ws / ".imukit" / "progress.json").write_text(json.dumps(data))
+    said = init()
+    assert nothing not in said and "01-hpa" not in said
+    assert f"{restored}conftest.py, 02-bmp280-temperature/test_bmp280.py;" in said
+    assert f"{updated}03-accel-counts/{t.name}." in said
+    assert nothing in init()  # and a third time there is nothing left to do

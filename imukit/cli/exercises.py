@@ -162,25 +162,12 @@ def init_cmd(
     """
     import shlex
 
-    from imukit.course.workspace import init_workspace
+    from imukit.course.workspace import make_workspace
     from imukit.i18n import tr
 
-    ws, added = init_workspace(folder)
+    made = make_workspace(folder)
     con = console()
-    con.print(
-        tr(
-            f"Workspace {ws} is ready ({added} exercises added).",
-            f"Рабочая папка {ws} готова (добавлено упражнений: {added}).",
-            lang,
-        )
-        if added
-        else tr(
-            f"Workspace {ws} is complete again (every exercise was there; missing files restored).",
-            f"Рабочая папка {ws} снова полная (все упражнения были на месте; недостающие файлы восстановлены).",
-            lang,
-        ),
-        markup=False,
-    )
+    con.print(_init_said(made, lang), markup=False)
     # The command on a line of its own, never wrapped, so it can be copied as it is.
     here = Path(folder).resolve() == Path.cwd().resolve()
     con.print(
@@ -188,6 +175,52 @@ def init_cmd(
         "imukit next" if here else f"cd {shlex.quote(str(folder))} && imukit next",
         soft_wrap=True,
         markup=False,
+    )
+
+
+def _init_said(made, lang: str) -> str:
+    """What init did, as it was: the exercises added, the files put back, the tests updated."""
+    from imukit.i18n import tr
+
+    ws = made.folder
+    if made.created:
+        return tr(
+            f"Workspace {ws} is ready ({len(made.added)} exercises added).",
+            f"Рабочая папка {ws} готова (добавлено упражнений: {len(made.added)}).",
+            lang,
+        )
+    if not (made.added or made.restored or made.updated):
+        return tr(
+            f"Workspace {ws} was complete: nothing was missing, nothing was changed.",
+            f"Рабочая папка {ws} и так была полной: ничего не пропало, ничего не изменено.",
+            lang,
+        )
+
+    def names(items: list[str]) -> str:
+        more = len(items) - 6
+        return ", ".join(items[:6]) + (tr(f" and {more} more", f" и ещё {more}", lang) if more > 0 else "")
+
+    done = []
+    if made.added:
+        n = len(made.added)
+        done.append(
+            tr(f"{_count(n, 'exercise')} added (", f"добавлено упражнений: {n} (", lang)
+            + names(made.added)
+            + ")"
+        )
+    if made.restored:
+        done.append(tr("restored: ", "восстановлено: ", lang) + names(made.restored))
+    if made.updated:
+        done.append(
+            tr(
+                "tests you had not edited updated to this course version: ",
+                "тесты, которые вы не меняли, обновлены до этой версии курса: ",
+                lang,
+            )
+            + names(made.updated)
+        )
+    return tr(f"Workspace {ws} is complete again; ", f"Рабочая папка {ws} снова полная; ", lang) + (
+        "; ".join(done) + "."
     )
 
 

@@ -17,6 +17,7 @@ import hashlib
 import json
 import shutil
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from imukit import __version__
@@ -116,9 +117,11 @@ def edited_tests(d: Path, ex: ExerciseInfo) -> list[str]:
     return out
 
 
-def _refresh_unedited_tests(ex: ExerciseInfo, folder: Path, hashes: dict[str, str]) -> None:
+def _refresh_unedited_tests(ex: ExerciseInfo, folder: Path, hashes: dict[str, str]) -> list[str]:
     """Bring public tests the student never edited up to this course version, so that
-    ``imukit check`` runs the tests grading will run; edited ones are left alone."""
+    ``imukit check`` runs the tests grading will run; edited ones are left alone.
+    Returns the workspace-relative paths brought up."""
+    done = []
     for src in ex.public_tests():
         key, target = f"{ex.id}/{src.name}", folder / ex.id / src.name
         if not target.is_file() or key not in hashes:
@@ -127,13 +130,32 @@ def _refresh_unedited_tests(ex: ExerciseInfo, folder: Path, hashes: dict[str, st
         if now == hashes[key] and now != course:
             shutil.copyfile(src, target)
             hashes[key] = course
+            done.append(key)
+    return done
+
+
+@dataclass
+class Made:
+    """What ``make_workspace`` did, for ``imukit init`` to say (paths are workspace-relative)."""
+
+    folder: Path
+    created: bool  # there was no workspace here before
+    added: list[str] = field(default_factory=list)  # exercise ids whose folder was written
+    restored: list[str] = field(default_factory=list)  # missing (or changed set-up) files put back
+    updated: list[str] = field(default_factory=list)  # unedited public tests of an older course
 
 
 def init_workspace(folder: Path) -> tuple[Path, int]:
-    """Create (or complete) a workspace; returns (folder, number of exercises added).
+    """Create (or complete) a workspace; returns (folder, number of exercises added)."""
+    made = make_workspace(folder)
+    return made.folder, len(made.added)
 
-    An existing workspace keeps every file the student wrote; only missing exercises
-    are added, and public tests left as they were made are updated to this version.
+
+def make_workspace(folder: Path) -> Made:
+    """Create (or complete) a workspace and say what was written.
+
+    An existing workspace keeps every file the student wrote; only missing exercises and
+    files are added, and public tests left as they were made are updated to this version.
     A non-empty folder that is not a workspace is refused.
     """
     folder = Path(folder).resolve()
@@ -155,6 +177,7 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
             f"{folder} is not empty and is not an imukit workspace; choose a new folder name",
             ru=f"{folder} не пуста и не является рабочей папкой imukit; выберите новое имя папки",
         )
+    made = Made(folder, created=not existing)
     try:
         folder.mkdir(parents=True, exist_ok=True)
         (folder / MARKER).mkdir(exist_ok=True)
@@ -163,6 +186,8 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
             ("pytest.ini", PYTEST_INI),
             ("README.md", README),
         ):
+            if existing and _text_of(folder / name) != text:
+                made.restored.append(name)
             (folder / name).write_text(text, encoding="utf-8")
     except OSError as exc:
         why = exc.strerror or exc.__class__.__name__
@@ -177,17 +202,27 @@ def init_workspace(folder: Path) -> tuple[Path, int]:
     data.setdefault("created", time.strftime("%Y-%m-%dT%H:%M:%S%z"))
     data["imukit_version"] = __version__
     hashes = data.setdefault("test_hashes", {})
-    added = 0
     for ex in list_exercises():
         new = not (folder / ex.id).is_dir()
-        written = {p.name for p in _copy_exercise(ex, folder / ex.id, overwrite=False)}
+        copied = _copy_exercise(ex, folder / ex.id, overwrite=False)
+        written = [p.relative_to(folder).as_posix() for p in copied]
         # Record the hashes of the tests written now; older copies keep their own.
-        hashes.update({k: v for k, v in test_hashes(ex).items() if k.split("/", 1)[1] in written})
-        _refresh_unedited_tests(ex, folder, hashes)
+        hashes.update({k: v for k, v in test_hashes(ex).items() if k in written})
+        made.updated += _refresh_unedited_tests(ex, folder, hashes)
         exercise_state(data, ex.id)
-        added += int(new)
+        if new:
+            made.added.append(ex.id)
+        elif existing:
+            made.restored += written
     save_progress(folder, data)
-    return folder, added
+    return made
+
+
+def _text_of(path: Path) -> str | None:
+    try:
+        return path.read_text(encoding="utf-8")  # CRLF reads as LF: not a change
+    except (OSError, ValueError):
+        return None
 
 
 DEFAULT_FOLDER = "imukit-exercises"
