@@ -267,6 +267,106 @@ def test_lesson_6_commands_print_its_worked_example(tmp_path, run_cli):
     assert f"{terms['x']['bias_instability_tau']:.0f}" == values["tau_min_s"]
 
 
+def _try_commands(lesson: Lesson, lang: str = "en") -> list[list[str]]:
+    """The arguments of every `$ imukit ...` line of the lesson's console blocks."""
+    return [
+        line[2:].split()[1:] for line in lesson.text(lang).splitlines() if line.startswith("$ imukit ")
+    ]
+
+
+def _run_try_commands(lesson, run_cli, monkeypatch, tmp_path, wanted) -> dict[str, str]:
+    """Run the Try-it commands that name one of ``wanted`` in a fresh folder: {output file: stdout}."""
+    commands = _try_commands(lesson)
+    assert commands == _try_commands(lesson, "ru")  # a Russian student runs the same commands
+    monkeypatch.chdir(tmp_path)
+    printed = {}
+    for argv in commands:
+        if not set(argv) & set(wanted):
+            continue
+        argv = [a for a in argv if a != "--plot"]
+        code, out, err = run_cli(*argv, "--lang", "en")
+        assert code == 0, (argv, err)
+        printed[argv[argv.index("-o") + 1] if "-o" in argv else argv[1]] = out
+    return printed
+
+
+@pytest.mark.slow
+def test_lesson_9_commands_print_its_worked_example(tmp_path, run_cli, monkeypatch):
+    # the worked example is the recording of lesson 9's Try-it commands: a student who runs them
+    # reads its numbers (it was seed 9 with 3 s rests: turn 1 91.37° against the 91.309° printed)
+    import json
+    import math
+
+    import numpy as np
+
+    from imukit.units import G0
+
+    lesson = find_lesson("09")
+    v = lesson.values()
+    printed = _run_try_commands(
+        lesson, run_cli, monkeypatch, tmp_path, ("turns90.csv", "turns90_cal.csv", "six.csv")
+    )
+    cal = json.loads((tmp_path / "gyr90.json").read_text())
+    fit = cal["fit"]
+    for j, a in enumerate("xyz"):
+        assert f"{math.degrees(cal['offset'][j]):.3f}" == v[f"z{a}_fit"], a
+        assert f"{cal['scale'][j]:.4f}" == v[f"s{a}_fit"], a
+    for i, j in ((0, 1), (1, 0), (0, 2)):
+        key = "m" + "xyz"[i] + "xyz"[j]
+        assert f"{cal['misalignment'][i][j]:.4f}" == v[f"{key}_fit"], key
+    assert f"{fit['condition_number']:.3g}" == v["cond"]
+    assert f"{math.degrees(fit['residual_rms']):.3g}" == v["residual_deg"]
+    assert f"{math.degrees(fit['offset_std'][0]):.4f}" == v["offset_std_dps"]
+    turns = fit["turns"]
+    assert len(turns) == int(v["n_turns"]) and turns[0]["axis"] == v["theta_m_first_axis"]
+    first = next(ln for ln in printed["gyr90.json"].splitlines() if ln.startswith("turn 1:"))
+    assert f"measured {v['theta_m_first']}°" in first, first
+    worst = max(abs(t["measured_deg"] - 90.0) for t in turns)
+    assert f"{worst:.3f}" == v["worst_raw_deg"]
+    again = json.loads((tmp_path / "check.json").read_text())["fit"]["turns"]
+    assert f"{again[0]['measured_deg']:.3f}" == v["theta_cal_first"]
+    assert f"{max(abs(t['measured_deg'] - 90.0) for t in again):.3f}" == v["worst_cal_deg"]
+    G = np.degrees(json.loads((tmp_path / "gyr_g.json").read_text())["g_sensitivity"]) * G0
+    assert (f"{G[2, 1]:.3f}", f"{G[0, 2]:.3f}") == (v["gzy_fit"], v["gxz_fit"])
+    assert "g-sensitivity G" in printed["gyr_g.json"]
+
+
+@pytest.mark.slow
+def test_lesson_10_commands_print_its_worked_example(tmp_path, run_cli, monkeypatch):
+    # the worked example is the recording of lesson 10's Try-it commands (it was seed 10, 2 °C/min,
+    # 20 s faces and T_ref 25 °C, which imukit calibrate thermal never uses; the six-face ramp
+    # command had no seed at all)
+    import json
+    import math
+
+    from imukit.units import from_si
+
+    lesson = find_lesson("10")
+    v = lesson.values()
+    files = ("thermal_ramp", "thermal_ramp.csv", "ramp.csv", "cold.csv", "room.csv", "hot.csv")
+    printed = _run_try_commands(lesson, run_cli, monkeypatch, tmp_path, files)
+    acc = json.loads((tmp_path / "acc_t.json").read_text())
+    assert f"{acc['t_ref']:.1f}" == v["t_ref"]
+    assert f"T_ref {v['t_ref']} °C" in printed["acc_t.json"]
+    assert f"{from_si(acc['offset_poly'][0][1], 'mg'):.3f}" == v["acc_c1_fit"]
+    assert f"{from_si(acc['offset_poly'][0][2], 'mg'):.5f}" == v["acc_c2_fit"]
+    assert f"{acc['gain_poly'][0][1] * 100:.4f}" == v["acc_k1_fit"]
+    assert str(acc["fit"]["n_samples"]) == v["n_samples"]
+    assert f"{acc['fit']['residual_rms'][0]:.3g}" == v["acc_rms2_si"]
+    assert f"{from_si(acc['fit']['residual_rms'][0], 'mg'):.2f}" == v["acc_rms2"]
+    assert f"[{v['acc_rms2_si']}," in printed["acc_t.json"]
+    line = json.loads((tmp_path / "acc_t1.json").read_text())
+    assert f"{line['fit']['residual_rms'][0]:.3g}" == v["acc_rms1_si"]
+    gyr = json.loads((tmp_path / "gyr_t.json").read_text())
+    assert f"{gyr['t_ref']:.1f}" == v["t_ref"]
+    assert f"{math.degrees(gyr['offset_poly'][0][1]):.4f}" == v["gyr_c1_fit"]
+    assert f"{math.degrees(gyr['offset_poly'][0][2]):.6f}" == v["gyr_c2_fit"]
+    for name, key in (("cold", "sx_lo"), ("room", "sx_mid"), ("hot", "sx_hi")):
+        s = json.loads((tmp_path / f"{name}.json").read_text())["scale"][0]
+        assert f"{s:.6f}" == v[key], name
+        assert f"scale S (1): [{v[key]}," in printed[f"{name}.json"]
+
+
 # lesson 12's values.py runs the filters over two real BROAD trials and ten minutes of a still
 # board (about two minutes): a sweep, run with `pytest -m sweep` and by
 # `python -m imukit.course.lesson_values --check` whenever the filters change
