@@ -598,11 +598,11 @@ def test_init_again_updates_unedited_tests_and_keeps_edited_ones(ws, run_cli):
 
 
 def test_next_step_of_an_untouched_starter_is_its_first_todo(ws, run_cli):
-    from imukit.course.workspace import first_todo
+    from imukit.course.workspace import first_open_todo
 
     f = ws / "01-hpa-to-altitude" / "altitude.py"
     code, out, _ = run_cli("check", "01")
-    assert code == 1 and f"altitude.py:{first_todo(f)}\n" in out
+    assert code == 1 and f"altitude.py:{first_open_todo(f)}\n" in out
 
 
 def test_check_does_not_count_a_pass_against_edited_tests(ws, run_cli):
@@ -795,3 +795,46 @@ def test_init_again_names_what_it_restored_and_says_when_nothing_was_missing(
     assert f"{restored}conftest.py, 02-bmp280-temperature/test_bmp280.py;" in said
     assert f"{updated}03-accel-counts/{t.name}." in said
     assert nothing in init()  # and a third time there is nothing left to do
+
+
+@pytest.mark.parametrize(
+    "lang, todo, points, written",
+    [
+        ("en", "first TODO left at line", "last check points at line", "every function in it"),
+        ("ru", "первое невыполненное TODO — строка", "указывает на строку", "все функции в нём"),
+    ],
+)
+def test_next_says_what_is_left_once_only_todo_comments_remain(
+    ws, run_cli, lang, todo, points, written
+):
+    import re
+
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    lines = f.read_text().splitlines()
+    todos = [i for i, t in enumerate(lines, 1) if t.strip().startswith("# TODO")]
+
+    def said(*args):
+        code, out, _ = run_cli(*args, "--lang", lang)
+        return code, " ".join(out.split())
+
+    assert f"{todo} {todos[0]})" in said("next")[1]  # the untouched starter: its first TODO
+    # the first function written, its TODO comment left: the second one is what is left
+    f.write_text(
+        f.read_text().replace('raise NotImplementedError("TODO: hpa_to_pa")', "return p_hpa * 100.0")
+    )
+    assert f"{todo} {todos[1]})" in said("next")[1]
+    # the second one written wrong: no TODO is left to write, only the comments
+    f.write_text(
+        f.read_text().replace(
+            'raise NotImplementedError("TODO: pressure_to_altitude")',
+            "return 44330.0 * (1 - (np.asarray(p_pa) / p0_pa))",
+        )
+    )
+    assert "TODO" not in said("next")[1]
+    code, out = said("check", "01")
+    line = int(re.search(r"altitude\.py:(\d+)", out).group(1))
+    assert code == 1 and line not in todos
+    assert f"{points} {line})" in said("next")[1]  # what check said, while the file is as it was
+    f.write_text(f.read_text() + "\n# trying something\n")
+    out = said("next")[1]
+    assert written in out and "TODO" not in out and "imukit check 01" in out

@@ -358,7 +358,7 @@ def next_cmd(
     edit: bool = typer.Option(False, "--edit", help="Open the file in $EDITOR."),
     lang: str = LANG_OPTION,
 ) -> None:
-    """Show the next unsolved exercise: its lesson, file and first TODO.
+    """Show the next unsolved exercise: its lesson, its file and the line to edit.
 
     Example: imukit next
     """
@@ -366,7 +366,7 @@ def next_cmd(
     import shlex
     import subprocess
 
-    from imukit.course.workspace import first_todo, next_unsolved, require_workspace
+    from imukit.course.workspace import next_step, next_unsolved, require_workspace
     from imukit.i18n import Text, count, tr
 
     ws = require_workspace()
@@ -381,8 +381,7 @@ def next_cmd(
             )
         )
         return
-    f = ws / ex.id / ex.files[0]
-    line = first_todo(f)
+    f, why, line = next_step(ws, ex)
     con.print(f"[bold]{ex.id}[/bold] — {ex.title(lang)}")
     con.print(
         Text(
@@ -392,13 +391,21 @@ def next_cmd(
             points=count(ex.points, ("point", "points"), ("балл", "балла", "баллов")),
         ).render(lang)
     )
-    con.print(
-        tr(
-            f"Edit {_shown(f)}" + (f" (first TODO at line {line})" if line else ""),
-            f"Правьте {_shown(f)}" + (f" (первое TODO в строке {line})" if line else ""),
-            lang,
-        )
-    )
+    n = f"{ex.order:02d}"
+    said = {
+        "check": (
+            f" (your last check points at line {line})",
+            f" (последняя проверка указывает на строку {line})",
+        ),
+        "todo": (f" (first TODO left at line {line})", f" (первое невыполненное TODO — строка {line})"),
+        "failed": (
+            f" (every function in it is written; its last check failed: 'imukit check {n}' "
+            "says where)",
+            f" (все функции в нём написаны; последняя проверка не прошла — где, покажет "
+            f"'imukit check {n}')",
+        ),
+    }.get(why, ("", ""))
+    con.print(tr(f"Edit {_shown(f)}" + said[0], f"Правьте {_shown(f)}" + said[1], lang))
     con.print(
         tr(
             f"Then: imukit check {ex.order:02d}   (or imukit watch)",

@@ -258,8 +258,8 @@ RU: dict[str, str] = {
     "Check every exercise.":
         "Проверить все упражнения.",
     # next
-    "Show the next unsolved exercise: its lesson, file and first TODO.\n\nExample: imukit next":
-        "Показать следующее нерешённое упражнение: его урок, файл и первый TODO.\n\nПример: imukit next",
+    "Show the next unsolved exercise: its lesson, its file and the line to edit.\n\nExample: imukit next":
+        "Показать следующее нерешённое упражнение: его урок, файл и строку, которую править.\n\nПример: imukit next",
     "Open the file in $EDITOR.":
         "Открыть файл в $EDITOR.",
     # watch

@@ -17,7 +17,7 @@ from pathlib import Path
 from imukit.course.manifest import ExerciseInfo
 from imukit.course.progress import record_result
 from imukit.course.results import CheckResult, summarise
-from imukit.course.workspace import edited_tests, exercise_dir
+from imukit.course.workspace import edited_tests, exercise_dir, text_sha256, where_to_edit
 from imukit.errors import CourseError
 from imukit.i18n import child_lang, tr
 
@@ -228,5 +228,10 @@ def check_exercise(ws: Path, ex: ExerciseInfo, lang: str | None = None) -> Check
             # a pass against edited tests, or a run without them, says nothing about the
             # solution: not counted (and so the reference solution stays locked)
             res.status = "edited"
-    record_result(ws, ex.id, res.ok, "; ".join(res.messages)[:300])
+    place = None
+    if not res.ok:
+        f, line = where_to_edit(ws, ex, res)
+        if line and f.is_file():
+            place = {"file": f.name, "line": line, "sha256": text_sha256(f)}
+    record_result(ws, ex.id, res.ok, "; ".join(res.messages)[:300], place)
     return res

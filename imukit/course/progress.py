@@ -93,8 +93,12 @@ def exercise_state(data: dict, ex_id: str) -> dict:
     return rec
 
 
-def record_result(ws: Path, ex_id: str, passed: bool, summary: str = "") -> dict:
-    """Note one check of an exercise; returns its record."""
+def record_result(
+    ws: Path, ex_id: str, passed: bool, summary: str = "", place: dict | None = None
+) -> dict:
+    """Note one check of an exercise; returns its record. ``place`` is where a failed check
+    pointed ({"file", "line", "sha256"} of the file then), for ``imukit next`` to repeat
+    while the file is unchanged; a check without one forgets the last."""
     data = load_progress(ws)
     rec = exercise_state(data, ex_id)
     rec["checks"] += 1
@@ -107,6 +111,10 @@ def record_result(ws: Path, ex_id: str, passed: bool, summary: str = "") -> dict
     else:
         rec["status"] = "failed"
     rec["last_summary"] = summary[:300]
+    if place and not passed:
+        rec["last_place"] = place
+    else:
+        rec.pop("last_place", None)
     save_progress(ws, data)
     return rec
 

@@ -318,14 +318,17 @@ def reset_exercise(ws: Path, ex: ExerciseInfo) -> Path | None:
     return backup
 
 
-def first_todo(path: Path) -> int | None:
-    """Line number of the first TODO marker in a file, or None."""
+def first_open_todo(path: Path) -> int | None:
+    """The TODO still to write: the comment over the first ``raise NotImplementedError("TODO…")``
+    a starter puts in each function (that line itself when there is none); None when every one
+    is gone, whatever TODO comments are left (they are the student's to keep or delete)."""
     try:
-        for i, line in enumerate(Path(path).read_text(encoding="utf-8").splitlines(), 1):
-            if "TODO" in line:
-                return i
-    except OSError:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except (OSError, ValueError):
         return None
+    for i, line in enumerate(lines, 1):
+        if line.strip().startswith("raise NotImplementedError") and "TODO" in line:
+            return todo_in_function(path, i)
     return None
 
 
@@ -365,7 +368,8 @@ def _function(path: Path, match):
 
 def where_to_edit(ws: Path, ex: ExerciseInfo, res) -> tuple[Path, int | None]:
     """The file and line a failed check (a CheckResult) points at: the place its report gives
-    as data (where the code raised, or the function the check called), else the first TODO."""
+    as data (where the code raised, or the function the check called), else the first TODO
+    still to write."""
     for place in res.places:
         name = place.get("file")
         if name not in ex.files:
@@ -377,4 +381,22 @@ def where_to_edit(ws: Path, ex: ExerciseInfo, res) -> tuple[Path, int | None]:
         if place.get("function"):
             return f, function_line(f, place["function"])
     f = ws / ex.id / ex.files[0]
-    return f, first_todo(f)
+    return f, first_open_todo(f)
+
+
+def next_step(ws: Path, ex: ExerciseInfo) -> tuple[Path, str, int | None]:
+    """Where ``imukit next`` sends the student in ``ex``: (file, why, line). ``why`` is
+    "check" (the last check failed at that line and the file is as it was then), "todo" (the
+    first TODO still to write), "failed" (nothing left to write, and the last check failed)
+    or "" (nothing left to write, not checked since)."""
+    rec = load_progress(ws)["exercises"].get(ex.id, {})
+    place = rec.get("last_place")  # progress.json is the student's file: every field checked
+    if rec.get("status") == "failed" and isinstance(place, dict) and place.get("file") in ex.files:
+        f, line = Path(ws) / ex.id / place["file"], place.get("line")
+        if isinstance(line, int) and f.is_file() and text_sha256(f) == place.get("sha256"):
+            return f, "check", line
+    f = Path(ws) / ex.id / ex.files[0]
+    line = first_open_todo(f)
+    if line:
+        return f, "todo", line
+    return f, "failed" if rec.get("status") == "failed" else "", None
