@@ -27,6 +27,7 @@ from imukit.cli.common import (
     file_value,
     load_recording,
     notice,
+    reading,
     say_calibration_warnings,
     say_figure_saved,
 )
@@ -244,14 +245,7 @@ def accel(
         source,
         "accel",
         lang,
-        dict(
-            even_time=even_time,
-            skip_bad_lines=skip_bad_lines,
-            rate=rate,
-            segment=segment,
-            sensor=sensor_name,
-            units=units,
-        ),
+        reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
@@ -325,15 +319,7 @@ def gyro(
         source,
         "gyro",
         lang,
-        dict(
-            even_time=even_time,
-            skip_bad_lines=skip_bad_lines,
-            rate=rate,
-            segment=segment,
-            continuous=True,
-            sensor=sensor_name,
-            units=units,
-        ),
+        reading(even_time, skip_bad_lines, rate, segment, sensor_name, units) | {"continuous": True},
         **({"angle_deg": angle} if source is not None else {}),
     )
     cal = fit_gyro(rec, angle_deg=angle)
@@ -408,14 +394,7 @@ def mag(
         source,
         "mag",
         lang,
-        dict(
-            even_time=even_time,
-            skip_bad_lines=skip_bad_lines,
-            rate=rate,
-            segment=segment,
-            sensor=sensor_name,
-            units=units,
-        ),
+        reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
     cal = fit_mag(rec.mag, method=method, field_ut=field)
     _report(cal, lang)
@@ -491,12 +470,7 @@ def thermal(
     rec = load_recording(
         file,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
-        sensor=imu,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, imu, units),
         sensor_flag="--imu",
     )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
@@ -582,12 +556,7 @@ def apply(
     rec = load_recording(
         inp,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
-        sensor=sensor_name,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
     out = apply_calibrations(rec, cals)
     say_calibration_warnings(out, lang)

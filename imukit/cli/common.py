@@ -159,6 +159,19 @@ UNITS_OPTION = typer.Option(
 )
 
 
+def reading(even_time, skip_bad_lines, rate, segment, sensor, units) -> dict:
+    """The reading options of every command that opens a recording (--even-time,
+    --skip-bad-lines, --rate, --segment, --sensor, --units), as load_recording's keywords."""
+    return {
+        "even_time": even_time,
+        "skip_bad_lines": skip_bad_lines,
+        "rate": rate,
+        "segment": segment,
+        "sensor": sensor,
+        "units": units,
+    }
+
+
 def load_recording(
     path: Path,
     lang: str | None = None,

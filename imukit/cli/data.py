@@ -26,6 +26,7 @@ from imukit.cli.common import (
     file_value,
     load_recording,
     notice,
+    reading,
     say_figure_saved,
 )
 from imukit.i18n import Text, count
@@ -242,12 +243,7 @@ def info(
     rec = load_recording(
         file,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
-        sensor=sensor_name,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
     c = console()
     c.print(f"[bold]{file}[/bold]")
@@ -388,12 +384,7 @@ def plot(
     rec = load_recording(
         file,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
-        sensor=sensor_name,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
     if len(rec) < 2:  # one point draws no line: the figure came out empty
         from imukit.errors import ImukitError

@@ -258,7 +258,7 @@ def import_phone(
 
     Example: imukit import imu_rigid.csv --sensor seg2 --units acc=m/s2,gyr=rad/s --rate 40 -o seg2.csv
     """
-    from imukit.cli.common import check_output, console, load_recording
+    from imukit.cli.common import check_output, console, load_recording, reading
     from imukit.errors import DataFormatError
     from imukit.i18n import Text
 
@@ -274,12 +274,7 @@ def import_phone(
     rec = load_recording(
         file,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
-        sensor=sensor_name,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
         platform=platform,
         uncalibrated=uncalibrated,
     )

@@ -90,7 +90,7 @@ def fuse(
 
     Example: imukit fuse walk.csv --filter madgwick --cal mag.json -o orientation.csv --plot
     """
-    from imukit.cli.common import check_output, console, load_recording, notice
+    from imukit.cli.common import check_output, console, load_recording, notice, reading
     from imukit.errors import ImukitError
     from imukit.i18n import tr
 
@@ -135,13 +135,8 @@ def fuse(
         rec = load_recording(
             Path(file),
             lang,
-            even_time=even_time,
-            skip_bad_lines=skip_bad_lines,
-            rate=rate,
-            segment=segment,
             continuous=True,
-            sensor=sensor_name,
-            units=units,
+            **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
         )
     rec.require(
         "gyr",

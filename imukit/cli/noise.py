@@ -37,18 +37,13 @@ def _load(
 ):
     """The recording, one segment of it: these analyses need continuous data (``whole``: all
     of it unless --segment picks one; the analysis deals with the gaps itself)."""
-    from imukit.cli.common import load_recording
+    from imukit.cli.common import load_recording, reading
 
     return load_recording(
         file,
         lang,
-        even_time=even_time,
-        skip_bad_lines=skip_bad_lines,
-        rate=rate,
-        segment=segment,
         continuous=not whole,
-        sensor=sensor,
-        units=units,
+        **reading(even_time, skip_bad_lines, rate, segment, sensor, units),
     )
 
 
