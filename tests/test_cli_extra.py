@@ -112,3 +112,20 @@ def test_import_keeps_a_loggers_other_columns(run_cli, tmp_path):
     assert list(back.extra) == ["battery_V", "lat"] and len(back) == 200
     np.testing.assert_array_equal(back.extra["lat"], [float(r.split(",")[5]) for r in rows])
     assert (tmp_path / "out.csv").read_text().splitlines()[3].endswith(",3.7,55.7558261")
+
+
+@pytest.mark.parametrize(
+    "lang, words",
+    [
+        ("en", "other columns, kept as recorded (2): battery_V, lat"),
+        ("ru", "прочие столбцы, сохранены как записаны (2): battery_V, lat"),
+    ],
+)
+def test_info_lists_the_columns_kept_as_recorded(run_cli, tmp_path, lang, words):
+    t = np.arange(50) / 50.0
+    rows = [f"{ti:.3f},0.0,0.0,1.0,3.7,55.7" for ti in t]
+    src = tmp_path / "logger.csv"
+    src.write_text("t_s,acc_x_g,acc_y_g,acc_z_g,battery_V,lat\n" + "\n".join(rows) + "\n")
+    code, out, err = run_cli("info", src, "--lang", lang)
+    assert code == 0, err
+    assert words in " ".join(out.split()), out

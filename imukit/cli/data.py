@@ -269,6 +269,16 @@ def info(
                 k=rec.meta["mag_au_scale_uT"],
             ).render(lang)
         )
+    if rec.extra:  # columns kept as recorded: written back by apply and import, used by none
+        shown = ", ".join(list(rec.extra)[:8]) + (", …" if len(rec.extra) > 8 else "")
+        c.print(
+            Text(
+                "other columns, kept as recorded ({n}): {names}",
+                "прочие столбцы, сохранены как записаны ({n}): {names}",
+                n=len(rec.extra),
+                names=shown,
+            ).render(lang)
+        )
     read = rec.meta.get("read", {})
     if "dialect" in read:
         c.print(
