@@ -19,7 +19,6 @@ mean of its heading error (``remove_heading_offset``).
 from __future__ import annotations
 
 import dataclasses
-import gzip
 from pathlib import Path
 
 import numpy as np
@@ -28,6 +27,7 @@ from imukit import rotations
 from imukit.errors import DataFormatError
 from imukit.fusion.run import run
 from imukit.io.columns import REFERENCE_COLUMNS
+from imukit.io.reader import load
 from imukit.recording import Recording
 
 BROAD_RATE_HZ = 285.7142857142857
@@ -44,41 +44,20 @@ class BroadTrial:
 
 
 def load_broad_trial(path: str | Path) -> BroadTrial:
-    """Read a BROAD trial CSV (see realdata/broad/SOURCE.txt for the columns)."""
+    """Read a BROAD trial CSV (see realdata/broad/SOURCE.txt for the columns) with the input
+    layer, which keeps the optical reference in ``rec.extra`` (``reference_of``)."""
     path = Path(path)
-    try:
-        opener = gzip.open if path.suffix == ".gz" else open
-        with opener(path, "rt") as fh:
-            names = fh.readline().strip().split(",")
-            table = np.loadtxt(fh, delimiter=",", ndmin=2)
-    except (OSError, ValueError, EOFError, UnicodeDecodeError) as exc:
-        raise DataFormatError(
-            f"not a BROAD trial CSV ({exc})",
-            path=path,
-            ru=f"это не CSV-файл опыта BROAD ({exc})",
-        ) from None
-    need = ("t_s", "gyr_x_rad_s", "acc_x_m_s2", "mag_x_uT", "opt_qw", "movement")
-    if table.shape[1] != len(names) or any(n not in names for n in need):
+    rec = load(path)
+    if not (has_reference(rec) and {"acc", "gyr", "mag"} <= set(rec.channels)):
         raise DataFormatError(
             "not a BROAD trial CSV: missing columns t_s, gyr_*, acc_*, mag_*, opt_*, movement",
             path=path,
             ru="это не CSV-файл опыта BROAD: нет столбцов t_s, gyr_*, acc_*, mag_*, opt_*, movement",
         )
-    d = {n: table[:, k] for k, n in enumerate(names)}
-
-    def triad(prefix, unit):
-        return np.column_stack([d[f"{prefix}_{a}_{unit}"] for a in "xyz"])
-
-    rec = Recording(
-        d["t_s"],
-        gyr=triad("gyr", "rad_s"),
-        acc=triad("acc", "m_s2"),
-        mag=triad("mag", "uT"),
-        meta={"sample_rate_hz": BROAD_RATE_HZ, "source": f"broad:{path.name}"},
-    )
-    q_ref = np.column_stack([d[c] for c in ("opt_qw", "opt_qx", "opt_qy", "opt_qz")])
+    q_ref, movement = reference_of(rec, rec.t)
     name = path.name.split(".")[0]
-    return BroadTrial(name, rec, q_ref, d["movement"].astype(bool))
+    rec.meta.update(sample_rate_hz=BROAD_RATE_HZ, source=f"broad:{path.name}")
+    return BroadTrial(name, rec, q_ref, movement)
 
 
 def error_angles(q_est: np.ndarray, q_ref: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
