@@ -45,7 +45,7 @@ from imukit.errors import DataFormatError
 from imukit.i18n import Text
 from imukit.io import timebase
 from imukit.io.columns import unit_key
-from imukit.io.dialect import HEAD_BYTES, decode_head
+from imukit.io.dialect import HEAD_BYTES, cut_note, decode_head
 from imukit.io.table import read_table, text_rows
 from imukit.recording import ALL_COLUMNS, Recording
 from imukit.units import G0, quantity, to_si
@@ -276,6 +276,8 @@ def _table(
                 lines=shown,
             )
         )
+    if tb.cut:
+        notes.append(Text("{f}: ", None, f=name) + cut_note(*tb.cut))
     return tb.names, tb.data, tb.not_numbers
 
 

@@ -247,7 +247,8 @@ def test_nul_bytes_on_a_few_lines_of_a_log_are_damaged_lines_not_binary(tmp_path
     rec = load(path, skip_bad_lines=True)
     assert len(rec) == 1999 and rec.t[-1] == pytest.approx(19.99)
     code, _, err = run_cli("info", path, "--skip-bad-lines", "--lang", "ru")
-    assert code == 0 and "1002, 2002" in err, err
+    assert code == 0 and "(--skip-bad-lines): 1002\n" in err, err
+    assert "последняя строка 2002 оборвана (запись прервалась?) и не прочитана: '1.23,0.0'" in err
 
 
 def test_a_time_column_without_a_unit_is_named(tmp_path, run_cli):
@@ -619,9 +620,9 @@ def test_a_boards_message_among_the_samples_is_named_as_text(tmp_path, run_cli):
     assert len(load(path, skip_bad_lines=True)) == 400
     code, _, err = run_cli("info", path, "--lang", "ru")
     assert code == 1 and "текст вместо отсчёта: 'MPU6050 found!' (сообщение платы?)" in err, err
-    cut = tmp_path / "cut.csv"
-    cut.write_text(head + "\n".join(rows[201:300]) + "\n2990,0.0")
-    with pytest.raises(DataFormatError, match="2 values where the header has 4 columns"):
+    cut = tmp_path / "cut.csv"  # a line cut short inside the file is still refused
+    cut.write_text(head + "\n".join(rows[201:300] + ["2990,0.0"] + rows[300:]) + "\n")
+    with pytest.raises(DataFormatError, match="line 101: 2 values where the header has 4 columns"):
         load(cut)
 
 

@@ -135,7 +135,8 @@ SEGMENT_OPTION = typer.Option(
 SKIP_BAD_OPTION = typer.Option(
     False,
     "--skip-bad-lines",
-    help="Leave out data lines that cannot be read (they are counted) instead of refusing the file.",
+    help="Leave out data lines that cannot be read (they are counted) instead of refusing the "
+    "file (a cut-off last line is left out without it).",
 )
 RATE_OPTION = typer.Option(
     None,

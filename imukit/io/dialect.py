@@ -15,6 +15,7 @@ import re
 from dataclasses import dataclass, field
 
 from imukit.errors import DataFormatError
+from imukit.i18n import Text
 from imukit.io.columns import TRIADS, Column, is_unit_cell, parse_column
 
 MAGIC = "imukit-recording"
@@ -220,6 +221,41 @@ def is_comment(line: str) -> bool:
     """'#', '//' or '%' first, also when a spreadsheet quoted the line: '"# note";;'."""
     s = line.lstrip().lstrip("\"'").lstrip()
     return s.startswith(("#", "//", "%"))
+
+
+def cut_off(line: str, newline: bool, before: list[str], header: list[str], sep, cols) -> bool:
+    """Whether a file's last data line ``line`` was cut off (the logger lost power or was killed
+    mid-line): fewer cells than the line before it (or the header); or, with no newline after
+    it, a read column's cell (``cols``: their indices) that is no number, or a last cell shorter
+    than on every line before (a number cut mid-digits still reads as one). ``before``: the data
+    lines just before it, with points for decimals like ``line``."""
+    if "\r" in line.rstrip("\r"):  # lines ended by CR alone: not one line
+        return False
+    cells = [c.strip() for c in split(line.rstrip("\r"), sep)]
+    if cells == [c.strip() for c in header]:
+        return False  # the header again (the logger restarted)
+    rows = [split(b.rstrip("\r"), sep) for b in before]
+    if len(cells) < (len(rows[-1]) if rows else len(header)):
+        return True
+    if newline:
+        return False
+    if any(j < len(cells) and not is_number(cells[j].strip('"')) for j in cols):
+        return True
+    last = len(cells) - 1
+    same = [r[last].strip() for r in rows if len(r) == len(cells)]
+    return last in cols and len(same) >= 3 and len(cells[last]) < min(map(len, same))
+
+
+def cut_note(line: int, text: str) -> Text:
+    """The note for a last line left out as cut off (cut_off)."""
+    text = text.replace("\x00", "").strip() or "NUL"  # an SD card's padding after a power loss
+    shown = text if len(text) <= 30 else text[:12] + "…" + text[-17:]  # where it was cut
+    return Text(
+        "line {n}, the last, is cut off (logging stopped mid-line?); left out: {t!r}",
+        "последняя строка {n} оборвана (запись прервалась?) и не прочитана: {t!r}",
+        n=line,
+        t=shown,
+    )
 
 
 def is_number(cell: str, decimal: str = ".") -> bool:

@@ -45,6 +45,8 @@ from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
     clock_seconds,
+    cut_note,
+    cut_off,
     from_monitor,
     from_utf16,
     is_comment,
@@ -889,28 +891,50 @@ class _Progress:
 
 
 def _chunks(fh, offset: int, first_line: int):
-    """(bytes of whole lines, the file line number of the first) from byte ``offset`` on."""
+    """(bytes of whole lines, the file line number of the first, last) from byte ``offset`` on.
+
+    ``last``: None, or for the file's last chunk whether a newline ends it (a logger stopped
+    mid-line leaves its last line cut off: see cut_off)."""
     skip = offset
     while skip > 0:
         got = fh.read(min(skip, CHUNK_BYTES))
         if not got:
             return
         skip -= len(got)
-    rest, line = b"", first_line
+    rest, line, held = b"", first_line, None  # held: the chunk read last, until the file goes on
     while True:
         block = fh.read(CHUNK_BYTES)
         if not block:
-            if rest.strip():
-                yield rest, line
-            return
+            break
         buf = rest + block if rest else block
         cut = buf.rfind(b"\n")
         if cut < 0:
             rest = buf
             continue
+        if held:
+            yield held + (None,)
         chunk, rest = buf[: cut + 1], buf[cut + 1 :]
-        yield chunk, line
+        held = (chunk, line)
         line += chunk.count(b"\n")
+    if held or rest.strip():
+        chunk, first = held or (b"", line)
+        yield chunk + rest, first, not rest.strip()
+
+
+def _cut_last(text, chunk: bytes, codec, line0, newline, tail, d: Dialect, cols):
+    """The file's last chunk ``text`` without its last line if that is cut off (cut_off), and
+    (that line's number, its text as in the file ``chunk``) or None."""
+    body = text.rstrip("\r\n\t ")
+    start = body.rfind("\n") + 1
+    ln = body[start:]
+    if not ln.strip() or is_comment(ln):
+        return text, None
+    before = (tail + text[:start])[-4096:].split("\n")[1:-1]
+    before = [b for b in before if b.strip() and not is_comment(b)][-20:]
+    if not cut_off(ln, newline, before, d.names, d.sep, cols):
+        return text, None
+    raw = chunk.decode(codec, errors="replace").rstrip("\r\n\t ")
+    return text[:start], (line0 + text.count("\n", 0, start), raw[raw.rfind("\n") + 1 :].strip())
 
 
 class _Bad(Exception):
@@ -947,11 +971,18 @@ def _read_rows(
     header_resets: list[int] = []
     header_cells = [c.strip() for c in d.names]
     meter = _Progress(path, os.fstat(raw.fileno()).st_size, progress)
-    for chunk, line0 in _chunks(fh, d.data_offset, d.data_line):
+    cut = None  # the last line, cut off: (its line number, its text)
+    tail = "\n"  # the end of the chunk before: the last line's neighbours
+    for chunk, line0, last in _chunks(fh, d.data_offset, d.data_line):
         text = chunk.decode(codec, errors="replace")
         text = point_decimals(text, d)
         if d.clock:
             text = clock_seconds(text)
+        if last is not None:
+            text, cut = _cut_last(text, chunk, codec, line0, last, tail, d, usecols + ex.active)
+            if not text.strip():
+                continue
+        tail = text[-4096:]
         if t_raw0 is None and ex.active:  # the first rows tell most text columns cheaply
             head = _first_lines(text, 256)
             if _parse_fast(head, d, usecols + ex.active, nchan)[0] is None:
@@ -1075,6 +1106,9 @@ def _read_rows(
                 f"пропущено нечитаемых строк: {len(bad_lines)} (--skip-bad-lines): {shown}",
             )
         )
+    if cut:
+        meta["read"]["cut_last_line"] = cut[0]
+        notes.append(cut_note(*cut).pair())
     if header_resets:
         meta["resets"] = sorted(set(meta.get("resets", [])) | set(header_resets))
     if "acc" in out and not d.imukit:

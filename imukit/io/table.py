@@ -20,6 +20,7 @@ from imukit.i18n import Text
 from imukit.io.dialect import (
     HEAD_BYTES,
     Dialect,
+    cut_off,
     decode,
     first_separator,
     from_monitor,
@@ -42,6 +43,7 @@ class Table:
     # columns with a cell that is not a number on some line kept (text, empty, missing): the
     # importers keep a column they do not use only when it is a number on every line
     not_numbers: set[int] = field(default_factory=set)
+    cut: tuple[int, str] | None = None  # the last line, cut off and left out: (line, text)
 
 
 def read_table(
@@ -73,10 +75,19 @@ def read_table(
         if ln.strip() and not is_comment(ln)
     ]
     ncol = len(names)
+    numeric = [must_be_number(n) for n in names]
+    cut = None
+    if body:  # a cut-off last line (the app stopped mid-line) is left out, said by the caller
+        line_no, ln = body[-1]
+        before = [point_decimals(b, d) for _, b in body[-21:-1]]
+        newline = line_no < len(lines)  # a line follows it, even an empty one
+        cols = [j for j in range(ncol) if numeric[j]]
+        if cut_off(point_decimals(ln, d), newline, before, d.names, d.sep, cols):
+            cut = (line_no, ln.strip())
+            body.pop()
     fast = _fast(body, d, ncol)
     if fast is not None:
-        return Table(names, fast, d)
-    numeric = [must_be_number(n) for n in names]
+        return Table(names, fast, d, cut=cut)
     rows, skipped, not_numbers = [], [], set()
     for line_no, ln in body:
         cells = split(point_decimals(ln, d), d.sep)
@@ -115,7 +126,7 @@ def read_table(
                 line=line_no,
             )
     data = np.array(rows, dtype=float).reshape(len(rows), ncol)
-    return Table(names, data, d, skipped, not_numbers)
+    return Table(names, data, d, skipped, not_numbers, cut)
 
 
 def text_rows(raw: bytes, path) -> list[list[str]]:
