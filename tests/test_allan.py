@@ -254,6 +254,92 @@ def test_bias_instability_is_the_floor_over_0664():
     )  # the fit's flat term agrees
 
 
+def _white_and_flicker(seed, n, rate=50.0, longer=16):
+    # longer·n samples of white noise and flicker whose floor lies past a quarter of the first n
+    rng = np.random.default_rng(seed)
+    fl = flicker(rng, longer * n, 1.0)
+    return 1e-4 * math.sqrt(rate) * rng.normal(size=longer * n) + fl / np.std(fl[:n]) * 4e-5
+
+
+def test_a_minimum_at_the_last_tau_bounds_b_and_a_longer_record_shows_the_floor():
+    # the curve of the first n samples is lowest at its last τ, where it only ends (this one
+    # was read as a floor of B there): B is not read, it is bounded; the record 16·τ long that
+    # the bound asks for shows the floor, below the bound
+    rate, n = 50.0, 2**15
+    y = _white_and_flicker(6, n, rate, longer=4)
+    short = allan_deviation(y[:n], rate)
+    t = identify_noise(short)
+    assert int(np.argmin(short.dev)) == len(short.tau) - 1
+    assert np.isnan(t.bias_instability) and np.isnan(t.bias_instability_tau)
+    assert t.bias_instability_bound == pytest.approx(short.hi[-1] / 0.6643, rel=1e-3)
+    assert t.bias_instability_bound_tau == short.tau[-1]
+    assert t.bias_instability_record_s == pytest.approx(16 * short.tau[-1])
+    assert len(y) / rate >= t.bias_instability_record_s
+    long = identify_noise(allan_deviation(y, rate))
+    assert (
+        long.bias_instability_tau >= short.tau[-1]
+    )  # the floor is where the short curve ends or later
+    assert long.bias_instability < t.bias_instability_bound
+    assert np.isnan(long.bias_instability_bound)
+
+
+def test_the_bound_holds_the_floor_a_longer_record_shows():
+    # over 40 records of white + flicker whose curve ends falling: the bound (the top of the
+    # interval ÷ 0.664) is above what a 16× longer record reads in 29 of 30; the point σ ÷ 0.664
+    # would be in only 24 (a bound that is wrong one time in five is not a bound)
+    n, held, point, total = 2**13, 0, 0, 0
+    for seed in range(40):
+        y = _white_and_flicker(seed, n)
+        short = allan_deviation(y[:n], 50.0)
+        t = identify_noise(short)
+        if not np.isfinite(t.bias_instability_record_s):
+            continue
+        floor = np.min(allan_deviation(y, 50.0).dev) / 0.6643
+        total += 1
+        held += t.bias_instability_bound > floor
+        point += short.dev[-1] / 0.6643 > floor
+    assert total >= 25 and held >= 0.9 * total > point
+
+
+def test_a_minimum_at_the_first_tau_is_a_bound_with_no_record_length():
+    # a curve rising from its first τ (rate random walk over a little white noise): no floor
+    rate, n = 100.0, 20_000
+    rng = np.random.default_rng(4)
+    y = np.cumsum(1e-3 * rng.normal(size=n)) + 1e-4 * rng.normal(size=n)
+    r = allan_deviation(y, rate)
+    t = identify_noise(r)
+    assert int(np.argmin(r.dev)) == 0
+    assert np.isnan(t.bias_instability)
+    assert t.bias_instability_bound == pytest.approx(r.hi[0] / 0.6643, rel=1e-3)
+    assert t.bias_instability_bound_tau == r.tau[0]
+    assert np.isnan(t.bias_instability_record_s)  # a longer record does not help
+
+
+def test_the_floors_of_real_records_stay_and_their_curve_ends_become_bounds(refdata, realdata):
+    # every real still record that shows a floor inside its τ range keeps it as it was read
+    # before the bound existed; those whose minimum is the last τ now say "below"
+    from imukit.io.reader import load
+
+    y = (
+        np.loadtxt(refdata / "allantools_stable32" / "ocxo_frequency.txt", comments="#") - 1e7
+    ) / 1e7
+    ocxo = identify_noise(allan_deviation(y, 1.0))
+    assert ocxo.bias_instability_tau == 64 and ocxo.bias_instability == pytest.approx(
+        7.577e-12, rel=1e-3
+    )
+    folder = realdata / "sunsided_mpu6050_hmc5883l"
+    mag = identify_noise(allan_recording(load(folder / "static_10min_z_up_hmc5883l.csv.gz"), "mag"))
+    np.testing.assert_allclose(mag.bias_instability_tau[:2], [26.62, 53.24], rtol=1e-3)
+    np.testing.assert_allclose(mag.bias_instability[:2], [0.008463, 0.007734], rtol=1e-3)
+    assert np.isnan(mag.bias_instability_bound[:2]).all() and np.isfinite(
+        mag.bias_instability_bound[2]
+    )
+    gyr = identify_noise(allan_recording(load(folder / "static_10min_z_up_mpu6050.csv.gz"), "gyr"))
+    assert np.isnan(gyr.bias_instability).all()  # x was "16.1 °/h at τ = 82.5 s", the last τ
+    np.testing.assert_allclose(gyr.bias_instability_bound_tau, 82.48, rtol=1e-3)
+    assert np.all(gyr.bias_instability_bound > 7.8e-5 * np.array([1, 0.5, 0.2]))
+
+
 def test_model_deviation_reproduces_the_table_formulas():
     tau = np.array([1.0, 3.0, 10.0])
     np.testing.assert_allclose(model_deviation(tau, n=2.0), 2.0 / np.sqrt(tau))

@@ -96,6 +96,49 @@ def test_allan_on_the_real_mpu6050_plain_csv(run_cli, realdata):
     assert len(vals) == 3 and all(400 / 3 < v < 400 * 3 for v in vals)  # µg/√Hz, datasheet 400
 
 
+def test_allan_says_below_where_the_curve_ends_lowest(run_cli, realdata, tmp_path):
+    # the 10.9-min MPU-6050 gyro is lowest at its last τ = 82.5 s on every axis: no floor,
+    # "< X" in the table, the record it would take, null B and the bound in the JSON
+    f = realdata / "sunsided_mpu6050_hmc5883l" / "static_10min_z_up_mpu6050.csv.gz"
+    code, out, err = run_cli("allan", f, "--json", tmp_path / "a.json", "--lang", "en")
+    assert code == 0, err
+    row = next(line for line in out.splitlines() if "bias instability" in line)
+    assert row.count("< ") == 3 and "°/h" in row
+    text = " ".join(out.split())
+    assert "lowest at its last τ = 82.5 s" in text and "record longer than ~1400 s (24 min)" in text
+    assert "floor at τ" not in text
+    terms = json.loads((tmp_path / "a.json").read_text())["terms"]
+    for a in "xyz":
+        assert terms[a]["bias_instability"] is None and terms[a]["bias_instability_tau"] is None
+        assert terms[a]["bias_instability_bound_tau"] == pytest.approx(82.48, rel=1e-3)
+        assert terms[a]["bias_instability_record_s"] == pytest.approx(16 * 82.48, rel=1e-3)
+    assert math.degrees(terms["x"]["bias_instability_bound"]) * 3600 == pytest.approx(
+        17.2, abs=0.05
+    )
+    code, out, err = run_cli("allan", f, "--lang", "ru")
+    assert code == 0, err
+    text = " ".join(out.split())
+    assert "< 17,2" in out and "на последнем τ = 82,5 с" in text and "~1400 с (24 мин)" in text
+    # τ asked shorter than the record allows: the cure is longer τ, not a longer record
+    code, out, err = run_cli("allan", f, "--taus", "1,10,40", "--lang", "en")
+    assert code == 0, err
+    assert "ask for longer τ" in " ".join(out.split())
+
+
+def test_allan_figure_draws_a_bound_hollow_and_a_floor_filled(realdata):
+    from imukit.analysis.allan import allan_recording
+    from imukit.analysis.noise import identify_noise
+    from imukit.io.reader import load
+    from imukit.plots.noise import allan_figure
+
+    folder = realdata / "sunsided_mpu6050_hmc5883l"
+    r = allan_recording(load(folder / "static_10min_z_up_hmc5883l.csv.gz"), "mag")
+    fig = allan_figure(r, identify_noise(r), "en")
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "B: minimum = 0.664·B" in labels  # x and y have a floor
+    assert "B < σ⁺/0.664 at the end (no floor)" in labels  # z ends lowest
+
+
 def write(tmp_path, name, t, **kw):
     path = tmp_path / name
     Recording(t, meta={"sample_rate_hz": RATE}, **kw).save(path)

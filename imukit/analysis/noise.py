@@ -17,7 +17,12 @@ rate ramp               R       R·τ/√2          (slope +1)      u/s
 reads each slope the way the standard draws it: a line of that slope through the τ where
 the term dominates and the curve has that slope (±¼) — at least two τ — read at τ = 1 s
 (for K: the line's σ at τ = 3 s is K); B is the curve's minimum / 0.664 when the flat term
-is the largest part of the model there and the minimum is a floor (not the end of a descent).
+is the largest part of the model there and the minimum is a floor: inside the τ range, with the
+curve higher on both sides. A minimum at the first or last τ is no floor (the curve only starts
+or ends there); it bounds B from above (σ² ≥ (0.664·B)² at every τ): B < σ⁺/0.664, σ⁺ the
+upper end of the minimum's confidence interval (one-sided 84 % for the default 68.3 %; the point
+σ alone fell below a longer record's floor in a third of simulated flicker records), and that
+bound is what is reported, with the τ where it is read.
 """
 
 from __future__ import annotations
@@ -52,7 +57,18 @@ _GAIN = {
     "rate_ramp": math.sqrt(2),
 }
 BIAS_FACTOR = math.sqrt(2 * math.log(2) / math.pi)  # 0.6643…: σ at the flicker floor is 0.664·B
+FLOOR_RECORD_FACTOR = 16
+"""A curve still falling at its last τ has its floor at 2·τ or later, and a floor shows only with
+the rise after it (4·τ); the named grids stop at a quarter of the record: 16·τ of recording."""
 _SLOPE_TOL = 0.25
+_FIELDS = (
+    *TERMS,
+    "bias_instability_tau",
+    "rate_random_walk_bound",
+    "bias_instability_bound",
+    "bias_instability_bound_tau",
+    "bias_instability_record_s",
+)
 
 
 @dataclasses.dataclass
@@ -63,6 +79,11 @@ class NoiseTerms:
     curve does not show that slope in the τ range analysed. ``fit`` holds the
     least-squares values of the full model (0 where the fit needs no such term);
     ``rate_random_walk_bound`` is the +½ line through the longest τ, an upper bound of K.
+    Where the curve's minimum is at its first or last τ (no floor in view) B is NaN and
+    ``bias_instability_bound`` = σ⁺/0.664 (the interval's upper end) bounds it from above, read at
+    ``bias_instability_bound_tau``; ``bias_instability_record_s`` is then the record length
+    that would show the floor (:data:`FLOOR_RECORD_FACTOR`·τ; NaN for a minimum at the first τ,
+    which no longer record moves).
     """
 
     quantization: np.ndarray
@@ -73,6 +94,9 @@ class NoiseTerms:
     rate_ramp: np.ndarray
     fit: dict
     rate_random_walk_bound: np.ndarray | float = math.nan
+    bias_instability_bound: np.ndarray | float = math.nan
+    bias_instability_bound_tau: np.ndarray | float = math.nan
+    bias_instability_record_s: np.ndarray | float = math.nan
     unit: str | None = None
     channel: str | None = None
     axes: tuple[str, ...] | None = None
@@ -85,10 +109,7 @@ class NoiseTerms:
         """The terms of one axis."""
         if np.ndim(self.random_walk) == 0:
             return self
-        pick = {
-            f: np.asarray(getattr(self, f))[i]
-            for f in (*TERMS, "bias_instability_tau", "rate_random_walk_bound")
-        }
+        pick = {f: np.asarray(getattr(self, f))[i] for f in _FIELDS}
         fit = {k: np.asarray(v)[i] for k, v in self.fit.items()}
         return dataclasses.replace(
             self, fit=fit, axes=(self.axes[i],) if self.axes else None, **pick
@@ -103,10 +124,7 @@ class NoiseTerms:
                 return float(a) if np.isfinite(a) else None
             return [float(v) if np.isfinite(v) else None for v in a]
 
-        out = {
-            f: val(getattr(self, f))
-            for f in (*TERMS, "bias_instability_tau", "rate_random_walk_bound")
-        }
+        out = {f: val(getattr(self, f)) for f in _FIELDS}
         out["fit"] = {k: val(v) for k, v in self.fit.items()}
         out["units"] = si_units(self.channel, self.unit)
         return out
@@ -126,6 +144,9 @@ def si_units(channel: str | None, unit: str | None = None) -> dict[str, str]:
             "rate_ramp": "rad/s^2",
             "bias_instability_tau": "s",
             "rate_random_walk_bound": "rad/s^2/sqrt(Hz)",
+            "bias_instability_bound": "rad/s",
+            "bias_instability_bound_tau": "s",
+            "bias_instability_record_s": "s",
         }
     if channel == "acc":
         return {
@@ -136,6 +157,9 @@ def si_units(channel: str | None, unit: str | None = None) -> dict[str, str]:
             "rate_ramp": "m/s^3",
             "bias_instability_tau": "s",
             "rate_random_walk_bound": "m/s^3/sqrt(Hz)",
+            "bias_instability_bound": "m/s^2",
+            "bias_instability_bound_tau": "s",
+            "bias_instability_record_s": "s",
         }
     return {
         "quantization": f"{u}*s",
@@ -145,6 +169,9 @@ def si_units(channel: str | None, unit: str | None = None) -> dict[str, str]:
         "rate_ramp": f"{u}/s",
         "bias_instability_tau": "s",
         "rate_random_walk_bound": f"{u}/sqrt(s)",
+        "bias_instability_bound": u,
+        "bias_instability_bound_tau": "s",
+        "bias_instability_record_s": "s",
     }
 
 
@@ -214,11 +241,12 @@ def fit_noise_model(
 
 
 def _identify_one(
-    tau: np.ndarray, dev: np.ndarray, edf: np.ndarray, fit: dict[str, float]
+    tau: np.ndarray, dev: np.ndarray, edf: np.ndarray, fit: dict[str, float], hi: np.ndarray
 ) -> dict[str, float]:
     ok = np.isfinite(dev) & (dev > 0)
-    tau, dev, edf = tau[ok], dev[ok], edf[ok]
-    out = dict.fromkeys((*TERMS, "bias_instability_tau"), math.nan)
+    tau, dev, edf, hi = tau[ok], dev[ok], edf[ok], hi[ok]
+    out = dict.fromkeys((*TERMS, *_FIELDS[5:]), math.nan)
+    out.pop("rate_random_walk_bound")
     if len(tau) < 2:
         return out
     # Where does each term dominate? The fitted model answers without chasing noise dips.
@@ -238,9 +266,13 @@ def _identify_one(
             logv = np.log(dev[region] * tau[region] ** (-s) * _GAIN[term])
             out[term] = float(np.exp(np.sum(w[region] * logv) / np.sum(w[region])))
     i = int(np.argmin(dev))
-    interior = 0 < i < len(dev) - 1
-    flat = abs(slope[i]) <= _SLOPE_TOL
-    if (interior or flat) and share[i, 2] > 0 and np.argmax(share[i]) == 2:
+    if i in (0, len(dev) - 1):
+        # the curve starts or ends lowest here: not a floor, but σ ≥ 0.664·B everywhere
+        out["bias_instability_bound"] = float(max(hi[i], dev[i]) / BIAS_FACTOR)
+        out["bias_instability_bound_tau"] = float(tau[i])
+        if i > 0:
+            out["bias_instability_record_s"] = float(FLOOR_RECORD_FACTOR * tau[i])
+    elif share[i, 2] > 0 and np.argmax(share[i]) == 2:
         # the floor: where the flat term is the largest part of σ² (IEEE 952 reads B there)
         out["bias_instability"] = float(dev[i] / BIAS_FACTOR)
         out["bias_instability_tau"] = float(tau[i])
@@ -256,9 +288,11 @@ def identify_noise(result: AllanResult) -> NoiseTerms:
         )
     devs = result.dev if result.dev.ndim == 2 else result.dev[:, None]
     edfs = result.edf if result.edf.ndim == 2 else result.edf[:, None]
+    his = result.hi if result.hi.ndim == 2 else result.hi[:, None]
     fits = [fit_noise_model(result.tau, devs[:, c], edfs[:, c]) for c in range(devs.shape[1])]
     rows = [
-        _identify_one(result.tau, devs[:, c], edfs[:, c], fits[c]) for c in range(devs.shape[1])
+        _identify_one(result.tau, devs[:, c], edfs[:, c], fits[c], his[:, c])
+        for c in range(devs.shape[1])
     ]
     bound = devs[-1] * math.sqrt(3.0 / result.tau[-1])
 
@@ -275,6 +309,9 @@ def identify_noise(result: AllanResult) -> NoiseTerms:
         rate_ramp=col("rate_ramp", rows),
         fit={t: col(t, fits) for t in TERMS},
         rate_random_walk_bound=bound[0] if result.dev.ndim == 1 else bound,
+        bias_instability_bound=col("bias_instability_bound", rows),
+        bias_instability_bound_tau=col("bias_instability_bound_tau", rows),
+        bias_instability_record_s=col("bias_instability_record_s", rows),
         unit=result.unit,
         channel=result.channel,
         axes=result.axes,

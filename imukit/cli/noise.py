@@ -70,6 +70,84 @@ def _fmt(v: float, lang: str = "en") -> str:
     return number(v, lang, ".3e")
 
 
+def _about_s(v: float, lang: str) -> str:
+    """A record length to two significant figures, with minutes or hours beside long ones."""
+    import math
+
+    from imukit.i18n import number
+
+    e = 10.0 ** (math.floor(math.log10(v)) - 1) if v > 0 else 1.0
+    r = math.ceil(v / e - 1e-9) * e  # rounded up: a record "longer than" this
+    text = Text("{r} s", "{r} с", r=number(r, lang, ".0f" if r >= 10 else ".2g")).render(lang)
+    if r >= 7200:
+        return text + Text(" ({h} h)", " ({h} ч)", h=number(r / 3600, lang, ".2g")).render(lang)
+    if r >= 120:
+        m = number(math.ceil(r / 60), lang, ".0f")
+        return text + Text(" ({m} min)", " ({m} мин)", m=m).render(lang)
+    return text
+
+
+def _floor_bound_lines(terms, axes, duration: float, lang: str) -> list[str]:
+    """What a B cell "< X" means, for the axes whose curve is lowest at its last or first τ."""
+    import numpy as np
+
+    tau = np.atleast_1d(terms.bias_instability_bound_tau)
+    need = np.atleast_1d(terms.bias_instability_record_s)
+    last = [(a, t, n) for a, t, n in zip(axes, tau, need, strict=True) if np.isfinite(n)]
+    first = [
+        (a, t)
+        for a, t, n in zip(axes, tau, need, strict=True)
+        if np.isfinite(t) and not np.isfinite(n)
+    ]
+    bound = Text(
+        "B is below the value shown (the top of σ's interval there ÷ 0.664)",
+        "B меньше показанного (верх интервала σ там ÷ 0,664)",
+    )
+    lines = []
+    if last:
+        longest = max(n for _, _, n in last)
+        kw = dict(
+            a=", ".join(a for a, _, _ in last),
+            t=_fmt(max(t for _, t, _ in last), lang),
+            b=bound,
+            n=_about_s(longest, lang),
+        )
+        if longest > duration:
+            lines.append(
+                Text(
+                    "B < …: {a}: the curve is lowest at its last τ = {t} s, where it ends, which is "
+                    "no floor: {b}; the record is too short to reach the floor — record longer than ~{n}",
+                    "B < …: {a}: кривая ниже всего на последнем τ = {t} с, где она кончается, а это "
+                    "не плато: {b}; запись слишком коротка, чтобы дойти до плато, — нужна запись "
+                    "длиннее ~{n}",
+                    **kw,
+                ).render(lang)
+            )
+        else:  # the τ asked stop short of what the record allows
+            lines.append(
+                Text(
+                    "B < …: {a}: the curve is lowest at its last τ = {t} s, where the τ asked end, "
+                    "which is no floor: {b}; ask for longer τ (--taus octave reaches a quarter of "
+                    "the record)",
+                    "B < …: {a}: кривая ниже всего на последнем τ = {t} с, где кончаются заданные τ, "
+                    "а это не плато: {b}; задайте τ длиннее (--taus octave доходит до четверти записи)",
+                    **kw,
+                ).render(lang)
+            )
+    if first:
+        lines.append(
+            Text(
+                "B < …: {a}: the curve is lowest at its first τ = {t} s and rises from there, so no "
+                "floor is in view: {b}",
+                "B < …: {a}: кривая ниже всего на первом τ = {t} с и оттуда растёт, плато не видно: {b}",
+                a=", ".join(a for a, _ in first),
+                t=_fmt(min(t for _, t in first), lang),
+                b=bound,
+            ).render(lang)
+        )
+    return lines
+
+
 def allan(
     file: Path = typer.Argument(
         ...,
@@ -121,7 +199,7 @@ def allan(
 ) -> None:
     """Allan deviation of a still recording and its noise terms (IEEE Std 952), per axis.
 
-    Prints quantization Q, white-noise random walk N (read at τ = 1 s), bias instability B (minimum / 0.664), rate random walk K (read at τ = 3 s) and rate ramp R in display units (gyr: °/√h, °/h, …; acc: m/s/√h, µg, …), beside a least-squares fit of the whole model. A dash means the curve does not show that slope in the τ range of the record.
+    Prints quantization Q, white-noise random walk N (read at τ = 1 s), bias instability B (minimum / 0.664; "< X" where the curve is lowest at its first or last τ, which is no floor, and then X bounds B), rate random walk K (read at τ = 3 s) and rate ramp R in display units (gyr: °/√h, °/h, …; acc: m/s/√h, µg, …), beside a least-squares fit of the whole model. A dash means the curve does not show that slope in the τ range of the record.
 
     Example: imukit allan static.csv --channel gyr --plot --json allan.json
     """
@@ -205,10 +283,22 @@ def allan(
         for a in axes:
             table.add_column(a, justify="right")
         table.add_column(tr("unit", "единица", lang))
-        for (name, sym, vals, unit), (_, _, fvals, _) in zip(
-            display_rows(terms, lang), display_rows(terms.fitted(), lang), strict=True
+        import dataclasses
+
+        # where the curve has no floor in view, the B cell shows the bound: "< σ_min/0.664"
+        bounds = display_rows(
+            dataclasses.replace(terms, bias_instability=terms.bias_instability_bound), lang
+        )
+        for (name, sym, vals, unit), (_, _, fvals, _), (_, _, bvals, _) in zip(
+            display_rows(terms, lang), display_rows(terms.fitted(), lang), bounds, strict=True
         ):
-            table.add_row(name, sym, *[_fmt(v, lang) for v in vals], unit)
+            cells = [_fmt(v, lang) for v in vals]
+            if sym == "B":
+                cells = [
+                    f"< {_fmt(b, lang)}" if np.isfinite(b) else c
+                    for c, b in zip(cells, bvals, strict=True)
+                ]
+            table.add_row(name, sym, *cells, unit)
             table.add_row(
                 tr("  least-squares fit", "  МНК-модель", lang),
                 "",
@@ -240,6 +330,8 @@ def allan(
                     for a, v in zip(axes, bt, strict=True)
                 )
             )
+        for line in _floor_bound_lines(terms, axes, result.n_samples / result.rate_hz, lang):
+            out.print(line)
         out.print(
             tr(
                 "— : the curve does not show that slope between these τ (record longer to see the slow terms)",

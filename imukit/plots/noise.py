@@ -71,6 +71,12 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
             if np.isfinite(t.bias_instability):
                 drawn.add("B")
                 ax.loglog([t.bias_instability_tau], [0.664 * t.bias_instability * fac], "v", **mark)
+            elif np.isfinite(t.bias_instability_bound):
+                # the lowest point is where the curve starts or ends: a bound (the interval's top), hollow
+                drawn.add("B<")
+                hollow = dict(mark, mfc="none", mec=color, mew=2.0)
+                y = 0.664 * t.bias_instability_bound * fac
+                ax.loglog([t.bias_instability_bound_tau], [y], "v", **hollow)
             if np.isfinite(t.rate_random_walk):
                 drawn.add("K")
                 ax.loglog([3.0], [t.rate_random_walk * fac], "^", **mark)
@@ -93,6 +99,16 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
                 "v",
                 **key,
                 label=tr("B: minimum = 0.664·B", "B: минимум = 0,664·B", lang),
+            )
+        if "B<" in drawn:
+            ax.plot(
+                [],
+                [],
+                "v",
+                **dict(key, mfc="none"),
+                label=tr(
+                    "B < σ⁺/0.664 at the end (no floor)", "B < σ⁺/0,664 на краю (плато нет)", lang
+                ),
             )
         if "K" in drawn:
             ax.plot(
