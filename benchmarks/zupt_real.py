@@ -15,13 +15,21 @@ foot of each walk with the same rule for all (no per-file setting). Truth, where
 - 4x10 m test and an MS patient's walk (102.4 Hz): the sensor never rests flat (min |ω| 13–37 °/s
   in every stride), so navigation must refuse them.
 
-``--write`` replaces benchmarks/zupt_real.md.
+Next to it, where gaitmap itself is installed (``pip install gaitmap==2.6.0``, in a separate
+environment: it pulls pandas and numba), the same walks through gaitmap's own ZUPT filter,
+``RtsKalman`` with its defaults (its NormZuptDetector: gyro maximum over 50 ms below 34 °/s; no
+gyro offset; a zero-height update in stances), started level from the mean of imukit's first
+stance. Its end point is the filtered one (smoothing does not move the last sample).
+
+``--write`` replaces the tables in benchmarks/zupt_real.md and keeps its prose (from "Reading
+the table:" on).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import hashlib
 import platform
 import subprocess
@@ -135,6 +143,26 @@ def xio_walks():
         yield tag, 400.0, rec.t, rec.acc, rec.gyr
 
 
+def gaitmap_track(t, acc, gyr, rate, first):
+    """gaitmap's RtsKalman (defaults) on one walk: positions (N, 3) m, or None without gaitmap."""
+    try:
+        import pandas as pd
+        from gaitmap.trajectory_reconstruction import RtsKalman
+        from gaitmap.utils.rotations import get_gravity_rotation
+    except ImportError:
+        return None
+    a, b = first
+    g = acc[a : b + 1].mean(axis=0)
+    cols = ["acc_x", "acc_y", "acc_z", "gyr_x", "gyr_y", "gyr_z"]
+    data = pd.DataFrame(np.column_stack([acc, np.degrees(gyr)]), columns=cols)
+    q0 = get_gravity_rotation(g / np.linalg.norm(g)).as_quat()
+    return (
+        RtsKalman(initial_orientation=q0)
+        .estimate(data, sampling_rate_hz=rate)
+        .position_.to_numpy()[1:]
+    )  # row 0: before sample 0
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cache", type=Path, default=Path.home() / ".cache" / "imukit-footwalks")
@@ -144,6 +172,10 @@ def main(argv=None) -> None:
     lines = [
         "| walk | rate, Hz | s | stances | path, m | end, horizontal m | U, m | vs truth, m | CPU, s |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    field = [
+        "| walk | gaitmap RtsKalman: end, horizontal m | U, m | vs truth, m | imukit vs truth, m |",
+        "|---|---:|---:|---:|---:|",
     ]
     for name, rate, t, acc, gyr in [*walks(folder), *xio_walks()]:
         c0 = time.process_time()
@@ -165,6 +197,19 @@ def main(argv=None) -> None:
             f"{tk.end_error_h:.2f} | {tk.end_offset[2]:+.2f} | {truth} | {cpu:.1f} |"
         )
         print(lines[-1], flush=True)
+        pos = gaitmap_track(t, acc, gyr, rate, tk.stances.runs[0])
+        if pos is not None:
+            gm = dataclasses.replace(tk, t=t, pos=pos)
+            if name.startswith("2x20"):
+                gm_truth = f"{gm.end_error_to(*heel(folder, name.split()[-1])):.2f}"
+            elif name.startswith("x-io"):
+                gm_truth = f"{gm.end_error_h:.2f} (3-D {np.linalg.norm(gm.end_offset):.2f})"
+            else:
+                gm_truth = "—"
+            field.append(
+                f"| {name} | {gm.end_error_h:.2f} | {gm.end_offset[2]:+.2f} | {gm_truth} | {truth} |"
+            )
+            print(field[-1], flush=True)
     if args.write:
         out = Path(__file__).with_name("zupt_real.md")
         head = (
@@ -175,67 +220,20 @@ def main(argv=None) -> None:
             "loops (tests/data/footwalk_xio, MIT), each with the same rule; see the script's docstring\n"
             "for what truth each has.\n\n"
         )
-        out.write_text(head + "\n".join(lines) + "\n\n" + NOTES)
+        if len(field) == 2:
+            field = [
+                "gaitmap is not installed here: its filter's column is left out (see the docstring)."
+            ]
+        else:
+            field.insert(
+                0,
+                "gaitmap's own filter on the same walks (see the docstring), with imukit's figure beside it:\n",
+            )
+        old = out.read_text(encoding="utf-8")
+        prose = old[old.index("Reading the table:") :]
+        out.write_text(head + "\n".join(lines) + "\n\n" + "\n".join(field) + "\n\n" + prose)
         print(f"written {out}")
 
-
-NOTES = """Reading the table:
-
-- x-io loops (an NGIMU at 400 Hz; the walk ends where it began): issue 13's targets are 0.75 m for
-  ~25 m and 0.5 m for ~60 m (goals 0.1 m and 0.4 m); both targets and the 60 m goal are met
-  horizontally. imukit 0.1 ended 48.8 m and 462 m away. These two walks were not used while the
-  detector and filter were built; they were run once the gaitmap work was done, with nothing
-  changed for them except that `drift --zupt` now crosses the long walk's one 17.6 ms gap in the
-  stamps (it used to cut the walk at it, losing the last 17 s). x-io's own published method
-  (imufusion AHRS + |earth acceleration| threshold + linear velocity drift removal, its
-  gait_tracking.py, run here with imufusion 1.0.9) ends 0.082 m and 0.421 m away in 3-D (0.057 m and
-  0.360 m horizontally): the README's figures to the millimetre, which is how the copies were checked.
-- Height: the vertical drift of each swing is removed in proportion to the accumulated ‖f‖² dt,
-  not as a ramp in time (imukit/analysis/zupt.py, step 3: a tilt error leaves no vertical velocity
-  error once the foot stops, so what remains is the accelerometer's own error, which grows with
-  what it reads). On every walk the filter's vertical velocity at the first sample of a stance is
-  downward (−0.04 to −0.16 m/s on average; on the L-shaped repeats −0.156 ± 0.013 m/s over 199
-  strides), and a ramp in time spread its removal over the swing, which lifted every flat walk by
-  1–2.4 cm per stride (x-io +0.41/+0.64 m, 2x20 m +0.39/+0.19 m, L-shaped +3.22 m). Now they end
-  +0.33/+0.53, +0.07/+0.09 and +1.11 m high, the two feet on the stairs agree better going up
-  (4.68/4.90 m, were 4.78/5.51) and a little worse going down (3.79/4.01 m, were 3.80/3.78), and
-  the horizontal track is the same to the millimetre. Eight weightings were tried on all these
-  walks at once (time, the old ramp; |‖f‖ − g|, (‖f‖ − g)² and ‖f‖², on all axes or on the vertical
-  only; ‖ω‖ on all axes);
-  the one applied is the one the error model gives, with nothing to tune; weighting the horizontal
-  by the acceleration as well made x-io's loops worse (0.11 → 0.14 m, 0.38 → 0.40–0.44 m). The
-  height is still the weakest axis (x-io's 3-D ends 0.34 and 0.65 m from the start, its own method
-  0.08 and 0.42 m). Earlier looks, unchanged: the gravity update's σ, eroded stance edges and
-  zero velocity only at low rates each moved the height by less than they harmed the horizontal
-  on some walk; reading the gyro 5 ms later than the accelerometer lowers the height too, but the
-  shift that zeroes it differs by sensor (x-io about 12 ms, gaitmap about 6 ms), so it is not
-  applied.
-
-- 2x20 m (motion capture): the target for a 30–50 m walk is 0.5 m from the truth (goal 0.2 m). The
-  left foot meets it; the right foot's metre is a heading error of about 4°. It is not the turn: stride
-  by stride against the cameras, the right foot's stride directions agree to ±1.5° for eight strides,
-  then turn away by 3.5–4° over strides 9–13 of the first straight, and keep that offset through the
-  turn and back (the left foot stays within ±2° throughout). Its gyro offset estimate stays within
-  0.15 °/s (a drift of 0.8 °/s would be needed), no gyro axis clips (peaks 720 °/s), and both feet
-  clip the same 6–7 acc samples at 16 g. Letting no stance update change the heading (the yaw row of
-  the Kalman gain zeroed) gives 0.92 m on the right foot but 0.37 m on the left and 0.43 m on x-io's
-  60 m loop, so it was not applied.
-  The paths are 3.5 % shorter than the heel's (41.3 m): the velocity removed at each stance start
-  includes some of the foot's last motion.
-- stairs: no positions are given; both feet of one walk should agree, and the height should be the
-  same up and down (it is to 0.0–0.7 m; the horizontal run to 0.1–0.5 m).
-- 4x10 m and the MS walk: the sensor turns at 13–37 °/s or more through every stride (it never rests
-  flat, as a foot-mounted sensor does at each step), so the command refuses them instead of
-  printing a track.
-
-How these numbers were used: the two fixes (the gyro offset learned only while standing, zero-rate
-updates only there) came from the stance statistics of all these walks, not from the end errors.
-The filter's other settings were varied over all the walks with truth or consistency above
-(gravity σ, ZUPT σ, acc and gyro noise, the threshold ×0.03–×3, the update block): no setting was
-better on every walk, so the defaults were kept. One other real foot recording, seen after that and
-without truth (scikit-kinematics' LeftFoot-marche01.c3d, a Vicon BlueTrident at 1200 Hz, 13.5 s out
-and back), gives 10 stances, a 12.6 m path and an end 0.05 m from the start.
-"""
 
 if __name__ == "__main__":
     main()
