@@ -70,6 +70,45 @@ def test_calibrate_accel_six_faces_and_apply(run_cli, files):
     assert rec.meta["calibrated"]["applied"] == ["triad:acc"]
 
 
+def clipped_turns(path, rate_dps=265.0):
+    """Turns of 360° at ``rate_dps`` by an ideal board whose gyro is set to ±250 °/s: each
+    plateau, both ways, is cut off at the limit."""
+    import math
+
+    motion = turntable(angle_deg=360.0, rate_dps=rate_dps, rest=3.0)
+    rec, _ = simulate(motion, imu("course", errors="none"), rng=3)
+    lim = math.radians(250.0)
+    rec.gyr[:] = np.clip(rec.gyr, -lim, lim)
+    return rec.save(path)
+
+
+def test_calibrate_gyro_warns_when_the_turns_it_integrates_clip(run_cli, files, tmp_path):
+    # the fit itself cannot tell: the turns lost the same share, so it finds a scale 4 % low
+    # (the part's is 1) with a residual of 0.001°; only the limit says why
+    f = clipped_turns(tmp_path / "clipped.csv")
+    args = ("calibrate", "gyro", f, "--angle", "360", "-o", tmp_path / "g.json")
+    code, out, err = run_cli(*args, "--lang", "en")
+    assert code == 0, err
+    warn = [ln for ln in err.splitlines() if "range limit" in ln]
+    assert len(warn) == 1, err
+    assert warn[0].startswith("warning: the gyro is at its range limit (±250 °/s, x, y, z)")
+    scale = re.search(r"scale S \(1\): \[([^\]]+)\]", out).group(1).split(",")
+    np.testing.assert_allclose([float(v) for v in scale], 0.96, atol=0.002)
+    code, out, err = run_cli(*args, "--lang", "ru")
+    assert code == 0, err
+    assert "предупреждение: гироскоп упирается в предел диапазона (±250 °/с, x, y, z)" in err
+    # cut off more, the turn-angle check refuses: the warning, said first, tells why
+    f = clipped_turns(tmp_path / "clipped400.csv", 400.0)
+    code, out, err = run_cli("calibrate", "gyro", f, "--angle", "360", "-o", tmp_path / "k.json")
+    lines = err.strip().splitlines()
+    assert code != 0 and "range limit" in lines[0] and lines[-1].startswith("imukit: error: ")
+    # turns at 60 °/s come nowhere near a limit
+    code, out, err = run_cli(
+        "calibrate", "gyro", files["turns"], "--angle", "90", "-o", tmp_path / "h.json"
+    )
+    assert code == 0 and "range limit" not in err + out
+
+
 def test_calibrate_gyro_with_angle_and_plot(run_cli, files, tmp_path):
     code, out, err = run_cli(
         "calibrate",

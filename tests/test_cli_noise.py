@@ -222,6 +222,20 @@ def test_drift_of_a_single_sample_says_it_is_too_short(run_cli, tmp_path):
     assert code == 1 and "one.csv: 1 отсчёт — интегрировать нечего" in err and "--still" not in err
 
 
+def test_drift_warns_of_a_gyro_at_its_range_limit(run_cli, tmp_path):
+    from test_cli_calibrate import clipped_turns
+
+    f = clipped_turns(tmp_path / "clipped.csv")
+    code, out, err = run_cli("drift", f, "--lang", "en")
+    assert code == 0, err
+    warn = [ln for ln in err.splitlines() if "range limit" in ln]
+    assert len(warn) == 1 and warn[0].startswith(
+        "warning: the gyro is at its range limit (±250 °/s"
+    )
+    code, out, err = run_cli("drift", f, "--lang", "ru")
+    assert code == 0 and "предупреждение: гироскоп упирается в предел диапазона (±250 °/с" in err
+
+
 def test_drift_zupt_on_a_simulated_walk(run_cli, tmp_path):
     sim = pytest.importorskip("imukit.sim")
     from imukit.sensors.presets import imu

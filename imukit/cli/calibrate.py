@@ -354,6 +354,10 @@ def gyro(
         seed,
         **({"angle_deg": angle} if source is not None else {}),
     )
+    if angle is not None:  # the turns are integrated: a rotation beyond the range is lost
+        from imukit.cli.common import say_range_limits
+
+        say_range_limits(rec.t, lang, gyr=rec.gyr)
     cal = fit_gyro(rec, angle_deg=angle)
     _report(cal, lang, conv=("deg/s", np.pi / 180))
     for i, t in enumerate(cal.fit.get("turns", []), 1):

@@ -326,6 +326,19 @@ def say_calibration_warnings(rec, lang: str) -> None:
         notice(tr("warning: ", "предупреждение: ", lang) + w.render(lang))
 
 
+def say_range_limits(t, lang: str, acc=None, gyr=None) -> list:
+    """Warn, one line each on stderr, of the channels given that sit at their range limit
+    (``imukit.analysis.clipping``; give the data as recorded, before a calibration moves the
+    limit off the converter's counts); returns the :class:`~imukit.analysis.clipping.Clip` list."""
+    from imukit.analysis.clipping import range_limits
+    from imukit.i18n import tr
+
+    clips = range_limits(t, acc, gyr)
+    for c in clips:  # a warning, not a refusal: the result is still computed from the data
+        notice(tr("warning: ", "предупреждение: ", lang) + c.warning().render(lang))
+    return clips
+
+
 def check_output(path: Path, allowed: tuple[str, ...]) -> Path:
     """Refuse, before any work, an output we cannot write: a wrong suffix, a folder, a missing or
     read-only parent folder (one clear line each)."""

@@ -154,15 +154,10 @@ def fuse(
             )
         )
     # on the data as recorded: a calibration moves the limit off the converter's own counts
-    from imukit.analysis.clipping import range_limits
+    from imukit.cli.common import say_range_limits
 
-    clips = [
-        c
-        for c in range_limits(rec.t, rec.acc, rec.gyr)
-        if c.channel == "acc" or f.uses_gyro  # the tilt filter reads no gyro
-    ]
-    for c in clips:  # a warning, not a refusal: the orientation is still computed and written
-        notice(tr("warning: ", "предупреждение: ", lang) + c.warning().render(lang))
+    # the tilt filter reads no gyro; the orientation is still computed and written
+    clips = say_range_limits(rec.t, lang, rec.acc, rec.gyr if f.uses_gyro else None)
     if cal:
         from imukit.calib import apply as apply_calibrations
         from imukit.calib import load_calibration

@@ -570,6 +570,11 @@ def drift(
                 hint=min(1.0, rec.duration / 4) if rec.duration > 0 else 1.0,
             ),
         )
+    from imukit.cli.common import say_range_limits
+
+    say_range_limits(
+        rec.t, lang, rec.acc, rec.gyr
+    )  # what the sensor did not read is not integrated
     n0 = max(int(still * rec.sample_rate), 1)
     q0 = level_attitude(rec.acc[:n0].mean(axis=0))
     gravity = float(np.linalg.norm(rec.acc[:n0].mean(axis=0)))
