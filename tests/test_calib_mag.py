@@ -276,3 +276,29 @@ def test_a_field_far_from_the_earths_is_warned_about():
         (d + 0.004 * rng.standard_normal(d.shape)) * 336.0, field_ut=50.0
     )  # the user gave the local field: nothing to say
     assert not any("outside the Earth's" in w["en"] for w in cal.fit["warnings"])
+
+
+def test_a_nominal_field_is_named_so_in_every_message_of_the_fit():
+    # --units mag=au scales the field to a nominal 50 µT: the result says "nominal µT", and so
+    # must the warnings and errors that quote a number (they said µT)
+    from imukit.calib.fileformat import NOMINAL_UT
+
+    rng = np.random.default_rng(12)
+    m = TRUE.invert(_spiral(3000) * B) + rng.normal(0, 0.3, (3000, 3))
+    cal = fit_mag(m, "sphere", units=NOMINAL_UT)
+    assert cal.units == NOMINAL_UT
+    en, ru = " ".join(warnings_in(cal.fit)), " ".join(warnings_in(cal.fit, "ru"))
+    assert "pattern of an ellipsoid" in en and en.count("nominal µT") == 2
+    assert en.count("µT") == 2 and ru.count("усл. мкТл") == 2 and ru.count("мкТл") == 2
+    assert "µT" in " ".join(warnings_in(fit_mag(m, "sphere").fit))  # µT stays µT
+    with pytest.raises(CalibrationError) as exc:
+        fit_mag(np.full((50, 3), 10.0) + rng.normal(0, 0.1, (50, 3)), units=NOMINAL_UT)
+    assert "nominal µT" in exc.value.message("en") and "усл. мкТл" in exc.value.message("ru")
+    # a nominal field is no measurement: the Earth's 22–67 µT is not asked of it
+    d = _spiral(2000)
+    far = (d + 0.004 * rng.standard_normal(d.shape)) * 336.0
+    said = " ".join(w["en"] for w in fit_mag(far).fit["warnings"])
+    assert "outside the Earth's" in said
+    assert not fit_mag(far, units=NOMINAL_UT).fit["warnings"]
+    with pytest.raises(CalibrationError):
+        fit_mag(m, units="gauss")

@@ -165,6 +165,24 @@ def test_calibrate_mag_and_apply_two_files(run_cli, files, tmp_path):
     assert abs(nm.mean() - 55) < 0.2 and nm.std() < 1.0
 
 
+def test_calibrate_mag_in_arbitrary_units_warns_in_nominal_microtesla(run_cli, refdata, tmp_path):
+    # the HMC5883L sphere with its unit taken off the header, read with --units mag=au: the
+    # sphere fit's soft-iron warning quotes residuals in the result's unit, nominal µT
+    lines = (refdata / "sunsided_mpu6050_hmc5883l" / "full_sphere_hmc5883l.csv").read_text()
+    f = tmp_path / "au.csv"
+    f.write_text("t_s,mag_x,mag_y,mag_z\n" + lines.split("\n", 1)[1])
+    args = ("calibrate", "mag", f, "--units", "mag=au", "--method", "sphere")
+    code, out, err = run_cli(*args, "-o", tmp_path / "m.json", "--lang", "en")
+    assert code == 0, err
+    warn = next(ln for ln in (out + err).splitlines() if "pattern of an ellipsoid" in ln)
+    assert warn.count("nominal µT") == 2 and warn.count("µT") == 2, warn
+    saved = json.loads((tmp_path / "m.json").read_text())
+    assert saved["units"] == "nominal_uT" and "nominal µT" in saved["fit"]["warnings"][0]["en"]
+    code, out, err = run_cli(*args, "-o", tmp_path / "r.json", "--lang", "ru")
+    warn = next(ln for ln in (out + err).splitlines() if "распределён как у эллипсоида" in ln)
+    assert code == 0 and warn.count("усл. мкТл") == 2 and warn.count("мкТл") == 2, warn
+
+
 def test_calibrate_thermal_then_apply_with_temp(run_cli, files, tmp_path):
     code, out, err = run_cli(
         "calibrate",

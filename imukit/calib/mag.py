@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from imukit.calib.fileformat import NOMINAL_UT
 from imukit.calib.lsq import (
     determined_directions,
     gauss_newton_in,
@@ -249,12 +250,17 @@ def _norm_stats(v: np.ndarray) -> dict:
     return {"mean": float(n.mean()), "std": float(n.std()), "spread": float(n.std() / n.mean())}
 
 
+# what the fit's messages call the unit of m: µT, or the nominal µT of --units mag=au
+UNIT_TEXT = {"uT": Text("µT", "мкТл"), NOMINAL_UT: Text("nominal µT", "усл. мкТл")}
+
+
 def fit_mag(
     m: np.ndarray,
     method: str = "auto",
     field_ut: float | None = None,
     *,
     coverage_warn: float = COVERAGE_WARN,
+    units: str = "uT",
 ) -> TriadCalibration:
     """Hard- and soft-iron calibration from magnetometer samples m (n, 3) µT, taken while rotating.
 
@@ -263,6 +269,8 @@ def fit_mag(
     covered, else sphere). field_ut: the local field magnitude (µT); None estimates it.
     fit records method, residual_rms (µT, geometric), n_samples, condition_number, coverage,
     warnings, norm_before/norm_after ({mean, std, spread} of |m|), field_ut, param_std.
+    units: "uT", or ``NOMINAL_UT`` for a field scaled to a nominal 50 µT (--units mag=au): the
+    calibration's unit, and the one its messages quote (the Earth's-range check is then moot).
     """
     methods = ("auto", "sphere", "ellipsoid", "circle", "ellipse")
     if method not in methods:
@@ -270,15 +278,22 @@ def fit_mag(
             f"unknown method {method!r}: use one of {', '.join(methods)}",
             ru=f"неизвестный метод {method!r}: используйте один из {', '.join(methods)}",
         )
+    if units not in UNIT_TEXT:
+        raise CalibrationError(
+            f"unknown magnetometer unit {units!r}: use uT or {NOMINAL_UT}",
+            ru=f"неизвестная единица магнитометра {units!r}: используйте uT или {NOMINAL_UT}",
+        )
+    unit = UNIT_TEXT[units]
     m = _check(m, 10)
     span = float(np.ptp(m, axis=0).max())
     if span < MIN_SPAN_UT:
         # Earth's field is 25–65 µT: any real turn moves some axis by tens of µT.
         raise CalibrationError(
             Text(
-                "the magnetometer readings change by only {span:.1f} µT: the board hardly turned; rotate it slowly through every orientation (a figure-eight tumble) while recording",
-                "показания магнитометра меняются всего на {span:.1f} мкТл: плата почти не поворачивалась; во время записи медленно поворачивайте её во всех ориентациях (восьмёркой)",
+                "the magnetometer readings change by only {span:.1f} {u}: the board hardly turned; rotate it slowly through every orientation (a figure-eight tumble) while recording",
+                "показания магнитометра меняются всего на {span:.1f} {u}: плата почти не поворачивалась; во время записи медленно поворачивайте её во всех ориентациях (восьмёркой)",
                 span=span,
+                u=unit,
             ),
         )
     if field_ut is not None and not field_ut > 0:
@@ -307,7 +322,7 @@ def fit_mag(
     elif method == "sphere":
         c, R, J, held = _sphere_determined(m)
         if held == 0:
-            _check_sphere_closed(m, c, R)
+            _check_sphere_closed(m, c, R, unit)
         # The field strength is the data's own: the median |m − c| (the fitted R drifts from it
         # where soft iron or a partial cover bend the sphere). Noise makes E|x − c| ≈ R + σ²/R:
         # remove that bias with the residual variance.
@@ -358,7 +373,8 @@ def fit_mag(
             )
     cal.fit["flatness"] = flat
     B_fit = float(cal.fit["field_ut"])
-    if field_ut is None and not EARTH_FIELD_UT[0] <= B_fit <= EARTH_FIELD_UT[1]:
+    earth = units == "uT"  # a nominal field is 50 by construction, no measurement to check
+    if earth and field_ut is None and not EARTH_FIELD_UT[0] <= B_fit <= EARTH_FIELD_UT[1]:
         add_warning(
             notes,
             Text(
@@ -373,7 +389,8 @@ def fit_mag(
                 hi=EARTH_FIELD_UT[1],
             ),
         )
-    _check_field_stationary(m, cal)
+    _check_field_stationary(m, cal, unit)
+    cal.units = units
     cal.fit["warnings"] = notes.get("warnings", []) + cal.fit.get("warnings", [])
     return cal
 
@@ -430,7 +447,7 @@ def _reach(m: np.ndarray) -> float:
     return float(np.linalg.norm(m - m.mean(axis=0), axis=1).max())
 
 
-def _check_sphere_closed(m: np.ndarray, c: np.ndarray, R: float) -> None:
+def _check_sphere_closed(m: np.ndarray, c: np.ndarray, R: float, unit: Text) -> None:
     """Refuse a sphere much larger than the samples: they lie on a nearly flat patch of it.
 
     Then the centre (the hard iron) rests on the curvature of a patch, which noise or a changing
@@ -441,11 +458,12 @@ def _check_sphere_closed(m: np.ndarray, c: np.ndarray, R: float) -> None:
         return
     raise CalibrationError(
         Text(
-            "the best sphere through the samples is nearly flat (radius {R:.3g} µT, centre {v2:.3g} µT away, while the samples reach only {reach:.3g} µT from their mean): the rotation covered only a plane or a small cap, or the field changed during the record; rotate about the other axes too, away from magnets, or use --method circle for a turn about one axis",
-            "сфера, лучше всего проходящая через отсчёты, почти плоская (радиус {R:.3g} мкТл, центр удалён на {v2:.3g} мкТл, а отсчёты отходят от своего среднего лишь на {reach:.3g} мкТл): поворот охватил лишь плоскость или малую шапку сферы, или поле менялось во время записи; вращайте плату и вокруг других осей, вдали от магнитов, или используйте --method circle для поворота вокруг одной оси",
+            "the best sphere through the samples is nearly flat (radius {R:.3g} {u}, centre {v2:.3g} {u} away, while the samples reach only {reach:.3g} {u} from their mean): the rotation covered only a plane or a small cap, or the field changed during the record; rotate about the other axes too, away from magnets, or use --method circle for a turn about one axis",
+            "сфера, лучше всего проходящая через отсчёты, почти плоская (радиус {R:.3g} {u}, центр удалён на {v2:.3g} {u}, а отсчёты отходят от своего среднего лишь на {reach:.3g} {u}): поворот охватил лишь плоскость или малую шапку сферы, или поле менялось во время записи; вращайте плату и вокруг других осей, вдали от магнитов, или используйте --method circle для поворота вокруг одной оси",
             R=R,
             v2=np.linalg.norm(c),
             reach=reach,
+            u=unit,
         ),
     )
 
@@ -480,7 +498,7 @@ def _ellipsoid_residual(m: np.ndarray) -> float | None:
     return float(np.sqrt(np.mean(r**2))) if np.all(np.isfinite(r)) else None
 
 
-def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
+def _check_field_stationary(m: np.ndarray, cal: TriadCalibration, unit: Text) -> None:
     """Refuse or flag a recording that one hard/soft-iron model cannot explain (the field changed).
 
     The sensor noise is estimated from second differences of consecutive samples (motion hardly
@@ -511,17 +529,18 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
     def refuse() -> None:
         raise CalibrationError(
             Text(
-                "no single hard/soft-iron model fits this recording (residual {resid:.3g} against a noise of "
-                "{noise:.3g}; |m| spread {before:.1f} % raw, {after:.1f} % after, worst at "
+                "no single hard/soft-iron model fits this recording (residual {resid:.3g} {u} against a noise of "
+                "{noise:.3g} {u}; |m| spread {before:.1f} % raw, {after:.1f} % after, worst at "
                 "{where}): the field seems to change during it — record again away from magnets and iron that move",
-                "ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} при шуме "
-                "{noise:.3g}; разброс |m| {before:.1f} % до, {after:.1f} % после, хуже всего на "
+                "ни одна модель hard/soft iron не описывает эту запись (остаток {resid:.3g} {u} при шуме "
+                "{noise:.3g} {u}; разброс |m| {before:.1f} % до, {after:.1f} % после, хуже всего на "
                 "{where}): похоже, поле менялось во время записи — запишите заново вдали от движущихся магнитов и железа",
                 resid=resid,
                 noise=noise,
                 before=100 * b["spread"],
                 after=100 * a["spread"],
                 where=where,
+                u=unit,
             )
         )
 
@@ -536,14 +555,15 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
             add_warning(
                 cal.fit,
                 Text(
-                    "the residual ({r:.3g} µT) has the pattern of an ellipsoid, and an ellipsoid "
-                    "fit leaves only {e:.3g} µT: this is soft iron, which the sphere model cannot describe; use the "
+                    "the residual ({r:.3g} {u}) has the pattern of an ellipsoid, and an ellipsoid "
+                    "fit leaves only {e:.3g} {u}: this is soft iron, which the sphere model cannot describe; use the "
                     "ellipsoid fit (method ellipsoid) for hard and soft iron",
-                    "остаток ({r:.3g} мкТл) распределён как у эллипсоида, и аппроксимация эллипсоидом "
-                    "оставляет лишь {e:.3g} мкТл: это soft iron, который модель сферы описать не может; используйте "
+                    "остаток ({r:.3g} {u}) распределён как у эллипсоида, и аппроксимация эллипсоидом "
+                    "оставляет лишь {e:.3g} {u}: это soft iron, который модель сферы описать не может; используйте "
                     "аппроксимацию эллипсоидом (метод ellipsoid), чтобы учесть и hard, и soft iron",
                     r=cal.fit["residual_rms"],
                     e=e,
+                    u=unit,
                 ),
             )
             return
@@ -553,13 +573,14 @@ def _check_field_stationary(m: np.ndarray, cal: TriadCalibration) -> None:
         add_warning(
             cal.fit,
             Text(
-                "the residual ({resid:.3g}) is {k:.1f}× the sensor noise ({noise:.3g}): the field is not "
+                "the residual ({resid:.3g} {u}) is {k:.1f}× the sensor noise ({noise:.3g} {u}): the field is not "
                 "uniform along the recording (iron nearby, or a disturbance passed)",
-                "остаток ({resid:.3g}) в {k:.1f} раза больше шума датчика ({noise:.3g}): поле неоднородно "
+                "остаток ({resid:.3g} {u}) в {k:.1f} раза больше шума датчика ({noise:.3g} {u}): поле неоднородно "
                 "на протяжении записи (рядом железо, или прошло возмущение)",
                 resid=resid,
                 k=resid / noise,
                 noise=noise,
+                u=unit,
             ),
         )
     if rms.max() > 3 * rms.min() and rms.max() > 0.01 * B:

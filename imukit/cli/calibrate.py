@@ -434,14 +434,14 @@ def mag(
         reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
         seed,
     )
-    cal = fit_mag(rec.mag, method=method, field_ut=field)
+    from imukit.calib.fileformat import NOMINAL_UT
+
     k = rec.meta.get("mag_au_scale_uT")  # --units mag=au: a nominal field, not µT
+    cal = fit_mag(rec.mag, method=method, field_ut=field, units="uT" if k is None else NOMINAL_UT)
     if k is not None:
         import dataclasses
 
-        from imukit.calib.fileformat import NOMINAL_UT
-
-        cal = dataclasses.replace(cal, units=NOMINAL_UT, au_scale_uT=float(k))
+        cal = dataclasses.replace(cal, au_scale_uT=float(k))
         console().print(
             Text(
                 "field unit: nominal µT = the file's arbitrary units × {k:.4g} (a median |m| of "
