@@ -207,6 +207,56 @@ def test_calibrate_thermal_then_apply_with_temp(run_cli, files, tmp_path):
     assert code == 1 and "no temp channel" in err
 
 
+def test_calibrate_thermal_takes_the_sensor_with_sensor_and_the_triad_with_channel(
+    run_cli, files, tmp_path
+):
+    # one ramp recorded by two boards, seg2's accelerometer reading 1 % more: --sensor picks the
+    # board as in every command, --channel the triad; the old --sensor acc|gyr and --imu still run
+    rec = load(files["ramp"])
+    cols, data = ["t_s"], [rec.t]
+    for name, k in (("seg1", 1.0), ("seg2", 1.01)):
+        for ch, x, u in (("acc", rec.acc * k, "ms2"), ("gyr", rec.gyr, "rads")):
+            cols += [f"{name}_{ch}_{a}_{u}" for a in "xyz"]
+            data += list(x.T)
+        cols.append(f"{name}_temp_C")
+        data.append(rec.temp)
+    two = tmp_path / "two.csv"
+    np.savetxt(two, np.column_stack(data), delimiter=",", header=",".join(cols), comments="")
+
+    def offset(*args):
+        out = tmp_path / "t.json"
+        code, _, err = run_cli("calibrate", "thermal", two, "-o", out, *args)
+        assert code == 0, (args, err)
+        saved = json.loads(out.read_text())
+        return saved["sensor"], np.array(saved["offset_poly"])
+
+    s1, z1 = offset("--sensor", "seg1")
+    s2, z2 = offset("--sensor", "seg2", "--channel", "acc")
+    assert s1 == s2 == "acc"
+    np.testing.assert_allclose(z2, 1.01 * z1, rtol=1e-6)
+    old = offset("--imu", "seg2", "--sensor", "acc")  # the spelling of the last release
+    assert old[0] == "acc" and np.array_equal(old[1], z2)
+    assert offset("--sensor", "seg2", "-c", "gyr")[0] == "gyr"
+    assert offset("--imu", "seg1", "--sensor", "gyr")[0] == "gyr"
+    for args, en, ru in (
+        (("--sensor", "acc", "--channel", "gyr"), "give the triad once", "укажите триаду один раз"),
+        (("--imu", "seg1", "--sensor", "seg2"), "the old name of --sensor", "старое имя --sensor"),
+        (
+            ("--sensor", "seg1", "--channel", "temp"),
+            "use acc, gyr or mag",
+            "укажите acc, gyr или mag",
+        ),
+    ):
+        for lang, says in (("en", en), ("ru", ru)):
+            code, _, err = run_cli(
+                "calibrate", "thermal", two, "-o", tmp_path / "x.json", *args, "--lang", lang
+            )
+            lines = err.strip().splitlines()
+            assert code != 0 and len(lines) == 1 and says in lines[0], (args, err)
+    code, out, _ = run_cli("calibrate", "thermal", "--help")
+    assert "--sensor" in out and "--channel" in out and "--imu" not in out
+
+
 def test_clear_errors(run_cli, files, tmp_path):
     code, out, err = run_cli("calibrate", "accel", "-o", tmp_path / "a.json")
     assert code == 1 and "FILE or --source" in err

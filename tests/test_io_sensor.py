@@ -459,15 +459,16 @@ def test_info_shows_the_sensor_and_the_arbitrary_unit(run_cli, ring):
     assert "датчик: seg2" in out and "относительные единицы" in out
 
 
-def test_thermal_chooses_the_sensor_with_imu(run_cli, tmp_path, ring):
-    path, _ = ring  # --sensor there names the triad (acc, gyr, mag)
+def test_thermal_chooses_the_sensor_with_sensor_as_every_command(run_cli, tmp_path, ring):
+    path, _ = ring  # the triad is --channel there; --imu, the old name of --sensor, still runs
     code, _, err = run_cli("calibrate", "thermal", path, "-o", tmp_path / "t.json", "--rate", "40")
-    assert code == 1 and "--imu seg1" in err and err.strip().count("\n") == 0
-    code, _, err = run_cli(
-        "calibrate", "thermal", path, "-o", tmp_path / "t.json", "--rate", "40",
-        "--imu", "seg2", "--units", "acc=m/s2,gyr=rad/s,mag=au",
-    )  # fmt: skip
-    assert code == 1 and "no temp channel" in err.splitlines()[-1]
+    assert code == 1 and "--sensor seg1" in err and err.strip().count("\n") == 0
+    for flag in ("--sensor", "--imu"):
+        code, _, err = run_cli(
+            "calibrate", "thermal", path, "-o", tmp_path / "t.json", "--rate", "40",
+            flag, "seg2", "--units", "acc=m/s2,gyr=rad/s,mag=au",
+        )  # fmt: skip
+        assert code == 1 and "no temp channel" in err.splitlines()[-1], (flag, err)
 
 
 # --- the real RING recordings ----------------------------------------------------------

@@ -483,20 +483,63 @@ def mag(
         _plot(lambda: plot_mag(rec.mag, cal, lang), save, "calibrate_mag.png", lang)
 
 
+_TRIADS = ("acc", "gyr", "mag")
+
+
+def _thermal_choice(channel, sensor_name, imu) -> tuple[str, str | None]:
+    """(triad, sensor NAME) from --channel, --sensor and the old spellings, which still run:
+    --sensor acc|gyr|mag named the triad here (no sensor of a file is called so) and --imu the
+    sensor."""
+    from imukit.errors import ImukitError
+
+    if sensor_name in _TRIADS:
+        if channel not in (None, sensor_name):
+            raise ImukitError(
+                Text(
+                    "--sensor {s} and --channel {c}: --channel chooses the triad, --sensor the sensor "
+                    "of a file that holds several (seg2, IMU2); give the triad once",
+                    "--sensor {s} и --channel {c}: --channel выбирает триаду, --sensor — датчик файла, "
+                    "где их несколько (seg2, IMU2); укажите триаду один раз",
+                    s=sensor_name,
+                    c=channel,
+                )
+            )
+        channel, sensor_name = sensor_name, None
+    if imu is not None:
+        if sensor_name not in (None, imu):
+            raise ImukitError(
+                Text(
+                    "--imu {i} and --sensor {s}: --imu is the old name of --sensor; give it once",
+                    "--imu {i} и --sensor {s}: --imu — старое имя --sensor; укажите его один раз",
+                    i=imu,
+                    s=sensor_name,
+                )
+            )
+        sensor_name = imu
+    if channel is None:
+        channel = "acc"
+    if channel not in _TRIADS:
+        raise ImukitError(
+            Text(
+                "--channel {c}: use acc, gyr or mag",
+                "--channel {c}: укажите acc, gyr или mag",
+                c=channel,
+            )
+        )
+    return channel, sensor_name
+
+
 @calibrate_app.command("thermal")
 def thermal(
     file: Path = typer.Argument(
         ..., help="Recording at rest with a temp channel while the temperature changes."
     ),
     output: Path = OUT_OPT,
-    sensor: str = typer.Option("acc", "--sensor", help="Which triad: acc, gyr or mag."),
-    imu: str | None = typer.Option(
-        None,
-        "--imu",
-        metavar="NAME",
-        help="Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z), read sensor NAME's "
-        "columns (--sensor is the triad here).",
+    channel: str | None = typer.Option(
+        None, "--channel", "-c", help="Which triad: acc (default), gyr or mag."
     ),
+    sensor_name: str | None = SENSOR_OPTION,
+    imu: str | None = typer.Option(None, "--imu", hidden=True),  # --sensor's old name here
     degree: int = typer.Option(
         2, "--degree", help="Polynomial degree of offset and sensitivity in temperature."
     ),
@@ -515,7 +558,7 @@ def thermal(
 ) -> None:
     """Temperature: offset and sensitivity against temperature (polynomials), from a thermal ramp.
 
-    Example: imukit calibrate thermal ramp.csv -o acc_thermal.json --sensor acc
+    Example: imukit calibrate thermal ramp.csv -o acc_thermal.json --channel acc
     """
     import numpy as np
 
@@ -525,11 +568,9 @@ def thermal(
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
+    sensor, sensor_name = _thermal_choice(channel, sensor_name, imu)
     rec = load_recording(
-        file,
-        lang,
-        **reading(even_time, skip_bad_lines, rate, segment, imu, units),
-        sensor_flag="--imu",
+        file, lang, **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units)
     )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
     con = console()

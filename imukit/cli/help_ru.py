@@ -21,7 +21,6 @@ RU: dict[str, str] = {
     "The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s (refused for a file that has its own time stamps).": "Частота дискретизации, Гц, для CSV без столбца времени: строка k получает время k/HZ с (не принимается для файла со своими метками времени).",
     "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z, 'IMU2 Gyro X'), read sensor NAME's columns as if the name were absent; shared time columns are kept.": "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z, «IMU2 Gyro X») прочитать столбцы датчика NAME так, будто имени в них нет; общие столбцы времени сохраняются.",
     "Units of the CSV columns that state none, e.g. acc=m/s2,gyr=rad/s,mag=uT (mag=au: arbitrary units, direction only); a unit the header states always wins.": "Единицы столбцов CSV, у которых они не указаны, например acc=m/s2,gyr=rad/s,mag=uT (mag=au: относительные единицы, только направление); единицы, указанные в заголовке, всегда главнее.",
-    "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z), read sensor NAME's columns (--sensor is the triad here).": "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z) прочитать столбцы датчика NAME (--sensor здесь выбирает триаду).",
     "Save the figure (.png, .svg, .pdf); implies --plot.": "Сохранить рисунок (.png, .svg, .pdf); включает --plot.",
     "Recording (.csv, .csv.gz, .npz); omit it with --source.": "Запись (.csv, .csv.gz, .npz); с --source её не указывают.",
     "Calibration file to write (.json).": "Куда записать калибровку (.json).",
@@ -185,9 +184,9 @@ RU: dict[str, str] = {
     "sphere (hard iron), ellipsoid (hard + soft iron), circle / ellipse (one-axis turn), auto.": "sphere (жёсткое железо), ellipsoid (жёсткое и мягкое железо), circle / ellipse (поворот вокруг одной оси), auto.",
     "Local field magnitude, µT (default: estimated; soft iron then keeps the volume).": "Модуль местного поля, мкТл (по умолчанию оценивается; тогда поправка мягкого железа сохраняет объём).",
     # calibrate thermal
-    "Temperature: offset and sensitivity against temperature (polynomials), from a thermal ramp.\n\nExample: imukit calibrate thermal ramp.csv -o acc_thermal.json --sensor acc": "Температура: зависимость смещения нуля и чувствительности от температуры (полиномы) по записи с плавным нагревом или охлаждением.\n\nПример: imukit calibrate thermal ramp.csv -o acc_thermal.json --sensor acc",
+    "Temperature: offset and sensitivity against temperature (polynomials), from a thermal ramp.\n\nExample: imukit calibrate thermal ramp.csv -o acc_thermal.json --channel acc": "Температура: зависимость смещения нуля и чувствительности от температуры (полиномы) по записи с плавным нагревом или охлаждением.\n\nПример: imukit calibrate thermal ramp.csv -o acc_thermal.json --channel acc",
     "Recording at rest with a temp channel while the temperature changes.": "Запись в покое с каналом temp, пока температура меняется.",
-    "Which triad: acc, gyr or mag.": "Какая триада: acc, gyr или mag.",
+    "Which triad: acc (default), gyr or mag.": "Какая триада: acc (по умолчанию), gyr или mag.",
     "Polynomial degree of offset and sensitivity in temperature.": "Степень полиномов смещения и чувствительности по температуре.",
     "Local gravity, m/s² (for acc).": "Местное ускорение свободного падения, м/с² (для acc).",
     # dev
