@@ -410,7 +410,28 @@ def _phyphox(files: dict[str, bytes], path: Path, skip_bad: bool) -> Recording:
         _refuse_non_inertial(files, path)
     device, platform = _phyphox_device(files, path)
     meta = {"source": "phone:phyphox", "app": "phyphox", "device": device, "platform": platform}
-    return _merge(series, meta, path, notes, used, rest=rest)
+    return _merge(series, meta, path, notes, used, rest=rest, epoch0=_phyphox_start(files, path))
+
+
+def _phyphox_start(files: dict[str, bytes], path: Path) -> float | None:
+    """The Unix time at experiment time 0, from meta/time.csv's first START event (its
+    "experiment time" and "system time", s); None without one."""
+    for name, raw in files.items():
+        if _stem(name) == "time" and "meta" in name.lower():
+            rows = text_rows(raw, _where(path, name))
+            if not rows:
+                return None
+            head = [h.lower() for h in rows[0]]
+            if not {"event", "experiment time", "system time"} <= set(head):
+                return None
+            e, x, u = (head.index(k) for k in ("event", "experiment time", "system time"))
+            for r in rows[1:]:
+                if len(r) > max(e, x, u) and r[e].upper() == "START":
+                    try:
+                        return float(r[u]) - float(r[x])
+                    except ValueError:
+                        return None
+    return None
 
 
 def _unit(u: str) -> str:
@@ -493,10 +514,15 @@ def _sl_table(
         if ax and ax not in cols:
             cols[ax] = data[:, j]
         cols.setdefault(h.strip().lower(), data[:, j])
+    cols["_start"] = np.array(np.nan)  # Unix time at _t = 0, s (NaN: the file does not say)
     if t_elapsed is not None and np.isfinite(t_elapsed).any():
         cols["_t"] = t_elapsed  # seconds since the start: survives a spreadsheet's rounding
+        if t_epoch is not None and np.isfinite(t_epoch - t_elapsed).any():
+            cols["_start"] = np.array(np.nanmedian(t_epoch * 1e-9 - t_elapsed))
     elif t_epoch is not None and np.isfinite(t_epoch).any():
         cols["_t"] = (t_epoch - np.nanmin(t_epoch)) * 1e-9
+        cols["_start"] = np.array(np.nanmin(t_epoch) * 1e-9)
+        cols["_epoch_only"] = np.array(True)
     else:
         raise DataFormatError(
             f"{name}: no time column (seconds_elapsed or time) among {', '.join(header)}; rename it back",
@@ -547,6 +573,7 @@ def _sensor_logger(
             ru="CSV из Sensor Logger распознаётся по имени файла (TotalAcceleration.csv, Gyroscope.csv, "
             "Magnetometer.csv, Barometer.csv, ...); сохраните исходные имена или импортируйте весь zip",
         )
+    epoch0 = _one_start(tables)
     meta_row = _metadata(files, path)
     named = meta_row.get("platform", "").strip().lower()
     if platform is None and named in ("ios", "android"):
@@ -692,7 +719,22 @@ def _sensor_logger(
     not_read = sorted(
         n for n in files if _stem(n).replace("_", "").replace(" ", "") in _OTHER_FILES
     )
-    return _merge(series, meta, path, notes, used, raw_mag, rest, not_read)
+    return _merge(series, meta, path, notes, used, raw_mag, rest, not_read, epoch0)
+
+
+def _one_start(tables: dict) -> float | None:
+    """The Unix time at the files' common t = 0 (their seconds_elapsed's); a file with only
+    epoch stamps (``time``: a spreadsheet dropped the other) is moved onto that zero in place,
+    so that its samples line up with the other files' (each was counted from its own first)."""
+    starts = {r: float(tb["_start"]) for r, tb in tables.items() if np.isfinite(tb["_start"])}
+    if not starts:
+        return None
+    elapsed = [v for r, v in starts.items() if "_epoch_only" not in tables[r]]
+    zero = float(np.median(elapsed)) if elapsed else min(starts.values())
+    for r, tb in tables.items():
+        if "_epoch_only" in tb:
+            tb["_t"] = tb["_t"] + (starts[r] - zero)
+    return zero
 
 
 def _pick_acc(tables: dict, uncalibrated: bool, platform: str | None) -> str | None:
@@ -845,7 +887,10 @@ def _merge(
     raw_mag: dict | None = None,
     rest: list[_Rest] = (),
     not_read: list[str] = (),
+    epoch0: float | None = None,
 ) -> Recording:
+    """One Recording from the sensors' ``series`` (t from 0 at the first kept sample);
+    ``epoch0``: the Unix time of the series' t = 0, when the export says it."""
     cleaned, rows_of = {}, {}
     for k, (t_raw, v) in series.items():
         t_raw, v = np.asarray(t_raw, float), np.asarray(v, float)
@@ -950,6 +995,7 @@ def _merge(
         "resampled": sorted(k for k in series if k != base),
         "files": used,
         "t0_s": t0,
+        **(timebase.origin(epoch0 + t0) if epoch0 is not None else {}),
         "gaps": gaps,
         "notes": [n.to_dict() for n in notes],
     }

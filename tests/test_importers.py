@@ -371,3 +371,32 @@ def test_a_folder_of_a_makers_recordings_is_not_called_an_export_without_sensors
         assert str(tmp_path / "logs" / "arduino.csv") in err and err.strip().count("\n") == 0
     for name in ("arduino.csv", "bom.csv"):
         assert run_cli("info", tmp_path / "logs" / name)[0] == 0
+
+
+def test_phyphox_keeps_the_clock_time_of_its_start(tmp_path):
+    # meta/time.csv as phyphox writes it: the system time (Unix s) at each START and PAUSE;
+    # t = 0 is the first sample every sensor has (experiment time 0.02 s here)
+    ta, tg = _t(100.0, 300), _t(100.0, 300, 0.02)
+    files = {
+        "Accelerometer.csv": _phyphox_csv(
+            ["Time (s)"] + [f"Acceleration {a} (m/s^2)" for a in "xyz"],
+            [ta, 0 * ta, 0 * ta, 9.8 + 0 * ta],
+        ),
+        "Gyroscope.csv": _phyphox_csv(
+            ["Time (s)"] + [f"Gyroscope {a} (rad/s)" for a in "xyz"], [tg, 0 * tg, 0 * tg, 0 * tg]
+        ),
+        "meta/time.csv": '"event","experiment time","system time","system time text"\n'
+        '"START",0.000000000E0,1759652400.000,"2025-10-05 10:20:00.000 UTC+02:00"\n'
+        '"PAUSE",1.330727321E0,1759652401.331,"2025-10-05 10:20:01.331 UTC+02:00"\n'
+        '"START",1.330727321E0,1759652405.512,"2025-10-05 10:20:05.512 UTC+02:00"\n',
+    }
+    folder = tmp_path / "export"
+    for name, text in files.items():
+        (folder / name).parent.mkdir(parents=True, exist_ok=True)
+        (folder / name).write_text(text)
+    rec = load_phone(folder)
+    assert rec.meta["t0_s"] == pytest.approx(0.02)
+    assert rec.meta["time_origin_s"] == pytest.approx(1759652400.02)
+    assert rec.meta["start_utc"] == "2025-10-05T08:20:00.020Z"
+    (folder / "meta" / "time.csv").unlink()  # no time reference: nothing made up
+    assert "time_origin_s" not in load_phone(folder).meta

@@ -469,3 +469,47 @@ def test_the_columns_no_channel_uses_are_kept_when_on_the_base_stamps_and_named_
     _, rows = _csv_rows(IPHONE / "Barometer.csv")
     np.testing.assert_array_equal(ios.extra["relativeAltitude"], [float(r[2]) for r in rows])
     assert "files not read (no inertial data): Location.csv" in _notes(ios)
+
+
+def test_the_recordings_clock_start_is_kept_and_written_back(tmp_path):
+    # t counts from the first sample every sensor has (seconds_elapsed 0.4173 s); the export's
+    # epoch stamp of that row of TotalAcceleration.csv is 1679068247616337200 ns
+    rec = load_phone(ANDROID)
+    assert rec.meta["t0_s"] == pytest.approx(0.417337158, abs=1e-9)
+    assert rec.meta["time_origin_s"] == pytest.approx(1679068247.6163372, abs=1e-6)
+    assert rec.meta["start_utc"] == "2023-03-17T15:50:47.616Z"  # Metadata.csv: 2023-03-17_15-50-47
+    # the iPhone's barometer starts 0.52 s before its seconds_elapsed zero: its first stamp
+    assert load_phone(IPHONE).meta["time_origin_s"] == pytest.approx(1679557829.8511002, abs=1e-6)
+    from imukit.io.reader import load
+
+    for name in ("saved.csv", "saved.csv.gz", "saved.npz"):
+        rec.save(tmp_path / name)
+        again = load(tmp_path / name)
+        assert again.meta["start_utc"] == rec.meta["start_utc"], name
+        assert again.meta["time_origin_s"] == rec.meta["time_origin_s"], name
+
+
+def test_a_file_that_lost_seconds_elapsed_stays_on_the_others_clock(tmp_path):
+    # a spreadsheet kept only the epoch stamps of Gyroscope.csv: its samples are placed on the
+    # other files' zero (they were counted from the gyroscope's own first stamp, 0.41 s late)
+    rec = load_phone(ANDROID)
+    cut = _copy(ANDROID, tmp_path / "x")
+    head, rows = _csv_rows(ANDROID / "Gyroscope.csv")
+    keep = [j for j, h in enumerate(head) if h != "seconds_elapsed"]
+    (cut / "Gyroscope.csv").write_text(
+        "\n".join(",".join(r[j] for j in keep) for r in [head, *rows]) + "\n"
+    )
+    moved = load_phone(cut)
+    assert moved.meta["time_origin_s"] == pytest.approx(rec.meta["time_origin_s"], abs=1e-6)
+    np.testing.assert_allclose(moved.t, rec.t, atol=1e-6)
+    np.testing.assert_allclose(moved.gyr, rec.gyr, atol=1e-6)
+
+
+def test_info_and_import_say_when_the_phone_recording_started(tmp_path, run_cli):
+    code, out, _ = run_cli("info", ANDROID)
+    assert code == 0 and "started: 2023-03-17 15:50:47.616 UTC" in out, out
+    saved = tmp_path / "phone.csv"
+    code, _, err = run_cli("import", ANDROID, "-o", saved)
+    assert code == 0, err
+    code, out, _ = run_cli("info", saved, "--lang", "ru")
+    assert code == 0 and "начало записи: 2023-03-17 15:50:47.616 UTC" in out, out

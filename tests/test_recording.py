@@ -101,7 +101,11 @@ BAD = {
     "missing-column": (HEADER + "t,acc_x,acc_y\n0,1,2\n", "line 3.*acc channel has no z column"),
     "missing-time": (HEADER + "acc_x,acc_y,acc_z\n1,2,3\n", "line 3.*no time column"),
     "non-numeric": (HEADER + "t,temp\n0,20\n0.1,warm\n", r"line 5.*not a number.*warm"),
-    "short-row": (HEADER + "t,temp\n0,20\n0.1\n", r"line 5.*1 values where the header has 2"),
+    # not the last line: a cut-off last line is left out with a note (test_io_cut_end.py)
+    "short-row": (
+        HEADER + "t,temp\n0,20\n0.1\n0.2,20\n",
+        r"line 5.*1 values where the header has 2",
+    ),
     "nan": (
         HEADER + "t,temp\n0,20\n0.1,nan\n",
         r"line 5.*NaN or infinite value 'nan' in column temp",

@@ -264,6 +264,9 @@ def info(
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
     if "sensor_name" in rec.meta:
         c.print(tr("sensor: ", "датчик: ", lang) + str(rec.meta["sensor_name"]))
+    if "start_utc" in rec.meta:  # the clock's time at t = 0 (a phone's, a logger's epoch stamps)
+        when = str(rec.meta["start_utc"]).replace("T", " ").replace("Z", " UTC")
+        c.print(tr("started: ", "начало записи: ", lang) + when)
     if "mag_au_scale_uT" in rec.meta:  # --units mag=au: a direction, not a field strength
         c.print(
             Text(

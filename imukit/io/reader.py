@@ -1073,7 +1073,7 @@ def _read_rows(
         )
     meta = dict(d.meta) if d.meta else {}
     if abs(t0) >= EPOCH_S:
-        meta["time_origin_s"] = t0  # Unix time of the first sample: t counts from it
+        meta.update(timebase.origin(t0))  # Unix time of the first sample: t counts from it
     elif d.clock:  # seconds of the day are no origin to keep: t = 0 at the first clock time
         h, m = divmod(t0, 3600.0)
         notes.append(

@@ -19,6 +19,7 @@
 
 from __future__ import annotations
 
+import datetime
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,6 +32,18 @@ RESET_PERIODS = 5.0
 """Time going back by more than this many periods, and staying back, is a clock restart."""
 MAX_REPAIR_FRACTION = 0.25
 """More bad stamps than this fraction of the samples: the stamps are not usable as they are."""
+
+
+def origin(unix_s: float) -> dict:
+    """The metadata of a recording whose t = 0 is the Unix time ``unix_s``: the number
+    (``time_origin_s``) and, for a reader, the same instant in UTC, ISO 8601 (``start_utc``)."""
+    out = {"time_origin_s": float(unix_s)}
+    try:
+        when = datetime.datetime.fromtimestamp(unix_s, datetime.timezone.utc)
+    except (OverflowError, OSError, ValueError):  # far beyond any clock: the number alone
+        return out
+    out["start_utc"] = when.isoformat(timespec="milliseconds").replace("+00:00", "Z")
+    return out
 
 
 @dataclass(frozen=True)
