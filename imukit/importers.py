@@ -1094,35 +1094,27 @@ def _plausibility(kw: dict, used: dict, raw_mag: dict | None = None) -> list[Tex
             )
     if "mag" in kw:
         m = float(np.median(np.linalg.norm(kw["mag"], axis=1)))
+        # what and what to do, in two terminal lines; the phone's estimate is in
+        # meta["phone_mag_offset_uT"], the why in DESIGN.md ("Phone exports")
         if not 20.0 <= m <= 70.0 and raw_mag is not None:
             notes.append(
                 Text(
-                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT, "
-                    "and {u} reads {mu:.1f} µT: the phone subtracts its own hard-iron estimate of "
-                    "{b:.1f} µT, which does not fit here (a magnet or steel near the phone, or a stale "
-                    "calibration); kept as recorded — calibrate from a recording turned in all "
-                    "directions (imukit calibrate mag)",
-                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл, а {u} "
-                    "даёт {mu:.1f} мкТл: телефон вычитает свою оценку смещения (hard iron) {b:.1f} мкТл, "
-                    "и она здесь не подходит (рядом магнит или сталь, или устаревшая калибровка); "
-                    "оставлено как записано — откалибруйте по записи, повёрнутой во все стороны "
-                    "(imukit calibrate mag)",
+                    "{f}: {m:.1f} µT, not the Earth's 20–70: the phone's hard-iron estimate, "
+                    "{b:.1f} µT, is off (kept as is; imukit calibrate mag)",
+                    "{f}: {m:.1f} мкТл, а не земные 20–70: оценка hard iron телефона, {b:.1f} мкТл, "
+                    "неверна (оставлено; imukit calibrate mag)",
                     f=used["mag"],
                     m=m,
-                    u=raw_mag["file"],
-                    mu=raw_mag["size"],
                     b=float(np.linalg.norm(raw_mag["offset"])),
                 )
             )
         elif not 20.0 <= m <= 70.0 and "uncalibrated" in used["mag"].lower():
             notes.append(
                 Text(
-                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT: "
-                    "an uncalibrated field includes the phone's own hard-iron offset; calibrate it from "
-                    "a recording turned in all directions (imukit calibrate mag)",
-                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл: "
-                    "некалиброванное поле включает собственное смещение (hard iron) телефона; "
-                    "откалибруйте его по записи, повёрнутой во все стороны (imukit calibrate mag)",
+                    "{f}: {m:.1f} µT, not the Earth's 20–70: the raw field holds the phone's own "
+                    "hard iron (imukit calibrate mag)",
+                    "{f}: {m:.1f} мкТл, а не земные 20–70: в сыром поле есть hard iron самого "
+                    "телефона (imukit calibrate mag)",
                     f=used["mag"],
                     m=m,
                 )
@@ -1130,10 +1122,10 @@ def _plausibility(kw: dict, used: dict, raw_mag: dict | None = None) -> list[Tex
         elif not 20.0 <= m <= 70.0:
             notes.append(
                 Text(
-                    "{f}: the magnetic field's median size is {m:.1f} µT, outside the Earth's 20–70 µT: "
-                    "steel or a magnet nearby, or the phone's compass calibration is off",
-                    "{f}: медианная величина магнитного поля {m:.1f} мкТл, вне земных 20–70 мкТл: рядом "
-                    "сталь или магнит, или у телефона сбита калибровка компаса",
+                    "{f}: {m:.1f} µT, not the Earth's 20–70: steel or a magnet nearby, or the "
+                    "phone's compass calibration is off",
+                    "{f}: {m:.1f} мкТл, а не земные 20–70: рядом сталь или магнит, или у телефона "
+                    "сбита калибровка компаса",
                     f=used["mag"],
                     m=m,
                 )

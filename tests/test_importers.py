@@ -347,7 +347,7 @@ def test_a_single_phone_file_is_named_once_in_its_notes(run_cli):
         assert code == 0 and "Magnetometer.csv: Magnetometer.csv" not in err, err
         assert err.startswith("Magnetometer.csv: ") and ("µT" in err or "мкТл" in err), err
     code, _, err = run_cli("info", path.parent)
-    assert "samsung_a520f_sensorlogger: Magnetometer.csv: the magnetic field" in err, err
+    assert "samsung_a520f_sensorlogger: Magnetometer.csv: 13.0 µT, not the Earth" in err, err
 
 
 def test_a_folder_of_a_makers_recordings_is_not_called_an_export_without_sensors(tmp_path, run_cli):

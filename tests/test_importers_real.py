@@ -52,7 +52,7 @@ def test_a_real_android_export_reads_with_the_earths_physics():
     assert np.abs(rec.gyr.mean(axis=0)).max() < 0.01  # rad/s, at rest
     assert rec.meta["sample_rate_hz"] == pytest.approx(50.0, rel=0.02)  # the mean rate: 49.4 Hz
     # this phone's calibrated field is ~13 µT, not the Earth's: said, not hidden or changed
-    assert "outside the Earth's 20–70 µT" in _notes(rec)
+    assert "Magnetometer.csv: 13.0 µT, not the Earth's 20–70" in _notes(rec), _notes(rec)
     np.testing.assert_allclose(np.linalg.norm(rec.mag, axis=1).mean(), 13.1, atol=0.3)
 
 
@@ -70,8 +70,14 @@ def test_the_samsung_field_is_the_phones_raw_field_less_its_own_offset():
     )  # the same raw sample (the files' stamps differ by ~0.3 ms)
     np.testing.assert_allclose(raw.mag[k][close] - offset, rec.mag[close], atol=0.7)  # ~1 LSB
     notes = _notes(rec)
-    assert "and MagnetometerUncalibrated.csv reads 76." in notes and "estimate of 66.5 µT" in notes
-    assert "hard-iron offset" in _notes(raw)
+    assert "the phone's hard-iron estimate, 66.5 µT, is off (kept as is" in notes, notes
+    assert "the raw field holds the phone's own hard iron" in _notes(raw)
+    # each said in two 80-column lines, as imukit prints it ("NAME: note"), en and ru
+    for r in (rec, raw):
+        for n in r.meta["notes"]:
+            if "µT" in n["en"]:
+                for lang in ("en", "ru"):
+                    assert len(f"{ANDROID.name}: {n[lang]}") <= 160, n[lang]
 
 
 def test_a_zip_and_its_folder_import_the_same(tmp_path):
@@ -377,7 +383,7 @@ def test_every_reading_command_takes_a_phone_export_directly(tmp_path, run_cli):
         np.testing.assert_array_equal(rec.acc, ref.acc)
         assert rec.meta["source"] == "phone:sensorlogger"
         code, out, err = run_cli("info", src, "--lang", "en")
-        assert code == 0, err and "phone:sensorlogger" in out and "outside the Earth" in err
+        assert code == 0, err and "phone:sensorlogger" in out and "not the Earth's" in err
     gyr = load(ANDROID / "Gyroscope.csv")
     assert gyr.channels == ["gyr"] and len(gyr) == len(_csv_rows(ANDROID / "Gyroscope.csv")[1])
     # Sensor Logger's barometer is in mbar: read as such, not as an unlabelled (Pa) column

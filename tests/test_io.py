@@ -429,6 +429,23 @@ def test_bursty_host_stamps_are_not_gaps_and_even_time_places_them():
     np.testing.assert_allclose(np.diff(even), (t[-1] - t[0]) / (len(t) - 1))
 
 
+def test_the_bursts_note_says_what_and_what_to_do_in_two_lines(tmp_path, run_cli):
+    # a host stamping a serial stream on receipt: 5 samples 2 ms apart every 50 ms (100 Hz)
+    t = np.concatenate([k * 0.05 + np.arange(5) * 0.002 for k in range(400)])
+    path = tmp_path / "static_10min_z_up_hmc5883l.csv"  # a real file's name, of its length
+    path.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n" + "".join(f"{v:.4f},0,0,1\n" for v in t))
+    for lang, words in (
+        (
+            "en",
+            "time stamps come in bursts (stamped on receipt?): the rate is their mean, 100.2 Hz",
+        ),
+        ("ru", "метки времени идут пачками (ставятся при приёме?): частота — их среднее, 100,2 Гц"),
+    ):
+        code, _, err = run_cli("info", path, "--lang", lang)
+        note = next(ln for ln in err.splitlines() if "--even-time" in ln)
+        assert code == 0 and words in note and len(note) <= 160, (len(note), note)
+
+
 def test_small_real_files_read_without_options(refdata):
     vqf = load(refdata / "vqf_testdata" / "imu_data.csv.gz")
     assert vqf.channels == ["acc", "gyr", "mag"] and vqf.sample_rate == pytest.approx(

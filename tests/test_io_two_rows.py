@@ -196,9 +196,12 @@ def test_pandas_shape_needs_a_rate_and_says_the_index_is_no_time(tmp_path):
     _pandas_like(f)
     with pytest.raises(DataFormatError) as exc:
         load(f, sensor="left_sensor", units="acc=m/s2,gyr=deg/s")
-    assert "--rate" in str(exc.value) and "'sensor axis', counts the rows 0, 1, 2" in str(exc.value)
-    assert "индекс таблицы" in exc.value.message("ru")
-    with pytest.raises(DataFormatError, match="2 sensors .*--sensor left_sensor"):
+    assert str(exc.value).endswith("no time ('sensor axis' counts the rows); add --rate HZ")
+    assert "«sensor axis»: номера строк" in exc.value.message("ru")
+    with pytest.raises(
+        DataFormatError,
+        match="2 sensors .*--sensor left_sensor, and give their units, --units acc=m/s2,gyr=rad/s",
+    ):
         load(f, rate=204.8)
     with pytest.raises(DataFormatError, match="without units: left_sensor acc_x"):
         load(f, rate=204.8, sensor="left_sensor")
@@ -297,32 +300,49 @@ def test_an_unnamed_first_column_that_rises_evenly_is_offered_as_time(tmp_path, 
     with pytest.raises(DataFormatError) as exc:
         load(f, units=units, sensor="left_sensor")
     text = exc.value.message("en")
-    assert "the first column has no name and rises evenly by 0.00488281 from 0" in text, text
-    assert "--rate 204.8)" in text and "found: left_sensor acc_x/y/z, left_sensor gyr_x/y/z" in text
+    assert text.endswith("no time (the unnamed first column: 204.8 Hz?); add --rate 204.8"), text
     opts = ("--units", "acc=m/s2,gyr=dps", "--sensor", "left_sensor")
     code, _, err = run_cli("info", f, *opts, "--lang", "ru")
-    assert code == 1 and "шагом 0,00488281: секунды при 204,8 Гц?" in err, err
-    assert "--rate 204.8)" in err and err.strip().count("\n") == 0
+    assert code == 1 and "(первый столбец, без имени: 204,8 Гц?); нужно --rate 204.8\n" in err, err
+    assert err.strip().count("\n") == 0
+    # without the options: one refusal names all three
+    code, _, err = run_cli("info", f)
+    assert code == 1 and "add --rate 204.8 --sensor left_sensor --units acc=m/s2,gyr=rad/s" in err
     rec = load(f, units=units, sensor="left_sensor", rate=204.8)
     assert len(rec) == 300 and rec.t[-1] == pytest.approx(299 / 204.8)
 
 
-def test_the_no_time_refusal_also_asks_for_the_sensor(tmp_path, run_cli):
+def test_the_no_time_refusal_names_every_option_to_add_in_two_lines(tmp_path, run_cli):
     # gaitmap's file took three runs, each refusal naming one more option: --rate, then
-    # --sensor, then --units; the first one now names the sensor too
+    # --sensor, then --units; now the first names all three, and fits two 80-column lines
     f = tmp_path / "imu_sample_not_rotated.csv"
     rows = "".join(f"{k}" + ",0.1,0.2,9.8,1,2,3" * 2 + "\n" for k in range(300))
     groups = ",".join(["left_sensor"] * 6 + ["right_sensor"] * 6)
     f.write_text(
         f"sensor,{groups}\naxis" + ",acc_x,acc_y,acc_z,gyr_x,gyr_y,gyr_z" * 2 + "\n" + rows
     )
-    code, _, err = run_cli("info", f, "--lang", "en")
-    assert code == 1 and "--rate HZ" in err and "then choose a sensor, --sensor left_sensor" in err
-    code, _, err = run_cli("info", f, "--lang", "ru")
-    assert code == 1 and "затем выберите датчик: --sensor left_sensor (в файле их 2)" in err, err
-    code, _, err = run_cli("info", f, "--rate", "204.8", "--sensor", "left_sensor")
-    assert code == 1 and "--units acc=m/s2,gyr=rad/s" in err, err
-    one = tmp_path / "nt.csv"
+    add = "--sensor left_sensor --units acc=m/s2,gyr=rad/s"
+    lines = {}
+    for lang in ("en", "ru"):
+        code, _, err = run_cli("info", f, "--lang", lang)
+        assert code == 1 and f" {add}\n" in err, err
+        lines[lang] = err.strip().replace(str(f), f.name)  # as run in the file's folder
+        assert len(lines[lang]) <= 160, (len(lines[lang]), lines[lang])
+    assert lines["en"].endswith("no time ('sensor axis' counts the rows); add --rate HZ " + add)
+    assert "нет времени («sensor axis»: номера строк); нужно --rate ГЦ " + add in lines["ru"]
+    # what is still missing after each option given, named at once
+    code, _, err = run_cli("info", f, "--sensor", "left_sensor")
+    assert code == 1 and "add --rate HZ --units acc=m/s2,gyr=rad/s" in err, err
+    code, _, err = run_cli("info", f, "--units", "acc=m/s2,gyr=dps")  # no "no acc column"
+    assert code == 1 and err.rstrip().endswith("add --rate HZ --sensor left_sensor"), err
+    code, _, err = run_cli("info", f, "--rate", "204.8", "--lang", "ru")
+    assert code == 1 and "--sensor left_sensor, и укажите их единицы: --units acc=m/s2" in err
+    code, _, err = run_cli("info", f, "--rate", "204.8", "--units", "acc=m/s2,gyr=dps")
+    assert code == 1 and err.rstrip().endswith("choose it with --sensor left_sensor"), err
+    opts = ("--rate", "204.8", "--sensor", "left_sensor", "--units", "acc=m/s2,gyr=dps")
+    code, out, err = run_cli("info", f, *opts)
+    assert code == 0 and "samples: 300" in out, err
+    one = tmp_path / "nt.csv"  # a maker's file: the refusal as before
     one.write_text("Accelerometer X,Accelerometer Y,Accelerometer Z\n0,0,1\n0,0,1\n0,0,1\n")
     code, _, err = run_cli("info", one)
     assert code == 1 and "--rate HZ; and give the columns' units, e.g. --units acc=m/s2" in err

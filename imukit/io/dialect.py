@@ -722,20 +722,22 @@ def check_sensor(
 
 
 def refuse_several_sensors(
-    cells, path, line: int, error=DataFormatError, flag: str = "--sensor"
+    cells, path, line: int, error=DataFormatError, flag: str = "--sensor", then: str | None = None
 ) -> None:
     """Raise ``error`` when a header no sensor column of which was understood names several
     sensors' triads: say so, and how to read one of them (rather than list the columns as
-    unknown)."""
+    unknown); ``then``: the --units its columns need too, said in the same refusal."""
     sensors, example = sensor_prefixes(cells)
     if len(sensors) < 2:
         return
     listed = ", ".join(sensors[:6]) + (", …" if len(sensors) > 6 else "")
     raise error(
         f"the file holds {len(sensors)} sensors ({listed}: columns such as {example}); "
-        f"imukit reads one at a time: choose it with {flag} {sensors[0]}",
+        f"imukit reads one at a time: choose it with {flag} {sensors[0]}"
+        + (f", and give their units, {then}" if then else ""),
         ru=f"в файле датчиков: {len(sensors)} ({listed}: столбцы вида {example}); imukit читает "
-        f"их по одному: выберите датчик, например {flag} {sensors[0]}",
+        f"их по одному: выберите датчик, например {flag} {sensors[0]}"
+        + (f", и укажите их единицы: {then}" if then else ""),
         path=path,
         line=line,
     )

@@ -39,6 +39,7 @@ from imukit.io.columns import (
     DEFAULT_UNITS,
     REFERENCE_COLUMNS,
     TRIADS,
+    parse_column,
     parse_units,
 )
 from imukit.io.dialect import (
@@ -52,6 +53,7 @@ from imukit.io.dialect import (
     is_comment,
     point_decimals,
     refuse_several_sensors,
+    sensor_columns,
     sensor_prefixes,
     sniff,
     split,
@@ -318,10 +320,10 @@ def _check_time(
     ):
         notes.append(
             Text(
-                "the time stamps come in bursts (a host stamping on receipt?); the rate is their mean, "
-                "{rate:.4g} Hz; --even-time places the samples evenly",
-                "метки времени идут пачками (их ставит компьютер при приёме?); частота — средняя, "
-                "{rate:.4g} Гц; --even-time разместит отсчёты равномерно",
+                "time stamps come in bursts (stamped on receipt?): the rate is their mean, "
+                "{rate:.4g} Hz; --even-time spaces them evenly",
+                "метки времени идут пачками (ставятся при приёме?): частота — их среднее, "
+                "{rate:.4g} Гц; --even-time расставит их равномерно",
                 rate=rate,
             ).pair()
         )
@@ -573,8 +575,10 @@ def _plan(
             continue
         slot[col.axis] = (j, unit)
     line = d.header_line
+    # several sensors, none chosen: what they need is said below, with the --sensor to add
+    sensors = sensor_prefixes(unitless + ignored)[0] if d.sensor is None else []
     for ch, want in given.items():
-        if ch not in took:
+        if ch not in took and len(sensors) < 2:
             whose = f" of sensor {d.sensor}" if d.sensor else ""
             whose_ru = f" у датчика {d.sensor}" if d.sensor else ""
             raise DataFormatError(
@@ -602,40 +606,51 @@ def _plan(
                 line=line,
             )
         have = _grouped([n for j, n in enumerate(d.names) if n and j not in d.others]) or "none"
+        units = _units_example(_needs_units(d, sensors, unitless, given))
+        index = _is_index(d, 0) and d.names[0]
+        evenly = not d.names[0].strip() and d.first_step and not d.row_counter
+        if index or evenly or len(sensors) > 1:
+            # a dataset's table (gaitmap's): every option the next runs would ask for, named
+            # now in one short line (what each means: the options' --help, DESIGN.md)
+            if index:
+                why = f" ('{d.names[0].strip()}' counts the rows)"
+                why_ru = f" («{d.names[0].strip()}»: номера строк)"
+            elif evenly:
+                hz = f"{1.0 / d.first_step:.6g}"
+                why = f" (the unnamed first column: {hz} Hz?)"
+                why_ru = (
+                    f" (первый столбец, без имени: {number(1.0 / d.first_step, 'ru', '.6g')} Гц?)"
+                )
+            else:
+                why = why_ru = ""
+            rate_hz = (
+                f"{1.0 / d.first_step:.6g}"
+                if evenly
+                else f"{d.rate_comment[1]:g}"
+                if d.rate_comment
+                else None
+            )
+            add = [f"--rate {rate_hz or 'HZ'}"]
+            add_ru = [f"--rate {rate_hz or 'ГЦ'}"]
+            if len(sensors) > 1:
+                add += [f"{d.sensor_flag} {sensors[0]}"]
+                add_ru += [f"{d.sensor_flag} {sensors[0]}"]
+            if units:
+                add, add_ru = add + [units], add_ru + [units]
+            raise DataFormatError(
+                f"no time{why}; add {' '.join(add)}",
+                ru=f"нет времени{why_ru}; нужно {' '.join(add_ru)}",
+                path=path,
+                line=line,
+            )
         said = said_ru = ""
         if d.rate_comment:  # offered, not taken: the user says whether the comment is right
             hz = f"{d.rate_comment[1]:g}"  # an option's value: a decimal point in Russian too
             said = f" (a comment says '{d.rate_comment[0]}': --rate {hz})"
             said_ru = f" (в комментарии сказано «{d.rate_comment[0]}»: --rate {hz})"
-        if _is_index(d, 0) and d.names[0]:  # pandas' index, 0, 1, 2, …: no time, say so
-            said += f" (the first column, '{d.names[0]}', counts the rows 0, 1, 2, …: a table's index, not time)"
-            said_ru += f" (первый столбец, «{d.names[0]}», считает строки 0, 1, 2, …: это индекс таблицы, а не время)"
-        elif not d.names[0].strip() and d.first_step and not d.row_counter:
-            # a header cell left empty over a column that rises evenly: time, offered, not taken
-            step, hz = f"{d.first_step:.6g}", f"{1.0 / d.first_step:.6g}"
-            said += (
-                f" (the first column has no name and rises evenly by {step} from 0: seconds at "
-                f"{hz} Hz? name it t_s, or give --rate {hz})"
-            )
-            said_ru += (
-                f" (у первого столбца нет имени, и он равномерно растёт от 0 с шагом "
-                f"{number(d.first_step, 'ru', '.6g')}: секунды при "
-                f"{number(1.0 / d.first_step, 'ru', '.6g')} Гц? назовите его "
-                f"t_s или укажите --rate {hz})"
-            )
-        # what the next runs would ask for too, said now: one refusal, not three in a row
-        sensors = sensor_prefixes(unitless + ignored)[0] if d.sensor is None else []
-        if len(sensors) > 1:
-            said += (
-                f"; then choose a sensor, {d.sensor_flag} {sensors[0]} ({len(sensors)} in the file)"
-            )
-            said_ru += (
-                f"; затем выберите датчик: {d.sensor_flag} {sensors[0]} (в файле их {len(sensors)})"
-            )
-        if unitless:
-            ex = _units_example(unitless, d)
-            said += f"; and give the columns' units, e.g. {ex}"
-            said_ru += f"; и укажите единицы столбцов, например {ex}"
+        if units:
+            said += f"; and give the columns' units, e.g. {units}"
+            said_ru += f"; и укажите единицы столбцов, например {units}"
         raise DataFormatError(
             f"no time column in the header (found: {have[:200]}); add one named like t_s, "
             f"'Time (s)' or 'Время, с', or give the sample rate with --rate HZ{said}",
@@ -684,7 +699,7 @@ def _plan(
             "«Ускорение X, м/с²», «Угловая скорость X, °/с»"
         )
         if unitless:
-            ex = _units_example(unitless, d)
+            ex = _units_example(_needs_units(d, [], unitless, {}))
             hint += (
                 f" (without units: {_grouped(unitless)}; give their units, e.g. {ex}, "
                 f"or write them in the header, e.g. '{unitless[0]} (g)')"
@@ -696,7 +711,10 @@ def _plan(
             advice = advice_ru = ""
         if d.sensor is None:
             # not a phone file's to try: a phone app writes one sensor per column name
-            refuse_several_sensors(ignored + unitless, path, line, flag=d.sensor_flag)
+            units = _units_example(_needs_units(d, sensors, unitless, given))
+            refuse_several_sensors(
+                ignored + unitless, path, line, flag=d.sensor_flag, then=units or None
+            )
         refusal = _NoSensorColumn(
             f"no sensor column understood{hint}{advice}",
             ru=f"ни один столбец датчиков не распознан{hint_ru}{advice_ru}",
@@ -706,7 +724,9 @@ def _plan(
         refusal.header_rows = d.header_rows
         raise refusal
     notes = list(d.notes)
-    extras = _Extras(candidates, unitless, _units_example(unitless, d), len(notes))
+    extras = _Extras(
+        candidates, unitless, _units_example(_needs_units(d, [], unitless, {})), len(notes)
+    )
     if d.sensor_auto:
         example = next(
             n for n, c in zip(d.names, d.columns, strict=True) if c and c.channel in TRIADS
@@ -849,14 +869,29 @@ def _check_stated(name: str, channel: str, have: str, want: str, path: Path, d: 
     )
 
 
-def _units_example(unitless: list[str], d: Dialect) -> str:
-    """--units for the channels of these unitless columns, in the channels' SI spellings."""
+def _needs_units(d: Dialect, sensors: list[str], unitless: list[str], given: dict) -> list[str]:
+    """The channels whose columns state no unit, in the header's order: of the first sensor
+    when the file holds several and none is chosen yet (their columns are not read yet)."""
     order = []
-    for n, c in zip(d.names, d.columns, strict=True):
-        if n in unitless and c is not None and c.channel not in order:
+    if len(sensors) > 1:
+        names, _ = sensor_columns(d.names, sensors[0], sensors)
+        cols = [
+            parse_column(n) if n and n != full else None
+            for n, full in zip(names, d.names, strict=True)
+        ]
+        cols = [c for c in cols if c is not None and c.unit is None and c.channel != "t"]
+    else:
+        cols = [c for n, c in zip(d.names, d.columns, strict=True) if n in unitless and c]
+    for c in cols:
+        if c.channel not in order and c.channel not in given:
             order.append(c.channel)
+    return order
+
+
+def _units_example(channels: list[str]) -> str:
+    """--units for these channels, in their SI spellings ("" for none)."""
     si = {"acc": "m/s2", "gyr": "rad/s", "mag": "uT", "t": "s", "pressure": "Pa", "temp": "C"}
-    return "--units " + ",".join(f"{c}={si[c]}" for c in order)
+    return ("--units " + ",".join(f"{c}={si[c]}" for c in channels)) if channels else ""
 
 
 class _Progress:
