@@ -9,6 +9,15 @@ imports or a missing folder; see imukit.course.dev.synthetic_class.
 ``--solved``: every student solved every exercise, nobody hostile (the issue's figure).
 ``--isolate off`` grades the same class without namespaces (the judge stays outside).
 
+    python benchmarks/bench_grade.py --share 0,2,6,14,22
+
+``--share`` measures instead what the sandbox's idle rule (sandbox.IDLE_S, IDLE_SHARE) rests
+on: a computing call beside N processes that compute too (all at nice 19, so the other
+users of a shared machine are slowed less than the measured ones), sampled as G samples it
+(every 50 ms, in windows of IDLE_S): the least share of a processor it got, and the least
+share of the time it ran or waited to run (what the rule counts), then the same of a call
+that sleeps.
+
 Prints a markdown table row; the last result is in benchmarks/grade.md.
 """
 
@@ -31,7 +40,11 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--solved", action="store_true", help="a fully solved, honest class")
     ap.add_argument("--isolate", choices=("on", "off", "auto"), default="auto")
+    ap.add_argument("--share", help="comma-separated counts of competing processes")
     args = ap.parse_args()
+    if args.share:
+        share([int(n) for n in args.share.split(",")])
+        return
 
     from imukit.course.dev import synthetic_class
     from imukit.course.grading import grade_class
@@ -87,6 +100,63 @@ def main() -> None:
                     )
     finally:
         shutil.rmtree(base, ignore_errors=True)
+
+
+def share(counts: list[int], cpu_s: float = 1.0) -> None:
+    """A call computing ``cpu_s`` CPU seconds beside each count of busy processes: the least
+    share of a processor it got in any window of IDLE_S wall seconds, and its wall / CPU."""
+    import collections as co
+    import signal
+    import subprocess
+    import sys
+
+    from imukit.course.sandbox import IDLE_S, IDLE_SHARE, _cpu_of, _run_or_wait
+
+    os.nice(19 - os.nice(0))
+    print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs; load average {os.getloadavg()}")
+    print(
+        f"| competing | call | wall (s) | wall / CPU | least CPU share in {IDLE_S:g} s "
+        f"| least run-or-wait share | idle below |"
+    )
+    print("|---|---|---|---|---|---|---|")
+    hog = "while True: pass"
+    for n in counts:
+        hogs = [subprocess.Popen([sys.executable, "-c", hog]) for _ in range(n)]
+        try:
+            time.sleep(0.5)
+            for kind in ("computes", "sleeps"):
+                pid = os.fork()
+                if pid == 0:
+                    if kind == "sleeps":
+                        time.sleep(2 * IDLE_S)
+                    t = time.process_time()
+                    while time.process_time() - t < cpu_s:
+                        pass
+                    os._exit(0)
+                t0 = time.monotonic()
+                marks, least = co.deque([(t0, 0.0, _run_or_wait(pid))]), [1.0, 1.0]
+                while True:
+                    c, a = _cpu_of(pid), _run_or_wait(pid)
+                    if c is None or a is None or os.waitpid(pid, os.WNOHANG)[0]:
+                        break
+                    t = time.monotonic()
+                    marks.append((t, c, a))
+                    while len(marks) > 1 and marks[1][0] <= t - IDLE_S:
+                        marks.popleft()
+                    if t - marks[0][0] >= IDLE_S:
+                        span = t - marks[0][0]
+                        least[0] = min(least[0], (c - marks[0][1]) / span)
+                        least[1] = min(least[1], max(c - marks[0][1], a - marks[0][2]) / span)
+                    time.sleep(0.05)
+                wall = time.monotonic() - t0
+                print(
+                    f"| {n} | {kind} | {wall:.1f} | {wall / cpu_s:.1f} | {least[0]:.2f} "
+                    f"| {least[1]:.2f} | {IDLE_SHARE:g} |"
+                )
+        finally:
+            for h in hogs:
+                h.send_signal(signal.SIGKILL)
+                h.wait()
 
 
 if __name__ == "__main__":

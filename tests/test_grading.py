@@ -444,7 +444,7 @@ def hung(tmp_path_factory):
             _inject(ws, hung_hpa_to_pa(body))
         else:
             _solve(ws, "01")
-    # 4 s an exercise: 1 s of CPU time a test, 15 s of wall-clock time a call
+    # 4 s an exercise: 1 s of CPU time a test; a call that waits is ended after IDLE_S
     summary = grade_class(root / "subs", root / "out", jobs=2, timeout_s=4.0, only="01,02")
     return {r["student"]: r["exercises"] for r in summary["rows"]}
 
@@ -460,7 +460,7 @@ def test_a_hung_test_scores_zero_and_the_others_what_they_earn(hung, kind):
     named = sorted(m.split(":", 1)[0] for m in ex["messages"])
     assert named == ["test_hpa_to_pa", "test_hpa_to_pa_on_other_values"], ex["messages"]
     limit = (
-        "was still running after 15 s: is the code waiting (sleep, input)?"
+        "waited 2 s without computing: is the code waiting (sleep, input)?"
         if kind == "sleeps_30_s"
         else "took more than 1 s of CPU time: is there an endless loop?"
     )

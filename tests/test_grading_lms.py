@@ -97,14 +97,17 @@ def test_a_print_flood_in_a_function_is_said_as_the_output_limit(tmp_path):
         + "\n\ndef hpa_to_pa(p_hpa):\n    import sys\n    sys.stdout.write('x' * (50 << 20))\n"
         "    return np.asarray(p_hpa, dtype=float) * 100.0\n"
     )
-    for lang, words in (("en", "output limit"), ("ru", "лимит вывода")):
+    for lang, words in (("en", "output limit (20 MB in one call)"), ("ru", "лимит вывода")):
         summary = grade_class(
             tmp_path / "subs", tmp_path / f"out_{lang}", jobs=1, only="01", lang=lang
         )
         rec = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]
-        assert rec["passed"] >= 8, rec  # pressure_to_altitude is right
-        bad = [m for m in rec["messages"] if "hpa_to_pa" in m.split(":", 1)[0]]
-        assert bad and all(words in m for m in bad), rec["messages"]
+        # the limit holds per call: each of hpa_to_pa's two tests floods and fails, the
+        # eight others (pressure_to_altitude is right) pass, whatever was printed before
+        assert (rec["passed"], rec["points"]) == (8, 0.8), rec
+        bad = sorted(m.split(":", 1)[0] for m in rec["messages"])
+        assert bad == ["test_hpa_to_pa", "test_hpa_to_pa_on_other_values"], rec["messages"]
+        assert all(words in m for m in rec["messages"]), rec["messages"]
 
 
 def test_a_misnamed_exercise_folder_is_named_in_the_report(tmp_path):

@@ -63,3 +63,119 @@ def test_an_answer_after_the_students_cpu_timer_fired_never_counts():
         os.waitpid(with_pid, 0)
     # the exact clock saw a fraction of the budget; the timer's clock saw it all run out
     assert (verdict, answer) == ("cpu", b""), (verdict, used)
+
+
+def _computes_in_bursts(busy_s: float, nap_s: float, for_s: float):
+    """A student's process that computes ``busy_s`` then naps ``nap_s``, again and again,
+    for ``for_s`` seconds of wall clock, then answers."""
+
+    def serve(sock: socket.socket) -> None:
+        struct.unpack(">Q", sock.recv(8))
+        end = time.monotonic() + for_s
+        while time.monotonic() < end:
+            t = time.process_time()
+            while time.process_time() - t < busy_s:
+                pass
+            time.sleep(nap_s)
+        sock.sendall(struct.pack(">Q", 2) + b"ok")
+        sock.recv(1)
+
+    def start(again: bool) -> tuple[int, socket.socket]:
+        mine, theirs = socket.socketpair()
+        pid = os.fork()
+        if pid == 0:
+            try:
+                mine.close()
+                serve(theirs)
+            finally:
+                os._exit(0)
+        theirs.close()
+        return pid, mine
+
+    return start
+
+
+@pytest.fixture
+def proc(monkeypatch):
+    """The machine's /proc as the sandbox's worker opens it (G reads S's schedstat there)."""
+    from imukit.course import sandbox
+
+    fd = os.open("/proc", os.O_RDONLY | os.O_DIRECTORY)
+    monkeypatch.setattr(sandbox, "_PROC_FD", fd)
+    yield fd
+    os.close(fd)
+
+
+def _call(start, budget: float = 20.0, wall: float = 60.0):
+    from imukit.course import sandbox
+
+    guard = sandbox._Guard(start, isolated=False)
+    t0 = time.monotonic()
+    try:
+        verdict, answer, used = guard._call(budget, wall, b"x")
+    finally:
+        guard._end_student()
+    return verdict, answer, time.monotonic() - t0
+
+
+def test_a_call_that_waits_instead_of_computing_is_ended_after_idle_s(proc):
+    from imukit.course import sandbox
+
+    IDLE_S = getattr(sandbox, "IDLE_S", 2.0)  # noqa: N806 - the sandbox's constant
+    # 1 ms of computing in every 50 ms (a loop of short sleeps, or a wait that polls)
+    verdict, answer, waited = _call(_computes_in_bursts(0.001, 0.05, 30.0), wall=8.0)
+    assert (verdict, answer) == ("idle", b"") and IDLE_S <= waited < IDLE_S + 1.5, waited
+
+
+def test_a_slow_call_that_computes_is_not_idle_however_long_it_takes(proc):
+    from imukit.course import sandbox
+
+    IDLE_S = getattr(sandbox, "IDLE_S", 2.0)  # noqa: N806 - the sandbox's constant
+    # a computing call the machine gives a third of a processor, for twice IDLE_S
+    verdict, answer, took = _call(_computes_in_bursts(0.01, 0.02, 2 * IDLE_S))
+    assert (verdict, answer) == ("ok", struct.pack(">Q", 2) + b"ok"), (verdict, took)
+    assert took >= 2 * IDLE_S
+
+
+@pytest.mark.slow
+def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
+    # S and 15 busy processes on one processor, all at nice 19: S gets ~1/16 of it, less
+    # than IDLE_SHARE, but it waits for the processor, not for something else
+    import subprocess
+
+    from imukit.course import sandbox
+
+    cpu = sorted(os.sched_getaffinity(0))[-1]
+    pin = f"import os; os.sched_setaffinity(0, {{{cpu}}}); os.nice(19)\n"
+    hogs = [
+        subprocess.Popen([sys.executable, "-c", pin + "while True: pass"]) for _ in range(15)
+    ]
+
+    def start(again: bool) -> tuple[int, socket.socket]:
+        mine, theirs = socket.socketpair()
+        pid = os.fork()
+        if pid == 0:
+            try:
+                mine.close()
+                os.sched_setaffinity(0, {cpu})
+                os.nice(19)
+                struct.unpack(">Q", theirs.recv(8))
+                t = time.process_time()
+                while time.process_time() - t < 0.2:
+                    pass
+                theirs.sendall(struct.pack(">Q", 2) + b"ok")
+                theirs.recv(1)
+            finally:
+                os._exit(0)
+        theirs.close()
+        return pid, mine
+
+    try:
+        time.sleep(0.3)
+        verdict, answer, took = _call(start)
+    finally:
+        for h in hogs:
+            h.kill()
+            h.wait()
+    assert took > sandbox.IDLE_S, took  # slow enough to be judged
+    assert (verdict, answer) == ("ok", struct.pack(">Q", 2) + b"ok"), (verdict, took)

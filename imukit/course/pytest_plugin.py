@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 
 from imukit.course import student
-from imukit.course.checker import WALL_FACTOR, per_test_timeout
+from imukit.course.checker import OUTPUT_LIMIT, WALL_FACTOR, per_test_timeout
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
 from imukit.course.student import (
@@ -32,6 +32,7 @@ from imukit.course.student import (
     ExerciseTimeUp,
     MissingFunctionError,
     MutatedArgumentError,
+    OutputLimit,
 )
 from imukit.i18n import Text, child_lang, plural
 
@@ -244,6 +245,26 @@ def short_message(excinfo) -> str:
     """One or two lines: what failed, expected against obtained."""
     exc = excinfo.value
     text = str(exc).strip()
+    if isinstance(exc, CallTimeout) and exc.idle:
+        return _say(
+            Text(
+                "{text} waited {t:.2g} s without computing: is the code waiting (sleep, input)?",
+                "{text} ждал {t:.2g} с, ничего не вычисляя: не ждёт ли код (sleep, input)?",
+                text=text,
+                t=exc.waited,
+            )
+        )
+    if isinstance(exc, OutputLimit):
+        return _say(
+            Text(
+                "{text} reached the output limit ({mb} MB in one call): the code prints or "
+                "writes too much",
+                "{text} превысил лимит вывода ({mb} МБ за вызов): код печатает или "
+                "записывает слишком много",
+                text=text,
+                mb=OUTPUT_LIMIT >> 20,
+            )
+        )
     if isinstance(exc, CallTimeout) and exc.waited:
         return _say(
             Text(
@@ -719,7 +740,16 @@ def pytest_collectreport(report):
             msg += _say(Text(f" (in {path.name}, line {line})", f" (в {path.name}, строка {line})"))
         if _NOT_UTF8.search(msg):
             msg, place = _not_utf8(msg, path)
-        if msg.startswith(("CallTimeout", "ChildGone")):  # the sandboxed import (grading)
+        if msg.startswith("CallIdle"):  # the sandboxed import waited (grading)
+            msg = _say(
+                Text(
+                    "importing the code waited without computing: does the top of the file "
+                    "wait (sleep, input)?",
+                    "импорт кода ждал, ничего не вычисляя: не ждёт ли код в начале файла "
+                    "(sleep, input)?",
+                )
+            )
+        elif msg.startswith(("CallTimeout", "ChildGone")):  # the sandboxed import (grading)
             msg = (
                 _say(
                     Text(

@@ -20,6 +20,7 @@ Control protocol (a Unix socket on fd 3): JSON messages, the exercise's socket p
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import json
 import os
@@ -41,6 +42,22 @@ SETUP_FAILED = "imukit-sandbox: set-up failed:"
 # budget and answers "timeout" itself; G's limit is for code that stops that timer
 CPU_GRACE = 0.5
 RESTARTS = 64  # fresh student's processes per exercise, each after a call G had to end
+# A call whose process, over the last IDLE_S seconds of wall clock, ran or waited for a
+# processor less than IDLE_SHARE of the time is waiting, not computing (sleep, input, a
+# lock): G ends it then. Computing code on a busy machine waits for a processor instead, and
+# is counted as computing (the kernel's run-queue delay, /proc/PID/schedstat), however busy:
+# beside 22 other processes at nice 19 a computing call got 2 % of a processor but ran or
+# waited to run 99 % of the time (benchmarks/grade.md). Its limit is its CPU time. Where the
+# delay cannot be read (no /proc) only the judge's wall-clock limit of the call holds
+IDLE_S = 2.0
+IDLE_SHARE = 0.1
+# The machine's /proc, opened by the worker before it enters its namespaces (where a /proc of
+# their own cannot be mounted in most containers): G reads S's schedstat through it. S never
+# has it (it closes every descriptor G does not hand it)
+_PROC_FD: int | None = None
+# Bytes of the output G keeps between calls (the report's tail): each call may print up to
+# the output limit, counted from there, and a call that reaches it fails (see _Guard)
+OUTPUT_KEPT = 4096
 
 
 def _vm_size() -> int:
@@ -221,8 +238,9 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
                     from imukit.course.isolation import die_with_parent
 
                     die_with_parent()  # G killed (the wall-clock limit): S goes with it
-                flags = os.O_WRONLY | os.O_CREAT | os.O_NOFOLLOW
-                flags |= os.O_APPEND if again else os.O_TRUNC
+                # appending: G can cut the file back between calls (see _Guard._output)
+                flags = os.O_WRONLY | os.O_CREAT | os.O_NOFOLLOW | os.O_APPEND
+                flags |= 0 if again else os.O_TRUNC
                 fd = os.open(out, flags, 0o644)
                 if isolated:
                     os.fchown(fd, job["uid"], job["uid"])
@@ -236,7 +254,7 @@ def _init(job: dict, sock_fd: int, status_fd: int, base_vm: int, isolated: bool,
             theirs.close()
             return child, mine
 
-        guard = _Guard(start_student, isolated)
+        guard = _Guard(start_student, isolated, out)
         judge = socket.socket(fileno=sock_fd)
         try:
             guard.relay(judge)
@@ -282,6 +300,61 @@ def _cpu_of(pid: int, clock: int = SCHED) -> float | None:
         return None
 
 
+def _read(path: str, proc: int) -> bytes:
+    fd = os.open(path, os.O_RDONLY, dir_fd=proc)
+    with open(fd, "rb") as fh:
+        return fh.read()
+
+
+def _proc_pid(pid: int, proc: int | None = None) -> int | None:
+    """Child ``pid`` of this process (a PID of its namespace) as the PID ``proc`` (the
+    machine's /proc, default _PROC_FD) knows it by, or None."""
+    proc = _PROC_FD if proc is None else proc
+    if proc is None:
+        return None
+    try:
+        me = os.readlink("self", dir_fd=proc)
+        if me == str(os.getpid()):
+            return pid  # the same PID namespace
+        kids = _read(f"{me}/task/{me}/children", proc).split()
+    except OSError:
+        return None
+    for kid in kids:
+        try:
+            for line in _read(f"{kid.decode()}/status", proc).splitlines():
+                if line.startswith(b"NSpid:") and line.split()[-1] == str(pid).encode():
+                    return int(kid)
+        except (OSError, ValueError):
+            continue
+    return None
+
+
+def _run_or_wait(pid: int | None, proc: int | None = None) -> float | None:
+    """Seconds the threads of process ``pid`` (as ``proc``, default _PROC_FD, knows it) have
+    run or waited to run on a processor (``PID/task/*/schedstat``: run time, run-queue
+    delay), or None when unreadable."""
+    proc = _PROC_FD if proc is None else proc
+    if proc is None or pid is None:
+        return None
+    try:
+        fd = os.open(f"{pid}/task", os.O_RDONLY | os.O_DIRECTORY, dir_fd=proc)
+    except OSError:
+        return None
+    try:
+        tids = os.listdir(fd)
+    finally:
+        os.close(fd)
+    total, read = 0, False
+    for tid in tids:
+        try:
+            run, delay = _read(f"{pid}/task/{tid}/schedstat", proc).split()[:2]
+            total += int(run) + int(delay)
+            read = True
+        except (OSError, ValueError):
+            continue  # a thread that ended meanwhile
+    return total / 1e9 if read else None
+
+
 def _read_request(judge: socket.socket) -> tuple[float, float, bytes]:
     """One call from the judge: its limits and the request for S (the judge sends the next
     only after G's verdict, so reading ahead cannot take part of it)."""
@@ -313,15 +386,18 @@ class _Guard:
     went, the CPU seconds S used, read from S's clock) followed, when the verdict is "ok",
     by S's answer as S sent it. Verdicts: "ok"; "cpu" (over the budget on either of S's
     clocks, see PROF: an answer after it does not count, and S is ended when it runs on past
-    the grace); "wall" (still running at the wall-clock limit: S ended); "gone" (S ended on
-    its own: the relay ends, as the judge's connection to S did before); "bad" (what S sent
-    is not one message).
+    the grace); "wall" (still running at the wall-clock limit: S ended); "idle" (waiting,
+    not computing, see IDLE_S: S ended); "output" (the call's output reached the limit:
+    its answer does not count); "gone" (S ended on its own: the relay ends, as the judge's
+    connection to S did before); "bad" (what S sent is not one message).
     """
 
-    def __init__(self, start, isolated: bool) -> None:
+    def __init__(self, start, isolated: bool, out: str | None = None) -> None:
         self.start = start
         self.isolated = isolated
+        self.out = out  # S's output file (stdout and stderr), None: not watched
         self.pid, self.sock = start(False)
+        self.seen_as = _proc_pid(self.pid)  # S's PID in the machine's /proc, or None
         self.sock.setblocking(False)
         self.status: int | None = None  # how the current S ended, once reaped
         self.busy = False  # S is still running a call G stopped waiting for
@@ -370,16 +446,41 @@ class _Guard:
         if not (budget >= 0.0 and wall > 0.0):  # NaN too
             return "bad", b"", 0.0
         c0 = (_cpu_of(self.pid) or 0.0, _cpu_of(self.pid, PROF) or 0.0)
+        self._output(cut=True)
         end = time.monotonic() + wall
         verdict, answer = self._exchange(request, budget, c0, end)
-        self.busy = verdict in ("cpu", "wall")
+        self.busy = verdict in ("cpu", "wall", "idle")
         now, timer = _cpu_of(self.pid), _cpu_of(self.pid, PROF)
         used = max(0.0, now - c0[0]) if now is not None else 0.0
         if verdict == "ok" and (now is None or timer is None):
             verdict, answer = "gone", b""  # S's time cannot be read: its answer cannot count
         elif verdict == "ok" and max(used, timer - c0[1]) > budget:
             verdict, answer = "cpu", b""  # S answered, but after its time: not counted
+        elif verdict in ("ok", "cpu", "idle", "wall") and self._output() >= OUTPUT_LIMIT:
+            verdict, answer = "output", b""  # the call printed up to the limit: a failure
         return verdict, answer, used
+
+    def _output(self, cut: bool = False) -> int:
+        """The size of S's output file; ``cut``: first cut it back to its last OUTPUT_KEPT
+        bytes, so the next call has the whole output limit (S appends to it)."""
+        if self.out is None:
+            return 0
+        try:
+            fd = os.open(self.out, os.O_RDWR | os.O_NOFOLLOW)
+        except OSError:
+            return 0
+        try:
+            size = os.fstat(fd).st_size
+            if cut and size > OUTPUT_KEPT:
+                kept = os.pread(fd, OUTPUT_KEPT, size - OUTPUT_KEPT)
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, kept, 0)
+                size = len(kept)
+            return size
+        except OSError:
+            return 0
+        finally:
+            os.close(fd)
 
     def _exchange(self, request: bytes, budget: float, c0: tuple[float, float], end: float):
         """Send the request to S and read its answer (a length, then that many bytes, and
@@ -387,6 +488,9 @@ class _Guard:
         wall clock meanwhile."""
         sock, out = self.sock, memoryview(struct.pack(">Q", len(request)) + request)
         buf, need, n = bytearray(), 8, None
+        # (wall time, CPU seconds, run-or-wait seconds) over the last IDLE_S: is S computing
+        # (or waiting for a processor) or waiting for something else?
+        marks = collections.deque([(time.monotonic(), 0.0, _run_or_wait(self.seen_as))])
         while True:
             try:
                 if out:
@@ -426,10 +530,20 @@ class _Guard:
             self._reap()
             if now is None or timer is None or self.status is not None:
                 return "gone", b""
-            if max(now - c0[0], timer - c0[1]) > budget + CPU_GRACE:
+            used = max(now - c0[0], timer - c0[1])
+            if used > budget + CPU_GRACE:
                 return "cpu", b""
             if left <= 0:
                 return "wall", b""
+            t, active = time.monotonic(), _run_or_wait(self.seen_as)
+            marks.append((t, used, active))
+            while len(marks) > 1 and marks[1][0] <= t - IDLE_S:
+                marks.popleft()
+            since, then, was = marks[0]
+            if t - since >= IDLE_S and active is not None and was is not None:
+                # CPU time too: the threads that ended are in it, not in their schedstat
+                if max(used - then, active - was) < IDLE_SHARE * (t - since):
+                    return "idle", b""
 
     def _end_student(self) -> None:
         """Kill S and all it started, and reap them."""
@@ -463,6 +577,7 @@ class _Guard:
         self.pid, self.sock = self.start(True)
         self.sock.setblocking(False)
         self.status = None
+        self.seen_as = _proc_pid(self.pid)
 
     def finish(self) -> tuple[int | None, float]:
         """The judge is done: S ends on its own when its socket closes; wait for it.
@@ -642,6 +757,9 @@ def serve() -> None:
     for fd in (0, 1, 2):
         os.dup2(devnull, fd)
     os.environ["OPENBLAS_NUM_THREADS"] = "1"
+    global _PROC_FD
+    with contextlib.suppress(OSError):
+        _PROC_FD = os.open("/proc", os.O_RDONLY | os.O_DIRECTORY)
     cfg = wire.recv_json(ctl)
     isolated, why = False, ""
     if cfg.get("isolate"):

@@ -31,7 +31,7 @@ _channel = None  # set by the judge: a Remote; None means the calls run here
 # on it (a code of VERDICTS, the CPU seconds the student's process used): see sandbox._Guard
 LIMITS = struct.Struct(">dd")
 VERDICT = struct.Struct(">Bd")
-VERDICTS = ("ok", "cpu", "wall", "gone", "bad")
+VERDICTS = ("ok", "cpu", "wall", "gone", "bad", "idle", "output")
 # (module, function) of the latest call a test made: a failed check points the student there
 last_called: tuple[str, str] | None = None
 
@@ -45,9 +45,21 @@ class CallTimeout(Exception):
     """A call that used up the test's CPU time (raised where the student's code ran), or,
     with ``waited``, one still running after the wall-clock limit (grading)."""
 
+    idle = False
+
     def __init__(self, what: str = "", waited: float = 0.0) -> None:
         super().__init__(what)
         self.waited = waited
+
+
+class CallIdle(CallTimeout):
+    """A call that waited ``waited`` seconds instead of computing (grading: sandbox.IDLE_S)."""
+
+    idle = True
+
+
+class OutputLimit(Exception):
+    """A call that printed (or wrote to its output) up to the output limit (grading)."""
 
 
 class ExerciseTimeUp(Exception):
@@ -158,7 +170,9 @@ class Remote:
         if self.time_up or left <= 0:
             self.time_up = True
             raise ExerciseTimeUp()
-        wall = max(5.0, self.budget * self.wall_factor + 5.0)
+        # a backstop for code that naps in bits; code that only waits is ended sooner (idle)
+        wall = max(5.0, self.budget * self.wall_factor)
+        t0 = time.monotonic()
         payload = wire.encode({"op": {**op, "cpu": self.budget}, "args": args})
         # G ends a call at its limits: waiting longer means G itself is stuck
         self.sock.settimeout(min(wall + 15.0, left))
@@ -184,8 +198,11 @@ class Remote:
             self.cpu += used
         if verdict == "cpu":
             return {"kind": "timeout"}
-        if verdict == "wall":
-            return {"kind": "timeout", "waited": wall}
+        if verdict in ("wall", "idle"):
+            waited = round(time.monotonic() - t0, 1) if verdict == "idle" else wall
+            return {"kind": "timeout", "waited": waited, "idle": verdict == "idle"}
+        if verdict == "output":
+            return {"kind": "output"}
         if verdict == "bad":
             self.dead = "bad: not a message"
             raise ChildGone(self.dead)
@@ -213,7 +230,10 @@ def _answer(reply: dict, where_call: str):
         wire.raise_remote(reply["value"])
     if kind == "timeout":
         waited = reply.get("waited")
-        raise CallTimeout(where_call, float(waited) if isinstance(waited, (int, float)) else 0.0)
+        waited = float(waited) if isinstance(waited, (int, float)) else 0.0
+        raise (CallIdle if reply.get("idle") is True else CallTimeout)(where_call, waited)
+    if kind == "output":
+        raise OutputLimit(where_call)
     if kind == "missing":
         module, _, name = where_call.rpartition(".")
         raise MissingFunctionError(module, name)
