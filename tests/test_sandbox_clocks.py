@@ -147,9 +147,7 @@ def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
 
     cpu = sorted(os.sched_getaffinity(0))[-1]
     pin = f"import os; os.sched_setaffinity(0, {{{cpu}}}); os.nice(19)\n"
-    hogs = [
-        subprocess.Popen([sys.executable, "-c", pin + "while True: pass"]) for _ in range(15)
-    ]
+    hogs = [subprocess.Popen([sys.executable, "-c", pin + "while True: pass"]) for _ in range(15)]
 
     def start(again: bool) -> tuple[int, socket.socket]:
         mine, theirs = socket.socketpair()
