@@ -84,7 +84,8 @@ def test_left_walk_ends_within_half_a_metre_of_the_truth(walks):
 
 @pytest.mark.slow
 def test_right_walk_stays_within_its_measured_error(walks):
-    # measured 1.07 m (a 4° heading error gathered on the first straight): a guard against getting worse
+    # measured 1.07 m, a heading error of 2–3° between the two legs, about what the rests' 0.1 °/s
+    # uncertainty in the vertical gyro offset gives (benchmarks/zupt_real.md): a guard against getting worse
     err = walks["right"].end_error_to(*_heel("right"))
     assert err < 1.5, err
 
@@ -106,6 +107,26 @@ def test_drift_command_on_a_real_walk(run_cli, tmp_path):
     rows = out.read_text().splitlines()
     assert rows[0] == "t,E,N,U,vE,vN,vU,stance"
     assert len(rows) > 7000
+
+
+@pytest.mark.slow
+def test_keep_gyro_bias_navigates_with_the_gyro_as_it_reads(walks, run_cli, tmp_path):
+    t, acc, gyr = _walk("right")
+    raw = navigate(t, acc, gyr, learn_offset=False).track
+    learned = walks["right"]
+    assert np.all(raw.bias == 0) and np.all(raw.stances.gyr_offset == 0)
+    assert np.array_equal(raw.stance, learned.stance)  # the same stances, only the offset differs
+    assert np.any(learned.bias != 0)
+    ends = np.linalg.norm(raw.pos[-1, :2] - learned.pos[-1, :2])
+    assert ends > 0.1, ends  # the offset is worth tenths of a metre on this walk
+    out = tmp_path / "track.csv"
+    code, text, err = run_cli(
+        "drift", DATA / "walk_2x20m_right.csv.gz", "--zupt", "--keep-gyro-bias", "-o", out
+    )
+    assert code == 0, err
+    assert "none subtracted or learned" in text and "learned over" not in text
+    end = np.array(out.read_text().splitlines()[-1].split(",")[1:3], dtype=float)
+    assert np.allclose(end, raw.pos[-1, :2] - raw.pos[0, :2], atol=2e-3), end
 
 
 def test_a_sensor_that_never_rests_is_refused():

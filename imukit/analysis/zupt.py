@@ -502,7 +502,9 @@ def _blocks(stance: np.ndarray, s0: int, m: int) -> list[tuple[int, int, bool]]:
     return out
 
 
-def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Track:
+def zupt_filter(
+    t, acc, gyr, stances: Stances | None = None, learn_offset: bool = True, **detector
+) -> Track:
     """Dead-reckon a foot-mounted sensor: SHOE stances, a 12-state error-state Kalman filter with
     zero-velocity, zero-rate and gravity updates in the stances, and the velocity drift of each
     swing removed as a ramp. ``acc`` m/s², ``gyr`` rad/s at the file's own times ``t`` s
@@ -511,6 +513,9 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
     The nominal strapdown runs sample by sample (mean rate of the two samples, specific force at
     the mid-step attitude); between updates it is vectorized, and the covariance crosses each
     span in one composed step. Stance updates use 20 ms blocks (the mean measurement).
+
+    ``learn_offset=False`` takes the gyro as it reads (a calibrated one): the offset is neither
+    subtracted nor estimated, so it stays 0 and the zero-rate updates have nothing to change.
     """
     t, acc, gyr = check_arrays(t, acc, gyr)
     if stances is None:
@@ -523,6 +528,8 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
     rate = sample_rate(t)
     m = max(int(round(UPDATE_S * rate)), 1)
 
+    if not learn_offset:
+        stances = dataclasses.replace(stances, gyr_offset=np.zeros(3))
     a, b = runs[0]
     q = tilt_to_up(acc[a : b + 1].mean(axis=0))  # level, yaw 0
     bias = np.array(stances.gyr_offset, dtype=float)
@@ -533,7 +540,7 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
         + [1e-6] * 3
         + [math.radians(1.0) ** 2] * 2
         + [math.radians(0.1) ** 2]
-        + [math.radians(0.5) ** 2] * 3
+        + [math.radians(0.5) ** 2 if learn_offset else 0.0] * 3
     )
     I12 = np.eye(12)
     H = np.zeros((8, 12))
@@ -541,7 +548,8 @@ def zupt_filter(t, acc, gyr, stances: Stances | None = None, **detector) -> Trac
     H[3:6, 9:12] = np.eye(3)
     Rm = np.diag([ZUPT_SIGMA**2] * 3 + [ZARU_SIGMA**2] * 3 + [GRAVITY_SIGMA**2] * 2)
     gz = np.array([0.0, 0.0, g])
-    qdiag = np.array([0.0] * 3 + [ACC_NOISE**2] * 3 + [GYR_NOISE**2] * 3 + [GYR_BIAS_RW**2] * 3)
+    wander = GYR_BIAS_RW if learn_offset else 0.0
+    qdiag = np.array([0.0] * 3 + [ACC_NOISE**2] * 3 + [GYR_NOISE**2] * 3 + [wander**2] * 3)
 
     out_q = np.empty((n, 4))
     out_v = np.empty((n, 3))
@@ -687,8 +695,11 @@ class Walk:
     repeated: int
 
 
-def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
-    """Check a foot-mounted recording (length, channels, units, clipping) and dead-reckon it."""
+def navigate(
+    t, acc, gyr, allow_clipping: bool = False, learn_offset: bool = True, **detector
+) -> Walk:
+    """Check a foot-mounted recording (length, channels, units, clipping) and dead-reckon it
+    (``learn_offset``: see zupt_filter)."""
     t, acc, gyr = check_arrays(t, acc, gyr)
     holes = timebase.find_gaps(t[np.r_[True, np.diff(t) > 0]])  # the reader's policy; repeats aside
     long = [g for g in holes if g.duration > MAX_GAP_S]
@@ -736,7 +747,7 @@ def navigate(t, acc, gyr, allow_clipping: bool = False, **detector) -> Walk:
                 a=a,
             )
         )
-    track = zupt_filter(t, acc, gyr, stances=stances)
+    track = zupt_filter(t, acc, gyr, stances=stances, learn_offset=learn_offset)
     return Walk(
         track,
         clipped,

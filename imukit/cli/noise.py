@@ -400,7 +400,8 @@ def drift(
     keep_gyro_bias: bool = typer.Option(
         False,
         "--keep-gyro-bias",
-        help="Do not subtract the gyro's mean over the still start (its offset) before integrating.",
+        help="Do not subtract the gyro's mean over the still start (its offset) before integrating; "
+        "with --zupt, neither subtract nor learn an offset (a calibrated gyro).",
     ),
     zupt: bool = typer.Option(
         False,
@@ -549,7 +550,7 @@ def drift(
                 f"{file.name}: --zupt needs the gyr channel as well as acc (it has: {', '.join(rec.channels)})",
                 ru=f"{file.name}: для --zupt нужен канал gyr, а не только acc (есть: {', '.join(rec.channels)})",
             )
-        _drift_zupt(file, rec, output, allow_clipping, plot, save, lang)
+        _drift_zupt(file, rec, output, allow_clipping, keep_gyro_bias, plot, save, lang)
         return
     if len(rec) < 2:
         raise AnalysisError(
@@ -646,7 +647,7 @@ def drift(
             say_figure_saved(path, lang)
 
 
-def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
+def _drift_zupt(file, rec, output, allow_clipping, keep_gyro_bias, plot, save, lang) -> None:
     """The --zupt branch of drift: navigate, print the summary, write the track, draw."""
     import numpy as np
 
@@ -661,7 +662,9 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
 
     with progress() as bar:
         bar.add_task(tr("navigating", "счисление пути", lang), total=None)
-        res = navigate(rec.t, rec.acc, rec.gyr, allow_clipping=allow_clipping)
+        res = navigate(
+            rec.t, rec.acc, rec.gyr, allow_clipping=allow_clipping, learn_offset=not keep_gyro_bias
+        )
     tk = res.track
     st = tk.stances
     say(
@@ -675,7 +678,12 @@ def _drift_zupt(file, rec, output, allow_clipping, plot, save, lang) -> None:
         r=rec.sample_rate,
         k=tk.n_stances,
     )
-    if st.rest.any():
+    if keep_gyro_bias:
+        say(
+            "gyro offset: none subtracted or learned (--keep-gyro-bias: the gyro as it reads)",
+            "смещение гироскопа не вычитается и не оценивается (--keep-gyro-bias: гироскоп как есть)",
+        )
+    elif st.rest.any():
         say(
             "gyro offset learned over {s:.3g} s of standing still: {x} °/s",
             "смещение гироскопа найдено за {s:.3g} с неподвижного стояния: {x} °/с",

@@ -7,6 +7,7 @@ x-io's two closed loops: tests/data/footwalk_xio, MIT).
 
 import csv
 import gzip
+import math
 from pathlib import Path
 
 import numpy as np
@@ -162,6 +163,17 @@ def _real_walks() -> dict[str, str]:
         tk = navigate(rec.t, rec.acc, rec.gyr).track
         out[f"real_{side}_m"] = f"{tk.end_error_to(heel[:, 0], heel[:, cols]):.2f}"
         out[f"real_{side}_cmd_m"] = f"{tk.end_error_h:.2f}"  # what `imukit drift --zupt` prints
+        raw = navigate(rec.t, rec.acc, rec.gyr, learn_offset=False).track  # --keep-gyro-bias
+        out[f"real_{side}_keep_m"] = f"{raw.end_error_to(heel[:, 0], heel[:, cols]):.2f}"
+        # what the gyro reads about the vertical in the first and the last rest (a standing foot sways)
+        rests = np.split(
+            np.flatnonzero(tk.stances.rest),
+            np.flatnonzero(np.diff(np.flatnonzero(tk.stances.rest)) > 1) + 1,
+        )
+        for which, k in (("first", rests[0]), ("last", rests[-1])):
+            up = rec.acc[k].mean(axis=0)
+            w = float(rec.gyr[k].mean(axis=0) @ up / np.linalg.norm(up))
+            out[f"real_{side}_rest_{which}_dps"] = f"{math.degrees(w):+.2f}"
         # the cameras' heel measured the way the command measures its path: stance to stance
         mid = np.array([rec.t[a : b + 1].mean() for a, b in tk.stances.runs])
         hx, hy = (np.interp(mid, heel[:, 0], heel[:, c]) for c in (cols.start, cols.start + 1))
