@@ -44,7 +44,7 @@ import numpy as np
 from imukit.errors import DataFormatError
 from imukit.i18n import Text
 from imukit.io import timebase
-from imukit.io.columns import unit_key
+from imukit.io.columns import grouped, unit_key
 from imukit.io.dialect import HEAD_BYTES, cut_note, decode_head
 from imukit.io.table import read_table, text_rows
 from imukit.recording import ALL_COLUMNS, Recording
@@ -1020,7 +1020,7 @@ def _kept(rest, base, rows, stamps, used, not_read) -> tuple[dict, list[Text]]:
         own = base in r.fed
         here = rows if own else _same_stamps(r.t, stamps)
         if here is None and r.columns:
-            left_out.append(f"{r.file}: {', '.join(h for h, _ in r.columns)}")
+            left_out.append(grouped([f"{r.file} {h}" for h, _ in r.columns]))
         for h, col in r.columns if here is not None else ():
             # the base file's columns by their own names; another file's after the file's name
             # ("Gravity.csv x": not read back as a channel, as "Accelerometer_x" would be)
@@ -1039,19 +1039,17 @@ def _kept(rest, base, rows, stamps, used, not_read) -> tuple[dict, list[Text]]:
             Text(
                 "columns kept as they are, not used: {cols}",
                 "столбцы сохранены как есть, но не используются: {cols}",
-                cols=", ".join(extra),
+                cols=grouped(list(extra)),  # Gravity.csv z/y/x: two terminal lines, not three
             )
         )
     parts = []
     if left_out:
         parts.append(
             Text(
-                "columns not used, left out (other time stamps than {b}'s: imukit does not "
-                "interpolate them): {cols}",
-                "не используются и не сохранены столбцы (отметки времени не те, что у {b}: "
-                "imukit их не интерполирует): {cols}",
+                "not kept, on other time stamps than {b}'s (imukit does not interpolate): {cols}",
+                "не сохранены, отметки времени не те, что у {b} (imukit не интерполирует): {cols}",
                 b=used[base],
-                cols="; ".join(left_out),
+                cols=", ".join(left_out),
             )
         )
     if unreadable:

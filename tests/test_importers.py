@@ -309,10 +309,10 @@ def test_phone_columns_not_used_are_kept_on_the_base_stamps_and_named_on_other_s
     np.testing.assert_array_equal(rec.extra["Battery (V)"], batt[rows])
     np.testing.assert_array_equal(rec.extra["Magnetometer.csv Accuracy"], 3.0)
     notes = [n["en"] for n in rec.meta["notes"]]
-    left = next(n for n in notes if n.startswith("columns not used"))
-    assert "Gyroscope.csv: Gyro temp (degC)" in left and "interpolate" in left
+    left = next(n for n in notes if n.startswith("not kept"))
+    assert "Gyroscope.csv Gyro temp (degC)" in left and "interpolate" in left
     assert "Accelerometer.csv: Label" in left and "not numbers on every line" in left
-    ru = next(n["ru"] for n in rec.meta["notes"] if n["en"].startswith("columns not used"))
+    ru = next(n["ru"] for n in rec.meta["notes"] if n["en"].startswith("not kept"))
     assert "Gyro temp (degC)" in ru and "не интерполирует" in ru
 
 

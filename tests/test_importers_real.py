@@ -459,9 +459,13 @@ def test_the_columns_no_channel_uses_are_kept_when_on_the_base_stamps_and_named_
     assert list(rec.extra) == [f"{f}.csv {a}" for f in ("Accelerometer", "Gravity") for a in "zyx"]
     for i, a in enumerate("zyx"):
         np.testing.assert_array_equal(rec.extra[f"Gravity.csv {a}"], [grav[s][i] for s in base])
-    left = next(n for n in rec.meta["notes"] if n["en"].startswith("columns not used"))
+    left = next(n for n in rec.meta["notes"] if n["en"].startswith("not kept"))
     for lang, said in (("en", "TotalAcceleration.csv"), ("ru", "не интерполирует")):
-        assert "MagnetometerUncalibrated.csv: z, y, x" in left[lang] and said in left[lang]
+        assert "MagnetometerUncalibrated.csv z/y/x" in left[lang] and said in left[lang]
+        kept = next(n for n in rec.meta["notes"] if "Gravity.csv" in n[lang])[lang]
+        assert kept.endswith(": Accelerometer.csv z/y/x, Gravity.csv z/y/x"), kept
+        for n in rec.meta["notes"]:  # every note in two 80-column lines, as imukit prints it
+            assert len(f"{ANDROID.name}: {n[lang]}") <= 160, n[lang]
     # import writes them back, exactly; the note is printed in the user's language
     for lang, said in (("en", "columns kept as they are"), ("ru", "столбцы сохранены как есть")):
         out_file = tmp_path / f"a_{lang}.csv"

@@ -270,3 +270,22 @@ def parse_units(spec) -> dict[str, str]:
             )
         out[channel] = unit
     return out
+
+
+def grouped(names: list[str]) -> str:
+    """Column names for a message, the axes of one group joined: 'IMU Gyroscope X/Y/Z'
+    (names that differ only in a last axis letter after a space, '_' or '-')."""
+    out: list[str] = []
+    for name in names:
+        prev = out[-1] if out else ""
+        stem = name[:-1]
+        if (
+            stem[-1:] in (" ", "_", "-")
+            and name[-1:].lower() in "wxyz"
+            and prev.startswith(stem)
+            and re.fullmatch(r"[wxyzWXYZ](/[wxyzWXYZ])*", prev[len(stem) :])
+        ):
+            out[-1] = f"{prev}/{name[-1]}"
+        else:
+            out.append(name)
+    return ", ".join(out)

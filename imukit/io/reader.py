@@ -39,6 +39,7 @@ from imukit.io.columns import (
     DEFAULT_UNITS,
     REFERENCE_COLUMNS,
     TRIADS,
+    grouped,
     parse_column,
     parse_units,
 )
@@ -605,7 +606,7 @@ def _plan(
                 path=path,
                 line=line,
             )
-        have = _grouped([n for j, n in enumerate(d.names) if n and j not in d.others]) or "none"
+        have = grouped([n for j, n in enumerate(d.names) if n and j not in d.others]) or "none"
         units = _units_example(_needs_units(d, sensors, unitless, given))
         index = _is_index(d, 0) and d.names[0]
         evenly = not d.names[0].strip() and d.first_step and not d.row_counter
@@ -687,8 +688,8 @@ def _plan(
         else:
             plan[ch] = [slot[None]]
     if len(plan) == ("t" in plan):
-        hint = f" (not understood: {_grouped(ignored)})" if ignored else ""
-        hint_ru = f" (не распознаны: {_grouped(ignored)})" if ignored else ""
+        hint = f" (not understood: {grouped(ignored)})" if ignored else ""
+        hint_ru = f" (не распознаны: {grouped(ignored)})" if ignored else ""
         # the header's own advice when columns lack only their units: the generic one doubled it
         advice = (
             "; name the columns with their units, e.g. acc_x_g, gyr_x_dps, mag_x_uT, "
@@ -701,11 +702,11 @@ def _plan(
         if unitless:
             ex = _units_example(_needs_units(d, [], unitless, {}))
             hint += (
-                f" (without units: {_grouped(unitless)}; give their units, e.g. {ex}, "
+                f" (without units: {grouped(unitless)}; give their units, e.g. {ex}, "
                 f"or write them in the header, e.g. '{unitless[0]} (g)')"
             )
             hint_ru += (
-                f" (без единиц: {_grouped(unitless)}; задайте их единицы, например {ex}, "
+                f" (без единиц: {grouped(unitless)}; задайте их единицы, например {ex}, "
                 f"или укажите в заголовке, например «{unitless[0]} (g)»)"
             )
             advice = advice_ru = ""
@@ -1278,25 +1279,6 @@ def _check_mag_unit(mag: np.ndarray, unit: str, notes: list, by_option: bool = F
             hint=hint,
         ).pair()
     )
-
-
-def _grouped(names: list[str]) -> str:
-    """Column names for a message, the axes of one group joined: 'IMU Gyroscope X/Y/Z'
-    (names that differ only in a last axis letter after a space, '_' or '-')."""
-    out: list[str] = []
-    for name in names:
-        prev = out[-1] if out else ""
-        stem = name[:-1]
-        if (
-            stem[-1:] in (" ", "_", "-")
-            and name[-1:].lower() in "wxyz"
-            and prev.startswith(stem)
-            and re.fullmatch(r"[wxyzWXYZ](/[wxyzWXYZ])*", prev[len(stem) :])
-        ):
-            out[-1] = f"{prev}/{name[-1]}"
-        else:
-            out.append(name)
-    return ", ".join(out)
 
 
 def _grow(out: dict, plan: dict, rows: int, xout: dict, active) -> None:
