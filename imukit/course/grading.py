@@ -26,8 +26,9 @@ import os
 import queue
 import re
 import shutil
+import signal
 import sys
-import tempfile
+import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
@@ -36,7 +37,7 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import workspace_lang
 from imukit.course.results import write_results
-from imukit.course.worker import Worker
+from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
 from imukit.i18n import Text, tr
@@ -683,6 +684,19 @@ def isolation_wanted() -> bool:
     )
 
 
+def _term_as_interrupt():
+    """SIGTERM (a CI job stopped, ``timeout``, ``kill``) stops grading as Ctrl-C does, so the
+    workers end and their folders are removed; returns the handler it replaced (None: not
+    the main thread, where no handler can be set)."""
+    if threading.current_thread() is not threading.main_thread():
+        return None
+
+    def stop(signum, frame):
+        raise KeyboardInterrupt
+
+    return signal.signal(signal.SIGTERM, stop)
+
+
 def grade_class(
     submissions: Path,
     out: Path,
@@ -774,134 +788,153 @@ def grade_class(
     # One workspace given directly (e.g. a Gradescope submission): also write results.json on top.
     single = len(students) == 1 and Path(students[0][1]).resolve() == Path(submissions).resolve()
     jobs = max(1, min(jobs or os.cpu_count() or 1, len(students) * len(exercises)))
-    base = Path(tempfile.mkdtemp(prefix="imukit-grade-"))
-    unpack_notes: dict[str, Text] = {}
-    for i, (n, p) in enumerate(students):
-        if Path(p).is_file():  # NAME.zip: graded as the folder it unpacks to
-            dest = base / "unpacked" / n
-            note = unpack_zip(Path(p), dest)
-            if note is not None:
-                unpack_notes[n] = note
-            students[i] = (n, dest)
-    if unpack_notes:
-        warnings.append(
-            tr(
-                "archives not unpacked (their students score 0): ",
-                "архивы не распакованы (у этих студентов 0 баллов): ",
-                lang,
+    base, lock = owned_tempdir("imukit-grade-")
+    workers: list[Worker] = []
+    term = _term_as_interrupt()
+    try:
+        unpack_notes: dict[str, Text] = {}
+        for i, (n, p) in enumerate(students):
+            if Path(p).is_file():  # NAME.zip: graded as the folder it unpacks to
+                dest = base / "unpacked" / n
+                note = unpack_zip(Path(p), dest)
+                if note is not None:
+                    unpack_notes[n] = note
+                students[i] = (n, dest)
+        if unpack_notes:
+            warnings.append(
+                tr(
+                    "archives not unpacked (their students score 0): ",
+                    "архивы не распакованы (у этих студентов 0 баллов): ",
+                    lang,
+                )
+                + "; ".join(t.render(lang) for t in unpack_notes.values())
             )
-            + "; ".join(t.render(lang) for t in unpack_notes.values())
-        )
-    tests = prepare_tests(exercises, base / "tests", hidden)
-    secret = _secret_lines(exercises, hidden)
-    want = isolation_wanted() if isolate is None else isolate
+        tests = prepare_tests(exercises, base / "tests", hidden)
+        secret = _secret_lines(exercises, hidden)
+        want = isolation_wanted() if isolate is None else isolate
 
-    hide = [str(Path(submissions).resolve()), str(out_dir), str(base)]
-    with contextlib.suppress(Exception):
-        hide.append(str(data_dir("exercises").resolve()))
-    if hidden is not None:
-        hide.append(str(Path(hidden).resolve()))
-    workers = []
-    try:
-        for i in range(jobs):
-            # isolate=True asks for isolation or nothing: no silent grading without it
-            workers.append(Worker(i, tests, want, hide, fallback=isolate is None))
-    except Exception as exc:
-        for w in workers:
-            w.close()
-        shutil.rmtree(base, ignore_errors=True)
-        if isolate:
-            raise CourseError(
-                f"isolation was asked for and is unavailable ({exc}); grade inside a "
-                "container: " + ISOLATION_HELP,
-                ru=f"изоляция запрошена, но недоступна ({exc}); оценивайте внутри "
-                "контейнера: " + ISOLATION_HELP,
-            ) from None
-        raise
-    isolated = all(w.isolated for w in workers)
-    if not isolated:
-        why = next((w.why_not for w in workers if w.why_not), "")
-        warnings.insert(
-            0,
-            tr(
-                "SUBMISSIONS ARE NOT ISOLATED: the student's code runs with resource limits only, "
-                "and can read and write what this user can"
-                + (f" (namespaces unavailable: {why})" if why else " (isolation was turned off)")
-                + ". Grade inside a container: "
-                + ISOLATION_HELP,
-                "РАБОТЫ НЕ ИЗОЛИРОВАНЫ: код студентов работает лишь с ограничениями ресурсов "
-                "и может читать и писать всё, что может этот пользователь"
-                + (f" (пространства имён недоступны: {why})" if why else " (изоляция выключена)")
-                + ". Оценивайте внутри контейнера: "
-                + ISOLATION_HELP,
-                lang,
-            ),
-        )
-    free: queue.Queue = queue.Queue()
-    for w in workers:
-        free.put(w)
-    pairs = [(name, ws, ex) for name, ws in students for ex in exercises]
-    # each student's messages in the language they worked in; the rest in the instructor's
-    langs = {name: (student_lang(Path(ws)) or lang) for name, ws in students}
-
-    def work(pair):
-        name, ws, ex = pair
-        w = free.get()
+        hide = [str(Path(submissions).resolve()), str(out_dir), str(base)]
+        with contextlib.suppress(Exception):
+            hide.append(str(data_dir("exercises").resolve()))
+        if hidden is not None:
+            hide.append(str(Path(hidden).resolve()))
         try:
-            rec = grade_one(ex, Path(ws), w, timeout_s, memory_mb, langs[name], lang)
-        except Exception as exc:  # noqa: BLE001 - one broken submission must not stop the class
-            rec = {
-                "exercise": ex.id,
-                "max": ex.points,
-                "points": 0.0,
-                "status": "error",
-                "passed": 0,
-                "total": 0,
-                "messages": [f"grader: {type(exc).__name__}: {exc}"],
-                "flags": [],
-                "seconds": 0.0,
-            }
-        finally:
+            for i in range(jobs):
+                # isolate=True asks for isolation or nothing: no silent grading without it
+                workers.append(Worker(i, tests, want, hide, fallback=isolate is None))
+        except Exception as exc:
+            for w in workers:
+                w.close()
+            if isolate:
+                raise CourseError(
+                    f"isolation was asked for and is unavailable ({exc}); grade inside a "
+                    "container: " + ISOLATION_HELP,
+                    ru=f"изоляция запрошена, но недоступна ({exc}); оценивайте внутри "
+                    "контейнера: " + ISOLATION_HELP,
+                ) from None
+            raise
+        isolated = all(w.isolated for w in workers)
+        if not isolated:
+            why = next((w.why_not for w in workers if w.why_not), "")
+            warnings.insert(
+                0,
+                tr(
+                    "SUBMISSIONS ARE NOT ISOLATED: the student's code runs with resource limits only, "
+                    "and can read and write what this user can"
+                    + (
+                        f" (namespaces unavailable: {why})"
+                        if why
+                        else " (isolation was turned off)"
+                    )
+                    + ". Grade inside a container: "
+                    + ISOLATION_HELP,
+                    "РАБОТЫ НЕ ИЗОЛИРОВАНЫ: код студентов работает лишь с ограничениями ресурсов "
+                    "и может читать и писать всё, что может этот пользователь"
+                    + (
+                        f" (пространства имён недоступны: {why})"
+                        if why
+                        else " (изоляция выключена)"
+                    )
+                    + ". Оценивайте внутри контейнера: "
+                    + ISOLATION_HELP,
+                    lang,
+                ),
+            )
+        free: queue.Queue = queue.Queue()
+        for w in workers:
             free.put(w)
-        rec["messages"] = scrub(rec["messages"], secret, langs[name])
-        if rec.get("output_tail"):
-            rec["output_tail"] = scrub([rec["output_tail"]], secret, langs[name])[0]
-        return name, rec
+        pairs = [(name, ws, ex) for name, ws in students for ex in exercises]
+        # each student's messages in the language they worked in; the rest in the instructor's
+        langs = {name: (student_lang(Path(ws)) or lang) for name, ws in students}
 
-    results: dict[str, dict[str, dict]] = {name: {} for name, _ in students}
-    bar = None
-    if progress:
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeElapsedColumn,
-        )
+        def work(pair):
+            name, ws, ex = pair
+            w = free.get()
+            try:
+                rec = grade_one(ex, Path(ws), w, timeout_s, memory_mb, langs[name], lang)
+            except Exception as exc:  # noqa: BLE001 - one broken submission must not stop the class
+                rec = {
+                    "exercise": ex.id,
+                    "max": ex.points,
+                    "points": 0.0,
+                    "status": "error",
+                    "passed": 0,
+                    "total": 0,
+                    "messages": [f"grader: {type(exc).__name__}: {exc}"],
+                    "flags": [],
+                    "seconds": 0.0,
+                }
+            finally:
+                free.put(w)
+            rec["messages"] = scrub(rec["messages"], secret, langs[name])
+            if rec.get("output_tail"):
+                rec["output_tail"] = scrub([rec["output_tail"]], secret, langs[name])[0]
+            return name, rec
 
-        bar = Progress(
-            TextColumn("{task.description}"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            transient=False,
-        )
-        bar.start()
-        task = bar.add_task(tr("grading", "оценка", lang), total=len(pairs))
-    try:
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
+        results: dict[str, dict[str, dict]] = {name: {} for name, _ in students}
+        bar = None
+        if progress:
+            from rich.progress import (
+                BarColumn,
+                MofNCompleteColumn,
+                Progress,
+                TextColumn,
+                TimeElapsedColumn,
+            )
+
+            bar = Progress(
+                TextColumn("{task.description}"),
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                transient=False,
+            )
+            bar.start()
+            task = bar.add_task(tr("grading", "оценка", lang), total=len(pairs))
+        pool = ThreadPoolExecutor(max_workers=jobs)
+        try:
             for name, rec in pool.map(work, pairs):
                 results[name][rec["exercise"]] = rec
                 if bar:
                     bar.update(
                         task, advance=1, description=f"{tr('grading', 'оценка', lang)} {name}"
                     )
+        except BaseException:  # stopped (Ctrl-C, SIGTERM): the runs in flight end now
+            for w in workers:
+                w.kill()
+            raise
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+            if bar:
+                bar.stop()
+            for w in workers:
+                w.close()
     finally:
-        if bar:
-            bar.stop()
-        for w in workers:
+        for w in workers:  # closed already, unless grading stopped before they all started
             w.close()
-        shutil.rmtree(base, ignore_errors=True)
+        release(base, lock)
+        if term is not None:
+            signal.signal(signal.SIGTERM, term)
     rows = []
     configured = []
     for name, ws in students:

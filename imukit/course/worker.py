@@ -5,10 +5,17 @@ symlink) in the worker's staging folder, opens a socket pair, gives one end to t
 (the student's process answers calls on it) and the other to the judge (which runs the
 tests), and combines the judge's report with how the student's process ended. A sandbox or
 a judge that dies is started again: it costs that exercise, not the class.
+
+The grader's temporary folders (a worker's, a class's) are each held by a lock on a file in
+them for as long as their process lives (:func:`owned_tempdir`); a grader killed before it
+could remove them (SIGKILL, a test run stopped) leaves them unlocked, and the next grader
+removes them (:func:`sweep`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import shutil
 import socket
@@ -56,6 +63,54 @@ def _spawn(module: str, cwd: Path) -> tuple[subprocess.Popen, socket.socket]:
     return proc, mine
 
 
+OWNER = ".owner"  # the lock file of a folder in use (see the module docstring)
+
+
+def owned_tempdir(prefix: str) -> tuple[Path, int]:
+    """A new temporary folder ``PREFIX*`` and the descriptor of its lock (held until closed),
+    after removing the folders of ``prefix``'s kind whose process is gone (:func:`sweep`)."""
+    sweep(prefix.rstrip("-0123456789") + "*")
+    base = Path(tempfile.mkdtemp(prefix=prefix))
+    fd = os.open(base / (OWNER + ".new"), os.O_WRONLY | os.O_CREAT | os.O_CLOEXEC, 0o600)
+    fcntl.flock(fd, fcntl.LOCK_EX)
+    os.rename(base / (OWNER + ".new"), base / OWNER)  # only now can a sweep find it: locked
+    return base, fd
+
+
+def sweep(pattern: str) -> list[str]:
+    """Remove the temporary folders matching ``pattern`` that are this user's, carry an
+    :data:`OWNER` lock and whose lock nobody holds (their process ended without removing
+    them). Returns their paths."""
+    gone = []
+    for d in Path(tempfile.gettempdir()).glob(pattern):
+        try:
+            st = os.lstat(d)
+            if not os.path.stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid():
+                continue
+            fd = os.open(d / OWNER, os.O_RDONLY | os.O_NOFOLLOW | os.O_CLOEXEC)
+        except OSError:
+            continue  # not a folder of ours, or an older imukit's (no lock to tell by)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            os.close(fd)
+            continue  # in use
+        try:
+            shutil.rmtree(d, ignore_errors=True)
+            gone.append(str(d))
+        finally:
+            os.close(fd)
+    return gone
+
+
+def release(base: Path, fd: int | None) -> None:
+    """Remove a folder of :func:`owned_tempdir`, then let go of its lock."""
+    shutil.rmtree(base, ignore_errors=True)
+    if fd is not None:
+        with contextlib.suppress(OSError):
+            os.close(fd)
+
+
 def stage_files(ex: ExerciseInfo, source: Path | None, dest: Path) -> list[str]:
     """Copy the exercise's files from ``source`` into ``dest``: regular files only, never
     through a symlink (a link to another student's work or the solution is not taken)."""
@@ -92,7 +147,7 @@ class Worker:
         self.want_isolation = isolate
         self.fallback = fallback or not isolate
         self.hide = hide
-        self.base = Path(tempfile.mkdtemp(prefix=f"imukit-w{index}-"))
+        self.base, self.lock = owned_tempdir(f"imukit-w{index}-")
         os.chmod(self.base, 0o755)
         self.stage = self.base / "stage"
         self.stage.mkdir()
@@ -104,8 +159,12 @@ class Worker:
         self.isolated = False
         self.why_not = ""
         self.jobs = 0
-        self._start_judge()
-        self._start_sandbox()
+        try:
+            self._start_judge()
+            self._start_sandbox()
+        except BaseException:
+            self.close()
+            raise
 
     # --- processes ---------------------------------------------------------------------
 
@@ -170,7 +229,15 @@ class Worker:
     def _alive(self, pair) -> bool:
         return pair is not None and pair[0].poll() is None
 
+    def kill(self) -> None:
+        """End the judge and the sandbox now (the class is stopped): a run in flight ends."""
+        for pair in (self.sandbox, self.judge):
+            if pair is not None:
+                with contextlib.suppress(OSError):
+                    pair[0].kill()
+
     def close(self) -> None:
+        """End the processes and remove the folder (again: nothing more)."""
         for pair in (self.sandbox, self.judge):
             if pair is None:
                 continue
@@ -185,7 +252,8 @@ class Worker:
                 proc.kill()
                 proc.wait()
         self.sandbox = self.judge = None
-        shutil.rmtree(self.base, ignore_errors=True)
+        release(self.base, self.lock)
+        self.lock = None
 
     # --- one exercise -----------------------------------------------------------------
 
