@@ -12,7 +12,7 @@ from resave import host_stamps, write_dialects
 from imukit.errors import DataFormatError
 from imukit.io import timebase
 from imukit.io.columns import Column, parse_column
-from imukit.io.reader import load
+from imukit.io.reader import load, notes
 from imukit.recording import Recording
 from imukit.units import DEG, G0
 
@@ -398,6 +398,50 @@ def test_raw_accelerometer_counts_under_a_unit_are_questioned(tmp_path):
     (en, ru) = [n for n in rec.meta["read"]["notes"] if "raw ADC counts" in n[0]][0]
     assert "16384 LSB/g" in en and "сырые отсчёты АЦП" in ru
     assert rec.acc[0, 2] == pytest.approx(16200 * G0)  # kept as labelled
+
+
+def _swing(path, header: str) -> None:
+    """A foot's swing logged in °/s (gaitmap's unit): 700 °/s at its peak."""
+    t = np.arange(2000) / 200.0
+    w = 700.0 * np.sin(2 * np.pi * t)[:, None] * [1.0, 0.3, 0.1]
+    path.write_text(
+        f"t_s,{header}\n"
+        + "".join(f"{a:.3f},{b:.3f},{c:.3f},{d:.3f}\n" for a, (b, c, d) in zip(t, w, strict=True))
+    )
+
+
+@pytest.mark.parametrize(
+    "header, units, says",
+    [
+        ("gyr_x,gyr_y,gyr_z", None, "give --units gyr=deg/s"),  # a bare name: rad/s
+        ("gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s", None, "check the unit in the header"),
+        ("Gyroscope X,Gyroscope Y,Gyroscope Z", "gyr=rad/s", "check --units"),
+    ],
+)
+def test_a_gyro_in_deg_s_read_as_rad_s_is_questioned(tmp_path, header, units, says):
+    path = tmp_path / "swing.csv"
+    _swing(path, header)
+    rec = load(path, units=units)
+    [(en, ru)] = [n for n in notes(rec) if "gyroscope reaches" in n[0]]
+    assert f"in °/s it would be 700 °/s: {says}" in en, en
+    assert "больше диапазона МЭМС-гироскопов (±4000 °/с)" in ru
+    assert np.degrees(rec.gyr[:, 0].max()) == pytest.approx(700.0 * 180 / np.pi, rel=1e-3)
+    # the same numbers read in °/s: nothing to say
+    _swing(path, "gyr_x_dps,gyr_y_dps,gyr_z_dps")
+    assert not any("gyroscope reaches" in en for en, _ in notes(load(path)))
+
+
+def test_raw_gyro_counts_are_questioned(tmp_path):
+    # an MPU-6050 at ±250 °/s logged as counts (131 per °/s) under a header that says °/s
+    path = tmp_path / "raw.csv"
+    t = np.arange(2000) / 200.0
+    c = 131 * 200.0 * np.sin(2 * np.pi * t)
+    path.write_text(
+        "t_s,gyr_x_dps,gyr_y_dps,gyr_z_dps\n"
+        + "".join(f"{a:.3f},{b:.0f},0,0\n" for a, b in zip(t, c, strict=True))
+    )
+    [(en, ru)] = [n for n in notes(load(path)) if "gyroscope reaches" in n[0]]
+    assert "raw ADC counts?" in en and "131 LSB per °/s" in en and "сырые отсчёты АЦП" in ru
 
 
 def test_a_clock_restart_is_a_reset_and_keeps_every_sample(tmp_path):

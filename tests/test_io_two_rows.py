@@ -219,6 +219,26 @@ def test_pandas_shape_reads_the_chosen_sensor(tmp_path, side):
     assert rec.meta["sensor_name"] == side
 
 
+def test_pandas_shape_interleaved_by_axis_reads_each_sensor(tmp_path):
+    # gaitmap's imu_sample.csv: the MultiIndex sorted by axis, so the sensors alternate
+    # (left acc_x, right acc_x, left acc_y, …); once the header was taken for one row and
+    # the left sensor read as a bare acc_x…gyr_z with the right one's columns kept aside
+    f = tmp_path / "imu.csv"
+    w = _pandas_like(f)
+    lines = f.read_text().splitlines()
+    order = [0] + [1 + s * 6 + k for k in range(6) for s in range(2)]
+    f.write_text("\n".join(",".join(ln.split(",")[j] for j in order) for ln in lines) + "\n")
+    assert lines[0].split(",")[1:3] == ["left_sensor", "left_sensor"]
+    assert f.read_text().splitlines()[0].split(",")[1:3] == ["left_sensor", "right_sensor"]
+    with pytest.raises(DataFormatError, match="counts the rows.*--sensor left_sensor"):
+        load(f)
+    for side in ("left_sensor", "right_sensor"):
+        rec = load(f, rate=204.8, sensor=side, units="acc=m/s2,gyr=deg/s")
+        assert np.array_equal(rec.acc, w[side][:, :3])
+        assert np.allclose(rec.gyr, np.radians(w[side][:, 3:]))
+        assert list(rec.extra) == ["sensor axis"]
+
+
 def test_pandas_named_index_is_time_only_when_it_is_one(tmp_path):
     # a named index counting the rows is refused as time; --rate reads past it
     f = tmp_path / "counted.csv"

@@ -494,9 +494,12 @@ def two_row_names(group: list[str], axis: list[str]) -> list[str] | None:
             names.append(f"{cur[0]} {a[k]}")
         else:
             names.append(g[k] or a[k])
-    wide = [sp for sp in spans if sp[2] > sp[1]]
-    filled = [a[k] for sp in wide for k in range(sp[1], sp[2] + 1) if a[k]]
-    if len({sp[0] for sp in wide}) < 2 or len(set(filled)) == len(filled):
+    cover: dict[str, list[str]] = {}  # each group's axes, over all its spans: pandas writes
+    for sp in spans:  # a MultiIndex sorted by axis interleaved (left, right, left, right, …)
+        cover.setdefault(sp[0], []).extend(a[k] for k in range(sp[1], sp[2] + 1) if a[k])
+    wide = [axes for axes in cover.values() if len(axes) > 1]
+    filled = [x for axes in wide for x in axes]
+    if len(wide) < 2 or len(set(filled)) == len(filled):
         return None
     given = [n for n in names if n]
     if len(set(given)) != len(given):

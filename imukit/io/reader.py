@@ -1151,6 +1151,10 @@ def _read_rows(
         _check_acc_unit(out["acc"], plan["acc"][0][1], notes, "acc" in (given or {}))
     if "mag" in out and not d.imukit and plan["mag"][0][1] != ARBITRARY:
         _check_mag_unit(out["mag"], plan["mag"][0][1], notes, "mag" in (given or {}))
+    if "gyr" in out and not d.imukit:
+        bare = d.columns[plan["gyr"][0][0]].unit is None  # gyr_x: rad/s by its name
+        how = "option" if "gyr" in (given or {}) else "name" if bare else "header"
+        _check_gyr_unit(out["gyr"], plan["gyr"][0][1], notes, how)
     return Recording(t, meta=meta, extra=extra, **out), notes, _line_lookup(index)
 
 
@@ -1240,6 +1244,55 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list, by_option: bool = F
                 n=norm,
             ).pair()
         )
+
+
+GYRO_RANGE_DPS = 4000.0
+"""The widest range of the MEMS gyros a course board carries (ICM-42686, BMI088's ±2000 and
+beyond: ±4000 °/s); a gyro reading well past it is in another unit than its label."""
+
+
+def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header") -> None:
+    """A note when the gyro, in the unit its ``how`` gives ("header", "option": --units,
+    "name": a bare gyr_x, rad/s), turns faster than a MEMS gyro can measure (gaitmap's °/s read as rad/s: a
+    walking foot's 700 °/s becomes 40 000 °/s): in °/s it would be in range, or raw counts.
+    The 99.9th percentile, so that a few glitches do not speak; the data are kept as labelled."""
+    a = np.abs(gyr[:: max(1, len(gyr) // 20000)])
+    a = a[np.isfinite(a)]
+    if not len(a):
+        return
+    fast = float(np.percentile(a, 99.9))  # rad/s: the reader's unit
+    top = float(np.degrees(fast))
+    if not top > GYRO_RANGE_DPS:
+        return
+    as_deg = fast / to_si(1.0, unit)  # the file's own numbers, read as °/s
+    if unit == "rad/s" and as_deg <= GYRO_RANGE_DPS:
+        what, what_ru = {
+            "option": ("check --units", "проверьте --units"),
+            "name": ("give --units gyr=deg/s", "укажите --units gyr=deg/s"),
+        }.get(how, ("check the unit in the header", "проверьте единицы в заголовке"))
+        hint = Text(
+            "in °/s it would be {v:.0f} °/s: {what}",
+            "в °/с было бы {v:.0f} °/с: {what_ru}",
+            v=as_deg,
+            what=what,
+            what_ru=what_ru,
+        )
+    else:
+        hint = Text(
+            "raw ADC counts? divide them by the sensitivity from the datasheet (an MPU-6050 at "
+            "±250 °/s: 131 LSB per °/s)",
+            "сырые отсчёты АЦП? разделите их на чувствительность из документации (MPU-6050 при "
+            "±250 °/с: 131 МЗР на °/с)",
+        )
+    notes.append(
+        Text(
+            "the gyroscope reaches {n:.0f} °/s, beyond a MEMS gyro's ±{r:.0f} °/s; {hint}",
+            "гироскоп доходит до {n:.0f} °/с, больше диапазона МЭМС-гироскопов (±{r:.0f} °/с); {hint}",
+            n=top,
+            r=GYRO_RANGE_DPS,
+            hint=hint,
+        ).pair()
+    )
 
 
 # Other units of magnetic field that would put the typical |m| in the Earth's range.
