@@ -125,6 +125,9 @@ def test_keep_gyro_bias_navigates_with_the_gyro_as_it_reads(walks, run_cli, tmp_
     )
     assert code == 0, err
     assert "none subtracted or learned" in text and "learned over" not in text
+    # the comparison without the updates takes the same gyro: not an offset it never had
+    assert "(the same start, the gyro as it reads)" in " ".join(text.split())
+    assert "offset removed" not in text
     end = np.array(out.read_text().splitlines()[-1].split(",")[1:3], dtype=float)
     assert np.allclose(end, raw.pos[-1, :2] - raw.pos[0, :2], atol=2e-3), end
 

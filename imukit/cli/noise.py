@@ -761,9 +761,16 @@ def _drift_zupt(file, rec, output, allow_clipping, keep_gyro_bias, plot, save, l
             s=float(tk.t[-1] - tk.t[np.flatnonzero(tk.stance)[-1]]),
         )
     free = free_integration(tk, rec.t, rec.acc, rec.gyr)
+    same, same_ru = (
+        ("the gyro as it reads", "гироскоп как есть")
+        if keep_gyro_bias
+        else ("the same gyro offset removed", "вычтено то же смещение гироскопа")
+    )
     say(
-        "without the updates (the same start, the same gyro offset removed) the end would be {x:.4g} m away",
-        "без коррекций (тот же старт, вычтено то же смещение гироскопа) конец был бы в {x:.4g} м",
+        "without the updates (the same start, {same}) the end would be {x:.4g} m away",
+        "без коррекций (тот же старт, {same_ru}) конец был бы в {x:.4g} м",
+        same=same,
+        same_ru=same_ru,
         x=float(np.hypot(*free.pos[-1, :2])),
     )
     if output is not None:
