@@ -357,6 +357,18 @@ def test_orientation_csv_round_trip(tmp_path):
     )
 
 
+def test_an_orientation_file_keeps_the_recordings_clock_start(tmp_path):
+    from imukit.fusion import load_orientation
+
+    rec = _still(rotations.IDENTITY, n=30)
+    rec = rec.replace(
+        meta={**rec.meta, "time_origin_s": 1679068247.616, "start_utc": "2023-03-17T15:50:47.616Z"}
+    )
+    back = load_orientation(run(rec, "madgwick").save(tmp_path / "o.csv"))
+    assert back.meta["time_origin_s"] == 1679068247.616
+    assert back.meta["start_utc"] == "2023-03-17T15:50:47.616Z"
+
+
 def test_gravity_reference_is_the_accelerometers_own_rest_norm():
     # a 4 % scale error would put every sample outside a ±3 % window around the nominal g
     rec = _still(rotations.IDENTITY, n=400)

@@ -168,7 +168,10 @@ def run(
             "the filter diverged (non-finite orientation); check the units of the input (rad/s, m/s², µT)",
             ru="фильтр разошёлся (ориентация не конечна); проверьте единицы входных данных (рад/с, м/с², мкТл)",
         )
-    return Orientation(t=rec.t.copy(), q=q, flags=flags, bias=f.bias, filter=f.describe())
+    clock = {k: rec.meta[k] for k in ("time_origin_s", "start_utc") if k in rec.meta}  # t's zero
+    return Orientation(
+        t=rec.t.copy(), q=q, flags=flags, bias=f.bias, filter=f.describe(), meta=clock
+    )
 
 
 def load_orientation(path: str | os.PathLike) -> Orientation:
