@@ -30,6 +30,22 @@ def test_grade_without_pytest_says_so_in_one_line(ws, run_cli, monkeypatch, tmp_
     assert not (tmp_path / "res" / "grades.csv").exists()
 
 
+def test_an_output_that_cannot_be_a_folder_is_refused_before_grading(ws, run_cli, tmp_path):
+    # once the class was graded first (every exercise, tens of seconds) and then refused
+    # with a bare "File exists"
+    taken = tmp_path / "grades.txt"
+    taken.write_text("an instructor's notes\n")
+    for lang, says in (
+        ("en", "--out grades.txt is a file, not a folder: give a folder for the results"),
+        ("ru", "--out grades.txt — файл, а не папка: укажите папку для итогов"),
+    ):
+        code, out, err = run_cli("grade", str(ws), "--out", str(taken), "--lang", lang)
+        assert code == 1 and says in err, err
+        assert err.count("\n") == 1 and "Traceback" not in err
+        assert "grading" not in out and "оценка" not in out  # nothing was graded
+    assert taken.read_text() == "an instructor's notes\n"
+
+
 @pytest.mark.slow
 def test_waiting_is_not_computing_plain_pytest_and_check_agree(ws, run_cli):
     # 3 s of sleep in one call, over the 2.5 s per-test limit: a limit on wall-clock time

@@ -732,6 +732,11 @@ def grade_class(
         e.id for e in exercises if not e.hidden_tests() and not extra_hidden_tests(e, hidden)
     ]
     out_dir = Path(out).resolve()
+    if out_dir.exists() and not out_dir.is_dir():  # said now, not after the whole class ran
+        raise CourseError(
+            f"--out {Path(out).name} is a file, not a folder: give a folder for the results",
+            ru=f"--out {Path(out).name} — файл, а не папка: укажите папку для итогов",
+        )
     found, dotted = find_students(submissions)
     students = [(n, p) for n, p in found if Path(p).resolve() != out_dir]
     warnings = []
