@@ -6,9 +6,9 @@ The recordings are those of the lesson's Try-it commands, made and fitted as the
 motions' default parameters, the same rates and seeds, T_ref the fit's default), so a student who
 runs them reads these numbers:
     imukit simulate thermal_ramp --rate 20 --seed 1 -o ramp.csv
-    imukit calibrate thermal ramp.csv -o gyr_t.json --sensor gyr
+    imukit calibrate thermal ramp.csv -o gyr_t.json --channel gyr
     imukit simulate thermal_ramp -r 20 -p faces=+z,-z,+x,-x,+y,-y --seed 1 -o ramp6.csv
-    imukit calibrate thermal ramp6.csv -o acc_t.json --sensor acc --degree 2
+    imukit calibrate thermal ramp6.csv -o acc_t.json --channel acc --degree 2
     imukit simulate turntable -p temp_c=-10 --seed 1 -o cold.csv   (and 25, 50 °C)
     imukit calibrate gyro cold.csv -o cold.json --angle 360
 """
