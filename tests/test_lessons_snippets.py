@@ -46,3 +46,18 @@ def test_python_snippet_runs(code, tmp_path):
             pytest.skip(f"the snippet needs {missing.group(1)}, not written yet")
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert proc.stdout.strip(), "a snippet should print its result"
+
+
+def test_lesson_6_says_why_two_of_its_three_bs_are_nan():
+    # the text: y turns up before it flattens (no B, no bound); x still falls where it ends (a bound)
+    md = (REPO / "lessons" / "06-random-errors" / "en.md").read_text(encoding="utf-8")
+    code = next(b.text for b in parse(md) if b.kind == "code" and "identify_noise(" in b.text)
+    scope: dict = {}
+    exec(compile(code.replace("print(", "(lambda *a: None)("), "lesson06", "exec"), scope)
+    terms = scope["terms"]
+    import numpy as np
+
+    assert np.isnan(terms.bias_instability[:2]).all() and np.isfinite(terms.bias_instability[2])
+    assert np.isfinite(terms.bias_instability_bound[0]) and np.isnan(
+        terms.bias_instability_bound[1]
+    )
