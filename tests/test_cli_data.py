@@ -315,3 +315,29 @@ def test_plot_of_one_sample_is_refused_not_an_empty_figure(run_cli, tmp_path):
     png = tmp_path / "one.png"
     code, out, err = run_cli("plot", path, "--save", png)
     assert code == 1 and "draws nothing against time" in err and not png.exists(), (out, err)
+
+
+def test_info_says_when_a_saved_segment_started_not_when_its_recording_did(run_cli, tmp_path):
+    # epoch stamps with a 10 s gap: segment 2 saved alone keeps t from 20 s and the file's t = 0
+    # (22:13:20 UTC); it started 20 s later
+    t = 1.7e9 + np.r_[np.arange(1000) * 0.01, 20 + np.arange(1500) * 0.01]
+    raw = tmp_path / "epoch.csv"
+    raw.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n" + "".join(f"{v:.3f},0.01,0.02,1.0\n" for v in t))
+    code, out, err = run_cli("info", raw)
+    assert code == 0 and "started: 2023-11-14 22:13:20.000 UTC" in out, out + err
+    acc = tmp_path / "acc.json"
+    code, _, err = run_cli(
+        "calibrate",
+        "accel",
+        Path(__file__).parents[1] / "datasets" / "six_position.csv.gz",
+        "-o",
+        acc,
+    )
+    assert code == 0, err
+    seg = tmp_path / "seg2.csv"
+    code, _, err = run_cli("apply", acc, raw, "--segment", "2", "-o", seg)
+    assert code == 0, err
+    assert load(seg).t[0] == pytest.approx(20.0)
+    for lang, says in (("en", "started: "), ("ru", "начало записи: ")):
+        code, out, _ = run_cli("info", seg, "--lang", lang)
+        assert code == 0 and f"{says}2023-11-14 22:13:40.000 UTC" in out, out

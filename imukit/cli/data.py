@@ -265,7 +265,13 @@ def info(
     if "sensor_name" in rec.meta:
         c.print(tr("sensor: ", "датчик: ", lang) + str(rec.meta["sensor_name"]))
     if "start_utc" in rec.meta:  # the clock's time at t = 0 (a phone's, a logger's epoch stamps)
-        when = str(rec.meta["start_utc"]).replace("T", " ").replace("Z", " UTC")
+        when = str(rec.meta["start_utc"])
+        if len(rec) and rec.t[0] != 0 and "time_origin_s" in rec.meta:
+            # a segment saved on its own keeps its times (t from 20 s): it started then
+            from imukit.io.timebase import origin
+
+            when = origin(float(rec.meta["time_origin_s"]) + float(rec.t[0])).get("start_utc", when)
+        when = when.replace("T", " ").replace("Z", " UTC")
         c.print(tr("started: ", "начало записи: ", lang) + when)
     if "mag_au_scale_uT" in rec.meta:  # --units mag=au: a direction, not a field strength
         c.print(
