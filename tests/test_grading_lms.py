@@ -157,6 +157,16 @@ def test_each_student_reads_their_messages_in_the_language_they_worked_in(tmp_pa
     assert note.startswith("reaches into the grader"), note
     per = json.loads((tmp_path / "out" / "students" / "anna.json").read_text())
     assert per["lang"] == "ru"
+    # the Gradescope test names too; grades.csv says each language in a column at its end
+    for name, status in (("anna", "не пройдено"), ("bob", "failed"), ("vika", "не пройдено")):
+        gs = json.loads((tmp_path / "out" / "gradescope" / name / "results.json").read_text())
+        assert [t["name"] for t in gs["tests"]] == [f"01-hpa-to-altitude ({status})"], gs
+    with (tmp_path / "out" / "grades.csv").open(encoding="utf-8", newline="") as fh:
+        table = list(csv.reader(fh))
+    assert table[0] == [
+        "student", "01-hpa-to-altitude", "total", "max", "flags", "warnings", "lang"
+    ]  # fmt: skip
+    assert {r[0]: r[-1] for r in table[1:]} == {"anna": "ru", "bob": "en", "vika": "ru"}
 
 
 def test_code_that_starts_processes_is_flagged_and_keeps_what_it_earned(tmp_path):

@@ -260,8 +260,28 @@ def safe_name(name: str) -> str:
     return "".join(out) or "%00"
 
 
+# An exercise's status as a Gradescope test's name shows it to the student, in their language
+# (English as it always was: the status itself)
+_STATUS_WORDS = {
+    "passed": "пройдено",
+    "partial": "частично",
+    "failed": "не пройдено",
+    "missing": "не сдано",
+    "error": "ошибка",
+    "timeout": "время вышло",
+    "crashed": "сбой",
+}
+
+
+def status_word(status: str, lang: str = "en") -> str:
+    return tr(status, _STATUS_WORDS.get(status, status), lang)
+
+
 def write_results(out: Path, students: list[dict], exercises: list, single: bool) -> None:
-    """grades.csv, students/*.json, junit.xml, gradescope/*/results.json."""
+    """grades.csv, students/*.json, junit.xml, gradescope/*/results.json.
+
+    grades.csv's columns stay where they were (instructors' spreadsheets read them by place);
+    new ones go at the end: ``lang``, the language the student worked in."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "students").mkdir(exist_ok=True)
     (out / "gradescope").mkdir(exist_ok=True)
@@ -278,7 +298,8 @@ def write_results(out: Path, students: list[dict], exercises: list, single: bool
     fh = io.StringIO()
     if True:
         w = csv.writer(fh)
-        w.writerow(["student", *[e.id for e in exercises], "total", "max", "flags", "warnings"])
+        head = ["student", *[e.id for e in exercises], "total", "max", "flags", "warnings"]
+        w.writerow([*head, "lang"])
         for s in students:
             row = [s["student"], *[f"{s['exercises'][e.id]['points']:g}" for e in exercises]]
             flags = [
@@ -288,7 +309,8 @@ def write_results(out: Path, students: list[dict], exercises: list, single: bool
                 if f != "missing"
             ]
             warned = "; ".join(s.get("warnings") or [])
-            w.writerow([*row, f"{s['total']:g}", f"{s['max']:g}", " ".join(flags), warned])
+            total = [f"{s['total']:g}", f"{s['max']:g}", " ".join(flags), warned]
+            w.writerow([*row, *total, s.get("lang", "")])
     _write(out / "grades.csv", fh.getvalue())
     lines = ['<?xml version="1.0" encoding="UTF-8"?>', "<testsuites>"]
     for s in students:
@@ -325,7 +347,7 @@ def write_results(out: Path, students: list[dict], exercises: list, single: bool
             "output": f"{s['total']:g} / {s['max']:g}",
             "tests": [
                 {
-                    "name": f"{r['exercise']} ({r['status']})",
+                    "name": f"{r['exercise']} ({status_word(r['status'], s.get('lang', 'en'))})",
                     "number": r["exercise"].split("-", 1)[0],
                     "score": r["points"],
                     "max_score": r["max"],
