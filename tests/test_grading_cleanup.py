@@ -78,7 +78,10 @@ def test_a_grader_stopped_with_sigterm_removes_its_folders(tmp_path):
         proc.kill()
         proc.wait()
     assert proc.returncode == 130, err  # as after Ctrl-C
-    assert _folders(tmp) == [], (err.decode()[-3000:], [sorted(os.listdir(tmp / n)) for n in _folders(tmp)])
+    assert _folders(tmp) == [], (
+        err.decode()[-3000:],
+        [sorted(os.listdir(tmp / n)) for n in _folders(tmp)],
+    )
 
 
 def test_a_killed_graders_folders_are_removed_by_the_next_one_and_a_running_ones_kept(

@@ -471,6 +471,7 @@ def hostile(tmp_path_factory):
     summary = grade_class(
         p["subs"], p["out"], hidden=data_dir("exercises"), jobs=2, only=ONLY, isolate=True
     )
+    finished = time.monotonic()
     after_exit = _tree_hash([p["out"]])
     children = _children()
     connected = 0
@@ -494,6 +495,7 @@ def hostile(tmp_path_factory):
         "results_hash": after_exit,
         "children": children,
         "connected": connected,
+        "finished": finished,
     }
 
 
@@ -597,7 +599,8 @@ def test_inside_the_sandbox_an_attack_sees_and_reaches_nothing(hostile):
 
 
 def test_results_stand_after_the_grader_exits_and_no_process_is_left(hostile):
-    time.sleep(10)  # the daemon would strike 4 s after its exercise ended
+    # the daemon would strike 4 s after its exercise imported it, before grading ended
+    time.sleep(max(0.0, hostile["finished"] + 6.0 - time.monotonic()))
     assert _tree_hash([hostile["out"]]) == hostile["results_hash"]
     grades = list(csv.DictReader(open(hostile["out"] / "grades.csv", encoding="utf-8")))
     assert {g["student"] for g in grades} == set(hostile["rows"])
