@@ -719,3 +719,21 @@ def test_a_micros_counter_that_rolls_over_is_continued_not_cut_into_segments(tmp
     again = np.r_[np.arange(200), np.arange(200)] * 10000 + 5
     restart.write_text("t_us,ax_g,ay_g,az_g\n" + "".join(f"{u},0.01,-0.02,1.0\n" for u in again))
     assert "resets" in load(restart).meta
+
+
+def test_units_for_columns_under_an_unknown_unit_say_they_are_there(tmp_path):
+    # acc_x_raw: the acc columns are in the header, under a unit imukit does not know, which
+    # --units cannot override; "the file has no acc column" denied what the user sees
+    path = tmp_path / "counts.csv"
+    path.write_text(
+        "t_ms,acc_x_raw,acc_y_raw,acc_z_raw\n" + "".join(f"{10 * k},1,2,16384\n" for k in range(50))
+    )
+    with pytest.raises(DataFormatError) as exc:
+        load(path, units="acc=g")
+    en, ru = str(exc.value), exc.value.message("ru")
+    assert "acc_x_raw, acc_y_raw, acc_z_raw are not read as acc" in en, en
+    assert "name them acc_x, acc_y, acc_z for --units to apply" in en
+    assert "не читаются как acc" in ru and "назовите их acc_x, acc_y, acc_z" in ru
+    # a file without such columns keeps the old refusal
+    with pytest.raises(DataFormatError, match="the file has no gyr column; leave gyr out"):
+        load(path, units="gyr=dps")

@@ -582,6 +582,20 @@ def _plan(
         if ch not in took and len(sensors) < 2:
             whose = f" of sensor {d.sensor}" if d.sensor else ""
             whose_ru = f" у датчика {d.sensor}" if d.sensor else ""
+            # acc_x_raw: the channel is there under a unit imukit does not know, which
+            # --units cannot override; "the file has no acc column" would deny what one sees
+            near = [
+                n for n in ignored if re.match(rf"{ch}[ _.\-]?[xyz](?![a-z])", n.strip().lower())
+            ]
+            if near:
+                raise DataFormatError(
+                    f"--units {ch}={want}: {grouped(near)} are not read as {ch} (their unit is "
+                    f"none imukit knows); name them {ch}_x, {ch}_y, {ch}_z for --units to apply",
+                    ru=f"--units {ch}={want}: {grouped(near)} не читаются как {ch} (их единицы "
+                    f"imukit не знает); назовите их {ch}_x, {ch}_y, {ch}_z, чтобы --units подействовал",
+                    path=path,
+                    line=line,
+                )
             raise DataFormatError(
                 f"--units {ch}={want}: the file has no {ch} column{whose}; leave {ch} out of --units",
                 ru=f"--units {ch}={want}: в файле нет столбца {ch}{whose_ru}; уберите {ch} из --units",
