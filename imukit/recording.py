@@ -143,8 +143,10 @@ class Recording:
             have_ru = ", ".join(self.channels) or "ничего"
             en, ru = (f"; {hint[0]}", f"; {hint[1]}") if hint else ("", "")
             raise DataFormatError(
-                f"this recording has no {', '.join(missing)} channel (it has: {have}){en}",
-                ru=f"в этой записи нет канала {', '.join(missing)} (есть: {have_ru}){ru}",
+                f"this recording has no {', '.join(missing)} channel{'s' if len(missing) > 1 else ''} "
+                f"(it has: {have}){en}",
+                ru=f"в этой записи нет {'каналов' if len(missing) > 1 else 'канала'} "
+                f"{', '.join(missing)} (есть: {have_ru}){ru}",
                 path=self.meta.get("path"),
             )
 

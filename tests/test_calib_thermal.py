@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -76,3 +77,16 @@ def test_one_face_warns_and_a_flat_temperature_raises():
         t = rec.temp.copy()
         t[3] = np.nan
         fit_thermal(rec.replace(temp=t), "acc")
+
+
+def test_a_recording_without_temp_is_refused_saying_what_a_ramp_needs(run_cli):
+    # the real HMC5883L sphere: mag only; once "no temp, acc channel (it has: mag)" and no more
+    f = Path(__file__).parent / "data" / "sunsided_mpu6050_hmc5883l" / "full_sphere_hmc5883l.csv"
+    for lang, says in (
+        ("en", "has no temp, acc channels (it has: mag); a thermal ramp needs acc and the chip's "),
+        ("ru", "нет каналов temp, acc (есть: mag); для термокалибровки нужны acc и температура "),
+    ):
+        code, _, err = run_cli("calibrate", "thermal", f, "-o", "x.json", "--lang", lang)
+        assert code == 1, err
+        refusal = [ln for ln in err.splitlines() if ln.startswith("imukit: ")]
+        assert "Traceback" not in err and len(refusal) == 1 and says in refusal[0]

@@ -165,7 +165,16 @@ def fit_thermal(
             f"unknown sensor {sensor!r}: use acc, gyr or mag",
             ru=f"неизвестный датчик {sensor!r}: используйте acc, gyr или mag",
         )
-    rec.require("temp", sensor)
+    rec.require(
+        "temp",
+        sensor,
+        hint=(
+            f"a thermal ramp needs {sensor} and the chip's temperature (a temp column, e.g. "
+            "temp_C) recorded together at rest while it warms or cools",
+            f"для термокалибровки нужны {sensor} и температура микросхемы (столбец temp, "
+            "например temp_C), записанные вместе в покое, пока она нагревается или остывает",
+        ),
+    )
     x, temp = getattr(rec, sensor), rec.temp
     if not (np.all(np.isfinite(x)) and np.all(np.isfinite(temp))):
         raise CalibrationError(
