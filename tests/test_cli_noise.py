@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -137,6 +138,29 @@ def test_allan_figure_draws_a_bound_hollow_and_a_floor_filled(realdata):
     labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     assert "B: minimum = 0.664·B" in labels  # x and y have a floor
     assert "B < σ⁺/0.664 at the end (no floor)" in labels  # z ends lowest
+
+
+def test_bounds_at_the_same_point_stay_visible_one_inside_the_other():
+    # the 2-min MPU-6050 gyro: y and z both end lowest at 20.6 s with B < 17.4 and < 17.2 °/h;
+    # drawn the same size, z's triangle hid y's
+    from imukit.analysis.allan import allan_recording
+    from imukit.analysis.noise import identify_noise
+    from imukit.io.reader import load
+    from imukit.plots.noise import allan_figure
+
+    f = Path(__file__).parent / "data" / "sunsided_mpu6050_hmc5883l" / "static_z_up_mpu6050.csv.gz"
+    r = allan_recording(load(f), "gyr")
+    terms = identify_noise(r)
+    assert np.isfinite(terms.bias_instability_bound[1:]).all()
+    fig = allan_figure(r, terms, "en")
+    hollow = [
+        ln
+        for ln in fig.axes[0].get_lines()
+        if ln.get_marker() == "v" and ln.get_markerfacecolor() == "none" and len(ln.get_xdata())
+    ]
+    assert len(hollow) == 2
+    sizes = sorted(ln.get_markersize() for ln in hollow)
+    assert sizes[1] - sizes[0] >= 4  # the inner one's outline clears the outer one's
 
 
 def write(tmp_path, name, t, **kw):

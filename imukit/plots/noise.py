@@ -74,7 +74,9 @@ def allan_figure(result, terms=None, lang: str = "en", title: str | None = None)
             elif np.isfinite(t.bias_instability_bound):
                 # the lowest point is where the curve starts or ends: a bound (the interval's top), hollow
                 drawn.add("B<")
-                hollow = dict(mark, mfc="none", mec=color, mew=2.0)
+                # one size smaller per axis: bounds at the same τ and σ (y and z of a short
+                # record) nest instead of hiding one another
+                hollow = dict(mark, mfc="none", mec=color, mew=2.0, ms=mark["ms"] + 8 - 5 * i)
                 y = 0.664 * t.bias_instability_bound * fac
                 ax.loglog([t.bias_instability_bound_tau], [y], "v", **hollow)
             if np.isfinite(t.rate_random_walk):
