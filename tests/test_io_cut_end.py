@@ -157,3 +157,22 @@ def test_a_phone_file_cut_off_at_its_end(tmp_path, refdata):
     assert "Gyroscope.csv: line 41, the last, is cut off" in notes, notes
     assert "TotalAcceleration.csv: line 52, the last, is cut off" in notes, notes
     assert "TotalAcceleration.csv: последняя строка 52 оборвана" in _notes(rec, 1)
+
+
+def test_a_phone_number_cut_mid_digits_beside_exact_zeros(tmp_path, refdata):
+    # Sensor Logger writes an exact zero as "0": a last cell cut to -0.005497787 (of
+    # -0.005497787147760391) was read as a whole number, being longer than that "0"
+    src = refdata / "phones" / "samsung_a520f_sensorlogger"
+    cut, trimmed = tmp_path / "cut", tmp_path / "trimmed"
+    shutil.copytree(src, cut)
+    shutil.copytree(src, trimmed)
+    raw = (src / "Gyroscope.csv").read_bytes()
+    assert b",0\n" in raw[-2000:] or b",0," in raw[-2000:]  # the zeros among the last lines
+    (cut / "Gyroscope.csv").write_bytes(raw.rstrip(b"\n")[:-9])
+    (trimmed / "Gyroscope.csv").write_bytes(raw[: raw.rstrip().rfind(b"\n") + 1])
+    rec, want = load(cut), load(trimmed)
+    assert np.array_equal(rec.gyr, want.gyr)
+    assert "Gyroscope.csv: line 41, the last, is cut off" in _notes(rec), _notes(rec)
+    # a whole last line, no newline after it, is read as it is
+    (cut / "Gyroscope.csv").write_bytes(raw.rstrip(b"\n"))
+    assert "cut off" not in _notes(load(cut))

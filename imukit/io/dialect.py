@@ -243,7 +243,15 @@ def cut_off(line: str, newline: bool, before: list[str], header: list[str], sep,
         return True
     last = len(cells) - 1
     same = [r[last].strip() for r in rows if len(r) == len(cells)]
+    if not _integral(cells[last]):  # a cut decimal is measured against decimals: an exact 0
+        same = [c for c in same if not _integral(c)]  # (a phone's "0") is no length to beat
     return last in cols and len(same) >= 3 and len(cells[last]) < min(map(len, same))
+
+
+def _integral(cell: str) -> bool:
+    """Whether a number is written without a fraction or exponent ("0", "-12", "16384")."""
+    c = cell.strip().strip('"')
+    return "." not in c and "e" not in c.lower()
 
 
 def cut_note(line: int, text: str) -> Text:
