@@ -434,6 +434,30 @@ def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
     assert row["messages"] and all(m.endswith(want) for m in row["messages"]), row["messages"]
 
 
+@pytest.mark.parametrize(
+    "lang, said",
+    [
+        ("en", "the code calls input(): tested functions take their data as arguments"),
+        ("ru", "код вызывает input(): проверяемые функции получают данные через аргументы"),
+    ],
+)
+def test_input_in_the_code_is_said_as_check_says_it_when_graded(tmp_path, lang, said):
+    # the grader gives the student no stdin, so input() raises EOFError there (check: pytest's
+    # capture refuses the read); once "hpa_to_pa raised EOFError: EOF when reading a line"
+    ws, _ = init_workspace(tmp_path / "subs" / "asks")
+    _solve(ws, "01")
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    lines = f.read_text().splitlines()
+    n = next(i for i, t in enumerate(lines, 1) if t.startswith("def hpa_to_pa")) + 1
+    lines.insert(n - 1, '    p_hpa = float(input("pressure, hPa? "))')
+    f.write_text("\n".join(lines) + "\n")
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang=lang)
+    row = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]
+    assert row["points"] == 0.8, row  # the two tests that call hpa_to_pa
+    assert len(row["messages"]) == 2 and all(said in m for m in row["messages"]), row["messages"]
+    assert not any("EOF" in m for m in row["messages"])
+
+
 @pytest.fixture(scope="module")
 def hung(tmp_path_factory):
     root = tmp_path_factory.mktemp("hung")

@@ -92,15 +92,16 @@ def _student_frame(excinfo) -> str:
     return _say(Text(f" (in {name}, line {line})", f" (в {name}, строка {line})"))
 
 
+_INPUT = Text(
+    "the code calls input(): tested functions take their data as arguments, not from the keyboard",
+    "код вызывает input(): проверяемые функции получают данные через аргументы, а не с клавиатуры",
+)
+
+
 def _explain(msg: str) -> str:
     """Say in the student's words what a few puzzling Python/pytest errors mean."""
     if "reading from stdin while output is captured" in msg:
-        return _say(
-            Text(
-                "the code calls input(): tested functions take their data as arguments, not from the keyboard",
-                "код вызывает input(): проверяемые функции получают данные через аргументы, а не с клавиатуры",
-            )
-        )
+        return _say(_INPUT)
     # a list where an array was meant: list * 0.5, list - list, list / number
     if re.search(
         r"can't multiply sequence by non-int|unsupported operand type\(s\) for .*'list'", msg
@@ -196,6 +197,8 @@ def _raised(exc: BaseException, text: str, in_code: bool) -> str:
     """'ms2_to_mg raised ValueError (the type is right, the value is not): <Python's text>'
     in the student's language: what happened said by the kit, Python's message as it is."""
     name = type(exc).__name__
+    if isinstance(exc, EOFError) and "when reading a line" in text:
+        return _say(_INPUT)  # input() where the grader gives no stdin: what check says
     kind = _kind([c.__name__ for c in type(exc).__mro__])
     if "[Errno 27]" in text:  # EFBIG: the run's output file is at its limit (RLIMIT_FSIZE)
         kind = (
