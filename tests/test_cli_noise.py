@@ -401,3 +401,20 @@ def test_allan_warns_on_a_moving_recording(run_cli, tmp_path):
     assert run_cli("simulate", "static", "-t", "60", "-o", still, "--seed", "2")[0] == 0
     code, out, _ = run_cli("allan", still, "--channel", "gyr")
     assert code == 0 and "warning" not in out
+
+
+def test_drift_says_when_its_still_start_was_not_still(run_cli):
+    # gaitmap's left foot stands still for 0.5 s, then walks: the default --still 1 took a
+    # swing's 4, -2, -6 °/s for the gyro offset and levelled on it without a word
+    f = Path(__file__).parent / "data" / "footwalk_gaitmap" / "walk_2x20m_left.csv.gz"
+    for lang, says in (
+        ("en", "warning: the sensor moved in the first 1 s (gyro spread up to 15.3 °/s)"),
+        ("ru", "внимание: датчик двигался в первые 1 с (разброс гироскопа до 15,3 °/с)"),
+    ):
+        code, out, err = run_cli("drift", f, "--lang", lang)
+        assert code == 0 and says in " ".join(out.split()), out + err
+    code, out, _ = run_cli("drift", f, "--still", "0.5")
+    assert code == 0 and "moved in the first" not in out
+    still = Path(__file__).parents[1] / "datasets" / "static.csv.gz"
+    code, out, _ = run_cli("drift", still)
+    assert code == 0 and "moved in the first" not in out

@@ -577,6 +577,29 @@ def drift(
         rec.t, lang, rec.acc, rec.gyr
     )  # what the sensor did not read is not integrated
     n0 = max(int(still * rec.sample_rate), 1)
+    from imukit.analysis.allan import STILL_ACC_STD_G, STILL_GYR_STD_DPS
+
+    turned = float(np.degrees(np.std(rec.gyr[:n0], axis=0)).max()) if rec.gyr is not None else 0.0
+    shaken = float(np.std(np.linalg.norm(rec.acc[:n0], axis=1))) / 9.80665
+    if turned > STILL_GYR_STD_DPS or shaken > STILL_ACC_STD_G:
+        # the level and the offset read there would be the motion's: said, not taken silently
+        out.print(
+            Text(
+                "warning: the sensor moved in the first {still:g} s ({what}): the level and the gyro "
+                "offset read there are wrong; give --still with the seconds it lay still, or "
+                "record a still start",
+                "внимание: датчик двигался в первые {still:g} с ({what_ru}): горизонт и смещение "
+                "гироскопа, найденные там, неверны; укажите в --still, сколько секунд он лежал "
+                "неподвижно, или запишите неподвижное начало",
+                still=still,
+                what=Text("gyro spread up to {s:.3g} °/s", s=turned)
+                if turned > STILL_GYR_STD_DPS
+                else Text("|acc| spread {s:.3g} g", s=shaken),
+                what_ru=Text("разброс гироскопа до {s:.3g} °/с", s=turned).render("ru")
+                if turned > STILL_GYR_STD_DPS
+                else Text("разброс |acc| {s:.3g} g", s=shaken).render("ru"),
+            ).render(lang)
+        )
     q0 = level_attitude(rec.acc[:n0].mean(axis=0))
     gravity = float(np.linalg.norm(rec.acc[:n0].mean(axis=0)))
     gyr = rec.gyr
