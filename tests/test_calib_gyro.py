@@ -113,3 +113,23 @@ def test_offset_only_and_g_sensitivity_from_the_six_faces():
         np.abs(still.mean(axis=0)).max()
         < 4 * board.gyr.noise_density[0] * 10 / np.sqrt(len(still)) + 1e-5
     )
+
+
+def test_still_segments_that_were_not_still_are_said(run_cli, tmp_path):
+    # gaitmap's 2x20 m walk: the adaptive still detector takes stances for rest, whose mean
+    # rates differ by 27 °/s; the offset from them (1.4, -0.7, 0.4 °/s) was saved without a word
+    from pathlib import Path
+
+    walk = Path(__file__).parent / "data" / "footwalk_gaitmap" / "walk_2x20m_left.csv.gz"
+    for lang, says in (
+        ("en", "the still segments' mean rates differ by 27.2 °/s RMS"),
+        ("ru", "средние скорости на участках покоя расходятся на 27,2 °/с (СКО)"),
+    ):
+        code, out, err = run_cli(
+            "calibrate", "gyro", walk, "-o", tmp_path / "g.json", "--lang", lang
+        )
+        assert code == 0 and says in " ".join((out + err).split()), out + err
+    # a board set down still on a turntable's stops: nothing to say
+    rec, _ = simulate(turntable(angle_deg=90.0, rest=3.0), imu("mpu6050"), rng=3)
+    cal = fit_gyro(rec, angle_deg=90.0)
+    assert not any("differ by" in w["en"] for w in cal.fit.get("warnings", []))

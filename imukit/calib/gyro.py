@@ -73,6 +73,12 @@ def _turns(rec, segs, Z, G, min_turn_deg: float) -> list:
     return out
 
 
+STILL_SPREAD = np.radians(1.0)
+"""rad/s: the RMS of still segments' mean rates about the offset beyond which they were not
+still (13× the largest seen on real still records, 0.07 °/s; a 10 °C drift of an MPU-6050's
+offset, 0.3 °/s, stays under it; gaitmap's walk: 27 °/s, the hand-turned MPU-6050 sphere: 2.1)."""
+
+
 def fit_gyro(
     rec,
     angle_deg: float | None = None,
@@ -104,6 +110,16 @@ def fit_gyro(
             ru="не найдено ни одного участка покоя; держите плату неподвижно несколько секунд до и после каждого поворота",
         )
     Z, G, g_axes = offset_model(segs)
+    # the still segments' mean rates, offset (and g-sensitivity) removed: a resting gyro's agree
+    # to 0.08 °/s on every still record here (x-io, BROAD, Xsens, MPU-6050); far apart, some
+    # "still" was a foot's stance or a hand's pause, and Z is no offset
+    spread = float(
+        np.sqrt(
+            np.mean(
+                [((s.gyr - Z - G @ (s.acc if s.acc is not None else 0)) ** 2).mean() for s in segs]
+            )
+        )
+    )
     fit: dict = {
         "method": "static offset",
         "n_samples": int(sum(s.n for s in segs)),
@@ -114,6 +130,20 @@ def fit_gyro(
             np.sqrt(np.mean([s.gyr_std**2 / s.n for s in segs], axis=0) / len(segs))
         ).tolist(),
     }
+    if spread > STILL_SPREAD:
+        add_warning(
+            fit,
+            Text(
+                "the still segments' mean rates differ by {s:.3g} °/s RMS, where a resting gyro's "
+                "agree to a tenth: the board was not still in some (a walk, a hand?), so the "
+                "offset is not its own; calibrate from a recording with the board set down still",
+                "средние скорости на участках покоя расходятся на {s:.3g} °/с (СКО), а у "
+                "покоящегося гироскопа — на десятые доли: плата не была неподвижна на части из "
+                "них (ходьба, рука?), и смещение — не её; калибруйте по записи, где плата лежит "
+                "неподвижно",
+                s=float(np.degrees(spread)),
+            ),
+        )
     if angle_deg is None:
         turns = _turns(rec, segs, Z, G, min_turn_deg)
         sizes = np.array([np.linalg.norm(th) for _, _, th in turns])
@@ -136,16 +166,7 @@ def fit_gyro(
         cal = TriadCalibration(
             Z, np.ones(3), np.eye(3), "gyr", "rad/s", fit, G if g_axes else None, _acc_input(rec)
         )
-        cal.fit["residual_rms"] = float(
-            np.sqrt(
-                np.mean(
-                    [
-                        ((s.gyr - Z - G @ (s.acc if s.acc is not None else 0)) ** 2).mean()
-                        for s in segs
-                    ]
-                )
-            )
-        )
+        cal.fit["residual_rms"] = spread
         cal.fit["condition_number"] = 1.0
         return cal
     angle = np.radians(angle_deg)
