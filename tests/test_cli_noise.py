@@ -418,3 +418,15 @@ def test_drift_says_when_its_still_start_was_not_still(run_cli):
     still = Path(__file__).parents[1] / "datasets" / "static.csv.gz"
     code, out, _ = run_cli("drift", still)
     assert code == 0 and "moved in the first" not in out
+
+
+def test_drift_keep_gyro_bias_says_the_gyro_is_taken_as_it_reads(run_cli):
+    # --zupt said so; plain drift said nothing, only left out the "offset removed" line
+    f = Path(__file__).parents[1] / "datasets" / "static.csv.gz"
+    for lang, says in (
+        ("en", "gyro offset: none subtracted (--keep-gyro-bias: the gyro as it reads)"),
+        ("ru", "смещение гироскопа не вычитается (--keep-gyro-bias: гироскоп как есть)"),
+    ):
+        code, out, err = run_cli("drift", f, "--keep-gyro-bias", "--lang", lang)
+        assert code == 0 and says in " ".join(out.split()), out + err
+        assert "offset removed" not in out and "вычтено" not in out

@@ -615,6 +615,13 @@ def drift(
                 v2=number_list(np.degrees(bias), ".3g"),
             ).render(lang)
         )
+    elif gyr is not None:  # --keep-gyro-bias: said as --zupt says it
+        out.print(
+            Text(
+                "gyro offset: none subtracted (--keep-gyro-bias: the gyro as it reads)",
+                "смещение гироскопа не вычитается (--keep-gyro-bias: гироскоп как есть)",
+            ).render(lang)
+        )
     if gyr is None:
         out.print(
             Text(
