@@ -48,21 +48,21 @@ def test_an_output_that_cannot_be_a_folder_is_refused_before_grading(ws, run_cli
 
 @pytest.mark.slow
 def test_waiting_is_not_computing_plain_pytest_and_check_agree(ws, run_cli):
-    # 3 s of sleep in one call, over the 2.5 s per-test limit: a limit on wall-clock time
-    # (a loaded machine) would fail it; the CPU-time limit does not.
+    # 3 s of sleep in one call: waiting, not computing. At home (check, plain pytest) it is
+    # ended after IDLE_S as grading ends it; 1 s of sleep, under IDLE_S, passes in both.
     ex = _solve(ws, "01")
     f = ws / ex.id / "altitude.py"
-    f.write_text(
-        f.read_text().replace(
-            '    """Pressure in hectopascals -> pascals."""',
-            '    """Pressure in hectopascals -> pascals."""\n    import time\n\n    time.sleep(3.0)',
-        )
-    )
-    assert "time.sleep(3.0)" in f.read_text()
-    code, out, _ = run_cli("check", "01")
-    assert code == 0, out
-    run = plain_pytest(ws, ex.id)
-    assert run.returncode == 0, run.stdout[-2000:]
+    solved = f.read_text()
+    doc = '    """Pressure in hectopascals -> pascals."""'
+    for sleep, passes in ((1.0, True), (3.0, False)):
+        f.write_text(solved.replace(doc, f"{doc}\n    import time\n\n    time.sleep({sleep})"))
+        code, out, _ = run_cli("check", "01")
+        assert (code == 0) == passes, out
+        run = plain_pytest(ws, ex.id)
+        assert (run.returncode == 0) == passes, run.stdout[-2000:]
+        if not passes:
+            assert "waited 2 s without computing" in " ".join(out.split()), out
+            assert "waited 2 s without computing" in run.stdout, run.stdout[-2000:]
 
 
 def test_values_cross_as_plain_data_and_nothing_else():

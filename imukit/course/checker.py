@@ -63,6 +63,16 @@ def pytest_args(root, *targets: str) -> list[str]:
 # A test's limit is CPU time (the same on a busy machine as on an idle one); a wall-clock
 # limit this many times longer catches code that waits instead of computing (sleep, input).
 WALL_FACTOR = 10.0
+# A call whose process, over the last IDLE_S seconds of wall clock, ran or waited for a
+# processor less than IDLE_SHARE of the time is waiting, not computing (sleep, input, a lock),
+# and is ended: by G when grading, by the plugin's watchdog at home, so the two agree. Computing
+# code on a busy machine waits for a processor instead, and is counted as computing (the
+# kernel's run-queue delay, /proc/PID/schedstat), however busy: beside 22 other processes at
+# nice 19 a computing call got 2 % of a processor but ran or waited to run 99 % of the time
+# (benchmarks/grade.md). Its limit is its CPU time. Where the delay cannot be read (no /proc)
+# only the wall-clock limit (WALL_FACTOR) holds.
+IDLE_S = 2.0
+IDLE_SHARE = 0.1
 RERUNS = 20  # runs after one the watchdog stopped at a test that went on past its time
 
 

@@ -22,7 +22,13 @@ from pathlib import Path
 import pytest
 
 from imukit.course import student
-from imukit.course.checker import OUTPUT_LIMIT, WALL_FACTOR, per_test_timeout
+from imukit.course.checker import (
+    IDLE_S,
+    IDLE_SHARE,
+    OUTPUT_LIMIT,
+    WALL_FACTOR,
+    per_test_timeout,
+)
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
 from imukit.course.student import (
@@ -359,6 +365,8 @@ def _cpu_alarm(signum, frame):
 
 def _wall_alarm(signum, frame):
     _FIRED.append("wall")
+    if _WATCH.idle:  # sent by the watchdog: the test waited IDLE_S without computing
+        raise _TestTimeout(_idle_message())
     wall = _TIMEOUT * WALL_FACTOR
     raise _TestTimeout(
         _say(
@@ -367,6 +375,16 @@ def _wall_alarm(signum, frame):
                 "не закончился за {t:g} с: не ждёт ли код (sleep, input)?",
                 t=wall,
             )
+        )
+    )
+
+
+def _idle_message() -> str:
+    return _say(
+        Text(
+            "waited {t:g} s without computing: is the code waiting (sleep, input)?",
+            "ждал {t:g} с, ничего не вычисляя: не ждёт ли код (sleep, input)?",
+            t=IDLE_S,
         )
     )
 
@@ -447,17 +465,21 @@ def _limited(nodeid: str = "", when: str = "call"):
             student.endless.add(student.last_called)
         raise
     finally:
+        _WATCH.disarm()  # first: no idle alarm is sent once the handlers go back
         signal.setitimer(signal.ITIMER_PROF, 0)
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGPROF, old_prof)
         signal.signal(signal.SIGALRM, old_alrm)
-        _WATCH.disarm()
     used = time.process_time() - cpu0
     if _FIRED or used > _TIMEOUT or time.monotonic() - t0 > _TIMEOUT * WALL_FACTOR:
         if student.last_called is not None:
             student.endless.add(student.last_called)
-        message = _overrun_message(
-            bool(_FIRED), not _FIRED and used > _TIMEOUT, importing=when == "collect"
+        message = (
+            _idle_message()
+            if _WATCH.idle
+            else _overrun_message(
+                bool(_FIRED), not _FIRED and used > _TIMEOUT, importing=when == "collect"
+            )
         )
         if when == "collect":  # the import ended after its time: its tests are not run
             result.outcome, result.result = "failed", []
@@ -480,15 +502,21 @@ class _Watch:
     def __init__(self) -> None:
         self.armed: tuple | None = None
         self.thread: threading.Thread | None = None
+        self.idle = False  # the armed test waited IDLE_S without computing (see checker)
+        self.lock = threading.Lock()  # the idle alarm is sent only while a test is armed
+        self.marks: list[tuple[float, float, float | None]] = []
 
     def arm(self, nodeid: str, when: str, cpu0: float, t0: float) -> None:
+        self.idle = False
+        self.marks = []
         self.armed = (nodeid, when, cpu0, t0, _TIMEOUT)
         if self.thread is None:
             self.thread = threading.Thread(target=self._run, name="imukit-watch", daemon=True)
             self.thread.start()
 
     def disarm(self) -> None:
-        self.armed = None
+        with self.lock:
+            self.armed = None
 
     def _run(self) -> None:
         while True:
@@ -497,10 +525,39 @@ class _Watch:
             if armed is None:
                 continue
             nodeid, when, cpu0, t0, limit = armed
+            with self.lock:
+                if self.armed is armed and not self.idle and self._waiting():
+                    self.idle = True
+                    # delivered before kill returns; the Python handler runs in the main thread
+                    os.kill(os.getpid(), signal.SIGALRM)
             cpu = time.process_time() - cpu0 > limit + _GRACE
             if cpu or time.monotonic() - t0 > limit * WALL_FACTOR + _GRACE:
                 if self.armed is armed:
                     _stopped(nodeid, when, t0)
+
+    def _waiting(self) -> bool:
+        """Has the main thread, over the last IDLE_S, run or waited for a processor (its
+        schedstat) and the process used CPU time both less than IDLE_SHARE of the time?"""
+        now = time.monotonic()
+        self.marks.append((now, time.process_time(), _run_or_wait_main()))
+        while len(self.marks) > 1 and self.marks[1][0] <= now - IDLE_S:
+            self.marks.pop(0)
+        since, cpu, active = self.marks[0]
+        _, cpu_now, active_now = self.marks[-1]
+        if now - since < IDLE_S or active is None or active_now is None:
+            return False
+        return max(cpu_now - cpu, active_now - active) < IDLE_SHARE * (now - since)
+
+
+def _run_or_wait_main() -> float | None:
+    """Seconds the main thread has run or waited to run on a processor (Linux's schedstat),
+    or None where it cannot be read (then only the wall-clock limit holds)."""
+    try:
+        with open(f"/proc/self/task/{threading.main_thread().native_id}/schedstat") as fh:
+            run, delay = fh.read().split()[:2]
+        return (int(run) + int(delay)) / 1e9
+    except (OSError, ValueError):
+        return None
 
 
 _WATCH = _Watch()

@@ -32,7 +32,7 @@ import sys
 import time
 
 from imukit.course import student, wire
-from imukit.course.checker import OUTPUT_LIMIT
+from imukit.course.checker import IDLE_S, IDLE_SHARE, OUTPUT_LIMIT
 
 BOX_MB = 64  # the exercise's whole writable space (its files, /tmp, the output)
 NPROC = 64  # processes and threads of the student's uid, per worker
@@ -42,15 +42,6 @@ SETUP_FAILED = "imukit-sandbox: set-up failed:"
 # budget and answers "timeout" itself; G's limit is for code that stops that timer
 CPU_GRACE = 0.5
 RESTARTS = 64  # fresh student's processes per exercise, each after a call G had to end
-# A call whose process, over the last IDLE_S seconds of wall clock, ran or waited for a
-# processor less than IDLE_SHARE of the time is waiting, not computing (sleep, input, a
-# lock): G ends it then. Computing code on a busy machine waits for a processor instead, and
-# is counted as computing (the kernel's run-queue delay, /proc/PID/schedstat), however busy:
-# beside 22 other processes at nice 19 a computing call got 2 % of a processor but ran or
-# waited to run 99 % of the time (benchmarks/grade.md). Its limit is its CPU time. Where the
-# delay cannot be read (no /proc) only the judge's wall-clock limit of the call holds
-IDLE_S = 2.0
-IDLE_SHARE = 0.1
 # The machine's /proc, opened by the worker before it enters its namespaces (where a /proc of
 # their own cannot be mounted in most containers): G reads S's schedstat through it. S never
 # has it (it closes every descriptor G does not hand it)
