@@ -648,7 +648,9 @@ def test_check_names_a_test_that_waits_and_runs_the_others(ws, run_cli):
     flat = " ".join(out.split())
     assert code == 1 and "пройдено 4/5" in flat, flat
     # ended after IDLE_S (2 s) of waiting, as grading ends it, not after the 25 s wall limit
-    assert "test_hpa_to_pa: ждал 2 с, ничего не вычисляя: не ждёт ли код (sleep, input)?" in flat, flat
+    assert "test_hpa_to_pa: ждал 2 с, ничего не вычисляя: не ждёт ли код (sleep, input)?" in flat, (
+        flat
+    )
 
 
 def test_an_import_error_seen_by_two_test_files_is_reported_once():

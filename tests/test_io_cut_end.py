@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import gzip
 import shutil
+import zlib
 
 import numpy as np
 import pytest
@@ -176,3 +177,36 @@ def test_a_phone_number_cut_mid_digits_beside_exact_zeros(tmp_path, refdata):
     # a whole last line, no newline after it, is read as it is
     (cut / "Gyroscope.csv").write_bytes(raw.rstrip(b"\n"))
     assert "cut off" not in _notes(load(cut))
+
+
+def test_a_gzip_log_cut_while_written_reads_up_to_the_cut(tmp_path):
+    # a logger gzipping as it writes, stopped: the stream has no end marker (GzipFile refuses
+    # all of it); every whole line written is read, the cut one left out, both said
+    text = (HEAD + "\n" + "\n".join(_rows(20_000)) + "\n").encode()
+    whole = gzip.compress(text)
+    cut = tmp_path / "log.csv.gz"
+    cut.write_bytes(whole[: len(whole) * 2 // 3])
+    with pytest.raises(EOFError):
+        gzip.decompress(cut.read_bytes())
+    rec = load(cut)
+    got = zlib.decompressobj(wbits=31).decompress(cut.read_bytes())
+    assert len(rec) == got.count(b"\n") - 1  # every whole line after the header
+    assert rec.meta["read"]["gzip_cut"] and "the gzip data ends early" in _notes(rec)
+    assert "прочитано до обрыва" in _notes(rec, 1)
+    # a whole file, two members (gzip a b > c) and trailing zero padding read as before, no note
+    for name, data in (
+        ("whole", whole),
+        ("members", gzip.compress(text[:40_000]) + gzip.compress(text[40_000:])),
+        ("padded", whole + b"\0" * 512),
+    ):
+        p = tmp_path / f"{name}.csv.gz"
+        p.write_bytes(data)
+        back = load(p)
+        assert len(back) == 20_000 and "gzip_cut" not in back.meta["read"], name
+    # corrupt data in the middle is still refused
+    bad = bytearray(whole)
+    bad[len(bad) // 2 : len(bad) // 2 + 64] = bytes(64)
+    p = tmp_path / "bad.csv.gz"
+    p.write_bytes(bytes(bad))
+    with pytest.raises(DataFormatError, match="gzip data is broken"):
+        load(p)

@@ -175,7 +175,10 @@ def test_truncated_gzip(tmp_path):
     )
     path = tmp_path / "cut.csv.gz"
     path.write_bytes(full[: len(full) // 2])
-    with pytest.raises(DataFormatError, match="gzip.*(truncated|broken)"):
+    rec = load(path)  # read up to the cut, and said (tests/test_io_cut_end.py)
+    assert 0 < len(rec) < 5000 and rec.meta["read"]["gzip_cut"]
+    path.write_bytes(full[:12])  # not even one line: nothing to read
+    with pytest.raises(DataFormatError):
         load(path)
 
 
