@@ -430,3 +430,11 @@ def test_drift_keep_gyro_bias_says_the_gyro_is_taken_as_it_reads(run_cli):
         code, out, err = run_cli("drift", f, "--keep-gyro-bias", "--lang", lang)
         assert code == 0 and says in " ".join(out.split()), out + err
         assert "offset removed" not in out and "вычтено" not in out
+
+
+def test_drift_zupt_refuses_still_it_would_not_use(run_cli):
+    # --zupt levels at its first stance: a --still given with it was silently unused
+    f = Path(__file__).parent / "data" / "footwalk_xio" / "short_walk.csv.gz"
+    for lang, says in (("en", "--still is for drift without --zupt"), ("ru", "уберите --still")):
+        code, _, err = run_cli("drift", f, "--zupt", "--still", "2", "--lang", lang)
+        assert code == 1 and says in err and len(err.strip().splitlines()) == 1, err

@@ -393,9 +393,11 @@ def drift(
         None, help="A recording with acc (and gyr); without it, print the lecture's offset table."
     ),
     still: float = typer.Option(
-        1.0,
+        None,
         "--still",
-        help="Seconds at the start when the sensor is at rest: used to level the initial attitude.",
+        help="Seconds at the start when the sensor is at rest: used to level the initial attitude "
+        "(default 1; not with --zupt, which levels at each stance).",
+        show_default=False,
     ),
     keep_gyro_bias: bool = typer.Option(
         False,
@@ -471,6 +473,14 @@ def drift(
     out = console()
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
+    if zupt and still is not None:
+        raise AnalysisError(
+            "--still is for drift without --zupt: --zupt levels the walk at its first stance and "
+            "learns the offset where the foot stands still; drop --still",
+            ru="--still — для drift без --zupt: --zupt выставляет горизонт по первой опоре и находит "
+            "смещение там, где стопа стоит; уберите --still",
+        )
+    still = 1.0 if still is None else still
     if output is not None:
         if not zupt:
             raise AnalysisError(
