@@ -78,6 +78,7 @@ def test_a_grader_stopped_with_sigterm_removes_its_folders(tmp_path):
         proc.kill()
         proc.wait()
     assert proc.returncode == 130, err  # as after Ctrl-C
+    assert err.decode().strip().endswith("imukit: error: interrupted"), err  # said, not silent
     assert _folders(tmp) == [], (
         err.decode()[-3000:],
         [sorted(os.listdir(tmp / n)) for n in _folders(tmp)],

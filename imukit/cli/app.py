@@ -249,6 +249,8 @@ def main(argv: list[str] | None = None) -> None:
             )
         )
     else:  # as click's standalone mode did: always exit, with typer.Exit's code if any
+        if code == 130:  # typer turned a Ctrl-C (or grade's SIGTERM) into this code, silently
+            _fail(Text("interrupted", "прервано"), code=130)
         raise SystemExit(code if isinstance(code, int) else 0)
 
 
