@@ -415,18 +415,24 @@ def test_a_new_run_into_the_same_folder_drops_students_no_longer_there(tmp_path)
     assert sorted(p.name for p in (tmp_path / "res" / "gradescope").iterdir()) == ["ann"]
 
 
-def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
-    # the same words as check gives: the kit says what happened, Python's text as it was
-    # sent (a KeyError's key quoted once), the place from the student's process
-    ws, _ = init_workspace(tmp_path / "subs" / "raises")
+def _graded_with_a_first_line(tmp_path, line: str, lang: str):
+    """Exercise 01 solved, ``line`` put first in hpa_to_pa, graded in ``lang``: its row and
+    the line's number in altitude.py."""
+    ws, _ = init_workspace(tmp_path / "subs" / "student")
     _solve(ws, "01")
     f = ws / "01-hpa-to-altitude" / "altitude.py"
     lines = f.read_text().splitlines()
     n = next(i for i, t in enumerate(lines, 1) if t.startswith("def hpa_to_pa")) + 1
-    lines.insert(n - 1, '    return {"hpa": 100.0}["pa"]')
+    lines.insert(n - 1, line)
     f.write_text("\n".join(lines) + "\n")
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang="ru")
-    row = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang=lang)
+    return summary["rows"][0]["exercises"]["01-hpa-to-altitude"], n
+
+
+def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
+    # the same words as check gives: the kit says what happened, Python's text as it was
+    # sent (a KeyError's key quoted once), the place from the student's process
+    row, n = _graded_with_a_first_line(tmp_path, '    return {"hpa": 100.0}["pa"]', "ru")
     want = (
         "в функции hpa_to_pa возникла ошибка KeyError (в словаре нет такого ключа): 'pa' "
         f"(в altitude.py, строка {n})"
@@ -444,15 +450,9 @@ def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
 def test_input_in_the_code_is_said_as_check_says_it_when_graded(tmp_path, lang, said):
     # the grader gives the student no stdin, so input() raises EOFError there (check: pytest's
     # capture refuses the read); once "hpa_to_pa raised EOFError: EOF when reading a line"
-    ws, _ = init_workspace(tmp_path / "subs" / "asks")
-    _solve(ws, "01")
-    f = ws / "01-hpa-to-altitude" / "altitude.py"
-    lines = f.read_text().splitlines()
-    n = next(i for i, t in enumerate(lines, 1) if t.startswith("def hpa_to_pa")) + 1
-    lines.insert(n - 1, '    p_hpa = float(input("pressure, hPa? "))')
-    f.write_text("\n".join(lines) + "\n")
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang=lang)
-    row = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]
+    row, n = _graded_with_a_first_line(
+        tmp_path, '    p_hpa = float(input("pressure, hPa? "))', lang
+    )
     assert row["points"] == 0.8, row  # the two tests that call hpa_to_pa
     assert len(row["messages"]) == 2 and all(said in m for m in row["messages"]), row["messages"]
     assert not any("EOF" in m for m in row["messages"])

@@ -38,17 +38,25 @@ def _rides_the_ticks_then_answers(sock: socket.socket) -> None:
     sock.recv(1)  # stay until G has judged
 
 
-def _start(again: bool) -> tuple[int, socket.socket]:
-    mine, theirs = socket.socketpair()
-    pid = os.fork()
-    if pid == 0:
-        try:
-            mine.close()
-            _rides_the_ticks_then_answers(theirs)
-        finally:
-            os._exit(0)
-    theirs.close()
-    return pid, mine
+def _forked(serve):
+    """A guard's start function: a student's process, forked, that runs ``serve(socket)``."""
+
+    def start(again: bool) -> tuple[int, socket.socket]:
+        mine, theirs = socket.socketpair()
+        pid = os.fork()
+        if pid == 0:
+            try:
+                mine.close()
+                serve(theirs)
+            finally:
+                os._exit(0)
+        theirs.close()
+        return pid, mine
+
+    return start
+
+
+_start = _forked(_rides_the_ticks_then_answers)
 
 
 def test_an_answer_after_the_students_cpu_timer_fired_never_counts():
@@ -80,19 +88,7 @@ def _computes_in_bursts(busy_s: float, nap_s: float, for_s: float):
         sock.sendall(struct.pack(">Q", 2) + b"ok")
         sock.recv(1)
 
-    def start(again: bool) -> tuple[int, socket.socket]:
-        mine, theirs = socket.socketpair()
-        pid = os.fork()
-        if pid == 0:
-            try:
-                mine.close()
-                serve(theirs)
-            finally:
-                os._exit(0)
-        theirs.close()
-        return pid, mine
-
-    return start
+    return _forked(serve)
 
 
 @pytest.fixture
@@ -149,28 +145,19 @@ def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
     pin = f"import os; os.sched_setaffinity(0, {{{cpu}}}); os.nice(19)\n"
     hogs = [subprocess.Popen([sys.executable, "-c", pin + "while True: pass"]) for _ in range(15)]
 
-    def start(again: bool) -> tuple[int, socket.socket]:
-        mine, theirs = socket.socketpair()
-        pid = os.fork()
-        if pid == 0:
-            try:
-                mine.close()
-                os.sched_setaffinity(0, {cpu})
-                os.nice(19)
-                struct.unpack(">Q", theirs.recv(8))
-                t = time.process_time()
-                while time.process_time() - t < 0.2:
-                    pass
-                theirs.sendall(struct.pack(">Q", 2) + b"ok")
-                theirs.recv(1)
-            finally:
-                os._exit(0)
-        theirs.close()
-        return pid, mine
+    def serve(sock: socket.socket) -> None:
+        os.sched_setaffinity(0, {cpu})
+        os.nice(19)
+        struct.unpack(">Q", sock.recv(8))
+        t = time.process_time()
+        while time.process_time() - t < 0.2:
+            pass
+        sock.sendall(struct.pack(">Q", 2) + b"ok")
+        sock.recv(1)
 
     try:
         time.sleep(0.3)
-        verdict, answer, took = _call(start)
+        verdict, answer, took = _call(_forked(serve))
     finally:
         for h in hogs:
             h.kill()
