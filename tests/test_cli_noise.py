@@ -158,8 +158,12 @@ def test_bounds_at_the_same_point_stay_visible_one_inside_the_other():
         for ln in fig.axes[0].get_lines()
         if ln.get_marker() == "v" and ln.get_markerfacecolor() == "none" and len(ln.get_xdata())
     ]
-    assert len(hollow) == 2
-    sizes = sorted(ln.get_markersize() for ln in hollow)
+    # x is lowest inside its range (13.9 °/h at 10.3 s) where white noise is larger than a
+    # floor: a bound too, at its own point
+    assert len(hollow) == 3 and np.isfinite(terms.bias_instability_bound[0])
+    at = [ln for ln in hollow if ln.get_xdata()[0] == terms.bias_instability_bound_tau[1]]
+    assert len(at) == 2
+    sizes = sorted(ln.get_markersize() for ln in at)
     assert sizes[1] - sizes[0] >= 4  # the inner one's outline clears the outer one's
 
 

@@ -49,7 +49,7 @@ def test_python_snippet_runs(code, tmp_path):
 
 
 def test_lesson_6_says_why_two_of_its_three_bs_are_nan():
-    # the text: y turns up before it flattens (no B, no bound); x still falls where it ends (a bound)
+    # the text: y turns up before it flattens, x still falls where it ends: no B, a bound each
     md = (REPO / "lessons" / "06-random-errors" / "en.md").read_text(encoding="utf-8")
     code = next(b.text for b in parse(md) if b.kind == "code" and "identify_noise(" in b.text)
     scope: dict = {}
@@ -58,6 +58,7 @@ def test_lesson_6_says_why_two_of_its_three_bs_are_nan():
     import numpy as np
 
     assert np.isnan(terms.bias_instability[:2]).all() and np.isfinite(terms.bias_instability[2])
-    assert np.isfinite(terms.bias_instability_bound[0]) and np.isnan(
-        terms.bias_instability_bound[1]
-    )
+    assert np.isfinite(terms.bias_instability_bound[:2]).all()
+    assert (
+        terms.bias_instability_bound_tau[0] > terms.bias_instability_bound_tau[1]
+    )  # x's at the end

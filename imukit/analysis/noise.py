@@ -19,7 +19,8 @@ the term dominates and the curve has that slope (±¼) — at least two τ — r
 (for K: the line's σ at τ = 3 s is K); B is the curve's minimum / 0.664 when the flat term
 is the largest part of the model there and the minimum is a floor: inside the τ range, with the
 curve higher on both sides. A minimum at the first or last τ is no floor (the curve only starts
-or ends there); it bounds B from above (σ² ≥ (0.664·B)² at every τ): B < σ⁺/0.664, σ⁺ the
+or ends there), nor one inside where other noise is larger than the flat term; either bounds B
+from above (σ² ≥ (0.664·B)² at every τ): B < σ⁺/0.664, σ⁺ the
 upper end of the minimum's confidence interval (one-sided 84 % for the default 68.3 %; the point
 σ alone fell below a longer record's floor in a third of simulated flicker records), and that
 bound is what is reported, with the τ where it is read.
@@ -276,6 +277,11 @@ def _identify_one(
         # the floor: where the flat term is the largest part of σ² (IEEE 952 reads B there)
         out["bias_instability"] = float(dev[i] / BIAS_FACTOR)
         out["bias_instability_tau"] = float(tau[i])
+    else:
+        # lowest inside the range, but other noise is larger there than a floor: B is not
+        # read, and the same bound holds (a longer record shows the same curve)
+        out["bias_instability_bound"] = float(max(hi[i], dev[i]) / BIAS_FACTOR)
+        out["bias_instability_bound_tau"] = float(tau[i])
     return out
 
 

@@ -87,8 +87,9 @@ def _about_s(v: float, lang: str) -> str:
     return text
 
 
-def _floor_bound_lines(terms, axes, duration: float, lang: str) -> list[str]:
-    """What a B cell "< X" means, for the axes whose curve is lowest at its last or first τ."""
+def _floor_bound_lines(terms, axes, duration: float, tau0: float, lang: str) -> list[str]:
+    """What a B cell "< X" means, for the axes whose curve is lowest at its last or first τ
+    (``tau0``), or inside where other noise is larger than a floor."""
     import numpy as np
 
     tau = np.atleast_1d(terms.bias_instability_bound_tau)
@@ -97,7 +98,12 @@ def _floor_bound_lines(terms, axes, duration: float, lang: str) -> list[str]:
     first = [
         (a, t)
         for a, t, n in zip(axes, tau, need, strict=True)
-        if np.isfinite(t) and not np.isfinite(n)
+        if np.isfinite(t) and not np.isfinite(n) and t <= tau0
+    ]
+    inside = [
+        (a, t)
+        for a, t, n in zip(axes, tau, need, strict=True)
+        if np.isfinite(t) and not np.isfinite(n) and t > tau0
     ]
     bound = Text(
         "B is below the value shown (the top of σ's interval there ÷ 0.664)",
@@ -142,6 +148,18 @@ def _floor_bound_lines(terms, axes, duration: float, lang: str) -> list[str]:
                 "B < …: {a}: кривая ниже всего на первом τ = {t} с и оттуда растёт, плато не видно: {b}",
                 a=", ".join(a for a, _ in first),
                 t=_fmt(min(t for _, t in first), lang),
+                b=bound,
+            ).render(lang)
+        )
+    if inside:
+        lines.append(
+            Text(
+                "B < …: {a}: the curve is lowest at τ = {t} s, but white noise or a random walk "
+                "is larger there than a flat floor, so B is not read: {b}",
+                "B < …: {a}: кривая ниже всего при τ = {t} с, но белый шум или случайное блуждание "
+                "там больше плоского плато, и B не читается: {b}",
+                a=", ".join(a for a, _ in inside),
+                t=", ".join(_fmt(t, lang) for _, t in inside),
                 b=bound,
             ).render(lang)
         )
@@ -330,7 +348,9 @@ def allan(
                     for a, v in zip(axes, bt, strict=True)
                 )
             )
-        for line in _floor_bound_lines(terms, axes, result.n_samples / result.rate_hz, lang):
+        for line in _floor_bound_lines(
+            terms, axes, result.n_samples / result.rate_hz, float(result.tau[0]), lang
+        ):
             out.print(line)
         out.print(
             tr(
