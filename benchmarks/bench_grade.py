@@ -105,12 +105,12 @@ def main() -> None:
 def share(counts: list[int], cpu_s: float = 1.0) -> None:
     """A call computing ``cpu_s`` CPU seconds beside each count of busy processes: the least
     share of a processor it got in any window of IDLE_S wall seconds, and its wall / CPU."""
-    import collections as co
     import signal
     import subprocess
     import sys
 
-    from imukit.course.sandbox import IDLE_S, IDLE_SHARE, _cpu_of, _run_or_wait
+    from imukit.course.checker import IDLE_S, IDLE_SHARE, IdleWindow
+    from imukit.course.sandbox import _cpu_of, run_or_wait
 
     os.nice(19 - os.nice(0))
     print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs; load average {os.getloadavg()}")
@@ -134,19 +134,14 @@ def share(counts: list[int], cpu_s: float = 1.0) -> None:
                         pass
                     os._exit(0)
                 t0 = time.monotonic()
-                marks, least = co.deque([(t0, 0.0, _run_or_wait(pid))]), [1.0, 1.0]
+                window, least = IdleWindow(t0, 0.0, run_or_wait(pid)), [1.0, 1.0]
                 while True:
-                    c, a = _cpu_of(pid), _run_or_wait(pid)
+                    c, a = _cpu_of(pid), run_or_wait(pid)
                     if c is None or a is None or os.waitpid(pid, os.WNOHANG)[0]:
                         break
-                    t = time.monotonic()
-                    marks.append((t, c, a))
-                    while len(marks) > 1 and marks[1][0] <= t - IDLE_S:
-                        marks.popleft()
-                    if t - marks[0][0] >= IDLE_S:
-                        span = t - marks[0][0]
-                        least[0] = min(least[0], (c - marks[0][1]) / span)
-                        least[1] = min(least[1], max(c - marks[0][1], a - marks[0][2]) / span)
+                    shares = window.add(time.monotonic(), c, a)
+                    if shares is not None:
+                        least = [min(least[0], shares[0]), min(least[1], shares[1])]
                     time.sleep(0.05)
                 wall = time.monotonic() - t0
                 print(

@@ -494,30 +494,42 @@ STILL_ACC_STD_G = 0.05
 """|acc| spread wider than this (g; a still accelerometer's noise is ~1–5 mg) means it moved."""
 
 
+def motion(acc, gyr) -> tuple[str, float] | None:
+    """How samples that should be still moved: ("turned", the widest gyro axis spread °/s) or
+    ("moved", the |acc| spread g), or None when both are within the still thresholds above."""
+    if gyr is not None:
+        s = float(np.degrees(np.std(gyr, axis=0)).max())
+        if s > STILL_GYR_STD_DPS:
+            return "turned", s
+    if acc is not None:
+        s = float(np.std(np.linalg.norm(acc, axis=1))) / 9.80665
+        if s > STILL_ACC_STD_G:
+            return "moved", s
+    return None
+
+
 def motion_warning(rec) -> Text | None:
     """A warning when a recording given for noise analysis is not still (it turned or moved):
     the Allan deviation of a moving sensor measures the motion, not the noise."""
-    if rec.gyr is not None:
-        std = np.degrees(np.std(rec.gyr, axis=0))
-        if float(std.max()) > STILL_GYR_STD_DPS:
-            return Text(
-                "warning: the sensor turned during the recording (gyro spread up to {s:.3g} °/s): "
-                "the Allan deviation describes the motion, not the noise; record it lying still",
-                "внимание: датчик поворачивался во время записи (разброс гироскопа до {s:.3g} °/с): "
-                "девиация Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
-                s=float(std.max()),
-            )
-    if rec.acc is not None:
-        s = float(np.std(np.linalg.norm(rec.acc, axis=1))) / 9.80665
-        if s > STILL_ACC_STD_G:
-            return Text(
-                "warning: the sensor moved during the recording (|acc| spread {s:.3g} g): the Allan "
-                "deviation describes the motion, not the noise; record it lying still",
-                "внимание: датчик двигался во время записи (разброс |acc| {s:.3g} g): девиация "
-                "Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
-                s=s,
-            )
-    return None
+    found = motion(rec.acc, rec.gyr)
+    if found is None:
+        return None
+    how, s = found
+    if how == "turned":
+        return Text(
+            "warning: the sensor turned during the recording (gyro spread up to {s:.3g} °/s): "
+            "the Allan deviation describes the motion, not the noise; record it lying still",
+            "внимание: датчик поворачивался во время записи (разброс гироскопа до {s:.3g} °/с): "
+            "девиация Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
+            s=s,
+        )
+    return Text(
+        "warning: the sensor moved during the recording (|acc| spread {s:.3g} g): the Allan "
+        "deviation describes the motion, not the noise; record it lying still",
+        "внимание: датчик двигался во время записи (разброс |acc| {s:.3g} g): девиация "
+        "Аллана опишет движение, а не шум; запишите его лежащим неподвижно",
+        s=s,
+    )
 
 
 def allan_recording(

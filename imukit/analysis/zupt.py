@@ -113,6 +113,11 @@ class Stances:
         """(M, 2) int: [first, last] sample index of each stance."""
         return _runs(self.stance)
 
+    @property
+    def rest_runs(self) -> np.ndarray:
+        """(K, 2) int: [first, last] sample index of each rest."""
+        return _runs(self.rest)
+
 
 @dataclasses.dataclass
 class Track:

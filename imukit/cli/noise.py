@@ -607,27 +607,27 @@ def drift(
         rec.t, lang, rec.acc, rec.gyr
     )  # what the sensor did not read is not integrated
     n0 = max(int(still * rec.sample_rate), 1)
-    from imukit.analysis.allan import STILL_ACC_STD_G, STILL_GYR_STD_DPS
+    from imukit.analysis.allan import motion
 
-    turned = float(np.degrees(np.std(rec.gyr[:n0], axis=0)).max()) if rec.gyr is not None else 0.0
-    shaken = float(np.std(np.linalg.norm(rec.acc[:n0], axis=1))) / 9.80665
-    if turned > STILL_GYR_STD_DPS or shaken > STILL_ACC_STD_G:
+    moved = motion(rec.acc[:n0], None if rec.gyr is None else rec.gyr[:n0])
+    if moved is not None:
         # the level and the offset read there would be the motion's: said, not taken silently
+        how, s = moved
+        what = (
+            Text("gyro spread up to {s:.3g} °/s", "разброс гироскопа до {s:.3g} °/с", s=s)
+            if how == "turned"
+            else Text("|acc| spread {s:.3g} g", "разброс |acc| {s:.3g} g", s=s)
+        )
         out.print(
             Text(
                 "warning: the sensor moved in the first {still:g} s ({what}): the level and the gyro "
                 "offset read there are wrong; give --still with the seconds it lay still, or "
                 "record a still start",
-                "внимание: датчик двигался в первые {still:g} с ({what_ru}): горизонт и смещение "
+                "внимание: датчик двигался в первые {still:g} с ({what}): горизонт и смещение "
                 "гироскопа, найденные там, неверны; укажите в --still, сколько секунд он лежал "
                 "неподвижно, или запишите неподвижное начало",
                 still=still,
-                what=Text("gyro spread up to {s:.3g} °/s", s=turned)
-                if turned > STILL_GYR_STD_DPS
-                else Text("|acc| spread {s:.3g} g", s=shaken),
-                what_ru=Text("разброс гироскопа до {s:.3g} °/с", s=turned).render("ru")
-                if turned > STILL_GYR_STD_DPS
-                else Text("разброс |acc| {s:.3g} g", s=shaken).render("ru"),
+                what=what,
             ).render(lang)
         )
     q0 = level_attitude(rec.acc[:n0].mean(axis=0))
@@ -821,16 +821,12 @@ def _drift_zupt(file, rec, output, allow_clipping, keep_gyro_bias, plot, save, l
             s=float(tk.t[-1] - tk.t[np.flatnonzero(tk.stance)[-1]]),
         )
     free = free_integration(tk, rec.t, rec.acc, rec.gyr)
-    same, same_ru = (
-        ("the gyro as it reads", "гироскоп как есть")
-        if keep_gyro_bias
-        else ("the same gyro offset removed", "вычтено то же смещение гироскопа")
-    )
     say(
         "without the updates (the same start, {same}) the end would be {x:.4g} m away",
-        "без коррекций (тот же старт, {same_ru}) конец был бы в {x:.4g} м",
-        same=same,
-        same_ru=same_ru,
+        "без коррекций (тот же старт, {same}) конец был бы в {x:.4g} м",
+        same=Text("the gyro as it reads", "гироскоп как есть")
+        if keep_gyro_bias
+        else Text("the same gyro offset removed", "вычтено то же смещение гироскопа"),
         x=float(np.hypot(*free.pos[-1, :2])),
     )
     if output is not None:

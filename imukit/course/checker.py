@@ -6,6 +6,7 @@ same tests in a judge that never imports it (judge.py, sandbox.py).
 
 from __future__ import annotations
 
+import collections
 import json
 import os
 import signal
@@ -73,6 +74,38 @@ WALL_FACTOR = 10.0
 # only the wall-clock limit (WALL_FACTOR) holds.
 IDLE_S = 2.0
 IDLE_SHARE = 0.1
+
+
+class IdleWindow:
+    """The idle rule's window: readings (wall s, CPU s, run-or-wait s or None) of one call, fed
+    as they are taken; ``add`` answers for the last IDLE_S of wall clock."""
+
+    def __init__(self, t: float, cpu: float, active: float | None) -> None:
+        self.marks = collections.deque([(t, cpu, active)])
+
+    def add(self, t: float, cpu: float, active: float | None) -> tuple[float, float | None] | None:
+        """(CPU share, run-or-wait share) of the last IDLE_S, the second None where schedstat
+        was not read; None until IDLE_S has passed. The run-or-wait share counts CPU time too:
+        threads that ended are in it, not in their schedstat."""
+        marks = self.marks
+        marks.append((t, cpu, active))
+        while len(marks) > 1 and marks[1][0] <= t - IDLE_S:
+            marks.popleft()
+        since, then, was = marks[0]
+        span = t - since
+        if span < IDLE_S:
+            return None
+        used = (cpu - then) / span
+        if active is None or was is None:
+            return used, None
+        return used, max(used, (active - was) / span)
+
+    def waiting(self, t: float, cpu: float, active: float | None) -> bool:
+        """Is the call waiting, not computing (the run-or-wait share below IDLE_SHARE)?"""
+        shares = self.add(t, cpu, active)
+        return shares is not None and shares[1] is not None and shares[1] < IDLE_SHARE
+
+
 RERUNS = 20  # runs after one the watchdog stopped at a test that went on past its time
 
 

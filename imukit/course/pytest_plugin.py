@@ -24,13 +24,14 @@ import pytest
 from imukit.course import student
 from imukit.course.checker import (
     IDLE_S,
-    IDLE_SHARE,
     OUTPUT_LIMIT,
     WALL_FACTOR,
+    IdleWindow,
     per_test_timeout,
 )
 from imukit.course.manifest import get_exercise
 from imukit.course.progress import find_workspace, record_result
+from imukit.course.sandbox import run_or_wait
 from imukit.course.student import (
     CallTimeout,
     ChildGone,
@@ -255,14 +256,7 @@ def short_message(excinfo) -> str:
     exc = excinfo.value
     text = str(exc).strip()
     if isinstance(exc, CallTimeout) and exc.idle:
-        return _say(
-            Text(
-                "{text} waited {t:.2g} s without computing: is the code waiting (sleep, input)?",
-                "{text} ждал {t:.2g} с, ничего не вычисляя: не ждёт ли код (sleep, input)?",
-                text=text,
-                t=exc.waited,
-            )
-        )
+        return f"{text} {_idle_message(exc.waited)}"
     if isinstance(exc, OutputLimit):
         return _say(
             Text(
@@ -379,12 +373,13 @@ def _wall_alarm(signum, frame):
     )
 
 
-def _idle_message() -> str:
+def _idle_message(waited: float = IDLE_S) -> str:
+    """A call that waited instead of computing, the same words at home and when graded."""
     return _say(
         Text(
-            "waited {t:g} s without computing: is the code waiting (sleep, input)?",
-            "ждал {t:g} с, ничего не вычисляя: не ждёт ли код (sleep, input)?",
-            t=IDLE_S,
+            "waited {t:.2g} s without computing: is the code waiting (sleep, input)?",
+            "ждал {t:.2g} с, ничего не вычисляя: не ждёт ли код (sleep, input)?",
+            t=waited,
         )
     )
 
@@ -504,11 +499,11 @@ class _Watch:
         self.thread: threading.Thread | None = None
         self.idle = False  # the armed test waited IDLE_S without computing (see checker)
         self.lock = threading.Lock()  # the idle alarm is sent only while a test is armed
-        self.marks: list[tuple[float, float, float | None]] = []
+        self.window: IdleWindow | None = None
 
     def arm(self, nodeid: str, when: str, cpu0: float, t0: float) -> None:
         self.idle = False
-        self.marks = []
+        self.window = IdleWindow(t0, cpu0, _run_or_wait_here())
         self.armed = (nodeid, when, cpu0, t0, _TIMEOUT)
         if self.thread is None:
             self.thread = threading.Thread(target=self._run, name="imukit-watch", daemon=True)
@@ -526,7 +521,13 @@ class _Watch:
                 continue
             nodeid, when, cpu0, t0, limit = armed
             with self.lock:
-                if self.armed is armed and not self.idle and self._waiting():
+                if (
+                    self.armed is armed
+                    and not self.idle
+                    and self.window.waiting(
+                        time.monotonic(), time.process_time(), _run_or_wait_here()
+                    )
+                ):
                     self.idle = True
                     # delivered before kill returns; the Python handler runs in the main thread
                     os.kill(os.getpid(), signal.SIGALRM)
@@ -535,29 +536,19 @@ class _Watch:
                 if self.armed is armed:
                     _stopped(nodeid, when, t0)
 
-    def _waiting(self) -> bool:
-        """Has the main thread, over the last IDLE_S, run or waited for a processor (its
-        schedstat) and the process used CPU time both less than IDLE_SHARE of the time?"""
-        now = time.monotonic()
-        self.marks.append((now, time.process_time(), _run_or_wait_main()))
-        while len(self.marks) > 1 and self.marks[1][0] <= now - IDLE_S:
-            self.marks.pop(0)
-        since, cpu, active = self.marks[0]
-        _, cpu_now, active_now = self.marks[-1]
-        if now - since < IDLE_S or active is None or active_now is None:
-            return False
-        return max(cpu_now - cpu, active_now - active) < IDLE_SHARE * (now - since)
+
+_PROC: list[int] = []  # /proc, opened once: its schedstat files tell waiting from computing
 
 
-def _run_or_wait_main() -> float | None:
-    """Seconds the main thread has run or waited to run on a processor (Linux's schedstat),
-    or None where it cannot be read (then only the wall-clock limit holds)."""
-    try:
-        with open(f"/proc/self/task/{threading.main_thread().native_id}/schedstat") as fh:
-            run, delay = fh.read().split()[:2]
-        return (int(run) + int(delay)) / 1e9
-    except (OSError, ValueError):
-        return None
+def _run_or_wait_here() -> float | None:
+    """Seconds this process's threads have run or waited to run on a processor, or None
+    where that cannot be read (then only the wall-clock limit holds)."""
+    if not _PROC:
+        try:
+            _PROC.append(os.open("/proc", os.O_RDONLY | os.O_DIRECTORY))
+        except OSError:
+            return None
+    return run_or_wait(os.getpid(), _PROC[0])
 
 
 _WATCH = _Watch()

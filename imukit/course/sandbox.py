@@ -20,7 +20,6 @@ Control protocol (a Unix socket on fd 3): JSON messages, the exercise's socket p
 
 from __future__ import annotations
 
-import collections
 import contextlib
 import json
 import os
@@ -32,7 +31,7 @@ import sys
 import time
 
 from imukit.course import student, wire
-from imukit.course.checker import IDLE_S, IDLE_SHARE, OUTPUT_LIMIT
+from imukit.course.checker import IDLE_S, IDLE_SHARE, OUTPUT_LIMIT, IdleWindow  # noqa: F401 - IDLE_*: the rule's numbers, read here by tests and benchmarks
 
 BOX_MB = 64  # the exercise's whole writable space (its files, /tmp, the output)
 NPROC = 64  # processes and threads of the student's uid, per worker
@@ -320,7 +319,7 @@ def _proc_pid(pid: int, proc: int | None = None) -> int | None:
     return None
 
 
-def _run_or_wait(pid: int | None, proc: int | None = None) -> float | None:
+def run_or_wait(pid: int | None, proc: int | None = None) -> float | None:
     """Seconds the threads of process ``pid`` (as ``proc``, default _PROC_FD, knows it) have
     run or waited to run on a processor (``PID/task/*/schedstat``: run time, run-queue
     delay), or None when unreadable."""
@@ -479,9 +478,8 @@ class _Guard:
         wall clock meanwhile."""
         sock, out = self.sock, memoryview(struct.pack(">Q", len(request)) + request)
         buf, need, n = bytearray(), 8, None
-        # (wall time, CPU seconds, run-or-wait seconds) over the last IDLE_S: is S computing
-        # (or waiting for a processor) or waiting for something else?
-        marks = collections.deque([(time.monotonic(), 0.0, _run_or_wait(self.seen_as))])
+        # is S computing (or waiting for a processor) or waiting for something else?
+        window = IdleWindow(time.monotonic(), 0.0, run_or_wait(self.seen_as))
         while True:
             try:
                 if out:
@@ -526,15 +524,8 @@ class _Guard:
                 return "cpu", b""
             if left <= 0:
                 return "wall", b""
-            t, active = time.monotonic(), _run_or_wait(self.seen_as)
-            marks.append((t, used, active))
-            while len(marks) > 1 and marks[1][0] <= t - IDLE_S:
-                marks.popleft()
-            since, then, was = marks[0]
-            if t - since >= IDLE_S and active is not None and was is not None:
-                # CPU time too: the threads that ended are in it, not in their schedstat
-                if max(used - then, active - was) < IDLE_SHARE * (t - since):
-                    return "idle", b""
+            if window.waiting(time.monotonic(), used, run_or_wait(self.seen_as)):
+                return "idle", b""
 
     def _end_student(self) -> None:
         """Kill S and all it started, and reap them."""

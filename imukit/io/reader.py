@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import bisect
-import gzip
 import io
 import json
 import math
@@ -192,7 +191,7 @@ def _phone_csv(path: Path, sensor_logger: bool) -> bool:
     with raw:
         try:
             head = fh.read(HEAD_BYTES)
-        except (EOFError, gzip.BadGzipFile, zlib.error):
+        except zlib.error:
             return False  # the plain reader says what is wrong with the gzip data
     name = path.name[:-3] if path.name.lower().endswith(".gz") else path.name  # as gunzip names it
     return is_phone_file(name, head) == ("sensorlogger" if sensor_logger else "phyphox")
@@ -555,7 +554,7 @@ def _read_csv(
                     )
                 )
             return rec, notes, lookup
-        except (EOFError, gzip.BadGzipFile, zlib.error) as exc:
+        except zlib.error as exc:  # corrupt gzip data (_Gunzip reads a cut stream to its end)
             raise DataFormatError(
                 f"the gzip data is broken or truncated ({exc}); record it again or re-download",
                 ru=f"данные gzip повреждены или обрезаны ({exc}); запишите или скачайте файл заново",

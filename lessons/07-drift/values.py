@@ -166,11 +166,9 @@ def _real_walks() -> dict[str, str]:
         raw = navigate(rec.t, rec.acc, rec.gyr, learn_offset=False).track  # --keep-gyro-bias
         out[f"real_{side}_keep_m"] = f"{raw.end_error_to(heel[:, 0], heel[:, cols]):.2f}"
         # what the gyro reads about the vertical in the first and the last rest (a standing foot sways)
-        rests = np.split(
-            np.flatnonzero(tk.stances.rest),
-            np.flatnonzero(np.diff(np.flatnonzero(tk.stances.rest)) > 1) + 1,
-        )
-        for which, k in (("first", rests[0]), ("last", rests[-1])):
+        rests = tk.stances.rest_runs
+        for which, (a, b) in (("first", rests[0]), ("last", rests[-1])):
+            k = slice(a, b + 1)
             up = rec.acc[k].mean(axis=0)
             w = float(rec.gyr[k].mean(axis=0) @ up / np.linalg.norm(up))
             out[f"real_{side}_rest_{which}_dps"] = f"{math.degrees(w):+.2f}"
