@@ -112,6 +112,7 @@ def share(counts: list[int], cpu_s: float = 1.0) -> None:
     from imukit.course.checker import IDLE_S, IDLE_SHARE, IdleWindow
     from imukit.course.sandbox import _cpu_of, run_or_wait
 
+    proc = os.open("/proc", os.O_RDONLY | os.O_DIRECTORY)  # as the worker opens it for G
     os.nice(19 - os.nice(0))
     print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs; load average {os.getloadavg()}")
     print(
@@ -134,9 +135,9 @@ def share(counts: list[int], cpu_s: float = 1.0) -> None:
                         pass
                     os._exit(0)
                 t0 = time.monotonic()
-                window, least = IdleWindow(t0, 0.0, run_or_wait(pid)), [1.0, 1.0]
+                window, least = IdleWindow(t0, 0.0, run_or_wait(pid, proc)), [1.0, 1.0]
                 while True:
-                    c, a = _cpu_of(pid), run_or_wait(pid)
+                    c, a = _cpu_of(pid), run_or_wait(pid, proc)
                     if c is None or a is None or os.waitpid(pid, os.WNOHANG)[0]:
                         break
                     shares = window.add(time.monotonic(), c, a)
