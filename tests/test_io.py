@@ -611,9 +611,9 @@ def _arduino_walk(path, acc_scale, gyr_scale, header="t_us, seq, ax, ay, az, gx,
 @pytest.mark.parametrize(
     "acc_scale, gyr_scale, want",
     [
-        (1.0, 180 / np.pi, "--units acc=g,gyr=deg/s (acc, gyr as the first rows read)"),
+        (1.0, 180 / np.pi, "--units acc=g,gyr=deg/s (acc, gyr as the rows read)"),
         (G0, 1.0, "--units acc=m/s2,gyr=rad/s, or"),  # SI: nothing to say
-        (1000.0, 180 / np.pi, "--units acc=mg,gyr=deg/s (acc, gyr as the first rows read)"),
+        (1000.0, 180 / np.pi, "--units acc=mg,gyr=deg/s (acc, gyr as the rows read)"),
     ],
 )
 def test_the_units_refusal_offers_the_units_the_rows_read_in(tmp_path, acc_scale, gyr_scale, want):
@@ -623,7 +623,7 @@ def test_the_units_refusal_offers_the_units_the_rows_read_in(tmp_path, acc_scale
     with pytest.raises(DataFormatError) as exc:
         load(path)
     assert want in str(exc.value)
-    assert ("как читаются первые строки)" in exc.value.message("ru")) == ("read" in want)
+    assert ("как читаются строки)" in exc.value.message("ru")) == ("read" in want)
     unit = want.split()[1]  # and the example, given, reads the walk right
     rec = load(path, units=unit)
     assert np.linalg.norm(rec.acc[0]) == pytest.approx(G0, rel=0.01)  # standing
@@ -714,7 +714,7 @@ def test_a_still_gyro_s_unit_is_not_guessed(tmp_path):
     path = _arduino_walk(tmp_path / "still.csv", 1.0, 0.0)
     with pytest.raises(
         DataFormatError,
-        match=re.escape("e.g. --units acc=g,gyr=rad/s (acc as the first rows read)"),
+        match=re.escape("e.g. --units acc=g,gyr=rad/s (acc as the rows read)"),
     ):
         load(path)
     half = _arduino_walk(
@@ -722,6 +722,68 @@ def test_a_still_gyro_s_unit_is_not_guessed(tmp_path):
     )
     notes_en = " ".join(en for en, _ in load(half).meta["read"]["notes"])
     assert "(e.g. --units gyr=deg/s)" in notes_en  # the note on the columns left unread too
+
+
+def _still_then_walk(path, still_rows, header="t_us, seq, ax, ay, az, gx, gy, gz, valid", gz=False):
+    # a foot logger that stands still first (its initial alignment), then walks: g and °/s
+    walk = _arduino_walk(path.with_suffix(".walk"), 1.0, 180 / np.pi).read_text().splitlines()[1:]
+    rng = np.random.default_rng(3)
+    still = [
+        f"{1_000_000 + 5000 * i},{i},0.02,-0.01,1,{0.4 + n[0]:.4f},{-0.3 + n[1]:.4f},{n[2]:.4f},1"
+        for i, n in enumerate(rng.normal(0, 0.1, (still_rows, 3)))
+    ]
+    moved = [
+        ",".join([str(1_000_000 + 5000 * (still_rows + i)), str(still_rows + i)] + r.split(",")[2:])
+        for i, r in enumerate(walk)
+    ]
+    text = header + "\n" + "\n".join(still + moved) + "\n"
+    if gz:
+        path.write_bytes(gzip.compress(text.encode()))
+    else:
+        path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("gz", [False, True])
+def test_a_gyro_still_through_the_first_rows_is_offered_the_unit_of_its_first_motion(tmp_path, gz):
+    # a walk's log that starts with half a minute at rest (beyond the 256 kB the refusal used to
+    # look at) was offered gyr=rad/s, the swing's 690 °/s read as 40 000 °/s once given
+    path = _still_then_walk(tmp_path / ("w.csv.gz" if gz else "w.csv"), 6000, gz=gz)
+    assert len(gzip.decompress(path.read_bytes()) if gz else path.read_bytes()) > 256 * 1024
+    with pytest.raises(DataFormatError) as exc:
+        load(path)
+    assert "--units acc=g,gyr=deg/s (acc, gyr as the rows read)" in str(exc.value)
+    rec = load(path, units="acc=g,gyr=deg/s")
+    assert np.abs(rec.gyr).max() == pytest.approx(12.0, rel=0.01)
+    assert not any("check" in en for en, _ in rec.meta["read"]["notes"])
+    # still to its end: nothing tells, and SI's spelling stays (the check after reading speaks)
+    still = _still_then_walk(tmp_path / "still.csv", 6400)
+    still.write_text("\n".join(still.read_text().splitlines()[:6001]) + "\n")
+    with pytest.raises(DataFormatError, match=re.escape("--units acc=g,gyr=rad/s (acc as")):
+        load(still)
+
+
+def test_gyro_columns_left_unread_are_offered_the_unit_all_their_rows_read_in(tmp_path):
+    # acc named with its unit, gx, gy, gz not: the file is read anyway, so the offer (the note,
+    # and a command's refusal) comes from all the gyro's rows, not the still first ones
+    path = _still_then_walk(
+        tmp_path / "half.csv", 6000, header="t_us,seq,acc_x_g,acc_y_g,acc_z_g,gx,gy,gz,valid"
+    )
+    rec = load(path)
+    assert "(e.g. --units gyr=deg/s)" in " ".join(en for en, _ in rec.meta["read"]["notes"])
+    assert rec.unit_hint(["gyr"])[0].endswith("--units gyr=deg/s")
+
+
+def test_a_long_log_s_time_column_is_not_questioned():
+    # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
+    # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"
+    from imukit.io.reader import _check_time_unit
+
+    said = []
+    _check_time_unit(np.arange(360_000) / 100.0, "s", said)
+    assert said == []
+    _check_time_unit(np.arange(360_000) * 5000.0, "s", said)  # micros() read as s: still said
+    assert "in us it would be 200 Hz" in said[0][0]
 
 
 def test_cli_refusal_is_one_line_in_russian(run_cli, tmp_path):

@@ -487,7 +487,7 @@ def _read_csv(
         try:
             head = fh.read(HEAD_BYTES)
             d = sniff(head, path, sensor, flag)
-            plan, ignored, notes, extras = _plan(d, path, rate, given or {}, head)
+            plan, ignored, notes, extras = _plan(d, path, rate, given or {}, head, fh)
             fh.seek(0)
             if d.utf16:  # Excel's "Unicode text": read converted (such files are spreadsheet-sized)
                 fh = io.BytesIO(from_utf16(fh.read()))
@@ -525,13 +525,15 @@ def _plan(
     rate: float | None = None,
     given: dict | None = None,
     head: bytes = b"",
+    fh=None,
 ) -> tuple[dict, list[str], list, _Extras]:
     """channel -> [(column index, unit)] (x, y, z for a triad); the ignored names; notes; the
     columns to keep in ``extra`` if they hold numbers (their note is made once they are read).
 
     With ``rate`` the file must have no time column (the plan then has no "t"). ``given``:
     --units, {channel: unit} for the columns whose header states no unit. ``head``: the file's
-    first bytes, whose rows suggest the --units a refusal gives as its example (_guess_units).
+    first bytes, whose rows suggest the --units a refusal gives as its example (_guess_units);
+    ``fh``: the file, which a refusal's example may read on to the gyro's first motion.
     """
     given = given or {}
     found: dict[str, dict] = {}
@@ -651,7 +653,7 @@ def _plan(
             )
         have = grouped([n for j, n in enumerate(d.names) if n and j not in d.others]) or "none"
         units = _units_example(
-            _needs_units(d, sensors, unitless, given), _guess_units(d, head, unitless, sensors)
+            _needs_units(d, sensors, unitless, given), _guess_units(d, head, unitless, sensors, fh)
         )
         index = _is_index(d, 0) and d.names[0]
         evenly = not d.names[0].strip() and d.first_step and not d.row_counter
@@ -746,12 +748,13 @@ def _plan(
         )
         if unitless:
             need = _needs_units(d, [], unitless, {})
-            guess = _guess_units(d, head, unitless)
+            # several sensors: the example the refusal below gives is the one read on
+            guess = _guess_units(d, head, unitless, fh=fh if d.sensor or len(sensors) < 2 else None)
             ex = _units_example(need, guess)
             # the channels whose unit the rows chose (not SI's): said, so it is not taken as a rule
             read = [c for c in need if c in guess and guess[c] != SI_SPELLING[c]]
-            seen = f" ({', '.join(read)} as the first rows read)" if read else ""
-            seen_ru = f" ({', '.join(read)} — как читаются первые строки)" if read else ""
+            seen = f" ({', '.join(read)} as the rows read)" if read else ""
+            seen_ru = f" ({', '.join(read)} — как читаются строки)" if read else ""
             hint += (
                 f" (without units: {grouped(unitless)}; give their units, e.g. {ex}{seen}, "
                 f"or write them in the header, e.g. '{unitless[0]} (g)')"
@@ -764,7 +767,8 @@ def _plan(
         if d.sensor is None:
             # not a phone file's to try: a phone app writes one sensor per column name
             units = _units_example(
-                _needs_units(d, sensors, unitless, given), _guess_units(d, head, unitless, sensors)
+                _needs_units(d, sensors, unitless, given),
+                _guess_units(d, head, unitless, sensors, fh if len(sensors) > 1 else None),
             )
             refuse_several_sensors(
                 ignored + unitless, path, line, flag=d.sensor_flag, then=units or None
@@ -853,6 +857,17 @@ class _Extras:
             self.keys[j] = key
         self.active = list(self.keys)  # column indices still kept, in the file's order
         self.dropped: list[int] = []
+
+    def read_gyro(self, xout: dict[int, np.ndarray]) -> None:
+        """The unit offered for gyro columns without one, from all their rows once read (the
+        first rows' guess saw a gyro still at the start as it sees one in rad/s)."""
+        slot = self.without_units.get("gyr")
+        if not slot or slot["unit"] == "deg/s":
+            return
+        js = [j for j, n in self.header.items() if n.strip() in slot["columns"] and j in xout]
+        if len(js) == 3 and _moves_anywhere(np.column_stack([xout[j] for j in js])):
+            slot["unit"] = "deg/s"
+            self.units_example = self.units_example.replace("gyr=rad/s", "gyr=deg/s")
 
     def drop(self, bad) -> None:
         for j in bad:
@@ -972,15 +987,17 @@ GUESS_G = (0.7, 1.6)
 
 
 def _guess_units(
-    d: Dialect, head: bytes, unitless: list[str], sensors: list[str] | None = None
+    d: Dialect, head: bytes, unitless: list[str], sensors: list[str] | None = None, fh=None
 ) -> dict[str, str]:
     """{channel: unit spelling} that the file's first rows suggest for the acc and gyr columns
     that state no unit, for a refusal's --units example (never applied: the user gives it, and
     the unit checks after reading still speak). acc by its median |a| (g, m/s², mg: GUESS_G);
     gyr in °/s when it reaches more than GYRO_RANGE_DPS would be in rad/s (an Arduino's walking
-    foot: 700 °/s), else nothing (a still gyro reads alike in both). Of a file holding several
-    ``sensors`` not chosen yet, the first one's columns (as _needs_units names them); {} when
-    the rows do not read or decide."""
+    foot: 700 °/s), else nothing (a still gyro reads alike in both). A refusal passes the file
+    ``fh``: a gyro still over the whole ``head`` is then looked at on to its first motion
+    (_moves_later), since a walk's log often starts with half a minute at rest. Of a file
+    holding several ``sensors`` not chosen yet, the first one's columns (as _needs_units names
+    them); {} when the rows do not read or decide."""
     if sensors and len(sensors) > 1:
         names, _ = sensor_columns(d.names, sensors[0], sensors)
         found = [
@@ -1007,7 +1024,9 @@ def _guess_units(
     for ch, js in triads.items():
         v = arr[:, [pos[j] for j in js]]
         if ch == "gyr":
-            if float(np.percentile(np.abs(v), 99.9)) > math.radians(GYRO_RANGE_DPS):
+            if _too_fast_for_rad(v) or (
+                fh is not None and len(head) >= HEAD_BYTES and _moves_later(fh, d, js)
+            ):
                 out[ch] = "deg/s"
             continue
         m = float(np.median(np.linalg.norm(v, axis=1)))
@@ -1015,6 +1034,42 @@ def _guess_units(
             if GUESS_G[0] * per < m < GUESS_G[1] * per:
                 out[ch] = unit
     return out
+
+
+def _too_fast_for_rad(v: np.ndarray) -> bool:
+    """Whether gyro rows ``v`` in the file's numbers turn faster than GYRO_RANGE_DPS would be
+    in rad/s (the 99.9th percentile, so that a few glitches do not speak)."""
+    return len(v) > 0 and float(np.percentile(np.abs(v), 99.9)) > math.radians(GYRO_RANGE_DPS)
+
+
+def _moves_anywhere(v: np.ndarray) -> bool:
+    """_too_fast_for_rad in some block of GUESS_ROWS rows of ``v`` (a short walk in a long
+    still log is not lost in the whole file's percentile)."""
+    return any(_too_fast_for_rad(v[k : k + GUESS_ROWS]) for k in range(0, len(v), GUESS_ROWS))
+
+
+def _moves_later(fh, d: Dialect, js: list[int]) -> bool:
+    """Whether the gyro columns ``js`` turn too fast for rad/s (_too_fast_for_rad) in some
+    chunk of the file after its head: read chunk by chunk and stopped at the first that does,
+    so a walk that starts still costs the read up to its first steps; only a file still to its
+    end is read through (once, for a refusal: about a third of a full read's time, as only the
+    gyro is kept; benchmarks/read_csv.py). Chunks that do not read fast are passed over: the
+    guess is an example, the reading itself says what is wrong with a line."""
+    if d.utf16 or d.monitor:  # read converted, and spreadsheet- or monitor-sized: the head did
+        return False
+    codec = d.encoding.replace("-sig", "")
+    fh.seek(0)
+    try:
+        for chunk, _, _ in _chunks(fh, d.data_offset, d.data_line):
+            text = chunk.decode(codec, errors="replace")
+            arr, _ = _parse_fast(point_decimals(text[: text.rfind("\n") + 1], d), d, js, 3)
+            if arr is not None and _moves_anywhere(arr):
+                return True
+    except (OSError, EOFError, zlib.error):  # a broken gzip: the reading says so
+        return False
+    finally:
+        fh.seek(0)
+    return False
 
 
 def _head_rows(d: Dialect, head: bytes, usecols: list[int]) -> np.ndarray | None:
@@ -1236,6 +1291,7 @@ def _read_rows(
         )
     _grow(out, plan, n_rows, xout, ex.active)  # give back what the estimate had over
     extra = {ex.keys[j]: xout[j] for j in ex.active}
+    ex.read_gyro(xout)
     notes[ex.note_at : ex.note_at] = ex.notes()
     if rate is None:
         t = out.pop("t")
@@ -1334,11 +1390,12 @@ def _check_time_unit(t: np.ndarray, unit: str, notes: list) -> None:
     gives an IMU's rate (IMU_RATES_HZ): an Arduino's micros() under a header that says millis,
     or a bare 'T' (seconds) holding microseconds. It names that unit; the times are kept as
     labelled."""
-    steps = np.diff(t[:: max(1, len(t) // 20000)])
+    every = max(1, len(t) // 20000)
+    steps = np.diff(t[::every])
     steps = steps[steps > 0]
     if not len(steps):
         return
-    dt = float(np.median(steps)) * max(1, len(t) // 20000)
+    dt = float(np.median(steps)) / every  # a step of the subsample spans ``every`` samples
     if not dt > 1.0 / SLOW_HZ:
         return
     have = to_si(1.0, unit)
