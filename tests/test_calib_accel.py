@@ -297,3 +297,15 @@ def test_faces_that_are_not_level_are_warned_about():
         acc[face == f] = acc[face == f] @ R.T
     cal = fit_accel(Recording(rec.t, acc=acc), method="six", gravity=tr.gravity)
     assert any("not level" in w["en"] for w in cal.fit.get("warnings", [])), cal.fit["residual_rms"]
+
+
+def test_a_walks_stops_in_one_orientation_are_refused_by_the_free_fit():
+    # a foot-mounted walk with stops: 17 still segments, all foot-flat; the free fit took them
+    # for 17 poses and saved a scale of 0.003 (|a| still fitted to 7 mg)
+    from imukit.sim.motions import walk
+
+    rec, tr = simulate(walk(steps=200), "course", rate_hz=200, rng=3)
+    with pytest.raises(CalibrationError, match=r"17 still segment\(s\) have 1;"):
+        fit_accel(rec, method="free", gravity=tr.gravity)
+    with pytest.raises(CalibrationError, match=r"1 of 6 faces"):
+        fit_accel(rec, gravity=tr.gravity)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -10,6 +12,7 @@ from imukit.calib.static import detect_static
 from imukit.calib.truth import true_calibration
 from imukit.errors import CalibrationError
 from imukit.sensors.presets import imu
+from imukit.recording import Recording
 from imukit.sim import simulate, six_position, turntable
 
 LINEAR = ("offset", "scale", "cross_axis", "alignment", "noise")
@@ -115,21 +118,95 @@ def test_offset_only_and_g_sensitivity_from_the_six_faces():
     )
 
 
-def test_still_segments_that_were_not_still_are_said(run_cli, tmp_path):
-    # gaitmap's 2x20 m walk: the adaptive still detector takes stances for rest, whose mean
-    # rates differ by 27 °/s; the offset from them (1.4, -0.7, 0.4 °/s) was saved without a word
-    from pathlib import Path
+GAITMAP = Path(__file__).parent / "data" / "footwalk_gaitmap"
 
-    walk = Path(__file__).parent / "data" / "footwalk_gaitmap" / "walk_2x20m_left.csv.gz"
-    for lang, says in (
-        ("en", "the still segments' mean rates differ by 27.2 °/s RMS"),
-        ("ru", "средние скорости на участках покоя расходятся на 27,2 °/с (СКО)"),
+
+@pytest.mark.parametrize(
+    ("side", "lang", "says"),
+    [
+        ("left", "en", "their mean rates differ by 27.2 °/s RMS"),
+        ("right", "en", "their mean rates differ by 10.9 °/s RMS"),
+        ("left", "ru", "средние скорости расходятся на 27,2 °/с (СКО)"),
+    ],
+)
+def test_a_walk_without_rest_is_refused(run_cli, tmp_path, side, lang, says):
+    # gaitmap's 2x20 m walks never rest: the adaptive detector takes stances for rest, and the
+    # offset from them (-25.4, 0.8, -7.1 °/s on the right foot) was saved with a warning only
+    out_json = tmp_path / "g.json"
+    walk = GAITMAP / f"walk_2x20m_{side}.csv.gz"
+    code, out, err = run_cli("calibrate", "gyro", walk, "-o", out_json, "--lang", lang)
+    text = " ".join(err.split())
+    assert code != 0 and says in text and "Traceback" not in err, err
+    assert ("10 s" if lang == "en" else "10 с") in text  # what to record instead
+    assert len(err.strip().splitlines()) == 1 and not out_json.exists()
+    code, _, err = run_cli("calibrate", "gyro", walk, "-o", out_json, "--angle", "90")
+    assert code != 0 and "no rest to take the gyro offset from" in err and not out_json.exists()
+
+
+def test_a_single_stance_is_refused_by_its_noise():
+    # the walk's first 10 s have one still-looking run (a stance): no other to disagree with,
+    # but 37 °/s of noise where a resting gyro has under 1 °/s
+    from imukit.cli.common import load_recording
+
+    rec = load_recording(GAITMAP / "walk_2x20m_right.csv.gz", "en", continuous=True)
+    m = rec.t < 10.0
+    first = rec.replace(t=rec.t[m], acc=rec.acc[m], gyr=rec.gyr[m])
+    assert len(detect_static(first)) == 1
+    with pytest.raises(CalibrationError, match=r"the quietest one is as noisy as 36.6 °/s"):
+        fit_gyro(first)
+
+
+@pytest.mark.parametrize("board", ["course", "bno055", "mpu6050", "icm20948"])
+def test_rest_is_not_refused(board):
+    # every simulated still session, over boards and seeds (held out from the limits: those
+    # came from the real records), gives the board's own offset
+    truth = true_calibration(imu(board).gyr).offset
+    for seed, (motion, rate) in enumerate(
+        [("static", 1000.0), ("six_position", 100.0), ("turntable", 400.0), ("poses", 100.0)]
     ):
-        code, out, err = run_cli(
-            "calibrate", "gyro", walk, "-o", tmp_path / "g.json", "--lang", lang
-        )
-        assert code == 0 and says in " ".join((out + err).split()), out + err
-    # and again where it is used: imukit apply saved a walk corrected by it without a word
+        rec, _ = simulate(motion, board, rate_hz=rate, duration=20.0 if motion == "static" else None, rng=seed)
+        cal = fit_gyro(rec)
+        assert np.abs(np.degrees(cal.offset - truth)).max() < 0.2, (motion, board)
+
+
+def test_real_rests_are_not_refused(refdata):
+    # sunsided's MPU-6050 on three faces; the MicroStrain's z faces and its hand-held +x, +y
+    # (1.4 °/s of hand tremor: coarse, but a rest); x-io's walks, which start at rest
+    d = refdata / "sunsided_mpu6050_hmc5883l"
+    from imukit.cli.common import load_recording
+
+    for name in ("static_z_up_mpu6050.csv.gz", "static_x_up_mpu6050.csv.gz", "static_y_down_mpu6050.csv.gz"):
+        cal = fit_gyro(load_recording(d / name, "en", continuous=True))
+        # SOURCE.txt: the MPU-6050's offset at rest is about (+4.5, +0.05, +1.1) °/s
+        assert np.allclose(np.degrees(cal.offset), [4.54, 0.06, 1.12], atol=0.05), name
+    for name in ("zminus", "xplus", "yplus"):
+        fit_gyro(load_recording(refdata / "ncsu_microstrain_6faces" / f"{name}_raw.csv.gz", "en", continuous=True))
+    for name in ("short_walk", "long_walk"):
+        cal = fit_gyro(load_recording(refdata / "footwalk_xio" / f"{name}.csv.gz", "en", continuous=True))
+        assert np.abs(np.degrees(cal.offset)).max() < 0.15
+
+
+def test_real_xsens_rest_is_not_refused(realdata):
+    # imu_tk's Xsens: 50 s of rest and 37 poses (raw counts; 1/6258 rad/s per count, as imu_tk)
+    d = realdata / "imu_tk_xsens"
+    a = np.loadtxt(d / "xsens_acc.mat.txt.gz")
+    g = np.loadtxt(d / "xsens_gyro.mat.txt.gz")
+    rec = Recording(a[:, 0] - a[0, 0], acc=(a[:, 1:4] - 32768.0) / 422.0, gyr=(g[:, 1:4] - 32768.0) / 6258)
+    cal = fit_gyro(rec)
+    assert cal.fit["n_still"] >= 30
+
+
+def test_an_older_walk_calibration_is_still_told_where_it_is_applied(run_cli, tmp_path):
+    # a file written before the refusal (its fit keeps not_still_dps): imukit apply says so
+    import json
+
+    rec, _ = simulate(turntable(angle_deg=90.0, rest=3.0), imu("mpu6050"), rng=3)
+    cal = fit_gyro(rec)
+    assert "not_still_dps" not in cal.fit
+    cal.fit["not_still_dps"] = 27.2
+    cal.save(tmp_path / "g.json")
+    json.loads((tmp_path / "g.json").read_text())  # a valid file
+    walk = GAITMAP / "walk_2x20m_left.csv.gz"
     for lang, says in (
         ("en", "this gyro calibration was fitted on a recording that was not still"),
         ("ru", "эта калибровка гироскопа сделана по записи, где плата не была неподвижна"),
@@ -137,8 +214,3 @@ def test_still_segments_that_were_not_still_are_said(run_cli, tmp_path):
         out_csv = tmp_path / "walk_cal.csv"
         code, out, err = run_cli("apply", tmp_path / "g.json", walk, "-o", out_csv, "--lang", lang)
         assert code == 0 and says in " ".join(err.split()) and "27.2" in err.replace(",", "."), err
-    # a board set down still on a turntable's stops: nothing to say
-    rec, _ = simulate(turntable(angle_deg=90.0, rest=3.0), imu("mpu6050"), rng=3)
-    cal = fit_gyro(rec, angle_deg=90.0)
-    assert not any("differ by" in w["en"] for w in cal.fit.get("warnings", []))
-    assert "not_still_dps" not in cal.fit

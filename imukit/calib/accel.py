@@ -376,6 +376,10 @@ def fit_accel(
     return best
 
 
+FREE_MIN_POSES = 9
+"""Orientations (still poses 5° or more apart) the orientation-free fit needs: one per unknown."""
+
+
 SIX_RESIDUAL_WARN = 0.25
 """m/s² (about 25 mg) left by a six-position fit: faces several degrees off level (faces tilted
 by 3° leave ~0.15 m/s², hand-held ones 0.14, a table 0.001; the 12-term model absorbs part)."""
@@ -389,6 +393,22 @@ def _fit_poses(poses: list[Pose], method: str, g: float, min_face_s: float) -> T
         # One row per still segment: averaging two slightly different orientations would put
         # the mean inside the sphere (|a| shrinks by 1 − cos(half the angle)).
         segs = [s for p in long_poses for s in p.segments if s.duration >= 0.5]
+        if len(long_poses) < FREE_MIN_POSES:
+            # the segments can outnumber the 9 unknowns in fewer orientations (a walk's stops
+            # all foot-flat: 17 in one), and the fit then saved a scale of 0.003
+            raise CalibrationError(
+                Text(
+                    "the orientation-free fit needs at least {k} different still orientations "
+                    "(12 or more advised); this recording's {m} still segment(s) have {n}; "
+                    "hold the board still in 12 or more orientations spread over the whole sphere",
+                    "калибровке без известных ориентаций нужно не меньше {k} разных неподвижных "
+                    "ориентаций (лучше 12 и больше), а у участков покоя этой записи ({m}) их {n}; "
+                    "задержите плату неподвижно в 12 и более ориентациях по всей сфере",
+                    k=FREE_MIN_POSES,
+                    m=len(segs),
+                    n=len(long_poses),
+                )
+            )
         acc = np.array([s.acc for s in segs])
         cal = fit_orientation_free(acc, g, weights=np.array([s.n for s in segs], float))
         cal.fit["n_segments"] = len(segs)

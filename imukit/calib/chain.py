@@ -13,7 +13,8 @@ correction, "acc" for g-sensitivity) and applies itself (``apply_in(channels, ra
 A calibration whose file records another sensor than the recording states (``calib.identity``) is
 still applied, with a warning in the result's ``meta["calibrated"]["warnings"]`` (``warnings_of``);
 so is a magnetometer calibration that leaves the field strength less steady than it was, and a
-gyroscope calibration fitted on a recording that was not still (its fit's ``not_still_dps``).
+gyroscope calibration fitted on a recording that was not still (its fit's ``not_still_dps``: a
+file written before ``fit_gyro`` refused such recordings).
 """
 
 from __future__ import annotations
@@ -73,7 +74,7 @@ def apply(recording: Recording, calibrations: Iterable) -> Recording:
     meta = dict(recording.meta)
     meta["calibrated"] = {**before, "applied": [*(before.get("applied") or []), *applied]}
     other = [m.to_dict() for m in (mismatch(c, recording.meta) for c in cals) if m is not None]
-    for c in cals:  # an offset from a walk, told when fitted, is told again where it is used
+    for c in cals:  # an offset from a walk (an older file: fit_gyro now refuses those)
         spread = (getattr(c, "fit", None) or {}).get("not_still_dps")
         if spread:
             other.append(

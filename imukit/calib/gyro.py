@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from imukit.calib.model import TriadCalibration, add_warning
-from imukit.calib.static import StaticSegment, detect_static
+from imukit.calib.static import StaticSegment, detect_static, mean_rate, moving_variance
 from imukit.errors import CalibrationError
 from imukit.i18n import Text, number_list
 
@@ -76,7 +76,42 @@ def _turns(rec, segs, Z, G, min_turn_deg: float) -> list:
 STILL_SPREAD = np.radians(1.0)
 """rad/s: the RMS of still segments' mean rates about the offset beyond which they were not
 still (13× the largest seen on real still records, 0.07 °/s; a 10 °C drift of an MPU-6050's
-offset, 0.3 °/s, stays under it; gaitmap's walk: 27 °/s, the hand-turned MPU-6050 sphere: 2.1)."""
+offset, 0.3 °/s, stays under it; gaitmap's walks: 11 and 27 °/s, the hand-turned MPU-6050
+sphere: 2.1, the simulated tumble: 2.3)."""
+
+STILL_NOISE = np.radians(3.0)
+"""rad/s: the sample noise (RMS over the axes, in 1 s windows) of the quietest still segment
+beyond which nothing in the recording was at rest: ≤ 0.26 °/s on every real still record here
+(Xsens, BROAD, x-io, MPU-6050, MicroStrain on its z faces), 0.87 on the simulated course gyro at
+1 kHz; a hand-held MicroStrain 1.5 (still taken), the hand-turned MPU-6050 sphere's pauses 4.4,
+gaitmap's walks' stances 7.3 and 16."""
+
+REST_S = 10.0
+"""s: the rest the refusals ask for (the offset's noise from it is ≤ 0.01 °/s on these gyros)."""
+
+
+def _not_at_rest(segs, spread: float, rec) -> Text | None:
+    """Why the still segments cannot give the offset (None: they can): their mean rates
+    disagree (a foot's stances, a hand's pauses), or even the quietest is far noisier than a
+    resting gyro (a single stance)."""
+    if len(segs) > 1 and spread > STILL_SPREAD:
+        return Text(
+            "their mean rates differ by {s:.3g} °/s RMS, where a resting gyro's agree to a tenth",
+            "средние скорости расходятся на {s:.3g} °/с (СКО), а у покоящегося гироскопа — на "
+            "десятые доли",
+            s=float(np.degrees(spread)),
+        )
+    w = max(3, int(round(mean_rate(rec.t))))  # the detector's 1 s window
+    quiet = min(float(np.sqrt(moving_variance(rec.gyr[s.i0 : s.i1], w).mean() / 3)) for s in segs)
+    if quiet > STILL_NOISE:
+        return Text(
+            "even the quietest one is as noisy as {q:.3g} °/s RMS, where a resting gyro's "
+            "noise is under 1 °/s",
+            "даже на самом спокойном шум {q:.3g} °/с (СКО), а у покоящегося гироскопа — меньше "
+            "1 °/с",
+            q=float(np.degrees(quiet)),
+        )
+    return None
 
 
 def fit_gyro(
@@ -120,6 +155,21 @@ def fit_gyro(
             )
         )
     )
+    why = _not_at_rest(segs, spread, rec)
+    if why is not None:  # a foot's stances give no offset (and no turn between rests)
+        raise CalibrationError(
+            Text(
+                "this recording has no rest to take the gyro offset from (a walk, a hand?): in "
+                "the {n} segment(s) that looked still, {why}; set the board down untouched for "
+                "{rest:g} s and calibrate from that recording",
+                "в этой записи нет покоя, по которому можно найти смещение гироскопа (ходьба, "
+                "рука?): на участках, похожих на покой (их {n}), {why}; положите плату и не "
+                "трогайте её {rest:g} с, затем калибруйте по этой записи",
+                n=len(segs),
+                why=why,
+                rest=REST_S,
+            )
+        )
     fit: dict = {
         "method": "static offset",
         "n_samples": int(sum(s.n for s in segs)),
@@ -130,21 +180,6 @@ def fit_gyro(
             np.sqrt(np.mean([s.gyr_std**2 / s.n for s in segs], axis=0) / len(segs))
         ).tolist(),
     }
-    if spread > STILL_SPREAD:
-        fit["not_still_dps"] = float(np.degrees(spread))  # imukit apply says it again (calib.chain)
-        add_warning(
-            fit,
-            Text(
-                "the still segments' mean rates differ by {s:.3g} °/s RMS, where a resting gyro's "
-                "agree to a tenth: the board was not still in some (a walk, a hand?), so the "
-                "offset is not its own; calibrate from a recording with the board set down still",
-                "средние скорости на участках покоя расходятся на {s:.3g} °/с (СКО), а у "
-                "покоящегося гироскопа — на десятые доли: плата не была неподвижна на части из "
-                "них (ходьба, рука?), и смещение — не её; калибруйте по записи, где плата лежит "
-                "неподвижно",
-                s=float(np.degrees(spread)),
-            ),
-        )
     if angle_deg is None:
         turns = _turns(rec, segs, Z, G, min_turn_deg)
         sizes = np.array([np.linalg.norm(th) for _, _, th in turns])
