@@ -786,6 +786,48 @@ def test_a_long_log_s_time_column_is_not_questioned():
     assert "in us it would be 200 Hz" in said[0][0]
 
 
+@pytest.mark.parametrize(
+    "name, text, n, want",
+    [
+        # IMU-TK's Xsens files: t and raw x, y, z, space-aligned, gzipped; the example had 7 names
+        ("xsens.mat.txt.gz", "".join(f"   {t}e-02   3.31e+04   3.33e+04   3.64e+04\n" for t in (2, 3, 4)), 4,
+         "e.g. 't_s acc_x_g acc_y_g acc_z_g' (unpack the .gz file first)"),
+        # a Russian Excel's: ';' and decimal commas, which read as 5 cells and no header refusal
+        ("ru.csv", "0,1;2,5;3,0;4,0\n0,2;2,5;3,0;4,0\n", 4, "e.g. 't_s;acc_x_g;acc_y_g;acc_z_g'"),
+        ("tab.csv", "1\t2\t3\n4\t5\t6\n", 3, "e.g. 'acc_x_g acc_y_g acc_z_g' (tab-separated); "
+         "then give the sample rate with --rate HZ"),
+        ("five.csv", "1,2,3,4,5\n", 5, "(for 5 columns: as many names)"),
+    ],
+)  # fmt: skip
+def test_a_file_without_header_is_offered_a_header_of_its_own_shape(tmp_path, name, text, n, want):
+    path = tmp_path / name
+    path.write_bytes(gzip.compress(text.encode()) if name.endswith(".gz") else text.encode())
+    with pytest.raises(DataFormatError) as exc:
+        load(path)
+    said = str(exc.value)
+    assert f"no header line: line 1 is numbers ({n} of them); add a header line" in said
+    assert want in said
+    assert f"нет строки заголовка: строка 1 — числа ({n} в строке)" in exc.value.message("ru")
+    if n == 4:  # and the header offered, added, reads the file
+        fixed = tmp_path / "fixed.csv"
+        fixed.write_text(want.split("'")[1] + "\n" + text)
+        assert len(load(fixed)) == len(text.splitlines())
+
+
+@pytest.mark.parametrize("cell", ["mag_{a}_au", "mag_{a} (a.u.)", "Магнитное поле {A}, у.е."])
+def test_a_header_may_state_a_magnetometer_in_arbitrary_units(tmp_path, cell):
+    # raw counts of unknown scale (WagonWheel's): --units mag=au read them, the header's own
+    # 'a.u.' was "not understood"
+    sep = ";" if "," in cell else ","
+    names = sep.join(["t_s"] + [cell.format(a=a, A=a.upper()) for a in "xyz"])
+    rows = "".join(f"{k * 0.1:.1f}{sep}{230 + k}{sep}84{sep}114\n" for k in range(20))
+    path = tmp_path / "m.csv"
+    path.write_text(names + "\n" + rows.replace(".", "," if sep == ";" else "."))
+    rec = load(path)
+    assert rec.meta["mag_au_scale_uT"] > 0
+    assert np.median(np.linalg.norm(rec.mag, axis=1)) == pytest.approx(50.0)
+
+
 def test_cli_refusal_is_one_line_in_russian(run_cli, tmp_path):
     path = tmp_path / "x.csv"
     path.write_text("1,2,3\n4,5,6\n")

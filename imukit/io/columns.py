@@ -150,6 +150,8 @@ def parse_column(cell: str) -> Column | None:
     if unit_text is not None:
         unit = unit_key(unit_text)
         channel, axis = _name_part(text)
+        if channel == "mag" and axis and unit_text.strip().lower() in _ARBITRARY_NAMES:
+            return Column("mag", axis, ARBITRARY)  # 'mag_x (a.u.)': as --units mag=au
         if unit is None or channel is None:
             return None
         return _checked(channel, axis, unit)
@@ -161,6 +163,10 @@ def parse_column(cell: str) -> Column | None:
         return Column(channel, axis, implied)
     # snake_case with the unit as the last one or two words: gyr_x_rad_s, acc_x_m_s2, t_s
     words = text.split("_")
+    if len(words) > 1 and words[-1].lower() == ARBITRARY:  # mag_x_au
+        channel, axis = _name_part("_".join(words[:-1]))
+        if channel == "mag" and axis:
+            return Column("mag", axis, ARBITRARY)
     for k in (1, 2, 3):
         if len(words) <= k:
             break

@@ -754,19 +754,61 @@ def refuse_several_sensors(
     )
 
 
+# A header for a file of n numbers a line: time and the triads, in the order loggers write them.
+_HEADER_FOR = {
+    3: "acc_x_g,acc_y_g,acc_z_g",
+    4: "t_s,acc_x_g,acc_y_g,acc_z_g",
+    6: "acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
+    7: "t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
+    10: "t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps,mag_x_uT,mag_y_uT,mag_z_uT",
+}
+
+
+def _no_header(first: str, sep: str | None, line: int, path) -> DataFormatError:
+    """The refusal of a file without a header line, whose line ``line``, ``first``, is numbers
+    separated by ``sep`` (None: spaces): a header of as many names in that separator (time
+    first; --rate when there is no room for it; a tab shown as a space and said); a .gz is
+    unpacked to add it. Which quantity and unit each is only its owner knows."""
+    n = len(split(first, sep))
+    example = _HEADER_FOR.get(n, _HEADER_FOR[7]).replace(",", sep if sep in (";", ",") else " ")
+    tab, tab_ru = (" (tab-separated)", " (через табуляцию)") if sep == "\t" else ("", "")
+    fits = n in _HEADER_FOR
+    rate = "; then give the sample rate with --rate HZ" if fits and n in (3, 6) else ""
+    rate_ru = "; затем укажите частоту отсчётов: --rate ГЦ" if rate else ""
+    gz = str(path).lower().endswith(".gz")
+    return DataFormatError(
+        Text(
+            "no header line: line {line} is numbers ({n} of them); add a header line naming each "
+            "column with its unit, e.g. '{ex}'{tab}{like}{rate}{gz}",
+            "нет строки заголовка: строка {line} — числа ({n} в строке); добавьте строку "
+            "заголовка, где у каждого столбца есть имя и единицы, например «{ex}»{tab_ru}{like_ru}"
+            "{rate_ru}{gz_ru}",
+            line=line,
+            n=n,
+            ex=example,
+            tab=tab,
+            tab_ru=tab_ru,
+            like="" if fits else f" (for {n} columns: as many names)",
+            like_ru="" if fits else f" (для {n} столбцов — столько же имён)",
+            rate=rate,
+            rate_ru=rate_ru,
+            gz=" (unpack the .gz file first)" if gz else "",
+            gz_ru=" (сначала распакуйте файл .gz)" if gz else "",
+        ),
+        path=path,
+    )
+
+
 def _refuse_layout(lines, content, path, sensor=None, flag="--sensor") -> None:
     first = lines[content[0]]
     best = max(SEPARATORS, key=lambda s: len(split(first, s)))
     cells = [c.strip() for c in split(first, best)]
     shown = ", ".join(repr(c) for c in cells[:8]) + (", …" if len(cells) > 8 else "")
-    if all(is_number(c, ",") or not c for c in cells) or all(is_number(c) for c in first.split()):
-        raise DataFormatError(
-            f"no header line: line {content[0] + 1} is numbers; add a header naming each column with its unit, "
-            "e.g. t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
-            ru=f"нет строки заголовка: строка {content[0] + 1} — числа; добавьте заголовок, где у каждого столбца "
-            "есть имя и единицы, например t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
-            path=path,
-        )
+    sep = next((c for c in ";\t," if c in first), None)  # a ';' file's decimal commas: no separator
+    if all(is_number(c, ",") or not c for c in split(first, sep)) or all(
+        is_number(c) for c in first.split()
+    ):
+        raise _no_header(first, sep, content[0] + 1, path)
     if sensor is not None:
         check_sensor(cells, sensor, path, content[0] + 1, flag)
     else:
