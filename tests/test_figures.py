@@ -301,6 +301,40 @@ def test_the_legend_check_can_fail():
     plt.close(fig)
 
 
+def test_a_legend_moved_beside_the_axes_has_one_column():
+    """A legend of three columns with no free corner goes beside the axes in one column, its
+    entries, title and look kept (a Legend's columns are fixed when it is made: set_ncols alone
+    left it three columns wide, reaching off the figure)."""
+    import numpy as np
+
+    from imukit.plots import style
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    x = np.linspace(0, 1, 200)
+    for k in range(6):  # traces across the whole axes: no corner is free
+        ax.plot(x, (k + 0.5) / 6 + 0.08 * np.sin(12 * x + k), label=f"trace {k}")
+    ax.set_ylim(0, 1)
+    ax.legend(ncols=3, title="six traces", frameon=False)
+    style.apply(fig, "en")
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    leg = ax.get_legend()
+    box, lb = ax.get_window_extent(renderer), leg.get_window_extent(renderer)
+    assert lb.x0 >= box.x1  # beside the axes
+    columns = {round(t.get_window_extent(renderer).x0) for t in leg.get_texts()}
+    assert len(columns) == 1, columns
+    assert lb.x1 <= fig.bbox.x1 + 1  # and inside the figure
+    assert [t.get_text() for t in leg.get_texts()] == [f"trace {k}" for k in range(6)]
+    assert leg.get_title().get_text() == "six traces" and not leg.get_frame_on()
+    base = style.LOOKS["projection"].text_ratio * 4.5 * 72
+    assert min(t.get_fontsize() for t in leg.get_texts()) >= base - 1e-6  # the style's size kept
+    assert all(h.get_linewidth() >= style.LOOKS["projection"].line_pt for h in leg.legend_handles)
+    assert _covered(fig) == []
+    plt.close(fig)
+
+
 def test_size_and_dpi_give_the_exact_picture(tmp_path):
     import matplotlib.image as mpimg
 

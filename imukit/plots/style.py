@@ -425,10 +425,7 @@ def place_legends(fig) -> None:
             if covered(leg, pts, renderer) == 0:
                 break
         else:
-            leg.set_loc("upper left")
-            leg.set_bbox_to_anchor((1.01, 1.0), transform=ax.transAxes)
-            leg.set_ncols(1)  # beside the axes it is the height that has room
-            leg._imukit_outside = True
+            _outside(ax, leg)
             moved_out = True
     if moved_out:
         _layout(fig)
@@ -444,6 +441,61 @@ def place_legends(fig) -> None:
                     leg.set_loc(loc)
                     if covered(leg, obstacles(ax, renderer), renderer) == 0:
                         break
+
+
+_LEGEND_SPACING = (
+    "numpoints",
+    "markerscale",
+    "scatterpoints",
+    "borderpad",
+    "labelspacing",
+    "handlelength",
+    "handleheight",
+    "handletextpad",
+    "borderaxespad",
+    "columnspacing",
+    "shadow",
+)
+
+
+def _outside(ax, leg) -> None:
+    """Put ``leg`` beside the axes, on the right, in one column (there it is the height that has
+    room). A Legend's columns are laid out when it is made (``set_ncols`` changes nothing
+    drawn), so a legend of several columns is made anew with the same entries (their handles as
+    styled), title, texts and frame."""
+    if getattr(leg, "_ncols", 1) == 1:
+        leg.set_loc("upper left")
+        leg.set_bbox_to_anchor((1.01, 1.0), transform=ax.transAxes)
+        leg._imukit_outside = True
+        return
+    from matplotlib.patches import BoxStyle
+
+    texts, title, frame = leg.get_texts(), leg.get_title(), leg.get_frame()
+    handles = [h for h in leg.legend_handles if h is not None]  # one per text
+    new = ax.legend(
+        handles,
+        [t.get_text() for t in texts],
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        bbox_transform=ax.transAxes,
+        ncols=1,
+        prop=leg.prop,
+        title=title.get_text() or None,
+        title_fontproperties=title.get_fontproperties(),
+        frameon=leg.get_frame_on(),
+        fancybox=isinstance(frame.get_boxstyle(), BoxStyle.Round),
+        framealpha=frame.get_alpha(),
+        facecolor=frame.get_facecolor(),
+        edgecolor=frame.get_edgecolor(),
+        alignment=leg._alignment,
+        **{k: getattr(leg, k) for k in _LEGEND_SPACING},
+    )
+    for was, t in zip(texts, new.get_texts(), strict=True):
+        t.set_fontproperties(was.get_fontproperties())  # apply raised them after the legend was made
+        t.set_color(was.get_color())
+    new.get_title().set_color(title.get_color())
+    new.set_zorder(leg.get_zorder())
+    new._imukit_outside = True
 
 
 def _anchored_outside(leg, ax, renderer) -> bool:
