@@ -1001,7 +1001,10 @@ def _merge(
         "sample_rate_hz": round(rates[base], 3),
         "time_base": base,
         "sensor_rates_hz": {k: round(r, 3) for k, r in rates.items()},
-        "resampled": sorted(k for k in series if k != base),
+        # interpolated: the sensors whose stamps are not the base's (on the same, it is exact)
+        "resampled": sorted(
+            k for k, (tk, _) in series.items() if k != base and _same_stamps(tk, t) is None
+        ),
         "files": used,
         "t0_s": t0,
         **(timebase.origin(epoch0 + t0) if epoch0 is not None else {}),

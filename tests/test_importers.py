@@ -96,6 +96,38 @@ def test_phyphox_zip_merges_sensors_onto_the_accelerometer_time(tmp_path):
     np.testing.assert_allclose(rec.gyr[:, 0], 0.1 * (rec.t + rec.meta["t0_s"]), atol=1e-9)
 
 
+@pytest.mark.parametrize("gyr_t0, says", [
+    (0.003, ("gyr interpolated onto the acc time stamps", "gyr интерполированы на отметки времени acc")),
+    (0.0, ("all on the acc time stamps", "все на отметках времени acc")),
+])  # fmt: skip
+def test_info_and_import_say_which_sensors_were_interpolated(tmp_path, run_cli, gyr_t0, says):
+    # info showed a phone export's statistics, the gyro interpolated onto the accelerometer's
+    # stamps, without a word; and a gyro on the same stamps (exact) was listed as resampled
+    ta, tg = _t(100.0), _t(100.0, N, gyr_t0)
+    path = tmp_path / "export.zip"
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr(
+            "Accelerometer.csv",
+            _phyphox_csv(
+                ["Time (s)"] + [f"Acceleration {a} (m/s^2)" for a in "xyz"],
+                [ta, 0 * ta, 0 * ta, 9.8 + 0 * ta],
+            ),
+        )
+        z.writestr(
+            "Gyroscope.csv",
+            _phyphox_csv(
+                ["Time (s)"] + [f"Gyroscope {a} (rad/s)" for a in "xyz"],
+                [tg, 0 * tg, 0.1 + 0 * tg, 0 * tg],
+            ),
+        )
+    assert load_phone(path).meta["resampled"] == (["gyr"] if gyr_t0 else [])
+    for lang, said in zip(("en", "ru"), says, strict=True):
+        code, out, _ = run_cli("info", path, "--lang", lang)
+        assert code == 0 and said in " ".join(out.split()), out
+        code, out, _ = run_cli("import", path, "-o", tmp_path / "x.csv", "--lang", lang)
+        assert code == 0 and said in " ".join(out.split()), out
+
+
 def test_phyphox_linear_acceleration_only_is_refused(tmp_path):
     t = _t(100.0)
     text = _phyphox_csv(

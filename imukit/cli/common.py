@@ -316,6 +316,29 @@ def say_figure_saved(path, lang: str) -> None:
     typer.echo(figure_saved(path).render(lang))
 
 
+def phone_sensors(meta: dict):
+    """A phone export's sensors, each at its own rate, and the time base they were put onto
+    (interpolated where their stamps differ: importers._merge), as a Text; None for a file
+    of one time base."""
+    from imukit.i18n import Text
+
+    if "sensor_rates_hz" not in meta:
+        return None
+    rates = list(meta["sensor_rates_hz"].items())
+    moved = [k for k in meta.get("resampled", []) if k != meta["time_base"]]
+    each = {f"v{i}": v for i, (_, v) in enumerate(rates)}  # numbers for Text to write per language
+    return Text(
+        ", ".join(f"{k} {{v{i}:g}} Hz" for i, (k, _) in enumerate(rates))
+        + (f"; {', '.join(moved)} interpolated onto" if moved else "; all on")
+        + " the {base} time stamps",
+        ", ".join(f"{k} {{v{i}:g}} Гц" for i, (k, _) in enumerate(rates))
+        + (f"; {', '.join(moved)} интерполированы на отметки" if moved else "; все на отметках")
+        + " времени {base}",
+        base=meta["time_base"],
+        **each,
+    )
+
+
 def say_calibration_warnings(rec, lang: str) -> None:
     """The warnings of ``imukit.calib.apply`` on ``rec`` (a calibration made with another
     sensor), one line each on stderr."""

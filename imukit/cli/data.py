@@ -26,6 +26,7 @@ from imukit.cli.common import (
     file_value,
     load_recording,
     notice,
+    phone_sensors,
     reading,
     say_figure_saved,
     written_by,
@@ -260,6 +261,9 @@ def info(
     line = "   ".join(f.render(lang) for f in fields)
     # one field a line on a narrow terminal, rather than a value wrapped away from its name
     c.print(line if len(line) <= c.width else "\n".join(f.render(lang) for f in fields))
+    sensors = phone_sensors(rec.meta)
+    if sensors is not None:  # a phone's sensors, each at its own rate: what was interpolated
+        c.print(tr("sensors: ", "датчики: ", lang) + sensors.render(lang), highlight=False)
     if "motion" in rec.meta:
         c.print(tr(f"motion: {rec.meta['motion']}", f"движение: {rec.meta['motion']}", lang))
     if "sensor_name" in rec.meta:

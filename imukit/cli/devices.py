@@ -15,6 +15,7 @@ from imukit.cli.common import (
     SKIP_BAD_OPTION,
     UNITS_OPTION,
     file_value,
+    phone_sensors,
 )
 from imukit.i18n import Text, count
 
@@ -280,19 +281,8 @@ def import_phone(
     )
     rec.save(output)
     m = rec.meta
-    if "sensor_rates_hz" in m:  # a phone export: each sensor's own rate, and the time base
-        rates = ", ".join(
-            Text("{k} {v:g} Hz", "{k} {v:g} Гц", k=k, v=v).render(lang)
-            for k, v in m["sensor_rates_hz"].items()
-        )
-        how = Text(
-            "{rates}; onto the {base} time stamps",
-            "{rates}; на отметках времени {base}",
-            rates=rates,
-            base=m["time_base"],
-        )
-    else:
-        how = Text("{r:.5g} Hz", "{r:.5g} Гц", r=rec.sample_rate)
+    # a phone export: each sensor's own rate, and the time base they were put onto
+    how = phone_sensors(m) or Text("{r:.5g} Hz", "{r:.5g} Гц", r=rec.sample_rate)
     where = ", ".join(x for x in (m.get("device"), m.get("platform")) if x)
     console().print(
         Text(
