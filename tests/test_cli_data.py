@@ -303,7 +303,9 @@ def test_info_and_datasets_cut_nothing_at_60_columns(run_cli, tmp_path, lang):
     for args in (("info", path), ("datasets",)):
         code, out, err = run_cli(*args, "--lang", lang, env={"COLUMNS": "60"})
         assert code == 0, err
-        assert "…" not in out.replace("0.1…", "") and max(map(len, out.splitlines())) <= 60, out
+        # the file's path is printed whole (soft-wrapped by the terminal, copied whole)
+        lines = [ln for ln in out.splitlines() if ln != str(path)]
+        assert "…" not in out.replace("0.1…", "") and max(map(len, lines)) <= 60, out
     code, out, _ = run_cli("info", path, "--lang", lang, env={"COLUMNS": "60"})
     mean = load(path).acc[:, 0].min() / 9.80665e-3  # mg, three decimals in the table
     assert f"{mean:.3f}".replace(".", "," if lang == "ru" else ".") in out
@@ -359,3 +361,24 @@ def test_info_shows_the_file_s_own_clock(run_cli, tmp_path):
     zero.write_text("t_s,acc_x_g,acc_y_g,acc_z_g\n0,0,0,1\n0.01,0,0,1\n0.02,0,0,1\n")
     code, out, _ = run_cli("info", zero, "--lang", "en")
     assert code == 0 and "own clock" not in out  # t from 0: nothing to place
+
+
+def test_file_names_with_brackets_are_printed_as_they_are(run_cli, tmp_path):
+    # rich read 'log[b].csv' as markup: info printed '.../dir /log.csv' (the rest in bold), and
+    # allan, fuse, import named files that do not exist
+    folder = tmp_path / "run [v2]"
+    folder.mkdir()
+    src = folder / "log[b].csv"
+    code, _, err = run_cli("simulate", "static", "--seconds", "20", "-o", src)
+    assert code == 0, err
+    out_csv = folder / "o[1].csv"
+    for args, want in (
+        (("info", src), [str(src), "log[b].csv"]),
+        (("allan", src), ["log[b].csv: gyr"]),
+        (("fuse", src, "-o", out_csv), [str(out_csv)]),
+        (("import", src, "-o", folder / "x[1].csv"), [str(folder / "x[1].csv")]),
+    ):
+        code, out, err = run_cli(*args, env={"COLUMNS": "60"})
+        assert code == 0, (args, err)
+        for w in want:
+            assert w in out, (args, w, out)

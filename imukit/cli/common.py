@@ -112,11 +112,13 @@ def figure_style(style: str | None, size: str | None, dpi: int | None) -> None:
     configure(style, size, dpi)
 
 
-def console(stderr: bool = False):
-    """A rich console (imported lazily; rich comes with typer)."""
+def console(stderr: bool = False, markup: bool = True):
+    """A rich console (imported lazily; rich comes with typer). ``markup=False`` for the
+    commands that print file names and a file's own text: rich took 'log[b].csv' for bold
+    and printed 'log.csv'."""
     from rich.console import Console
 
-    return Console(stderr=stderr, highlight=False)
+    return Console(stderr=stderr, highlight=False, markup=markup)
 
 
 EVEN_TIME_OPTION = typer.Option(

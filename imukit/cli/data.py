@@ -181,7 +181,7 @@ def simulate_cmd(
                 n=n,
             )
         ) from None
-    console().print(
+    console(markup=False).print(
         Text(
             "saved {v2} ({v3}) at {rate:g} Hz, {duration:.1f} s, to {output}",
             "сохранено: {v2} ({v3}), {rate:g} Гц, {duration:.1f} с, в {output}",
@@ -200,7 +200,7 @@ def _simulate_with_progress(simulate, m, board, rate, duration, seed, output, la
     from imukit.i18n import tr
     from imukit.recording import RecordingWriter
 
-    with Progress(transient=True, console=console(stderr=True)) as progress:
+    with Progress(transient=True, console=console(stderr=True, markup=False)) as progress:
         task = progress.add_task(tr("simulating", "моделирование", lang), total=None)
 
         def step(done, total):
@@ -249,8 +249,8 @@ def info(
         lang,
         **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
     )
-    c = console()
-    c.print(f"[bold]{file}[/bold]")
+    c = console(markup=False)
+    c.print(str(file), style="bold", soft_wrap=True)  # a path wrapped mid-name is no path
     source = rec.meta.get("source", tr("unknown", "неизвестен", lang))
     fields = [
         Text("source: {s}", "источник: {s}", s=source),
@@ -500,7 +500,7 @@ def sensors(
 
     from imukit.course.render import column_groups, fit_widths
 
-    c = console()
+    c = console(markup=False)
     for k in todo:
         ids = [p for p in picked if CHIPS[p].kind == k] if picked else None
         if ids is None:
@@ -542,8 +542,8 @@ def datasets(lang: str = LANG_OPTION) -> None:
     from imukit.datasets import catalog
     from imukit.i18n import number, tr
 
-    narrow = console().width < 80
-    table = Table(show_header=True, header_style="bold", **_compact_below_80(console()))
+    narrow = console(markup=False).width < 80
+    table = Table(show_header=True, header_style="bold", **_compact_below_80(console(markup=False)))
     # the short columns whole (a name cut to "six_positi…" cannot be typed); the text takes the rest
     cols = [
         (tr("name", "имя", lang), False),
@@ -566,17 +566,17 @@ def datasets(lang: str = LANG_OPTION) -> None:
             number(d.duration, lang, ".1f"),
             *([f"{channels}: {what}"] if narrow else [channels, what]),
         )
-    console().print(table)
+    console(markup=False).print(table)
     from imukit.datasets import folder
 
-    console().print(
+    console(markup=False).print(
         Text(
             "The files: {f}/NAME.csv.gz (e.g. imukit drift {f}/walk.csv.gz --zupt).",
             "Файлы: {f}/ИМЯ.csv.gz (например, imukit drift {f}/walk.csv.gz --zupt).",
             f=str(folder()),
         ).render(lang)
     )
-    console().print(
+    console(markup=False).print(
         tr(
             "Open one with imukit.datasets.load(name); true parameters: imukit.datasets.truth(name).",
             "Открыть: imukit.datasets.load(имя); истинные параметры: imukit.datasets.truth(имя).",

@@ -38,7 +38,7 @@ def devices(lang: str = LANG_OPTION) -> None:
     from imukit.hw.serial import SKETCH, list_serial_ports
     from imukit.i18n import tr
 
-    out = console()
+    out = console(markup=False)
     ports = list_serial_ports()
     if ports:
         out.print(tr("Serial ports:", "Последовательные порты:", lang))
@@ -196,7 +196,7 @@ def record(
                 spec=src.spec,
             )
         )
-    out = console()
+    out = console(markup=False)
     if stopped:
         out.print(tr("stopped by Ctrl-C.", "остановлено по Ctrl-C.", lang))
     out.print(
@@ -284,7 +284,7 @@ def import_phone(
     # a phone export: each sensor's own rate, and the time base they were put onto
     how = phone_sensors(m) or Text("{r:.5g} Hz", "{r:.5g} Гц", r=rec.sample_rate)
     where = ", ".join(x for x in (m.get("device"), m.get("platform")) if x)
-    console().print(
+    console(markup=False).print(
         Text(
             "{app}{where}: {n}, {d:.2f} s ({how}) -> {out}",
             "{app}{where}: {n}, {d:.2f} с ({how}) -> {out}",

@@ -218,7 +218,7 @@ def fuse(
     if has_reference(rec):
         reference, movement = reference_of(rec, o.t)
         e = broad_errors(o.q, reference, movement)
-        console().print(
+        console(markup=False).print(
             Text(
                 "against the file's optical reference (BROAD's scoring, movement phases): total "
                 "{a:.2f}°, heading {h:.2f}°, inclination {i:.2f}° RMSE",
@@ -231,8 +231,9 @@ def fuse(
         )
     if output is not None:
         o.save(output)
-        console().print(
-            tr(f"orientation written to {output}", f"ориентация записана в {output}", lang)
+        console(markup=False).print(
+            tr(f"orientation written to {output}", f"ориентация записана в {output}", lang),
+            soft_wrap=True,  # the path whole, for copying
         )
     if plot or save is not None:
         from imukit.plots.common import finish
@@ -356,7 +357,7 @@ def _summary(o, rec, lang: str, mag_used: bool = True, gyro_used: bool = True, c
             c.summary(len(o.t)).render(lang),
         )
     if not gyro_used:
-        console().print(t)
+        console(markup=False).print(t)
         return
     b = np.degrees(o.bias)
     t.add_row(
@@ -369,7 +370,7 @@ def _summary(o, rec, lang: str, mag_used: bool = True, gyro_used: bool = True, c
             z=float(b[2]),
         ).render(lang),
     )
-    console().print(t)
+    console(markup=False).print(t)
 
 
 def _filter_name(o) -> str:

@@ -253,7 +253,7 @@ def allan(
     rec = _load(
         file, lang, even_time, segment, skip_bad_lines, rate, sensor=sensor_name, units=units
     )
-    out = console()
+    out = console(markup=False)
     from imukit.analysis.allan import motion_warning
     from imukit.cli.common import progress
 
@@ -291,6 +291,7 @@ def allan(
         ).render(lang)
     )
     from rich.table import Table
+    from rich.text import Text as RichText
 
     if terms is not None:
         table = Table(
@@ -320,7 +321,7 @@ def allan(
             table.add_row(
                 tr("  least-squares fit", "  МНК-модель", lang),
                 "",
-                *[f"[dim]{_fmt(v, lang)}[/dim]" for v in fvals],
+                *[RichText(_fmt(v, lang), style="dim") for v in fvals],
                 "",
             )
         out.print(table)
@@ -490,7 +491,7 @@ def drift(
     from imukit.units import G0
 
     figure_style(style, size, dpi)
-    out = console()
+    out = console(markup=False)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     if zupt and still is not None:
@@ -721,7 +722,7 @@ def _drift_zupt(file, rec, output, allow_clipping, keep_gyro_bias, plot, save, l
     from imukit.cli.common import console, progress
     from imukit.i18n import Text, number, tr
 
-    out = console()
+    out = console(markup=False)
 
     def say(en, ru, **kw):
         out.print(Text(en, ru, **kw).render(lang))
@@ -932,7 +933,7 @@ def altitude(
     from imukit.i18n import tr
 
     figure_style(style, size, dpi)
-    out = console()
+    out = console(markup=False)
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     if not p0_hpa > 0:

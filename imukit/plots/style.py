@@ -491,7 +491,9 @@ def _outside(ax, leg) -> None:
         **{k: getattr(leg, k) for k in _LEGEND_SPACING},
     )
     for was, t in zip(texts, new.get_texts(), strict=True):
-        t.set_fontproperties(was.get_fontproperties())  # apply raised them after the legend was made
+        t.set_fontproperties(
+            was.get_fontproperties()
+        )  # apply raised them after the legend was made
         t.set_color(was.get_color())
     new.get_title().set_color(title.get_color())
     new.set_zorder(leg.get_zorder())
