@@ -483,3 +483,17 @@ def test_drift_zupt_warns_of_a_walk_that_starts_moving(run_cli, tmp_path):
         # the offset is learned where the walk stands still: not at its start, which is cut
         assert ("standing still (t = 2078.22" not in line) and ("стояния (t = 2078,22" not in line)
         assert re.search(r"(standing still|стояния) \(t = \d{4}[.,]\d\d–", line), line
+
+
+@pytest.mark.parametrize("lang, want", [("en", ("°C·s", "°C/√Hz", "°C/√s")), ("ru", ("°C·с", "°C/√Гц", "°C/√с"))])  # fmt: skip
+def test_allan_of_a_temperature_is_in_its_own_unit(run_cli, tmp_path, lang, want):
+    # a still MPU-6050's temperature channel (sunsided's 10-minute log) was tabled in µT·s,
+    # µT/√Hz, µT: every channel without its own table took the magnetometer's
+    n = 6000
+    t = np.arange(n) / RATE
+    f = write(tmp_path, "temp.csv", t, temp=25.3 + 0.005 * np.random.default_rng(1).normal(size=n))
+    code, out, err = run_cli("allan", f, "-c", "temp", "--lang", lang)
+    assert code == 0, err
+    assert "µT" not in out and "мкТл" not in out, out
+    for w in want:
+        assert w in out, (w, out)

@@ -350,21 +350,24 @@ DISPLAY = {
         "rate_random_walk": ("m/s³/√Hz", 1.0),
         "rate_ramp": ("m/s³", 1.0),
     },
-    "mag": {
-        "quantization": ("µT·s", 1.0),
-        "random_walk": ("µT/√Hz", 1.0),
-        "bias_instability": ("µT", 1.0),
-        "rate_random_walk": ("µT/√s", 1.0),
-        "rate_ramp": ("µT/s", 1.0),
-    },
-    "pressure": {
-        "quantization": ("Pa·s", 1.0),
-        "random_walk": ("Pa/√Hz", 1.0),
-        "bias_instability": ("Pa", 1.0),
-        "rate_random_walk": ("Pa/√s", 1.0),
-        "rate_ramp": ("Pa/s", 1.0),
-    },
 }
+
+
+def _in_own_unit(u: str) -> dict[str, tuple[str, float]]:
+    """The terms of a channel shown in its own SI unit ``u`` (σ in u: Q in u·s, N in u/√Hz)."""
+    return {
+        "quantization": (f"{u}·s", 1.0),
+        "random_walk": (f"{u}/√Hz", 1.0),
+        "bias_instability": (u, 1.0),
+        "rate_random_walk": (f"{u}/√s", 1.0),
+        "rate_ramp": (f"{u}/s", 1.0),
+    }
+
+
+# the other channels, each in its own unit (a temperature's Allan terms were printed in µT)
+DISPLAY.update(
+    {"mag": _in_own_unit("µT"), "pressure": _in_own_unit("Pa"), "temp": _in_own_unit("°C")}
+)
 # a second, datasheet-style reading of the white noise
 DENSITY = {"gyr": ("°/s/√Hz", _DEG), "acc": ("µg/√Hz", _UG)}
 
@@ -420,6 +423,8 @@ _RU_UNIT_TOKENS = (
     ("Pa", "Па"),
     ("m/s", "м/с"),
     ("/s", "/с"),
+    ("·s", "·с"),
+    ("√s", "√с"),
     ("/h", "/ч"),
     ("√h", "√ч"),
     ("rad", "рад"),
@@ -436,11 +441,11 @@ def unit_text(unit: str, lang: str = "en") -> str:
 
 def display_rows(terms: NoiseTerms, lang: str = "en") -> list[tuple[str, str, list[float], str]]:
     """(name, symbol, values per axis in display units, display unit) for each term."""
-    ch = terms.channel if terms.channel in DISPLAY else "mag"
+    shown = DISPLAY.get(terms.channel or "") or _in_own_unit(terms.unit or "")
     names = NAMES.get(terms.channel or "", _GENERIC)[lang]
     rows = []
     for name, term in zip(names, TERMS, strict=True):
-        unit, fac = DISPLAY[ch][term]
+        unit, fac = shown[term]
         vals = np.atleast_1d(np.asarray(getattr(terms, term), dtype=float)) * fac
         rows.append((name, SYMBOLS[term], vals.tolist(), unit_text(unit, lang)))
     return rows
