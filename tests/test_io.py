@@ -796,7 +796,9 @@ def test_a_long_log_s_time_column_is_not_questioned():
         ("ru.csv", "0,1;2,5;3,0;4,0\n0,2;2,5;3,0;4,0\n", 4, "e.g. 't_s;acc_x_g;acc_y_g;acc_z_g'"),
         ("tab.csv", "1\t2\t3\n4\t5\t6\n", 3, "e.g. 'acc_x_g acc_y_g acc_z_g' (tab-separated); "
          "then give the sample rate with --rate HZ"),
-        ("five.csv", "1,2,3,4,5\n", 5, "(for 5 columns: as many names)"),
+        ("five.csv", "1,2,3,4,5\n", 5, "(name all 5 of them)"),
+        ("baro.txt", "# a barometer\n1013.2\n1013.3\n", 1,
+         "e.g. 'pressure_hPa'; then give the sample rate with --rate HZ"),
     ],
 )  # fmt: skip
 def test_a_file_without_header_is_offered_a_header_of_its_own_shape(tmp_path, name, text, n, want):
@@ -805,9 +807,9 @@ def test_a_file_without_header_is_offered_a_header_of_its_own_shape(tmp_path, na
     with pytest.raises(DataFormatError) as exc:
         load(path)
     said = str(exc.value)
-    assert f"no header line: line 1 is numbers ({n} of them); add a header line" in said
+    assert f"is numbers ({n} of them); add a header line" in said
     assert want in said
-    assert f"нет строки заголовка: строка 1 — числа ({n} в строке)" in exc.value.message("ru")
+    assert f"— числа ({n} в строке)" in exc.value.message("ru")
     if n == 4:  # and the header offered, added, reads the file
         fixed = tmp_path / "fixed.csv"
         fixed.write_text(want.split("'")[1] + "\n" + text)

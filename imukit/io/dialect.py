@@ -756,6 +756,8 @@ def refuse_several_sensors(
 
 # A header for a file of n numbers a line: time and the triads, in the order loggers write them.
 _HEADER_FOR = {
+    1: "pressure_hPa",
+    2: "t_s,pressure_hPa",
     3: "acc_x_g,acc_y_g,acc_z_g",
     4: "t_s,acc_x_g,acc_y_g,acc_z_g",
     6: "acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
@@ -773,7 +775,7 @@ def _no_header(first: str, sep: str | None, line: int, path) -> DataFormatError:
     example = _HEADER_FOR.get(n, _HEADER_FOR[7]).replace(",", sep if sep in (";", ",") else " ")
     tab, tab_ru = (" (tab-separated)", " (через табуляцию)") if sep == "\t" else ("", "")
     fits = n in _HEADER_FOR
-    rate = "; then give the sample rate with --rate HZ" if fits and n in (3, 6) else ""
+    rate = "; then give the sample rate with --rate HZ" if fits and n in (1, 3, 6) else ""
     rate_ru = "; затем укажите частоту отсчётов: --rate ГЦ" if rate else ""
     gz = str(path).lower().endswith(".gz")
     return DataFormatError(
@@ -788,8 +790,8 @@ def _no_header(first: str, sep: str | None, line: int, path) -> DataFormatError:
             ex=example,
             tab=tab,
             tab_ru=tab_ru,
-            like="" if fits else f" (for {n} columns: as many names)",
-            like_ru="" if fits else f" (для {n} столбцов — столько же имён)",
+            like="" if fits else f" (name all {n} of them)",
+            like_ru="" if fits else f" (назовите все {n})",
             rate=rate,
             rate_ru=rate_ru,
             gz=" (unpack the .gz file first)" if gz else "",
