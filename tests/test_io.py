@@ -774,6 +774,24 @@ def test_gyro_columns_left_unread_are_offered_the_unit_all_their_rows_read_in(tm
     assert rec.unit_hint(["gyr"])[0].endswith("--units gyr=deg/s")
 
 
+def test_a_short_walk_in_a_long_still_log_is_seen_by_the_gyro_unit_check():
+    # °/s given as rad/s: the check took the 99.9th percentile of every k-th row of the whole
+    # file, where 2.5 s of walking in 8 minutes at rest was 0.08 % of the values: not a word
+    from imukit.io.reader import _check_gyr_unit
+
+    rng = np.random.default_rng(2)
+    still = rng.normal(0, 0.1, (100_000, 3))
+    k = np.arange(500)
+    walk = np.c_[0 * k, 690 * np.sin(2 * np.pi * k / 200) ** 8, 0 * k]
+    said = []
+    _check_gyr_unit(np.r_[still, walk], "rad/s", said, "option")  # the file's °/s as rad/s
+    assert "in °/s it would be" in said[0][0] and "check --units" in said[0][0]
+    glitch = still.copy()
+    glitch[::20_000, 1] = 5000.0  # a few glitches alone say nothing
+    _check_gyr_unit(glitch, "rad/s", said, "option")
+    assert len(said) == 1
+
+
 def test_a_long_log_s_time_column_is_not_questioned():
     # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
     # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"

@@ -865,7 +865,7 @@ class _Extras:
         if not slot or slot["unit"] == "deg/s":
             return
         js = [j for j, n in self.header.items() if n.strip() in slot["columns"] and j in xout]
-        if len(js) == 3 and _moves_anywhere(np.column_stack([xout[j] for j in js])):
+        if len(js) == 3 and _too_fast_for_rad(np.column_stack([xout[j] for j in js])):
             slot["unit"] = "deg/s"
             self.units_example = self.units_example.replace("gyr=rad/s", "gyr=deg/s")
 
@@ -1036,16 +1036,23 @@ def _guess_units(
     return out
 
 
+def _fastest(v: np.ndarray) -> float:
+    """|v|'s 99.9th percentile in its fastest block of GUESS_ROWS rows (so that a few glitches
+    do not speak, nor is a short walk in a long still log lost in the whole file's); 0 for no
+    finite value. Blocks are looked at only when the largest value could pass the rad/s range."""
+    a = np.abs(v)
+    a = a[np.isfinite(a).all(axis=1)] if a.ndim == 2 else a[np.isfinite(a)]
+    if not len(a) or float(a.max()) <= math.radians(GYRO_RANGE_DPS):
+        return float(a.max()) if len(a) else 0.0
+    return max(
+        float(np.percentile(a[k : k + GUESS_ROWS], 99.9)) for k in range(0, len(a), GUESS_ROWS)
+    )
+
+
 def _too_fast_for_rad(v: np.ndarray) -> bool:
     """Whether gyro rows ``v`` in the file's numbers turn faster than GYRO_RANGE_DPS would be
-    in rad/s (the 99.9th percentile, so that a few glitches do not speak)."""
-    return len(v) > 0 and float(np.percentile(np.abs(v), 99.9)) > math.radians(GYRO_RANGE_DPS)
-
-
-def _moves_anywhere(v: np.ndarray) -> bool:
-    """_too_fast_for_rad in some block of GUESS_ROWS rows of ``v`` (a short walk in a long
-    still log is not lost in the whole file's percentile)."""
-    return any(_too_fast_for_rad(v[k : k + GUESS_ROWS]) for k in range(0, len(v), GUESS_ROWS))
+    in rad/s (_fastest)."""
+    return _fastest(v) > math.radians(GYRO_RANGE_DPS)
 
 
 def _moves_later(fh, d: Dialect, js: list[int]) -> bool:
@@ -1063,7 +1070,7 @@ def _moves_later(fh, d: Dialect, js: list[int]) -> bool:
         for chunk, _, _ in _chunks(fh, d.data_offset, d.data_line):
             text = chunk.decode(codec, errors="replace")
             arr, _ = _parse_fast(point_decimals(text[: text.rfind("\n") + 1], d), d, js, 3)
-            if arr is not None and _moves_anywhere(arr):
+            if arr is not None and _too_fast_for_rad(arr):
                 return True
     except (OSError, EOFError, zlib.error):  # a broken gzip: the reading says so
         return False
@@ -1518,12 +1525,9 @@ def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header"
     """A note when the gyro, in the unit its ``how`` gives ("header", "option": --units,
     "name": a bare gyr_x, rad/s), turns faster than a MEMS gyro can measure (gaitmap's °/s read as rad/s: a
     walking foot's 700 °/s becomes 40 000 °/s): in °/s it would be in range, or raw counts.
-    The 99.9th percentile, so that a few glitches do not speak; the data are kept as labelled."""
-    a = np.abs(gyr[:: max(1, len(gyr) // 20000)])
-    a = a[np.isfinite(a)]
-    if not len(a):
-        return
-    fast = float(np.percentile(a, 99.9))  # rad/s: the reader's unit
+    The 99.9th percentile of its fastest block (_fastest), so that a few glitches do not speak
+    and a short walk in a long still log does; the data are kept as labelled."""
+    fast = _fastest(gyr)  # rad/s: the reader's unit
     top = float(np.degrees(fast))
     if not top > GYRO_RANGE_DPS:
         return
