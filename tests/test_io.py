@@ -792,6 +792,30 @@ def test_a_short_walk_in_a_long_still_log_is_seen_by_the_gyro_unit_check():
     assert len(said) == 1
 
 
+def test_unsigned_raw_counts_are_told_to_lose_their_mid_scale_first(tmp_path):
+    # IMU-TK's Xsens: unsigned 16-bit counts around 32768; "divide by the sensitivity" alone
+    # left 32768 counts of offset in every axis
+    rng = np.random.default_rng(4)
+    n = 500
+    acc = 32768 + np.r_[300, 500, 3666] + rng.normal(0, 5, (n, 3))
+    gyr = 32768 + np.r_[20, -15, 8] + rng.normal(0, 3, (n, 3))
+    rows = "".join(
+        f"{k * 0.01:.2f} {a[0]:.0f} {a[1]:.0f} {a[2]:.0f} {g[0]:.0f} {g[1]:.0f} {g[2]:.0f}\n"
+        for k, a, g in zip(range(n), acc, gyr, strict=True)
+    )
+    path = tmp_path / "xsens.txt"
+    path.write_text("t_s acc_x_g acc_y_g acc_z_g gyr_x_dps gyr_y_dps gyr_z_dps\n" + rows)
+    said = load(path).meta["read"]["notes"]
+    acc_en = next(en for en, _ in said if en.startswith("the accelerometer"))
+    assert "raw ADC counts? unsigned, about 32768 at zero: subtract 32768, then divide" in acc_en
+    gyr_ru = next(ru for _, ru in said if ru.startswith("гироскоп"))
+    assert "беззнаковые, около 32768 в покое: вычтите 32768, затем разделите" in gyr_ru
+    signed = tmp_path / "signed.txt"  # signed counts: only the division
+    signed.write_text(path.read_text().replace(" 3", " -3"))
+    said = load(signed).meta["read"]["notes"]
+    assert not any("unsigned" in en for en, _ in said)
+
+
 def test_a_long_log_s_time_column_is_not_questioned():
     # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
     # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"

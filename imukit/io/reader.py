@@ -1503,17 +1503,36 @@ def _check_acc_unit(acc: np.ndarray, unit: str, notes: list, by_option: bool = F
             )
             return
     if norm > 50.0:  # no unit makes it 1 g: an ADC's raw counts, most likely
+        zero = _unsigned_zero(acc / have)
         notes.append(
             Text(
-                "the accelerometer reads {n:.4g} g typically: raw ADC counts? divide them by "
-                "the sensitivity from the datasheet (an MPU-6050 at ±2 g: 16384 LSB/g) and name "
-                "the unit in the header",
-                "акселерометр показывает обычно {n:.4g} g: это сырые отсчёты АЦП? разделите их "
-                "на чувствительность из документации (MPU-6050 при ±2 g: 16384 МЗР/g) и укажите "
-                "единицы в заголовке",
+                "the accelerometer reads {n:.4g} g typically: raw ADC counts? {sub}divide them "
+                "by the sensitivity from the datasheet (an MPU-6050 at ±2 g: 16384 LSB/g) and "
+                "name the unit in the header",
+                "акселерометр показывает обычно {n:.4g} g: это сырые отсчёты АЦП? {sub_ru}"
+                "разделите их на чувствительность из документации (MPU-6050 при ±2 g: "
+                "16384 МЗР/g) и укажите единицы в заголовке",
                 n=norm,
+                sub=f"unsigned, about {zero} at zero: subtract {zero}, then " if zero else "",
+                sub_ru=f"беззнаковые, около {zero} в нуле: вычтите {zero}, затем " if zero else "",
             ).pair()
         )
+
+
+def _unsigned_zero(raw: np.ndarray) -> int | None:
+    """2^(bits−1) when the columns ``raw`` (a triad, in the file's numbers) look like an ADC's
+    unsigned counts: never negative, each axis' median within a quarter of that mid-scale
+    (IMU-TK's Xsens: 33 000–36 000 around 32768); else None."""
+    v = raw[:: max(1, len(raw) // 20000)]
+    v = v[np.isfinite(v).all(axis=1)]
+    if not len(v) or v.min() < 0:
+        return None
+    med = np.median(v, axis=0)
+    for bits in (16, 12, 10):
+        zero = 2 ** (bits - 1)
+        if (np.abs(med - zero) < zero / 4).all():
+            return zero
+    return None
 
 
 GYRO_RANGE_DPS = 4000.0
@@ -1545,11 +1564,14 @@ def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header"
             what_ru=what_ru,
         )
     else:
+        zero = _unsigned_zero(gyr / to_si(1.0, unit)) if gyr.ndim == 2 else None
         hint = Text(
-            "raw ADC counts? divide them by the sensitivity from the datasheet (an MPU-6050 at "
-            "±250 °/s: 131 LSB per °/s)",
-            "сырые отсчёты АЦП? разделите их на чувствительность из документации (MPU-6050 при "
-            "±250 °/с: 131 МЗР на °/с)",
+            "raw ADC counts? {sub}divide them by the sensitivity from the datasheet (an "
+            "MPU-6050 at ±250 °/s: 131 LSB per °/s)",
+            "сырые отсчёты АЦП? {sub_ru}разделите их на чувствительность из документации "
+            "(MPU-6050 при ±250 °/с: 131 МЗР на °/с)",
+            sub=f"unsigned, about {zero} at rest: subtract {zero}, then " if zero else "",
+            sub_ru=f"беззнаковые, около {zero} в покое: вычтите {zero}, затем " if zero else "",
         )
     notes.append(
         Text(
