@@ -274,6 +274,47 @@ def test_clear_errors(run_cli, files, tmp_path):
     assert code == 1 and "faces" in err and "missing" in err
 
 
+@pytest.fixture(scope="module")
+def bad_files(files):
+    """A recording with no gyro and no field (acc only), one second at rest, a calibration file."""
+    d = files["dir"]
+    six = load(files["six"])
+    acc_only = six.replace(gyr=None, mag=None, temp=None, pressure=None).save(d / "acc_only.csv")
+    rec, _ = simulate("static", imu("course"), duration=1.0, rng=1)
+    return {"acc_only": acc_only, "one_s": rec.save(d / "one_s.csv"), "cal": d / "acc.json"}
+
+
+# (command, file, extra options, what the one Russian line says)
+BAD = [
+    ("gyro", "acc_only", [], "нет канала gyr"),
+    ("mag", "acc_only", [], "нет канала mag"),
+    ("thermal", "acc_only", [], "нет канала temp"),
+    ("gyro", "one_s", ["--angle", "90"], "не найдено ни одного поворота"),
+    ("accel", "one_s", [], "найдено граней: 0 из 6"),  # and no gravity notice before it
+    ("mag", "one_s", [], "плата почти не поворачивалась"),
+    ("thermal", "one_s", [], "температура изменилась всего на 0,0 °C"),
+    ("mag", "six", ["--field", "50000"], "не поле Земли (20–70 мкТл); укажите его в мкТл"),
+    ("gyro", "turns", ["--angle", "-5"], "угол поворота -5° неправдоподобен"),
+    ("accel", "six", ["--gravity", "5"], "ускорение свободного падения 5 м/с² невозможно"),
+    ("accel", "six", ["--latitude", "100"], "широта 100° вне диапазона"),
+    ("gyro", "cal", [], "файл .json — это калибровка, а не запись"),
+    ("thermal", "ramp", ["--channel", "gyr", "--gravity", "9.8"], "--gravity — для --channel acc"),
+]
+
+
+@pytest.mark.parametrize(("cmd", "name", "extra", "says"), BAD)
+def test_bad_input_is_one_russian_line(run_cli, files, bad_files, tmp_path, cmd, name, extra, says):
+    path = {**files, **bad_files}[name]
+    out_json = tmp_path / "out.json"
+    code, _, err = run_cli(
+        "calibrate", cmd, path, "-o", out_json, *extra, "--lang", "ru", env={"COLUMNS": "80"}
+    )
+    lines = err.strip().splitlines()
+    assert code != 0 and "Traceback" not in err and not out_json.exists(), err
+    assert len(lines) == 1 and lines[0].startswith("imukit: ошибка: "), err
+    assert says in " ".join(err.split()), err
+
+
 def test_calibrate_accel_takes_gravity_from_a_simulated_recording(run_cli, files):
     d = files["dir"]
     g = files["six_truth"].gravity

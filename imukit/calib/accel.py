@@ -35,16 +35,22 @@ def local_gravity(
         g = float(gravity)
         if not 9.7 < g < 9.9:
             raise CalibrationError(
-                f"gravity {g} m/s² is not plausible on the Earth's surface (9.78–9.83); give it in m/s²",
-                ru=f"ускорение свободного падения {g} м/с² невозможно на поверхности Земли (9,78–9,83); укажите его в м/с²",
+                Text(
+                    "gravity {g:g} m/s² is not plausible on the Earth's surface (9.78–9.83); give it in m/s²",
+                    "ускорение свободного падения {g:g} м/с² невозможно на поверхности Земли (9,78–9,83); укажите его в м/с²",
+                    g=g,
+                )
             )
         return g
     if latitude_deg is None:
         return G0
     if not -90.0 <= latitude_deg <= 90.0:
         raise CalibrationError(
-            f"latitude {latitude_deg}° is outside −90…90°",
-            ru=f"широта {latitude_deg}° вне диапазона −90…90°",
+            Text(
+                "latitude {v:g}° is outside −90…90°",
+                "широта {v:g}° вне диапазона −90…90°",
+                v=latitude_deg,
+            )
         )
     # WGS-84 normal gravity (Somigliana): one implementation, in the simulator.
     return float(gravity_at(latitude_deg, altitude_m))

@@ -133,6 +133,14 @@ def fit_gyro(
     condition_number, turns, g_sensitivity, ...}.
     """
     rec.require("gyr")
+    if angle_deg is not None and not 0 < angle_deg <= 3600:  # before any reading of the data
+        raise CalibrationError(
+            Text(
+                "the turn angle {a:g}° is not plausible; give the known angle of each turn in degrees, e.g. --angle 90",
+                "угол поворота {a:g}° неправдоподобен; укажите известный угол каждого поворота в градусах, например --angle 90",
+                a=angle_deg,
+            )
+        )
     if not np.all(np.isfinite(rec.gyr)):
         raise CalibrationError(
             "gyr has NaN or infinite values; remove those samples or record again",
@@ -206,11 +214,6 @@ def fit_gyro(
         cal.fit["condition_number"] = 1.0
         return cal
     angle = np.radians(angle_deg)
-    if not 0 < angle_deg <= 3600:
-        raise CalibrationError(
-            f"the turn angle {angle_deg}° is not plausible; give the known angle of each turn in degrees, e.g. --angle 90",
-            ru=f"угол поворота {angle_deg}° неправдоподобен; укажите известный угол каждого поворота в градусах, например --angle 90",
-        )
     meas, true, info = [], [], []
     for s1, s2, th in _turns(rec, segs, Z, G, min_turn_deg):
         mag = np.linalg.norm(th)

@@ -298,8 +298,11 @@ def fit_mag(
         )
     if field_ut is not None and not field_ut > 0:
         raise CalibrationError(
-            f"the field must be a positive magnitude in µT, got {field_ut}",
-            ru=f"поле должно быть положительной величиной в мкТл, а задано {field_ut}",
+            Text(
+                "the field must be a positive magnitude in µT, got {f:g}",
+                "поле должно быть положительной величиной в мкТл, а задано {f:g}",
+                f=field_ut,
+            )
         )
     flat, normal = planarity(m)
     notes: dict = {}

@@ -93,6 +93,16 @@ def _recording(
             "--seed is for a simulated --source (sim), not a recording FILE",
             ru="--seed — для моделируемого источника --source (sim), а не для файла записи FILE",
         )
+    if file is not None and str(file).lower().endswith(".json"):
+        raise ImukitError(
+            Text(
+                "{f}: a .json file is a calibration, not a recording; give the recording to "
+                "calibrate from (.csv, .csv.gz, .npz)",
+                "{f}: файл .json — это калибровка, а не запись; укажите запись, по которой "
+                "калибровать (.csv, .csv.gz, .npz)",
+                f=str(file),
+            )
+        )
     if file is not None:
         rec = load_recording(file, lang, **(read or {}))
     elif (read or {}).get("sensor") is not None or (read or {}).get("units"):
@@ -276,19 +286,20 @@ def accel(
         reading(even_time, skip_bad_lines, rate, segment, sensor_name, units),
         seed,
     )
+    told = None
     if gravity is None and latitude is None:
         # A simulated recording knows the gravity it was made with; a real one needs --latitude.
         known = (rec.meta.get("earth") or {}).get("gravity_m_s2")
         if isinstance(known, (int, float)) and 9.7 < known < 9.9:
             gravity = float(known)
-            notice(
-                Text(
-                    "local gravity {gravity:.5f} m/s² from the recording's metadata",
-                    "местное ускорение свободного падения {gravity:.5f} м/с² взято из метаданных записи",
-                    gravity=gravity,
-                ).render(lang)
+            told = Text(
+                "local gravity {gravity:.5f} m/s² from the recording's metadata",
+                "местное ускорение свободного падения {gravity:.5f} м/с² взято из метаданных записи",
+                gravity=gravity,
             )
     cal = fit_accel(rec, method=method, gravity=gravity, latitude_deg=latitude)
+    if told is not None:  # said once the fit stands: a refusal stays one line
+        notice(told.render(lang))
     _report(cal, lang, conv=("mg", G0 * 1e-3))
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     console().print(
@@ -421,6 +432,7 @@ def mag(
     Example: imukit calibrate mag tumble.csv -o mag.json --field 52 --plot
     """
     from imukit.calib.mag import fit_mag
+    from imukit.errors import ImukitError
 
     figure_style(style, size, dpi)
     check_output(output, (".json",))
@@ -435,8 +447,23 @@ def mag(
         seed,
     )
     from imukit.calib.fileformat import NOMINAL_UT
+    from imukit.calib.mag import EARTH_FIELD_UT
 
     k = rec.meta.get("mag_au_scale_uT")  # --units mag=au: a nominal field, not µT
+    lo, hi = EARTH_FIELD_UT
+    if field is not None and k is None and field > 0 and not lo <= field <= hi:
+        # 50000: a field calculator's nT; 0.5: gauss
+        raise ImukitError(
+            Text(
+                "--field {f:g} µT is not the Earth's field ({lo:g}–{hi:g} µT); give it in µT "
+                "(nT ÷ 1000, gauss × 100)",
+                "--field {f:g} мкТл — не поле Земли ({lo:g}–{hi:g} мкТл); укажите его в мкТл "
+                "(нТл ÷ 1000, гауссы × 100)",
+                f=field,
+                lo=lo,
+                hi=hi,
+            )
+        )
     cal = fit_mag(rec.mag, method=method, field_ut=field, units="uT" if k is None else NOMINAL_UT)
     if k is not None:
         import dataclasses
@@ -563,12 +590,21 @@ def thermal(
     import numpy as np
 
     from imukit.calib.thermal import fit_thermal
+    from imukit.errors import ImukitError
 
     figure_style(style, size, dpi)
     check_output(output, (".json",))
     if save is not None:
         check_output(save, (".png", ".svg", ".pdf"))
     sensor, sensor_name = _thermal_choice(channel, sensor_name, imu)
+    if gravity is not None and sensor != "acc":
+        raise ImukitError(
+            Text(
+                "--gravity is for --channel acc (the accelerometer's reference); leave it out for {c}",
+                "--gravity — для --channel acc (опорное значение акселерометра); для {c} его не указывают",
+                c=sensor,
+            )
+        )
     rec = load_recording(
         file, lang, **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units)
     )
