@@ -816,6 +816,21 @@ def test_unsigned_raw_counts_are_told_to_lose_their_mid_scale_first(tmp_path):
     assert not any("unsigned" in en for en, _ in said)
 
 
+@pytest.mark.parametrize("name", ["walk.xlsx", "walk.dat"])
+def test_a_spreadsheet_workbook_is_told_to_be_saved_as_csv(tmp_path, name):
+    # a student's Excel file given as it is: "binary data" said nothing of what to do in Excel
+    import zipfile
+
+    path = tmp_path / name
+    with zipfile.ZipFile(path, "w") as z:
+        z.writestr("[Content_Types].xml", "<Types/>")
+        z.writestr("xl/workbook.xml", "<workbook/>")
+    with pytest.raises(DataFormatError) as exc:
+        load(path)
+    assert "a spreadsheet workbook, not a CSV text file; save the sheet as CSV" in str(exc.value)
+    assert "сохраните лист как CSV" in exc.value.message("ru")
+
+
 def test_a_long_log_s_time_column_is_not_questioned():
     # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
     # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"

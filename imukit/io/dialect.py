@@ -149,6 +149,19 @@ def _binary(body: bytes) -> bool:
     return len(nul) * 10 > len(lines)
 
 
+def _spreadsheet(raw: bytes, path) -> bool:
+    """Whether binary ``raw`` is a spreadsheet's workbook: by its name (.xlsx, .xls, .ods,
+    .numbers) or its first bytes (an Office zip's '[Content_Types].xml', an OpenDocument's
+    mimetype, the OLE2 file of an old .xls)."""
+    if str(path).lower().endswith((".xlsx", ".xlsm", ".xls", ".ods", ".numbers")):
+        return True
+    if raw.startswith(b"\xd0\xcf\x11\xe0\xa1\xb1\x1a\xe1"):  # OLE2: .xls (and .doc)
+        return True
+    return raw.startswith(b"PK\x03\x04") and (
+        b"[Content_Types].xml" in raw[:2048] or b"opendocument.spreadsheet" in raw[:2048]
+    )
+
+
 def decode_head(raw: bytes, path, whole: bool = False) -> tuple[str, str, int]:
     """(text of the whole lines in ``raw``, codec, BOM length); ``whole``: all of ``raw``.
 
@@ -162,6 +175,15 @@ def decode_head(raw: bytes, path, whole: bool = False) -> tuple[str, str, int]:
     if cut >= 0 and len(raw) >= HEAD_BYTES and not whole:
         body = body[: cut + 1]  # do not split a character at the end of the sample
     if _binary(body):
+        if _spreadsheet(raw, path):
+            raise DataFormatError(
+                "a spreadsheet workbook, not a CSV text file; save the sheet as CSV (Excel: File "
+                "→ Save As → CSV; LibreOffice: Save As → Text CSV) and give that file",
+                ru="это книга электронной таблицы, а не текстовый CSV; сохраните лист как CSV "
+                "(Excel: Файл → Сохранить как → CSV; LibreOffice: Сохранить как → Текст CSV) и "
+                "укажите этот файл",
+                path=path,
+            )
         raise DataFormatError(
             "binary data, not a CSV text file; give a recording (.csv, .csv.gz, .npz) or a CSV export",
             ru="двоичные данные, а не текстовый CSV; укажите запись (.csv, .csv.gz, .npz) или CSV-экспорт",
