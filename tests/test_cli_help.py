@@ -36,6 +36,7 @@ def test_flags_show_no_value(run_cli, command):
     # a flag takes no value: "--zupt <bool>" read as if it wanted "--zupt true", which fails
     code, out, _ = run_cli(*command.split(), "--help")
     assert code == 0 and "<bool>" not in out
+    assert "<list[" not in out  # a repeatable option reads "<path>...", not a Python type
 
 
 def test_paragraphs_flow_to_the_terminal(run_cli):
@@ -113,6 +114,17 @@ def test_help_in_russian(run_cli, command):
     assert not english, english
     for word in ("Usage:", "Options", "Show this message", "[default:"):
         assert word not in out, word
+    # typer's type labels too ("<float>" beside a Russian text), and no "<int range> [x>=1]"
+    assert not re.search(r"<(float|int|str|path|file|directory)>|range>", out), out
+
+
+def test_type_labels_in_english_again_and_segment_takes_n(run_cli):
+    code, out, _ = run_cli("drift", "--help", "--lang", "ru")
+    assert code == 0 and "<число>" in out and "<путь>" in out
+    code, out, _ = run_cli("drift", "--help")
+    assert code == 0 and "<float>" in out and "<path>" in out and "<число>" not in out
+    # --segment shows N: "<int range> [x>=1]" took a third of an 80-column help
+    assert re.search(r"--segment\s+N \[x>=1\]", out) and "int range" not in out
 
 
 def test_english_again_after_russian(run_cli):

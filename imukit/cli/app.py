@@ -96,11 +96,23 @@ def _reflow(text: str) -> str:
 
 def _flag_type(option, ctx):
     # typer shows "<bool>" after a flag, which takes no value ("--zupt", not "--zupt true")
-    return None if option.is_flag else _option_type(option, ctx)
+    return None if option.is_flag else _type_label(_option_type(option, ctx))
+
+
+def _argument_type(argument, ctx):
+    return _type_label(_arg_type(argument, ctx))
+
+
+def _type_label(label):
+    from imukit.cli import help_ru  # only when a help is shown
+
+    return help_ru.type_label(label)
 
 
 _option_type = typer.core.TyperOption.display_type_rich
+_arg_type = typer.core.TyperArgument.display_type_rich
 typer.core.TyperOption.display_type_rich = _flag_type
+typer.core.TyperArgument.display_type_rich = _argument_type
 
 
 def _tidy_help(typer_app: typer.Typer) -> None:

@@ -131,6 +131,7 @@ SEGMENT_OPTION = typer.Option(
     None,
     "--segment",
     min=1,
+    metavar="N",  # typer's "<int range>" took a third of an 80-column help
     help="Work on segment N (1, 2, ...) of a recording with gaps or resets (default: the longest "
     "where the command needs continuous data).",
 )

@@ -108,7 +108,11 @@ def simulate_cmd(
         callback=file_value,
     ),
     param: list[str] = typer.Option(
-        None, "--param", "-p", help="Motion parameter name=value (repeatable), e.g. dwell=5."
+        None,
+        "--param",
+        "-p",
+        metavar="NAME=VALUE",
+        help="Motion parameter name=value (repeatable), e.g. dwell=5.",
     ),
     lang: str = LANG_OPTION,
 ) -> None:

@@ -47,7 +47,10 @@ def fuse(
         callback=file_value,
     ),
     setting: list[str] = typer.Option(
-        None, "--set", help="A filter setting NAME=VALUE, e.g. --set beta=0.05 (repeat the option)."
+        None,
+        "--set",
+        metavar="NAME=VALUE",
+        help="A filter setting NAME=VALUE, e.g. --set beta=0.05 (repeat the option).",
     ),
     declination: float = typer.Option(
         None, "--declination", help="Magnetic declination, degrees east (true-north output)."

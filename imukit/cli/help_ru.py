@@ -212,6 +212,15 @@ _USAGE = (
     ("COMMAND [ARGS]...", "КОМАНДА [АРГУМЕНТЫ]..."),
 )
 _USAGE_PREFIX = ("Usage: ", "Использование: ")
+# typer's type labels in the options column (TyperOption.display_type: "<float>", "<path>", …)
+_TYPES = (
+    ("<float>", "<число>"),
+    ("<int>", "<целое>"),
+    ("<str>", "<текст>"),
+    ("<path>", "<путь>"),
+    ("<file>", "<файл>"),
+    ("<directory>", "<папка>"),
+)
 _HELP_OPTION = ("Show this message and exit.", "Показать эту справку и выйти.")
 _lang = "en"  # the language of the help being shown, for the hooks below
 
@@ -225,6 +234,15 @@ def panels(lang: str) -> None:
         setattr(rich_utils, name, tr(en, ru, lang))
     _install_hooks()
     _lang = lang
+
+
+def type_label(label: str | None) -> str | None:
+    """A parameter's type label in the help's language (a metavar such as N or WxH stays)."""
+    if label is None:
+        return None
+    if label.startswith("<list[") and label.endswith("]>"):  # a repeatable option
+        return type_label(f"<{label[6:-2].lower()}>") + "..."
+    return next((tr(en, ru, _lang) for en, ru in _TYPES if label == en), label)
 
 
 def _click():
