@@ -831,6 +831,41 @@ def test_a_spreadsheet_workbook_is_told_to_be_saved_as_csv(tmp_path, name):
     assert "сохраните лист как CSV" in exc.value.message("ru")
 
 
+def _physics_toolbox(path, n=300):
+    # Physics Toolbox Sensor Suite's multi-record export: time in s, gFx… in g, wx… in rad/s,
+    # Bx… in µT, none of them with a unit in the header but the g-force's name
+    k = np.arange(n)
+    rows = "".join(
+        f"{i * 0.01:.3f},0.012,0.026,1.006,{0.3 * np.sin(i / 20):.4f},0.01,-0.02,15.3,0.4,-41.1\n"
+        for i in k
+    )
+    path.write_text("time,gFx,gFy,gFz,wx,wy,wz,Bx,By,Bz\n" + rows)
+    return path
+
+
+def test_a_phone_app_s_unitless_time_and_sensors_are_asked_for_in_one_refusal(tmp_path):
+    # the time's refusal said --units t=s; given, the next run asked for gyr=rad/s,mag=uT
+    # (offering 'wx (g)' for the header), and the g-force columns were not read at all
+    path = _physics_toolbox(tmp_path / "ptb.csv")
+    with pytest.raises(DataFormatError) as exc:
+        load(path)
+    assert (
+        "its rows step by 0.01, 100 Hz in s: give --units t=s,gyr=rad/s,mag=uT (gyr, mag: their "
+        "columns state no unit either)" in str(exc.value)
+    )
+    assert "--units t=s,gyr=rad/s,mag=uT (gyr, mag: у их столбцов тоже нет единиц)" in (
+        exc.value.message("ru")
+    )
+    rec = load(path, units="t=s,gyr=rad/s,mag=uT")  # and that one option reads it all
+    assert rec.channels == ["acc", "gyr", "mag"]
+    assert rec.acc[0, 2] == pytest.approx(1.006 * G0)
+    gyro = tmp_path / "gyro.csv"  # the header's example is in the column's own unit
+    gyro.write_text("\n".join(",".join(r.split(",")[:1] + r.split(",")[4:7]) for r in
+                               path.read_text().splitlines()) + "\n")  # fmt: skip
+    with pytest.raises(DataFormatError, match=re.escape("e.g. 'wx (rad/s)')")):
+        load(gyro, units="t=s")
+
+
 def test_a_long_log_s_time_column_is_not_questioned():
     # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
     # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"

@@ -22,6 +22,7 @@ QUANTITY_NAMES: dict[str, str] = {
     **dict.fromkeys(("время", "отметка времени", "метка времени"), "t"),
     **dict.fromkeys(("acc", "accel", "accelerometer", "acceleration", "a"), "acc"),
     **dict.fromkeys(("total acceleration", "specific force"), "acc"),
+    **dict.fromkeys(("gf", "g force"), "acc"),  # Physics Toolbox's gFx: g-force, in g (G_FORCE)
     **dict.fromkeys(("ускорение", "акселерометр"), "acc"),
     **dict.fromkeys(("gyr", "gyro", "gyroscope", "angular velocity", "angular rate"), "gyr"),
     **dict.fromkeys(("rotation rate", "rate of turn", "omega", "w"), "gyr"),
@@ -84,6 +85,9 @@ CANONICAL = {"t", "pressure", "temp"} | {f"{c}_{a}" for c in TRIADS for a in "xy
 # its movement-phase mask (Laidig et al., Data 6(7), 2021), which `imukit fuse` scores against.
 REFERENCE_COLUMNS = ("opt_qw", "opt_qx", "opt_qy", "opt_qz", "movement")
 CHANNELS = ("t",) + TRIADS + ("pressure", "temp")
+
+# A g-force column (Physics Toolbox Sensor Suite's gFx, gFy, gFz): the name states g.
+_G_FORCE = re.compile(r"^g[\s_\-]?f(orce)?[\s_\-]?[xyzху]$", re.IGNORECASE)
 
 # Cyrillic letters that look like the axis letters (х, у in a Russian header).
 _AXIS = {"x": "x", "y": "y", "z": "z", "х": "x", "у": "y"}
@@ -160,6 +164,8 @@ def parse_column(cell: str) -> Column | None:
     channel, axis = _name_part(text)
     if channel is not None:
         implied = "s" if channel == "t" and "second" in text.lower() else None  # seconds_elapsed
+        if channel == "acc" and _G_FORCE.match(text):
+            implied = "g"  # the name is its unit
         return Column(channel, axis, implied)
     # snake_case with the unit as the last one or two words: gyr_x_rad_s, acc_x_m_s2, t_s
     words = text.split("_")

@@ -623,31 +623,42 @@ def _plan(
         if bare:  # 'Время' or 'time' without a unit: seconds or milliseconds cannot be told
             j_t = next(j for j, c in enumerate(d.columns) if c and c.channel == "t")
             seen = _guess_time_unit(d, head, j_t)  # unless the rows' steps tell (5000: µs)
+            # the sensor columns without a unit too, in the same option: one run, not two
+            more = [c for c in _needs_units(d, sensors, unitless, given) if c != "t"]
+            more = more if len(sensors) < 2 else []
+            also = _units_example(more, _guess_units(d, head, unitless, fh=fh) if more else {})
+            also = "," + also.removeprefix("--units ") if more else ""
+            why = f" ({', '.join(more)}: their columns state no unit either)" if more else ""
+            why_ru = f" ({', '.join(more)}: у их столбцов тоже нет единиц)" if more else ""
             if seen is not None:
                 unit, step, hz = seen
                 raise DataFormatError(
                     Text(
                         "the time column '{c}' has no unit; its rows step by {s:g}, {hz:.4g} Hz "
-                        "in {u}: give --units t={u}, or write it in the header, e.g. '{c} ({u})'",
+                        "in {u}: give --units t={u}{also}{why}, or write it in the header, e.g. "
+                        "'{c} ({u})'",
                         "у столбца времени «{c}» не указаны единицы; его строки шагают по {s:g}, "
-                        "это {hz:.4g} Гц в {u_ru}: задайте --units t={u} или допишите в заголовок, "
-                        "например «{c} ({u})»",
+                        "это {hz:.4g} Гц в {u_ru}: задайте --units t={u}{also}{why_ru} или "
+                        "допишите в заголовок, например «{c} ({u})»",
                         c=bare[0],
                         s=step,
                         hz=hz,
                         u=unit,
                         u_ru=_TIME_UNIT_NAMES[unit][1],
+                        also=also,
+                        why=why,
+                        why_ru=why_ru,
                     ),
                     path=path,
                     line=line,
                 )
             raise DataFormatError(
-                f"the time column '{bare[0]}' has no unit; give it with --units t=s (or t=ms), "
-                f"write it in the header, e.g. '{bare[0]} (s)' or '{bare[0]} (ms)', or give the "
-                "sample rate with --rate HZ",
-                ru=f"у столбца времени «{bare[0]}» не указаны единицы; задайте их: --units t=s "
-                f"(или t=ms), допишите в заголовок, например «{bare[0]}, с» или «{bare[0]}, мс», "
-                "либо укажите частоту отсчётов: --rate ГЦ",
+                f"the time column '{bare[0]}' has no unit; give it with --units t=s{also} (or "
+                f"t=ms){why}, write it in the header, e.g. '{bare[0]} (s)' or '{bare[0]} (ms)', "
+                "or give the sample rate with --rate HZ",
+                ru=f"у столбца времени «{bare[0]}» не указаны единицы; задайте их: --units "
+                f"t=s{also} (или t=ms){why_ru}, допишите в заголовок, например «{bare[0]}, с» или "
+                f"«{bare[0]}, мс», либо укажите частоту отсчётов: --rate ГЦ",
                 path=path,
                 line=line,
             )
@@ -755,13 +766,16 @@ def _plan(
             read = [c for c in need if c in guess and guess[c] != SI_SPELLING[c]]
             seen = f" ({', '.join(read)} as the rows read)" if read else ""
             seen_ru = f" ({', '.join(read)} — как читаются строки)" if read else ""
+            # the header's form of the first one, in its own channel's unit ('wx (g)' was offered)
+            first = parse_column(unitless[0])
+            first_unit = {**SI_SPELLING, **guess}.get(first.channel, "") if first else ""
             hint += (
                 f" (without units: {grouped(unitless)}; give their units, e.g. {ex}{seen}, "
-                f"or write them in the header, e.g. '{unitless[0]} (g)')"
+                f"or write them in the header, e.g. '{unitless[0]} ({first_unit})')"
             )
             hint_ru += (
                 f" (без единиц: {grouped(unitless)}; задайте их единицы, например {ex}{seen_ru}, "
-                f"или укажите в заголовке, например «{unitless[0]} (g)»)"
+                f"или укажите в заголовке, например «{unitless[0]} ({first_unit})»)"
             )
             advice = advice_ru = ""
         if d.sensor is None:
