@@ -866,6 +866,61 @@ def test_a_phone_app_s_unitless_time_and_sensors_are_asked_for_in_one_refusal(tm
         load(gyro, units="t=s")
 
 
+def _slow_tilt(path, header: str, scale: float):
+    # a board tilted ±45° back and forth at 0.2 Hz: 57 °/s at most, within any MEMS range in
+    # rad/s too, so only the accelerometer's tilt tells the unit
+    t = np.arange(6000) / 100.0
+    th = np.radians(45) * np.sin(2 * np.pi * 0.2 * t)
+    w = np.gradient(th, t) * scale
+    rows = "".join(
+        f"{a:.2f},{np.sin(b):.5f},0,{np.cos(b):.5f},0,{c:.5f},0\n"
+        for a, b, c in zip(t, th, w, strict=True)
+    )
+    path.write_text(header + "\n" + rows)
+    return path
+
+
+def test_a_slow_turn_s_gyro_unit_is_read_off_the_accelerometer_s_tilt(tmp_path):
+    # °/s read as rad/s: 57 °/s became 3240 °/s, inside ±4000: no check spoke, and the offer
+    # for columns without a unit said rad/s
+    bare = _slow_tilt(tmp_path / "bare.csv", "t_s,acc_x_g,acc_y_g,acc_z_g,gx,gy,gz", 180 / np.pi)
+    rec = load(bare)
+    assert "(e.g. --units gyr=deg/s)" in " ".join(en for en, _ in rec.meta["read"]["notes"])
+    wrong = load(bare, units="gyr=rad/s").meta["read"]["notes"]
+    said = [n for n in wrong if n[0].startswith("the gyroscope turns")]
+    assert (
+        said
+        and "turns 57× the tilt the accelerometer shows, in rad/s as --units gives" in said[0][0]
+    )
+    assert "in °/s it would agree: check --units" in said[0][0], said
+    assert "в °/с совпало бы: проверьте --units" in said[0][1]
+    right = load(bare, units="gyr=deg/s").meta["read"]["notes"]
+    assert not any(en.startswith("the gyroscope") for en, _ in right)
+    # rad/s under a header that says °/s: 0.017× the tilt
+    dps = _slow_tilt(
+        tmp_path / "dps.csv", "t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps", 1.0
+    )
+    said = [en for en, _ in load(dps).meta["read"]["notes"] if en.startswith("the gyroscope")]
+    assert said and "0.017× the tilt" in said[0] and "in rad/s it would agree" in said[0]
+
+
+@pytest.mark.slow
+def test_real_recordings_in_their_own_gyro_units_agree_with_their_tilt(realdata):
+    # the TILT_RATIO bounds hold on real data: no file in its own units is questioned, and
+    # BROAD's rad/s under a °/s label is
+    from imukit.io.reader import TILT_RATIO, _tilt_ratio
+
+    for name in ("broad/02_undisturbed_slow_rotation_B.csv.gz", "vqf_testdata/imu_data.csv.gz",
+                 "xio_fusion/sensor_data.csv", "sunsided_mpu6050_hmc5883l/full_sphere_mpu6050.csv.gz",
+                 "broad/07_undisturbed_fast_rotation_B.csv.gz"):  # fmt: skip
+        rec = load(realdata / name)
+        ratio = _tilt_ratio(rec.t, rec.acc, rec.gyr)
+        assert TILT_RATIO[0] < ratio < TILT_RATIO[1], (name, ratio)
+        assert TILT_RATIO[1] < _tilt_ratio(rec.t, rec.acc, rec.gyr * 180 / np.pi), name
+        assert _tilt_ratio(rec.t, rec.acc, rec.gyr * np.pi / 180) < TILT_RATIO[0], name
+        assert not any(en.startswith("the gyroscope") for en, _ in rec.meta["read"]["notes"])
+
+
 def test_a_long_log_s_time_column_is_not_questioned():
     # the check's subsample of every k-th stamp multiplied its step by k instead of dividing:
     # an hour at 100 Hz (360 000 rows) stepped "by 3.24 s": "in ms it would be 309 Hz"

@@ -872,14 +872,20 @@ class _Extras:
         self.active = list(self.keys)  # column indices still kept, in the file's order
         self.dropped: list[int] = []
 
-    def read_gyro(self, xout: dict[int, np.ndarray]) -> None:
+    def read_gyro(self, xout: dict[int, np.ndarray], t=None, acc=None) -> None:
         """The unit offered for gyro columns without one, from all their rows once read (the
-        first rows' guess saw a gyro still at the start as it sees one in rad/s)."""
+        first rows' guess saw a gyro still at the start as it sees one in rad/s): °/s when
+        they turn too fast for rad/s, or, read as rad/s, turn many times the tilt the
+        accelerometer ``acc`` (SI, at times ``t``) shows (_tilt_ratio: a slow turn in °/s)."""
         slot = self.without_units.get("gyr")
         if not slot or slot["unit"] == "deg/s":
             return
         js = [j for j, n in self.header.items() if n.strip() in slot["columns"] and j in xout]
-        if len(js) == 3 and _too_fast_for_rad(np.column_stack([xout[j] for j in js])):
+        if len(js) != 3:
+            return
+        gyr = np.column_stack([xout[j] for j in js])
+        ratio = _tilt_ratio(t, acc, gyr) if t is not None and acc is not None else None
+        if _too_fast_for_rad(gyr) or (ratio is not None and ratio > TILT_RATIO[1]):
             slot["unit"] = "deg/s"
             self.units_example = self.units_example.replace("gyr=rad/s", "gyr=deg/s")
 
@@ -1312,7 +1318,7 @@ def _read_rows(
         )
     _grow(out, plan, n_rows, xout, ex.active)  # give back what the estimate had over
     extra = {ex.keys[j]: xout[j] for j in ex.active}
-    ex.read_gyro(xout)
+    ex.read_gyro(xout, out.get("t"), out.get("acc"))
     notes[ex.note_at : ex.note_at] = ex.notes()
     if rate is None:
         t = out.pop("t")
@@ -1391,7 +1397,8 @@ def _read_rows(
     if "gyr" in out and not d.imukit:
         bare = d.columns[plan["gyr"][0][0]].unit is None  # gyr_x: rad/s by its name
         how = "option" if "gyr" in (given or {}) else "name" if bare else "header"
-        _check_gyr_unit(out["gyr"], plan["gyr"][0][1], notes, how)
+        if not _check_gyr_unit(out["gyr"], plan["gyr"][0][1], notes, how) and "acc" in out:
+            _check_gyr_tilt(t, out["acc"], out["gyr"], plan["gyr"][0][1], notes, how)
     if rate is None and not d.imukit and ("acc" in out or "gyr" in out):
         _check_time_unit(t, plan["t"][0][1], notes)
     return Recording(t, meta=meta, extra=extra, **out), notes, _line_lookup(index)
@@ -1554,16 +1561,16 @@ GYRO_RANGE_DPS = 4000.0
 beyond: ±4000 °/s); a gyro reading well past it is in another unit than its label."""
 
 
-def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header") -> None:
+def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header") -> bool:
     """A note when the gyro, in the unit its ``how`` gives ("header", "option": --units,
     "name": a bare gyr_x, rad/s), turns faster than a MEMS gyro can measure (gaitmap's °/s read as rad/s: a
     walking foot's 700 °/s becomes 40 000 °/s): in °/s it would be in range, or raw counts.
     The 99.9th percentile of its fastest block (_fastest), so that a few glitches do not speak
-    and a short walk in a long still log does; the data are kept as labelled."""
+    and a short walk in a long still log does; the data are kept as labelled. Whether it spoke."""
     fast = _fastest(gyr)  # rad/s: the reader's unit
     top = float(np.degrees(fast))
     if not top > GYRO_RANGE_DPS:
-        return
+        return False
     as_deg = fast / to_si(1.0, unit)  # the file's own numbers, read as °/s
     if unit == "rad/s" and as_deg <= GYRO_RANGE_DPS:
         what, what_ru = {
@@ -1594,6 +1601,78 @@ def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header"
             n=top,
             r=GYRO_RANGE_DPS,
             hint=hint,
+        ).pair()
+    )
+    return True
+
+
+TILT_RATIO = (0.06, 8.0)
+"""The gyro's turn over the tilt the accelerometer shows (_tilt_ratio) outside which its unit is
+questioned: 0.36–1.2 on 15 real recordings in their own units (BROAD, VQF, x-io, sunsided's
+MPU-6050, a foot's Blue Trident), 21–68 with °/s taken as rad/s, 0.006–0.021 the other way."""
+
+
+def _tilt_ratio(t, acc: np.ndarray, gyr: np.ndarray) -> float | None:
+    """The median, over windows of 0.25 s in which the board tilts by 10° or more with |a|
+    within 0.1 g of 1 g at both ends, of the gyro's turn across gravity (∫|ω⊥| dt, ``gyr``
+    taken in rad/s) over the tilt (the angle between the two ends' acceleration directions).
+    About 1 for a gyro in its unit (the path turned is at least the tilt; a hand's linear
+    acceleration takes some); 57 for °/s read as rad/s. None with fewer than 10 windows
+    (a still record, or a foot's tilts all in its swing)."""
+    t = np.asarray(t, float)
+    n = len(t)
+    if n < 50 or len(acc) != n or len(gyr) != n or not t[-1] > t[0]:
+        return None
+    rate = (n - 1) / (t[-1] - t[0])  # the mean: a host's bursty stamps have a 2 ms median
+    w = max(2, int(round(0.25 * rate)))
+    norm = np.linalg.norm(acc, axis=1)
+    level = np.abs(norm - G0) < 0.1 * G0
+    ahat = acc / np.where(norm > 0, norm, 1.0)[:, None]
+    across = np.linalg.norm(gyr - np.sum(gyr * ahat, axis=1)[:, None] * ahat, axis=1)
+    turned = np.r_[0.0, np.cumsum(across[:-1] * np.diff(t))]
+    i = np.arange(0, n - w, max(1, w // 2))
+    j = i + w
+    tilt = np.arccos(np.clip(np.sum(ahat[i] * ahat[j], axis=1), -1.0, 1.0))
+    use = level[i] & level[j] & (t[j] - t[i] < 2.0 * w / rate) & (tilt > math.radians(10.0))
+    use &= np.isfinite(turned[j] - turned[i])
+    if use.sum() < 10:
+        return None
+    return float(np.median((turned[j] - turned[i])[use] / tilt[use]))
+
+
+_GYR_UNITS = {"deg/s": ("°/s", "°/с"), "rad/s": ("rad/s", "рад/с")}  # (en, ru)
+
+
+def _check_gyr_tilt(t, acc, gyr, unit: str, notes: list, how: str) -> None:
+    """A note when the gyro, in the unit its ``how`` gives, turns many times more, or less,
+    than the accelerometer's tilt shows (_tilt_ratio, TILT_RATIO): a slow turn's °/s read as
+    rad/s stays within a MEMS range, so _check_gyr_unit cannot see it. Kept as labelled."""
+    ratio = _tilt_ratio(t, acc, gyr)
+    if ratio is None or TILT_RATIO[0] <= ratio <= TILT_RATIO[1]:
+        return
+    other = "deg/s" if ratio > TILT_RATIO[1] else "rad/s"
+    if other == unit or unit not in _GYR_UNITS:
+        return
+    where, where_ru = {
+        "option": ("check --units", "проверьте --units"),
+        "name": (f"give --units gyr={other}", f"укажите --units gyr={other}"),
+    }.get(how, ("check the unit in the header", "проверьте единицы в заголовке"))
+    notes.append(
+        Text(
+            "the gyroscope turns {r:.2g}× the tilt the accelerometer shows, in {u} as {h}; "
+            "in {o} it would agree: {where}",
+            "гироскоп поворачивается на {r:.2g} от наклона, который видит акселерометр, в "
+            "{u_ru}; в {o_ru} совпало бы: {where_ru}",
+            r=ratio,
+            u=_GYR_UNITS[unit][0],
+            u_ru=_GYR_UNITS[unit][1],
+            o=_GYR_UNITS[other][0],
+            o_ru=_GYR_UNITS[other][1],
+            h={"option": "--units gives", "name": "its bare name means"}.get(
+                how, "its header says"
+            ),
+            where=where,
+            where_ru=where_ru,
         ).pair()
     )
 
