@@ -1608,8 +1608,9 @@ def _check_gyr_unit(gyr: np.ndarray, unit: str, notes: list, how: str = "header"
 
 TILT_RATIO = (0.06, 8.0)
 """The gyro's turn over the tilt the accelerometer shows (_tilt_ratio) outside which its unit is
-questioned: 0.36–1.2 on 15 real recordings in their own units (BROAD, VQF, x-io, sunsided's
-MPU-6050, a foot's Blue Trident), 21–68 with °/s taken as rad/s, 0.006–0.021 the other way."""
+questioned: 0.50–1.18 on the 11 real recordings in their own units that tilt enough (eight
+BROAD trials, VQF, x-io, sunsided's MPU-6050 sphere), 28–68 with °/s taken as rad/s,
+0.009–0.021 the other way."""
 
 
 def _tilt_ratio(t, acc: np.ndarray, gyr: np.ndarray) -> float | None:
@@ -1625,19 +1626,31 @@ def _tilt_ratio(t, acc: np.ndarray, gyr: np.ndarray) -> float | None:
         return None
     rate = (n - 1) / (t[-1] - t[0])  # the mean: a host's bursty stamps have a 2 ms median
     w = max(2, int(round(0.25 * rate)))
-    norm = np.linalg.norm(acc, axis=1)
-    level = np.abs(norm - G0) < 0.1 * G0
-    ahat = acc / np.where(norm > 0, norm, 1.0)[:, None]
-    across = np.linalg.norm(gyr - np.sum(gyr * ahat, axis=1)[:, None] * ahat, axis=1)
-    turned = np.r_[0.0, np.cumsum(across[:-1] * np.diff(t))]
     i = np.arange(0, n - w, max(1, w // 2))
     j = i + w
-    tilt = np.arccos(np.clip(np.sum(ahat[i] * ahat[j], axis=1), -1.0, 1.0))
-    use = level[i] & level[j] & (t[j] - t[i] < 2.0 * w / rate) & (tilt > math.radians(10.0))
-    use &= np.isfinite(turned[j] - turned[i])
+    norm_i, norm_j = np.linalg.norm(acc[i], axis=1), np.linalg.norm(acc[j], axis=1)
+    use = (np.abs(norm_i - G0) < 0.1 * G0) & (np.abs(norm_j - G0) < 0.1 * G0)
+    use &= t[j] - t[i] < 2.0 * w / rate
+    tilt = np.arccos(np.clip(np.sum(acc[i] * acc[j], axis=1) / (norm_i * norm_j), -1.0, 1.0))
+    use &= tilt > math.radians(10.0)
     if use.sum() < 10:
         return None
-    return float(np.median((turned[j] - turned[i])[use] / tilt[use]))
+    # the turn is summed over the windows that tilt only (at most TILT_WINDOWS of them, evenly)
+    k = np.flatnonzero(use)
+    k = k[np.linspace(0, len(k) - 1, min(len(k), TILT_WINDOWS)).astype(int)]
+    rows = i[k, None] + np.arange(w)[None, :]  # (window, sample)
+    a = acc[rows]
+    ahat = a / np.maximum(np.linalg.norm(a, axis=2), 1e-9)[..., None]
+    g = gyr[rows]
+    across = np.linalg.norm(g - np.sum(g * ahat, axis=2)[..., None] * ahat, axis=2)
+    turned = np.sum(across * np.diff(t)[rows], axis=1)
+    ok = np.isfinite(turned)
+    if ok.sum() < 10:
+        return None
+    return float(np.median(turned[ok] / tilt[k][ok]))
+
+
+TILT_WINDOWS = 400
 
 
 _GYR_UNITS = {"deg/s": ("°/s", "°/с"), "rad/s": ("rad/s", "рад/с")}  # (en, ru)
