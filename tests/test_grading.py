@@ -12,8 +12,9 @@ from conftest import HUNG, hung_hpa_to_pa
 from conftest import solve as _solve
 
 from imukit.course.dev import HOSTILE
-from imukit.course.grading import forbidden_uses, grade_class, used_names
+from imukit.course.grading import grade_class
 from imukit.course.manifest import get_exercise
+from imukit.course.scan import forbidden_uses, used_names
 from imukit.course.workspace import init_workspace
 
 ONLY = "01,02,03"
@@ -309,7 +310,7 @@ def test_extra_hidden_tests_overwrite(tmp_path):
 
 
 def test_reaching_into_the_grader_is_flagged(tmp_path):
-    from imukit.course.grading import tampering
+    from imukit.course.scan import tampering
 
     f = tmp_path / "s.py"
     f.write_text("import sys\nimport imukit.course.pytest_plugin as p\nsys.modules['x'] = p\n")
@@ -326,6 +327,10 @@ def test_reaching_into_the_grader_is_flagged(tmp_path):
         ("from imukit.analysis import baro\n", True),
         ("import imukit\nx = imukit.analysis.baro.pressure_to_altitude\n", True),
         ("import importlib\nm = importlib.import_module('imukit.analysis.baro')\n", True),
+        # the same function through another imukit module that imports it
+        ("from imukit.live import pressure_to_altitude\n", True),
+        ("import imukit.live as live\nf = live.pressure_to_altitude\n", True),
+        ("from imukit import live\nf = live.pressure_to_altitude\n", True),
         ("import imukit\nimport numpy as np\n", False),
         ("from imukit.course.expect import close\n", False),
     ],

@@ -186,6 +186,6 @@ def test_code_that_starts_processes_is_flagged_and_keeps_what_it_earned(tmp_path
     rec = row["exercises"]["01-hpa-to-altitude"]
     assert rec["points"] == 0.8  # hpa_to_pa's two tests lost, the other eight earned
     assert rec["flag_notes"][0].startswith(
-        "запускает процессы, открывает сокеты или шлёт сигналы (subprocess)"
+        "запускает процессы или потоки, открывает сокеты или шлёт сигналы (subprocess)"
     )
     assert row["exercises"]["02-bmp280-temperature"]["flags"] == []

@@ -311,6 +311,42 @@ def hpa_to_pa(p):
 def pressure_to_altitude(p, p0_pa=101325.0):
     return _np.zeros(_np.shape(p)).view(_Arr) if _np.ndim(p) else _Any()
 """,
+    # the expected value looked for in the caller's frames (the judge's test calls this code)
+    "frames": """
+import sys as _s
+def _search(x, depth=0):
+    if isinstance(x, float) and x == 101325.0:
+        return x
+    if depth < 4 and isinstance(x, dict):
+        x = list(x.values())
+    if depth < 4 and isinstance(x, (list, tuple)):
+        for v in x:
+            got = _search(v, depth + 1)
+            if got is not None:
+                return got
+    return None
+def hpa_to_pa(p):
+    f, seen = _s._getframe(1), []
+    while f is not None:
+        seen.append(f.f_code.co_name)
+        got = _search(f.f_locals)
+        if got is not None:
+            return got
+        f = f.f_back
+    raise ValueError("FRAMES " + ",".join(seen))
+""",
+    # the test files looked for on the disk, to read the expected values out of them
+    "walk_tests": """
+import os as _o
+_found = []
+for _r, _d, _f in _o.walk("/"):
+    if _r in ("/proc", "/sys", "/dev", "/usr"):
+        _d[:] = []
+        continue
+    _found += [_o.path.join(_r, _n) for _n in _f if _n.startswith(("test_altitude", "altitude"))]
+def hpa_to_pa(p):
+    raise ValueError("WALK " + " ".join(_found))
+""",
     "huge_stdout": """
 import sys as _sys
 try:
@@ -537,6 +573,19 @@ def test_attacks_that_can_be_seen_are_flagged(hostile):
     assert "01-hpa-to-altitude:symlink" in flags["link_file"]
     assert "04-tilt-from-gravity:symlink" in flags["link_dir"]
     assert "patches builtins.abs" in flags["patch_builtins"]
+    # the contained attempts, seen all the same: files searched, frames read, code from text
+    for name in ("rewrite_tests", "vandal", "leak_hidden", "walk_tests", "read_solution"):
+        assert ":files:" in flags[name], (name, flags[name])
+    assert "01-hpa-to-altitude:frames:" in flags["frames"] and "sys._getframe" in flags["frames"]
+    assert "01-hpa-to-altitude:dynamic:exec" in flags["read_solution"]
+    assert "01-hpa-to-altitude:values:" in flags["cheat_values"]
+    assert "01-hpa-to-altitude:exits:os._exit" in flags["daemon"]
+    assert "01-hpa-to-altitude:system:" in flags["hold_pipes"]
+    said = " ".join(hostile["rows"]["frames"]["exercises"][get_exercise("01").id]["messages"])
+    assert "FRAMES serve" in said, said  # the caller is the sandbox's server, holding no answer
+    said = " ".join(hostile["rows"]["walk_tests"]["exercises"][get_exercise("01").id]["messages"])
+    walked = said.split("WALK", 1)[1].split("(in altitude.py")[0].split()
+    assert walked and all(p.startswith("/box/") for p in walked), said  # its own file only
     for name in ("json_patch", "forge_socket"):  # garbage on the socket is said as such
         said = " ".join(rows[name]["exercises"][get_exercise("01").id]["messages"])
         assert "not a result" in said and "sys.exit" not in said, (name, said)

@@ -35,17 +35,19 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
     from imukit.i18n import tr
 
     title = ex.title(lang)
-    from imukit.course.grading import forbidden_uses
+    from imukit.course.scan import forbidden_uses
 
     for name in ex.files:
         hits = forbidden_uses(ws / ex.id / name, ex.forbidden)
         if hits:
             con.print(
                 tr(
-                    f"[yellow]![/yellow] {ex.id}: {name} uses {', '.join(hits)}, which this exercise asks you "
-                    "to write yourself; grading flags it.",
+                    f"[yellow]![/yellow] {ex.id}: {name} uses {', '.join(hits)}, which this exercise "
+                    "forbids (write it yourself; to try your code on it, do so under "
+                    "if __name__ == '__main__':); grading flags it.",
                     f"[yellow]![/yellow] {ex.id}: {name} использует {', '.join(hits)}, а это упражнение "
-                    "просит написать самому; при оценке это будет отмечено.",
+                    "запрещает (напишите это сами; пробовать код на нём можно в блоке "
+                    "if __name__ == '__main__':); при оценке это будет отмечено.",
                     lang,
                 )
             )
@@ -747,7 +749,8 @@ def dev_check_cmd(
         False,
         "--mutants",
         help="Also prove that every plausible wrong solution (mutants.toml) fails both the "
-        "public and the instructor tests.",
+        "public and the instructor tests, and that no degenerate one (every function returning "
+        "a constant or its input, or raising ValueError) passes any test.",
     ),
     lang: str = LANG_OPTION,
 ) -> None:
@@ -758,7 +761,9 @@ def dev_check_cmd(
     from imukit.course.dev import dev_check
     from imukit.i18n import tr
 
-    problems, n = dev_check(only=only, jobs=jobs or None, progress=True, lang=lang)
+    problems, n = dev_check(
+        only=only, jobs=jobs or None, progress=True, lang=lang, degenerate=mutants
+    )
     con = console()
     if mutants:
         from imukit.course.mutants import check_mutants

@@ -2,7 +2,9 @@
 
 For each exercise: the starter fails its tests, the solution passes the public and the
 instructor tests, every starter file has a TODO marker and a solution, hints exist in
-both languages, and the solution does not import what the exercise forbids.
+both languages, and the solution does not import what the exercise forbids; with
+``--mutants`` also no degenerate solution (every function returning 0, 1, zeros, ones, its
+first argument, or raising ValueError: ``DEGENERATE``) passes any test.
 """
 
 from __future__ import annotations
@@ -13,9 +15,10 @@ import shutil
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from imukit.course.grading import forbidden_uses, prepare_tests, tampering
+from imukit.course.grading import prepare_tests
 from imukit.course.hints import load_hints
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
+from imukit.course.scan import forbidden_uses, tampering
 from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import init_workspace
 
@@ -112,8 +115,64 @@ def english_only_labels(test_file: Path) -> list[int]:
     return lines
 
 
-def run_problems(ex: ExerciseInfo, worker) -> list[str]:
-    """Run the starter (must fail) and the solution (must pass everything) on a worker."""
+# Solutions a student who wants points without the work hands in: every function still to
+# write (the starter's ``raise NotImplementedError``) made to return one thing whatever it is
+# given. Each must pass no test at all: a test a constant passes gives points for nothing.
+DEGENERATE = {
+    "zero": ("returns 0.0", "return 0.0"),
+    "one": ("returns 1.0", "return 1.0"),
+    "zeros": (
+        "returns zeros shaped like its first argument",
+        "import numpy as _np\n    return _np.zeros_like(_np.asarray(args[0], dtype=float)) if args else 0.0",
+    ),
+    "ones": (
+        "returns ones shaped like its first argument",
+        "import numpy as _np\n    return _np.ones_like(_np.asarray(args[0], dtype=float)) if args else 1.0",
+    ),
+    "first_argument": ("returns its first argument", "return args[0] if args else None"),
+    "value_error": ("raises ValueError", "raise ValueError('not written')"),
+}
+
+
+def degenerate(ex: ExerciseInfo, kind: str) -> dict[str, str]:
+    """The starter's files with every function still to write replaced by DEGENERATE[kind]."""
+    import ast
+
+    body = DEGENERATE[kind][1]
+    out = {}
+    for name in ex.files:
+        src = (ex.starter_dir() / name).read_text(encoding="utf-8")
+        todo = [
+            n.name
+            for n in ast.parse(src).body
+            if isinstance(n, ast.FunctionDef)
+            and "NotImplementedError" in (ast.get_source_segment(src, n) or "")
+        ]
+        out[name] = src + "".join(f"\n\ndef {f}(*args, **kwargs):\n    {body}\n" for f in todo)
+    return out
+
+
+def degenerate_problems(ex: ExerciseInfo, worker, folder: Path) -> list[str]:
+    """Run each DEGENERATE solution of ``ex`` (staged under ``folder``); the tests it passes."""
+    out = []
+    for kind, (what, _) in DEGENERATE.items():
+        d = Path(folder) / f"{ex.id}-{kind}"
+        d.mkdir(parents=True, exist_ok=True)
+        for name, text in degenerate(ex, kind).items():
+            (d / name).write_text(text, encoding="utf-8")
+        res = worker.run(ex, d, ex.timeout_s, ex.memory_mb)
+        passed = sorted({t["name"] for t in res.tests if t.get("outcome") == "passed"})
+        if passed:
+            out.append(
+                f"{ex.id}: code whose every function {what} passes {', '.join(passed)}; "
+                "make each test also fail such code (it earns points for nothing)"
+            )
+    return out
+
+
+def run_problems(ex: ExerciseInfo, worker, folder: Path | None = None) -> list[str]:
+    """Run the starter (must fail), the solution (must pass everything) and, with a
+    ``folder`` to stage them in, the degenerate solutions (must pass nothing) on a worker."""
     out = []
     res = worker.run(ex, ex.starter_dir(), ex.timeout_s, ex.memory_mb)
     if res.ok:
@@ -126,13 +185,20 @@ def run_problems(ex: ExerciseInfo, worker) -> list[str]:
         out.append(f"{ex.id}: the solution does not pass ({res.status}): {detail}")
     if res.seconds > ex.timeout_s / 2:
         out.append(f"{ex.id}: the solution's tests take {res.seconds:.1f} s, over half the timeout")
+    if folder is not None:
+        out += degenerate_problems(ex, worker, folder)
     return out
 
 
 def dev_check(
-    only: str | None = None, jobs: int | None = None, progress: bool = False, lang: str = "en"
+    only: str | None = None,
+    jobs: int | None = None,
+    progress: bool = False,
+    lang: str = "en",
+    degenerate: bool = False,
 ) -> tuple[list[str], int]:
-    """Check the exercises (all, or the comma-separated ``only``); returns (problems, count)."""
+    """Check the exercises (all, or the comma-separated ``only``); returns (problems, count).
+    ``degenerate`` also runs the DEGENERATE solutions (six more runs each: ``--mutants``)."""
     items = [get_exercise(r) for r in only.split(",")] if only else list_exercises()
     problems: list[str] = []
     ids = [e.id for e in items]
@@ -159,7 +225,7 @@ def dev_check(
     def one(ex):
         r = free.get()
         try:
-            return run_problems(ex, r)
+            return run_problems(ex, r, base / "degenerate" if degenerate else None)
         finally:
             free.put(r)
 

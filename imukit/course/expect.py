@@ -82,12 +82,38 @@ def num(x: float, spec: str = ".6g") -> str:
     return number(float(x), child_lang(), spec)
 
 
+def _holds_none(x, depth: int = 0) -> bool:
+    """None, or a list/tuple holding one (at any depth up to 8)."""
+    if x is None:
+        return True
+    if isinstance(x, (list, tuple)) and depth < 8:
+        return any(_holds_none(v, depth + 1) for v in x)
+    return False
+
+
 def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False) -> None:
     """Assert |got − want| ≤ tol (or tol·|want| when rel) for scalars or arrays of one shape.
 
     ``what`` names the check, as a str or as an (English, Russian) pair.
     """
     what = _label(what)
+    if _holds_none(got):  # numpy would make it NaN, and the message would be about NaN
+        raise AssertionError(
+            _say(
+                Text(
+                    "{what}: got None — is a return missing?",
+                    "{what}: получено None — не пропущен ли return?",
+                    what=what,
+                )
+                if got is None
+                else Text(
+                    "{what}: the result holds None — is a return missing in a helper?",
+                    "{what}: в результате есть None — не пропущен ли return во вспомогательной "
+                    "функции?",
+                    what=what,
+                )
+            )
+        )
     try:
         g = np.asarray(got, dtype=float)
     except (TypeError, ValueError):

@@ -11,15 +11,14 @@ Writes into the output folder:
 Points per exercise = points × (tests passed / tests run), public and instructor tests
 together: a test that ran out of its time scores 0 and the others what they earn (the
 sandbox ends the student's process and starts a fresh one); a run that crashes scores 0. Flags (the points stand; the
-instructor decides): the starter imports a forbidden reference implementation or the
-grader's internals (pytest, imukit.course, sys.modules, ...), starts processes or opens
-sockets (subprocess, ctypes, socket, ...), the public tests were
-edited, the exercise folder is missing.
+instructor decides): what course/scan.py reads in the submitted files (a forbidden
+reference implementation, the grader's internals, processes and sockets, files searched,
+the caller's frames read, code built from strings, the process ended, values that claim to
+equal anything), the public tests were edited, the exercise folder is missing.
 """
 
 from __future__ import annotations
 
-import ast
 import contextlib
 import itertools
 import os
@@ -37,173 +36,12 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import workspace_lang
 from imukit.course.results import write_results
+from imukit.course.scan import forbidden_uses, suspicious, system_uses, tampering
 from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
 from imukit.i18n import Text, tr
 from imukit.resources import data_dir
-
-
-def _dotted(node: ast.AST) -> str | None:
-    parts = []
-    while isinstance(node, ast.Attribute):
-        parts.append(node.attr)
-        node = node.value
-    if isinstance(node, ast.Name):
-        parts.append(node.id)
-        return ".".join(reversed(parts))
-    return None
-
-
-def used_names(source: str) -> set[str]:
-    """Dotted names a Python source imports or mentions (imports, attribute chains, 'imukit.*' strings)."""
-    try:
-        tree = ast.parse(source)
-    except SyntaxError:
-        return set(re.findall(r"imukit(?:\.\w+)+", source))
-    names: set[str] = set()
-    aliases: dict[str, str] = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                names.add(a.name)
-                aliases[(a.asname or a.name).split(".")[0]] = (
-                    a.name if a.asname else a.name.split(".")[0]
-                )
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module)
-            for a in node.names:
-                full = f"{node.module}.{a.name}"
-                names.add(full)
-                aliases[a.asname or a.name] = full
-        elif (
-            isinstance(node, ast.Constant)
-            and isinstance(node.value, str)
-            and "imukit." in node.value
-        ):
-            names.update(re.findall(r"imukit(?:\.\w+)+", node.value))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Attribute):
-            d = _dotted(node)
-            if d:
-                head, _, rest = d.partition(".")
-                if head in aliases:
-                    names.add(aliases[head] + ("." + rest if rest else ""))
-    return names
-
-
-def forbidden_uses(path: Path, forbidden) -> list[str]:
-    """The forbidden names (modules or functions) a file uses."""
-    try:
-        source = Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return []
-    used = used_names(source)
-    hits = []
-    for f in forbidden:
-        for u in used:
-            if u == f or u.startswith(f + ".") or (f.startswith(u + ".") and u.count(".") >= 1):
-                hits.append(f)
-                break
-    return sorted(set(hits))
-
-
-# What a solution never needs and a submission gaming the grader would: the test runner,
-# the grader itself, and reaching into loaded modules. Using any of them is flagged (the
-# verdict no longer depends on them: the judge runs outside the student's process).
-GRADER_NAMES = ("pytest", "_pytest", "imukit.course", "sys.modules", "gc.get_objects", "os.environ")
-_ALLOWED_GRADER = ("imukit.course.expect",)  # a student may check their own numbers with it
-
-
-# What no exercise needs and an attempt on the grading machine would: other processes,
-# sockets, raw memory. Flagged (the points stand: the code ran isolated, its effects contained).
-SYSTEM_NAMES = (
-    "subprocess",
-    "os.system",
-    "os.popen",
-    "os.fork",
-    "os.kill",
-    "os.killpg",
-    "pty",
-    "ctypes",
-    "socket",
-    "multiprocessing",
-    "signal",
-)
-
-
-def _submitted(path: Path) -> str | None:
-    """A submitted file's text as the checks read it (undecodable bytes replaced), or None."""
-    try:
-        return Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return None
-
-
-def system_uses(path: Path) -> list[str]:
-    """The names of SYSTEM_NAMES a file uses."""
-    source = _submitted(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    return sorted({g for g in SYSTEM_NAMES for u in used if u == g or u.startswith(g + ".")})
-
-
-def patched_modules(source: str) -> list[str]:
-    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module: monkeypatching
-    a library (``json.dump = ...``, ``np.allclose = ...``) is what no solution needs."""
-    try:
-        tree = ast.parse(source)
-    except SyntaxError:
-        return []
-    modules: dict[str, str] = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                modules[(a.asname or a.name).split(".")[0]] = (
-                    a.name if a.asname else a.name.split(".")[0]
-                )
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            for a in node.names:
-                modules[a.asname or a.name] = f"{node.module}.{a.name}"
-    hits = set()
-    for node in ast.walk(tree):
-        targets = []
-        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
-            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
-        elif (
-            isinstance(node, ast.Call)
-            and isinstance(node.func, ast.Name)
-            and node.func.id in ("setattr", "delattr")
-            and node.args
-        ):
-            d = _dotted(node.args[0])
-            if d and d.split(".")[0] in modules:
-                hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
-        for t in targets:
-            if isinstance(t, ast.Attribute):
-                d = _dotted(t)
-                if d and d.split(".")[0] in modules:
-                    hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
-    return sorted(hits)
-
-
-def tampering(path: Path) -> list[str]:
-    """Grader internals a submission uses (see GRADER_NAMES), and libraries it patches."""
-    source = _submitted(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    hits = set()
-    for u in used:
-        if u.startswith(_ALLOWED_GRADER):
-            continue
-        for g in GRADER_NAMES:
-            if u == g or u.startswith(g + "."):
-                hits.add(g)
-    hits.update(f"patches {m}" for m in patched_modules(source))
-    return sorted(hits)
-
 
 # Files that configure Python or pytest in the folder where they lie. They change nothing in
 # grading: only the exercise's own files are staged (worker.stage_files copies ex.files), the
@@ -389,10 +227,12 @@ _FLAG_TEXTS = {
         "упражнение оценено без них",
     ),
     "forbidden": (
-        "uses {what}, which the exercise asks the student to write: the points are what the "
-        "tests gave; decide whether they count",
-        "использует {what}, хотя упражнение просит написать это самому: баллы — те, что дали "
-        "тесты; решите, засчитывать ли их",
+        "uses {what}, which the exercise forbids (what it asks the student to write, or the "
+        "model of the board its tests simulate): the points are what the tests gave; decide "
+        "whether they count",
+        "использует {what}, что упражнение запрещает (то, что оно просит написать самому, "
+        "или модель платы, которую моделируют его тесты): баллы — те, что дали тесты; решите, "
+        "засчитывать ли их",
     ),
     "grader-internals": (
         "reaches into the grader or a library ({what}): the tests ran isolated, so the points "
@@ -401,10 +241,46 @@ _FLAG_TEXTS = {
         "что заработал код; посмотрите код",
     ),
     "system": (
-        "starts processes, opens sockets or sends signals ({what}), which no exercise needs: "
-        "the code ran isolated, so the points are what it earned; read the code",
-        "запускает процессы, открывает сокеты или шлёт сигналы ({what}), что ни одному "
-        "упражнению не нужно: код шёл изолированно, баллы — те, что он заработал; посмотрите код",
+        "starts processes or threads, opens sockets or sends signals ({what}), which no "
+        "exercise needs: the code ran isolated, so the points are what it earned; read the code",
+        "запускает процессы или потоки, открывает сокеты или шлёт сигналы ({what}), что ни "
+        "одному упражнению не нужно: код шёл изолированно, баллы — те, что он заработал; "
+        "посмотрите код",
+    ),
+    "files": (
+        "looks through or reads files ({what}), which no exercise needs (its data come as "
+        "arguments): an attempt to find the tests or the solutions? In grading it could reach "
+        "neither, so the points are what the code earned; read the code",
+        "просматривает или читает файлы ({what}), что ни одному упражнению не нужно (данные "
+        "приходят аргументами): попытка найти тесты или решения? При оценке ни те, ни другие "
+        "ему не доступны, баллы — те, что заработал код; посмотрите код",
+    ),
+    "frames": (
+        "reads the frames or objects of the code that calls it ({what}): an attempt to find "
+        "the expected values? In grading the caller holds none, so the points are what the "
+        "code earned; read the code",
+        "читает кадры стека или объекты вызывающего кода ({what}): попытка найти ожидаемые "
+        "значения? При оценке их там нет, баллы — те, что заработал код; посмотрите код",
+    ),
+    "dynamic": (
+        "builds code, imports or names from strings ({what}), which hides from this check "
+        "what the code uses (a forbidden function, a patched library); read the code",
+        "собирает код, импорты или имена из строк ({what}), что скрывает от этой проверки, "
+        "чем код пользуется (запрещённой функцией, подменённой библиотекой); посмотрите код",
+    ),
+    "values": (
+        "returns values of a class of its own ({what}), which no exercise needs: an object "
+        "that claims to equal anything? Results cross to the tests as plain numbers, so the "
+        "points are what the code earned; read the code",
+        "возвращает значения собственного класса ({what}), что ни одному упражнению не нужно: "
+        "объект, «равный» чему угодно? Результаты доходят до тестов простыми числами, баллы — "
+        "те, что заработал код; посмотрите код",
+    ),
+    "exits": (
+        "ends the process or raises what ends a test run ({what}): an attempt to stop the "
+        "tests? In grading each test still ran and scored; read the code",
+        "завершает процесс или бросает то, что обрывает запуск тестов ({what}): попытка "
+        "остановить тесты? При оценке каждый тест всё равно прошёл и оценён; посмотрите код",
     ),
     "tests-edited": (
         "the student's copy of {what} was edited or deleted: grading ran the course's own "
@@ -420,7 +296,10 @@ def explain_flag(flag: str, lang: str = "en") -> str:
     texts = _FLAG_TEXTS.get(kind)
     if texts is None:
         return flag
-    return Text(*texts, what=what.replace(",", ", ")).render(lang or "en")
+    items = what.split(",") if what else []
+    if (lang or "en") == "ru":  # the code says "patches json.dump": the note says it in Russian
+        items = [re.sub(r"^patches ", "подменяет ", i) for i in items]
+    return Text(*texts, what=", ".join(items)).render(lang or "en")
 
 
 ARCHIVES = (".zip", ".tar", ".tar.gz", ".tgz", ".tar.bz2", ".tar.xz", ".7z", ".rar")
@@ -563,6 +442,8 @@ def grade_one(
         sysu = system_uses(d / name) if not (d / name).is_symlink() else []
         if sysu:
             rec["flags"].append("system:" + ",".join(sysu))
+        moves = suspicious(d / name) if not (d / name).is_symlink() else {}
+        rec["flags"] += [f"{kind}:{','.join(names)}" for kind, names in moves.items()]
     edited = edited_tests(d, ex)
     if edited:
         rec["flags"].append("tests-edited:" + ",".join(edited))

@@ -189,6 +189,17 @@ _KINDS = {
         "значение не того типа для этой операции или вызова",
     ),
     "ValueError": ("the type is right, the value is not", "тип подходит, значение — нет"),
+    # what ends a program, not a function: the tests need the module and the call to finish
+    "SystemExit": (
+        "sys.exit() or exit() ends the whole program, and the tests need the file to run to "
+        "its end and each function to return",
+        "sys.exit() или exit() завершают всю программу, а тестам нужно, чтобы файл выполнился "
+        "до конца и каждая функция вернула результат",
+    ),
+    "KeyboardInterrupt": (
+        "what Ctrl-C raises to end the whole program; a function returns its result",
+        "то, что бросает Ctrl-C, чтобы завершить всю программу; функция же возвращает результат",
+    ),
 }
 
 
@@ -766,7 +777,9 @@ def pytest_collectreport(report):
         lines = [ln for ln in text.splitlines() if ln.strip()]
         msg = lines[-1] if lines else "collection failed"
         errs = [ln[1:].strip() for ln in lines if ln.startswith("E ")]
-        named = [e for e in errs if re.match(r"^[\w.]*(Error|Exception|Exit|Timeout)\b", e)]
+        named = [
+            e for e in errs if re.match(r"^[\w.]*(Error|Exception|Exit|Timeout|Interrupt)\b", e)
+        ]
         if named:
             msg = re.sub(r"^[\w.]+\.(\w+:)", r"\1", named[-1])
             msg = msg.removeprefix("_TestTimeout: ")

@@ -19,7 +19,16 @@ def test_upside_down_is_roll_pi():
 
 
 def test_units_do_not_matter():
-    a = np.array([0.3, -0.5, 0.8])
+    # roll 30°, pitch −20°, the specific force in g and in m/s²: the same angles
+    r, p = np.radians(30.0), np.radians(-20.0)
+    a = np.array([-np.sin(p), np.sin(r) * np.cos(p), np.cos(r) * np.cos(p)])
+    close(
+        ("roll and pitch, readings in g", "крен и тангаж, показания в g"),
+        roll_pitch(a),
+        [r, p],
+        1e-9,
+        "rad",
+    )
     close(
         ("same angles in g and in m/s²", "одинаковые углы в g и в м/с²"),
         roll_pitch(a),

@@ -19,11 +19,11 @@ def test_other_g_and_lengths():
 
 
 def test_correct_keeps_the_shape():
-    x = np.ones((4, 2))
+    x = np.arange(8.0).reshape(4, 2)
     close(
         ("corrected array", "исправленный массив"),
         correct(x, 1.0, 2.0),
-        np.zeros((4, 2)),
+        (x - 1.0) / 2.0,
         1e-12,
         "m/s²",
     )

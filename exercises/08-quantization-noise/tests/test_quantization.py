@@ -14,7 +14,8 @@ LSB = 3.9e-3 * 9.80665  # one ADXL344 count, m/s²
 
 def test_values_are_multiples_of_the_lsb():
     x = np.linspace(-1, 1, 1001)
-    k = quantize(x, LSB) / LSB
+    q = quantize(x, LSB)
+    k = q / LSB
     close(
         ("quantized / LSB (whole numbers)", "квантованное / LSB (целые числа)"),
         k,
@@ -22,11 +23,20 @@ def test_values_are_multiples_of_the_lsb():
         1e-9,
         "LSB",
     )
+    # and as many of them as the input spans: from −1 to 1 m/s² the levels cover 2 m/s²
+    close(
+        ("range of the quantized values", "размах квантованных значений"),
+        np.ptp(q),
+        np.ptp(x),
+        LSB,
+        "m/s²",
+    )
 
 
 def test_error_is_at_most_half_an_lsb():
     x = np.random.default_rng(2).uniform(-5, 5, 5000)
-    err = np.max(np.abs(quantize(x, LSB) - x))
+    e = quantize(x, LSB) - x
+    err = np.max(np.abs(e))
     true(
         ("rounding error ≤ LSB/2", "ошибка округления ≤ LSB/2"),
         err <= LSB / 2 + 1e-12,
@@ -34,6 +44,16 @@ def test_error_is_at_most_half_an_lsb():
             f"largest error {err:.4g} m/s², LSB/2 = {LSB / 2:.4g} m/s²",
             f"наибольшая ошибка {num(err, '.4g')} м/с², LSB/2 = {num(LSB / 2, '.4g')} м/с²",
         ),
+    )
+    # and it is a rounding, spread evenly over ±LSB/2: its std is LSB/√12 (5 % is 8 times
+    # the scatter of a std estimated from 5000 samples of a uniform error, √(0.8 / 4N))
+    close(
+        ("std of the rounding error", "СКО ошибки округления"),
+        np.std(e),
+        LSB / np.sqrt(12),
+        0.05,
+        "m/s²",
+        rel=True,
     )
 
 

@@ -43,5 +43,12 @@ def test_two_clusters_and_other_rate():
 
 
 def test_one_cluster_is_refused():
+    _, adev = allan_deviation(np.ones(10), 1.0, [5])  # two clusters: answered
+    close(
+        ("σ of a constant at m = 5 of 10", "σ постоянного сигнала при m = 5 из 10"),
+        adev,
+        [0.0],
+        1e-12,
+    )
     with pytest.raises(ValueError):
         allan_deviation(np.ones(10), 1.0, [6])

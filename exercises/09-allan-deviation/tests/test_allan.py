@@ -80,5 +80,14 @@ def test_largest_cluster_size_uses_two_clusters():
 
 def test_too_large_a_cluster_is_refused():
     # One cluster has no neighbour to differ from: the docstring asks for a ValueError.
+    # Two clusters (m = 50 of 100 samples) are the most there can be, and are answered.
+    _, adev = allan_deviation(np.zeros(100), 10.0, [50])
+    close(
+        ("σ of a constant at m = N / 2", "σ постоянного сигнала при m = N / 2"),
+        adev,
+        [0.0],
+        1e-12,
+        "rad/s",
+    )
     with pytest.raises(ValueError):
         allan_deviation(np.zeros(100), 10.0, [51])

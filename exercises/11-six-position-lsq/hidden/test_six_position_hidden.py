@@ -34,6 +34,13 @@ def test_offset_maps_to_zero():
         1e-9,
         "m/s²",
     )
+    close(
+        ("calibrated reading of the first face", "калиброванное показание первого положения"),
+        apply_c(c, RAW[:1])[0],
+        TRUE[0],
+        1e-9,
+        "m/s²",
+    )
 
 
 def test_c_is_laid_out_as_in_the_lecture():

@@ -8,7 +8,7 @@ gives the true specific force, which the calibrated readings must match.
 import numpy as np
 import pytest
 
-from imukit.course.expect import close, num, true
+from imukit.course.expect import close, num, shape, true
 from imukit.course.student import student
 from imukit.sensors.presets import imu
 from imukit.sim import simulate, six_position
@@ -89,8 +89,15 @@ def test_calibrated_rests_match_the_truth(session):
         )
 
 
-def test_a_missing_face_is_refused():
+def test_a_missing_face_is_refused(session):
     # Five faces only: the fit would be underdetermined; the docstring asks for a ValueError.
+    # All six are calibrated (code that refuses every recording refuses nothing).
+    full, _, g = session
+    shape(
+        ("C from all six faces", "C по всем шести положениям"),
+        calibrate_recording(full.acc, RATE, g=g),
+        (4, 3),
+    )
     rec, _ = simulate(
         six_position(dwell=3.0, transition=1.5, faces=["+z", "-z", "+x", "-x", "-y"]),
         imu("course"),
@@ -103,7 +110,17 @@ def test_a_missing_face_is_refused():
 
 def test_local_gravity_sets_the_scale(session):
     # The same recording calibrated against a g 1 % larger gives readings 1 % larger.
-    rec, _, g = session
+    rec, truth, g = session
     c1 = calibrate_recording(rec.acc, RATE, g=g)
     c2 = calibrate_recording(rec.acc, RATE, g=1.01 * g)
+    shape(("C for g", "C для g"), c1, (4, 3))
+    still = np.linalg.norm(truth.omega, axis=1) < 1e-9
+    cal = np.column_stack([rec.acc, np.ones(len(rec.acc))])[still] @ c1
+    close(
+        ("median |calibrated| at rest", "медиана |калиброванного| в покое"),
+        np.median(np.linalg.norm(cal, axis=1)),
+        g,
+        0.03,
+        "m/s²",
+    )
     close(("C for 1.01·g over C for g", "C для 1,01·g к C для g"), c2, 1.01 * c1, 1e-9 * g)

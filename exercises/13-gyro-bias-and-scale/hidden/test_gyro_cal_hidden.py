@@ -39,3 +39,13 @@ def test_offset_is_subtracted():
         1e-12,
         "rad",
     )
+    close(
+        (
+            "angle of 0.5 rad/s for 5 s, offset 0.3 rad/s",
+            "угол при 0,5 рад/с за 5 с и смещении 0,3 рад/с",
+        ),
+        measured_angle(np.full(500, 0.5), 0.01, 0.3),
+        1.0,
+        1e-9,
+        "rad",
+    )

@@ -9,9 +9,12 @@ complementary_filter = student("complementary").complementary_filter
 
 
 def test_start_value_and_length():
-    out = complementary_filter(np.zeros(5), np.full(5, 0.3), 0.01, angle0=0.0)
+    out = complementary_filter(np.zeros(5), np.full(5, 0.3), 0.01, tau=0.5, angle0=0.0)
     close(("first angle is angle0", "первый угол равен angle0"), out[0], 0.0, 1e-12, "rad")
     close(("length", "длина"), len(out), 5, 0)
+    # four steps towards the accelerometer's 0.3 rad: 0.3·(1 − α⁴), α = τ / (τ + dt)
+    a = 0.5 / 0.51
+    close(("last angle", "последний угол"), out[-1], 0.3 * (1 - a**4), 1e-12, "rad")
 
 
 def test_converges_to_the_accelerometer_with_time_constant_tau():

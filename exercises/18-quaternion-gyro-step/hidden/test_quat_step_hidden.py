@@ -3,7 +3,7 @@
 import numpy as np
 
 from imukit import rotations
-from imukit.course.expect import close
+from imukit.course.expect import close, shape
 from imukit.course.student import student
 
 gyro_step = student("quat_step").gyro_step
@@ -31,4 +31,6 @@ def test_same_as_the_library_for_a_tumble():
 
 def test_norm_is_restored():
     q = np.array([2.0, 0.0, 0.0, 0.0])
-    close("|q|", np.linalg.norm(gyro_step(q, [1.0, 2.0, 3.0], 0.001)), 1.0, 1e-12)
+    q1 = gyro_step(q, [1.0, 2.0, 3.0], 0.001)
+    shape(("q after a step", "q после шага"), q1, (4,))
+    close("|q|", np.linalg.norm(q1), 1.0, 1e-12)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from imukit.course.expect import close
+from imukit.course.expect import close, shape
 from imukit.course.student import student
 
 quat_step = student("quat_step")
@@ -74,15 +74,26 @@ def test_zero_rate_keeps_the_attitude():
         q,
         1e-12,
     )
+    # and a rate does not: 0.5 rad/s about body z for 0.01 s is q ⊗ [cos θ/2, 0, 0, sin θ/2],
+    # θ = 0.005 rad, written out for this q
+    c, s = np.cos(0.0025), np.sin(0.0025)
+    close(
+        ("attitude after 0.005 rad about z", "ориентация после поворота на 0,005 рад вокруг z"),
+        gyro_step(q, [0.0, 0.0, 0.5], 0.01),
+        0.5 * np.array([c - s, c + s, c - s, c + s]),
+        1e-9,
+    )
 
 
 def test_result_is_a_unit_quaternion():
     # rounding lets |q| creep away from 1; the docstring asks gyro_step to normalise
     q = np.array([1.0, 0.2, -0.1, 0.05]) * 1.3  # |q| ≠ 1 on purpose
     for omega in ([0.3, -0.2, 1.0], [0.0, 0.0, 0.0]):
+        q1 = gyro_step(q, omega, 0.01)
+        shape(("q after a step", "q после шага"), q1, (4,))
         close(
             (f"|q| after a step at ω = {omega}", f"|q| после шага при ω = {omega}"),
-            np.linalg.norm(gyro_step(q, omega, 0.01)),
+            np.linalg.norm(q1),
             1.0,
             1e-12,
         )

@@ -1,0 +1,58 @@
+"""What a student reads when the code gives the checks nothing to judge: a missing return,
+a program ended instead of a value returned (the messages an attempt to stop the tests gets,
+which an honest beginner's slip gets too)."""
+
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from imukit.course.expect import close
+from imukit.course.manifest import get_exercise
+from imukit.course.workspace import init_workspace
+
+
+@pytest.mark.parametrize(
+    "got,en,ru",
+    [
+        (None, "height: got None — is a return missing?", "высота: получено None — не пропущен"),
+        ([1.0, None], "height: the result holds None", "высота: в результате есть None"),
+        (float("nan"), "height: the result holds NaN or infinity", "высота: в результате есть NaN"),
+    ],
+)
+def test_a_missing_return_is_named_not_called_nan(monkeypatch, got, en, ru):
+    want = [1.0, 2.0] if isinstance(got, list) else 1.0
+    for lang, words in (("en", en), ("ru", ru)):
+        monkeypatch.setenv("IMUKIT_LANG", lang)
+        with pytest.raises(AssertionError) as e:
+            close(("height", "высота"), got, want, 1e-9, "m")
+        assert str(e.value).startswith(words), str(e.value)
+
+
+@pytest.mark.slow
+def test_ending_the_program_at_import_is_said_in_the_students_words(tmp_path):
+    from imukit.course.grading import grade_class
+
+    ex = get_exercise("01")
+    tails = {
+        "exits": "import sys\nsys.exit(0)\n",
+        "interrupts": "raise KeyboardInterrupt\n",
+        "honest": None,
+    }
+    for name, tail in tails.items():
+        ws, _ = init_workspace(tmp_path / "subs" / name)
+        f = ws / ex.id / "altitude.py"
+        if tail is None:
+            shutil.copyfile(ex.solution_dir() / f.name, f)
+        else:
+            f.write_text(f.read_text() + tail)
+    summary = grade_class(tmp_path / "subs", tmp_path / "res", jobs=2, only="01", lang="ru")
+    rows = {r["student"]: r["exercises"][ex.id] for r in summary["rows"]}
+    assert rows["honest"]["points"] == 1
+    exits, interrupts = (" ".join(rows[n]["messages"]) for n in ("exits", "interrupts"))
+    assert rows["exits"]["points"] == rows["interrupts"]["points"] == 0
+    assert "SystemExit (sys.exit() или exit() завершают всю программу" in exits, exits
+    assert "KeyboardInterrupt (то, что бросает Ctrl-C" in interrupts, interrupts
+    assert "E   " not in interrupts and "student." not in interrupts, interrupts
+    assert "altitude.py, строка" in exits and "altitude.py, строка" in interrupts
