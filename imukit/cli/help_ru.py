@@ -195,7 +195,7 @@ RU: dict[str, str] = {
     "Prove every exercise: starters fail, solutions pass public and instructor tests, hints, TODOs.\n\nExample: imukit dev check --mutants": "Проверить каждое упражнение: заготовки не проходят тесты, решения проходят открытые тесты и тесты преподавателя; проверяются также подсказки и TODO.\n\nПример: imukit dev check --mutants",
     "Comma-separated exercise ids or numbers.": "Идентификаторы или номера упражнений через запятую.",
     "Parallel runs (default: the number of CPUs).": "Сколько запусков вести параллельно (по умолчанию — по числу процессоров).",
-    "Also prove that every plausible wrong solution (mutants.toml) fails both the public and the instructor tests.": "Проверить также, что каждое правдоподобное неверное решение (mutants.toml) не проходит ни открытые тесты, ни тесты преподавателя.",
+    "Also prove that every plausible wrong solution (mutants.toml) fails both the public and the instructor tests, and that no degenerate one (every function returning a constant or its input, or raising ValueError) passes any test.": "Проверить также, что каждое правдоподобное неверное решение (mutants.toml) не проходит ни открытые тесты, ни тесты преподавателя, а вырожденное (каждая функция возвращает постоянную или свой аргумент либо бросает ValueError) не проходит ни одного теста.",
 }
 
 # typer's own words around the help texts (its rich_utils constants), in both languages
