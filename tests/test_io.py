@@ -904,6 +904,20 @@ def test_a_slow_turn_s_gyro_unit_is_read_off_the_accelerometer_s_tilt(tmp_path):
     assert said and "0.017× the tilt" in said[0] and "in rad/s it would agree" in said[0]
 
 
+@pytest.mark.parametrize("still_rows", [0, 9000])
+def test_a_slow_turn_without_units_is_offered_deg_s_from_its_tilt(tmp_path, still_rows):
+    # acc and gyro both without a unit, turning at 57 °/s at most: the offer said gyr=rad/s,
+    # also when the turns come after 90 s at rest (beyond the head the refusal reads)
+    turn = _slow_tilt(tmp_path / "turn.csv", "t_s,ax,ay,az,gx,gy,gz", 180 / np.pi)
+    rows = turn.read_text().splitlines()[1:]
+    still = [f"{k * 0.01:.2f},0,0,1,0,0.01,0" for k in range(still_rows)]
+    moved = [f"{(still_rows + k) * 0.01:.2f}," + r.split(",", 1)[1] for k, r in enumerate(rows)]
+    path = tmp_path / "f.csv"
+    path.write_text("t_s,ax,ay,az,gx,gy,gz\n" + "\n".join(still + moved) + "\n")
+    with pytest.raises(DataFormatError, match=re.escape("--units acc=g,gyr=deg/s (acc, gyr as")):
+        load(path)
+
+
 @pytest.mark.slow
 def test_real_recordings_in_their_own_gyro_units_agree_with_their_tilt(realdata):
     # the TILT_RATIO bounds hold on real data: no file in its own units is questioned, and

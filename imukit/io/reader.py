@@ -1035,17 +1035,35 @@ def _guess_units(
     triads = {ch: [axes[a] for a in "xyz"] for ch, axes in cols.items() if len(axes) == 3}
     if not triads:
         return {}
-    usecols = sorted(j for js in triads.values() for j in js)
+    # the time and an accelerometer with a stated unit: the tilt may tell a slow turn's unit
+    t_col = next(
+        ((j, c.unit) for j, c in enumerate(d.columns) if c and c.channel == "t" and c.unit), None
+    )
+    stated = {c.axis: (j, c.unit) for j, c in enumerate(d.columns)
+              if c and c.channel == "acc" and c.axis and c.unit and j not in d.others}  # fmt: skip
+    usecols = sorted(
+        {j for js in triads.values() for j in js}
+        | ({t_col[0]} if t_col else set())
+        | {j for j, _ in stated.values()}
+    )
     arr = _head_rows(d, head, usecols)
     if arr is None:
         return {}
     pos = {j: k for k, j in enumerate(usecols)}
     out = {}
-    for ch, js in triads.items():
+    for ch in sorted(triads):  # acc first: the gyro's tilt test needs its unit
+        js = triads[ch]
         v = arr[:, [pos[j] for j in js]]
         if ch == "gyr":
-            if _too_fast_for_rad(v) or (
-                fh is not None and len(head) >= HEAD_BYTES and _moves_later(fh, d, js)
+            tilt = None
+            if t_col and ("acc" in out or len(stated) == 3):
+                acc_js = triads["acc"] if "acc" in out else [stated[a][0] for a in "xyz"]
+                acc_f = to_si(1.0, out["acc"] if "acc" in out else stated["x"][1])
+                tilt = (pos, t_col[0], to_si(1.0, t_col[1]), acc_js, acc_f)
+            if (
+                _too_fast_for_rad(v)
+                or _tilts_for_deg(arr, js, tilt)
+                or (fh is not None and len(head) >= HEAD_BYTES and _moves_later(fh, d, js, tilt))
             ):
                 out[ch] = "deg/s"
             continue
@@ -1054,6 +1072,22 @@ def _guess_units(
             if GUESS_G[0] * per < m < GUESS_G[1] * per:
                 out[ch] = unit
     return out
+
+
+def _tilts_for_deg(arr, gyr_js, tilt) -> bool:
+    """Whether the rows ``arr``'s gyro (columns ``gyr_js``), read as rad/s, turns many times the
+    tilt their accelerometer shows (_tilt_ratio > TILT_RATIO): a slow turn in °/s. ``tilt``:
+    (position of each column in ``arr``, the time's column and factor to s, the accelerometer's
+    columns and factor to m/s²), or None."""
+    if tilt is None or arr is None:
+        return False
+    pos, j_t, t_f, acc_js, acc_f = tilt
+    t = (arr[:, pos[j_t]] - arr[0, pos[j_t]]) * t_f
+    if not (np.diff(t) > 0).all():
+        return False
+    acc = arr[:, [pos[j] for j in acc_js]] * acc_f
+    ratio = _tilt_ratio(t, acc, arr[:, [pos[j] for j in gyr_js]])
+    return ratio is not None and ratio > TILT_RATIO[1]
 
 
 def _fastest(v: np.ndarray) -> float:
@@ -1075,23 +1109,43 @@ def _too_fast_for_rad(v: np.ndarray) -> bool:
     return _fastest(v) > math.radians(GYRO_RANGE_DPS)
 
 
-def _moves_later(fh, d: Dialect, js: list[int]) -> bool:
-    """Whether the gyro columns ``js`` turn too fast for rad/s (_too_fast_for_rad) in some
-    chunk of the file after its head: read chunk by chunk and stopped at the first that does,
-    so a walk that starts still costs the read up to its first steps; only a file still to its
-    end is read through (once, for a refusal: about a third of a full read's time, as only the
-    gyro is kept; benchmarks/read_csv.py). Chunks that do not read fast are passed over: the
-    guess is an example, the reading itself says what is wrong with a line."""
+def _turns(v: np.ndarray) -> bool:
+    """Whether gyro rows ``v`` hold a turn, not only noise: some values stray from the median by
+    10 × the median absolute deviation (Gaussian noise's 99th percentile: 3.8 ×)."""
+    v = v[:: max(1, len(v) // 2000)]  # a turn lasts longer than a chunk's every k-th row
+    dev = np.abs(v - np.median(v, axis=0))
+    return bool((np.percentile(dev, 99, axis=0) > 10.0 * np.median(dev, axis=0) + 1e-12).any())
+
+
+def _moves_later(fh, d: Dialect, js: list[int], tilt=None) -> bool:
+    """Whether the gyro columns ``js`` turn too fast for rad/s (_too_fast_for_rad), or with
+    ``tilt`` (see _tilts_for_deg) many times the accelerometer's tilt, in some chunk of the
+    file after its head: read chunk by chunk and stopped at the first that does, so a walk
+    that starts still costs the read up to its first steps; only a file still to its end is
+    read through (once, for a refusal: 0.45 × a full read's time, as only the gyro's columns
+    are kept, and the time's and accelerometer's of the chunks that turn; benchmarks/
+    units_offer.md). Chunks that do not read fast are passed over: the guess is an example,
+    the reading itself says what is wrong with a line."""
     if d.utf16 or d.monitor:  # read converted, and spreadsheet- or monitor-sized: the head did
         return False
     codec = d.encoding.replace("-sig", "")
+    cols = sorted(set(js) | ({tilt[1], *tilt[3]} if tilt else set()))
+    pos = {j: k for k, j in enumerate(cols)}
+    tilt = (pos, *tilt[1:]) if tilt else None
     fh.seek(0)
     try:
         for chunk, _, _ in _chunks(fh, d.data_offset, d.data_line):
             text = chunk.decode(codec, errors="replace")
-            arr, _ = _parse_fast(point_decimals(text[: text.rfind("\n") + 1], d), d, js, 3)
-            if arr is not None and _too_fast_for_rad(arr):
+            text = point_decimals(text[: text.rfind("\n") + 1], d)
+            gyr, _ = _parse_fast(text, d, js, 3)
+            if gyr is None:
+                continue
+            if _too_fast_for_rad(gyr):
                 return True
+            if tilt is not None and _turns(gyr):  # the other columns, of a turning chunk only
+                arr, _ = _parse_fast(text, d, cols, len(cols))
+                if _tilts_for_deg(arr, js, tilt):
+                    return True
     except (OSError, EOFError, zlib.error):  # a broken gzip: the reading says so
         return False
     finally:
