@@ -11,8 +11,8 @@ from imukit.calib import fit_gyro
 from imukit.calib.static import detect_static
 from imukit.calib.truth import true_calibration
 from imukit.errors import CalibrationError
-from imukit.sensors.presets import imu
 from imukit.recording import Recording
+from imukit.sensors.presets import imu
 from imukit.sim import simulate, six_position, turntable
 
 LINEAR = ("offset", "scale", "cross_axis", "alignment", "noise")
@@ -164,7 +164,9 @@ def test_rest_is_not_refused(board):
     for seed, (motion, rate) in enumerate(
         [("static", 1000.0), ("six_position", 100.0), ("turntable", 400.0), ("poses", 100.0)]
     ):
-        rec, _ = simulate(motion, board, rate_hz=rate, duration=20.0 if motion == "static" else None, rng=seed)
+        rec, _ = simulate(
+            motion, board, rate_hz=rate, duration=20.0 if motion == "static" else None, rng=seed
+        )
         cal = fit_gyro(rec)
         assert np.abs(np.degrees(cal.offset - truth)).max() < 0.2, (motion, board)
 
@@ -175,14 +177,24 @@ def test_real_rests_are_not_refused(refdata):
     d = refdata / "sunsided_mpu6050_hmc5883l"
     from imukit.cli.common import load_recording
 
-    for name in ("static_z_up_mpu6050.csv.gz", "static_x_up_mpu6050.csv.gz", "static_y_down_mpu6050.csv.gz"):
+    for name in (
+        "static_z_up_mpu6050.csv.gz",
+        "static_x_up_mpu6050.csv.gz",
+        "static_y_down_mpu6050.csv.gz",
+    ):
         cal = fit_gyro(load_recording(d / name, "en", continuous=True))
         # SOURCE.txt: the MPU-6050's offset at rest is about (+4.5, +0.05, +1.1) °/s
         assert np.allclose(np.degrees(cal.offset), [4.54, 0.06, 1.12], atol=0.05), name
     for name in ("zminus", "xplus", "yplus"):
-        fit_gyro(load_recording(refdata / "ncsu_microstrain_6faces" / f"{name}_raw.csv.gz", "en", continuous=True))
+        fit_gyro(
+            load_recording(
+                refdata / "ncsu_microstrain_6faces" / f"{name}_raw.csv.gz", "en", continuous=True
+            )
+        )
     for name in ("short_walk", "long_walk"):
-        cal = fit_gyro(load_recording(refdata / "footwalk_xio" / f"{name}.csv.gz", "en", continuous=True))
+        cal = fit_gyro(
+            load_recording(refdata / "footwalk_xio" / f"{name}.csv.gz", "en", continuous=True)
+        )
         assert np.abs(np.degrees(cal.offset)).max() < 0.15
 
 
@@ -191,7 +203,9 @@ def test_real_xsens_rest_is_not_refused(realdata):
     d = realdata / "imu_tk_xsens"
     a = np.loadtxt(d / "xsens_acc.mat.txt.gz")
     g = np.loadtxt(d / "xsens_gyro.mat.txt.gz")
-    rec = Recording(a[:, 0] - a[0, 0], acc=(a[:, 1:4] - 32768.0) / 422.0, gyr=(g[:, 1:4] - 32768.0) / 6258)
+    rec = Recording(
+        a[:, 0] - a[0, 0], acc=(a[:, 1:4] - 32768.0) / 422.0, gyr=(g[:, 1:4] - 32768.0) / 6258
+    )
     cal = fit_gyro(rec)
     assert cal.fit["n_still"] >= 30
 
@@ -214,3 +228,14 @@ def test_an_older_walk_calibration_is_still_told_where_it_is_applied(run_cli, tm
         out_csv = tmp_path / "walk_cal.csv"
         code, out, err = run_cli("apply", tmp_path / "g.json", walk, "-o", out_csv, "--lang", lang)
         assert code == 0 and says in " ".join(err.split()) and "27.2" in err.replace(",", "."), err
+
+
+def test_a_gyro_only_recording_gives_its_offset():
+    # a file of t and gyr alone (no accelerometer): the rest check's residual took G @ 0, a
+    # scalar, and stopped with "internal error: ValueError: matmul"
+    import dataclasses
+
+    truth = true_calibration(imu("course").gyr).offset
+    rec, _ = simulate("static", "course", rate_hz=100.0, duration=20.0, rng=3)
+    cal = fit_gyro(dataclasses.replace(rec, acc=None, mag=None))
+    assert np.abs(np.degrees(cal.offset - truth)).max() < 0.2

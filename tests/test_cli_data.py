@@ -377,6 +377,7 @@ def test_file_names_with_brackets_are_printed_as_they_are(run_cli, tmp_path):
         (("allan", src), ["log[b].csv: gyr"]),
         (("fuse", src, "-o", out_csv), [str(out_csv)]),
         (("import", src, "-o", folder / "x[1].csv"), [str(folder / "x[1].csv")]),
+        (("calibrate", "gyro", src, "-o", folder / "g[1].json"), [str(folder / "g[1].json")]),
     ):
         code, out, err = run_cli(*args, env={"COLUMNS": "60"})
         assert code == 0, (args, err)

@@ -159,7 +159,7 @@ def fit_gyro(
     spread = float(
         np.sqrt(
             np.mean(
-                [((s.gyr - Z - G @ (s.acc if s.acc is not None else 0)) ** 2).mean() for s in segs]
+                [((s.gyr - Z - (0 if s.acc is None else G @ s.acc)) ** 2).mean() for s in segs]
             )
         )
     )

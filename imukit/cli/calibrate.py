@@ -143,14 +143,15 @@ def _report(cal, lang: str, conv: tuple[str, float] | None = None, norm_unit: st
 
     from imukit.calib.model import method_name, warnings_in
 
-    con = console()
+    con = console(markup=False)
     fit = cal.fit
     con.print(
         tr(
-            f"[bold]{cal.sensor} calibration[/bold] — method: {fit.get('method')}",
-            f"[bold]калибровка {cal.sensor}[/bold] — метод: {method_name(fit.get('method', ''), 'ru')}",
+            f"{cal.sensor} calibration — method: {fit.get('method')}",
+            f"калибровка {cal.sensor} — метод: {method_name(fit.get('method', ''), 'ru')}",
             lang,
-        )
+        ),
+        style="bold",
     )
     unit = tr(*_UNITS.get(cal.units, (cal.units, cal.units)), lang)
     con.print(tr("offset Z", "смещение нуля Z", lang) + f" ({unit}): {_vec(cal.offset, lang=lang)}")
@@ -222,7 +223,7 @@ def _save(cal, rec, path: Path, lang: str) -> None:
     from imukit.calib.identity import record
 
     record(cal, rec.meta).save(path)
-    console().print(tr(f"saved {path}", f"сохранено: {path}", lang))
+    console(markup=False).print(tr(f"saved {path}", f"сохранено: {path}", lang), soft_wrap=True)
 
 
 def _plot(draw, save: Path | None, default: str, lang: str) -> None:
@@ -302,7 +303,7 @@ def accel(
         notice(told.render(lang))
     _report(cal, lang, conv=("mg", G0 * 1e-3))
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
-    console().print(
+    console(markup=False).print(
         Text(
             "|a| − g RMS over the still poses: before {b:.2f} mg, after {a:.3f} mg",
             "СКО |a| − g по неподвижным положениям: до {b:.2f} mg, после {a:.3f} mg",
@@ -372,7 +373,7 @@ def gyro(
     cal = fit_gyro(rec, angle_deg=angle)
     _report(cal, lang, conv=("deg/s", np.pi / 180))
     for i, t in enumerate(cal.fit.get("turns", []), 1):
-        console().print(
+        console(markup=False).print(
             Text(
                 "turn {i}: {v2:.1f}–{v3:.1f} s about {v4}, measured {v5:.3f}° (raw)",
                 "поворот {i}: {v2:.1f}–{v3:.1f} с вокруг {v4}, измерено {v5:.3f}° (сырые)",
@@ -384,7 +385,7 @@ def gyro(
             ).render(lang)
         )
     if angle is not None:
-        console().print(
+        console(markup=False).print(
             Text(
                 "turn-angle residual RMS after calibration: {v2:.4f}°",
                 "СКО угла поворотов после калибровки: {v2:.4f}°",
@@ -469,7 +470,7 @@ def mag(
         import dataclasses
 
         cal = dataclasses.replace(cal, au_scale_uT=float(k))
-        console().print(
+        console(markup=False).print(
             Text(
                 "field unit: nominal µT = the file's arbitrary units × {k:.4g} (a median |m| of "
                 "50 µT), not a measurement",
@@ -482,7 +483,7 @@ def mag(
     b, a = cal.fit["norm_before"], cal.fit["norm_after"]
     fld = cal.fit["field_ut"]
     ut = tr(*_UNITS[cal.units], lang)
-    console().print(
+    console(markup=False).print(
         Text(
             "|m| before: {b:.2f} ± {bs:.2f} {u}; after: {a:.2f} ± {as_:.3f} {u} (field {fld:.2f} {u}{est})",
             "|m| до: {b:.2f} ± {bs:.2f} {u}; после: {a:.2f} ± {as_:.3f} {u} (поле {fld:.2f} {u}{est})",
@@ -496,7 +497,7 @@ def mag(
         ).render(lang)
     )
     if "coverage" in cal.fit:
-        console().print(
+        console(markup=False).print(
             Text(
                 "sphere coverage: {v2:.0f} %",
                 "покрытие сферы: {v2:.0f} %",
@@ -609,18 +610,19 @@ def thermal(
         file, lang, **reading(even_time, skip_bad_lines, rate, segment, sensor_name, units)
     )
     cal = fit_thermal(rec, sensor=sensor, degree=degree, gravity=gravity)
-    con = console()
+    con = console(markup=False)
     lo, hi = cal.temp_range
     con.print(
         Text(
-            "[bold]{sensor} thermal model[/bold], degree {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
-            "[bold]температурная модель {sensor}[/bold], степень {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
+            "{sensor} thermal model, degree {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
+            "температурная модель {sensor}, степень {degree}, {lo:.1f}…{hi:.1f} °C, T_ref {t_ref:.1f} °C",
             sensor=sensor,
             degree=degree,
             lo=lo,
             hi=hi,
             t_ref=cal.t_ref,
-        ).render(lang)
+        ).render(lang),
+        style="bold",
     )
     temps = np.array([lo, cal.t_ref, hi])
     z = cal.offset_at(temps)
@@ -699,8 +701,11 @@ def apply(
     out.meta["calibrated"]["files"] = [str(p) for p in cal_paths]
     out.save(output)
     applied = ", ".join(out.meta["calibrated"]["applied"])
-    console().print(
-        tr(f"applied {applied}; saved {output}", f"применено: {applied}; сохранено: {output}", lang)
+    console(markup=False).print(
+        tr(
+            f"applied {applied}; saved {output}", f"применено: {applied}; сохранено: {output}", lang
+        ),
+        soft_wrap=True,  # the paths whole, for copying
     )
 
 
