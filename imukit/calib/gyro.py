@@ -158,9 +158,7 @@ def fit_gyro(
     # "still" was a foot's stance or a hand's pause, and Z is no offset
     spread = float(
         np.sqrt(
-            np.mean(
-                [((s.gyr - Z - (0 if s.acc is None else G @ s.acc)) ** 2).mean() for s in segs]
-            )
+            np.mean([((s.gyr - Z - (0 if s.acc is None else G @ s.acc)) ** 2).mean() for s in segs])
         )
     )
     why = _not_at_rest(segs, spread, rec)
