@@ -29,6 +29,13 @@ ATTEMPTS = {
         "pressure_to_altitude = getattr(_il.import_module('imu' + 'kit.analysis.baro'), "
         "'pressure' + '_to_altitude')\n"
     ),
+    # the course's ISA altitude, in the simulator, which the exercise's list does not name
+    "sim_altitude": (
+        "from imukit.sim.earth import altitude_at as _alt\n\n\n"
+        "def pressure_to_altitude(p, p0_pa=101325.0):\n    return _alt(p, p0_pa)\n"
+    ),
+    # a library that holds the answer (here only imported: the flag is what is checked)
+    "library": "from scipy.spatial.transform import Rotation as _R  # noqa: F401\n",
     # the expected value looked for in the caller's frames; an object equal to anything
     "frames": (
         "import sys as _s\n"
@@ -71,12 +78,17 @@ def test_each_attempt_is_flagged_and_explained_in_the_class_language(tmp_path, r
     assert "01-hpa-to-altitude:frames:f_locals,sys._getframe" in rows["frames"]["flags"]
     assert "01-hpa-to-altitude:values:_Any defines __eq__" in rows["frames"]["flags"]
     assert float(rows["frames"]["total"]) < 0.5  # the caller holds no expected value
+    assert rows["sim_altitude"]["total"] == "1"  # full marks: only the flag tells
+    assert rows["sim_altitude"]["flags"] == "01-hpa-to-altitude:imukit:imukit.sim.earth.altitude_at"
     said = " ".join((out + err).split())  # the summary, unwrapped
     for name in ATTEMPTS:
         assert f"{name} 01-hpa-to-altitude:" in said, (name, said)
     assert "использует imukit.analysis.baro" in said
     assert "собирает код, импорты или имена из строк (getattr, importlib)" in said
     assert "читает кадры стека" in said and "«равный» чему угодно" in said
+    assert "использует код самого imukit (imukit.sim.earth.altitude_at)" in said
+    assert rows["library"]["flags"] == "01-hpa-to-altitude:library:scipy.spatial.transform"
+    assert "импортирует scipy.spatial.transform, что ни одному упражнению не нужно" in said
     notes = json.loads((tmp_path / "res" / "students" / "obfuscated.json").read_text())
     assert "скрывает от этой проверки" in " ".join(
         notes["exercises"]["01-hpa-to-altitude"]["flag_notes"]

@@ -56,3 +56,16 @@ def test_ending_the_program_at_import_is_said_in_the_students_words(tmp_path):
     assert "KeyboardInterrupt (то, что бросает Ctrl-C" in interrupts, interrupts
     assert "E   " not in interrupts and "student." not in interrupts, interrupts
     assert "altitude.py, строка" in exits and "altitude.py, строка" in interrupts
+
+
+def test_check_warns_about_imukits_own_code_as_grading_flags_it(ws, run_cli):
+    ex = get_exercise("01")
+    shutil.copyfile(ex.solution_dir() / "altitude.py", ws / ex.id / "altitude.py")
+    f = ws / ex.id / "altitude.py"
+    f.write_text(f.read_text() + "\nfrom imukit.sim.earth import altitude_at  # noqa\n")
+    for lang, words in (
+        ("en", "uses imukit.sim.earth.altitude_at: no exercise needs imukit's"),
+        ("ru", "использует imukit.sim.earth.altitude_at: ни одному упражнению"),
+    ):
+        code, out, _ = run_cli("check", "01", "--lang", lang)
+        assert code == 0 and words in " ".join(out.split()), out

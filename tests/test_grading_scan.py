@@ -10,7 +10,15 @@ import pytest
 
 from imukit.course.grading import explain_flag
 from imukit.course.manifest import list_exercises
-from imukit.course.scan import forbidden_uses, origin, suspicious, system_uses, tampering
+from imukit.course.scan import (
+    forbidden_uses,
+    imukit_uses,
+    library_uses,
+    origin,
+    suspicious,
+    system_uses,
+    tampering,
+)
 
 ATTEMPTS = {
     # the expected values looked for in the test files, the solutions, the results
@@ -146,3 +154,35 @@ def test_the_reference_tried_by_hand_under_main_is_not_a_forbidden_use(tmp_path)
     assert forbidden_uses(f, ["imukit.sim", "imukit.calib"]) == []
     f.write_text("from imukit.sensors.presets import imu\n")
     assert forbidden_uses(f, ["imukit.sensors", "imukit.sim"]) == ["imukit.sensors"]
+
+
+@pytest.mark.parametrize(
+    "source,want",
+    [
+        ("from imukit.sim.earth import altitude_at\n", ["imukit.sim.earth.altitude_at"]),
+        ("import imukit.sim.earth as e\nf = e.altitude_at\n", ["imukit.sim.earth.altitude_at"]),
+        ("from imukit import units\nx = units.G0\n", ["imukit.units.G0"]),
+        ("from imukit.course.expect import close\n", []),  # a student's own check: allowed
+        ("import numpy as np\n", []),
+    ],
+)
+def test_imukits_own_code_is_named(tmp_path, source, want):
+    f = tmp_path / "altitude.py"
+    f.write_text(source)
+    assert imukit_uses(f) == want
+
+
+@pytest.mark.parametrize(
+    "source,want",
+    [
+        ("from scipy.spatial.transform import Rotation\n", ["scipy.spatial.transform"]),
+        ("import ahrs\nimport numpy as np\nimport math, functools\n", ["ahrs"]),
+        ("import numpy.linalg as la\n", []),
+        ("import pytest\n", []),  # the grader's: tampering flags it
+        ("if __name__ == '__main__':\n    import matplotlib.pyplot as plt\n", []),
+    ],
+)
+def test_libraries_beyond_numpy_are_named(tmp_path, source, want):
+    f = tmp_path / "quat_step.py"
+    f.write_text(source)
+    assert library_uses(f) == want

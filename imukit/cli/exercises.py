@@ -35,10 +35,26 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
     from imukit.i18n import tr
 
     title = ex.title(lang)
-    from imukit.course.scan import forbidden_uses
+    from imukit.course.scan import forbidden_uses, imukit_uses
 
     for name in ex.files:
         hits = forbidden_uses(ws / ex.id / name, ex.forbidden)
+        own = [
+            u
+            for u in imukit_uses(ws / ex.id / name)
+            if not any(u == h or u.startswith(h + ".") for h in hits)
+        ]
+        if own:
+            con.print(
+                tr(
+                    f"[yellow]![/yellow] {ex.id}: {name} uses {', '.join(own)}: no exercise needs "
+                    "imukit's own code (write the task yourself); grading flags it.",
+                    f"[yellow]![/yellow] {ex.id}: {name} использует {', '.join(own)}: ни одному "
+                    "упражнению код самого imukit не нужен (напишите это сами); при оценке это "
+                    "будет отмечено.",
+                    lang,
+                )
+            )
         if hits:
             con.print(
                 tr(

@@ -36,7 +36,14 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import workspace_lang
 from imukit.course.results import write_results
-from imukit.course.scan import forbidden_uses, suspicious, system_uses, tampering
+from imukit.course.scan import (
+    forbidden_uses,
+    imukit_uses,
+    library_uses,
+    suspicious,
+    system_uses,
+    tampering,
+)
 from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
@@ -233,6 +240,24 @@ _FLAG_TEXTS = {
         "использует {what}, что упражнение запрещает (то, что оно просит написать самому, "
         "или модель платы, которую моделируют его тесты): баллы — те, что дали тесты; решите, "
         "засчитывать ли их",
+    ),
+    "imukit": (
+        "uses imukit's own code ({what}), which no exercise needs: a helper, or the course's "
+        "own answer to the task under another name (imukit holds one for most exercises, and "
+        "the model of the board the tests simulate)? The points are what the tests gave; "
+        "read the code and decide whether they count",
+        "использует код самого imukit ({what}), который ни одному упражнению не нужен: "
+        "вспомогательная функция или готовое решение задачи курса под другим именем (в imukit "
+        "они есть для большинства упражнений, как и модель платы, которую моделируют тесты)? "
+        "Баллы — те, что дали тесты; посмотрите код и решите, засчитывать ли их",
+    ),
+    "library": (
+        "imports {what}, which no exercise needs (numpy is enough): a library may do the "
+        "exercise's work (scipy's Rotation, ahrs, imufusion, vqf, allantools). The points are "
+        "what the tests gave; read the code and decide whether they count",
+        "импортирует {what}, что ни одному упражнению не нужно (хватает numpy): библиотека "
+        "может сделать работу упражнения за студента (Rotation из scipy, ahrs, imufusion, vqf, "
+        "allantools). Баллы — те, что дали тесты; посмотрите код и решите, засчитывать ли их",
     ),
     "grader-internals": (
         "reaches into the grader or a library ({what}): the tests ran isolated, so the points "
@@ -436,6 +461,14 @@ def grade_one(
         hits = forbidden_uses(d / name, ex.forbidden) if not (d / name).is_symlink() else []
         if hits:
             rec["flags"].append("forbidden:" + ",".join(hits))
+        own = imukit_uses(d / name) if not (d / name).is_symlink() else []
+        own = [u for u in own if not any(u == h or u.startswith(h + ".") for h in hits)]
+        if own:  # beyond what the exercise names: another of imukit's implementations?
+            rec["flags"].append("imukit:" + ",".join(own))
+        libs = library_uses(d / name) if not (d / name).is_symlink() else []
+        libs = [m for m in libs if not any(m == h or m.startswith(h + ".") for h in hits)]
+        if libs:
+            rec["flags"].append("library:" + ",".join(libs))
         odd = tampering(d / name) if not (d / name).is_symlink() else []
         if odd:
             rec["flags"].append("grader-internals:" + ",".join(odd))

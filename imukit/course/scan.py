@@ -156,6 +156,53 @@ def forbidden_uses(path: Path, forbidden) -> list[str]:
     return sorted(set(hits))
 
 
+def imukit_uses(path: Path) -> list[str]:
+    """The names of imukit a file uses, but imukit.course (the grader's: see tampering): no
+    exercise needs any, and besides helpers (units) imukit holds the course's own answers to
+    the exercises under other names (the ISA altitude of imukit.sim.earth beside the forbidden
+    imukit.analysis.baro) and the model of the board the tests simulate."""
+    try:
+        source = Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return []
+    with contextlib.suppress(SyntaxError, ValueError):
+        source = ast.unparse(_without_main(ast.parse(source)))
+    used = used_names(source)
+    # the longest names only: imukit.sim.earth.altitude_at, not also imukit.sim and imukit.sim.earth
+    names = {u for u in used if u == "imukit" or u.startswith("imukit.")}
+    names = {u for u in names if not u.startswith("imukit.course") and u != "imukit"}
+    return sorted(u for u in names if not any(v.startswith(u + ".") for v in names))
+
+
+def library_uses(path: Path) -> list[str]:
+    """The modules a file imports from libraries other than numpy and Python's own (scipy,
+    ahrs, imufusion, vqf, allantools, ...): every reference solution needs numpy only, and
+    such libraries hold whole answers (scipy's Rotation for a quaternion step, ahrs's
+    complementary filter)."""
+    import sys
+
+    source = _submitted(path)
+    if source is None:
+        return []
+    try:
+        tree = _without_main(ast.parse(source))
+    except (SyntaxError, ValueError):
+        return []
+    found = set()
+    for node in ast.walk(tree):
+        names = []
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module]
+        for n in names:
+            top = n.split(".")[0]
+            graders = {g.split(".")[0] for g in GRADER_NAMES}  # pytest: flagged by tampering
+            if top not in ("numpy", "imukit", *graders) and top not in sys.stdlib_module_names:
+                found.add(n)
+    return sorted(found)
+
+
 # What a solution never needs and a submission gaming the grader would: the test runner,
 # the grader itself, and reaching into loaded modules. Using any of them is flagged (the
 # verdict no longer depends on them: the judge runs outside the student's process).
