@@ -133,6 +133,9 @@ def test_demo_refuses_a_bad_suffix_before_drawing(run_cli, tmp_path):
     code, _, err = run_cli("demo", "drift", "--save", str(tmp_path / "x.jpg"))
     assert code == 1 and ".png" in err
     assert not (tmp_path / "x.jpg").exists()
+    # the suffixes read as a list, not ".png или .svg или .pdf"
+    code, _, err = run_cli("demo", "drift", "--save", str(tmp_path / "x.jpg"), "--lang", "ru")
+    assert code == 1 and "на .png, .svg или .pdf" in err, err
 
 
 def test_pager_only_for_a_terminal_and_a_long_text(monkeypatch, capsys):

@@ -371,9 +371,14 @@ def check_output(path: Path, allowed: tuple[str, ...]) -> Path:
     from imukit.errors import ImukitError
 
     if not str(path).lower().endswith(allowed):
+
+        def listed(word: str) -> str:  # ".png, .svg or .pdf"
+            head = ", ".join(allowed[:-1])
+            return f"{head} {word} {allowed[-1]}" if head else allowed[-1]
+
         raise ImukitError(
-            f"{path}: the output must end with {' or '.join(allowed)}",
-            ru=f"{path}: имя выходного файла должно оканчиваться на {' или '.join(allowed)}",
+            f"{path}: the output must end with {listed('or')}",
+            ru=f"{path}: имя выходного файла должно оканчиваться на {listed('или')}",
         )
     path = Path(path)
     parent = path.parent
