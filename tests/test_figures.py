@@ -398,6 +398,35 @@ def test_russian_ticks_have_decimal_commas():
     assert tick_formatter("en", log=True)(0.1) == "0.1"
 
 
+@pytest.mark.parametrize("size", [None, (13.33, 7.5), (10.0, 7.5)])
+def test_a_short_log_panel_labels_every_decade(size):
+    # the noise demo's Allan panels span 4.4 decades each in about 100 pt of height: with
+    # matplotlib's own spacing the first was labelled only at 10 and 0,001
+    import math
+
+    import matplotlib.pyplot as plt
+
+    from imukit.plots import style
+    from imukit.plots.registry import draw
+
+    style.configure(size=size)
+    try:
+        fig = draw("noise", lang="ru")
+        style.apply(fig, "ru")
+        fig.canvas.draw()
+        for ax in fig.axes:
+            if ax.get_yscale() != "log":
+                continue
+            lo, hi = ax.get_ylim()
+            decades = math.floor(math.log10(hi)) - math.ceil(math.log10(lo)) + 1
+            ticks = zip(ax.get_yticks(), ax.get_yticklabels())
+            labels = [t.get_text() for v, t in ticks if lo <= v <= hi and t.get_text()]
+            assert len(labels) == decades, (labels, decades)
+    finally:
+        style.configure()
+        plt.close("all")
+
+
 _SAVES = {
     "demo": ("demo", "gyro"),
     "plot": ("plot", "walk"),

@@ -247,11 +247,17 @@ def _ticks(ax, lang: str, base: float) -> None:
     ax.tick_params(which="both", labelsize=base)
     if getattr(ax, "name", "") != "rectilinear":
         return
-    from matplotlib.ticker import NullFormatter, ScalarFormatter
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
 
     for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
         major = axis.get_major_formatter()
         if scale == "log":
+            if axis is ax.yaxis and type(axis.get_major_locator()) is LogLocator:
+                # matplotlib leaves room for two label heights per tick: a short panel in the
+                # large text labelled only every third or fourth decade (noise demo: 10 and
+                # 0,001); a label and a quarter is enough to keep them apart
+                height_pt = ax.get_position().height * ax.figure.get_figheight() * 72.0
+                axis.set_major_locator(LogLocator(numticks=max(2, int(height_pt / (1.25 * base)))))
             axis.set_major_formatter(tick_formatter(lang, log=True))
             axis.set_minor_formatter(NullFormatter())
         elif scale == "linear" and type(major) is ScalarFormatter:  # not labels set as text
