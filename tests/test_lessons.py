@@ -295,6 +295,27 @@ def _run_try_commands(lesson, run_cli, monkeypatch, tmp_path, wanted) -> dict[st
 
 
 @pytest.mark.slow
+def test_lesson_7_commands_print_its_uncalibrated_walk(tmp_path, run_cli, monkeypatch):
+    # the Try-it walk is the raw course board's walk of the text: a student who runs it reads
+    # 0.97 m (1.7 %) and 356 m (it was seed 1: 1.15 m, 2 %, 325 m, none of the text's numbers)
+    lesson = find_lesson("07")
+    v = lesson.values()
+    printed = _run_try_commands(lesson, run_cli, monkeypatch, tmp_path, ("walk.csv",))
+    out = " ".join(printed["track.csv"].split())
+    assert f"{float(_number_after(out, 'end error')):.2f}" == v["raw_zupt_m"], out
+    assert f"= {v['raw_pct']} % of" in out, out
+    assert f"{float(_number_after(out, 'would be')):.0f}" == v["raw_free_m"], out
+
+
+def _number_after(text: str, words: str) -> str:
+    import re
+
+    m = re.search(re.escape(words) + r"\D*?(-?\d+(?:\.\d+)?)", text)
+    assert m, (words, text)
+    return m.group(1)
+
+
+@pytest.mark.slow
 def test_lesson_9_commands_print_its_worked_example(tmp_path, run_cli, monkeypatch):
     # the worked example is the recording of lesson 9's Try-it commands: a student who runs them
     # reads its numbers (it was seed 9 with 3 s rests: turn 1 91.37° against the 91.309° printed)

@@ -34,7 +34,7 @@ RATE_HZ = 100.0
 WALK_RATE_HZ = 200.0  # the walk's heel-strike shocks last 16–26 ms: a few samples each at 200 Hz
 SIM_S = 60.0
 GYRO_BIAS_DPS = 0.1
-SEED = 7
+SEED = 7  # also the seed of the Try-it walk (imukit simulate walk --rate 200 --seed 7)
 REAL = Path(__file__).resolve().parents[2] / "tests" / "data" / "footwalk_gaitmap"
 XIO = REAL.with_name("footwalk_xio")
 
