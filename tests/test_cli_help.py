@@ -127,6 +127,17 @@ def test_type_labels_in_english_again_and_segment_takes_n(run_cli):
     assert re.search(r"--segment\s+N \[x>=1\]", out) and "int range" not in out
 
 
+@pytest.mark.parametrize(
+    ("command", "options"), [("demo", ("--save", "--save-dir")), ("lesson", ("--html",))]
+)
+def test_a_file_option_is_labelled_a_path(run_cli, command, options):
+    # --save took a file name and was labelled <текст> (a text), beside a Latin FILE.png
+    code, out, _ = run_cli(command, "--help", "--lang", "ru")
+    assert code == 0 and "FILE" not in out
+    for option in options:
+        assert re.search(re.escape(option) + r"\s+<путь>", out), (option, out)
+
+
 def test_english_again_after_russian(run_cli):
     code, out, _ = run_cli("calibrate", "mag", "--help", "--lang", "ru")
     assert code == 0 and "Магнитометр" in out

@@ -419,7 +419,7 @@ def test_a_short_log_panel_labels_every_decade(size):
                 continue
             lo, hi = ax.get_ylim()
             decades = math.floor(math.log10(hi)) - math.ceil(math.log10(lo)) + 1
-            ticks = zip(ax.get_yticks(), ax.get_yticklabels())
+            ticks = zip(ax.get_yticks(), ax.get_yticklabels(), strict=True)
             labels = [t.get_text() for v, t in ticks if lo <= v <= hi and t.get_text()]
             assert len(labels) == decades, (labels, decades)
     finally:

@@ -39,7 +39,7 @@ RU: dict[str, str] = {
     # demo
     "Draw a demo figure for the lecture hall, or list the demos.\n\nExample: imukit demo altitude --save altitude.png --lang ru\n\nEvery figure for slides: imukit demo --all --save-dir slides/ --lang ru": "Нарисовать демонстрационный рисунок для лекционной аудитории или вывести список демонстраций.\n\nПример: imukit demo altitude --save altitude.png --lang ru\n\nВсе рисунки для слайдов: imukit demo --all --save-dir slides/ --lang ru",
     "Demo name; none lists the demos.": "Имя демонстрации; без него — список демонстраций.",
-    "Write the figure to FILE.png, .svg or .pdf instead of showing it.": "Сохранить рисунок в FILE.png, .svg или .pdf вместо показа на экране.",
+    "Write the figure to a .png, .svg or .pdf file instead of showing it.": "Сохранить рисунок в файл .png, .svg или .pdf, а не показывать на экране.",
     "Draw every demo into --save-dir, with a contact sheet index.html.": "Сохранить все демонстрации в папку --save-dir вместе с обзорной страницей index.html.",
     "The folder for --all (created if missing).": "Папка для --all (создаётся, если её нет).",
     "File type for --all: png, svg or pdf.": "Тип файлов для --all: png, svg или pdf.",

@@ -38,6 +38,7 @@ def lesson(
     html: str = typer.Option(  # str, not Path: a Path option would import pydantic
         None,
         "--html",
+        metavar="<path>",  # its help's type label, as a Path option's
         help="Write the lesson as one self-contained web page (figures embedded), e.g. for Moodle.",
         callback=file_value,
     ),
@@ -168,7 +169,8 @@ def demo_cmd(
     save: str = typer.Option(
         None,
         "--save",
-        help="Write the figure to FILE.png, .svg or .pdf instead of showing it.",
+        metavar="<path>",
+        help="Write the figure to a .png, .svg or .pdf file instead of showing it.",
         callback=file_value,
     ),
     all_: bool = typer.Option(
@@ -177,6 +179,7 @@ def demo_cmd(
     save_dir: str = typer.Option(
         None,
         "--save-dir",
+        metavar="<path>",
         help="The folder for --all (created if missing).",
         callback=folder_value,
     ),
