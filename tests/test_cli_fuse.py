@@ -55,6 +55,23 @@ def test_fuse_settings_and_declination_reach_the_filter(run_cli, tilted, tmp_pat
     assert yaw == pytest.approx(20.0, abs=0.05)  # 10° more clockwise heading = 10° less yaw
 
 
+def test_the_filter_is_named_in_the_users_language(run_cli, tilted):
+    # the Russian table and figure title said "ориентация: madgwick" beside Маджвик in the lesson
+    from imukit.fusion.run import FILTER_NAMES_RU, FILTERS, filter_title
+
+    assert set(FILTER_NAMES_RU) == set(FILTERS)
+    assert filter_title("madgwick(beta=0.05)", "ru") == "Маджвик (beta=0.05)"
+    assert filter_title("madgwick()", "ru") == "Маджвик"
+    assert filter_title("madgwick()", "en") == "madgwick"
+    assert filter_title("madgwick(beta=0.05)", "en") == "madgwick(beta=0.05)"
+    _, path = tilted
+    code, out, err = run_cli("fuse", path, "--set", "beta=0.1", "--lang", "ru")
+    assert code == 0, err
+    assert "ориентация: Маджвик (beta=0.1)" in out, out
+    code, out, _ = run_cli("fuse", path, "--filter", "complementary", "--lang", "en")
+    assert "orientation: complementary" in out, out
+
+
 def test_fuse_plot_saves_a_figure(run_cli, tilted, tmp_path):
     _, path = tilted
     png = tmp_path / "o.png"

@@ -243,7 +243,7 @@ def fuse(
         from imukit.plots.fusion import orientation_figure
 
         fig = orientation_figure(
-            o, lang=lang, title=f"{Path(file).name}: {_filter_name(o)}", reference=reference
+            o, lang=lang, title=f"{Path(file).name}: {_filter_name(o, lang)}", reference=reference
         )
         path = finish(fig, save, default_name="orientation.png", lang=lang)
         if path is not None:
@@ -320,7 +320,7 @@ def _summary(o, rec, lang: str, mag_used: bool = True, gyro_used: bool = True, c
     roll, pitch, yaw = np.degrees(o.euler[-1])
     head = float(np.degrees(o.heading[-1]))
     t = Table(
-        title=tr(f"orientation: {_filter_name(o)}", f"ориентация: {_filter_name(o)}", lang),
+        title=tr(f"orientation: {_filter_name(o)}", f"ориентация: {_filter_name(o, lang)}", lang),
         show_header=False,
     )
     # in Russian the numbers take decimal commas, so a list of them is separated by "; "
@@ -376,9 +376,10 @@ def _summary(o, rec, lang: str, mag_used: bool = True, gyro_used: bool = True, c
     console(markup=False).print(t)
 
 
-def _filter_name(o) -> str:
-    # "madgwick()" with default settings reads better as "madgwick"
-    return str(o.filter).removesuffix("()")
+def _filter_name(o, lang: str = "en") -> str:
+    from imukit.fusion.run import filter_title
+
+    return filter_title(str(o.filter), lang)
 
 
 def register(app: typer.Typer) -> None:

@@ -27,6 +27,26 @@ from imukit.fusion.vqf import VQF
 FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run`` and ``imukit fuse --filter`` accept."""
 
+FILTER_NAMES_RU = {
+    "tilt": "по наклону",
+    "gyro": "гироскоп",
+    "complementary": "комплементарный",
+    "mahony": "Махони",
+    "madgwick": "Маджвик",
+    "vqf": "VQF",
+}
+
+
+def filter_title(description: str, lang: str = "en") -> str:
+    """A filter's description as a reader sees it: "madgwick(beta=0.05)" stays in English, and
+    is "Маджвик (beta=0.05)" in Russian; "madgwick()" (default settings) is "madgwick"."""
+    name, _, rest = description.partition("(")
+    settings = rest.removesuffix(")")
+    if lang != "ru" or name not in FILTER_NAMES_RU:
+        return f"{name}({settings})" if settings else name
+    return f"{FILTER_NAMES_RU[name]} ({settings})" if settings else FILTER_NAMES_RU[name]
+
+
 ORIENTATION_COLUMNS = ("t", "qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg")
 ORIENTATION_MAGIC = "# imukit-orientation 1"
 

@@ -7,7 +7,7 @@ import numpy as np
 from imukit import rotations
 from imukit.fusion.base import Flag
 from imukit.fusion.evaluate import error_angles
-from imukit.fusion.run import run
+from imukit.fusion.run import filter_title, run
 from imukit.i18n import number, tr
 from imukit.plots import style
 from imukit.plots.common import pyplot
@@ -115,20 +115,12 @@ def fusion(lang: str = "en"):
     rec, truth = simulate(tumble(60.0), model, rate_hz=100.0, rng=1, earth=earth)
     plt = pyplot()
     fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(13.33, 7.5))
-    labels_ru = {
-        "tilt": "по наклону (tilt)",
-        "gyro": "гироскоп (gyro)",
-        "complementary": "комплементарный",
-        "mahony": "Махони",
-        "madgwick": "Маджвик",
-        "vqf": "VQF",
-    }
     for name in ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf"):
         o = run(rec, name, declination_deg=earth.declination_deg)
         total, head, _ = error_angles(o.q, truth.q)
         total, head = np.degrees(total), np.degrees(head)
         rms = float(np.sqrt(np.mean(total**2)))
-        label = tr(name, labels_ru.get(name, name).split(" (")[0], lang)
+        label = filter_title(name, lang)
         rms_txt = number(rms, lang, ".2f")
         # each error as its RMS over 1 s: the tilt filter's sample-to-sample noise would
         # otherwise paint a solid band over the others
