@@ -84,3 +84,25 @@ def test_the_zupt_demo_shows_the_walk_lesson_7_quotes():
     words = " ".join(titles.split())
     for key in ("walk_stances", "walk_path_m", "walk_zupt_m", "walk_pct"):
         assert values[key] in words, (key, values[key], words)
+
+
+@pytest.mark.slow
+def test_the_thermal_demo_is_lesson_10s_recording():
+    # projected next to lesson 10, the figure names the T_ref its text quotes (it was its own
+    # 2 °C/min ramp, seed 8: 20.2 °C beside the text's 20.3 °C)
+    import json
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    from imukit.plots.calib import thermal
+
+    values = json.loads(
+        (Path(__file__).parents[1] / "lessons" / "10-bench-calibration" / "values.json").read_text()
+    )
+    fig = thermal("en")
+    try:
+        titles = " ".join(t.get_text() for t in fig.findobj(plt.Text))
+        assert f"{values['t_ref']} °C" in titles, titles
+    finally:
+        plt.close(fig)

@@ -355,12 +355,15 @@ def gyro_cal(lang: str = "en"):
 
 
 def thermal(lang: str = "en"):
-    """Simulate a thermal-chamber ramp on the six faces, fit and draw the accelerometer's thermal model."""
+    """Simulate a thermal-chamber ramp on the six faces, fit and draw the accelerometer's thermal model.
+
+    The recording of lesson 10's worked example (`imukit simulate thermal_ramp -r 20
+    -p faces=+z,-z,+x,-x,+y,-y --seed 1`): the figure shows the T_ref its text quotes."""
     rec, _ = simulate(
-        thermal_ramp(faces=("+z", "-z", "+x", "-x", "+y", "-y"), rate_c_per_min=2.0, dwell=20.0),
+        thermal_ramp(faces=("+z", "-z", "+x", "-x", "+y", "-y")),
         imu("course"),
         rate_hz=20.0,
-        rng=8,
+        rng=1,
     )
     return plot_thermal(rec, fit_thermal(rec, "acc", degree=2), lang)
 
