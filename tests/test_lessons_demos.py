@@ -106,3 +106,40 @@ def test_the_thermal_demo_is_lesson_10s_recording():
         assert f"{values['t_ref']} °C" in titles, titles
     finally:
         plt.close(fig)
+
+
+@pytest.mark.slow
+def test_the_six_position_demo_is_lesson_8s_try_it_recording(run_cli, tmp_path):
+    # projected next to lesson 8, the figure's RMS before and after are those the student's
+    # `imukit calibrate accel` prints (it was its own 6 s faces, seed 8: 55.1 and 0.077 mg
+    # beside the command's 55.02 and 0.101 mg)
+    import re
+
+    import matplotlib.pyplot as plt
+
+    from imukit.plots.calib import six_position
+
+    code, _, err = run_cli(
+        "simulate", "six_position", "--sensor", "course", "--seed", "1", "-o", tmp_path / "six.csv"
+    )
+    assert code == 0, err
+    code, out, err = run_cli(
+        "calibrate",
+        "accel",
+        tmp_path / "six.csv",
+        "-o",
+        tmp_path / "acc.json",
+        "--latitude",
+        "61.8",
+        "--lang",
+        "en",
+    )
+    assert code == 0, err
+    before, after = re.search(r"before ([\d.]+) mg, after ([\d.]+) mg", out).groups()
+    fig = six_position("en")
+    try:
+        titles = [ax.get_title(loc="left") for ax in fig.axes]
+        assert f"RMS {float(before):.1f} mg" in titles[1], (titles, out)
+        assert f"RMS {float(after):.3f} mg" in titles[2], (titles, out)
+    finally:
+        plt.close(fig)

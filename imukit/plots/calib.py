@@ -343,8 +343,11 @@ def plot_thermal(rec, cal, lang: str = "en"):
 
 # --- demos (registered in imukit.plots.registry) -------------------------------------------------
 def six_position(lang: str = "en"):
-    """Simulate the six faces with the course board, fit the lecture's model, show before/after."""
-    rec, tr = simulate(motion(dwell=6.0, transition=3.0), imu("course"), rng=8)
+    """Simulate the six faces with the course board, fit the lecture's model, show before/after.
+
+    The recording of lesson 8's Try-it commands (`imukit simulate six_position --sensor course
+    --seed 1`): the figure's RMS before and after are what `imukit calibrate accel` prints."""
+    rec, tr = simulate(motion(), imu("course"), rng=1)
     return plot_accel(rec, fit_accel(rec, method="six", gravity=tr.gravity), lang)
 
 
