@@ -368,6 +368,19 @@ def test_bad_size_is_one_clear_line(text):
         parse_size(text)
 
 
+def test_a_picture_too_big_to_draw_is_one_clear_line(run_cli, tmp_path):
+    # 100x100 in at 1200 dpi (120000 px a side) ended in "internal error: MemoryError"
+    out = tmp_path / "big.png"
+    code, _, err = run_cli(
+        "demo", "altitude", "--size", "100x100", "--dpi", "1200", "--save", out, "--lang", "ru"
+    )
+    assert code == 1 and err.count("\n") == 1, err
+    assert "120000x120000 пикселей" in err and "--dpi" in err, err
+    assert not out.exists()
+    code, _, err = run_cli("demo", "altitude", "--size", "20x10", "--dpi", "300", "--save", out)
+    assert code == 0, err
+
+
 def test_size_in_pixels_uses_the_dpi():
     from imukit.plots import style
 

@@ -92,6 +92,8 @@ def configure(style: str | None = None, size=None, dpi: int | None = None) -> Lo
     _state["look"] = LOOKS[name]
     _state["dpi"] = dpi
     _state["size"] = parse_size(size) if isinstance(size, str) else size
+    if _state["size"] is not None:  # refused before any drawing; apply checks every figure
+        _check_pixels(_state["size"], dpi or _state["look"].dpi)
     return _state["look"]
 
 
@@ -174,6 +176,7 @@ def apply(fig, lang: str = "en", size=None, lk: Look | None = None) -> None:
     """Give a finished figure the current look (see the module docstring)."""
     lk = lk or _state["look"]
     size = size or _state["size"]
+    _check_pixels(size or tuple(fig.get_size_inches()), dpi())
     if size is not None:
         fig.set_size_inches(*size)
     fig.set_dpi(dpi())
@@ -184,6 +187,22 @@ def apply(fig, lang: str = "en", size=None, lk: Look | None = None) -> None:
         _ticks(ax, lang, base)
     _layout(fig)
     place_legends(fig)
+
+
+MAX_SIDE_PX = 16384  # 54 in at 300 dpi; a 4K screen is 3840
+
+
+def _check_pixels(size_in, dots: float) -> None:
+    # the layout and a .png are drawn in memory at the dpi: 100x100 in at 1200 dpi asked for
+    # 57 GB and ended in an internal MemoryError
+    w, h = (round(v * dots) for v in size_in)
+    if max(w, h) > MAX_SIDE_PX:
+        raise ImukitError(
+            f"--size/--dpi: the figure would be {w}x{h} pixels, more than {MAX_SIDE_PX} a side;"
+            " give a smaller --size or --dpi",
+            ru=f"--size/--dpi: рисунок вышел бы {w}x{h} пикселей, больше {MAX_SIDE_PX} по стороне;"
+            " уменьшите --size или --dpi",
+        )
 
 
 def _is_title(fig, text) -> bool:
