@@ -596,6 +596,12 @@ def test_find_lesson_by_number_slug_and_prefix():
     assert find_lesson(first.name) == first
     with pytest.raises(CourseError, match="the lessons are"):
         find_lesson("no-such-lesson")
+    assert find_lesson("baro").slug == "barometer"
+    # a prefix of two ("gyro": gyroscope, gyro-calibration) was called "no lesson 'gyro'"
+    with pytest.raises(CourseError) as err:
+        find_lesson("gyro")
+    assert "3 (gyroscope), 9 (gyro-calibration)" in str(err.value)
+    assert err.value.message("ru").startswith("'gyro' подходит к 2 урокам")
 
 
 def test_numbers_are_typeset_per_language():

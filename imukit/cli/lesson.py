@@ -91,18 +91,10 @@ def _write_html(found, path: Path, lang: str) -> None:
 
 
 def _find(key: str, lang: str):
-    """The lesson by number or name; an unknown one is one line listing them, in ``lang``."""
-    from imukit.course.lessons import find_lesson, list_lessons
-    from imukit.errors import CourseError
+    """The lesson by number or name; an unknown or ambiguous one is one line (find_lesson's)."""
+    from imukit.course.lessons import find_lesson
 
-    try:
-        return find_lesson(key)
-    except CourseError:
-        names = ", ".join(f"{le.number} ({le.slug})" for le in list_lessons())
-        raise CourseError(
-            f"no lesson {key!r}; the lessons are: {names}",
-            ru=f"нет урока {key!r}; есть такие: {names}",
-        ) from None
+    return find_lesson(key)
 
 
 def _list_lessons(lessons, lang: str, plain: bool) -> None:

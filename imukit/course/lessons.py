@@ -249,5 +249,14 @@ def find_lesson(key: str | int, root: Path | None = None) -> Lesson:
     hits = [le for le in all_lessons if k and le.slug.startswith(k)]
     if len(hits) == 1:
         return hits[0]
+    if hits:  # "gyro": gyroscope and gyro-calibration
+        names = ", ".join(f"{le.number} ({le.slug})" for le in hits)
+        raise CourseError(
+            f"{key!r} begins the names of {len(hits)} lessons: {names}; give more of the name or its number",
+            ru=f"{key!r} подходит к {len(hits)} урокам: {names}; допишите имя или укажите номер",
+        )
     names = ", ".join(f"{le.number} ({le.slug})" for le in all_lessons)
-    raise CourseError(f"no lesson {key!r}; the lessons are: {names}")
+    raise CourseError(
+        f"no lesson {key!r}; the lessons are: {names}",
+        ru=f"нет урока {key!r}; есть такие: {names}",
+    )
