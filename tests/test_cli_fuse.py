@@ -57,9 +57,9 @@ def test_fuse_settings_and_declination_reach_the_filter(run_cli, tilted, tmp_pat
 
 def test_the_filter_is_named_in_the_users_language(run_cli, tilted):
     # the Russian table and figure title said "ориентация: madgwick" beside Маджвик in the lesson
-    from imukit.fusion.run import FILTER_NAMES_RU, FILTERS, filter_title
+    from imukit.fusion.run import FILTER_NAMES, FILTERS, filter_title
 
-    assert set(FILTER_NAMES_RU) == set(FILTERS)
+    assert set(FILTER_NAMES) == set(FILTERS)
     assert filter_title("madgwick(beta=0.05)", "ru") == "Маджвик (beta=0.05)"
     assert filter_title("madgwick()", "ru") == "Маджвик"
     assert filter_title("madgwick()", "en") == "madgwick"

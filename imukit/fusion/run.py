@@ -23,18 +23,20 @@ from imukit.fusion.madgwick import Madgwick
 from imukit.fusion.mahony import Mahony
 from imukit.fusion.tilt import TiltFilter
 from imukit.fusion.vqf import VQF
+from imukit.i18n import tr
 
 FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run`` and ``imukit fuse --filter`` accept."""
 
-FILTER_NAMES_RU = {
-    "tilt": "по наклону",
-    "gyro": "гироскоп",
-    "complementary": "комплементарный",
-    "mahony": "Махони",
-    "madgwick": "Маджвик",
-    "vqf": "VQF",
+FILTER_NAMES = {
+    "tilt": ("tilt", "по наклону"),
+    "gyro": ("gyro", "гироскоп"),
+    "complementary": ("complementary", "комплементарный"),
+    "mahony": ("mahony", "Махони"),
+    "madgwick": ("madgwick", "Маджвик"),
+    "vqf": ("VQF", "VQF"),
 }
+"""(en, ru) names of the filters, as the figures and tables show them."""
 
 
 def filter_title(description: str, lang: str = "en") -> str:
@@ -42,9 +44,9 @@ def filter_title(description: str, lang: str = "en") -> str:
     is "Маджвик (beta=0.05)" in Russian; "madgwick()" (default settings) is "madgwick"."""
     name, _, rest = description.partition("(")
     settings = rest.removesuffix(")")
-    if lang != "ru" or name not in FILTER_NAMES_RU:
-        return f"{name}({settings})" if settings else name
-    return f"{FILTER_NAMES_RU[name]} ({settings})" if settings else FILTER_NAMES_RU[name]
+    en, ru = FILTER_NAMES.get(name, (name, name))
+    shown = tr(en, ru, lang)
+    return tr(f"{shown}({settings})", f"{shown} ({settings})", lang) if settings else shown
 
 
 ORIENTATION_COLUMNS = ("t", "qw", "qx", "qy", "qz", "roll_deg", "pitch_deg", "yaw_deg")
