@@ -143,3 +143,29 @@ def test_the_six_position_demo_is_lesson_8s_try_it_recording(run_cli, tmp_path):
         assert f"RMS {float(after):.3f} mg" in titles[2], (titles, out)
     finally:
         plt.close(fig)
+
+
+@pytest.mark.slow
+def test_the_gyro_cal_demo_is_lesson_9s_worked_example():
+    # its bars are the turns lesson 9 quotes (it was 3 s rests, seed 8: +x 1.27° raw beside
+    # the text's 91.309°)
+    import json
+    from pathlib import Path
+
+    import matplotlib.pyplot as plt
+
+    from imukit.plots.calib import gyro_cal
+
+    v = json.loads(
+        (Path(__file__).parents[1] / "lessons" / "09-gyro-calibration" / "values.json").read_text()
+    )
+    fig = gyro_cal("en")
+    try:
+        ax = fig.axes[1]
+        raw = [p.get_height() for p in ax.patches[: len(ax.patches) // 2]]
+        assert f"{90.0 + raw[0]:.3f}" == v["theta_m_first"], raw
+        assert f"{max(abs(r) for r in raw):.3f}" == v["worst_raw_deg"], raw
+        after = max(abs(float(t.get_text().replace("−", "-"))) for t in ax.texts)
+        assert f"{after:.2f}" == f"{float(v['worst_cal_deg']):.2f}"
+    finally:
+        plt.close(fig)

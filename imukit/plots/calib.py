@@ -352,8 +352,11 @@ def six_position(lang: str = "en"):
 
 
 def gyro_cal(lang: str = "en"):
-    """Simulate 90° turns about each axis on a turntable, fit offset and scale, show the turn angles."""
-    rec, _ = simulate(turntable(angle_deg=90.0, rest=3.0), imu("course"), rng=8)
+    """Simulate 90° turns about each axis on a turntable, fit offset and scale, show the turn angles.
+
+    The recording of lesson 9's worked example (`imukit simulate turntable -p angle_deg=90
+    --seed 2`): its bars are the text's turns (first 91.309°, worst 1.722°, after 0.060°)."""
+    rec, _ = simulate(turntable(angle_deg=90.0), imu("course"), rng=2)
     return plot_gyro(rec, fit_gyro(rec, angle_deg=90.0), lang)
 
 
