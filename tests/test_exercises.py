@@ -70,3 +70,25 @@ def test_dev_check_wants_every_worded_label_in_both_languages(tmp_path):
     assert english_only_labels(t) == [2, 5]
     ex = list_exercises()[0]
     assert not any("label the check" in p for p in static_problems(ex))
+
+
+def test_dev_check_wants_references_not_borrowed_from_another_student_function(tmp_path):
+    # exercise 10 once took its reference for integrate from the student's position_error:
+    # `return b*t**2` then said "expected 180 m, got 90 m" of a right integrate
+    from imukit.course.dev import borrowed_references
+
+    t = tmp_path / "test_x.py"
+    t.write_text(
+        "def test_a():\n"
+        "    _, pos = integrate(acc, dt)\n"
+        "    close('drift', pos[-1], position_error(b, 60.0), 1e-3)\n"
+        "    close('drift', pos[-1], 0.5 * b * 60.0**2, 1e-3)\n"
+        "    e = quantization_noise_std(lsb)\n"
+        "    close('noise', np.std(quantize(x, lsb) - x), e, 1e-3)\n"
+        "    close('same', roll_pitch(a), roll_pitch(2 * a), 1e-12)\n"
+        "    close('self', position_error(b, t), b * t**2 / 2, 1e-12)\n"
+    )
+    functions = {"integrate", "position_error", "quantize", "quantization_noise_std", "roll_pitch"}
+    assert borrowed_references(t, functions) == [3, 6]
+    for ex in list_exercises():
+        assert not any("another student function" in p for p in static_problems(ex)), ex.id

@@ -70,6 +70,13 @@ def static_problems(ex: ExerciseInfo) -> list[str]:
                 f"{ex.id}: {t.parent.name}/{t.name}, line {line}: label the check as "
                 "(English, Russian), so a Russian student reads it in Russian"
             )
+    functions = _student_functions(ex)
+    for t in (*ex.public_tests(), *ex.hidden_tests()):
+        for line in borrowed_references(t, functions):
+            out.append(
+                f"{ex.id}: {t.parent.name}/{t.name}, line {line}: the expected value calls "
+                "another student function; compute the reference in the test"
+            )
     if ex.lesson < 0 or ex.points <= 0 or ex.timeout_s <= 0:
         out.append(f"{ex.id}: lesson, points and timeout must be positive")
     return out
@@ -113,6 +120,71 @@ def english_only_labels(test_file: Path) -> list[int]:
         ):
             lines.append(node.lineno)
     return lines
+
+
+def _student_functions(ex: ExerciseInfo) -> set[str]:
+    """The functions a student writes: the public top-level ones of the reference solution."""
+    import ast
+
+    names = set()
+    for name in ex.files:
+        try:
+            tree = ast.parse((ex.solution_dir() / name).read_text(encoding="utf-8"))
+        except (OSError, SyntaxError):
+            continue
+        names |= {
+            n.name for n in tree.body if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")
+        }
+    return names
+
+
+def borrowed_references(test_file: Path, functions: set[str]) -> list[int]:
+    """Lines where close()'s expected value calls a student function (one of ``functions``)
+    that did not make the value checked: a wrong helper would then blame a right function
+    ("expected 180 m, got 90 m" for a right integrate and a wrong position_error)."""
+    import ast
+
+    try:
+        tree = ast.parse(Path(test_file).read_text(encoding="utf-8"))
+    except (OSError, SyntaxError):
+        return []
+
+    def called(expr: ast.AST, made: dict[str, set[str]]) -> set[str]:
+        """The student functions ``expr`` calls, directly or through names assigned earlier."""
+        out = set()
+        for n in ast.walk(expr):
+            if isinstance(n, ast.Call):
+                f = n.func
+                name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+                if name in functions:
+                    out.add(name)
+            elif isinstance(n, ast.Name) and n.id in made:
+                out |= made[n.id]
+        return out
+
+    lines = []
+    for fn in ast.walk(tree):
+        if not isinstance(fn, ast.FunctionDef):
+            continue
+        made: dict[str, set[str]] = {}  # local name -> the student functions behind it
+        for node in ast.walk(fn):
+            if isinstance(node, ast.Assign):
+                source = called(node.value, made)
+                for target in node.targets:
+                    for n in ast.walk(target):
+                        if isinstance(n, ast.Name) and source:
+                            made[n.id] = made.get(n.id, set()) | source
+        for node in ast.walk(fn):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "close"
+                and len(node.args) >= 3
+            ):
+                got, want = called(node.args[1], made), called(node.args[2], made)
+                if want - got:
+                    lines.append(node.lineno)
+    return sorted(lines)
 
 
 # Solutions a student who wants points without the work hands in: every function still to

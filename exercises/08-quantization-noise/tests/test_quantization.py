@@ -71,7 +71,8 @@ def test_measured_noise_matches_the_formula():
     n = 20000
     x = np.random.default_rng(3).uniform(-2, 2, n)
     measured = np.std(quantize(x, LSB) - x)
-    expected = quantization_noise_std(LSB)
+    # the formula here, not quantization_noise_std: a wrong one must not blame quantize
+    expected = LSB / np.sqrt(12)
     close(
         ("std of the rounding error", "СКО ошибки округления"),
         measured,

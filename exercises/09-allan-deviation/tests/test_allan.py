@@ -42,7 +42,8 @@ def test_linear_drift():
     # x = r·t: neighbouring cluster means differ by r·τ, so σ(τ) = r·τ / √2 exactly.
     rate_hz, r = 50.0, 1e-4
     x = r * np.arange(5000) / rate_hz
-    taus, adev = allan_deviation(x, rate_hz, [5, 50, 500])
+    _, adev = allan_deviation(x, rate_hz, [5, 50, 500])
+    taus = np.array([5, 50, 500]) / rate_hz  # τ = m / rate here, not the student's taus
     close(
         ("Allan deviation of a ramp", "девиация Аллана линейного тренда"),
         adev,
@@ -60,11 +61,11 @@ def test_static_dataset_follows_its_noise_density():
     rec, made_with = datasets.load("static"), datasets.truth("static")
     n_density = made_with["imu"]["gyr"]["noise_density"][0]  # rad/s/√Hz
     ms = [1, 4, 16, 64]
-    taus, adev = allan_deviation(rec.gyr[:, 0], rec.sample_rate, ms)
+    _, adev = allan_deviation(rec.gyr[:, 0], rec.sample_rate, ms)
     within_estimate_uncertainty(
         ms,
         adev,
-        n_density / np.sqrt(taus),
+        n_density / np.sqrt(np.array(ms) / rec.sample_rate),
         len(rec.t),
         "the static gyro x at m = {m}",
         "гироскопа x статической записи при m = {m}",

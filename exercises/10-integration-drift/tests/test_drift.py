@@ -53,13 +53,15 @@ def test_swinging_mass():
 
 
 def test_bias_drift_matches_the_formula():
+    # the reference is b·t²/2 worked out here, not the student's position_error: a wrong
+    # position_error must not make a right integrate look wrong
     dt, b = 0.01, 0.05
     t = np.arange(0, 60 + dt / 2, dt)
     _, pos = integrate(np.full(t.size, b), dt)
     close(
         ("drift of a 0.05 m/s² bias after 60 s", "уход от смещения 0,05 м/с² за 60 с"),
         pos[-1],
-        position_error(b, 60.0),
+        0.5 * b * 60.0**2,
         1e-3,
         "m",
     )

@@ -53,7 +53,7 @@ def test_c_is_laid_out_as_in_the_lecture():
             "последняя строка C: калиброванный нулевой отсчёт",
         ),
         c[3],
-        apply_c(c, np.zeros((1, 3)))[0],
+        -(Z / S) @ M.T,  # from Ã = ((a − Z) / S)·Mᵀ, worked out here rather than by apply_c
         1e-9,
         "m/s²",
     )
