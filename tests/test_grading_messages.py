@@ -69,3 +69,33 @@ def test_check_warns_about_imukits_own_code_as_grading_flags_it(ws, run_cli):
     ):
         code, out, _ = run_cli("check", "01", "--lang", lang)
         assert code == 0 and words in " ".join(out.split()), out
+
+
+def _returns_none(ws) -> None:
+    ex = get_exercise("02")
+    f = ws / ex.id / "bmp280.py"
+    text = (ex.solution_dir() / f.name).read_text()
+    f.write_text(text.replace("return t / 100.0, t_fine", "return None"))
+
+
+def test_a_none_the_test_unpacks_names_the_function_that_returned_it(ws, run_cli):
+    # `t, _ = compensate_temperature(...)` of a None: Python's TypeError names neither
+    _returns_none(ws)
+    for lang, words in (
+        ("en", "compensate_temperature returned None — is a return missing?"),
+        ("ru", "функция compensate_temperature вернула None — не пропущен ли return?"),
+    ):
+        code, out, _ = run_cli("check", "02", "--lang", lang)
+        flat = " ".join(out.split())
+        assert code != 0 and words in flat and "NoneType" not in flat, out
+
+
+@pytest.mark.slow
+def test_a_none_the_test_unpacks_is_named_in_grading_too(tmp_path):
+    from imukit.course.grading import grade_class
+
+    ws, _ = init_workspace(tmp_path / "subs" / "a")
+    _returns_none(ws)
+    summary = grade_class(tmp_path / "subs", tmp_path / "res", jobs=2, only="02", lang="ru")
+    messages = " ".join(summary["rows"][0]["exercises"]["02-bmp280-temperature"]["messages"])
+    assert "функция compensate_temperature вернула None" in messages, messages

@@ -91,29 +91,42 @@ def _holds_none(x, depth: int = 0) -> bool:
     return False
 
 
+def none_result(got, what: Text, returned: bool = False) -> Text | None:
+    """What to tell of a None where a result was due (``got`` None or holding one), else None.
+
+    ``what`` is the check's label, or with ``returned`` the student's function that returned
+    it: the pytest plugin says so of a TypeError the test's own code met (unpacking a None).
+    """
+    if not _holds_none(got):
+        return None
+    if got is not None:
+        return Text(
+            "{what}: the result holds None — is a return missing in a helper?",
+            "{what}: в результате есть None — не пропущен ли return во вспомогательной функции?",
+            what=what,
+        )
+    if returned:
+        return Text(
+            "{what} returned None — is a return missing?",
+            "функция {what} вернула None — не пропущен ли return?",
+            what=what,
+        )
+    return Text(
+        "{what}: got None — is a return missing?",
+        "{what}: получено None — не пропущен ли return?",
+        what=what,
+    )
+
+
 def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False) -> None:
     """Assert |got − want| ≤ tol (or tol·|want| when rel) for scalars or arrays of one shape.
 
     ``what`` names the check, as a str or as an (English, Russian) pair.
     """
     what = _label(what)
-    if _holds_none(got):  # numpy would make it NaN, and the message would be about NaN
-        raise AssertionError(
-            _say(
-                Text(
-                    "{what}: got None — is a return missing?",
-                    "{what}: получено None — не пропущен ли return?",
-                    what=what,
-                )
-                if got is None
-                else Text(
-                    "{what}: the result holds None — is a return missing in a helper?",
-                    "{what}: в результате есть None — не пропущен ли return во вспомогательной "
-                    "функции?",
-                    what=what,
-                )
-            )
-        )
+    none = none_result(got, what)  # numpy would make None NaN, and the message be about NaN
+    if none is not None:
+        raise AssertionError(_say(none))
     try:
         g = np.asarray(got, dtype=float)
     except (TypeError, ValueError):

@@ -336,6 +336,16 @@ def short_message(excinfo) -> str:
     first = text.splitlines()[0].strip() if text else ""
     head = f"{type(exc).__name__}: {first}".strip().rstrip(":")
     where = _where(excinfo)
+    if (
+        isinstance(exc, TypeError)
+        and "NoneType" in first
+        and not where  # the test's own code met it: unpacking or indexing what came back
+        and student.last_called is not None
+        and student.last_returned_none
+    ):
+        from imukit.course.expect import none_result  # numpy: only when it is needed
+
+        return _say(none_result(None, Text(student.last_called[1]), returned=True))
     explained = _explain(head)
     if explained == head:  # no hint of its own: say what the type means, and who raised it
         explained = _raised(exc, first, bool(where))

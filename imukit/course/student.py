@@ -34,6 +34,9 @@ VERDICT = struct.Struct(">Bd")
 VERDICTS = ("ok", "cpu", "wall", "gone", "bad", "idle", "output")
 # (module, function) of the latest call a test made: a failed check points the student there
 last_called: tuple[str, str] | None = None
+# whether that call returned None: a TypeError of the test's own code ("cannot unpack
+# non-iterable NoneType object") is then the student's missing return, and says so
+last_returned_none = False
 
 
 # (module, function) that ran out of a test's time at home: a later test's call to it fails
@@ -258,8 +261,13 @@ class Function:
         return f"<student function {self._module._name}.{self._name}>"
 
     def __call__(self, *args, **kwargs):
-        global last_called
-        last_called = (self._module._name, self._name)
+        global last_called, last_returned_none
+        last_called, last_returned_none = (self._module._name, self._name), False
+        result = self._run(args, kwargs)
+        last_returned_none = result is None
+        return result
+
+    def _run(self, args, kwargs):
         if _channel is not None:
             reply = _channel.request(
                 {"call": self._name, "module": self._module._name},
