@@ -29,9 +29,25 @@ _RU_DIGITS = str.maketrans({".": ",", ",": "\u00a0"})
 _DECIMAL_POINT = re.compile(r"(?<=\d)\.(?=\d)")
 
 
-def number(x: float, lang: str = "en", fmt: str = "g") -> str:
-    """``x`` formatted by ``fmt`` (a format spec) for ``lang``: ``number(1.5, "ru") == "1,5"``."""
+SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+_EXPONENT = re.compile(r"^([-+]?[0-9.]+)[eE]([-+]?[0-9]+)$")
+
+
+def number(x: float, lang: str = "en", fmt: str = "g", typeset: bool = False) -> str:
+    """``x`` formatted by ``fmt`` (a format spec) for ``lang``: ``number(1.5, "ru") == "1,5"``.
+
+    ``typeset``: as the lessons print a number in prose, in both languages: a true minus and a
+    power of ten (``−8.3``, ``1·10⁻⁶``, not ``-8.3``, ``1e-06``). Off where a reader may copy
+    the number into code or a file (the CLI's values).
+    """
+    if typeset and x == 0:
+        x = abs(x)  # "got 0 m", not "got −0 m"
     text = format(x, fmt)
+    if typeset:
+        m = _EXPONENT.match(text)
+        if m:
+            text = f"{m[1]}·10{str(int(m[2])).translate(SUPERSCRIPT)}"
+        text = text.replace("-", "\u2212", 1) if text.startswith("-") else text
     return text.translate(_RU_DIGITS) if lang == "ru" else text
 
 

@@ -463,7 +463,10 @@ def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):
     assert str(e.value) == "высота: ожидалось 500 м ± 1 м, получено 495,6 м"
     with pytest.raises(AssertionError) as e:
         close("p", [1.0, 2.0], [1.0, 3.0], 1e-6, "Pa")
-    assert "элемент 1; неверно 1 из 2" in str(e.value) and "± 1e-06 Па" in str(e.value)
+    assert "элемент 1; неверно 1 из 2" in str(e.value) and "± 1·10⁻⁶ Па" in str(e.value)
+    with pytest.raises(AssertionError) as e:  # numbers as the lessons print them: a true minus
+        close(("altitude", "высота"), -8.32769, 8.32421, 0.05, "m")
+    assert str(e.value) == "высота: ожидалось 8,32421 м ± 0,05 м, получено −8,32769 м"
     with pytest.raises(AssertionError) as e:
         true(("rests", "покои"), False, ("found 5", "найдено 5"))
     assert str(e.value) == "покои: найдено 5"
@@ -471,6 +474,9 @@ def test_expected_and_got_speak_russian_with_russian_units(monkeypatch):
     with pytest.raises(AssertionError) as e:
         close(("altitude", "высота"), 495.6, 500.0, 1.0, "m")
     assert str(e.value) == "altitude: expected 500 m ± 1 m, got 495.6 m"
+    with pytest.raises(AssertionError) as e:  # the English lessons too: 7.292·10⁻⁵, −1 g
+        close("p", -2.5e-7, 1.0, 1e-6, "Pa")
+    assert str(e.value) == "p: expected 1 Pa ± 1·10⁻⁶ Pa, got −2.5·10⁻⁷ Pa"
 
 
 def test_a_result_in_the_wrong_unit_is_named_as_such(monkeypatch):
@@ -524,7 +530,8 @@ def test_an_endless_loop_costs_check_one_time_limit_not_one_per_test(ws, run_cli
     code, out, _ = run_cli("check", "01")
     flat = " ".join(out.split())
     assert code == 1 and flat.count(f"took more than {limit:g} s of CPU time") == 1, out
-    assert flat.count("not run: altitude.pressure_to_altitude ran out of time") == 3, out
+    # the three tests after it, said once (results._grouped)
+    assert "in 3 checks: not run: altitude.pressure_to_altitude ran out of time" in flat, out
 
 
 def _raising(ws, body: str, top: str = "") -> int:
@@ -659,6 +666,26 @@ def test_an_import_error_seen_by_two_test_files_is_reported_once():
     err = {"exercise": "01-x", "message": "SyntaxError: invalid syntax (in a.py, line 3)"}
     res = summarise("01-x", {"tests": [], "errors": [err, dict(err)]}, 1, False)
     assert res.status == "error" and res.messages == [err["message"]]
+
+
+def test_one_error_several_tests_meet_is_said_once_with_how_many():
+    # a typo in a function every test calls (p.lenght) was four identical bullets
+    from imukit.course.checker import summarise
+
+    typo = "pressure_to_altitude raised AttributeError: ... 'lenght' (in altitude.py, line 20)"
+    tests = [
+        {"name": f"test_{k}", "when": "call", "outcome": "failed", "message": typo} for k in "abcd"
+    ]
+    tests += [
+        {"name": "test_e", "when": "call", "outcome": "failed", "message": "x: expected 1, got 2"},
+        {"name": "test_f", "when": "call", "outcome": "passed", "message": ""},
+    ]
+    for lang, head in (("en", "in 4 checks: "), ("ru", "в 4 проверках: ")):
+        res = summarise("01-x", {"tests": tests, "errors": []}, 1, False, lang=lang)
+        assert res.messages == [head + typo, "test_e: x: expected 1, got 2"], res.messages
+        assert (res.passed, res.total) == (1, 6)
+    one = summarise("01-x", {"tests": tests[:1] * 21, "errors": []}, 1, False, lang="ru")
+    assert one.messages == ["в 21 проверке: " + typo]
 
 
 def test_a_print_flood_in_check_stops_at_the_output_limit(ws, run_cli):

@@ -259,7 +259,8 @@ def test_a_function_that_changes_its_argument_in_place_is_named_when_graded(tmp_
     summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="05", lang="en")
     row = summary["rows"][0]["exercises"]["05-gyro-angle"]
     said = [m for m in row["messages"] if "integrate_angle changed its argument rate in place" in m]
-    assert len(said) == 4, row["messages"]  # every test that calls integrate_angle
+    # every test that calls integrate_angle, said once
+    assert len(said) == 1 and said[0].startswith("in 4 checks: "), row["messages"]
 
 
 @pytest.mark.parametrize("lang, words", [("en", "an endless loop"), ("ru", "бесконечный цикл")])
@@ -459,7 +460,8 @@ def test_input_in_the_code_is_said_as_check_says_it_when_graded(tmp_path, lang, 
         tmp_path, '    p_hpa = float(input("pressure, hPa? "))', lang
     )
     assert row["points"] == 0.8, row  # the two tests that call hpa_to_pa
-    assert len(row["messages"]) == 2 and all(said in m for m in row["messages"]), row["messages"]
+    (message,) = row["messages"]  # the two tests' one error, said once
+    assert said in message and message.startswith(("in 2 checks", "в 2 проверках")), message
     assert not any("EOF" in m for m in row["messages"])
 
 

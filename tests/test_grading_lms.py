@@ -105,8 +105,10 @@ def test_a_print_flood_in_a_function_is_said_as_the_output_limit(tmp_path):
         # the limit holds per call: each of hpa_to_pa's two tests floods and fails, the
         # eight others (pressure_to_altitude is right) pass, whatever was printed before
         assert (rec["passed"], rec["points"]) == (8, 0.8), rec
-        bad = sorted(m.split(":", 1)[0] for m in rec["messages"])
-        assert bad == ["test_hpa_to_pa", "test_hpa_to_pa_on_other_values"], rec["messages"]
+        # test_hpa_to_pa and test_hpa_to_pa_on_other_values, one error said once
+        (message,) = rec["messages"]
+        assert words in message, message
+        assert message.startswith(("in 2 checks: ", "в 2 проверках: ")), message
         assert all(words in m for m in rec["messages"]), rec["messages"]
 
 
@@ -148,10 +150,10 @@ def test_each_student_reads_their_messages_in_the_language_they_worked_in(tmp_pa
     rows = {r["student"]: r for r in summary["rows"]}
     assert {n: r["lang"] for n, r in rows.items()} == {"anna": "ru", "bob": "en", "vika": "ru"}
     said = {n: " ".join(r["exercises"]["01-hpa-to-altitude"]["messages"]) for n, r in rows.items()}
-    assert "test_hpa_to_pa: в altitude.py нет функции hpa_to_pa" in said["anna"], said
+    assert "в 2 проверках: в altitude.py нет функции hpa_to_pa" in said["anna"], said
     assert "not written yet" in said["bob"], said
     assert not any("а" <= ch <= "я" for ch in said["bob"])
-    assert "test_hpa_to_pa: ещё не написано: TODO: hpa_to_pa" in said["vika"], said
+    assert "в 2 проверках: ещё не написано: TODO: hpa_to_pa" in said["vika"], said
     # the flags' notes are the instructor's, in the grade's language
     (note,) = rows["anna"]["exercises"]["01-hpa-to-altitude"]["flag_notes"]
     assert note.startswith("reaches into the grader"), note

@@ -46,6 +46,17 @@ def test_number_has_a_decimal_comma_in_russian_only():
     assert number(5, "ru") == "5"
 
 
+def test_a_typeset_number_is_written_as_the_lessons_write_it():
+    # a true minus and a power of ten in both languages, the decimal comma in Russian
+    assert number(1e-6, "ru", ".6g", typeset=True) == "1·10⁻⁶"
+    assert number(-8.32769, "ru", ".6g", typeset=True) == "\u22128,32769"
+    assert number(-1.5e-7, "en", ".6g", typeset=True) == "\u22121.5·10⁻⁷"
+    assert number(2.5e12, "ru", ".6g", typeset=True) == "2,5·10¹²"
+    assert number(-0.0, "en", ".6g", typeset=True) == "0"
+    assert number(12345.0, "ru", ".6g", typeset=True) == "12345"
+    assert number(-8.32769, "ru", ".6g") == "-8,32769"  # the CLI's values, copied into code
+
+
 def test_text_formats_parameters_per_language():
     t = Text(
         "{n} samples dropped ({share:.1f} %)", "отброшено {n} ({share:.1f} %)", n=5, share=2.25

@@ -133,7 +133,9 @@ def _student_functions(ex: ExerciseInfo) -> set[str]:
         except (OSError, SyntaxError):
             continue
         names |= {
-            n.name for n in tree.body if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")
+            n.name
+            for n in tree.body
+            if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")
         }
     return names
 

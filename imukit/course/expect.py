@@ -78,8 +78,9 @@ def _unit(unit: str) -> Text:
 
 
 def num(x: float, spec: str = ".6g") -> str:
-    """A number as the student's language writes it: ``1.5`` in English, ``1,5`` in Russian."""
-    return number(float(x), child_lang(), spec)
+    """A number as the lessons write it in the student's language: ``1.5``, ``−2``, ``1·10⁻⁶``
+    in English, ``1,5``, ``−2``, ``1·10⁻⁶`` in Russian."""
+    return number(float(x), child_lang(), spec, typeset=True)
 
 
 def _holds_none(x, depth: int = 0) -> bool:
@@ -191,13 +192,13 @@ def close(what: Label, got, want, tol: float, unit: str = "", rel: bool = False)
         raise AssertionError(
             _say(
                 Text(
-                    "{what}{where}: expected {want:.6g}{u} ± {tol:.6g}{u}, got {got:.6g}{u}{slip}",
-                    "{what}{where}: ожидалось {want:.6g}{u} ± {tol:.6g}{u}, получено {got:.6g}{u}{slip}",
+                    "{what}{where}: expected {want}{u} ± {tol}{u}, got {got}{u}{slip}",
+                    "{what}{where}: ожидалось {want}{u} ± {tol}{u}, получено {got}{u}{slip}",
                     what=what,
                     where=where,
-                    want=float(wi),
-                    tol=float(bi),
-                    got=float(gi),
+                    want=num(wi),
+                    tol=num(bi),
+                    got=num(gi),
                     u=u,
                     slip=Text(" — {n}", " — {n}", n=slip) if slip else "",
                 )

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
-from imukit.i18n import tr
+from imukit.i18n import plural, tr
 
 
 @dataclass
@@ -54,6 +54,29 @@ class CheckResult:
 def _unique(messages: list[str]) -> list[str]:
     # The public and the instructor test files each report the same import error once.
     return list(dict.fromkeys(messages))
+
+
+def _grouped(bad: list[dict], lang: str) -> list[str]:
+    """One line per failed test ("test_x: message"), but one error that several tests met (a
+    typo in a function they all call) said once: "in 4 checks: message"."""
+    tests: dict[str, list[str]] = {}
+    for t in bad:
+        tests.setdefault(t["message"], []).append(t["name"])
+    out = []
+    for message, names in tests.items():
+        n = len(names)
+        if n == 1:
+            out.append(f"{names[0]}: {message}")
+        else:
+            out.append(
+                tr(
+                    f"in {n} checks: ",
+                    f"в {n} {plural(n, 'проверке', 'проверках', 'проверках')}: ",
+                    lang,
+                )
+                + message
+            )
+    return out
 
 
 def summarise(
@@ -131,7 +154,7 @@ def summarise(
             returncode=returncode,
         )
     status = "passed" if not bad else "failed"
-    msgs = [f"{t['name']}: {t['message']}" for t in bad]
+    msgs = _grouped(bad, lang)
     places = [t["place"] for t in bad if t.get("place")]
     printed = next((t["printed"] for t in bad if t.get("printed")), "")
     return CheckResult(

@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass
 
 from imukit.errors import ImukitError
-from imukit.i18n import number
+from imukit.i18n import SUPERSCRIPT, number
 from imukit.i18n import tick_formatter as localized
 
 # Okabe–Ito: blue, vermillion, bluish green, reddish purple, orange, sky blue, black
@@ -137,9 +137,6 @@ def _number(x: float, lang: str, digits: int | None = None) -> str:
     return number(x, lang, "g" if digits is None else f".{digits}f")
 
 
-_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-
-
 def tick_formatter(lang: str, log: bool = False):
     """Tick labels in ``lang``: a true minus, and a decimal comma in Russian.
 
@@ -159,7 +156,7 @@ def tick_formatter(lang: str, log: bool = False):
             e = int(round(e))
             if -3 <= e <= 4:
                 return _number(x, lang, digits=max(0, -e))
-            return "10" + str(e).translate(_SUPERSCRIPT)
+            return "10" + str(e).translate(SUPERSCRIPT)
 
         return FuncFormatter(fmt)
 

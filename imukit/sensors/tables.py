@@ -6,7 +6,7 @@
 from __future__ import annotations
 
 from imukit.errors import ImukitError
-from imukit.i18n import tr
+from imukit.i18n import SUPERSCRIPT, tr
 from imukit.sensors.presets import CHIPS, chip
 from imukit.sensors.specs import ChipSpec
 
@@ -31,9 +31,6 @@ DEFAULT_CHIPS = {
     "gyr": ["i3g4250d", "bno055_gyr"],
     "mag": ["ak09916c", "bno055_mag"],
 }
-
-SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-
 
 def fmt_number(x: float) -> str:
     """A datasheet number as people write it: 0.004, 2.4·10⁻⁴, 1260, 0.061."""
