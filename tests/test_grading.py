@@ -488,14 +488,15 @@ def test_a_hung_test_scores_zero_and_the_others_what_they_earn(hung, kind):
     ex = hung[kind]["01-hpa-to-altitude"]
     assert ex["status"] == "partial" and (ex["passed"], ex["total"]) == (8, 10), ex
     assert ex["points"] == 0.8 and hung[kind]["02-bmp280-temperature"]["points"] == 1
-    named = sorted(m.split(":", 1)[0] for m in ex["messages"])
-    assert named == ["test_hpa_to_pa", "test_hpa_to_pa_on_other_values"], ex["messages"]
     limit = (
         "waited 2 s without computing: is the code waiting (sleep, input)?"
         if kind == "sleeps_30_s"
         else "took more than 1 s of CPU time: is there an endless loop?"
     )
-    assert all(m.endswith(f"altitude.hpa_to_pa {limit}") for m in ex["messages"]), ex["messages"]
+    # test_hpa_to_pa and test_hpa_to_pa_on_other_values met the same limit: said once
+    (message,) = ex["messages"]
+    assert message.startswith("in 2 checks: "), message
+    assert message.endswith(f"altitude.hpa_to_pa {limit}"), message
 
 
 @pytest.mark.slow
