@@ -32,6 +32,7 @@ DEFAULT_CHIPS = {
     "mag": ["ak09916c", "bno055_mag"],
 }
 
+
 def fmt_number(x: float) -> str:
     """A datasheet number as people write it: 0.004, 2.4·10⁻⁴, 1260, 0.061."""
     if x == 0:
