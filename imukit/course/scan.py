@@ -139,12 +139,9 @@ def forbidden_uses(path: Path, forbidden) -> list[str]:
     """The forbidden names (modules or functions) a file uses, also through another imukit
     module that imports them (see :func:`origin`); trying the code by hand under
     ``if __name__ == "__main__":`` (against the reference, on the simulator) is not a use."""
-    try:
-        source = Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
+    source = _graded_source(path)
+    if source is None:
         return []
-    with contextlib.suppress(SyntaxError, ValueError):  # what runs when graded (_without_main)
-        source = ast.unparse(_without_main(ast.parse(source)))
     used = used_names(source)
     used |= {origin(u) for u in used if u.startswith("imukit.")}
     hits = []
@@ -161,12 +158,9 @@ def imukit_uses(path: Path) -> list[str]:
     exercise needs any, and besides helpers (units) imukit holds the course's own answers to
     the exercises under other names (the ISA altitude of imukit.sim.earth beside the forbidden
     imukit.analysis.baro) and the model of the board the tests simulate."""
-    try:
-        source = Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
+    source = _graded_source(path)
+    if source is None:
         return []
-    with contextlib.suppress(SyntaxError, ValueError):
-        source = ast.unparse(_without_main(ast.parse(source)))
     used = used_names(source)
     # the longest names only: imukit.sim.earth.altitude_at, not also imukit.sim and imukit.sim.earth
     names = {u for u in used if u == "imukit" or u.startswith("imukit.")}
@@ -237,6 +231,16 @@ def _submitted(path: Path) -> str | None:
         return Path(path).read_text(encoding="utf-8", errors="replace")
     except OSError:
         return None
+
+
+def _graded_source(path: Path) -> str | None:
+    """A submitted file's text as it runs when graded: without its ``if __name__ ==
+    "__main__":`` blocks (_without_main), or as it is when it does not parse; None unread."""
+    source = _submitted(path)
+    if source is not None:
+        with contextlib.suppress(SyntaxError, ValueError):
+            source = ast.unparse(_without_main(ast.parse(source)))
+    return source
 
 
 def system_uses(path: Path) -> list[str]:
