@@ -1664,7 +1664,8 @@ TILT_RATIO = (0.06, 8.0)
 """The gyro's turn over the tilt the accelerometer shows (_tilt_ratio) outside which its unit is
 questioned: 0.50–1.18 on the 11 real recordings in their own units that tilt enough (eight
 BROAD trials, VQF, x-io, sunsided's MPU-6050 sphere), 28–68 with °/s taken as rad/s,
-0.009–0.021 the other way."""
+0.009–0.021 the other way. Held out (tests/test_units_heldout.py, 14 recordings of two other
+IMU kinds, RING and RepoIMU): 0.22–0.95 in their own units, 12.6–54.7 and 0.004–0.017."""
 
 
 def _tilt_ratio(t, acc: np.ndarray, gyr: np.ndarray) -> float | None:
