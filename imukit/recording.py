@@ -112,13 +112,21 @@ class Recording:
     def segments(self):
         """The stretches without a gap or a reset, as timebase.Segment (start, stop, t0, t1, reason).
 
-        Gaps are found from ``t``; resets (a board restarted, time shifted to follow on) are
-        the sample indices in ``meta["resets"]``.
+        Gaps are found from ``t``, unless ``meta["gap_starts"]`` lists where they end (stamps
+        placed evenly by --even-time no longer show them); resets (a board restarted, time
+        shifted to follow on) are the sample indices in ``meta["resets"]``.
         """
-        key = (id(self.t), len(self.t), tuple(self.meta.get("resets", ())))
+        starts = self.meta.get("gap_starts")
+        key = (
+            id(self.t),
+            len(self.t),
+            tuple(self.meta.get("resets", ())),
+            None if starts is None else tuple(starts),
+        )
         cached = self.__dict__.get("_segments")
         if cached is None or cached[0] != key:
-            cached = (key, timebase.segments(self.t, self.meta.get("resets", ())))
+            gaps = None if starts is None else timebase.gaps_at(self.t, starts)
+            cached = (key, timebase.segments(self.t, self.meta.get("resets", ()), gaps))
             self.__dict__["_segments"] = cached
         return cached[1]
 
@@ -207,11 +215,12 @@ class Recording:
         """A new Recording of the samples picked by ``index`` (slice, mask or indices)."""
         kw = {c: getattr(self, c)[index] for c in self.channels}
         meta = dict(self.meta)
-        if meta.get("resets"):
-            # a reset stays where its sample went (picks are in time order)
-            kept = np.arange(len(self.t))[index]
-            where = np.searchsorted(kept, np.asarray(meta["resets"], int))
-            meta["resets"] = sorted({int(w) for w in where if 0 < w < len(kept)})
+        for name in ("resets", "gap_starts"):
+            if meta.get(name):
+                # a reset or a gap stays where its sample went (picks are in time order)
+                kept = np.arange(len(self.t))[index]
+                where = np.searchsorted(kept, np.asarray(meta[name], int))
+                meta[name] = sorted({int(w) for w in where if 0 < w < len(kept)})
         extra = {k: v[index] for k, v in self.extra.items()}
         return Recording(self.t[index], meta=meta, extra=extra, **kw)
 

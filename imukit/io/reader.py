@@ -394,6 +394,7 @@ def _even(rec: Recording, notes: list) -> Recording:
     segs = rec.segments()
     t = timebase.even_time(rec.t, segs)
     rec.t = t
+    rec.meta["gap_starts"] = _gap_starts(segs)
     rate = timebase.mean_rate(t, segs)
     rec.meta["timestamps"] = f"evenly placed within each of {len(segs)} segment(s) (--even-time)"
     notes.append(
@@ -409,9 +410,17 @@ def _even(rec: Recording, notes: list) -> Recording:
 
 def even_time(rec: Recording) -> Recording:
     """A copy of ``rec`` with each segment's samples placed evenly (for any Recording)."""
-    out = rec.replace(t=timebase.even_time(rec.t, rec.segments()))
+    segs = rec.segments()
+    out = rec.replace(t=timebase.even_time(rec.t, segs))
+    out.meta["gap_starts"] = _gap_starts(segs)
     out.meta["timestamps"] = "evenly placed within each segment (--even-time)"
     return out
+
+
+def _gap_starts(segs) -> list[int]:
+    """Where each gap's segment starts: kept in the metadata once the stamps are even, since
+    looking for the gaps again in even stamps can merge a short segment with the next."""
+    return [s.start for s in segs if s.reason == "gap"]
 
 
 def choose_segment(

@@ -12,7 +12,10 @@
   neighbouring stamps do not catch up, as they do after a burst) ends a segment; it is
   reported and kept, never filled.
 - **Even time** (``--even-time``): each segment's samples placed evenly between its first
-  and last stamp; gaps keep their length. Stamps of a clock coarser than the samples (too
+  and last stamp; gaps keep their length. The segments are the ones found on the stamps as
+  recorded, kept by their first samples (``meta["gap_starts"]``): the even stamps no longer
+  hold the evidence (a segment of 2 samples between two gaps, a segment at its own rate),
+  so looking for gaps again could merge or split segments. Stamps of a clock coarser than the samples (too
   many repeats to repair, time never going back) are first spread between their distinct
   values, so its gaps are still found; without the option such a file is refused, by name.
 """
@@ -244,6 +247,17 @@ def _lateness(r: np.ndarray, cand: np.ndarray, steps: np.ndarray) -> np.ndarray:
     after = np.clip(cand[:, None] + 1 + off[None, :], 0, n - 1)
     late = np.median(r[after], axis=1) - np.median(r[before], axis=1)
     return np.minimum(late, steps - 1)  # a step cannot be late by more than itself
+
+
+def gaps_at(t: np.ndarray, starts) -> list[Gap]:
+    """The gaps before the samples ``starts`` (decided once, on the stamps as recorded)."""
+    t = np.asarray(t, float)
+    p = period(t)
+    out = []
+    for i in sorted({int(i) for i in starts if 0 < int(i) < len(t)}):
+        step = float(t[i] - t[i - 1])
+        out.append(Gap(i, float(t[i - 1]), float(t[i]), int(round(step / p)) - 1 if p > 0 else 0))
+    return out
 
 
 def segments(t: np.ndarray, resets=(), gaps: list[Gap] | None = None) -> list[Segment]:
