@@ -179,6 +179,17 @@ def test_orientation_free_rejects_poses_around_one_axis():
         fit_orientation_free(TRUE.invert(d * G) + rng.normal(0, 1e-3, (12, 3)), G)
 
 
+def test_orientation_free_rejects_poses_on_one_cone():
+    # a board tilted by 30° every way: a family of spheres fits, and the old bound (cond < 10⁶)
+    # saved an offset 7 m/s² off along the cone's axis (benchmarks/calib_free_condition.py)
+    rng = np.random.default_rng(3)
+    az = rng.uniform(0, 2 * np.pi, 12)
+    tilt = np.radians(30.0 + rng.normal(0, 2.0, 12))
+    d = np.stack([np.sin(tilt) * np.cos(az), np.sin(tilt) * np.sin(az), np.cos(tilt)], axis=1)
+    with pytest.raises(CalibrationError, match="one cone about an axis"):
+        fit_orientation_free(TRUE.invert(d * G) + rng.normal(0, 2e-3, (12, 3)), G)
+
+
 def test_tilted_faces_limit_the_six_position_fit_but_not_the_free_fit():
     # Six faces each 0.3° off level: the six-position fit takes the tilt for misalignment.
     rng = np.random.default_rng(7)

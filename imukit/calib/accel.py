@@ -206,6 +206,16 @@ def _decomposition_jacobian(C: np.ndarray) -> np.ndarray:
 # --- orientation-free ----------------------------------------------------------------------
 _TRI = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]
 
+FREE_MAX_CONDITION = 300.0
+"""The largest condition number of the orientation-free fit's Jacobian (each parameter on its
+natural scale) that is saved. Poses on one cone about an axis (a board tilted by about the same
+angle every way, or turned about one axis) fit a family of spheres, and the offset along that axis
+is then arbitrary: 12 such poses (tilts of 10–80°) read 587 to 3.8·10⁴ and saved offsets off by
+0.3–12 m/s² (medians; 95th percentiles to 24); the old bound of 10⁶ let them through. Spread poses read 6–240 (95th
+percentiles: 38 for 12 over the sphere, 214–241 over one half, 127–132 for 10; IMU-TK's real Xsens
+16 poses 26); 9 random ones pass 84–86 % of the time. benchmarks/calib_free_condition.py, table
+in benchmarks/calib.md."""
+
 
 def _unpack(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     K = np.zeros((3, 3))
@@ -263,12 +273,12 @@ def fit_orientation_free(
     # Condition of J with every parameter on its natural scale (offsets ~ R, K entries ~ g/R).
     sv = np.linalg.svd(J * np.array([r0] * 3 + [g / r0] * 6), compute_uv=False)
     cond = float(sv[0] / max(sv[-1], 1e-300))
-    if cond > 1e6 or spread < 0.02:
+    if cond > FREE_MAX_CONDITION or spread < 0.02:
         raise CalibrationError(
             "the static poses do not determine offset, scale and misalignment (they are too close to one "
-            "direction or one plane); hold the board still in 12 or more orientations spread over the whole sphere",
+            "direction, one plane or one cone about an axis); hold the board still in 12 or more orientations spread over the whole sphere",
             ru="неподвижные положения не определяют смещение, масштаб и рассогласование (они слишком близки к одному "
-            "направлению или одной плоскости); задержите плату неподвижно в 12 и более ориентациях по всей сфере",
+            "направлению, одной плоскости или одному конусу вокруг оси); задержите плату неподвижно в 12 и более ориентациях по всей сфере",
         )
     Z, K = _unpack(p)
     if np.linalg.det(K) < 0:
