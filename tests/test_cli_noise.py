@@ -212,6 +212,9 @@ def test_drift_without_a_file_prints_the_lecture_table(run_cli):
     code, out, err = run_cli("drift", "--lang", "en")
     assert code == 0, err
     assert "1.412 km" in out and "5084 km" in out and "1.57 mg" in out
+    # the white-noise line names the position σ as lesson 7 does (σ_p is the altitude command's
+    # pressure noise)
+    assert "σ_s = 355 m after an hour (σ_s = N·√(t³/3))" in " ".join(out.split())
 
 
 def test_drift_of_an_offset_recording(run_cli, tmp_path):

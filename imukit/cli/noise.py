@@ -559,8 +559,8 @@ def drift(
         sv, sp = white_noise_drift(nd, 3600.0)
         out.print(
             Text(
-                "White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_p = {sp:.0f} m after an hour (σ·√(t³/3)).",
-                "Один белый шум {nd_ug:.0f} µg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_p = {sp:.0f} м за час (σ·√(t³/3)).",
+                "White noise of {nd_ug:.0f} µg/√Hz alone (the course's ADXL344): σ_v = {sv:.2f} m/s, σ_s = {sp:.0f} m after an hour (σ_s = N·√(t³/3)).",
+                "Один белый шум {nd_ug:.0f} µg/√Гц (ADXL344 курса): σ_v = {sv:.2f} м/с, σ_s = {sp:.0f} м за час (σ_s = N·√(t³/3)).",
                 nd_ug=nd_ug,
                 sv=sv,
                 sp=sp,
