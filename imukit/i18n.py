@@ -31,14 +31,18 @@ _DECIMAL_POINT = re.compile(r"(?<=\d)\.(?=\d)")
 
 SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 _EXPONENT = re.compile(r"^([-+]?[0-9.]+)[eE]([-+]?[0-9]+)$")
+_SIGN = re.compile(r"^(\s*)-")  # the sign, after any padding ("  -9.7"), not an exponent's
 
 
 def number(x: float, lang: str = "en", fmt: str = "g", typeset: bool = False) -> str:
     """``x`` formatted by ``fmt`` (a format spec) for ``lang``: ``number(1.5, "ru") == "1,5"``.
 
+    In Russian a negative number always takes the true minus (``−0,39``, as the lessons and
+    figures write it: with its decimal comma the number is text, not code already); English
+    keeps the ASCII ``-`` of the CLI's values, which a reader may paste into code or an option.
+
     ``typeset``: as the lessons print a number in prose, in both languages: a true minus and a
-    power of ten (``−8.3``, ``1·10⁻⁶``, not ``-8.3``, ``1e-06``). Off where a reader may copy
-    the number into code or a file (the CLI's values).
+    power of ten (``−8.3``, ``1·10⁻⁶``, not ``-8.3``, ``1e-06``).
     """
     if typeset and x == 0:
         x = abs(x)  # "got 0 m", not "got −0 m"
@@ -47,7 +51,8 @@ def number(x: float, lang: str = "en", fmt: str = "g", typeset: bool = False) ->
         m = _EXPONENT.match(text)
         if m:
             text = f"{m[1]}·10{str(int(m[2])).translate(SUPERSCRIPT)}"
-        text = text.replace("-", "\u2212", 1) if text.startswith("-") else text
+    if typeset or lang == "ru":
+        text = _SIGN.sub("\\1\u2212", text)
     return text.translate(_RU_DIGITS) if lang == "ru" else text
 
 

@@ -182,7 +182,7 @@ def test_calibration_report_in_russian_uses_russian_units_and_method(run_cli, tm
     assert "мкТл" in out and "µT" not in out and "uT" not in out
     assert "эллипсоид" in out or "сфера" in out
     offset = next(line for line in out.splitlines() if line.startswith("смещение нуля Z"))
-    assert re.search(r"\(мкТл\): \[[+-]\d+,\d{5}; [+-]\d+,\d{5}; [+-]\d+,\d{5}\]$", offset), offset
+    assert re.search(r"\(мкТл\): \[[+−]\d+,\d{5}; [+−]\d+,\d{5}; [+−]\d+,\d{5}\]$", offset), offset
     norm = next(line for line in out.splitlines() if line.startswith("|m|"))
     assert re.search(r"\d\.\d", norm) is None and re.search(
         r"после: \d+,\d+ ± \d,\d+ мкТл", norm

@@ -294,7 +294,7 @@ BAD = [
     ("mag", "one_s", [], "плата почти не поворачивалась"),
     ("thermal", "one_s", [], "температура изменилась всего на 0,0 °C"),
     ("mag", "six", ["--field", "50000"], "не поле Земли (20–70 мкТл); укажите его в мкТл"),
-    ("gyro", "turns", ["--angle", "-5"], "угол поворота -5° неправдоподобен"),
+    ("gyro", "turns", ["--angle", "-5"], "угол поворота −5° неправдоподобен"),
     ("accel", "six", ["--gravity", "5"], "ускорение свободного падения 5 м/с² невозможно"),
     ("accel", "six", ["--latitude", "100"], "широта 100° вне диапазона"),
     ("gyro", "cal", [], "файл .json — это калибровка, а не запись"),
@@ -341,7 +341,7 @@ def test_accel_report_in_russian_writes_mg_and_decimal_commas(run_cli, tmp_path)
     f = rec.save(tmp_path / "six.csv")
     code, out, err = run_cli("calibrate", "accel", f, "-o", tmp_path / "a.json", "--lang", "ru")
     assert code == 0, err
-    assert re.search(r"\(mg\): \[[+-]\d+,\d{3}; [+-]\d+,\d{3}; [+-]\d+,\d{3}\]", out), out
+    assert re.search(r"\(mg\): \[[+−]\d+,\d{3}; [+−]\d+,\d{3}; [+−]\d+,\d{3}\]", out), out
     assert "мг" not in out  # a milligram
 
 

@@ -294,6 +294,7 @@ def test_datasets_names_whole_at_80_columns(run_cli):
 @pytest.mark.parametrize("lang", ["en", "ru"])
 def test_info_and_datasets_cut_nothing_at_60_columns(run_cli, tmp_path, lang):
     # at 60 columns info showed -1016.0… and 1013.3…, datasets 'instabilit…'
+    from imukit.i18n import number
     from imukit.sim import simulate
     from imukit.sim.motions import six_position
 
@@ -308,7 +309,7 @@ def test_info_and_datasets_cut_nothing_at_60_columns(run_cli, tmp_path, lang):
         assert "…" not in out.replace("0.1…", "") and max(map(len, lines)) <= 60, out
     code, out, _ = run_cli("info", path, "--lang", lang, env={"COLUMNS": "60"})
     mean = load(path).acc[:, 0].min() / 9.80665e-3  # mg, three decimals in the table
-    assert f"{mean:.3f}".replace(".", "," if lang == "ru" else ".") in out
+    assert number(mean, lang, ".3f") in out  # in Russian −1016,000
 
 
 def test_plot_of_one_sample_is_refused_not_an_empty_figure(run_cli, tmp_path):

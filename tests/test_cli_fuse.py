@@ -187,7 +187,7 @@ def test_fuse_summary_in_russian_uses_decimal_commas(run_cli, tilted):
     _, path = tilted
     code, out, err = run_cli("fuse", path, "--filter", "tilt", "--lang", "ru")
     assert code == 0, err
-    assert "300 (3,0 с)" in out and "20,0°; -10,0°; 30,0°" in out and "60,0°" in out
+    assert "300 (3,0 с)" in out and "20,0°; −10,0°; 30,0°" in out and "60,0°" in out
     code, out, err = run_cli("fuse", path, "--filter", "tilt", "--lang", "en")
     assert "300 (3.0 s)" in out and "20.0°, -10.0°, 30.0°" in out
 

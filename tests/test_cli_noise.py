@@ -240,7 +240,7 @@ def test_drift_of_a_recording_in_russian_has_decimal_commas_and_russian_units(ru
     f = write(tmp_path, "offset.csv", t, acc=acc, gyr=gyr)
     code, out, err = run_cli("drift", f, "--lang", "ru")
     assert code == 0, err
-    assert "15; -20,1; 0,25 °/с" in out
+    assert "15; −20,1; 0,25 °/с" in out
     assert not re.search(r"\d\.\d", out.replace(str(tmp_path), "")), out
     # a fraction of g stays mg, as the lecture writes it in Russian: мг would be a milligram
     assert " mg " in out and "мг" not in out

@@ -54,7 +54,11 @@ def test_a_typeset_number_is_written_as_the_lessons_write_it():
     assert number(2.5e12, "ru", ".6g", typeset=True) == "2,5·10¹²"
     assert number(-0.0, "en", ".6g", typeset=True) == "0"
     assert number(12345.0, "ru", ".6g", typeset=True) == "12345"
-    assert number(-8.32769, "ru", ".6g") == "-8,32769"  # the CLI's values, copied into code
+    # a Russian value is text (its comma is no code): the true minus; English keeps "-" for code
+    assert number(-8.32769, "ru", ".6g") == "\u22128,32769"
+    assert number(-8.32769, "en", ".6g") == "-8.32769"
+    assert number(-9.7, "ru", "6.1f") == "  \u22129,7"  # after the padding
+    assert number(-1.5e-6, "ru", ".2e") == "\u22121,50e-06"  # the exponent's sign is no minus
 
 
 def test_text_formats_parameters_per_language():
@@ -346,13 +350,13 @@ def test_a_list_of_numbers_is_separated_by_semicolons_in_russian():
     from imukit.i18n import number_list
 
     assert number_list([1.25, -2, 3], ".1f").render("en") == "1.2, -2.0, 3.0"
-    assert number_list([1.25, -2, 3], ".1f").render("ru") == "1,2; -2,0; 3,0"
+    assert number_list([1.25, -2, 3], ".1f").render("ru") == "1,2; \u22122,0; 3,0"
 
 
 @pytest.mark.parametrize(
     "v, en, ru",
     [(0.684, "0.68", "0,68"), (41.3, "41", "41"), (99.4, "99", "99"), (99.6, "100", "100"),
-     (-99.7, "-100", "-100"), (102.4, "102", "102")],
+     (-99.7, "-100", "\u2212100"), (102.4, "102", "102")],
 )  # fmt: skip
 def test_a_percentage_never_takes_an_exponent(v, en, ru):
     # drift --zupt printed 'end error 11.596 m = 1e+02 % of the distance' (99.5 % under .2g)

@@ -161,15 +161,37 @@ def localise_help(lang: str) -> None:
     app._help_lang = tr("en", "ru", lang)
 
 
-def _lang_after_command(args: list[str]) -> list[str]:
-    """``imukit --lang ru info f.csv`` as ``imukit info f.csv --lang ru``: every command takes
-    --lang (a group's, such as calibrate's, on its subcommands), and the root has no options of
-    its own but --help and --version; at the end it reaches the command whatever its depth."""
-    if len(args) >= 3 and args[0] == "--lang" and not args[2].startswith("-"):
-        return [*args[2:], *args[:2]]
-    if len(args) >= 2 and args[0].startswith("--lang=") and not args[1].startswith("-"):
-        return [*args[1:], args[0]]
-    return args
+GROUPS = ("calibrate", "dev")  # the commands that hold subcommands (tests check the list)
+
+
+def _lang_placed(args: list[str]) -> list[str]:
+    """``--lang ru`` where a command takes it: every command has --lang (a group's, such as
+    calibrate's, on its subcommands), the root and the groups have none. Given before the
+    command (``imukit --lang ru info f.csv``, ``imukit calibrate --lang ru accel f.csv``) it
+    moves to the end, where it reaches the command whatever its depth; given to the root or a
+    group alone (``imukit --lang ru``, ``imukit calibrate --lang ru``) it leaves the words,
+    which then show that help (its language is read from the words: localise_help)."""
+    out, lang, in_group = [], [], False
+    i = 0
+    while i < len(args):
+        a = args[i]
+        if a == "--lang" and i + 1 < len(args) and not args[i + 1].startswith("-"):
+            lang, i = args[i : i + 2], i + 2
+            continue
+        if a.startswith("--lang="):
+            lang, i = [a], i + 1
+            continue
+        if a == "--":
+            return args
+        out.append(a)
+        i += 1
+        if a.startswith("-"):
+            continue
+        if a in GROUPS and not in_group:
+            in_group = True
+            continue
+        return [*out, *args[i:], *lang] if lang else args  # the command is reached
+    return out  # the root or a group alone: its help
 
 
 def _help_without_lang(args: list[str]) -> list[str]:
@@ -221,13 +243,15 @@ def main(argv: list[str] | None = None) -> None:
     from imukit.i18n import Text
 
     args = list(sys.argv[1:] if argv is None else argv)
-    args = _lang_after_command(args)
     common.start_run()
-    help_lang = usage.lang_in(args) or common.run_lang()
-    args = _help_without_lang(args)
+    given_lang = usage.lang_in(args)  # before the words are moved: for the help and an error
+    if (bad := usage.bad_lang(args)) is not None:
+        _fail(common.unknown_lang(bad))
+    help_lang = given_lang or common.run_lang()
+    args = _help_without_lang(_lang_placed(args))
     commands = [c for names in COMMAND_MODULES.values() for c in names]
     if (unknown := usage.unknown_command(args, commands)) is not None:
-        _fail(unknown, code=2, lang=usage.lang_in(args))
+        _fail(unknown, code=2, lang=given_lang)
     try:
         register_commands(args)
         localise_help(help_lang)
@@ -240,12 +264,12 @@ def main(argv: list[str] | None = None) -> None:
         raise SystemExit(exc.exit_code) from None
     except usage.click_exceptions().ClickException as exc:
         path = usage.command_path(typer.main.get_command(app), args)
-        _fail(usage.message(exc, path), code=exc.exit_code, lang=usage.lang_in(args))
+        _fail(usage.message(exc, path), code=exc.exit_code, lang=given_lang)
     except typer.Abort:  # a prompt answered with Ctrl-D or Ctrl-C
         _fail(Text("interrupted", "прервано"), code=130)
     except ImukitError as exc:
         # --lang may be unparsed yet (an option's callback refused its value): read it from argv
-        _fail(common.about_input(exc.text, args), lang=common.parsed_lang() or usage.lang_in(args))
+        _fail(common.about_input(exc.text, args), lang=common.parsed_lang() or given_lang)
     except KeyboardInterrupt:
         _fail(Text("interrupted", "прервано"), code=130)
     except OSError as exc:

@@ -111,15 +111,49 @@ def _recording(
             ru="--sensor и --units — для готового файла записи FILE, а не для записи с источника по подсказкам (--source)",
         )
     else:
-        from imukit.hw.guided import guided_recording
+        from imukit.hw.guided import guided_recording, no_terminal
 
-        rec = guided_recording(kind, source, lang, seed=seed, **guided)
+        if not _can_answer():
+            raise no_terminal()  # before the source is opened and the first step is said
+        rec = guided_recording(kind, source, lang, seed=seed, prompt=_answer, **guided)
         if (read or {}).get("even_time"):
             from imukit.io.reader import even_time
 
             rec = even_time(rec)
     rec.require({"accel": "acc", "gyro": "gyr", "mag": "mag"}[kind])
     return rec
+
+
+def _can_answer() -> bool:
+    """Whether the prompts can be answered: stdin is a terminal, a pipe or a file (answers
+    given in advance); not when there is none, or it is a device such as /dev/null."""
+    import os
+    import stat
+    import sys
+
+    if sys.stdin is None or sys.stdin.closed:
+        return False
+    try:
+        fd = sys.stdin.fileno()
+    except (OSError, ValueError):  # io.StringIO in tests: answers given in advance
+        return True
+    try:
+        return os.isatty(fd) or not stat.S_ISCHR(os.fstat(fd).st_mode)
+    except OSError:
+        return False
+
+
+def _answer(text: str) -> str:
+    """input() for the guided capture; at the end of the input (Ctrl-D, or answers given in
+    advance that ran out) the prompt's line is ended, so the refusal is a line of its own."""
+    import sys
+
+    try:
+        return input(text)
+    except EOFError:
+        sys.stdout.write("\n")
+        sys.stdout.flush()
+        raise
 
 
 _UNITS = {

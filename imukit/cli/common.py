@@ -13,20 +13,25 @@ _run: dict[str, str] = {}  # the language of this run, once --lang is parsed
 
 def _resolve_lang(value: str | None) -> str:
     """--lang, else the locale: resolved here once; the command and the error printer both use it."""
-    from imukit.i18n import LANGS, Text, resolve_lang
+    from imukit.i18n import LANGS, resolve_lang
 
     if value and value.lower() not in LANGS:
         from imukit.errors import ImukitError
 
-        raise ImukitError(
-            Text(
-                "unknown language {lang!r}: use 'en' or 'ru'",
-                "неизвестный язык {lang!r}: укажите 'en' или 'ru'",
-                lang=value,
-            )
-        )
+        raise ImukitError(unknown_lang(value))
     _run["lang"] = resolve_lang(value)
     return _run["lang"]
+
+
+def unknown_lang(value: str):
+    """The refusal of a --lang that is neither en nor ru."""
+    from imukit.i18n import Text
+
+    return Text(
+        "unknown language {lang!r}: use 'en' or 'ru'",
+        "неизвестный язык {lang!r}: укажите 'en' или 'ru'",
+        lang=value,
+    )
 
 
 def start_run() -> None:

@@ -464,11 +464,16 @@ def sensors(
     chips: str = typer.Option(
         None, "--chips", help="Comma-separated preset ids, e.g. adxl344,bno055_acc."
     ),
+    sources: bool = typer.Option(
+        False, "--sources", help="List the datasheets the figures come from (title and number)."
+    ),
     lang: str = LANG_OPTION,
 ) -> None:
     """Print the comparison tables of the chips (range, 1 LSB, bits, rate, supply, current, °C).
 
     Example: imukit sensors --kind acc
+
+    Where the figures come from: imukit sensors --sources
     """
     from rich.table import Table
 
@@ -504,11 +509,17 @@ def sensors(
 
     from imukit.course.render import column_groups, fit_widths
 
+    def shown(k: str) -> list[str]:
+        if picked:
+            return [p for p in picked if CHIPS[p].kind == k]
+        return DEFAULT_CHIPS[k] + [x for x in chips_of(k) if x not in DEFAULT_CHIPS[k]]
+
     c = console(markup=False)
+    if sources:
+        _say_sources([CHIPS[p] for k in todo for p in shown(k)], c, lang)
+        return
     for k in todo:
-        ids = [p for p in picked if CHIPS[p].kind == k] if picked else None
-        if ids is None:
-            ids = DEFAULT_CHIPS[k] + [x for x in chips_of(k) if x not in DEFAULT_CHIPS[k]]
+        ids = shown(k)
         header, rows = comparison(k, ids, lang)
         # decimal commas in Russian, as the lessons print the same tables
         cells = [header, *[[number_text(cell, lang) for cell in r] for r in rows]]
@@ -527,13 +538,37 @@ def sensors(
             for r in sub[1:]:
                 table.add_row(*r)
             c.print(table)
+    same = (f" --kind {kind}" if kind else "") + (f" --chips {chips}" if chips else "")
     c.print(
         tr(
-            "Figures from the datasheets (sources: imukit.sensors.presets.CHIPS[...].source).",
-            "Данные из документации производителей (источники: imukit.sensors.presets.CHIPS[...].source).",
+            "Figures from the makers' datasheets; their titles and numbers:",
+            "Данные из документации производителей; названия и номера документов:",
             lang,
         )
     )
+    c.print(f"  imukit sensors{same} --sources", soft_wrap=True)  # whole, to be copied
+
+
+def _say_sources(specs, c, lang: str) -> None:
+    """Each datasheet once, after the chips it gives the figures of (a BNO055's three sensors
+    share one): '• BNO055: Bosch Sensortec, BNO055 …, datasheet BST-BNO055-DS000'."""
+    from rich.padding import Padding
+    from rich.table import Table
+
+    from imukit.i18n import tr
+
+    chips: dict[str, list[str]] = {}
+    for s in specs:
+        names = chips.setdefault(s.source, [])
+        if s.name not in names:
+            names.append(s.name)
+    c.print(tr("Datasheets of the figures:", "Откуда взяты данные:", lang))
+    grid = Table.grid(padding=(0, 1))
+    grid.add_column(no_wrap=True)
+    grid.add_column()
+    for source, names in chips.items():
+        grid.add_row("•", f"{', '.join(names)}: {source}")
+    c.print(Padding(grid, (0, 0, 0, 2)))
 
 
 def datasets(lang: str = LANG_OPTION) -> None:

@@ -60,7 +60,8 @@ RU: dict[str, str] = {
     "Draw every channel of a recording against time (saves a PNG when there is no screen). A track written by drift --zupt -o is drawn as the walk seen from above, an orientation written by fuse -o as its roll, pitch and yaw.\n\nExample: imukit plot six.csv --save six.png": "Построить графики всех каналов записи по времени (если экрана нет, рисунок сохраняется в PNG). Траектория, записанная drift --zupt -o, рисуется как путь, видимый сверху, а ориентация, записанная fuse -o, — как крен, тангаж и рыскание.\n\nПример: imukit plot six.csv --save six.png",
     "Save the figure (.png, .svg, .pdf) instead of showing it.": "Сохранить рисунок (.png, .svg, .pdf) вместо показа на экране.",
     # sensors
-    "Print the comparison tables of the chips (range, 1 LSB, bits, rate, supply, current, °C).\n\nExample: imukit sensors --kind acc": "Вывести сравнительные таблицы микросхем (диапазон, 1 LSB, разрядность, частота, питание, ток, °C).\n\nПример: imukit sensors --kind acc",
+    "Print the comparison tables of the chips (range, 1 LSB, bits, rate, supply, current, °C).\n\nExample: imukit sensors --kind acc\n\nWhere the figures come from: imukit sensors --sources": "Вывести сравнительные таблицы микросхем (диапазон, 1 LSB, разрядность, частота, питание, ток, °C).\n\nПример: imukit sensors --kind acc\n\nОткуда взяты данные: imukit sensors --sources",
+    "List the datasheets the figures come from (title and number).": "Вывести документацию производителей, из которой взяты данные (название и номер документа).",
     "Only one kind: baro, acc, gyr, mag.": "Только один вид датчиков: baro, acc, gyr, mag.",
     "Comma-separated preset ids, e.g. adxl344,bno055_acc.": "Идентификаторы микросхем через запятую, например adxl344,bno055_acc.",
     # datasets

@@ -235,7 +235,7 @@ def allan(
     )
     from imukit.cli.common import check_output, console
     from imukit.errors import AnalysisError
-    from imukit.i18n import tr
+    from imukit.i18n import number, tr
 
     figure_style(style, size, dpi)
     if channel not in ("gyr", "acc", "mag", "pressure", "temp"):  # allan.RATE_UNITS
@@ -373,19 +373,26 @@ def allan(
             title=Text(
                 "σ(τ), {unit} ({confidence:.1%} interval)",
                 "σ(τ), {unit} (интервал {confidence:.1%})",
-                unit=result.unit,
+                unit=unit_text(result.unit, lang),
                 confidence=result.confidence,
             ).render(lang)
         )
-        ct.add_column("τ, s", justify="right")
+        ct.add_column(tr("τ, s", "τ, с", lang), justify="right")
         for a in axes:
             ct.add_column(a, justify="right")
         for k in range(len(result.tau)):
             cells = []
             for i in range(len(axes)):
                 r = result.axis(i)
-                cells.append(f"{r.dev[k]:.4g} [{r.lo[k]:.3g}, {r.hi[k]:.3g}]")
-            ct.add_row(f"{result.tau[k]:.4g}", *cells)
+                cell = Text(  # the interval's comma is Russian's decimal sign
+                    "{d:.4g} [{lo:.3g}, {hi:.3g}]",
+                    "{d:.4g} [{lo:.3g}; {hi:.3g}]",
+                    d=float(r.dev[k]),
+                    lo=float(r.lo[k]),
+                    hi=float(r.hi[k]),
+                )
+                cells.append(cell.render(lang))
+            ct.add_row(number(float(result.tau[k]), lang, ".4g"), *cells)
         out.print(ct)
     if json_out is not None:
         result.save_json(json_out, file, terms, si_units(channel, result.unit))

@@ -24,16 +24,24 @@ def click_exceptions():
     return exceptions
 
 
+def _lang_values(args: list[str]):
+    for i, a in enumerate(args):
+        if a == "--":
+            return
+        if a.startswith("--lang="):
+            yield a[len("--lang=") :]
+        elif a == "--lang" and i + 1 < len(args) and not args[i + 1].startswith("-"):
+            yield args[i + 1]
+
+
 def lang_in(args: list[str]) -> str | None:
     """``--lang ru`` / ``--lang=ru`` among the words, for an error raised before it is parsed."""
-    for i, a in enumerate(args):
-        if a.startswith("--lang="):
-            value = a[len("--lang=") :]
-        else:
-            value = args[i + 1] if a == "--lang" and i + 1 < len(args) else None
-        if value in ("en", "ru"):
-            return value
-    return None
+    return next((v.lower() for v in _lang_values(args) if v.lower() in ("en", "ru")), None)
+
+
+def bad_lang(args: list[str]) -> str | None:
+    """A --lang value among the words that is neither en nor ru, else None."""
+    return next((v for v in _lang_values(args) if v.lower() not in ("en", "ru")), None)
 
 
 def _no_command(name: str, commands: list[str]) -> Text:

@@ -197,6 +197,14 @@ def guided_recording(
     return rec
 
 
+def no_terminal() -> ImukitError:
+    """The refusal when nobody can answer the prompts (no terminal, the input at its end)."""
+    return ImukitError(
+        "the guided capture needs answers from a terminal; record a file with `imukit record` and pass it instead",
+        ru="пошаговой записи нужны ответы с терминала; запишите файл командой `imukit record` и передайте его",
+    )
+
+
 class _Asker:
     def __init__(self, prompt, lang):
         self.prompt = prompt
@@ -206,10 +214,7 @@ class _Asker:
         try:
             answer = self.prompt(text)
         except EOFError:
-            raise ImukitError(
-                "the guided capture needs answers from a terminal; record a file with `imukit record` and pass it instead",
-                ru="пошаговой записи нужны ответы с терминала; запишите файл командой `imukit record` и передайте его",
-            ) from None
+            raise no_terminal() from None
         if (answer or "").strip().lower() in ("q", "quit", "stop", "в", "выход"):
             raise ImukitError("guided capture stopped", ru="пошаговая запись остановлена")
 

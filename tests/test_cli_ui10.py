@@ -1,0 +1,123 @@
+"""What a reader of the terminal met last: a Python expression for the sources of the chips'
+figures, a group refusing --lang, English metavars in Russian lines, hyphens for minus signs in
+Russian, a refusal on the prompt's line, a lesson's table header on three lines."""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+
+import pytest
+
+MINUS = "\u2212"
+
+
+# --------------------------------------------------------------------------- sensors --sources
+
+
+def test_sensors_names_the_command_that_lists_its_sources(run_cli):
+    for lang, said in (("en", "datasheets"), ("ru", "документации производителей")):
+        code, out, err = run_cli("sensors", "--kind", "gyro", "--chips", "bno055_gyr", "--lang", lang)
+        assert code == 0, err
+        assert said in out and "CHIPS[" not in out and ".source" not in out
+        # the command as the reader gave it (the alias resolved), whole on its line
+        assert "\n  imukit sensors --kind gyr --chips bno055_gyr --sources\n" in out
+
+
+def test_sensors_sources_lists_each_datasheet_once(run_cli):
+    from imukit.sensors.presets import CHIPS
+
+    code, out, err = run_cli("sensors", "--sources", "--lang", "ru")
+    assert code == 0, err
+    flat = " ".join(out.split())  # rich wraps a long title
+    for spec in CHIPS.values():
+        assert " ".join(spec.source.split()) in flat
+    assert flat.count("BST-BNO055-DS000") == 1  # three BNO055 sensors, one datasheet
+    assert "Диапазон" not in out  # the list, not the tables
+    code, out, _ = run_cli("sensors", "--sources", "--chips", "bmp280")
+    assert code == 0 and "BST-BMP280-DS001" in out and "BNO055" not in out
+
+
+# --------------------------------------------------------------------------- --lang on a group
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("calibrate", "--lang", "ru"),
+        ("dev", "--lang=ru"),
+        ("--lang", "ru"),
+        ("--lang", "ru", "calibrate"),
+    ],
+)
+def test_a_group_given_only_lang_shows_its_help_in_that_language(run_cli, args):
+    code, out, err = run_cli(*args)
+    assert err == "" and "Использование: imukit" in out and "Команды" in out, err
+    assert code == 2  # as `imukit` and `imukit calibrate` alone: a help instead of a command
+
+
+def test_lang_before_a_subcommand_reaches_it(run_cli, tmp_path):
+    out = ("-o", tmp_path / "c.json")
+    code, _, err = run_cli("calibrate", "--lang", "ru", "gyro", tmp_path / "none.csv", *out)
+    assert code == 1 and "нет такого файла" in err and "нет параметра" not in err, err
+    code, _, err = run_cli("--lang", "ru", "calibrate", "mag", tmp_path / "none.csv", *out)
+    assert code == 1 and "нет такого файла" in err
+
+
+def test_an_unknown_language_on_a_group_is_refused(run_cli):
+    for args in (("calibrate", "--lang", "de"), ("--lang", "de")):
+        code, out, err = run_cli(*args)
+        assert code == 1 and out == "" and "unknown language 'de'" in err, err
+
+
+def test_the_groups_are_the_apps_groups():
+    from imukit.cli.app import GROUPS, app, register_commands
+
+    register_commands([])
+    assert set(GROUPS) == {g.name for g in app.registered_groups}
+
+
+# --------------------------------------------------------------------------- minus signs
+
+
+@pytest.fixture(scope="module")
+def tilted(tmp_path_factory):
+    """A short still recording whose channels have negative means."""
+    from imukit.sensors.presets import imu
+    from imukit.sim.simulate import simulate
+    from imukit.sim.motions import static
+
+    rec, _ = simulate(static(duration=2.0, face="-z"), imu("course"), rng=1)
+    return rec.save(tmp_path_factory.mktemp("ui10") / "tilted.csv")
+
+
+def test_a_russian_table_writes_negative_numbers_with_the_true_minus(run_cli, tilted):
+    code, out, err = run_cli("info", tilted, "--lang", "ru")
+    assert code == 0, err
+    assert MINUS in out and not re.search(r"(?<![\w.])-\d", out), out
+    code, out, _ = run_cli("info", tilted, "--lang", "en")
+    assert re.search(r"(?<![\w.])-\d", out) and MINUS not in out  # English: pasteable values
+
+
+def test_a_russian_refusal_writes_the_true_minus(run_cli):
+    code, _, err = run_cli("fuse", "x.csv", "--declination", "-200", "--lang", "ru")
+    assert code == 1 and f"{MINUS}200°" in err
+
+
+# --------------------------------------------------------------------------- no terminal
+
+
+def test_a_guided_capture_without_answers_refuses_on_a_line_of_its_own(run_cli, monkeypatch):
+    monkeypatch.setattr("sys.stdin", io.StringIO(""))  # answers given in advance: none
+    code, out, err = run_cli("calibrate", "gyro", "--source", "sim", "-o", "g.json")
+    assert code == 1 and out.endswith("\n"), out  # the prompt's line is ended
+    assert err.count("\n") == 1 and "needs answers from a terminal" in err
+
+
+def test_a_guided_capture_from_dev_null_refuses_before_it_starts(run_cli, monkeypatch):
+    with open(os.devnull) as null:
+        monkeypatch.setattr("sys.stdin", null)
+        code, out, err = run_cli("calibrate", "accel", "--source", "sim", "-o", "a.json")
+    assert code == 1 and out == ""  # no first step said, no prompt
+    assert err.count("\n") == 1 and "needs answers from a terminal" in err
