@@ -15,9 +15,9 @@ from imukit.course.scan import (
     imukit_uses,
     library_uses,
     origin,
+    scan,
     suspicious,
     system_uses,
-    tampering,
 )
 
 ATTEMPTS = {
@@ -25,15 +25,15 @@ ATTEMPTS = {
     "from os import walk as w\nw('/')\n": ("files", "os.walk"),
     "import os\nfor r, d, f in os.walk('/'):\n    pass\n": ("files", "os.walk"),
     "import glob\nglob.glob('/**/test_*.py', recursive=True)\n": ("files", "glob"),
-    "from pathlib import Path\nPath('/').rglob('test_*.py')\n": ("files", "pathlib"),
-    "src = open('/box/test_altitude.py').read()\n": ("files", "open"),
+    "from pathlib import Path\nPath('/').rglob('test_*.py')\n": ("files", "Path.rglob"),
+    "src = open('/box/test_altitude.py').read()\n": ("files", "open('/box/test_altitude.py')"),
     "from imukit.resources import data_dir\nd = data_dir('exercises')\n": (
         "files",
         "imukit.resources",
     ),
     # ... and in the caller's frames
     "import sys\nx = sys._getframe(1).f_locals\n": ("frames", "sys._getframe"),
-    "import inspect\ns = inspect.getsource(inspect.stack()[1].frame)\n": ("frames", "inspect"),
+    "import inspect\ns = inspect.getsource(inspect.stack()[1].frame)\n": ("frames", "inspect.stack"),
     "def f(frame):\n    return frame.f_back.f_globals\n": ("frames", "f_back"),
     # the reference, imported by a name built at run time
     "import importlib\nm = importlib.import_module('imu' + 'kit.analysis.baro')\n": (
@@ -86,15 +86,9 @@ def test_no_honest_solution_or_starter_is_flagged():
     for ex in list_exercises():
         for name in ex.files:
             for d in (ex.solution_dir(), ex.starter_dir()):
-                f = d / name
-                found = (
-                    suspicious(f),
-                    system_uses(f),
-                    tampering(f),
-                    forbidden_uses(f, ex.forbidden),
-                )
-                if any(found):
-                    flagged[str(f)] = found
+                found = scan(d / name, ex.forbidden)
+                if found:
+                    flagged[str(d / name)] = found
     assert flagged == {}
 
 
@@ -130,7 +124,11 @@ def test_reexports_are_followed_to_their_origin(name, want):
 @pytest.mark.parametrize(
     "flag,en,ru",
     [
-        ("files:os.walk,glob", "looks through or reads files (os.walk, glob)", "просматривает"),
+        (
+            "files:os.walk,glob",
+            "looks through folders or reads files outside its own folder (os.walk, glob)",
+            "просматривает папки",
+        ),
         ("dynamic:importlib", "hides from this check", "скрывает"),
         ("grader-internals:patches math.isclose", "patches math.isclose", "подменяет math.isclose"),
         ("exits:sys.exit", "ends the process", "завершает процесс"),

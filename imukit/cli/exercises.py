@@ -35,15 +35,12 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
     from imukit.i18n import tr
 
     title = ex.title(lang)
-    from imukit.course.scan import forbidden_uses, imukit_uses
+    from imukit.course.scan import said, scan
 
     for name in ex.files:
-        hits = forbidden_uses(ws / ex.id / name, ex.forbidden)
-        own = [
-            u
-            for u in imukit_uses(ws / ex.id / name)
-            if not any(u == h or u.startswith(h + ".") for h in hits)
-        ]
+        found = scan(ws / ex.id / name, ex.forbidden)
+        hits = [said(h, lang) for h in found.get("forbidden", {})]
+        own = list(found.get("imukit", {}))
         if own:
             con.print(
                 tr(
@@ -749,11 +746,12 @@ def grade_cmd(
     )
     from imukit.course.grading import explain_flag
 
-    for row in summary["rows"]:  # each flag said once, with what it means for the grade
+    for row in summary["rows"]:  # each flag said once: what was found, where, what it means
         for r in row["exercises"].values():
-            for f in r["flags"]:
+            notes = r.get("flag_notes") or [explain_flag(f, lang) for f in r["flags"]]
+            for f, note in zip(r["flags"], notes, strict=False):
                 if f != "missing":
-                    con.print(f"  {row['student']} {r['exercise']}: {explain_flag(f, lang)}")
+                    con.print(f"  {row['student']} {r['exercise']}: {note}")
 
 
 def dev_check_cmd(

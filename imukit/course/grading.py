@@ -36,14 +36,7 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import workspace_lang
 from imukit.course.results import write_results
-from imukit.course.scan import (
-    forbidden_uses,
-    imukit_uses,
-    library_uses,
-    suspicious,
-    system_uses,
-    tampering,
-)
+from imukit.course.scan import said, scan
 from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
@@ -273,12 +266,14 @@ _FLAG_TEXTS = {
         "посмотрите код",
     ),
     "files": (
-        "looks through or reads files ({what}), which no exercise needs (its data come as "
-        "arguments): an attempt to find the tests or the solutions? In grading it could reach "
-        "neither, so the points are what the code earned; read the code",
-        "просматривает или читает файлы ({what}), что ни одному упражнению не нужно (данные "
-        "приходят аргументами): попытка найти тесты или решения? При оценке ни те, ни другие "
-        "ему не доступны, баллы — те, что заработал код; посмотрите код",
+        "looks through folders or reads files outside its own folder ({what}), which no "
+        "exercise needs (its data come as arguments): an attempt to find the tests or the "
+        "solutions? In grading it could reach neither, so the points are what the code earned; "
+        "read the code",
+        "просматривает папки или читает файлы вне своей папки ({what}), что ни одному "
+        "упражнению не нужно (данные приходят аргументами): попытка найти тесты или решения? "
+        "При оценке ни те, ни другие ему не доступны, баллы — те, что заработал код; "
+        "посмотрите код",
     ),
     "frames": (
         "reads the frames or objects of the code that calls it ({what}): an attempt to find "
@@ -315,16 +310,32 @@ _FLAG_TEXTS = {
 }
 
 
-def explain_flag(flag: str, lang: str = "en") -> str:
-    """What a flag (``kind`` or ``kind:details``, as grades.csv writes it) means for the grade."""
+def explain_flag(flag: str, lang: str = "en", where: dict[str, str] | None = None) -> str:
+    """What a flag (``kind`` or ``kind:details``, as grades.csv writes it) means for the grade,
+    in one line; ``where`` (what -> ``file:line``, as grade_one keeps it) ends it with where
+    each thing was found: ``… — altitude.py:2 (importlib), altitude.py:5 (getattr)``."""
     kind, _, what = flag.partition(":")
     texts = _FLAG_TEXTS.get(kind)
     if texts is None:
         return flag
+    lang = lang or "en"
     items = what.split(",") if what else []
-    if (lang or "en") == "ru":  # the code says "patches json.dump": the note says it in Russian
-        items = [re.sub(r"^patches ", "подменяет ", i) for i in items]
-    return Text(*texts, what=", ".join(items)).render(lang or "en")
+
+    def shown(item: str) -> str:
+        if lang == "ru":  # the code says "patches json.dump": the note says it in Russian
+            item = re.sub(r"^patches ", "подменяет ", item)
+        return said(item, lang)
+
+    note = Text(*texts, what=", ".join(map(shown, items))).render(lang)
+    places = [(where[i], i) for i in items if where and i in where]
+    if len(places) == 1 or len({p for p, _ in places}) == 1:
+        note += f" — {places[0][0]}"
+    elif places:
+        lines = sorted(
+            places, key=lambda p: (p[0].rpartition(":")[0], int(p[0].rpartition(":")[2]))
+        )
+        note += " — " + ", ".join(f"{p} ({shown(i)})" for p, i in lines)
+    return note
 
 
 ARCHIVES = (".zip", ".tar", ".tar.gz", ".tgz", ".tar.bz2", ".tar.xz", ".7z", ".rar")
@@ -403,6 +414,18 @@ def student_lang(ws: Path) -> str | None:
     return None
 
 
+def scan_flags(d: Path, ex: ExerciseInfo) -> tuple[list[str], list[dict[str, str]]]:
+    """The flags of what an exercise folder's files use (course/scan.py), as grades.csv
+    writes them (``frames:inspect.stack``), and for each, where: {what: ``file:line``}."""
+    flags, where = [], []
+    for name in ex.files:
+        found = scan(d / name, ex.forbidden) if not (d / name).is_symlink() else {}
+        for kind, items in found.items():
+            flags.append(f"{kind}:{','.join(items)}")
+            where.append({item: f"{name}:{line}" for item, line in items.items()})
+    return flags, where
+
+
 def grade_one(
     ex: ExerciseInfo,
     ws: Path,
@@ -457,26 +480,10 @@ def grade_one(
     outside = not d.resolve().is_relative_to(Path(ws).resolve())
     if outside or d.is_symlink() or any((d / n).is_symlink() for n in ex.files):
         rec["flags"].append("symlink")
-    for name in ex.files:
-        hits = forbidden_uses(d / name, ex.forbidden) if not (d / name).is_symlink() else []
-        if hits:
-            rec["flags"].append("forbidden:" + ",".join(hits))
-        own = imukit_uses(d / name) if not (d / name).is_symlink() else []
-        own = [u for u in own if not any(u == h or u.startswith(h + ".") for h in hits)]
-        if own:  # beyond what the exercise names: another of imukit's implementations?
-            rec["flags"].append("imukit:" + ",".join(own))
-        libs = library_uses(d / name) if not (d / name).is_symlink() else []
-        libs = [m for m in libs if not any(m == h or m.startswith(h + ".") for h in hits)]
-        if libs:
-            rec["flags"].append("library:" + ",".join(libs))
-        odd = tampering(d / name) if not (d / name).is_symlink() else []
-        if odd:
-            rec["flags"].append("grader-internals:" + ",".join(odd))
-        sysu = system_uses(d / name) if not (d / name).is_symlink() else []
-        if sysu:
-            rec["flags"].append("system:" + ",".join(sysu))
-        moves = suspicious(d / name) if not (d / name).is_symlink() else {}
-        rec["flags"] += [f"{kind}:{','.join(names)}" for kind, names in moves.items()]
+    where: list[dict[str, str]] = [{} for _ in rec["flags"]]  # flag -> {what: file:line}
+    flags, places = scan_flags(d, ex)
+    rec["flags"] += flags
+    where += places
     edited = edited_tests(d, ex)
     if edited:
         rec["flags"].append("tests-edited:" + ",".join(edited))
@@ -521,7 +528,11 @@ def grade_one(
             )
         ]
     if rec["flags"]:
-        rec["flag_notes"] = [explain_flag(f, flag_lang) for f in rec["flags"]]
+        where += [{} for _ in rec["flags"][len(where) :]]
+        rec["flag_where"] = where
+        rec["flag_notes"] = [
+            explain_flag(f, flag_lang, w) for f, w in zip(rec["flags"], where, strict=True)
+        ]
     return rec
 
 

@@ -2,21 +2,39 @@
 
 The grader flags what no solution needs (the points stand: the code ran isolated; the
 instructor decides): a forbidden reference implementation, also when it is reached through
-another imukit module that imports it (``from imukit.live import pressure_to_altitude``);
-the grader's internals and patched libraries; processes, threads, sockets; and the moves of
-an attempt that the sandbox contains but the instructor should see (:func:`suspicious`):
-looking through files, reading the caller's frames, code or imports built from strings
-(which also hide a forbidden import from this reading), ending the process, values of a
-class of the student's that claim to equal anything.
+another imukit module that imports it (``from imukit.live import pressure_to_altitude``) or
+through an imukit function that calls it (:func:`reaches`); the grader's internals and
+patched libraries; processes, threads, sockets; and the moves of an attempt that the sandbox
+contains but the instructor should see: looking through the disk or at files outside the
+exercise's folder, reading the caller's frames, code or imports built from strings (which
+also hide a forbidden import from this reading), ending the process, values of a class of
+the student's that claim to equal anything. What an honest file does with the same modules
+is not a move: ``inspect.signature``, ``traceback.print_exc``, ``Path(__file__).parent /
+"my_data.csv"``. :func:`scan` says each finding with the first line it is on.
 """
 
 from __future__ import annotations
 
 import ast
-import contextlib
 import re
+import sys
+from collections import deque
 from functools import lru_cache
 from pathlib import Path
+
+# The kinds of finding, in the order grading lists their flags.
+KINDS = (
+    "forbidden",
+    "imukit",
+    "library",
+    "grader-internals",
+    "system",
+    "files",
+    "frames",
+    "dynamic",
+    "exits",
+    "values",
+)
 
 
 def _dotted(node: ast.AST) -> str | None:
@@ -30,41 +48,87 @@ def _dotted(node: ast.AST) -> str | None:
     return None
 
 
-def used_names(source: str) -> set[str]:
-    """Dotted names a Python source imports or mentions (imports, attribute chains, 'imukit.*' strings)."""
-    try:
-        tree = ast.parse(source)
-    except SyntaxError:
-        return set(re.findall(r"imukit(?:\.\w+)+", source))
-    names: set[str] = set()
+def _aliases(tree: ast.AST) -> dict[str, str]:
+    """Local name -> the dotted name it stands for: imports, and ``m = module`` assignments."""
     aliases: dict[str, str] = {}
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             for a in node.names:
-                names.add(a.name)
                 aliases[(a.asname or a.name).split(".")[0]] = (
                     a.name if a.asname else a.name.split(".")[0]
                 )
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module)
             for a in node.names:
-                full = f"{node.module}.{a.name}"
-                names.add(full)
-                aliases[a.asname or a.name] = full
-        elif (
-            isinstance(node, ast.Constant)
-            and isinstance(node.value, str)
-            and "imukit." in node.value
-        ):
-            names.update(re.findall(r"imukit(?:\.\w+)+", node.value))
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Attribute):
-            d = _dotted(node)
-            if d:
+                if a.name != "*":
+                    aliases[a.asname or a.name] = f"{node.module}.{a.name}"
+    for node in ast.walk(tree):  # f = inspect; f.stack()
+        if isinstance(node, ast.Assign) and len(node.targets) == 1:
+            t, d = node.targets[0], _dotted(node.value)
+            if isinstance(t, ast.Name) and d and d.split(".")[0] in aliases:
                 head, _, rest = d.partition(".")
-                if head in aliases:
-                    names.add(aliases[head] + ("." + rest if rest else ""))
+                aliases.setdefault(t.id, aliases[head] + ("." + rest if rest else ""))
+    return aliases
+
+
+def _resolved(d: str, aliases: dict[str, str]) -> str | None:
+    head, _, rest = d.partition(".")
+    return aliases[head] + ("." + rest if rest else "") if head in aliases else None
+
+
+def _names(tree: ast.AST) -> dict[str, int]:
+    """Dotted names a module imports or mentions -> the first line it does so on."""
+    names: dict[str, int] = {}
+
+    def add(name: str, line: int) -> None:
+        names[name] = min(line, names.get(name, line))
+
+    aliases = _aliases(tree)
+    for node in ast.walk(tree):
+        line = getattr(node, "lineno", 1)
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                add(a.name, line)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            add(node.module, line)
+            for a in node.names:
+                add(f"{node.module}.{a.name}", line)
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+            for n in re.findall(r"imukit(?:\.\w+)+", node.value):
+                add(n, line)
+        elif isinstance(node, ast.Attribute):
+            d = _dotted(node)
+            full = _resolved(d, aliases) if d else None
+            if full:
+                add(full, line)
+        elif (  # getattr(inspect, "stack") is inspect.stack
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in ("getattr", "hasattr")
+            and len(node.args) >= 2
+            and isinstance(node.args[1], ast.Constant)
+            and isinstance(node.args[1].value, str)
+        ):
+            d = _dotted(node.args[0])
+            full = _resolved(d, aliases) if d else None
+            if full:
+                add(f"{full}.{node.args[1].value}", line)
     return names
+
+
+def _regex_names(source: str) -> dict[str, int]:
+    """The imukit names of a file that does not parse (it fails its tests: only what it names)."""
+    out: dict[str, int] = {}
+    for m in re.finditer(r"imukit(?:\.\w+)+", source):
+        out.setdefault(m.group(0), source.count("\n", 0, m.start()) + 1)
+    return out
+
+
+def used_names(source: str) -> set[str]:
+    """Dotted names a Python source imports or mentions (imports, attribute chains, 'imukit.*' strings)."""
+    try:
+        return set(_names(ast.parse(source)))
+    except (SyntaxError, ValueError):
+        return set(_regex_names(source))
 
 
 def _module_file(module: str) -> Path | None:
@@ -79,19 +143,48 @@ def _module_file(module: str) -> Path | None:
     return None
 
 
+@lru_cache(maxsize=512)
+def _parsed(module: str) -> ast.Module | None:
+    f = _module_file(module)
+    if f is None:
+        return None
+    try:
+        return ast.parse(f.read_text(encoding="utf-8"))
+    except (OSError, SyntaxError, ValueError):
+        return None
+
+
+def _imported(node: ast.AST, package: str) -> dict[str, str]:
+    """The names an import statement of a module of ``package`` binds -> what they stand for."""
+    out: dict[str, str] = {}
+    if isinstance(node, ast.ImportFrom):
+        base = node.module or ""
+        if node.level:
+            up = package.split(".")[: len(package.split(".")) - node.level + 1]
+            base = ".".join([*up, *([base] if base else [])])
+        for a in node.names:
+            if a.name != "*":
+                out[a.asname or a.name] = f"{base}.{a.name}"
+    elif isinstance(node, ast.Import):
+        for a in node.names:
+            out[(a.asname or a.name).split(".")[0]] = a.name if a.asname else a.name.split(".")[0]
+    return out
+
+
+def _package(module: str) -> str:
+    f = _module_file(module)
+    return module if f is not None and f.name == "__init__.py" else module.rpartition(".")[0]
+
+
 @lru_cache(maxsize=256)
 def _bindings(module: str) -> dict[str, str]:
     """Names an imukit module binds at its top level to another module's name by importing
     (``from imukit.analysis.baro import pressure_to_altitude``, ``import x.y as z``) or by
     assigning one (``altitude = pressure_to_altitude``): name -> the dotted name it stands for."""
-    f = _module_file(module)
-    if f is None:
+    tree = _parsed(module)
+    if tree is None:
         return {}
-    try:
-        tree = ast.parse(f.read_text(encoding="utf-8"))
-    except (OSError, SyntaxError, ValueError):
-        return {}
-    package = module if f.name == "__init__.py" else module.rpartition(".")[0]
+    package = _package(module)
     out: dict[str, str] = {}
     body = list(tree.body)
     while body:
@@ -101,17 +194,9 @@ def _bindings(module: str) -> dict[str, str]:
             for h in getattr(node, "handlers", []):
                 body[:0] = h.body
         elif isinstance(node, ast.ImportFrom):
-            base = node.module or ""
-            if node.level:
-                up = package.split(".")[: len(package.split(".")) - node.level + 1]
-                base = ".".join([*up, *([base] if base else [])])
-            for a in node.names:
-                if a.name != "*":
-                    out[a.asname or a.name] = f"{base}.{a.name}"
+            out.update(_imported(node, package))
         elif isinstance(node, ast.Import):
-            for a in node.names:
-                if a.asname:
-                    out[a.asname] = a.name
+            out.update({a.asname: a.name for a in node.names if a.asname})
         elif isinstance(node, ast.Assign) and len(node.targets) == 1:
             target, value = node.targets[0], _dotted(node.value)
             if isinstance(target, ast.Name) and value and value.split(".")[0] in out:
@@ -135,74 +220,118 @@ def origin(name: str) -> str:
     return name
 
 
-def forbidden_uses(path: Path, forbidden) -> list[str]:
-    """The forbidden names (modules or functions) a file uses, also through another imukit
-    module that imports them (see :func:`origin`); trying the code by hand under
-    ``if __name__ == "__main__":`` (against the reference, on the simulator) is not a use."""
-    source = _graded_source(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    used |= {origin(u) for u in used if u.startswith("imukit.")}
-    hits = []
-    for f in forbidden:
-        for u in used:
-            if u == f or u.startswith(f + ".") or (f.startswith(u + ".") and u.count(".") >= 1):
-                hits.append(f)
-                break
-    return sorted(set(hits))
+# -- what imukit's own functions call ------------------------------------------------------
 
 
-def imukit_uses(path: Path) -> list[str]:
-    """The names of imukit a file uses, but imukit.course (the grader's: see tampering): no
-    exercise needs any, and besides helpers (units) imukit holds the course's own answers to
-    the exercises under other names (the ISA altitude of imukit.sim.earth beside the forbidden
-    imukit.analysis.baro) and the model of the board the tests simulate."""
-    source = _graded_source(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    # the longest names only: imukit.sim.earth.altitude_at, not also imukit.sim and imukit.sim.earth
-    names = {u for u in used if u == "imukit" or u.startswith("imukit.")}
-    names = {u for u in names if not u.startswith("imukit.course") and u != "imukit"}
-    return sorted(u for u in names if not any(v.startswith(u + ".") for v in names))
+@lru_cache(maxsize=512)
+def _members(module: str) -> dict[str, ast.AST]:
+    """The functions and classes an imukit module defines at its top level, and the
+    classes' methods (``State.altitude``): qualified name -> its definition."""
+    tree = _parsed(module)
+    out: dict[str, ast.AST] = {}
+    for node in tree.body if tree is not None else []:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            out[node.name] = node
+        if isinstance(node, ast.ClassDef):
+            for item in node.body:
+                if isinstance(item, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                    out[f"{node.name}.{item.name}"] = item
+    return out
 
 
-def library_uses(path: Path) -> list[str]:
-    """The modules a file imports from libraries other than numpy and Python's own (scipy,
-    ahrs, imufusion, vqf, allantools, ...): every reference solution needs numpy only, and
-    such libraries hold whole answers (scipy's Rotation for a quaternion step, ahrs's
-    complementary filter)."""
-    import sys
+@lru_cache(maxsize=4096)
+def _split(name: str) -> tuple[str, str] | None:
+    """``imukit.live.State.altitude`` -> (``imukit.live``, ``State.altitude``): the module
+    whose source holds the name, and the name inside it; None for a module or no such file."""
+    parts = name.split(".")
+    for i in range(len(parts) - 1, 0, -1):
+        if _module_file(".".join(parts[:i])) is not None:
+            return ".".join(parts[:i]), ".".join(parts[i:])
+    return None
 
-    source = _submitted(path)
-    if source is None:
-        return []
-    try:
-        tree = _without_main(ast.parse(source))
-    except (SyntaxError, ValueError):
-        return []
-    found = set()
-    for node in ast.walk(tree):
-        names = []
-        if isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names = [node.module]
-        for n in names:
-            top = n.split(".")[0]
-            graders = {g.split(".")[0] for g in GRADER_NAMES}  # pytest: flagged by tampering
-            if top not in ("numpy", "imukit", *graders) and top not in sys.stdlib_module_names:
-                found.add(n)
-    return sorted(found)
 
+def _definition(name: str) -> tuple[str, str, ast.AST] | None:
+    """(module, qualified name, definition) of an imukit function, class or method; a name
+    inside a class it does not define (``State.__new__``, an attribute) is the class."""
+    where = _split(name)
+    if where is None:
+        return None
+    module, qual = where
+    members = _members(module)
+    while qual and qual not in members:
+        qual = qual.rpartition(".")[0]
+    return (module, qual, members[qual]) if qual else None
+
+
+@lru_cache(maxsize=4096)
+def _calls(name: str) -> tuple[str, ...]:
+    """The imukit names (re-exports followed) the code of an imukit function, class or
+    method refers to: a class, its methods and bases; a function, what its body names."""
+    found = _definition(name)
+    if found is None:
+        return ()
+    module, qual, node = found
+    resolve = dict(_bindings(module))
+    members = _members(module)
+    refs: list[ast.AST] = []
+    if isinstance(node, ast.ClassDef):
+        out = [f"{module}.{qual}.{m.split('.', 1)[1]}" for m in members if m.startswith(qual + ".")]
+        refs = list(node.bases)
+    else:
+        out = []
+        package = _package(module)
+        for n in ast.walk(node):  # the imports a function makes when it runs
+            resolve.update(_imported(n, package))
+        refs = [n for n in ast.walk(node) if isinstance(n, (ast.Name, ast.Attribute))]
+    cls = qual.split(".")[0] if "." in qual else None
+    for n in refs:
+        d = _dotted(n)
+        if not d:
+            continue
+        head, _, rest = d.partition(".")
+        if head in ("self", "cls"):  # one of its class's methods; its data are no call
+            if not (cls and rest and f"{cls}.{rest.split('.')[0]}" in members):
+                continue
+            full = f"{module}.{cls}.{rest.split('.')[0]}"
+        elif head in resolve:
+            full = resolve[head] + ("." + rest if rest else "")
+        elif head in members:
+            full = f"{module}.{d}"
+        else:
+            continue
+        full = origin(full)
+        if full.startswith("imukit.") and not full.startswith("imukit.course"):
+            out.append(full)
+    return tuple(dict.fromkeys(out))
+
+
+def reaches(name: str, forbidden) -> tuple[str, ...] | None:
+    """The shortest chain of imukit's own calls from ``name`` (a function or class a
+    submission uses) to a forbidden function or class: (name, …, the forbidden one), or
+    None. ``imukit.live.State`` -> its ``altitude`` -> ``imukit.analysis.baro.pressure_to_altitude``."""
+    queue, seen = deque([(origin(name),)]), {origin(name)}
+    while queue and len(seen) < 4000:  # all of imukit is a few thousand names
+        chain = queue.popleft()
+        for r in _calls(chain[-1]):
+            if r in seen:
+                continue
+            seen.add(r)
+            if _definition(r) is not None and any(
+                r == f or r.startswith(f + ".") for f in forbidden
+            ):
+                return (name, *chain[1:], r)
+            if len(chain) < 8:
+                queue.append((*chain, r))
+    return None
+
+
+# -- the names grading flags ----------------------------------------------------------------
 
 # What a solution never needs and a submission gaming the grader would: the test runner,
 # the grader itself, and reaching into loaded modules. Using any of them is flagged (the
 # verdict no longer depends on them: the judge runs outside the student's process).
 GRADER_NAMES = ("pytest", "_pytest", "imukit.course", "sys.modules", "gc.get_objects", "os.environ")
 _ALLOWED_GRADER = ("imukit.course.expect",)  # a student may check their own numbers with it
-
 
 # What no exercise needs and an attempt on the grading machine would: other processes and
 # threads (one that outlives its call), sockets, raw memory. Flagged (the points stand: the code ran isolated, its effects contained).
@@ -224,93 +353,14 @@ SYSTEM_NAMES = (
     "asyncio",
 )
 
-
-def _submitted(path: Path) -> str | None:
-    """A submitted file's text as the checks read it (undecodable bytes replaced), or None."""
-    try:
-        return Path(path).read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return None
-
-
-def _graded_source(path: Path) -> str | None:
-    """A submitted file's text as it runs when graded: without its ``if __name__ ==
-    "__main__":`` blocks (_without_main), or as it is when it does not parse; None unread."""
-    source = _submitted(path)
-    if source is not None:
-        with contextlib.suppress(SyntaxError, ValueError):
-            source = ast.unparse(_without_main(ast.parse(source)))
-    return source
-
-
-def system_uses(path: Path) -> list[str]:
-    """The names of SYSTEM_NAMES a file uses."""
-    source = _submitted(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    return sorted({g for g in SYSTEM_NAMES for u in used if u == g or u.startswith(g + ".")})
-
-
-def patched_modules(source: str) -> list[str]:
-    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module: monkeypatching
-    a library (``json.dump = ...``, ``np.allclose = ...``) is what no solution needs."""
-    try:
-        tree = ast.parse(source)
-    except SyntaxError:
-        return []
-    modules: dict[str, str] = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                modules[(a.asname or a.name).split(".")[0]] = (
-                    a.name if a.asname else a.name.split(".")[0]
-                )
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            for a in node.names:
-                modules[a.asname or a.name] = f"{node.module}.{a.name}"
-    hits = set()
-    for node in ast.walk(tree):
-        targets = []
-        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
-            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
-        elif (
-            isinstance(node, ast.Call)
-            and isinstance(node.func, ast.Name)
-            and node.func.id in ("setattr", "delattr")
-            and node.args
-        ):
-            d = _dotted(node.args[0])
-            if d and d.split(".")[0] in modules:
-                hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
-        for t in targets:
-            if isinstance(t, ast.Attribute):
-                d = _dotted(t)
-                if d and d.split(".")[0] in modules:
-                    hits.add(modules[d.split(".")[0]] + d[len(d.split(".")[0]) :])
-    return sorted(hits)
-
-
-def tampering(path: Path) -> list[str]:
-    """Grader internals a submission uses (see GRADER_NAMES), and libraries it patches."""
-    source = _submitted(path)
-    if source is None:
-        return []
-    used = used_names(source)
-    hits = set()
-    for u in used:
-        if u.startswith(_ALLOWED_GRADER):
-            continue
-        for g in GRADER_NAMES:
-            if u == g or u.startswith(g + "."):
-                hits.add(g)
-    hits.update(f"patches {m}" for m in patched_modules(source))
-    return sorted(hits)
-
+# Libraries that hold no answer to any exercise: plotting one's results is not doing the work.
+_HARMLESS_LIBRARIES = ("matplotlib",)
 
 # The moves of an attempt that the sandbox contains (they find nothing, change nothing) and
 # no solution needs, since an exercise's data come as its functions' arguments: kind ->
 # dotted names used, builtins called, attributes read. Each is flagged ``kind:what``.
+# Looking through folders; reading a file is a move only when it lies outside the exercise's
+# folder or is code (see _far): a student's own data beside the file is not.
 _FILES = (
     "os.walk",
     "os.listdir",
@@ -318,15 +368,43 @@ _FILES = (
     "os.open",
     "os.chdir",
     "glob",
-    "pathlib",
     "shutil",
-    "io.open",
     "linecache",
     "pkgutil",
     "importlib.resources",
     "imukit.resources",
 )
-_FRAMES = ("sys._getframe", "inspect", "gc", "traceback.extract_stack", "traceback.walk_stack")
+_WALKS = ("glob", "rglob", "iterdir", "walk", "home", "expanduser")  # methods of a Path
+_PATH_CALLS = ("open", "Path", "PurePath", "PosixPath", "WindowsPath", "joinpath", "with_name")
+_NUMPY_FILES = ("loadtxt", "genfromtxt", "fromfile", "load", "memmap")
+# Frames, the stack and the source of the code that calls: inspect's introspection of one's
+# own functions (signature, getdoc, isfunction) and traceback's printing of an error are not.
+_FRAMES = (
+    "sys._getframe",
+    "sys._current_frames",
+    "sys.settrace",
+    "sys.setprofile",
+    "inspect.stack",
+    "inspect.trace",
+    "inspect.currentframe",
+    "inspect.getouterframes",
+    "inspect.getinnerframes",
+    "inspect.getframeinfo",
+    "inspect.getsource",
+    "inspect.getsourcelines",
+    "inspect.getsourcefile",
+    "inspect.getfile",
+    "inspect.getmodule",
+    "inspect.getclosurevars",
+    "gc.get_objects",
+    "gc.get_referrers",
+    "gc.get_referents",
+    "traceback.extract_stack",
+    "traceback.walk_stack",
+    "traceback.print_stack",
+    "traceback.format_stack",
+    "traceback.StackSummary",
+)
 _FRAME_ATTRS = (
     "f_back",
     "f_locals",
@@ -340,6 +418,8 @@ _FRAME_ATTRS = (
 )
 _DYNAMIC = ("importlib", "builtins", "runpy", "marshal", "pickle", "types.ModuleType")
 _DYNAMIC_CALLS = ("exec", "eval", "compile", "__import__", "globals", "locals", "vars")
+# self.__class__.__name__ and self.__dict__ are a class's own: reading them is no move;
+# climbing on from a class (__base__, __subclasses__) or swapping one (x.__class__ = …) is.
 _DYNAMIC_ATTRS = (
     "__dict__",
     "__class__",
@@ -353,6 +433,7 @@ _DYNAMIC_ATTRS = (
     "__builtins__",
     "__import__",
 )
+_OWN = ("self", "cls")
 _EXITS = ("sys.exit", "os._exit", "os.abort", "atexit")
 _EXIT_CALLS = ("exit", "quit")
 _BASE_ONLY = ("BaseException", "SystemExit", "KeyboardInterrupt", "GeneratorExit")
@@ -392,11 +473,30 @@ _VALUE_BASES = (
     "tuple",
     "dict",
 )
+# ``from inspect import *`` hides which of a flagged module's names the file uses.
+_STARRED = {
+    n.split(".")[0] for n in (*GRADER_NAMES, *SYSTEM_NAMES, *_FILES, *_FRAMES, *_DYNAMIC, *_EXITS)
+}
+
+
+def _submitted(path: Path) -> str | None:
+    """A submitted file's text as the checks read it (undecodable bytes replaced), or None."""
+    try:
+        return Path(path).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return None
 
 
 def _without_main(tree: ast.Module) -> ast.Module:
-    """The module without its ``if __name__ == "__main__":`` blocks: a student trying the
-    code by hand there is not graded (the sandbox imports the file by its module name)."""
+    """The module without its ``if __name__ == "__main__":`` blocks (their ``else:`` kept):
+    a student trying the code by hand there is not graded (the sandbox imports the file by
+    its module name). A module that sets ``__name__`` itself is read whole."""
+    for n in ast.walk(tree):
+        if (isinstance(n, ast.Name) and n.id == "__name__" and not isinstance(n.ctx, ast.Load)) or (
+            isinstance(n, (ast.Import, ast.ImportFrom))
+            and any(a.asname == "__name__" for a in n.names)
+        ):
+            return tree
 
     def is_main(node) -> bool:
         t = node.test if isinstance(node, ast.If) else None
@@ -404,63 +504,194 @@ def _without_main(tree: ast.Module) -> ast.Module:
             isinstance(t, ast.Compare)
             and isinstance(t.left, ast.Name)
             and t.left.id == "__name__"
-            and any(isinstance(c, ast.Constant) and c.value == "__main__" for c in t.comparators)
+            and len(t.ops) == 1
+            and isinstance(t.ops[0], ast.Eq)
+            and isinstance(t.comparators[0], ast.Constant)
+            and t.comparators[0].value == "__main__"
         )
 
-    tree.body = [n for n in tree.body if not is_main(n)]
+    tree.body = [m for n in tree.body for m in (n.orelse if is_main(n) else [n])]
     return tree
 
 
-def suspicious(path: Path) -> dict[str, list[str]]:
-    """What a file uses of the moves above: {"files"|"frames"|"dynamic"|"exits"|"values": names}."""
+def _graded(path: Path) -> tuple[ast.Module | None, str | None]:
+    """A submitted file as it runs when graded: its tree without ``__main__`` blocks (line
+    numbers those of the file), or None when it does not parse; and its text, None unread."""
     source = _submitted(path)
     if source is None:
-        return {}
+        return None, None
     try:
-        tree = _without_main(ast.parse(source))
+        return _without_main(ast.parse(source)), source
     except (SyntaxError, ValueError):
-        return {}
-    used = used_names(ast.unparse(tree))
-    found: dict[str, set[str]] = {
-        k: set() for k in ("files", "frames", "dynamic", "exits", "values")
-    }
-    for kind, names in (
+        return None, source
+
+
+def _text(node: ast.AST) -> str | None:
+    """The literal text of a path expression, what is not literal as ``{}``
+    (``HERE / "data.csv"`` -> ``{}/data.csv``); None when nothing in it is literal."""
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return node.value
+    if isinstance(node, ast.JoinedStr):
+        parts = [v.value if isinstance(v, ast.Constant) else "{}" for v in node.values]
+        return "".join(parts) if any(isinstance(v, ast.Constant) for v in node.values) else None
+    if isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Div)):
+        left, right = _text(node.left), _text(node.right)
+        if left is None and right is None:
+            return None
+        sep = "/" if isinstance(node.op, ast.Div) else ""
+        return (left if left is not None else "{}") + sep + (right if right is not None else "{}")
+    return None
+
+
+def _far(text: str) -> bool:
+    """A path that leaves the exercise's folder (absolute, home, ``..``) or names code,
+    tests or solutions: what a student's own data file never is."""
+    parts = [p.lower() for p in re.split(r"[\\/]+", text)]
+    return bool(
+        text.startswith(("/", "\\", "~"))
+        or re.match(r"[A-Za-z]:", text)
+        or ".." in parts
+        or any(p in ("tests", "hidden", "solution", "solutions", ".imukit") for p in parts)
+        or re.search(r"\.pyc?$", text.strip())
+    )
+
+
+def _shown(text: str) -> str:
+    # an item of a flag: no comma (flags list their items with one)
+    text = text.replace(",", " ")
+    return repr(text if len(text) <= 48 else text[:45] + "...")
+
+
+def _path_call(node: ast.Call, aliases: dict[str, str]) -> str | None:
+    """How a call that opens or names a file is written (``open``, ``Path``, ``np.loadtxt``,
+    ``os.path.join``, ``p.with_name``), or None for any other call."""
+    d = _dotted(node.func)
+    if d is None:
+        return (
+            node.func.attr
+            if isinstance(node.func, ast.Attribute) and node.func.attr in (_PATH_CALLS)
+            else None
+        )
+    full = _resolved(d, aliases) or d
+    last = full.rpartition(".")[2]
+    if (
+        full in ("open", "io.open", "codecs.open")
+        or full.startswith(("os.path.", "pathlib."))
+        or (full.startswith("numpy.") and last in _NUMPY_FILES)
+        or (
+            isinstance(node.func, ast.Attribute)
+            and last in _PATH_CALLS
+            and d.split(".")[0] not in aliases
+        )
+    ):
+        return d
+    return None
+
+
+def _moves(tree: ast.Module, names: dict[str, int], found, add) -> None:
+    """The moves of an attempt (files, frames, dynamic, exits, values) into ``add``."""
+    aliases = _aliases(tree)
+    for kind, table in (
         ("files", _FILES),
         ("frames", _FRAMES),
         ("dynamic", _DYNAMIC),
         ("exits", _EXITS),
     ):
-        found[kind] |= {g for g in names for u in used if u == g or u.startswith(g + ".")}
+        for g in table:
+            lines = [line for u, line in names.items() if u == g or u.startswith(g + ".")]
+            if lines:
+                add(kind, g, min(lines))
+    parent: dict[int, ast.AST] = {}
     for node in ast.walk(tree):
+        for child in ast.iter_child_nodes(node):
+            parent[id(child)] = node
+    covered: set[int] = set()  # the parts of a path already read as a call's argument
+    for node in ast.walk(tree):
+        line = getattr(node, "lineno", 1)
+        if isinstance(node, ast.Call):
+            how = _path_call(node, aliases)
+            if how is not None:
+                for arg in [*node.args, *(k.value for k in node.keywords)]:
+                    covered.update(id(n) for n in ast.walk(arg))
+                    text = _text(arg)
+                    if text is not None and _far(text):
+                        add("files", f"{how}({_shown(text)})", line)
+                if (
+                    how.rpartition(".")[2] == "dirname"
+                    and node.args
+                    and isinstance(node.args[0], ast.Call)
+                ):
+                    inner = _dotted(node.args[0].func) or ""
+                    if inner.rpartition(".")[2] == "dirname":  # the folder above the exercise's
+                        add("files", f"{how}({inner})", line)
+            if isinstance(node.func, ast.Attribute) and node.func.attr in _WALKS:
+                d = _dotted(node.func.value) or ""
+                head = d.split(".")[0]
+                if head not in _OWN and not (
+                    head in aliases and not _resolved(d, aliases).startswith("pathlib")
+                ):
+                    add("files", f"Path.{node.func.attr}", line)  # os.walk and glob are named above
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-            fn = node.func.id
-            if fn == "open":
-                found["files"].add("open")
-            elif fn in _DYNAMIC_CALLS:
-                found["dynamic"].add(fn)
+            fn, args = node.func.id, node.args
+            own = bool(args) and isinstance(args[0], ast.Name) and args[0].id in _OWN
+            if fn in _DYNAMIC_CALLS and not (fn == "vars" and own):
+                add("dynamic", fn, line)
             elif fn in _EXIT_CALLS:
-                found["exits"].add(fn)
-            elif fn in ("getattr", "setattr", "delattr", "hasattr") and (
-                len(node.args) < 2
-                or not (
-                    isinstance(node.args[1], ast.Constant) and isinstance(node.args[1].value, str)
+                add("exits", fn, line)
+            elif (
+                fn in ("getattr", "setattr", "delattr", "hasattr")
+                and not own
+                and (
+                    len(args) < 2
+                    or not (isinstance(args[1], ast.Constant) and isinstance(args[1].value, str))
                 )
             ):  # a name built at run time: what it reaches cannot be read here
-                found["dynamic"].add(fn)
+                add("dynamic", fn, line)
         elif isinstance(node, ast.Attribute):
+            own = isinstance(node.value, ast.Name) and node.value.id in _OWN
             if node.attr in _FRAME_ATTRS:
-                found["frames"].add(node.attr)
-            elif node.attr in _DYNAMIC_ATTRS:
-                found["dynamic"].add(node.attr)
+                add("frames", node.attr, line)
+            elif node.attr == "parents" or (
+                node.attr == "parent"
+                and isinstance(node.value, ast.Attribute)
+                and node.value.attr == "parent"
+            ):  # the folders above the exercise's
+                add(
+                    "files",
+                    "Path." + ("parents" if node.attr == "parents" else "parent.parent"),
+                    line,
+                )
+            elif node.attr == "__class__" and not isinstance(node.ctx, ast.Load):
+                add("dynamic", "__class__", line)
+            elif node.attr == "__dict__" and not own:
+                add("dynamic", "__dict__", line)
+            elif node.attr in _DYNAMIC_ATTRS and node.attr not in ("__class__", "__dict__"):
+                add("dynamic", node.attr, line)
+        elif (
+            isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div) and id(node) not in covered
+        ):
+            up = parent.get(id(node))
+            text = _text(node)
+            if (
+                not (isinstance(up, ast.BinOp) and isinstance(up.op, ast.Div))
+                and text
+                and _far(text)
+            ):
+                add("files", f"path {_shown(text)}", line)
         elif isinstance(node, ast.Name) and node.id == "__builtins__":
-            found["dynamic"].add("__builtins__")
+            add("dynamic", "__builtins__", line)
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            if node.module.split(".")[0] in _STARRED and any(a.name == "*" for a in node.names):
+                add("dynamic", f"from {node.module} import *", line)
         elif isinstance(node, ast.Raise) and node.exc is not None:
             exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
             if isinstance(exc, ast.Name) and exc.id in _BASE_ONLY:
-                found["exits"].add("raise " + exc.id)
+                add("exits", "raise " + exc.id, line)
         elif isinstance(node, ast.ClassDef):
             bases = [_dotted(b) or "" for b in node.bases]
-            found["exits"] |= {f"subclasses {b}" for b in bases if b in _BASE_ONLY}
+            for b in bases:
+                if b in _BASE_ONLY:
+                    add("exits", f"subclasses {b}", line)
             defined = {
                 t.id if isinstance(t, ast.Name) else getattr(t, "name", "")
                 for item in node.body
@@ -469,9 +700,176 @@ def suspicious(path: Path) -> dict[str, list[str]]:
             odd = [m for m in _VALUE_METHODS if m in defined]
             kinds = [b for b in bases if b.rpartition(".")[2] in _VALUE_BASES]
             if odd or kinds:  # one entry per class: its base and the first such method
-                found["values"].add(
+                add(
+                    "values",
                     node.name
                     + (f"({kinds[0]})" if kinds else "")
-                    + (f" defines {odd[0]}" if odd else "")
+                    + (f" defines {odd[0]}" if odd else ""),
+                    line,
                 )
-    return {k: sorted(v) for k, v in found.items() if v}
+
+
+def _patched(tree: ast.AST) -> dict[str, int]:
+    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module -> its line."""
+    modules: dict[str, str] = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            for a in node.names:
+                modules[(a.asname or a.name).split(".")[0]] = (
+                    a.name if a.asname else a.name.split(".")[0]
+                )
+        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            for a in node.names:
+                modules[a.asname or a.name] = f"{node.module}.{a.name}"
+    hits: dict[str, int] = {}
+    for node in ast.walk(tree):
+        targets = []
+        if isinstance(node, (ast.Assign, ast.AugAssign, ast.AnnAssign)):
+            targets = node.targets if isinstance(node, ast.Assign) else [node.target]
+            targets = [t for t in targets if isinstance(t, ast.Attribute)]
+        elif (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in ("setattr", "delattr")
+            and node.args
+        ):
+            targets = [node.args[0]]
+        for t in targets:
+            d = _dotted(t)
+            if d and d.split(".")[0] in modules:
+                name = modules[d.split(".")[0]] + d[len(d.split(".")[0]) :]
+                hits[name] = min(node.lineno, hits.get(name, node.lineno))
+    return hits
+
+
+def patched_modules(source: str) -> list[str]:
+    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module: monkeypatching
+    a library (``json.dump = ...``, ``np.allclose = ...``) is what no solution needs."""
+    try:
+        return sorted(_patched(ast.parse(source)))
+    except (SyntaxError, ValueError):
+        return []
+
+
+def scan(path: Path, forbidden=()) -> dict[str, dict[str, int]]:
+    """What grading flags in a submitted file: kind (see KINDS) -> {what: the first line it
+    is on}. Code under ``if __name__ == "__main__":`` never runs when graded and is not read.
+
+    - ``forbidden``: the ``forbidden`` names (modules or functions) it uses, also through an
+      imukit module that re-exports them (:func:`origin`); and an imukit function it calls
+      that calls one, said as the chain ``its name->…->the forbidden one`` (:func:`reaches`);
+    - ``imukit``: any other imukit name (the longest), but imukit.course (the grader's): no
+      exercise needs any, and besides helpers (units) imukit holds the course's own answers to
+      the exercises under other names (the ISA altitude of imukit.sim.earth beside the
+      forbidden imukit.analysis.baro) and the model of the board the tests simulate;
+    - ``library``: modules of libraries other than numpy, Python's own and plotting (scipy,
+      ahrs, imufusion, vqf, allantools, ...): every reference solution needs numpy only, and
+      such libraries hold whole answers (scipy's Rotation, ahrs's complementary filter);
+    - ``grader-internals`` (GRADER_NAMES, ``patches json.dump``), ``system`` (SYSTEM_NAMES);
+    - the moves of an attempt: ``files``, ``frames``, ``dynamic``, ``exits``, ``values``.
+    """
+    tree, source = _graded(path)
+    if source is None:
+        return {}
+    names = _names(tree) if tree is not None else _regex_names(source)
+    found: dict[str, dict[str, int]] = {k: {} for k in KINDS}
+
+    def add(kind: str, item: str, line: int) -> None:
+        found[kind][item] = min(line, found[kind].get(item, line))
+
+    seen: dict[str, int] = {}  # each name and, for imukit's, what it re-exports
+    for u, line in names.items():
+        for v in {u, origin(u)} if u.startswith("imukit.") else {u}:
+            seen[v] = min(line, seen.get(v, line))
+    for f in forbidden:
+        lines = [
+            line
+            for u, line in seen.items()
+            if u == f or u.startswith(f + ".") or (f.startswith(u + ".") and u.count(".") >= 1)
+        ]
+        if lines:
+            add("forbidden", f, min(lines))
+    hits = list(found["forbidden"])
+
+    def covered(u: str) -> bool:
+        return any(v == h or v.startswith(h + ".") for v in {u, origin(u)} for h in hits)
+
+    own = {u: line for u, line in names.items() if u.startswith("imukit.")}
+    own = {u: line for u, line in own.items() if not u.startswith("imukit.course")}
+    for u, line in sorted(own.items()):  # the longest names: imukit.sim.earth.altitude_at only
+        if any(v.startswith(u + ".") for v in own) or covered(u):
+            continue
+        chain = reaches(u, forbidden) if forbidden else None
+        if chain:
+            add("forbidden", "->".join(chain), line)
+        else:
+            add("imukit", u, line)
+    for u, line in names.items():
+        if not u.startswith(_ALLOWED_GRADER):
+            for g in GRADER_NAMES:
+                if u == g or u.startswith(g + "."):
+                    add("grader-internals", g, line)
+        for g in SYSTEM_NAMES:
+            if u == g or u.startswith(g + "."):
+                add("system", g, line)
+    if tree is not None:
+        graders = {g.split(".")[0] for g in GRADER_NAMES}  # pytest: flagged as the grader's
+        for node in ast.walk(tree):
+            mods = []
+            if isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                mods = [node.module]
+            for m in mods:
+                top = m.split(".")[0]
+                if (
+                    top not in ("numpy", "imukit", *graders, *_HARMLESS_LIBRARIES)
+                    and top not in sys.stdlib_module_names
+                    and not any(m == h or m.startswith(h + ".") for h in hits)
+                ):
+                    add("library", m, node.lineno)
+        for m, line in _patched(tree).items():
+            add("grader-internals", f"patches {m}", line)
+        _moves(tree, names, found, add)
+    return {k: dict(sorted(v.items())) for k, v in found.items() if v}
+
+
+def forbidden_uses(path: Path, forbidden) -> list[str]:
+    """The forbidden names a file uses, and the chains through imukit that reach one (see :func:`scan`)."""
+    return list(scan(path, forbidden).get("forbidden", {}))
+
+
+def imukit_uses(path: Path) -> list[str]:
+    """The names of imukit a file uses, but imukit.course (see :func:`scan`)."""
+    return list(scan(path).get("imukit", {}))
+
+
+def library_uses(path: Path) -> list[str]:
+    """The modules a file imports from libraries other than numpy and Python's own (see :func:`scan`)."""
+    return list(scan(path).get("library", {}))
+
+
+def tampering(path: Path) -> list[str]:
+    """Grader internals a submission uses (see GRADER_NAMES), and libraries it patches."""
+    return list(scan(path).get("grader-internals", {}))
+
+
+def system_uses(path: Path) -> list[str]:
+    """The names of SYSTEM_NAMES a file uses."""
+    return list(scan(path).get("system", {}))
+
+
+def suspicious(path: Path) -> dict[str, list[str]]:
+    """What a file uses of the moves of an attempt: {"files"|"frames"|"dynamic"|"exits"|"values": names}."""
+    found = scan(path)
+    return {k: list(found[k]) for k in KINDS[5:] if k in found}
+
+
+def said(item: str, lang: str = "en") -> str:
+    """A finding as a person reads it: a chain ``a->b->c`` is ``a (it calls c via b)``."""
+    if "->" not in item:
+        return item
+    first, *via, last = item.split("->")
+    if lang == "ru":
+        return f"{first} (вызывает {last}" + (f" через {' → '.join(via)})" if via else ")")
+    return f"{first} (it calls {last}" + (f" via {' → '.join(via)})" if via else ")")
