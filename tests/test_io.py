@@ -323,7 +323,7 @@ def test_clock_times_in_an_excel_export_read_as_seconds_from_zero(tmp_path, run_
     "date, sep, comma",
     [("2023-5-9 ", "\t", False), ("17.12.2026 ", ";", True)],  # WitMotion; Russian Excel
 )
-def test_a_date_before_the_clock_time_is_left_out(tmp_path, date, sep, comma):
+def test_a_date_before_the_clock_time_is_kept(tmp_path, date, sep, comma):
     start = 14 * 3600 + 22 * 60 + 1.123
     rows = []
     for k in range(300):
@@ -338,6 +338,9 @@ def test_a_date_before_the_clock_time_is_left_out(tmp_path, date, sep, comma):
     rec = load(path)
     np.testing.assert_allclose(rec.t, np.arange(300) * 0.01, atol=1e-6)
     np.testing.assert_allclose(rec.gyr[0], np.radians([0.0, 0.25, -0.25]))
+    assert (
+        rec.meta["start_local"] == ("2023-05-09" if "-" in date else "2026-12-17") + "T14:22:01.123"
+    )
 
 
 @pytest.mark.parametrize("space", ["\u00a0", " ", "\u202f"])

@@ -1,9 +1,12 @@
 """Time stamps as loggers write them: --even-time keeps the segments; date-times; a maker's clocks."""
 
+import datetime
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+from imukit.errors import DataFormatError
 from imukit.io.reader import even_time, load
 
 DATA = Path(__file__).parent / "data"
@@ -35,3 +38,106 @@ def test_even_time_keeps_the_segments_and_the_rate(xplus, tmp_path):
                                                      (26, 35, "gap"), (35, 100, "gap")]  # fmt: skip
     again = load(even.save(tmp_path / "even.npz"))
     assert _cuts(again) == _cuts(stamped)
+
+
+# --- date-times ---------------------------------------------------------------------------
+
+N = 300  # 3 s at 100 Hz, from 23:59:58.5: across midnight
+START = datetime.datetime(2026, 8, 18, 23, 59, 58, 500000)
+
+
+def _dated(tmp_path, name, stamp, head="time", sep=",", comma=False):
+    """A 100 Hz gyro log whose time column is ``stamp(datetime)`` (a str, or a list of cells)."""
+    rows = []
+    for k in range(N):
+        cells = stamp(START + datetime.timedelta(seconds=k / 100))
+        cells = [cells] if isinstance(cells, str) else cells
+        gz = f"{0.25 + k * 1e-3:.4f}"
+        rows.append(sep.join([*cells, "0", gz.replace(".", ",") if comma else gz, "1"]))
+    path = tmp_path / name
+    heads = [head] if isinstance(head, str) else head
+    path.write_text(sep.join([*heads, "gyr_x_dps", "gyr_y_dps", "gyr_z_dps"]) + "\n"
+                    + "\n".join(rows) + "\n", encoding="utf-8")  # fmt: skip
+    return path
+
+
+def _ms(w, sep="."):
+    return w.strftime("%H:%M:%S") + sep + f"{w.microsecond // 1000:03d}"
+
+
+LOCAL = "2026-08-18T23:59:58.500"
+FORMS = {  # name: (stamp, header, separator, decimal comma, the start kept)
+    "space": (lambda w: w.strftime("%Y-%m-%d ") + _ms(w), "time", ",", False, LOCAL),
+    "iso_t": (lambda w: w.strftime("%Y-%m-%dT") + _ms(w), "timestamp", ",", False, LOCAL),
+    "iso_z": (lambda w: w.strftime("%Y-%m-%dT") + _ms(w) + "Z", "datetime", ",", False,
+              "2026-08-18T23:59:58.500Z"),
+    "offset": (lambda w: w.strftime("%Y-%m-%dT") + _ms(w) + "+03:00", "time", ",", False,
+               "2026-08-18T20:59:58.500Z"),
+    "two_columns": (lambda w: [w.strftime("%Y-%m-%d"), _ms(w)], ["date", "time"], ",", False,
+                    LOCAL),
+    "ru": (lambda w: w.strftime("%d.%m.%Y ") + _ms(w, ","), "Время", ";", True, LOCAL),
+    "ru_two_columns": (lambda w: [w.strftime("%d.%m.%Y"), _ms(w, ",")], ["Дата", "Время"], ";",
+                       True, LOCAL),
+    "us_pm": (lambda w: w.strftime("%m/%d/%Y %I:%M:%S.") + f"{w.microsecond // 1000:03d} "
+              + w.strftime("%p"), "Date/Time", ",", False, LOCAL),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("form", FORMS)
+def test_a_date_time_keeps_its_date_and_goes_on_past_midnight(tmp_path, form):
+    stamp, head, sep, comma, start = FORMS[form]
+    rec = load(_dated(tmp_path, f"{form}.csv", stamp, head, sep, comma))
+    assert len(rec) == N and len(rec.segments()) == 1 and "resets" not in rec.meta
+    np.testing.assert_allclose(rec.t, np.arange(N) / 100, atol=1e-6)
+    np.testing.assert_allclose(rec.gyr[:, 1], np.radians(0.25 + np.arange(N) * 1e-3), rtol=1e-12)
+    assert rec.meta.get("start_utc", rec.meta.get("start_local")) == start
+    assert not rec.extra and "date" not in str(rec.meta["read"].get("ignored_columns"))
+
+
+def test_the_start_date_is_said_and_written_back(tmp_path, run_cli):
+    path = _dated(tmp_path, "ru.csv", FORMS["ru_two_columns"][0], ["Дата", "Время"], ";", True)
+    code, out, err = run_cli("info", path, "--lang", "ru")
+    assert code == 0, err
+    assert "t = 0 с в первой метке времени, 2026-08-18 23:59:58,500 (часы регистратора" in err
+    assert "начало записи: 2026-08-18 23:59:58.500 (часы регистратора" in out
+    assert "дата в отдельном столбце" in out
+    load(path).save(tmp_path / "saved.csv")  # as import writes it
+    again = load(tmp_path / "saved.csv")
+    assert again.meta["start_local"] == LOCAL and again.meta["local_origin_s"] == 1787097598.5
+
+
+def test_dates_that_read_two_ways_are_left_out_and_said(tmp_path):
+    rec = load(_dated(tmp_path, "us.csv", lambda w: w.strftime("08/09/%Y ") + _ms(w)))
+    np.testing.assert_allclose(rec.t, np.arange(N) / 100, atol=1e-6)  # the day goes on
+    assert "start_local" not in rec.meta and "start_utc" not in rec.meta
+    (note,) = [en for en, _ in rec.meta["read"]["notes"] if "08/09/2026" in en]
+    assert "read more than one way" in note and "2026-08-18" in note
+
+
+@pytest.mark.parametrize(
+    "stamp, line, shown",
+    [
+        (lambda w: w.strftime("%d %b %Y ") + _ms(w), 2, "18 Aug 2026 23:59:58.500"),
+        (lambda w: w.strftime("%Y-%m-%d ") + _ms(w) + " MSK", 2, "2026-08-18 23:59:58.500 MSK"),
+        (lambda w: _ms(w)[:5], 2, "23:59"),  # hh:mm: no seconds
+        # a row without the date of the others, among the first rows, and after them
+        (lambda w: (w.strftime("%Y-%m-%d ") if w.microsecond != 600000 else "") + _ms(w), 12,
+         "23:59:58.600"),
+    ],
+)  # fmt: skip
+def test_a_stamp_in_no_form_read_is_refused_by_its_line(tmp_path, stamp, line, shown):
+    with pytest.raises(DataFormatError) as err:
+        load(_dated(tmp_path, "bad.csv", stamp))
+    assert f"line {line}:" in str(err.value) and f"'{shown}'" in str(err.value)
+    assert "write every stamp alike, as 2026-08-18 21:22:12.123" in str(err.value)
+    assert "запишите все метки одинаково" in err.value.message("ru")
+
+
+def test_a_later_stamp_without_the_date_or_on_no_day_is_refused_by_its_line(tmp_path):
+    for bad in ("", "2026-02-30 "):
+
+        def stamp(w, bad=bad):
+            return (bad if w.second == 1 else w.strftime("%Y-%m-%d ")) + _ms(w)
+
+        with pytest.raises(DataFormatError, match=r"line 252: not a number in column time"):
+            load(_dated(tmp_path, "late.csv", stamp))

@@ -281,6 +281,22 @@ def info(
             when = origin(float(rec.meta["time_origin_s"]) + float(rec.t[0])).get("start_utc", when)
         when = when.replace("T", " ").replace("Z", " UTC")
         c.print(tr("started: ", "начало записи: ", lang) + when)
+    elif "start_local" in rec.meta:  # a date and time of day in no stated zone (a logger's)
+        when = str(rec.meta["start_local"])
+        if len(rec) and rec.t[0] != 0 and "local_origin_s" in rec.meta:
+            from imukit.io.timebase import local_origin
+
+            at = float(rec.meta["local_origin_s"]) + float(rec.t[0])
+            when = local_origin(at).get("start_local", when)
+        c.print(
+            tr("started: ", "начало записи: ", lang)
+            + when.replace("T", " ")
+            + tr(
+                " (the logger's clock, no time zone stated)",
+                " (часы регистратора, часовой пояс не указан)",
+                lang,
+            )
+        )
     if "mag_au_scale_uT" in rec.meta:  # --units mag=au: a direction, not a field strength
         c.print(
             Text(

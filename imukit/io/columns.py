@@ -20,6 +20,8 @@ QUANTITY_NAMES: dict[str, str] = {
     **dict.fromkeys(("t", "time", "timestamp", "time stamp", "seconds elapsed", "elapsed"), "t"),
     "ts": "t",  # a timestamp's short name: its unit is asked for, as for 'time'
     **dict.fromkeys(("время", "отметка времени", "метка времени"), "t"),
+    # a date-time column (dialect.clock_of reads its stamps)
+    **dict.fromkeys(("datetime", "date time", "date/time", "дата и время", "дата/время"), "t"),
     **dict.fromkeys(("acc", "accel", "accelerometer", "acceleration", "a"), "acc"),
     **dict.fromkeys(("total acceleration", "specific force"), "acc"),
     **dict.fromkeys(("gf", "g force"), "acc"),  # Physics Toolbox's gFx: g-force, in g (G_FORCE)

@@ -10,6 +10,7 @@ write ``;`` and decimal commas, cp1251 or UTF-8 with a BOM, CRLF, quote cells, a
 from __future__ import annotations
 
 import csv
+import datetime
 import json
 import re
 from dataclasses import dataclass, field
@@ -53,6 +54,7 @@ class Dialect:
     utf16: bool = False  # the file is UTF-16, read converted to UTF-8 (``encoding`` is then utf-8)
     monitor: bool = False  # each line starts with the Arduino Serial Monitor's '12:00:01.250 -> '
     clock: bool = False  # the time column holds clock times, hh:mm:ss[.fff] (read as seconds)
+    time_format: Clock = field(default_factory=lambda: Clock())  # their date and zone, if any
     sensor: str | None = None  # the one sensor read of a file that holds several (--sensor)
     sensors: list[str] = field(default_factory=list)  # all the sensors the header names
     others: set[int] = field(default_factory=set)  # the other sensors' columns, left out
@@ -87,8 +89,23 @@ class Dialect:
             en.append("units row")
             ru.append("строка единиц")
         if self.clock:
-            en.append("clock times (hh:mm:ss) read as seconds")
-            ru.append("время суток (чч:мм:сс) прочитано в секундах")
+            f = self.time_format
+            if f.order is None:
+                en.append("clock times (hh:mm:ss) read as seconds")
+                ru.append("время суток (чч:мм:сс) прочитано в секундах")
+            else:
+                en.append(
+                    "dates and clock times (hh:mm:ss"
+                    + (", with their zone" if f.zoned else "")
+                    + (", the date a column of its own" if f.joined else "")
+                    + ") read as seconds"
+                )
+                ru.append(
+                    "дата и время суток (чч:мм:сс"
+                    + (", с часовым поясом" if f.zoned else "")
+                    + (", дата в отдельном столбце" if f.joined else "")
+                    + ") прочитаны в секундах"
+                )
         if self.monitor:
             en.append("the Serial Monitor's receive times before each line left out")
             ru.append("время приёма Serial Monitor в начале строк отброшено")
@@ -100,19 +117,124 @@ UTF16_BOMS = (b"\xff\xfe", b"\xfe\xff")
 _MONITOR = re.compile(rb"^\d\d:\d\d:\d\d\.\d{3} -> ?", re.M)
 
 
-# A clock time as a spreadsheet writes a time-of-day cell: 20:06:21, 20:06:21.120, 20:06:21,120.
-# A date before it (2023-5-9, 17.12.2026) is left out: past midnight the day goes on anyway.
-_CLOCK = re.compile(
-    r"(?<![\d.:/-])(?:(?:\d{4}-\d{1,2}-\d{1,2}|\d{1,2}[./]\d{1,2}[./]\d{2,4})[ T])?"
-    r"(\d{1,2}):([0-5]\d):([0-5]\d(?:[.,]\d+)?)(?![\d:])"
+# A time stamp as loggers, phone apps and spreadsheets write it: a time of day (20:06:21,
+# 20:06:21.120, 20:06:21,120, 08:06:21 PM), a date before it (ISO's 2026-08-18, with a space or
+# a T; 18.08.2026; 18/08/2026 or 08/18/2026, the order told by the values), a zone after it
+# (Z, UTC, +03:00). The date may be a column of its own just before the time's (Clock.joined).
+_DATE = (
+    r"(?:(?P<y>\d{4})(?P<ys>[-/.])(?P<ym>\d{1,2})(?P=ys)(?P<yd>\d{1,2})"
+    r"|(?P<a>\d{1,2})(?P<ds>[./-])(?P<b>\d{1,2})(?P=ds)(?P<c>\d{4}|\d{2}))"
 )
+_TIME = (
+    r"(?P<H>\d{1,2}):(?P<M>[0-5]\d):(?P<S>[0-5]\d(?:[FRAC]\d+)?)"
+    r"(?:\s?(?P<ampm>[AaPp])\.?[Mm]\.?)?(?P<zone>\s?(?:Z|UTC|GMT)|[+-]\d\d(?::?\d\d)?)?"
+)
+_LEFT, _RIGHT = r"(?<![\d.:/-])", r"(?![\d:.])"
+_CLOCK = re.compile(_LEFT + rf"(?:{_DATE}(?P<join>[ T]))?" + _TIME.replace("FRAC", ".,") + _RIGHT)
+_DATE_CELL = re.compile(_DATE)
+_EPOCH_DAY = 719163  # date(1970, 1, 1).toordinal()
 
 
-def clock_seconds(text: str) -> str:
-    """Clock times in ``text`` as seconds of the day: '20:06:21.5' -> '72381.5'."""
-    return _CLOCK.sub(
-        lambda m: repr(int(m[1]) * 3600 + int(m[2]) * 60 + float(m[3].replace(",", "."))), text
-    )
+@dataclass(frozen=True)
+class Clock:
+    """How a file's time column writes its stamps (see _CLOCK); read as seconds."""
+
+    order: str | None = None  # the date's fields: "ymd", "dmy", "mdy"; None: no date (or left out)
+    zoned: bool = False  # every stamp states its zone: read as UTC
+    joined: bool = False  # the date is the cell before the time's, a column of its own
+    dropped: str | None = None  # a date whose order cannot be told (08/09/2026): left out
+
+
+def clock_of(cells: list[str], before: list[str] | None) -> Clock | str | None:
+    """The Clock of a time column's first cells (``before``: the cells of the column before it,
+    or None); None when they are no clock times, or the first cell that is one unreadably
+    (a date-time in another form, or rows that disagree on having a date or a zone)."""
+    cells = [c.strip().strip('"') for c in cells]
+    found = [_CLOCK.fullmatch(c) for c in cells]
+    if not cells or not any(found):
+        # 21:22, 12:05.123, 18 Aug 2026 21:22:12: a clock, but in no form read here
+        return cells[0] if cells and all(re.search(r"\d:\d", c) for c in cells) else None
+    bad = next((c for c, m in zip(cells, found, strict=True) if not m), None)
+    if bad is not None:
+        return bad if ":" in bad else None
+    joined = False
+    dates = [m for m in found if m["join"]]
+    if not dates and before is not None:
+        cut = [_DATE_CELL.fullmatch(c.strip().strip('"')) for c in before]
+        if all(cut):
+            dates, joined = cut, True
+    for key in ("join", "zone") if not joined else ("zone",):
+        have = [bool(m[key]) for m in found]
+        if any(have) and not all(have):  # some rows dated (or zoned), some not
+            return cells[have.index(not have[0])]
+    order = dropped = None
+    if dates:
+        first = dates[0]
+        if first["y"]:
+            order = "ymd"
+        elif first["ds"] == ".":
+            order = "dmy"  # 18.08.2026, 18.08.26: day first wherever points are written
+        elif len(first["c"]) == 4 and any(int(m["a"]) > 12 for m in dates):
+            order = "dmy"
+        elif len(first["c"]) == 4 and any(int(m["b"]) > 12 for m in dates):
+            order = "mdy"
+        else:  # 08/09/2026; 26/08/18 (year first, or last?)
+            dropped = first[0] if joined else first[0][: first.start("join") - first.start()]
+    return Clock(order, bool(found[0]["zone"]), joined and order is not None, dropped)
+
+
+def _clock_pattern(clock: Clock, sep: str | None) -> re.Pattern:
+    frac = ".," if sep != "," else "."  # 20:06:21,120 in a comma-separated file: no fraction
+    if clock.joined:
+        join = r'"?' + (re.escape(sep) if sep else r"[ \t]+") + r'"?'
+        date = rf"{_DATE}(?P<join>{join})"
+    else:
+        date = rf"(?:{_DATE}(?P<join>[ T]))?"
+    return re.compile(_LEFT + date + _TIME.replace("FRAC", frac) + _RIGHT)
+
+
+def clock_seconds(text: str, clock: Clock | None = None, sep: str | None = None) -> str:
+    """The time stamps in ``text`` as seconds: of the day ('20:06:21.5' -> '72381.5'), or,
+    with a date, since 1970-01-01 (in UTC when zoned, else on the file's own clock). A stamp
+    that does not fit ``clock`` (a row without the others' date or zone, 30.02.2026) is left
+    as it is, for the reader to refuse by its line."""
+    clock = clock or Clock()
+    dated = clock.order is not None
+
+    def seconds(m: re.Match) -> str:
+        if bool(m["zone"]) != clock.zoned or (dated and not m["join"]):
+            return m[0]
+        if not dated and m["join"] and not clock.dropped:
+            return m[0]
+        h = int(m["H"])
+        if m["ampm"]:
+            if not 1 <= h <= 12:
+                return m[0]
+            h = h % 12 + (12 if m["ampm"] in "Pp" else 0)
+        s = h * 3600 + int(m["M"]) * 60 + float(m["S"].replace(",", "."))
+        if dated:
+            if clock.order == "ymd":
+                y, mo, d = int(m["y"]), int(m["ym"]), int(m["yd"])
+            else:
+                y, mo, d = int(m["c"]), int(m["b"]), int(m["a"])
+                if clock.order == "mdy":
+                    mo, d = d, mo
+                if len(m["c"]) == 2:
+                    y += 1900 if y >= 69 else 2000  # as POSIX reads a 2-digit year
+            try:
+                s += (datetime.date(y, mo, d).toordinal() - _EPOCH_DAY) * 86400.0
+            except ValueError:  # no such day
+                return m[0]
+        zone = (m["zone"] or "").strip()
+        if zone[:1] in "+-" and zone:
+            hh, mm = int(zone[1:3]), int(zone[-2:]) if len(zone) > 3 else 0
+            s -= (1 if zone[0] == "+" else -1) * (hh * 3600 + mm * 60)
+        out = repr(s)
+        if clock.joined:  # the date's own column keeps its text (the reader leaves it out)
+            out = m[0][: m.start("join") - m.start()] + m["join"] + out
+        return out
+
+    return _clock_pattern(clock, sep).sub(seconds, text)
 
 
 def from_monitor(raw: bytes) -> bytes:
@@ -350,13 +472,22 @@ def sniff(raw: bytes, path, sensor: str | None = None, flag: str = "--sensor") -
         chosen, sensors = auto, [auto]
     sample = [split(lines[j], sep) for j in content if j >= data_i][:50]
     tj = next((j for j, c in enumerate(cols) if c is not None and c.channel == "t"), None)
-    clock = (
-        tj is not None
-        and bool(sample)
-        and all(len(row) > tj and _CLOCK.fullmatch(row[tj].strip().strip('"')) for row in sample)
-    )
+    clock = None
+    if tj is not None and sample and all(len(row) > tj for row in sample):
+        before = [row[tj - 1] for row in sample] if tj > 0 else None
+        clock = clock_of([row[tj] for row in sample], before)
+        if isinstance(clock, str):
+            at = next(k for k, row in enumerate(sample) if row[tj].strip().strip('"') == clock)
+            line = [j for j in content if j >= data_i][at] + 1
+            raise _unreadable_stamp(names[tj].strip(), clock, path, line)
+    date_j = tj - 1 if clock is not None and clock.joined else None
     # the decimal mark from the numbers, not from a date's points (17.12.2026)
-    cells = [c for row in sample for k, c in enumerate(row) if not (clock and k == tj)]
+    cells = [
+        c
+        for row in sample
+        for k, c in enumerate(row)
+        if not (clock and k in (tj, date_j)) and not _DATE_CELL.fullmatch(c.strip().strip('"'))
+    ]
     decimal = "."
     if any(_DECIMAL_COMMA.match(c) for c in cells) and not any(
         re.match(r"^\s*-?\d+\.\d+", c) for c in cells
@@ -377,7 +508,8 @@ def sniff(raw: bytes, path, sensor: str | None = None, flag: str = "--sensor") -
         units_row=units_row,
         utf16=utf16,
         monitor=monitor,
-        clock=clock,
+        clock=clock is not None,
+        time_format=clock or Clock(),
         sensor=chosen,
         sensors=sensors,
         others=others,
@@ -388,6 +520,17 @@ def sniff(raw: bytes, path, sensor: str | None = None, flag: str = "--sensor") -
         row_counter=_counts_rows([row[0] if row else "" for row in sample]),
         first_step=_even_step([row[0] if row else "" for row in sample], decimal),
     )
+    if clock is not None and clock.dropped:
+        d.notes.append(
+            (
+                f"the dates ({clock.dropped}) read more than one way (which is the day, the "
+                "month?): left out, t = 0 s at the first clock time; write them as 2026-08-18 "
+                "to keep them",
+                f"даты ({clock.dropped}) читаются по-разному (где день, где месяц?): они не "
+                "прочитаны, t = 0 с в первой отметке времени суток; запишите их как 2026-08-18, "
+                "чтобы сохранить",
+            )
+        )
     if rows == 2:
         shown = next(
             (n for n, c in zip(names, cols, strict=True) if c and c.channel in TRIADS), names[-1]
@@ -786,6 +929,26 @@ _HEADER_FOR = {
     7: "t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps",
     10: "t_s,acc_x_g,acc_y_g,acc_z_g,gyr_x_dps,gyr_y_dps,gyr_z_dps,mag_x_uT,mag_y_uT,mag_z_uT",
 }
+
+
+def _unreadable_stamp(name: str, cell: str, path, line: int) -> DataFormatError:
+    """A time column of clock times of which one is in no form imukit reads."""
+    return DataFormatError(
+        Text(
+            "the time column '{c}' holds '{v}', a time stamp imukit cannot read (or unlike "
+            "the rows before it); write every stamp alike, as 2026-08-18 21:22:12.123 (a T, "
+            "Z or +03:00 may follow ISO 8601), 18.08.2026 21:22:12,123 or 21:22:12.123, or as "
+            "seconds",
+            "в столбце времени «{c}» записано «{v}» — метка времени, которую imukit не может "
+            "прочитать (или не такая, как в строках выше); запишите все метки одинаково: "
+            "2026-08-18 21:22:12.123 (по ISO 8601 можно с T, Z или +03:00), "
+            "18.08.2026 21:22:12,123 или 21:22:12.123, либо в секундах",
+            c=name,
+            v=cell if len(cell) <= 40 else cell[:39] + "…",
+        ),
+        path=path,
+        line=line,
+    )
 
 
 def _no_header(first: str, sep: str | None, line: int, path) -> DataFormatError:

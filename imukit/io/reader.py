@@ -552,6 +552,9 @@ def _plan(
     for j, (name, col) in enumerate(zip(d.names, d.columns, strict=True)):
         if not name or j in d.others:  # another sensor's column (--sensor)
             continue
+        if d.clock and d.time_format.joined and j + 1 < len(d.columns) and d.columns[j + 1]:
+            if d.columns[j + 1].channel == "t":  # the date of the time column after it: read
+                continue
         index_time = col is not None and col.channel == "t" and _is_index(d, j)
         if index_time and rate is None:
             raise DataFormatError(
@@ -1316,7 +1319,7 @@ def _read_rows(
         text = chunk.decode(codec, errors="replace")
         text = point_decimals(text, d)
         if d.clock:
-            text = clock_seconds(text)
+            text = clock_seconds(text, d.time_format, d.sep)
         if last is not None:
             text, cut = _cut_last(text, chunk, codec, line0, last, tail, d, usecols + ex.active)
             if not text.strip():
@@ -1386,7 +1389,8 @@ def _read_rows(
     if rate is None:
         t = out.pop("t")
         t0 = to_si(t_raw0, plan["t"][0][1])
-        if d.clock:  # past midnight the clock starts the day again: the day goes on
+        if d.clock and d.time_format.order is None:
+            # past midnight a clock without a date starts the day again: the day goes on
             t[1:] += 86400.0 * np.cumsum(np.diff(t) < -43200.0)
     else:
         if bad_lines or header_resets:
@@ -1412,7 +1416,19 @@ def _read_rows(
             ).pair()
         )
     meta = dict(d.meta) if d.meta else {}
-    if abs(t0) >= EPOCH_S:
+    if d.clock and d.time_format.order is not None and not d.time_format.zoned:
+        # a date and a time of day in no stated zone: the logger's own clock, not UTC
+        meta.update(timebase.local_origin(t0))
+        notes.append(
+            Text(
+                "t = 0 s at the first time stamp, {when} (the logger's clock; no time zone stated)",
+                "t = 0 с в первой метке времени, {when_ru} (часы регистратора; часовой пояс не "
+                "указан)",
+                when=meta["start_local"].replace("T", " "),
+                when_ru=meta["start_local"].replace("T", " ").replace(".", ","),
+            ).pair()
+        )
+    elif abs(t0) >= EPOCH_S:
         meta.update(timebase.origin(t0))  # Unix time of the first sample: t counts from it
     elif d.clock:  # seconds of the day are no origin to keep: t = 0 at the first clock time
         h, m = divmod(t0, 3600.0)

@@ -49,6 +49,19 @@ def origin(unix_s: float) -> dict:
     return out
 
 
+def local_origin(seconds: float) -> dict:
+    """The metadata of a recording whose t = 0 is a date and time on the logger's own clock,
+    in no stated zone (``seconds`` counted from 1970-01-01 00:00 on that clock): the number
+    (``local_origin_s``) and the same date-time, ISO 8601 without a zone (``start_local``)."""
+    out = {"local_origin_s": float(seconds)}
+    try:
+        when = datetime.datetime(1970, 1, 1) + datetime.timedelta(seconds=float(seconds))
+    except (OverflowError, ValueError):
+        return out
+    out["start_local"] = when.isoformat(timespec="milliseconds")
+    return out
+
+
 @dataclass(frozen=True)
 class Gap:
     """Samples missing between ``t0`` (the last stamp before) and ``t1`` (the first after)."""
