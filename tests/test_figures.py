@@ -110,12 +110,39 @@ def _svg_problems(root, lang: str) -> list[str]:
     return bad
 
 
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    """One drawing per demo and language serves the three rules: the figure as ``finish`` leaves
+    it (the look applied, saved as SVG with its text kept as text), and that SVG's root."""
+    cache = {}
+
+    def get(name: str, lang: str):
+        if (name, lang) not in cache:
+            import matplotlib
+
+            from imukit.plots import style
+            from imukit.plots.common import finish
+            from imukit.plots.registry import draw
+
+            style.configure()
+            with matplotlib.rc_context({"svg.fonttype": "none"}):
+                fig = draw(name, lang=lang)
+                path = finish(fig, tmp_path_factory.mktemp("svg") / f"{name}-{lang}.svg", lang=lang)
+            # closing it in finish left the figure a bare canvas: the checks draw it with Agg
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+            FigureCanvasAgg(fig)
+            cache[name, lang] = (fig, ET.parse(path).getroot())
+        return cache[name, lang]
+
+    return get
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
-def test_demo_text_is_readable_from_the_back_row(name, lang, tmp_path):
-    root = _saved_svg(name, lang, tmp_path)
-    assert _svg_problems(root, lang) == [], name
+def test_demo_text_is_readable_from_the_back_row(name, lang, drawn):
+    assert _svg_problems(drawn(name, lang)[1], lang) == [], name
 
 
 def test_the_svg_checks_can_fail(tmp_path):
@@ -233,37 +260,15 @@ def _crowded(fig) -> list[str]:
 @pytest.mark.slow
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
-def test_no_legend_covers_the_data(name, lang):
-    from imukit.plots import style
-    from imukit.plots.registry import draw
-
-    style.configure()
-    fig = draw(name, lang=lang)
-    style.apply(fig, lang)
-    try:
-        assert _covered(fig) == []
-    finally:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
+def test_no_legend_covers_the_data(name, lang, drawn):
+    assert _covered(drawn(name, lang)[0]) == []
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
-def test_no_text_overlaps_another(name, lang):
-    from imukit.plots import style
-    from imukit.plots.registry import draw
-
-    style.configure()
-    fig = draw(name, lang=lang)
-    style.apply(fig, lang)
-    try:
-        assert _crowded(fig) == []
-    finally:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
+def test_no_text_overlaps_another(name, lang, drawn):
+    assert _crowded(drawn(name, lang)[0]) == []
 
 
 def test_the_crowding_check_can_fail():
@@ -412,7 +417,7 @@ def test_russian_ticks_have_decimal_commas():
 
 
 @pytest.mark.parametrize("size", [None, (13.33, 7.5), (10.0, 7.5)])
-def test_a_short_log_panel_labels_every_decade(size):
+def test_a_short_log_panel_labels_every_decade(size, drawn):
     # the noise demo's Allan panels span 4.4 decades each in about 100 pt of height: with
     # matplotlib's own spacing the first was labelled only at 10 and 0,001
     import math
@@ -424,8 +429,11 @@ def test_a_short_log_panel_labels_every_decade(size):
 
     style.configure(size=size)
     try:
-        fig = draw("noise", lang="ru")
-        style.apply(fig, "ru")
+        if size is None:  # its own size: the figure the checks above drew
+            fig = drawn("noise", "ru")[0]
+        else:
+            fig = draw("noise", lang="ru")
+            style.apply(fig, "ru")
         fig.canvas.draw()
         for ax in fig.axes:
             if ax.get_yscale() != "log":
