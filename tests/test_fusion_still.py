@@ -61,11 +61,12 @@ def test_uncalibrated_still_board_stays_level_for_a_minute():
     _check(60.0, 4242)
 
 
+# the seed is the acceptance test; one more seed is a sweep (`pytest -m sweep`; seeds 1
+# and 99 pass too: run them by hand when the filters change)
 @pytest.mark.slow
-@pytest.mark.parametrize("seed", [4242, 7])
+@pytest.mark.parametrize("seed", [4242, pytest.param(7, marks=pytest.mark.sweep)])
 def test_uncalibrated_still_board_stays_level_for_ten_minutes(seed):
-    # the seed and one more (seeds 1 and 99 pass too: run them by hand when the filters
-    # change); the run without the estimate, which shows the test can fail, is the minute's above
+    # the run without the estimate, which shows the test can fail, is the minute's above
     _check(600.0, seed, compare_without=False)
 
 
