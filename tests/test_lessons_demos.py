@@ -17,8 +17,18 @@ def _skip_unless_written(demo):
         pytest.skip(f"demo {demo.name}: {module} is not written yet")
 
 
+# The command's path is one for every demo, and tests/test_figures.py draws every demo in both
+# languages with Agg and saves it: two demos (one English, one Russian) stay in the default run,
+# every demo is a sweep (`pytest -m sweep`).
+HEADLESS = {"accel", "gyro"}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("demo", DEMOS, ids=[d.name for d in DEMOS])
+@pytest.mark.parametrize(
+    "demo",
+    [d if d.name in HEADLESS else pytest.param(d, marks=pytest.mark.sweep) for d in DEMOS],
+    ids=[d.name for d in DEMOS],
+)
 def test_demo_writes_a_png_headless(demo, run_cli, tmp_path, monkeypatch):
     _skip_unless_written(demo)
     monkeypatch.delenv("DISPLAY", raising=False)
