@@ -205,7 +205,7 @@ def test_a_field_that_grows_past_its_panel_widens_it_without_a_full_redraw():
     from imukit.sim.motions import tumble
 
     rate = 100.0
-    rec, _ = simulate(tumble(20.0), "course", rate_hz=rate, rng=6)
+    rec, _ = simulate(tumble(10.0), "course", rate_hz=rate, rng=6)  # 250 frames at 30 per s
     grow = 1.0 + 2.0 * rec.t / rec.t[-1]  # ×3 by the end
     rec = Recording(rec.t, acc=rec.acc, gyr=rec.gyr, mag=rec.mag * grow[:, None])
     state = live.State(["acc", "gyr", "mag"], "madgwick", rate)
