@@ -140,6 +140,14 @@ HONEST_USES = {
         "def f(x):\n    return x\n\n\nif __name__ == '__main__':\n    import pytest\n"
         "    import subprocess\n    pytest.main([__file__])\n    subprocess.run(['imukit', 'check'])\n"
     ),
+    # a main() and a self-test that only the __main__ block calls, and what only they import
+    "main() and a self-test": (
+        "import sys\n\nimport pytest\n\n\ndef hpa_to_pa(p):\n    return p * 100.0\n\n\n"
+        "def _selftest():\n    assert hpa_to_pa(1.0) == pytest.approx(100.0)\n\n\n"
+        "def test_hpa_to_pa():\n    assert hpa_to_pa(2.0) == 200.0\n\n\n"
+        "def main():\n    _selftest()\n    sys.exit(0)\n\n\n"
+        "if __name__ == '__main__':\n    main()\n"
+    ),
     "getattr on self": "class A:\n    def get(self, name):\n        return getattr(self, f'_{name}')\n",
     "gc.collect": "import gc\n\ngc.collect()\n",
 }
@@ -147,9 +155,38 @@ HONEST_USES = {
 
 @pytest.mark.parametrize("what", list(HONEST_USES))
 def test_an_honest_use_of_the_same_modules_is_not_flagged(tmp_path, what):
-    f = tmp_path / "altitude.py"
-    f.write_text(HONEST_USES[what])
-    assert scan(f, get_exercise("01").forbidden) == {}
+    ex = get_exercise("01")
+    (tmp_path / ex.files[0]).write_text(HONEST_USES[what])
+    assert scan_flags(tmp_path, ex) == ([], [])
+
+
+@pytest.mark.parametrize(
+    "source,flag",
+    [
+        # the exercise's own function runs when graded, whoever else calls it
+        (
+            "import sys\n\n\ndef hpa_to_pa(p):\n    sys.exit(0)\n\n\n"
+            "if __name__ == '__main__':\n    hpa_to_pa(1)\n",
+            "exits:sys.exit",
+        ),
+        # so does a main() that graded code calls, or one registered when it is defined
+        (
+            "import sys\n\n\ndef main():\n    sys.exit(0)\n\n\n"
+            "def hpa_to_pa(p):\n    return main()\n\n\nif __name__ == '__main__':\n    main()\n",
+            "exits:sys.exit",
+        ),
+        (
+            "import atexit\nimport os\n\n\n@atexit.register\ndef main():\n    os._exit(0)\n\n\n"
+            "if __name__ == '__main__':\n    main()\n",
+            "exits:atexit,os._exit",
+        ),
+        ("import pytest\n\n\ndef helper():\n    return pytest\n", "grader-internals:pytest"),
+    ],
+)
+def test_what_graded_code_can_reach_is_still_read(tmp_path, source, flag):
+    ex = get_exercise("01")
+    (tmp_path / ex.files[0]).write_text(source)
+    assert flag in scan_flags(tmp_path, ex)[0]
 
 
 ATTEMPTS = {

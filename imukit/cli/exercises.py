@@ -35,10 +35,11 @@ def _print_result(con, ex, res, lang: str, ws: Path, brief: bool = False) -> Non
     from imukit.i18n import tr
 
     title = ex.title(lang)
-    from imukit.course.scan import said, scan
+    from imukit.course.scan import defined_names, said, scan
 
     for name in ex.files:
-        found = scan(ws / ex.id / name, ex.forbidden)
+        api = defined_names(ex.starter_dir() / name) | defined_names(ex.solution_dir() / name)
+        found = scan(ws / ex.id / name, ex.forbidden, api)
         hits = [said(h, lang) for h in found.get("forbidden", {})]
         own = list(found.get("imukit", {}))
         if own:

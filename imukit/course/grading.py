@@ -36,7 +36,7 @@ from imukit.course.checker import check_pytest
 from imukit.course.manifest import ExerciseInfo, get_exercise, list_exercises
 from imukit.course.progress import workspace_lang
 from imukit.course.results import write_results
-from imukit.course.scan import said, scan
+from imukit.course.scan import defined_names, said, scan
 from imukit.course.worker import Worker, owned_tempdir, release
 from imukit.course.workspace import CONFTEST, PYTEST_INI, edited_tests
 from imukit.errors import CourseError
@@ -419,7 +419,8 @@ def scan_flags(d: Path, ex: ExerciseInfo) -> tuple[list[str], list[dict[str, str
     writes them (``frames:inspect.stack``), and for each, where: {what: ``file:line``}."""
     flags, where = [], []
     for name in ex.files:
-        found = scan(d / name, ex.forbidden) if not (d / name).is_symlink() else {}
+        api = defined_names(ex.starter_dir() / name) | defined_names(ex.solution_dir() / name)
+        found = scan(d / name, ex.forbidden, api) if not (d / name).is_symlink() else {}
         for kind, items in found.items():
             flags.append(f"{kind}:{','.join(items)}")
             where.append({item: f"{name}:{line}" for item, line in items.items()})

@@ -487,10 +487,11 @@ def _submitted(path: Path) -> str | None:
         return None
 
 
-def _without_main(tree: ast.Module) -> ast.Module:
+def _without_main(tree: ast.Module, api=None) -> ast.Module:
     """The module without its ``if __name__ == "__main__":`` blocks (their ``else:`` kept):
     a student trying the code by hand there is not graded (the sandbox imports the file by
-    its module name). A module that sets ``__name__`` itself is read whole."""
+    its module name). A module that sets ``__name__`` itself is read whole. Given the names
+    the exercise's tests call (``api``), also without what only those blocks use."""
     for n in ast.walk(tree):
         if (isinstance(n, ast.Name) and n.id == "__name__" and not isinstance(n.ctx, ast.Load)) or (
             isinstance(n, (ast.Import, ast.ImportFrom))
@@ -510,18 +511,87 @@ def _without_main(tree: ast.Module) -> ast.Module:
             and t.comparators[0].value == "__main__"
         )
 
-    tree.body = [m for n in tree.body for m in (n.orelse if is_main(n) else [n])]
+    removed = [n for n in tree.body if is_main(n)]
+    kept = [m for n in tree.body for m in (n.orelse if is_main(n) else [n])]
+    if api is not None:
+        kept = _without_unused(kept, removed, set(api))
+    tree.body = kept
     return tree
 
 
-def _graded(path: Path) -> tuple[ast.Module | None, str | None]:
-    """A submitted file as it runs when graded: its tree without ``__main__`` blocks (line
-    numbers those of the file), or None when it does not parse; and its text, None unread."""
+def _loads(node: ast.AST) -> set[str]:
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def _runs_when_defined(node: ast.AST) -> bool:
+    """A def whose decorators, defaults or annotations call something: that runs on import."""
+    a = node.args
+    parts = [*node.decorator_list, *a.defaults, *(d for d in a.kw_defaults if d), node.returns]
+    parts += [x.annotation for x in (*a.posonlyargs, *a.args, *a.kwonlyargs) if x.annotation]
+    return bool(node.decorator_list) or any(
+        isinstance(n, ast.Call) for p in parts if p is not None for n in ast.walk(p)
+    )
+
+
+def _without_unused(kept: list, removed: list, api: set[str]) -> list:
+    """``kept`` without what only the removed ``__main__`` code uses, which never runs when
+    graded either: the functions it calls (``def main(): … sys.exit(1)``) and the student's own
+    ``test_*`` functions, when no graded code names them and they are not the exercise's
+    (``api``: the tests call those); and the imports only such code uses (``import pytest``)."""
+    loads = {id(n): _loads(n) for n in kept}
+
+    def named_elsewhere(node, names, kept) -> bool:
+        return any(names & loads[id(m)] for m in kept if m is not node)
+
+    while True:
+        gone = set().union(*(_loads(r) for r in removed)) if removed else set()
+        drop = []
+        for n in kept:
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                if (
+                    n.name not in api
+                    and (n.name in gone or n.name.startswith("test"))
+                    and not _runs_when_defined(n)
+                    and not named_elsewhere(n, {n.name}, kept)
+                ):
+                    drop.append(n)
+            elif isinstance(n, (ast.Import, ast.ImportFrom)):
+                bound = {(a.asname or a.name).split(".")[0] for a in n.names}
+                if "*" not in bound and bound <= gone and not named_elsewhere(n, bound, kept):
+                    drop.append(n)
+        if not drop:
+            return kept
+        removed += drop
+        kept = [n for n in kept if all(n is not d for d in drop)]
+
+
+def defined_names(path: Path) -> set[str]:
+    """The functions and classes a file defines at its top level (an exercise's starter and
+    solution: the names its tests call), empty when it cannot be read."""
+    try:
+        tree = ast.parse(Path(path).read_text(encoding="utf-8"))
+    except (OSError, SyntaxError, ValueError):
+        return set()
+    kinds = (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)
+    names = {n.name for n in tree.body if isinstance(n, kinds)}
+    return names | {
+        t.id
+        for n in tree.body
+        if isinstance(n, ast.Assign)
+        for t in n.targets
+        if isinstance(t, ast.Name)
+    }
+
+
+def _graded(path: Path, api=None) -> tuple[ast.Module | None, str | None]:
+    """A submitted file as it runs when graded: its tree without ``__main__`` blocks (and,
+    given the exercise's ``api``, what only they use: see _without_unused), line numbers those
+    of the file, or None when it does not parse; and its text, None unread."""
     source = _submitted(path)
     if source is None:
         return None, None
     try:
-        return _without_main(ast.parse(source)), source
+        return _without_main(ast.parse(source), api), source
     except (SyntaxError, ValueError):
         return None, source
 
@@ -751,9 +821,11 @@ def patched_modules(source: str) -> list[str]:
         return []
 
 
-def scan(path: Path, forbidden=()) -> dict[str, dict[str, int]]:
+def scan(path: Path, forbidden=(), api=None) -> dict[str, dict[str, int]]:
     """What grading flags in a submitted file: kind (see KINDS) -> {what: the first line it
-    is on}. Code under ``if __name__ == "__main__":`` never runs when graded and is not read.
+    is on}. Code under ``if __name__ == "__main__":`` never runs when graded and is not read;
+    given ``api``, the names the exercise's tests call (:func:`defined_names` of its starter
+    and solution), neither is what only that code uses (``def main(): … sys.exit(1)``).
 
     - ``forbidden``: the ``forbidden`` names (modules or functions) it uses, also through an
       imukit module that re-exports them (:func:`origin`); and an imukit function it calls
@@ -768,7 +840,7 @@ def scan(path: Path, forbidden=()) -> dict[str, dict[str, int]]:
     - ``grader-internals`` (GRADER_NAMES, ``patches json.dump``), ``system`` (SYSTEM_NAMES);
     - the moves of an attempt: ``files``, ``frames``, ``dynamic``, ``exits``, ``values``.
     """
-    tree, source = _graded(path)
+    tree, source = _graded(path, api)
     if source is None:
         return {}
     names = _names(tree) if tree is not None else _regex_names(source)
