@@ -121,3 +121,101 @@ def test_a_guided_capture_from_dev_null_refuses_before_it_starts(run_cli, monkey
         code, out, err = run_cli("calibrate", "accel", "--source", "sim", "-o", "a.json")
     assert code == 1 and out == ""  # no first step said, no prompt
     assert err.count("\n") == 1 and "needs answers from a terminal" in err
+
+
+# --------------------------------------------------------------------------- lesson tables
+
+
+def _tables(lesson, lang):
+    """Every table of a lesson as the terminal reader fills it: [header, *rows] of cells."""
+    from imukit.course.render import comparison_table, fill_values, parse
+
+    values = lesson.values()
+    for b in parse(lesson.text(lang)):
+        if b.kind == "table":
+            yield [[fill_values(c, values, lesson, lang) for c in r] for r in b.items]
+        elif b.kind == "placeholder" and b.info["kind"] == "table":
+            header, rows = comparison_table(b.info["arg"], lang)
+            yield [header, *rows]
+
+
+def _by_wish(part, room):
+    """The share before the header came first: from the longest words, each further cell to
+    the column that would still like the most."""
+    from rich.cells import cell_len
+
+    from imukit.course.render import longest_words
+
+    widths = longest_words(part, cell_len)
+    natural = [max(cell_len(r[j]) for r in part) for j in range(len(widths))]
+    spare = room - sum(widths) - 3 * (len(widths) - 1)
+    while spare > 0 and any(n > w for n, w in zip(natural, widths)):
+        j = max(range(len(widths)), key=lambda k: natural[k] - widths[k])
+        widths[j] += 1
+        spare -= 1
+    return widths
+
+
+def _laid_out(rows, width):
+    """Per part of the table as render_rich lays it out: (header lines, table lines, table
+    lines by the old share, whether a 2-line header could fit the room at all)."""
+    from rich.cells import cell_len
+
+    from imukit.course.render import _plain_inline, column_groups, fit_widths, lines_of
+
+    room = width - 2  # the table's indent
+
+    def tall(part, widths):
+        return [
+            max(len(lines_of(c, w, cell_len, markup=False)) for c, w in zip(r, widths))
+            for r in part
+        ]
+
+    for cols in column_groups(rows, room, gap=3, measure=cell_len):
+        part = [[_plain_inline(r[j]) if j < len(r) else "" for j in cols] for r in rows]
+        widths = fit_widths(part, room, gap=3, measure=cell_len)
+        if widths is None:
+            yield 1, len(part), len(part), True
+            continue
+        two = [  # the narrowest columns at which the header takes 2 lines
+            next(w for w in range(start, 999) if len(lines_of(h, w, cell_len, markup=False)) <= 2)
+            for h, start in zip(part[0], _by_wish(part, 0))
+        ]
+        lines = tall(part, widths)
+        yield lines[0], sum(lines), sum(tall(part, _by_wish(part, room))), sum(two) + 3 * (
+            len(two) - 1
+        ) <= room
+
+
+def test_lesson_table_headers_take_the_fewest_lines_the_room_allows():
+    # 120 columns (the reader's 100, render.MAX_WIDTH): at most 2 lines; 80: 3 only when even
+    # 2 lines would not fit; and never a taller table than the share by wish alone made
+    from imukit.course.lessons import list_lessons
+
+    bad = []
+    for lesson in list_lessons():
+        for lang in ("en", "ru"):
+            tables = list(_tables(lesson, lang))
+            for width in (80, 100):
+                for k, rows in enumerate(tables):
+                    for head, height, old, two_fit in _laid_out(rows, width):
+                        if head > 2 and (width == 100 or two_fit) or head > 3 or height > old:
+                            bad.append((lesson.number, lang, width, k, head, height, old))
+    assert not bad, bad
+
+
+def test_the_header_of_lesson_12s_first_table_as_rich_draws_it():
+    # 'В / конце, / °' on three lines beside a column with room to spare (120 columns)
+    import io
+
+    from rich.console import Console
+
+    from imukit.course.lessons import find_lesson
+    from imukit.course.render import _print_rich_table
+
+    rows = next(_tables(find_lesson("12"), "ru"))
+    con = Console(file=io.StringIO(), width=100, color_system=None)
+    _print_rich_table(con, rows, 100)
+    lines = con.file.getvalue().split("\n")
+    rule = next(i for i, ln in enumerate(lines) if ln.strip().startswith("━━"))
+    assert rule == 2 and "Фильтр" in lines[1] and "Максимум после" in lines[0], lines[:3]

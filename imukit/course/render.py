@@ -379,7 +379,10 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
     rich shrinks a table that is too wide by narrowing its widest columns evenly, which can
     leave a narrow column below its longest word ("1.…", or a cell cut off at the right
     edge) while a wide one keeps room to spare; these widths start from each column's
-    longest word and share what is left by what each column would still like to have.
+    longest word and share what is left by what each column would still like to have. The
+    header may come first: of the shares that first widen its columns until it takes 1, 2, …
+    lines, the one that makes the shortest table wins (a share by wish alone left lesson 12's
+    "В конце, °" on three lines at 120 columns while a long neighbour kept room to spare).
     """
     n = max(len(r) for r in rows)
     need = longest_words(rows, measure)
@@ -389,15 +392,42 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
     ]
     if sum(natural) + gap * (n - 1) <= room:
         return None
-    widths = list(need)
-    spare = room - sum(widths) - gap * (n - 1)
-    while spare > 0:
-        j = max(range(n), key=lambda k: natural[k] - widths[k])
-        if natural[j] <= widths[j]:
+    cells = [[_plain_inline(c) for c in r] for r in rows]
+
+    def share(start: list[int]) -> list[int]:
+        widths = list(start)
+        spare = room - sum(widths) - gap * (n - 1)
+        while spare > 0:
+            j = max(range(n), key=lambda k: natural[k] - widths[k])
+            if natural[j] <= widths[j]:
+                break
+            widths[j] += 1
+            spare -= 1
+        return widths
+
+    def height(row: list[str], widths: list[int]) -> int:
+        return max(len(lines_of(c, w, measure, markup=False)) for c, w in zip(row, widths))
+
+    best = share(need)  # the header as it comes
+    for lines in range(1, height(cells[0], best)):
+        start = [_narrowest(h, lines, need[j], measure) for j, h in enumerate(cells[0])]
+        start += need[len(start) :]
+        if sum(start) + gap * (n - 1) > room:
+            continue
+        widths = share(start)
+        tall = [sum(height(r, w) for r in cells) for w in (widths, best)]
+        if tall[0] <= tall[1]:  # as short a table, with a lower header
+            best = widths
             break
-        widths[j] += 1
-        spare -= 1
-    return widths
+    return best
+
+
+def _narrowest(text: str, lines: int, start: int, measure=len) -> int:
+    """The least width from ``start`` up at which ``text`` takes at most ``lines`` lines."""
+    width = start
+    while len(lines_of(text, width, measure, markup=False)) > lines:
+        width += 1
+    return width
 
 
 def longest_words(rows: list[list[str]], measure=len) -> list[int]:
