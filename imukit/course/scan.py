@@ -282,7 +282,10 @@ def _calls(name: str) -> tuple[str, ...]:
         package = _package(module)
         for n in ast.walk(node):  # the imports a function makes when it runs
             resolve.update(_imported(n, package))
-        refs = [n for n in ast.walk(node) if isinstance(n, (ast.Name, ast.Attribute))]
+        # what runs: the body, decorators and defaults; not the annotations (type hints)
+        a = node.args
+        parts = [*node.body, *node.decorator_list, *a.defaults, *(d for d in a.kw_defaults if d)]
+        refs = [n for p in parts for n in ast.walk(p) if isinstance(n, (ast.Name, ast.Attribute))]
     cls = qual.split(".")[0] if "." in qual else None
     for n in refs:
         d = _dotted(n)
