@@ -6,14 +6,10 @@ import pytest
 
 from imukit.i18n import figure_saved
 
+# demo, plot, allan, calibrate, fuse, drift --zupt and altitude say it in
+# tests/test_figures.py::test_every_save_takes_size_dpi_and_style, from the run that checks
+# their --size and --dpi (one run of each command for both)
 _COMMANDS = {
-    "demo": ("demo", "gyro"),
-    "plot": ("plot", "walk"),
-    "allan": ("allan", "static"),
-    "calibrate accel": ("calibrate", "accel", "six_position", "-o", "{tmp}/a.json"),
-    "fuse": ("fuse", "tumble", "--no-mag"),
-    "drift --zupt": ("drift", "walk", "--zupt"),
-    "altitude": ("altitude", "stairs"),
     "live": ("live", "--source", "sim", "--seconds", "1"),
 }
 

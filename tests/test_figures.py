@@ -465,10 +465,13 @@ _SAVES = {
 @pytest.mark.slow
 @pytest.mark.parametrize("command", list(_SAVES))
 def test_every_save_takes_size_dpi_and_style(command, run_cli, tmp_path):
-    """--size, --dpi and --style reach the saved figure of every command that saves one."""
+    """--size, --dpi and --style reach the saved figure of every command that saves one, and
+    the command says it saved it in the words every command uses (imukit.i18n.figure_saved;
+    tests/test_figure_saved.py checks the commands not listed here)."""
     import matplotlib.image as mpimg
 
     from imukit import datasets
+    from imukit.i18n import figure_saved
     from imukit.plots import style
 
     names = set(datasets.names())
@@ -476,14 +479,16 @@ def test_every_save_takes_size_dpi_and_style(command, run_cli, tmp_path):
         str(datasets.path(a)) if a in names else a.format(tmp=tmp_path) for a in _SAVES[command]
     ]
     out = tmp_path / "f.png"
+    lang = "ru" if len(command) % 2 else "en"  # both languages across the set
     try:
-        code, _, err = run_cli(
-            *args, "--save", out, "--size", "6x4", "--dpi", "50", "--style", "paper"
+        code, said, err = run_cli(
+            *args, "--save", out, "--size", "6x4", "--dpi", "50", "--style", "paper", "--lang", lang
         )
     finally:
         style.configure()  # in-process: leave the default look to the tests that follow
     assert code == 0, err
     assert mpimg.imread(out).shape[:2] == (200, 300)
+    assert figure_saved(out).render(lang) in said.splitlines(), (said, err)
 
 
 def test_recording_title_names_the_file_once():
