@@ -141,3 +141,88 @@ def test_a_later_stamp_without_the_date_or_on_no_day_is_refused_by_its_line(tmp_
 
         with pytest.raises(DataFormatError, match=r"line 252: not a number in column time"):
             load(_dated(tmp_path, "late.csv", stamp))
+
+
+# --- a maker's clocks -----------------------------------------------------------------------
+
+W32 = 2**32
+
+
+def _log(tmp_path, head, stamps, sep=",", comma=False, name="log.csv"):
+    """A 100 Hz accelerometer log (z: 1 g, x: the row number / 1000) with these stamp cells."""
+    rows = []
+    for k, s in enumerate(stamps):
+        cells = [str(s), f"{k / 1000:.3f}", "0", "1"]
+        rows.append(sep.join(c.replace(".", ",") if comma else c for c in cells))
+    path = tmp_path / name
+    path.write_text(
+        sep.join([head, "acc_x_g", "acc_y_g", "acc_z_g"]) + "\n" + "\n".join(rows) + "\n"
+    )
+    return path
+
+
+def _notes(rec):
+    return " | ".join(en for en, _ in rec.meta["read"]["notes"])
+
+
+def test_a_millis_counter_that_rolls_over_goes_on_and_is_no_unix_time(tmp_path):
+    # millis() 0.5 s before its 2³² ms wrap (49.7 days up): it was read as a board reset, and
+    # its 4.3·10⁶ s as Unix time, "started: 1970-02-19"
+    rec = load(_log(tmp_path, "millis", (W32 - 500 + 10 * np.arange(300)) % W32))
+    np.testing.assert_allclose(np.diff(rec.t), 0.01, atol=1e-6)
+    assert len(rec.segments()) == 1 and "resets" not in rec.meta
+    assert "start_utc" not in rec.meta and rec.t[0] == pytest.approx(4294966.796)
+    assert "roll over 1 time(s) by 2³² ms (a 32-bit millis() counter" in _notes(rec)
+
+
+def test_a_micros_wrap_and_a_reset_in_one_log(tmp_path):
+    us = np.r_[(W32 - 1_000_000 + 10_000 * np.arange(300)) % W32, 2345 + 10_000 * np.arange(300)]
+    rec = load(_log(tmp_path, "t_us", us))
+    assert [(s.start, s.reason) for s in rec.segments()] == [(0, "start"), (300, "reset")]
+    np.testing.assert_allclose(np.diff(rec.t), 0.01, atol=1e-6)  # shifted to follow on
+    notes = _notes(rec)
+    assert "2³² µs" in notes and "no new segment" in notes and "time restarts at line 302" in notes
+    np.testing.assert_allclose(rec.acc[:, 0] / 9.80665, np.arange(600) / 1000, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "head, stamps, sep, comma, start",
+    [
+        ("time (min)", [f"{k / 6000:.7f}" for k in range(300)], ",", False, None),
+        ("Время, мин", [f"{k / 6000:.7f}" for k in range(300)], ";", True, None),
+        ("t_h", [f"{k / 360000:.9f}" for k in range(300)], ",", False, None),
+        ("unix_ms", [1787097598500 + 10 * k for k in range(300)], ",", False, "23:59:58.500Z"),
+        ("epoch (s)", [f"{1787097598.5 + k / 100:.2f}" for k in range(300)], ",", False,
+         "23:59:58.500Z"),
+        ("Время, с", [f"{1787097598.5 + k / 100:.2f}" for k in range(300)], ";", True,
+         "23:59:58.500Z"),
+    ],
+)  # fmt: skip
+def test_minutes_hours_and_unix_time_are_read(tmp_path, head, stamps, sep, comma, start):
+    rec = load(_log(tmp_path, head, stamps, sep, comma))
+    np.testing.assert_allclose(rec.t - rec.t[0], np.arange(300) / 100, atol=2e-4)
+    assert rec.sample_rate == pytest.approx(100, rel=1e-3)
+    assert rec.meta.get("start_utc") == (start and "2026-08-18T" + start)
+
+
+def test_unix_time_without_a_unit_is_refused_with_its_step(tmp_path):
+    path = _log(tmp_path, "timestamp", [f"{1787097598.5 + k / 100:.2f}" for k in range(300)])
+    with pytest.raises(
+        DataFormatError, match=r"its rows step by 0\.01, 100 Hz in s: give --units t=s"
+    ):
+        load(path)
+
+
+def test_rows_sorted_by_another_column_are_refused_without_even_time(tmp_path):
+    # Excel sorted by acc_x: every stamp there, out of order; --even-time cannot mend it
+    order = np.argsort(np.sin(np.arange(300) * 1.7))
+    rows = [f"{k * 10},{np.sin(k * 1.7):.4f},0,1" for k in order]
+    path = tmp_path / "sorted.csv"
+    path.write_text("t_ms,acc_x_g,acc_y_g,acc_z_g\n" + "\n".join(rows) + "\n")
+    for even in (False, True):
+        with pytest.raises(DataFormatError, match="too disordered") as err:
+            load(path, even_time=even)
+        en, ru = err.value.message("en"), err.value.message("ru")
+        assert "steps go back: the rows sorted by another column?); sort the rows by the time" in en
+        assert "--even-time" not in en and "--even-time" not in ru
+        assert "строки отсортированы по другому столбцу?); отсортируйте строки по столбцу" in ru

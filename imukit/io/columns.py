@@ -22,6 +22,7 @@ QUANTITY_NAMES: dict[str, str] = {
     **dict.fromkeys(("время", "отметка времени", "метка времени"), "t"),
     # a date-time column (dialect.clock_of reads its stamps)
     **dict.fromkeys(("datetime", "date time", "date/time", "дата и время", "дата/время"), "t"),
+    **dict.fromkeys(("unix", "unix time", "unixtime", "epoch", "epoch time", "posix time"), "t"),
     **dict.fromkeys(("acc", "accel", "accelerometer", "acceleration", "a"), "acc"),
     **dict.fromkeys(("total acceleration", "specific force"), "acc"),
     **dict.fromkeys(("gf", "g force"), "acc"),  # Physics Toolbox's gFx: g-force, in g (G_FORCE)
@@ -45,6 +46,8 @@ UNIT_NAMES: dict[str, str] = {
     **dict.fromkeys(("ms", "мс", "millis"), "ms"),  # t_millis, t_micros: Arduino's clock calls
     **dict.fromkeys(("us", "µs", "μs", "мкс", "micros"), "us"),
     **dict.fromkeys(("ns", "нс"), "ns"),
+    **dict.fromkeys(("min", "mins", "minute", "minutes", "мин"), "min"),
+    **dict.fromkeys(("h", "hr", "hrs", "hour", "hours", "ч"), "h"),
     **dict.fromkeys(("m/s^2", "m/s2", "m/s²", "m_s2", "m_s^2", "mps2", "ms2", "ms^-2"), "m/s^2"),
     **dict.fromkeys(("m*s^-2", "м/с^2", "м/с2", "м/с²", "м/с*с"), "m/s^2"),
     **dict.fromkeys(("g", "g0", "gee", "ед.g"), "g"),
@@ -70,7 +73,7 @@ UNIT_NAMES: dict[str, str] = {
 
 # The quantity of each unit key, to refuse a name and a unit that disagree (acc in °/s).
 _QUANTITY_OF_UNIT = {
-    "s": "t", "ms": "t", "us": "t", "ns": "t",
+    "s": "t", "ms": "t", "us": "t", "ns": "t", "min": "t", "h": "t",
     "m/s^2": "acc", "g": "acc", "mg": "acc",
     "deg/s": "gyr", "rad/s": "gyr",
     "uT": "mag", "nT": "mag", "mT": "mag", "G": "mag", "mG": "mag",

@@ -63,8 +63,9 @@ from imukit.recording import ALL_COLUMNS, CHANNELS, EXTRA_PREFIX, Recording
 from imukit.units import G0, pretty, to_si
 
 CHUNK_BYTES = 2 << 20
-EPOCH_S = 1e6
-"""A first time stamp beyond this many seconds is a clock origin (Unix time), not uptime."""
+EPOCH_S = 1e9
+"""A first time stamp beyond this many seconds (2001-09-09 in Unix time) is a clock origin, not
+uptime: a board's millis() reaches 4.3·10⁶ s (49.7 days) before it wraps, no uptime 10⁹ s."""
 
 
 def load(
@@ -216,15 +217,25 @@ def _check_time(
     rec: Recording, path: Path, notes: list, line_of=None, even_time: bool = False
 ) -> None:
     """Repair the stamps, find resets and gaps, and say so (in place)."""
-    rec.t, wraps = timebase.unwrap_micros(rec.t)
-    if wraps:
+    rec.t, wraps = timebase.unwrap_counters(rec.t)
+    if "micros" in wraps:
         notes.append(
             Text(
                 "the time stamps roll over {n} time(s) by 2³² µs (a 32-bit micros() counter, "
-                "every 71.6 min): continued across, one segment",
+                "every 71.6 min): continued across, no new segment",
                 "метки времени {n} раз(а) сбрасываются на 2³² мкс (32-битный счётчик micros(), "
-                "каждые 71,6 мин): продолжены, запись цельная",
-                n=wraps,
+                "каждые 71,6 мин): продолжены, без нового участка",
+                n=wraps["micros"],
+            ).pair()
+        )
+    if "millis" in wraps:
+        notes.append(
+            Text(
+                "the time stamps roll over {n} time(s) by 2³² ms (a 32-bit millis() counter, "
+                "every 49.7 days): continued across, no new segment",
+                "метки времени {n} раз(а) сбрасываются на 2³² мс (32-битный счётчик millis(), "
+                "каждые 49,7 суток): продолжены, без нового участка",
+                n=wraps["millis"],
             ).pair()
         )
     try:
@@ -366,24 +377,26 @@ def _time_order_error(exc, repeated, total, path, line_of, even_time) -> DataFor
             path=path,
             line=where,
         )
-    advice = ("sort the rows by time", "отсортируйте строки по времени")
-    if not even_time:
-        advice = (
-            advice[0] + ", or use --even-time to ignore the stamps",
-            advice[1] + " или задайте --even-time, чтобы не использовать метки",
-        )
+    # --even-time is no way out here: it places a segment's samples between its stamps, and
+    # these cannot make segments. Many steps back: rows sorted by another column (Excel).
+    back = exc.back > 0.1 * total
     return DataFormatError(
         Text(
             "time does not increase{sample}: t = {a:g} s after {b:g} s, and the stamps are too "
-            "disordered to repair; {advice}",
-            "время не возрастает{sample_ru}: t = {a:g} с после {b:g} с, "
-            "а метки времени слишком перепутаны, чтобы их исправить; {advice_ru}",
+            "disordered to repair{why}; sort the rows by the time column",
+            "время не возрастает{sample_ru}: t = {a:g} с после {b:g} с, а метки времени слишком "
+            "перепутаны, чтобы их исправить{why_ru}; отсортируйте строки по столбцу времени",
             sample=sample,
             sample_ru=sample.replace("sample", "отсчёт"),
             a=exc.t_here,
             b=exc.t_prev,
-            advice=advice[0],
-            advice_ru=advice[1],
+            why=f" ({exc.back} of {total - 1} steps go back: the rows sorted by another column?)"
+            if back
+            else "",
+            why_ru=f" (шагов назад: {exc.back} из {total - 1} — строки отсортированы по другому "
+            "столбцу?)"
+            if back
+            else "",
         ),
         path=path,
         line=where,
@@ -646,10 +659,10 @@ def _plan(
                 unit, step, hz = seen
                 raise DataFormatError(
                     Text(
-                        "the time column '{c}' has no unit; its rows step by {s:g}, {hz:.4g} Hz "
+                        "the time column '{c}' has no unit; its rows step by {s:.4g}, {hz:.4g} Hz "
                         "in {u}: give --units t={u}{also}{why}, or write it in the header, e.g. "
                         "'{c} ({u})'",
-                        "у столбца времени «{c}» не указаны единицы; его строки шагают по {s:g}, "
+                        "у столбца времени «{c}» не указаны единицы; его строки шагают по {s:.4g}, "
                         "это {hz:.4g} Гц в {u_ru}: задайте --units t={u}{also}{why_ru} или "
                         "допишите в заголовок, например «{c} ({u})»",
                         c=bare[0],

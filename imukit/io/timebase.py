@@ -97,9 +97,10 @@ class Segment:
 class TimeOrderError(ValueError):
     """The stamps cannot be repaired; ``index`` is the first sample where time goes wrong."""
 
-    def __init__(self, index: int, count: int, t_prev: float, t_here: float):
+    def __init__(self, index: int, count: int, t_prev: float, t_here: float, back: int = 0):
         super().__init__(index)
         self.index, self.count, self.t_prev, self.t_here = index, count, t_prev, t_here
+        self.back = back  # how many steps of the stamps as read go back in time
 
 
 def period(t: np.ndarray) -> float:
@@ -119,25 +120,29 @@ def period(t: np.ndarray) -> float:
     return p
 
 
-MICROS_WRAP_S = 2.0**32 * 1e-6
-"""A 32-bit microsecond counter (Arduino's micros()) rolls over to 0 after this, s (71.6 min)."""
+COUNTER_WRAPS_S = {"micros": 2.0**32 * 1e-6, "millis": 2.0**32 * 1e-3}
+"""A 32-bit counter rolls over to 0 after this, s: Arduino's micros() (71.6 min), millis() (49.7 days)."""
 
 
-def unwrap_micros(t: np.ndarray) -> tuple[np.ndarray, int]:
-    """(t, wraps): a step back by one roll-over of a 32-bit µs counter, within two sample
-    periods, is the counter wrapping, not a restart: the stamps after it continue, exactly."""
+def unwrap_counters(t: np.ndarray) -> tuple[np.ndarray, dict[str, int]]:
+    """(t, {counter: wraps}): a step back by one roll-over of a 32-bit µs or ms counter (within
+    two sample periods) is the counter wrapping, not a restart: the stamps after it continue,
+    exactly."""
     t = np.asarray(t, float)
     d = np.diff(t)
     if len(d) == 0 or (d > 0).all():
-        return t, 0
+        return t, {}
     p = period(t)
-    back = np.flatnonzero(np.abs(d + MICROS_WRAP_S - p) <= 2.0 * p)
-    if len(back) == 0:
-        return t, 0
-    t = t.copy()
-    for k in back:
-        t[k + 1 :] += MICROS_WRAP_S
-    return t, len(back)
+    wraps = {}
+    for name, span in COUNTER_WRAPS_S.items():
+        back = np.flatnonzero(np.abs(d + span - p) <= 2.0 * p)
+        if len(back):
+            t = t.copy() if not wraps else t
+            for k in back:
+                t[k + 1 :] += span
+            d = np.diff(t)
+            wraps[name] = len(back)
+    return t, wraps
 
 
 def repair(t: np.ndarray) -> tuple[np.ndarray, int, list[int]]:
@@ -150,6 +155,7 @@ def repair(t: np.ndarray) -> tuple[np.ndarray, int, list[int]]:
     d = np.diff(t)
     if len(d) == 0 or (d > 0).all():
         return t, 0, []
+    back = int((d < 0).sum())
     t = t.copy()
     p = period(t)
     resets = []
@@ -190,7 +196,7 @@ def repair(t: np.ndarray) -> tuple[np.ndarray, int, list[int]]:
     n_moved = int(moved.sum())
     if (d <= 0).any() or n_moved > MAX_REPAIR_FRACTION * len(t):
         k = int(np.argmax(d <= 0)) if (d <= 0).any() else int(np.argmax(moved))
-        raise TimeOrderError(k + 1, n_moved, float(t[k]), float(t[min(k + 1, len(t) - 1)]))
+        raise TimeOrderError(k + 1, n_moved, float(t[k]), float(t[min(k + 1, len(t) - 1)]), back)
     return t, n_moved, resets
 
 
