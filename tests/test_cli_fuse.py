@@ -209,8 +209,16 @@ def test_fuse_scores_a_file_with_an_optical_reference(run_cli, tmp_path):
     trial = None if root is None else root / "broad" / "02_undisturbed_slow_rotation_B.csv.gz"
     if trial is None or not trial.exists():
         pytest.skip("no BROAD trials here (../shared/realdata/broad or $IMUKIT_REALDATA)")
+    import gzip
+
     from imukit.fusion.evaluate import evaluate_broad, load_broad_trial
 
+    # its first minute as BROAD writes it (rest, then 20 s of the rotation scored): the command
+    # and the library read the same file (the whole trial is scored in test_fusion_broad.py)
+    with gzip.open(trial, "rt") as f:
+        head = [next(f) for _ in range(1 + 60 * 286)]
+    trial = tmp_path / "02_first_minute.csv"
+    trial.write_text("".join(head))
     want = evaluate_broad(load_broad_trial(trial), "mahony")
     code, out, err = run_cli("fuse", trial, "--filter", "mahony", "--lang", "ru")
     assert code == 0, err
