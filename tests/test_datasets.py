@@ -16,6 +16,19 @@ from imukit.resources import data_dir
 NAMES = ["static", "six_position", "turntable", "tumble", "thermal_ramp", "walk", "stairs"]
 
 
+@pytest.fixture(scope="module")
+def shipped():
+    """datasets.load, once a dataset for this module (static's 120 000 rows take a second)."""
+    cache = {}
+
+    def get(name):
+        if name not in cache:
+            cache[name] = datasets.load(name)
+        return cache[name]
+
+    return get
+
+
 def test_names_and_catalog_list_every_dataset():
     assert datasets.names() == NAMES
     infos = datasets.catalog()
@@ -26,8 +39,8 @@ def test_names_and_catalog_list_every_dataset():
 
 
 @pytest.mark.parametrize("name", NAMES)
-def test_each_dataset_opens_with_its_rate_channels_and_truth(name):
-    rec = datasets.load(name)
+def test_each_dataset_opens_with_its_rate_channels_and_truth(name, shipped):
+    rec = shipped(name)
     info = datasets.info(name)
     truth = datasets.truth(name)
     assert isinstance(rec, Recording)
@@ -45,11 +58,11 @@ def test_the_static_dataset_is_long_enough_for_allan_deviation():
     assert info.duration >= 1200 and info.rate_hz >= 100
 
 
-def test_truth_sidecar_holds_the_error_model_that_made_the_data():
+def test_truth_sidecar_holds_the_error_model_that_made_the_data(shipped):
     from imukit.sensors.models import TriadModel
 
     truth = datasets.truth("static")
-    rec = datasets.load("static")
+    rec = shipped("static")
     tr = datasets.truth_series("static")
     g = truth["imu"]["gyr"]
     # the deterministic part of the sidecar's model, applied to the true inputs, is the mean
@@ -69,9 +82,9 @@ def test_truth_sidecar_holds_the_error_model_that_made_the_data():
     )
 
 
-def test_truth_series_recomputes_the_ground_truth():
+def test_truth_series_recomputes_the_ground_truth(shipped):
     tr = datasets.truth_series("six_position")
-    rec = datasets.load("six_position")
+    rec = shipped("six_position")
     assert len(tr) == len(rec)
     np.testing.assert_allclose(tr.t, rec.t, atol=1e-9)
     faces = [s for s in tr.segments_of("static")]
@@ -80,16 +93,21 @@ def test_truth_series_recomputes_the_ground_truth():
     np.testing.assert_allclose(walk.pos[-1], walk.pos[0], atol=1e-9)
 
 
+# static is 20 min at 100 Hz: writing it (7 digits a number, gzip -9) takes most of the script's
+# time, so it is checked as the script builds it, to the 7 digits the file keeps
+WRITTEN = [n for n in NAMES if n != "static"]
+
+
 @pytest.mark.slow
 def test_shipped_files_are_what_the_script_makes(tmp_path):
-    # regenerate everything into tmp with the committed script, then compare the numbers
+    # regenerate into tmp with the committed script, then compare the numbers
     sys.path.insert(0, str(data_dir("datasets")))
     try:
         import make_datasets
     finally:
         sys.path.pop(0)
-    make_datasets.main(["--out", str(tmp_path)])
-    for name in NAMES:
+    make_datasets.main([*WRITTEN, "--out", str(tmp_path)])
+    for name in WRITTEN:
         shipped = datasets.load(name)
         fresh = load(tmp_path / f"{name}.csv.gz")
         assert shipped.channels == fresh.channels
@@ -98,3 +116,16 @@ def test_shipped_files_are_what_the_script_makes(tmp_path):
             data_dir("datasets") / f"{name}.truth.json"
         ).read_text()
     assert (tmp_path / "README.md").read_text() == (data_dir("datasets") / "README.md").read_text()
+
+
+def test_the_shipped_static_file_is_what_the_script_builds(shipped):
+    import json
+
+    rec, _, truth = datasets.build("static")  # what make_datasets writes, before it is written
+    assert shipped("static").channels == rec.channels
+    # "%.7g" rounds each number by at most half a unit in its 7th digit
+    assert datasets.FORMAT_DIGITS == "%.7g"
+    table = shipped("static").as_table()
+    np.testing.assert_allclose(table, rec.as_table(), rtol=5e-7 * (1 + 1e-9), atol=0)
+    sidecar = (data_dir("datasets") / "static.truth.json").read_text()
+    assert json.loads(sidecar) == json.loads(json.dumps(truth))
