@@ -73,6 +73,7 @@ FORMS = {  # name: (stamp, header, separator, decimal comma, the start kept)
               "2026-08-18T23:59:58.500Z"),
     "offset": (lambda w: w.strftime("%Y-%m-%dT") + _ms(w) + "+03:00", "time", ",", False,
                "2026-08-18T20:59:58.500Z"),
+    "spaces": (lambda w: w.strftime("%Y-%m-%d ") + _ms(w), "time", " ", False, LOCAL),
     "two_columns": (lambda w: [w.strftime("%Y-%m-%d"), _ms(w)], ["date", "time"], ",", False,
                     LOCAL),
     "ru": (lambda w: w.strftime("%d.%m.%Y ") + _ms(w, ","), "Время", ";", True, LOCAL),
@@ -119,7 +120,6 @@ def test_dates_that_read_two_ways_are_left_out_and_said(tmp_path):
     [
         (lambda w: w.strftime("%d %b %Y ") + _ms(w), 2, "18 Aug 2026 23:59:58.500"),
         (lambda w: w.strftime("%Y-%m-%d ") + _ms(w) + " MSK", 2, "2026-08-18 23:59:58.500 MSK"),
-        (lambda w: _ms(w)[:5], 2, "23:59"),  # hh:mm: no seconds
         # a row without the date of the others, among the first rows, and after them
         (lambda w: (w.strftime("%Y-%m-%d ") if w.microsecond != 600000 else "") + _ms(w), 12,
          "23:59:58.600"),
@@ -226,3 +226,14 @@ def test_rows_sorted_by_another_column_are_refused_without_even_time(tmp_path):
         assert "steps go back: the rows sorted by another column?); sort the rows by the time" in en
         assert "--even-time" not in en and "--even-time" not in ru
         assert "строки отсортированы по другому столбцу?); отсортируйте строки по столбцу" in ru
+
+
+def test_a_spreadsheet_s_time_without_seconds_is_refused_saying_so(tmp_path):
+    # Excel's default date-time format, 18.08.2026 23:59, saved as shown
+    path = _dated(tmp_path, "excel.csv", lambda w: w.strftime("%d.%m.%Y %H:%M"), "Время", ";")
+    with pytest.raises(DataFormatError) as err:
+        load(path)
+    assert "line 2: the time column 'Время' holds '18.08.2026 23:59': hours and minutes, no " in (
+        str(err.value)
+    )
+    assert "формат с секундами и миллисекундами (чч:мм:сс,000)" in err.value.message("ru")

@@ -475,9 +475,16 @@ def sniff(raw: bytes, path, sensor: str | None = None, flag: str = "--sensor") -
     clock = None
     if tj is not None and sample and all(len(row) > tj for row in sample):
         before = [row[tj - 1] for row in sample] if tj > 0 else None
-        clock = clock_of([row[tj] for row in sample], before)
+        stamps = [row[tj] for row in sample]
+        if sep is None and all(len(row) > tj + 1 for row in sample):
+            # split at its space: a date and a time under one name ("time"), read as one
+            both = [f"{row[tj]} {row[tj + 1]}" for row in sample]
+            joined = clock_of(both, None)
+            if isinstance(joined, Clock) and joined.order:
+                stamps = both
+        clock = clock_of(stamps, before)
         if isinstance(clock, str):
-            at = next(k for k, row in enumerate(sample) if row[tj].strip().strip('"') == clock)
+            at = next(k for k, c in enumerate(stamps) if c.strip().strip('"') == clock)
             line = [j for j in content if j >= data_i][at] + 1
             raise _unreadable_stamp(names[tj].strip(), clock, path, line)
     date_j = tj - 1 if clock is not None and clock.joined else None
@@ -933,6 +940,23 @@ _HEADER_FOR = {
 
 def _unreadable_stamp(name: str, cell: str, path, line: int) -> DataFormatError:
     """A time column of clock times of which one is in no form imukit reads."""
+    shown = cell if len(cell) <= 40 else cell[:39] + "…"
+    if re.search(r"(?<![\d:])\d{1,2}:\d\d(?![\d:])", cell):
+        return DataFormatError(
+            Text(
+                "the time column '{c}' holds '{v}': hours and minutes, no seconds (a spreadsheet "
+                "saves a time as its cell shows it); show the column with seconds and "
+                "milliseconds (format hh:mm:ss.000) and save it again, or write it as seconds",
+                "в столбце времени «{c}» записано «{v}»: часы и минуты без секунд (таблица "
+                "сохраняет время так, как его показывает ячейка); задайте столбцу формат с "
+                "секундами и миллисекундами (чч:мм:сс,000) и сохраните снова, либо запишите "
+                "время в секундах",
+                c=name,
+                v=shown,
+            ),
+            path=path,
+            line=line,
+        )
     return DataFormatError(
         Text(
             "the time column '{c}' holds '{v}', a time stamp imukit cannot read (or unlike "
@@ -944,7 +968,7 @@ def _unreadable_stamp(name: str, cell: str, path, line: int) -> DataFormatError:
             "2026-08-18 21:22:12.123 (по ISO 8601 можно с T, Z или +03:00), "
             "18.08.2026 21:22:12,123 или 21:22:12.123, либо в секундах",
             c=name,
-            v=cell if len(cell) <= 40 else cell[:39] + "…",
+            v=shown,
         ),
         path=path,
         line=line,
