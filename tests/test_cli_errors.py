@@ -95,7 +95,7 @@ USAGE_CASES = [
         "--html needs a value; help: imukit lesson -h",
         "--html: не указано значение; справка: imukit lesson -h",
     ),
-    (("info",), "missing argument FILE", "не указан аргумент FILE"),
+    (("info",), "missing argument FILE", "не указан аргумент ФАЙЛ"),
     (
         ("info", "x.csv", "--lnag", "ru"),
         "no option --lnag (did you mean --lang?)",

@@ -90,11 +90,11 @@ def test_the_table_holds_no_stale_english():
 
 def test_the_translation_keeps_options_files_and_examples():
     # what a student types stays as it is: options, file names, the example command lines
-    from imukit.cli.help_ru import RU
+    from imukit.cli.help_ru import RU, metavar
 
     for en, ru in RU.items():
         for word in re.findall(r"--[\w-]+|\b[\w-]+\.(?:csv|json|png|toml|yaml|html)\b", en):
-            assert word in ru, (word, ru)
+            assert word in ru or metavar(word, "ru") in ru, (word, ru)  # MOTION.csv: ДВИЖЕНИЕ.csv
         for example in re.findall(r"(?:Example|slides): (imukit [^\n]*)", en):
             assert example.rstrip(".") in ru, (example, ru)
         assert en.count("\n\n") == ru.count("\n\n"), ru  # paragraphs as the English has them

@@ -219,3 +219,46 @@ def test_the_header_of_lesson_12s_first_table_as_rich_draws_it():
     lines = con.file.getvalue().split("\n")
     rule = next(i for i, ln in enumerate(lines) if ln.strip().startswith("━━"))
     assert rule == 2 and "Фильтр" in lines[1] and "Максимум после" in lines[0], lines[:3]
+
+
+# --------------------------------------------------------------------------- metavars in Russian
+
+
+def test_a_russian_usage_and_error_name_the_argument_in_russian(run_cli):
+    code, out, _ = run_cli("simulate", "--help", "--lang", "ru")
+    assert code == 0 and "[ПАРАМЕТРЫ] {движение}" in out and "ИМЯ=ЗНАЧЕНИЕ" in out
+    assert "{motion}" not in out and "NAME=VALUE" not in out and "│ *    движение " in out
+    code, _, err = run_cli("info", "--lang", "ru")
+    assert code == 2 and "не указан аргумент ФАЙЛ;" in err
+    # English again in the same process
+    code, out, _ = run_cli("simulate", "--help", "--lang", "en")
+    assert "[OPTIONS] {motion}" in out and "NAME=VALUE" in out and "движение" not in out
+    code, _, err = run_cli("info", "--lang", "en")
+    assert "missing argument FILE;" in err
+
+
+def test_every_argument_and_metavar_has_its_russian():
+    # the usage line's arguments and the options' metavars of every command, in Russian words
+    # (a letter such as N, W or H stays): a new one needs its word in help_ru.METAVARS
+    import typer
+
+    from imukit.cli.app import app, register_commands
+    from imukit.cli.help_ru import metavar
+
+    register_commands([])
+    left = set()
+
+    def walk(cmd, path):
+        for p in cmd.params:
+            shown = p.name if p.param_type_name == "argument" and not p.metavar else p.metavar
+            if shown and not shown.startswith("<"):
+                words = re_words.findall(metavar(shown, "ru"))
+                left.update((path, shown, w) for w in words if len(w) > 1 and w != "x")
+        for name, sub in getattr(cmd, "commands", {}).items():
+            walk(sub, f"{path} {name}")
+
+    import re
+
+    re_words = re.compile("[A-Za-z]+")
+    walk(typer.main.get_command(app), "imukit")
+    assert not left, sorted(left)

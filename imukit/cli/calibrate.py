@@ -86,12 +86,12 @@ def _recording(
     if (file is None) == (source is None):
         raise ImukitError(
             "give a recording FILE or --source SPEC (one of them)",
-            ru="укажите файл записи FILE или --source SPEC (что-то одно)",
+            ru="укажите файл записи ФАЙЛ или источник --source (что-то одно)",
         )
     if file is not None and seed is not None:
         raise ImukitError(
             "--seed is for a simulated --source (sim), not a recording FILE",
-            ru="--seed — для моделируемого источника --source (sim), а не для файла записи FILE",
+            ru="--seed — для моделируемого источника --source (sim), а не для файла записи ФАЙЛ",
         )
     if file is not None and str(file).lower().endswith(".json"):
         raise ImukitError(
@@ -108,7 +108,7 @@ def _recording(
     elif (read or {}).get("sensor") is not None or (read or {}).get("units"):
         raise ImukitError(
             "--sensor and --units are for a recording FILE, not a guided capture (--source)",
-            ru="--sensor и --units — для готового файла записи FILE, а не для записи с источника по подсказкам (--source)",
+            ru="--sensor и --units — для готового файла записи ФАЙЛ, а не для записи с источника по подсказкам (--source)",
         )
     else:
         from imukit.hw.guided import guided_recording, no_terminal

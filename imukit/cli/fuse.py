@@ -208,7 +208,7 @@ def fuse(
                 ),
                 f"магнитометр отброшен на {share:.0f} % записи (поле не похоже на земное): "
                 + (
-                    "откалибруйте его (imukit calibrate mag FILE -o mag.json) и передайте --cal mag.json или используйте --no-mag"
+                    "откалибруйте его (imukit calibrate mag ФАЙЛ -o mag.json) и передайте --cal mag.json или используйте --no-mag"
                     if not mag_cal
                     else "рядом с датчиком железо или магниты; запишите вдали от них или используйте --no-mag"
                 ),

@@ -7,6 +7,8 @@ tests/test_cli_help.py fails on any help text without a translation.
 
 from __future__ import annotations
 
+import re
+
 from imukit.i18n import tr
 
 RU: dict[str, str] = {
@@ -19,7 +21,7 @@ RU: dict[str, str] = {
     "Work on segment N (1, 2, ...) of a recording with gaps or resets (default: the longest where the command needs continuous data).": "Взять участок N (1, 2, ...) записи с разрывами или перезапусками (по умолчанию — самый длинный, если команде нужны непрерывные данные).",
     "Leave out data lines that cannot be read (they are counted) instead of refusing the file (a cut-off last line is left out without it).": "Пропускать нечитаемые строки данных (их число сообщается), а не отвергать весь файл (оборванная последняя строка пропускается и без этого).",
     "The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s (refused for a file that has its own time stamps).": "Частота дискретизации, Гц, для CSV без столбца времени: строка k получает время k/HZ с (не принимается для файла со своими метками времени).",
-    "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z, 'IMU2 Gyro X'), read sensor NAME's columns as if the name were absent; shared time columns are kept.": "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z, «IMU2 Gyro X») прочитать столбцы датчика NAME так, будто имени в них нет; общие столбцы времени сохраняются.",
+    "Of a CSV holding several sensors (seg1_acc_x … seg5_mag_z, 'IMU2 Gyro X'), read sensor NAME's columns as if the name were absent; shared time columns are kept.": "Из CSV с несколькими датчиками (seg1_acc_x … seg5_mag_z, «IMU2 Gyro X») прочитать столбцы датчика ИМЯ так, будто имени в них нет; общие столбцы времени сохраняются.",
     "Units of the CSV columns that state none, e.g. acc=m/s2,gyr=rad/s,mag=uT (mag=au: arbitrary units, direction only); a unit the header states always wins.": "Единицы столбцов CSV, у которых они не указаны, например acc=m/s2,gyr=rad/s,mag=uT (mag=au: относительные единицы, только направление); единицы, указанные в заголовке, всегда главнее.",
     "Save the figure (.png, .svg, .pdf); implies --plot.": "Сохранить рисунок (.png, .svg, .pdf); включает --plot.",
     "Recording (.csv, .csv.gz, .npz); omit it with --source.": "Запись (.csv, .csv.gz, .npz); с --source её не указывают.",
@@ -44,14 +46,14 @@ RU: dict[str, str] = {
     "The folder for --all (created if missing).": "Папка для --all (создаётся, если её нет).",
     "File type for --all: png, svg or pdf.": "Тип файлов для --all: png, svg или pdf.",
     # simulate
-    "Simulate a sensor board going through a motion and save the recording.\n\nEach motion has parameters of its own, given with -p NAME=VALUE; a wrong name lists them (e.g. walk: steps, stride, shape, gait). A foot-mounted walk needs -r 200 or more (its heel-strike shocks last 16–32 ms); then navigate it with imukit drift walk.csv --zupt.\n\nExample: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nExample: imukit simulate walk -r 200 -p steps=20 -o walk.csv": "Смоделировать плату с датчиками, совершающую заданное движение, и сохранить запись.\n\nУ каждого движения свои параметры, они задаются через -p NAME=VALUE; при неверном имени выводится их список (например, у walk: steps, stride, shape, gait). Для ходьбы с датчиком на ботинке нужна частота -r 200 или выше (удары пятки длятся 16–32 мс); пройденный путь затем восстанавливает imukit drift walk.csv --zupt.\n\nПример: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nПример: imukit simulate walk -r 200 -p steps=20 -o walk.csv",
+    "Simulate a sensor board going through a motion and save the recording.\n\nEach motion has parameters of its own, given with -p NAME=VALUE; a wrong name lists them (e.g. walk: steps, stride, shape, gait). A foot-mounted walk needs -r 200 or more (its heel-strike shocks last 16–32 ms); then navigate it with imukit drift walk.csv --zupt.\n\nExample: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nExample: imukit simulate walk -r 200 -p steps=20 -o walk.csv": "Смоделировать плату с датчиками, совершающую заданное движение, и сохранить запись.\n\nУ каждого движения свои параметры, они задаются через -p ИМЯ=ЗНАЧЕНИЕ; при неверном имени выводится их список (например, у walk: steps, stride, shape, gait). Для ходьбы с датчиком на ботинке нужна частота -r 200 или выше (удары пятки длятся 16–32 мс); пройденный путь затем восстанавливает imukit drift walk.csv --zupt.\n\nПример: imukit simulate six_position --sensor course --rate 100 --seed 1 -o six.csv\n\nПример: imukit simulate walk -r 200 -p steps=20 -o walk.csv",
     "Motion: static, six_position, turntable, tumble, poses, thermal_ramp, walk, stairs.": "Движение: static, six_position, turntable, tumble, poses, thermal_ramp, walk, stairs.",
     "Board preset: course, bno055, mpu6050, icm20948.": "Модель платы: course, bno055, mpu6050, icm20948.",
     "Sensor errors: typical (datasheet) or none (ideal).": "Погрешности датчиков: typical (типичные, по документации) или none (идеальные датчики).",
     "Duration, s (default: the motion's own length).": "Длительность, с (по умолчанию — длительность самого движения).",
     "Sample rate, Hz.": "Частота дискретизации, Гц.",
     "Random seed, for a repeatable recording.": "Начальное значение генератора случайных чисел, для воспроизводимой записи.",
-    "Output file: .csv, .csv.gz or .npz (default MOTION.csv).": "Выходной файл: .csv, .csv.gz или .npz (по умолчанию MOTION.csv).",
+    "Output file: .csv, .csv.gz or .npz (default MOTION.csv).": "Выходной файл: .csv, .csv.gz или .npz (по умолчанию ДВИЖЕНИЕ.csv).",
     "Motion parameter name=value (repeatable), e.g. dwell=5.": "Параметр движения name=value (можно повторять), например dwell=5.",
     # info
     "Show what a recording holds: channels, rate, duration and statistics in display units.\n\nExample: imukit info six.csv": "Показать, что содержит запись: каналы, частоту, длительность и статистику в наглядных единицах.\n\nПример: imukit info six.csv",
@@ -104,7 +106,7 @@ RU: dict[str, str] = {
     "tilt, gyro, complementary, mahony, madgwick or vqf.": "tilt, gyro, complementary, mahony, madgwick или vqf.",
     "Calibration file(s) from `imukit calibrate` (acc, gyr or mag; repeat the option).": "Файлы калибровки от `imukit calibrate` (acc, gyr или mag; параметр можно повторять).",
     "Write the orientation CSV: t, qw, qx, qy, qz (body -> ENU), roll_deg, pitch_deg, yaw_deg.": "Записать ориентацию в CSV: t, qw, qx, qy, qz (связанная система -> ENU), roll_deg, pitch_deg, yaw_deg.",
-    "A filter setting NAME=VALUE, e.g. --set beta=0.05 (repeat the option).": "Настройка фильтра NAME=VALUE, например --set beta=0.05 (параметр можно повторять).",
+    "A filter setting NAME=VALUE, e.g. --set beta=0.05 (repeat the option).": "Настройка фильтра ИМЯ=ЗНАЧЕНИЕ, например --set beta=0.05 (параметр можно повторять).",
     "Magnetic declination, degrees east (true-north output).": "Магнитное склонение, градусы к востоку (тогда курс отсчитывается от истинного севера).",
     "Ignore the magnetometer (6-axis fusion; heading from the gyro only).": "Не использовать магнитометр (6-осевая схема; курс только по гироскопу).",
     "Do not estimate the gyro bias (at rest or in motion): shows what an uncorrected offset does.": "Не оценивать смещение нуля гироскопа (ни в покое, ни в движении): видно, к чему приводит неисправленное смещение.",
@@ -113,7 +115,7 @@ RU: dict[str, str] = {
     # devices
     "List serial ports and the known chips answering on this machine's I2C buses.\n\nExample: imukit devices": "Показать последовательные порты и известные микросхемы, отвечающие на шинах I2C этого компьютера.\n\nПример: imukit devices",
     # record
-    "Record from a sensor (or the simulator) to a CSV file, written as the samples arrive.\n\nThe file is finished atomically (FILE.part until the end); Ctrl-C stops and keeps what was recorded; if the device goes away, the samples received so far are kept too.\n\nExample: imukit record --source i2c-sim:icm20948 --seconds 5 -o still.csv": "Записать данные датчика (или симулятора) в CSV-файл по мере поступления отсчётов.\n\nФайл завершается атомарно (до конца записи он называется FILE.part); Ctrl-C останавливает запись и сохраняет записанное; если устройство пропадёт, полученные к этому моменту отсчёты тоже сохранятся.\n\nПример: imukit record --source i2c-sim:icm20948 --seconds 5 -o still.csv",
+    "Record from a sensor (or the simulator) to a CSV file, written as the samples arrive.\n\nThe file is finished atomically (FILE.part until the end); Ctrl-C stops and keeps what was recorded; if the device goes away, the samples received so far are kept too.\n\nExample: imukit record --source i2c-sim:icm20948 --seconds 5 -o still.csv": "Записать данные датчика (или симулятора) в CSV-файл по мере поступления отсчётов.\n\nФайл завершается атомарно (до конца записи к его имени добавлено .part); Ctrl-C останавливает запись и сохраняет записанное; если устройство пропадёт, полученные к этому моменту отсчёты тоже сохранятся.\n\nПример: imukit record --source i2c-sim:icm20948 --seconds 5 -o still.csv",
     "auto | sim[:BOARD] | serial:PORT\\[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. auto uses an attached sensor, else the simulator.": "auto | sim[:BOARD] | serial:PORT\\[@BAUD] | i2c:N:CHIP[+CHIP] | i2c-sim:CHIP[+CHIP]. auto берёт подключённый датчик, а если его нет — симулятор.",
     "How long to record, s (Ctrl-C stops earlier and keeps the data).": "Длительность записи, с (Ctrl-C остановит раньше и сохранит данные).",
     "The recording to write: .csv or .csv.gz (imukit CSV, SI units).": "Файл записи: .csv или .csv.gz (CSV imukit, единицы СИ).",
@@ -130,7 +132,7 @@ RU: dict[str, str] = {
     "Show a sensor live: scrolling channels, the board as a box, the magnetometer's sphere.\n\nKeys: space pauses the view (the recording goes on), r resets the orientation, q quits. Without a screen (or with --save) the same frames are drawn off-screen for --seconds and the frame rate achieved is printed.\n\nExample: imukit live --source sim --filter madgwick -o demo.csv": "Показать датчик в реальном времени: бегущие графики каналов, плату в виде коробки, сферу магнитометра.\n\nКлавиши: пробел приостанавливает показ (запись идёт дальше), r сбрасывает ориентацию, q — выход. Без экрана (или с --save) те же кадры рисуются в памяти в течение --seconds, и выводится достигнутая частота кадров.\n\nПример: imukit live --source sim --filter madgwick -o demo.csv",
     "auto, sim[:BOARD], serial:PORT\\[@BAUD], i2c:N:CHIP or i2c-sim:CHIP.": "auto, sim[:BOARD], serial:PORT\\[@BAUD], i2c:N:CHIP или i2c-sim:CHIP.",
     "Orientation filter: tilt, gyro, complementary, mahony, madgwick.": "Фильтр ориентации: tilt, gyro, complementary, mahony, madgwick.",
-    "Also record every sample to FILE.csv (or .csv.gz).": "Также записывать все отсчёты в FILE.csv (или .csv.gz).",
+    "Also record every sample to FILE.csv (or .csv.gz).": "Также записывать все отсчёты в ФАЙЛ.csv (или .csv.gz).",
     "Stop after this many seconds of samples (needed headless).": "Остановиться, получив столько секунд данных (без экрана этот параметр обязателен).",
     "Draw off-screen and save the last frame (.png); implies headless.": "Рисовать в памяти и сохранить последний кадр (.png); экран тогда не нужен.",
     "Frames per second to draw.": "Сколько кадров в секунду рисовать.",
@@ -222,6 +224,23 @@ _TYPES = (
     ("<file>", "<файл>"),
     ("<directory>", "<папка>"),
 )
+# the words of the arguments' names and the options' metavars (usage line, the panels, an
+# error's "missing argument FILE"), by word: NAME=VALUE reads ИМЯ=ЗНАЧЕНИЕ, {file} {файл};
+# a letter (N, WxH's W and H) and a source's syntax (serial:PORT) stay as they are
+METAVARS = {
+    "file": "файл",
+    "files": "файлы",
+    "folder": "папка",
+    "motion": "движение",
+    "exercise": "упражнение",
+    "submissions": "работы",
+    "name": "имя",
+    "value": "значение",
+    "ch": "канал",
+    "unit": "единица",
+    "WxH": "ШxВ",
+}
+_WORDS = re.compile(r"[A-Za-z]+")
 _HELP_OPTION = ("Show this message and exit.", "Показать эту справку и выйти.")
 _lang = "en"  # the language of the help being shown, for the hooks below
 
@@ -238,12 +257,26 @@ def panels(lang: str) -> None:
 
 
 def type_label(label: str | None) -> str | None:
-    """A parameter's type label in the help's language (a metavar such as N or WxH stays)."""
+    """A parameter's type label in the help's language (a metavar by ``metavar``: N stays)."""
     if label is None:
         return None
     if label.startswith("<list[") and label.endswith("]>"):  # a repeatable option
         return type_label(f"<{label[6:-2].lower()}>") + "..."
+    if not label.startswith("<"):
+        return metavar(label, _lang)
     return next((tr(en, ru, _lang) for en, ru in _TYPES if label == en), label)
+
+
+def metavar(text: str, lang: str) -> str:
+    """An argument's name or an option's metavar in ``lang``: each word of it by METAVARS, in
+    its own case (``metavar("NAME=VALUE", "ru") == "ИМЯ=ЗНАЧЕНИЕ"``, ``{file}`` ``{файл}``)."""
+
+    def word(m: re.Match) -> str:
+        w = m.group(0)
+        ru = METAVARS.get(w.lower())
+        return w if ru is None else ru.upper() if w.isupper() else ru
+
+    return tr(text, METAVARS.get(text) or _WORDS.sub(word, text), lang)
 
 
 def _click():
@@ -261,6 +294,7 @@ class _Usage:
     def write_usage(self, prog: str, args: str = "", prefix: str | None = None) -> None:
         for en, ru in _USAGE:
             args = args.replace(en, tr(en, ru, _lang))
+        args = metavar(args, _lang)  # the arguments: {file}, [N|NAME]
         super().write_usage(prog, args, tr(*_USAGE_PREFIX, _lang) if prefix is None else prefix)
 
 
@@ -284,5 +318,10 @@ def _install_hooks() -> None:
 
     _get_help_option._imukit = True
     core.Command.get_help_option = _get_help_option
+    # an argument's name in the Arguments panel (typer reads display_name_raw there)
+    from typer.core import TyperArgument
+
+    raw = TyperArgument.display_name_raw
+    TyperArgument.display_name_raw = property(lambda self: metavar(raw.fget(self), _lang))
     highlighter = rich_utils.highlighter
     highlighter.highlights = [*highlighter.highlights, r"(?P<usage>Использование: )"]

@@ -68,14 +68,17 @@ def unknown_command(args: list[str], commands: list[str]) -> Text | None:
     )
 
 
-def _name(param) -> str:
-    """--seconds for an option, FILE for an argument."""
+def _name(param) -> Text | str:
+    """--seconds for an option, FILE (ФАЙЛ: the usage line's word) for an argument."""
     opts = [o for o in getattr(param, "opts", []) if o.startswith("--")] or getattr(
         param, "opts", []
     )
     if getattr(param, "param_type_name", "") == "option" and opts:
         return opts[0]
-    return (getattr(param, "name", None) or "?").upper()
+    from imukit.cli.help_ru import metavar  # a table of words: no click, no typer
+
+    name = (getattr(param, "metavar", None) or getattr(param, "name", None) or "?").upper()
+    return Text(name, metavar(name, "ru"))
 
 
 def _bad_value(exc) -> Text:
