@@ -55,14 +55,8 @@ def _bars(ax, labels, values, color, lang: str, digits: int) -> bool:
         ax.set_xticks(k[::step], [str(i + 1) for i in k[::step]])
         return False
     ax.set_xticks(k, labels)
-    for x, v in zip(k, values, strict=True):
-        ax.text(
-            x,
-            v + (0.05 if v >= 0 else -0.05) * span,
-            number(v, lang, f".{digits}f"),
-            ha="center",
-            va="bottom" if v >= 0 else "top",
-        )
+    # apply() keeps neighbours apart and widens the y range to hold them (imukit.plots.style)
+    style.value_labels(ax, k, values, [number(v, lang, f".{digits}f") for v in values])
     return True
 
 
@@ -164,18 +158,17 @@ def plot_gyro(rec, cal, lang: str = "en"):
             label=tr("calibrated", "после калибровки", lang),
         )
         span = max(float(np.abs(raw).max()), 1e-9)
-        for x, v in zip(k, after, strict=True):  # too small to see: written in a row below
-            ax2.text(
-                x,
-                -1.4 * span,
-                number(v, lang, ".2f"),
-                ha="center",
-                va="bottom",
-                color=style.PALETTE[2],
-            )
+        style.value_labels(  # too small to see: written in a row below the bars
+            ax2,
+            k,
+            np.full(len(k), -1.15 * span),
+            [number(v, lang, ".2f") for v in after],
+            away=-1,
+            color=style.PALETTE[2],
+        )
         ax2.set_xticks(k, names)
         ax2.axhline(0, color="k", lw=1.0)
-        ax2.set_ylim(-1.5 * span, 1.9 * span)  # room for the legend above the bars
+        ax2.set_ylim(-1.2 * span, 1.9 * span)  # room for the legend above the bars
         stated_txt = number(stated, lang)
         ax2.set_ylabel(
             tr(
@@ -204,7 +197,8 @@ def plot_mag(m: np.ndarray, cal, lang: str = "en"):
     plt = pyplot()
     after = cal.apply(m)
     B = cal.fit.get("field_ut", float(np.linalg.norm(after, axis=1).mean()))
-    fig, axes = plt.subplots(1, 3, figsize=(13.33, 6.0))
+    fig = plt.figure(figsize=(13.33, 7.5))
+    axes = style.projection_axes(fig)
     circle = np.linspace(0, 2 * np.pi, 200)
     # a field in arbitrary units (--units mag=au) is on a nominal scale, not in µT
     ut = tr(*(("nominal µT", "усл. мкТл") if cal.au_scale_uT else ("µT", "мкТл")), lang)
@@ -214,7 +208,6 @@ def plot_mag(m: np.ndarray, cal, lang: str = "en"):
         ax.plot(after[:, i], after[:, j], ".", ms=3, color=cal_c)
         ax.plot(B * np.cos(circle), B * np.sin(circle), "k--", lw=2)
         ax.plot(*cal.offset[[i, j]], "+", color="k", ms=16, mew=3)
-        ax.set_aspect("equal")
         ax.set_xlabel(f"{'xyz'[i]}, {ut}")
         ax.set_ylabel(f"{'xyz'[j]}, {ut}")
         ax.grid(True)

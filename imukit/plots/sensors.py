@@ -179,14 +179,13 @@ def mag(lang: str = "en"):
     """Lesson 4: magnetometer samples while tumbling: a shifted, squashed sphere (hard/soft iron)."""
     rec, truth = simulate(tumble(60.0), imu("course"), rate_hz=50.0, rng=4)
     plt = pyplot()
-    fig, axes = plt.subplots(1, 3, figsize=(13.33, 5.6))
+    fig = plt.figure(figsize=(13.33, 7.5))
     u = tr("µT", "мкТл", lang)
-    for ax, (i, j) in zip(axes, ((0, 1), (1, 2), (0, 2)), strict=True):
+    for ax, (i, j) in zip(style.projection_axes(fig), ((0, 1), (0, 2), (1, 2)), strict=True):
         ax.plot(truth.mag[:, i], truth.mag[:, j], ".", ms=3, color="0.65")
         ax.plot(rec.mag[:, i], rec.mag[:, j], ".", ms=3, color=style.PALETTE[0])
         ax.set_xlabel(f"{'xyz'[i]}, {u}")
         ax.set_ylabel(f"{'xyz'[j]}, {u}")
-        ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True)
     dots = [
         plt.Line2D([], [], ls="none", marker="o", color=c, ms=10)

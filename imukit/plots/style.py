@@ -286,21 +286,169 @@ def top_legend(fig, handles, labels, title: str | None = None, ncol: int | None 
     ``ncol``: entries per row (all in one row by default)."""
     if title is not None:
         fig.suptitle(title, x=0.01, ha="left")
+    return _make_top_legend(fig, list(handles), list(labels), ncol or len(labels))
+
+
+def _make_top_legend(fig, handles, labels, ncol: int, fontsize=None):
+    old = getattr(fig, "_imukit_top_legend", None)
+    if old is not None:
+        old.remove()
     leg = fig.legend(
         handles,
         labels,
         loc="upper right",
         bbox_to_anchor=(0.995, 0.995),
-        ncol=ncol or len(labels),
+        ncol=ncol,
         frameon=False,
         handlelength=1.5,
         columnspacing=1.2,
+        fontsize=fontsize,
     )
     fig._imukit_top_legend = leg
+    fig._imukit_top_entries = (handles, labels)
     return leg
 
 
+def _fit_top_legend(fig, renderer):
+    """A top legend wider than the figure (one row of long Russian entries on a 4:3 slide) is
+    made anew in as many rows as it takes to fit (a Legend's columns are fixed when it is
+    made)."""
+    leg = fig._imukit_top_legend
+    handles, labels = fig._imukit_top_entries
+    room = 0.99 * fig.bbox.width
+    ncol = leg._ncols
+    while ncol > 1 and leg.get_window_extent(renderer).width > room:
+        ncol = math.ceil(len(labels) / (math.ceil(len(labels) / ncol) + 1))
+        size = leg.get_texts()[0].get_fontsize()
+        leg = _make_top_legend(fig, handles, labels, ncol, fontsize=size)
+    return leg
+
+
+# --------------------------------------------------------------------------- value labels
+
+
+def value_labels(ax, xs, ys, texts, away=None, **kw):
+    """Numbers written on a plot at (x, y) in data coordinates: at each bar's end (``away``
+    the side the bar points to, +1 up or −1 down; by default the sign of y) or in a row.
+
+    Each is drawn a little beyond its point; ``apply`` then moves a label that would touch an
+    earlier one (in x order) further out, a line at a time, and widens the y limits so that
+    every label stays inside the axes (their size is known only there, once the text has its
+    final size). ``kw`` go to the texts (colour). Returns the texts."""
+    out = []
+    for x, y, text, a in zip(xs, ys, texts, _sides(ys, away), strict=True):
+        t = ax.annotate(
+            text,
+            (x, y),
+            xytext=(0, 0),
+            textcoords="offset points",
+            ha="center",
+            va="bottom" if a > 0 else "top",
+            **kw,
+        )
+        t._imukit_away = a
+        out.append(t)
+    return out
+
+
+def _sides(ys, away):
+    if away is None:
+        return [1 if y >= 0 else -1 for y in ys]
+    return [away] * len(ys)
+
+
+def _value_labels(fig) -> bool:
+    """Keep the value labels apart and inside their axes; True when a y range had to grow."""
+    grew = False
+    renderer = None
+    for ax in fig.axes:
+        labels = [t for t in ax.texts if getattr(t, "_imukit_away", 0)]
+        if not labels or ax.get_yscale() != "linear":
+            continue
+        renderer = renderer or fig.canvas.get_renderer()
+        for _ in range(4):  # widening the limits moves the bars' ends: place again
+            _stack(labels, renderer)
+            if not _fit_ylim(ax, labels, renderer):
+                break
+            grew = True
+        else:
+            _stack(labels, renderer)
+    return grew
+
+
+def _stack(labels, renderer) -> None:
+    """Greedy, in x order: each label as near its point as it is clear of those before it by
+    half an em (less reads as one number: "−0,11−0,10"), else a line further out."""
+    placed = []
+    for t in sorted(labels, key=lambda t: t.xy[0]):
+        em = t.get_fontsize()
+        gap = 0.5 * em * t.figure.dpi / 72.0
+        for k in range(len(labels)):
+            t.xyann = (0.0, t._imukit_away * (0.25 * em + k * 1.25 * em))
+            bb = t.get_window_extent(renderer)
+            if not any(
+                bb.x0 < b.x1 + gap
+                and b.x0 < bb.x1 + gap
+                and bb.y0 < b.y1 + gap
+                and b.y0 < bb.y1 + gap
+                for b in placed
+            ):
+                break
+        placed.append(bb)
+
+
+def _fit_ylim(ax, labels, renderer) -> bool:
+    """Widen the y limits until every label is inside the axes by a third of an em."""
+    box = ax.get_window_extent(renderer)
+    lo, hi = ax.get_ylim()
+    if box.height <= 0 or hi <= lo:
+        return False
+    new_lo, new_hi = lo, hi
+    for t in labels:
+        bb = t.get_window_extent(renderer)
+        margin = t.get_fontsize() / 3 * t.figure.dpi / 72.0
+        y = t.xy[1]
+        per_px = (hi - lo) / box.height
+        if bb.y1 > box.y1 - margin:  # the label's top: its point plus a fixed reach in pixels
+            reach = bb.y1 - (box.y0 + (y - lo) / per_px) + margin
+            # (y - lo) / (top - lo) * height + reach = height
+            new_hi = max(new_hi, lo + (y - lo) * box.height / max(box.height - reach, 1.0))
+        if bb.y0 < box.y0 + margin:
+            reach = (box.y0 + (y - lo) / per_px) - bb.y0 + margin
+            new_lo = min(new_lo, hi - (hi - y) * box.height / max(box.height - reach, 1.0))
+    if (new_lo, new_hi) == (lo, hi):
+        return False
+    ax.set_ylim(new_lo, new_hi)
+    return True
+
+
+def projection_axes(fig):
+    """Three square panels for the x–y, x–z and y–z views of a 3-D point cloud (a
+    magnetometer's sphere), equal scales on both axes: one large on the left and two of half
+    its size stacked beside it. Squares pack so into a 16:9 slide with a third of it to spare
+    (a row of three squares, each a third of the width wide, left two thirds blank); each box
+    stays square and the data limits widen to keep the scales equal (``adjustable="datalim"``),
+    so a panel is as large as its cell allows whatever the data's extent. Returns the three axes.
+    """
+    gs = fig.add_gridspec(2, 2, width_ratios=[2, 1])
+    axes = [fig.add_subplot(gs[:, 0]), fig.add_subplot(gs[0, 1]), fig.add_subplot(gs[1, 1])]
+    for ax, anchor in zip(axes, "EWW", strict=True):  # the spare width goes to the outer sides
+        ax.set_box_aspect(1.0)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_anchor(anchor)
+    return axes
+
+
 def _layout(fig) -> None:
+    """Lay the figure out, then its value labels; again if they widened a y range (its tick
+    labels may be wider now)."""
+    _tight(fig)
+    if _value_labels(fig):
+        _tight(fig)
+        _value_labels(fig)
+
+
+def _tight(fig) -> None:
     import warnings
 
     from matplotlib.layout_engine import ConstrainedLayoutEngine
@@ -314,6 +462,7 @@ def _layout(fig) -> None:
     if leg is not None:
         # the legend shares the title's band; tight_layout leaves room for the title only
         renderer = fig.canvas.get_renderer()
+        leg = _fit_top_legend(fig, renderer)
         band = leg.get_window_extent(renderer).height
         if sup is not None and sup.get_text():
             sup.set_y(0.995)
