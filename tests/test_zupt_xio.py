@@ -92,15 +92,16 @@ def test_cli_navigates_the_whole_long_walk(run_cli, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("lang, words", [("en", "figure saved"), ("ru", "рисунок сохранён")])
-def test_plot_draws_the_track_drift_wrote(run_cli, tmp_path, lang, words):
+def test_plot_draws_the_track_drift_wrote(run_cli, tmp_path):
     # plot used to refuse it: 'no sensor column understood (not understood: E, N, U, ...)'
     track = tmp_path / "track.csv"
-    code, _, err = run_cli("drift", DATA / "short_walk.csv.gz", "--zupt", "-o", track)
+    code, out, err = run_cli("drift", DATA / "short_walk.csv.gz", "--zupt", "-o", track)
     assert code == 0, err
-    png = tmp_path / "track.png"
-    code, out, err = run_cli("plot", track, "--save", png, "--lang", lang)
-    assert code == 0 and words in out and png.stat().st_size > 10_000, (out, err)
+    assert "mid-step" not in out  # the whole walk ends standing: no warning (see the next test)
+    for lang, words in (("en", "figure saved"), ("ru", "рисунок сохранён")):
+        png = tmp_path / f"track-{lang}.png"
+        code, out, err = run_cli("plot", track, "--save", png, "--lang", lang)
+        assert code == 0 and words in out and png.stat().st_size > 10_000, (out, err)
 
 
 @pytest.mark.slow
@@ -128,5 +129,4 @@ def test_cli_warns_when_the_recording_ends_mid_step(run_cli, tmp_path):
     code, out, err = run_cli("drift", cut, "--zupt")
     flat = " ".join(out.split())
     assert code == 0 and "warning: the recording ends" in flat and "mid-step" in flat
-    code, out, _ = run_cli("drift", DATA / "short_walk.csv.gz", "--zupt")
-    assert code == 0 and "mid-step" not in out
+    # the whole walk gets no such warning: test_plot_draws_the_track_drift_wrote, from its run
