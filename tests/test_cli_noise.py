@@ -360,25 +360,6 @@ def test_altitude_needs_pressure(run_cli, still_file):
     assert code == 1 and "--hpa" in err
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("name", ["altitude", "noise", "allan", "drift", "zupt"])
-def test_noise_demos_draw_labelled_figures(name):
-    from imukit.plots.registry import draw, get
-
-    for lang in ("en", "ru"):
-        fig = draw(name, lang)
-        titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [
-            ax.get_title() for ax in fig.axes
-        ]
-        assert get(name).title(lang) in titles
-        for ax in fig.axes:  # a panel with its axes off holds a legend, not data
-            assert ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or not ax.axison
-        labelled = [ax for ax in fig.axes if "," in ax.get_ylabel() or "σ" in ax.get_ylabel()]
-        assert labelled, "at least one axis states its unit"
-        if lang == "ru":
-            assert any(ch in "".join(ax.get_xlabel() for ax in fig.axes) for ch in "вмτ")
-
-
 def test_drift_lecture_table_in_russian_has_russian_units_and_commas(run_cli):
     code, out, _ = run_cli("drift", "--lang", "ru")
     assert code == 0
@@ -423,14 +404,14 @@ def test_drift_says_when_its_still_start_was_not_still(run_cli):
         assert code == 0 and says in " ".join(out.split()), out + err
     code, out, _ = run_cli("drift", f, "--still", "0.5")
     assert code == 0 and "moved in the first" not in out
-    still = Path(__file__).parents[1] / "datasets" / "static.csv.gz"
+    still = Path(__file__).parents[1] / "datasets" / "six_position.csv.gz"  # 5 s on +z first
     code, out, _ = run_cli("drift", still)
     assert code == 0 and "moved in the first" not in out
 
 
 def test_drift_keep_gyro_bias_says_the_gyro_is_taken_as_it_reads(run_cli):
     # --zupt said so; plain drift said nothing, only left out the "offset removed" line
-    f = Path(__file__).parents[1] / "datasets" / "static.csv.gz"
+    f = Path(__file__).parents[1] / "datasets" / "six_position.csv.gz"
     for lang, says in (
         ("en", "gyro offset: none subtracted (--keep-gyro-bias: the gyro as it reads)"),
         ("ru", "смещение гироскопа не вычитается (--keep-gyro-bias: гироскоп как есть)"),

@@ -145,6 +145,25 @@ def test_demo_text_is_readable_from_the_back_row(name, lang, drawn):
     assert _svg_problems(drawn(name, lang)[1], lang) == [], name
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("lang", ["en", "ru"])
+@pytest.mark.parametrize("name", ["altitude", "noise", "allan", "drift", "zupt"])
+def test_noise_demos_draw_labelled_figures(name, lang, drawn):
+    from imukit.plots.registry import get
+
+    fig = drawn(name, lang)[0]
+    titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [
+        ax.get_title() for ax in fig.axes
+    ]
+    assert get(name).title(lang) in titles
+    for ax in fig.axes:  # a panel with its axes off holds a legend, not data
+        assert ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or not ax.axison
+    labelled = [ax for ax in fig.axes if "," in ax.get_ylabel() or "σ" in ax.get_ylabel()]
+    assert labelled, "at least one axis states its unit"
+    if lang == "ru":
+        assert any(ch in "".join(ax.get_xlabel() for ax in fig.axes) for ch in "вмτ")
+
+
 def test_the_svg_checks_can_fail(tmp_path):
     """A figure saved without the style, with a point, a Latin unit, a mass for a fraction of g,
     an underscore and a thin line in 'Russian', breaks every rule above."""
