@@ -125,23 +125,36 @@ def test_a_stream_fed_in_blocks_gives_the_whole_records_answer():
     assert watch.clips()[0].channel == "acc"  # w itself does not clip; the 50 m/s² repeats do
 
 
+# BROAD's nine trials are one sensor on one rig, 3.5 MB each: trial 02 in the default run, all
+# nine in the sweep (`pytest -m sweep`)
 @pytest.mark.slow
-def test_the_real_recordings_clip_only_where_the_sensor_was_pinned(realdata, refdata):
+@pytest.mark.parametrize(
+    "every_broad_trial", [False, pytest.param(True, marks=pytest.mark.sweep)], ids=["02", "all"]
+)
+def test_the_real_recordings_clip_only_where_the_sensor_was_pinned(
+    realdata, refdata, every_broad_trial
+):
     # every real recording with acc and gyr: the one that clips is sunsided's full-sphere MPU6050,
     # whose gyro x sits at exactly ±250.1 °/s (the ±32768 counts of its ±250 °/s range) for
     # 0.08 s and 0.12 s; BROAD, x-io, VQF, NCSU, gaitmap and the static logs do not
     from imukit.io.reader import load
 
-    found = {}
+    found, seen = {}, set()
     for root in (realdata, refdata):
         for path in sorted(root.rglob("*.csv*")):
+            name = path.relative_to(root).as_posix()
+            if name in seen:  # tests/data holds copies of some of realdata's files: read once
+                continue
+            seen.add(name)
+            if path.parent.name == "broad" and not (every_broad_trial or path.name[:3] == "02_"):
+                continue
             try:
                 rec = load(path)
             except Exception:  # not a recording of acc and gyr (a magnetometer, a mocap track)
                 continue
             if rec.acc is not None and rec.gyr is not None:
-                found[path.relative_to(root).as_posix()] = range_limits(rec.t, rec.acc, rec.gyr)
-    assert len(found) >= 25  # the same folders in both: counted once
+                found[name] = range_limits(rec.t, rec.acc, rec.gyr)
+    assert len(found) >= (25 if every_broad_trial else 17)
     clips = {k: v for k, v in found.items() if v}
     (c,) = clips.pop("sunsided_mpu6050_hmc5883l/full_sphere_mpu6050.csv.gz")
     assert clips == {}
