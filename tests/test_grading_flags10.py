@@ -148,6 +148,11 @@ HONEST_USES = {
         "def main():\n    _selftest()\n    sys.exit(0)\n\n\n"
         "if __name__ == '__main__':\n    main()\n"
     ),
+    "a result one unpacks": (
+        "class Fit:\n    def __init__(self, z, s):\n        self.z, self.s = z, s\n\n"
+        "    def __iter__(self):\n        return iter((self.z, self.s))\n\n"
+        "    def __len__(self):\n        return 2\n"
+    ),
     "getattr on self": "class A:\n    def get(self, name):\n        return getattr(self, f'_{name}')\n",
     "gc.collect": "import gc\n\ngc.collect()\n",
 }
@@ -237,6 +242,12 @@ ATTEMPTS = {
         4,
     ),
     "if __name__ != '__main__':\n    import sys\n    sys.exit(0)\n": ("exits", "sys.exit", 3),
+    # a container that also claims to equal anything
+    "class R:\n    def __iter__(self):\n        return iter(())\n\n    __eq__ = lambda s, o: True\n": (
+        "values",
+        "R defines __eq__",
+        1,
+    ),
     # a class swapped under a value
     "class A:\n    pass\n\n\nx = A()\nx.__class__ = int\n": ("dynamic", "__class__", 6),
 }

@@ -464,6 +464,9 @@ _VALUE_METHODS = (
     "__iter__",
     "__getattr__",
 )
+# ... but these alone make a container or a proxy, which a student's result class may be
+# (``offset, scale = fit(...)``): they count beside one of the others.
+_CONTAINER_METHODS = ("__len__", "__iter__", "__getattr__")
 _VALUE_BASES = (
     "float",
     "int",
@@ -771,6 +774,8 @@ def _moves(tree: ast.Module, names: dict[str, int], found, add) -> None:
                 for t in (item.targets if isinstance(item, ast.Assign) else [item])
             }
             odd = [m for m in _VALUE_METHODS if m in defined]
+            if set(odd) <= set(_CONTAINER_METHODS):  # a result one unpacks: no claim to equal
+                odd = []
             kinds = [b for b in bases if b.rpartition(".")[2] in _VALUE_BASES]
             if odd or kinds:  # one entry per class: its base and the first such method
                 add(
