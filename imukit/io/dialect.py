@@ -188,9 +188,28 @@ def _clock_pattern(clock: Clock, sep: str | None) -> re.Pattern:
     if clock.joined:
         join = r'"?' + (re.escape(sep) if sep else r"[ \t]+") + r'"?'
         date = rf"{_DATE}(?P<join>{join})"
-    else:
-        date = rf"(?:{_DATE}(?P<join>[ T]))?"
+    elif clock.order or clock.dropped:
+        date = rf"{_DATE}(?P<join>[ T])"
+    else:  # a time alone (a date before it, unlike the first rows, is then left for a refusal)
+        date = "(?P<join>)"
     return re.compile(_LEFT + date + _TIME.replace("FRAC", frac) + _RIGHT)
+
+
+def _day_seconds(m: re.Match, order: str) -> float:
+    """Seconds from 1970-01-01 to the start of the date in ``m`` (read in ``order``); NaN
+    for a day that does not exist (30.02.2026)."""
+    if order == "ymd":
+        y, mo, d = int(m["y"]), int(m["ym"]), int(m["yd"])
+    else:
+        y, mo, d = int(m["c"]), int(m["b"]), int(m["a"])
+        if order == "mdy":
+            mo, d = d, mo
+        if len(m["c"]) == 2:
+            y += 1900 if y >= 69 else 2000  # as POSIX reads a 2-digit year
+    try:
+        return (datetime.date(y, mo, d).toordinal() - _EPOCH_DAY) * 86400.0
+    except ValueError:
+        return float("nan")
 
 
 def clock_seconds(text: str, clock: Clock | None = None, sep: str | None = None) -> str:
@@ -200,39 +219,36 @@ def clock_seconds(text: str, clock: Clock | None = None, sep: str | None = None)
     as it is, for the reader to refuse by its line."""
     clock = clock or Clock()
     dated = clock.order is not None
+    days: dict[str, float] = {}  # a log's few dates, each worked out once
 
     def seconds(m: re.Match) -> str:
-        if bool(m["zone"]) != clock.zoned or (dated and not m["join"]):
+        hour, minute, sec, ampm, zone, join = m.group("H", "M", "S", "ampm", "zone", "join")
+        if bool(zone) != clock.zoned or (dated and not join):
             return m[0]
-        if not dated and m["join"] and not clock.dropped:
+        if join and not dated and not clock.dropped:
             return m[0]
-        h = int(m["H"])
-        if m["ampm"]:
+        h = int(hour)
+        if ampm:
             if not 1 <= h <= 12:
                 return m[0]
-            h = h % 12 + (12 if m["ampm"] in "Pp" else 0)
-        s = h * 3600 + int(m["M"]) * 60 + float(m["S"].replace(",", "."))
+            h = h % 12 + (12 if ampm in "Pp" else 0)
+        s = h * 3600 + int(minute) * 60 + float(sec.replace(",", "."))
         if dated:
-            if clock.order == "ymd":
-                y, mo, d = int(m["y"]), int(m["ym"]), int(m["yd"])
-            else:
-                y, mo, d = int(m["c"]), int(m["b"]), int(m["a"])
-                if clock.order == "mdy":
-                    mo, d = d, mo
-                if len(m["c"]) == 2:
-                    y += 1900 if y >= 69 else 2000  # as POSIX reads a 2-digit year
-            try:
-                s += (datetime.date(y, mo, d).toordinal() - _EPOCH_DAY) * 86400.0
-            except ValueError:  # no such day
+            date = m[0][: m.start("join") - m.start()]
+            day = days.get(date)
+            if day is None:
+                day = days[date] = _day_seconds(m, clock.order)
+            if day != day:  # NaN: no such day
                 return m[0]
-        zone = (m["zone"] or "").strip()
-        if zone[:1] in "+-" and zone:
-            hh, mm = int(zone[1:3]), int(zone[-2:]) if len(zone) > 3 else 0
-            s -= (1 if zone[0] == "+" else -1) * (hh * 3600 + mm * 60)
-        out = repr(s)
+            s += day
+        if zone:
+            zone = zone.strip()
+            if zone[0] in "+-":
+                hh, mm = int(zone[1:3]), int(zone[-2:]) if len(zone) > 3 else 0
+                s -= (1 if zone[0] == "+" else -1) * (hh * 3600 + mm * 60)
         if clock.joined:  # the date's own column keeps its text (the reader leaves it out)
-            out = m[0][: m.start("join") - m.start()] + m["join"] + out
-        return out
+            return m[0][: m.start("join") - m.start()] + join + repr(s)
+        return repr(s)
 
     return _clock_pattern(clock, sep).sub(seconds, text)
 
