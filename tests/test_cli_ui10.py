@@ -18,7 +18,9 @@ MINUS = "\u2212"
 
 def test_sensors_names_the_command_that_lists_its_sources(run_cli):
     for lang, said in (("en", "datasheets"), ("ru", "документации производителей")):
-        code, out, err = run_cli("sensors", "--kind", "gyro", "--chips", "bno055_gyr", "--lang", lang)
+        code, out, err = run_cli(
+            "sensors", "--kind", "gyro", "--chips", "bno055_gyr", "--lang", lang
+        )
         assert code == 0, err
         assert said in out and "CHIPS[" not in out and ".source" not in out
         # the command as the reader gave it (the alias resolved), whole on its line
@@ -85,8 +87,8 @@ def test_the_groups_are_the_apps_groups():
 def tilted(tmp_path_factory):
     """A short still recording whose channels have negative means."""
     from imukit.sensors.presets import imu
-    from imukit.sim.simulate import simulate
     from imukit.sim.motions import static
+    from imukit.sim.simulate import simulate
 
     rec, _ = simulate(static(duration=2.0, face="-z"), imu("course"), rng=1)
     return rec.save(tmp_path_factory.mktemp("ui10") / "tilted.csv")
@@ -149,7 +151,7 @@ def _by_wish(part, room):
     widths = longest_words(part, cell_len)
     natural = [max(cell_len(r[j]) for r in part) for j in range(len(widths))]
     spare = room - sum(widths) - 3 * (len(widths) - 1)
-    while spare > 0 and any(n > w for n, w in zip(natural, widths)):
+    while spare > 0 and any(n > w for n, w in zip(natural, widths, strict=True)):
         j = max(range(len(widths)), key=lambda k: natural[k] - widths[k])
         widths[j] += 1
         spare -= 1
@@ -167,7 +169,7 @@ def _laid_out(rows, width):
 
     def tall(part, widths):
         return [
-            max(len(lines_of(c, w, cell_len, markup=False)) for c, w in zip(r, widths))
+            max(len(lines_of(c, w, cell_len, markup=False)) for c, w in zip(r, widths, strict=True))
             for r in part
         ]
 
@@ -179,12 +181,15 @@ def _laid_out(rows, width):
             continue
         two = [  # the narrowest columns at which the header takes 2 lines
             next(w for w in range(start, 999) if len(lines_of(h, w, cell_len, markup=False)) <= 2)
-            for h, start in zip(part[0], _by_wish(part, 0))
+            for h, start in zip(part[0], _by_wish(part, 0), strict=True)
         ]
         lines = tall(part, widths)
-        yield lines[0], sum(lines), sum(tall(part, _by_wish(part, room))), sum(two) + 3 * (
-            len(two) - 1
-        ) <= room
+        yield (
+            lines[0],
+            sum(lines),
+            sum(tall(part, _by_wish(part, room))),
+            sum(two) + 3 * (len(two) - 1) <= room,
+        )
 
 
 def test_lesson_table_headers_take_the_fewest_lines_the_room_allows():
@@ -230,11 +235,7 @@ def test_a_russian_usage_and_error_name_the_argument_in_russian(run_cli):
     assert "{motion}" not in out and "NAME=VALUE" not in out and "│ *    движение " in out
     code, _, err = run_cli("info", "--lang", "ru")
     assert code == 2 and "не указан аргумент ФАЙЛ;" in err
-    # English again in the same process
-    code, out, _ = run_cli("simulate", "--help", "--lang", "en")
-    assert "[OPTIONS] {motion}" in out and "NAME=VALUE" in out and "движение" not in out
-    code, _, err = run_cli("info", "--lang", "en")
-    assert "missing argument FILE;" in err
+    # in English as before: test_cli_errors and test_cli_help (English after Russian)
 
 
 def test_every_argument_and_metavar_has_its_russian():

@@ -251,9 +251,9 @@ def render_plain(lesson: Lesson, lang: str, width: int | None = None) -> str:
     values = lesson.values()
     out: list[str] = []
     for b in parse(lesson.text(lang)):
-        if b.kind == "title":
-            t = _plain_inline(fill_values(b.text, values, lesson, lang))
-            out += [t, "═" * min(width, len(t)), ""]
+        if b.kind == "title":  # in lines between words, as a paragraph, underlined
+            lines = _wrap(fill_values(b.text, values, lesson, lang), width)
+            out += [*lines, "═" * max(map(len, lines)), ""]
         elif b.kind == "heading":
             t = _plain_inline(fill_values(b.text, values, lesson, lang))
             out += ["", t, "─" * min(width, len(t)), ""]
@@ -379,10 +379,10 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
     rich shrinks a table that is too wide by narrowing its widest columns evenly, which can
     leave a narrow column below its longest word ("1.…", or a cell cut off at the right
     edge) while a wide one keeps room to spare; these widths start from each column's
-    longest word and share what is left by what each column would still like to have. The
-    header may come first: of the shares that first widen its columns until it takes 1, 2, …
-    lines, the one that makes the shortest table wins (a share by wish alone left lesson 12's
-    "В конце, °" on three lines at 120 columns while a long neighbour kept room to spare).
+    longest word and share what is left by what each column would still like to have, after
+    first widening the header's columns until it takes 1, 2, … lines, or not: the share that
+    makes the shortest table wins, then the one with the lowest header (a share by wish alone
+    left lesson 12's "В конце, °" on three lines at 120 columns beside room to spare).
     """
     n = max(len(r) for r in rows)
     need = longest_words(rows, measure)
@@ -406,20 +406,17 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
         return widths
 
     def height(row: list[str], widths: list[int]) -> int:
-        return max(len(lines_of(c, w, measure, markup=False)) for c, w in zip(row, widths))
+        return max(
+            len(lines_of(c, w, measure, markup=False)) for c, w in zip(row, widths, strict=False)
+        )
 
-    best = share(need)  # the header as it comes
-    for lines in range(1, height(cells[0], best)):
+    candidates = [share(need)]
+    for lines in range(1, height(cells[0], need)):
         start = [_narrowest(h, lines, need[j], measure) for j, h in enumerate(cells[0])]
         start += need[len(start) :]
-        if sum(start) + gap * (n - 1) > room:
-            continue
-        widths = share(start)
-        tall = [sum(height(r, w) for r in cells) for w in (widths, best)]
-        if tall[0] <= tall[1]:  # as short a table, with a lower header
-            best = widths
-            break
-    return best
+        if sum(start) + gap * (n - 1) <= room:
+            candidates.append(share(start))
+    return min(candidates, key=lambda w: (sum(height(r, w) for r in cells), height(cells[0], w)))
 
 
 def _narrowest(text: str, lines: int, start: int, measure=len) -> int:
