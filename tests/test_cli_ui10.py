@@ -263,3 +263,13 @@ def test_every_argument_and_metavar_has_its_russian():
     re_words = re.compile("[A-Za-z]+")
     walk(typer.main.get_command(app), "imukit")
     assert not left, sorted(left)
+
+
+def test_a_plain_lesson_title_wraps_to_the_terminal():
+    # lesson 0's 68-character title ran past a 60-column terminal in --plain
+    from imukit.course.lessons import find_lesson
+    from imukit.course.render import render_plain
+
+    for lang in ("en", "ru"):
+        head = render_plain(find_lesson("0"), lang, width=60).split("\n\n")[0].split("\n")
+        assert len(head) == 3 and max(map(len, head)) <= 60 and set(head[-1]) == {"═"}, head
