@@ -107,10 +107,14 @@ def test_the_start_date_is_said_and_written_back(tmp_path, run_cli):
     assert again.meta["start_local"] == LOCAL and again.meta["local_origin_s"] == 1787097598.5
 
 
-def test_dates_that_read_two_ways_are_left_out_and_said(tmp_path):
-    rec = load(_dated(tmp_path, "us.csv", lambda w: w.strftime("08/09/%Y ") + _ms(w)))
+@pytest.mark.parametrize("joined", [False, True])
+def test_dates_that_read_two_ways_are_left_out_and_said(tmp_path, joined):
+    def stamp(w):
+        return [w.strftime("08/09/%Y"), _ms(w)] if joined else w.strftime("08/09/%Y ") + _ms(w)
+
+    rec = load(_dated(tmp_path, "us.csv", stamp, ["date", "time"] if joined else "time"))
     np.testing.assert_allclose(rec.t, np.arange(N) / 100, atol=1e-6)  # the day goes on
-    assert "start_local" not in rec.meta and "start_utc" not in rec.meta
+    assert "start_local" not in rec.meta and "start_utc" not in rec.meta and not rec.extra
     (note,) = [en for en, _ in rec.meta["read"]["notes"] if "08/09/2026" in en]
     assert "read more than one way" in note and "2026-08-18" in note
 

@@ -180,7 +180,7 @@ def clock_of(cells: list[str], before: list[str] | None) -> Clock | str | None:
             order = "mdy"
         else:  # 08/09/2026; 26/08/18 (year first, or last?)
             dropped = first[0] if joined else first[0][: first.start("join") - first.start()]
-    return Clock(order, bool(found[0]["zone"]), joined and order is not None, dropped)
+    return Clock(order, bool(found[0]["zone"]), joined, dropped)
 
 
 def _clock_pattern(clock: Clock, sep: str | None) -> re.Pattern:
