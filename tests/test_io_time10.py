@@ -102,9 +102,11 @@ def test_the_start_date_is_said_and_written_back(tmp_path, run_cli):
     assert "t = 0 с в первой метке времени, 2026-08-18 23:59:58,500 (часы регистратора" in err
     assert "начало записи: 2026-08-18 23:59:58.500 (часы регистратора" in out
     assert "дата в отдельном столбце" in out
-    load(path).save(tmp_path / "saved.csv")  # as import writes it
+    load(path).select(slice(200, None)).save(tmp_path / "saved.csv")  # as import --segment does
     again = load(tmp_path / "saved.csv")
     assert again.meta["start_local"] == LOCAL and again.meta["local_origin_s"] == 1787097598.5
+    code, out, err = run_cli("info", tmp_path / "saved.csv")  # it started 2 s later, next day
+    assert "started: 2026-08-19 00:00:00.500 (the logger's clock, no time zone stated)" in out
 
 
 @pytest.mark.parametrize("joined", [False, True])
