@@ -273,3 +273,9 @@ def test_a_plain_lesson_title_wraps_to_the_terminal():
     for lang in ("en", "ru"):
         head = render_plain(find_lesson("0"), lang, width=60).split("\n\n")[0].split("\n")
         assert len(head) == 3 and max(map(len, head)) <= 60 and set(head[-1]) == {"═"}, head
+
+
+def test_lang_without_a_value_is_one_line_wherever_it_stands(run_cli):
+    for args in (("--lang",), ("calibrate", "--lang"), ("info", "x.csv", "--lang", "--plain")):
+        code, out, err = run_cli(*args)
+        assert code == 2 and out == "" and err == "imukit: error: --lang needs a value: en or ru\n"

@@ -247,6 +247,8 @@ def main(argv: list[str] | None = None) -> None:
     given_lang = usage.lang_in(args)  # before the words are moved: for the help and an error
     if (bad := usage.bad_lang(args)) is not None:
         _fail(common.unknown_lang(bad))
+    if usage.lang_without_value(args):  # the root and the groups would say "no option --lang"
+        _fail(Text("--lang needs a value: en or ru", "--lang: укажите язык, en или ru"), code=2)
     help_lang = given_lang or common.run_lang()
     args = _help_without_lang(_lang_placed(args))
     commands = [c for names in COMMAND_MODULES.values() for c in names]

@@ -39,6 +39,16 @@ def lang_in(args: list[str]) -> str | None:
     return next((v.lower() for v in _lang_values(args) if v.lower() in ("en", "ru")), None)
 
 
+def lang_without_value(args: list[str]) -> bool:
+    """``--lang`` last on the line, or just before another option."""
+    for i, a in enumerate(args):
+        if a == "--":
+            return False
+        if a == "--lang" and (i + 1 == len(args) or args[i + 1].startswith("-")):
+            return True
+    return False
+
+
 def bad_lang(args: list[str]) -> str | None:
     """A --lang value among the words that is neither en nor ru, else None."""
     return next((v for v in _lang_values(args) if v.lower() not in ("en", "ru")), None)
