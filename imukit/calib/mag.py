@@ -157,9 +157,15 @@ def ellipsoid_li_griffiths(m: np.ndarray, k: float = 4.0) -> tuple[np.ndarray, n
 def _geo_residual(m: np.ndarray, c: np.ndarray, W: np.ndarray, B: float) -> np.ndarray:
     """First-order distance (µT, raw space) of each sample from the surface |W(x − c)| = B."""
     y = (m - c) @ W.T
-    ny = np.linalg.norm(y, axis=1)
+    ny = _row_norm(y)
     grad = (y / ny[:, None]) @ W  # ∂|W(x−c)|/∂x
-    return (ny - B) / np.linalg.norm(grad, axis=1)
+    return (ny - B) / _row_norm(grad)
+
+
+def _row_norm(v: np.ndarray) -> np.ndarray:
+    """|v| of each row of an (n, 3) array: np.linalg.norm(v, axis=1)'s sum in its order, by
+    columns (5x faster; the fit calls it 20 times per iteration on every sample)."""
+    return np.sqrt(v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1] + v[:, 2] * v[:, 2])
 
 
 def refine_ellipsoid(
