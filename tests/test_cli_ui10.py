@@ -279,3 +279,14 @@ def test_lang_without_a_value_is_one_line_wherever_it_stands(run_cli):
     for args in (("--lang",), ("calibrate", "--lang"), ("info", "x.csv", "--lang", "--plain")):
         code, out, err = run_cli(*args)
         assert code == 2 and out == "" and err == "imukit: error: --lang needs a value: en or ru\n"
+
+
+def test_ctrl_c_at_a_prompt_is_interrupted_on_a_line_of_its_own(run_cli, monkeypatch):
+    def ctrl_c(prompt=""):
+        print(prompt, end="")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("builtins.input", ctrl_c)
+    code, out, err = run_cli("calibrate", "gyro", "--source", "sim", "-o", "g.json")
+    assert code == 130 and out.endswith("(q to stop) \n"), out
+    assert err == "imukit: error: interrupted\n"

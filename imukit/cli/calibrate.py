@@ -145,12 +145,13 @@ def _can_answer() -> bool:
 
 def _answer(text: str) -> str:
     """input() for the guided capture; at the end of the input (Ctrl-D, or answers given in
-    advance that ran out) the prompt's line is ended, so the refusal is a line of its own."""
+    advance that ran out) or on Ctrl-C the prompt's line is ended, so the refusal is a line
+    of its own."""
     import sys
 
     try:
         return input(text)
-    except EOFError:
+    except (EOFError, KeyboardInterrupt):
         sys.stdout.write("\n")
         sys.stdout.flush()
         raise
