@@ -17,7 +17,7 @@ _MISSING = re.compile(r"No module named '(imukit[\w.]*)'")
 
 
 def _snippets():
-    out = []
+    out, seen = [], set()
     for path in LESSON_DIRS:
         for lang in ("en", "ru"):
             md = path / f"{lang}.md"
@@ -25,6 +25,9 @@ def _snippets():
                 continue
             blocks = [b for b in parse(md.read_text(encoding="utf-8")) if b.kind == "code"]
             for k, b in enumerate(x for x in blocks if x.info.get("lang") == "python"):
+                if b.text in seen:  # the same code as the other language's block: run once
+                    continue
+                seen.add(b.text)
                 out.append(pytest.param(b.text, id=f"{path.name}-{lang}-{k}"))
     return out
 
