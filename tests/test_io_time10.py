@@ -243,3 +243,11 @@ def test_a_spreadsheet_s_time_without_seconds_is_refused_saying_so(tmp_path):
         str(err.value)
     )
     assert "формат с секундами и миллисекундами (чч:мм:сс,000)" in err.value.message("ru")
+
+
+def test_a_time_s_decimal_comma_only_inside_quotes_of_a_comma_file():
+    from imukit.io.dialect import Clock, clock_seconds
+
+    assert clock_seconds('"20:06:21,120","0,5"\n', Clock(), ",") == '"72381.12","0,5"\n'
+    assert clock_seconds("20:06:21,0.5\n", Clock(), ",") == "72381.0,0.5\n"  # two cells
+    assert clock_seconds("20:06:21,120;0,5\n", Clock(), ";") == "72381.12;0,5\n"

@@ -126,11 +126,14 @@ _DATE = (
     r"|(?P<a>\d{1,2})(?P<ds>[./-])(?P<b>\d{1,2})(?P=ds)(?P<c>\d{4}|\d{2}))"
 )
 _TIME = (
-    r"(?P<H>\d{1,2}):(?P<M>[0-5]\d):(?P<S>[0-5]\d(?:[FRAC]\d+)?)"
+    r"(?P<H>\d{1,2}):(?P<M>[0-5]\d):(?P<S>[0-5]\d(?:FRAC)?)"
     r"(?:\s?(?P<ampm>[AaPp])\.?[Mm]\.?)?(?P<zone>\s?(?:Z|UTC|GMT)|[+-]\d\d(?::?\d\d)?)?"
 )
 _LEFT, _RIGHT = r"(?<![\d.:/-])", r"(?![\d:.])"
-_CLOCK = re.compile(_LEFT + rf"(?:{_DATE}(?P<join>[ T]))?" + _TIME.replace("FRAC", ".,") + _RIGHT)
+_FRACTION = r"[.,]\d+"
+_CLOCK = re.compile(
+    _LEFT + rf"(?:{_DATE}(?P<join>[ T]))?" + _TIME.replace("FRAC", _FRACTION) + _RIGHT
+)
 _DATE_CELL = re.compile(_DATE)
 _EPOCH_DAY = 719163  # date(1970, 1, 1).toordinal()
 
@@ -184,7 +187,8 @@ def clock_of(cells: list[str], before: list[str] | None) -> Clock | str | None:
 
 
 def _clock_pattern(clock: Clock, sep: str | None) -> re.Pattern:
-    frac = ".," if sep != "," else "."  # 20:06:21,120 in a comma-separated file: no fraction
+    # 20:06:21,120 in a comma-separated file: a fraction only inside quotes, else two cells
+    frac = _FRACTION if sep != "," else r'(?:\.\d+|,\d+(?="))'
     if clock.joined:
         join = r'"?' + (re.escape(sep) if sep else r"[ \t]+") + r'"?'
         date = rf"{_DATE}(?P<join>{join})"
