@@ -205,14 +205,10 @@ def _plain_table(rows: list[list[str]], indent: str = "  ", width: int | None = 
     rows = [r + [""] * (n - len(r)) for r in rows]
     widths = [max(len(r[j]) for r in rows) for j in range(n)]
     if width is not None:
-        # narrow the widest column until the table fits; none gets narrower than its longest
-        # word (a word wider than its column would be broken: "complement / ary", "1.3 / 5")
-        need = longest_words(rows, len)
-        while len(indent) + sum(widths) + 2 * (n - 1) > width:
-            wider = [j for j in range(n) if widths[j] > need[j]]
-            if not wider:
-                break
-            widths[max(wider, key=lambda j: widths[j])] -= 1
+        # as the rich table (fit_widths): no column narrower than its longest word, a value
+        # and its unit one word as textwrap keeps them ("1.3 / 5", "0.6 °/ / s" were broken)
+        joined = [[c.replace("\u00a0", "_") for c in r] for r in rows]
+        widths = fit_widths(joined, width - len(indent), gap=2) or widths
     out = []
     for k, r in enumerate(rows):
         cells = [
@@ -379,10 +375,11 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
     rich shrinks a table that is too wide by narrowing its widest columns evenly, which can
     leave a narrow column below its longest word ("1.…", or a cell cut off at the right
     edge) while a wide one keeps room to spare; these widths start from each column's
-    longest word and share what is left by what each column would still like to have, after
-    first widening the header's columns until it takes 1, 2, … lines, or not: the share that
-    makes the shortest table wins, then the one with the lowest header (a share by wish alone
-    left lesson 12's "В конце, °" on three lines at 120 columns beside room to spare).
+    longest word and share what is left by what each column would still like to have (after
+    first widening the header's columns until it takes 1, 2, … lines, or not), or narrow the
+    widest column until the table fits: the share that makes the shortest table wins, then the
+    one with the lowest header (a share by wish alone left lesson 12's "В конце, °" on three
+    lines at 120 columns beside room to spare).
     """
     n = max(len(r) for r in rows)
     need = longest_words(rows, measure)
@@ -405,12 +402,21 @@ def fit_widths(rows: list[list[str]], room: int, gap: int, measure=len) -> list[
             spare -= 1
         return widths
 
+    def narrowed() -> list[int]:  # the widest column narrowed, one cell at a time
+        widths = list(natural)
+        while sum(widths) + gap * (n - 1) > room:
+            wider = [j for j in range(n) if widths[j] > need[j]]
+            if not wider:
+                break
+            widths[max(wider, key=lambda j: widths[j])] -= 1
+        return widths
+
     def height(row: list[str], widths: list[int]) -> int:
         return max(
             len(lines_of(c, w, measure, markup=False)) for c, w in zip(row, widths, strict=False)
         )
 
-    candidates = [share(need)]
+    candidates = [share(need), narrowed()]
     for lines in range(1, height(cells[0], need)):
         start = [_narrowest(h, lines, need[j], measure) for j, h in enumerate(cells[0])]
         start += need[len(start) :]
