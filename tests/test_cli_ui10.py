@@ -290,3 +290,17 @@ def test_ctrl_c_at_a_prompt_is_interrupted_on_a_line_of_its_own(run_cli, monkeyp
     code, out, err = run_cli("calibrate", "gyro", "--source", "sim", "-o", "g.json")
     assert code == 130 and out.endswith("(q to stop) \n"), out
     assert err == "imukit: error: interrupted\n"
+
+
+def test_a_plain_table_shares_its_width_as_the_rich_one():
+    # --plain: lesson 12's first Russian header took 4 lines at 80 columns; a value and its
+    # unit stay one word ("0,6 °/с" was broken into "0,6 °/" and "с")
+    from imukit.course.lessons import find_lesson
+    from imukit.course.render import _plain_inline, _plain_table
+
+    rows = [[_plain_inline(c) for c in r] for r in next(_tables(find_lesson("12"), "ru"))]
+    lines = _plain_table(rows, width=80)
+    rule = next(i for i, ln in enumerate(lines) if ln.startswith("  ──"))
+    assert rule <= 3 and max(map(len, lines)) <= 80, "\n".join(lines)
+    cell = _plain_table([["a b c d e f", "0,6\u00a0°/с"], ["x", "y"]], width=16)
+    assert any("0,6\u00a0°/с" in ln for ln in cell), cell
