@@ -88,7 +88,7 @@ def test_values_cross_as_plain_data_and_nothing_else():
         wire.decode(forged)
 
 
-def test_a_result_too_big_for_the_judge_is_refused_not_built():
+def test_a_result_too_big_for_the_judge_is_refused_not_built(monkeypatch):
     import struct
 
     # ~17 MB of "[]," would be millions of lists in the judge: refused before json reads it
@@ -96,10 +96,14 @@ def test_a_result_too_big_for_the_judge_is_refused_not_built():
     forged = struct.pack(">Q", len(body)) + body + struct.pack(">I", 0)
     with pytest.raises(wire.WireError, match="more than a result may be"):
         wire.decode(forged)
-    with pytest.raises(wire.WireError, match="more than a result may be"):
-        wire.encode([[]] * (6 * 2**20))
     big = np.zeros(4 * 2**20)  # 32 MB of numbers is fine: they cross as raw bytes
     assert wire.decode(wire.encode(big)).shape == big.shape
+    # the student's side refuses such a structure too, shown here against a 64 KB limit for
+    # the header (building and refusing 6 M lists against the real one took 15 s)
+    monkeypatch.setattr(wire, "MAX_HEADER", 2**16)
+    with pytest.raises(wire.WireError, match="more than a result may be"):
+        wire.encode([[]] * 2**15)  # 96 KB of "[],"
+    assert wire.decode(wire.encode([[]] * 2**13)) == [[]] * 2**13  # 24 KB: crosses
 
 
 def test_an_expected_exception_crosses_as_type_and_message():
