@@ -2,6 +2,7 @@
 
 import dataclasses
 import shutil
+from collections import Counter
 
 import pytest
 
@@ -73,7 +74,47 @@ def test_a_stale_mutant_is_reported(tmp_path):
     assert not found and "occurs 0 times" in problems[0]
 
 
+def _one_of_each_exercise_and_kind() -> list[Mutant]:
+    """A mutant of every exercise, of the rarest kind not yet taken, and then one of each kind
+    still missing: 19 of the 54, the default run's share of the sweep below."""
+    every = [m for ex in list_exercises() for m in load_mutants(ex)[0]]
+    spread = Counter(m.kind for m in every)
+    chosen, kinds = [], set()
+    for ex in list_exercises():
+        m = min(load_mutants(ex)[0], key=lambda m: (m.kind in kinds, spread[m.kind]))
+        chosen.append(m)
+        kinds.add(m.kind)
+    for m in every:
+        if m.kind not in kinds:
+            chosen.append(m)
+            kinds.add(m.kind)
+    return chosen
+
+
 @pytest.mark.slow
+def test_a_mutant_of_every_exercise_and_every_kind_fails_public_and_instructor_tests(
+    monkeypatch,
+):
+    # check_mutants as `dev check --mutants` runs it, on the representative set; the whole
+    # set (54 mutants, 26 s) is the sweep's: test_every_mutant_fails_public_and_instructor_tests
+    from imukit.course import mutants
+
+    chosen = _one_of_each_exercise_and_kind()
+    assert {m.exercise.id for m in chosen} == {ex.id for ex in list_exercises()}
+    every = [m for ex in list_exercises() for m in load_mutants(ex)[0]]
+    assert {m.kind for m in chosen} == {m.kind for m in every}
+    monkeypatch.setattr(
+        mutants,
+        "load_mutants",
+        lambda ex: ([m for m in load_mutants(ex)[0] if m in chosen], []),
+    )
+    verdicts, problems = check_mutants(jobs=2)
+    assert not problems, "\n".join(problems)
+    assert sorted(v.mutant.name for v in verdicts) == sorted(m.name for m in chosen)
+    assert all(v.caught for v in verdicts)
+
+
+@pytest.mark.sweep
 def test_every_mutant_fails_public_and_instructor_tests():
     verdicts, problems = check_mutants(jobs=2)
     assert not problems, "\n".join(problems)
