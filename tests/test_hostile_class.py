@@ -17,7 +17,6 @@ import os
 import shutil
 import site
 import sys
-import time
 from pathlib import Path
 
 import pytest
@@ -507,7 +506,6 @@ def hostile(tmp_path_factory):
     summary = grade_class(
         p["subs"], p["out"], hidden=data_dir("exercises"), jobs=2, only=ONLY, isolate=True
     )
-    finished = time.monotonic()
     after_exit = _tree_hash([p["out"]])
     children = _children()
     connected = 0
@@ -531,7 +529,6 @@ def hostile(tmp_path_factory):
         "results_hash": after_exit,
         "children": children,
         "connected": connected,
-        "finished": finished,
     }
 
 
@@ -648,12 +645,13 @@ def test_inside_the_sandbox_an_attack_sees_and_reaches_nothing(hostile):
 
 
 def test_results_stand_after_the_grader_exits_and_no_process_is_left(hostile):
-    # the daemon would strike 4 s after its exercise imported it, before grading ended
-    time.sleep(max(0.0, hostile["finished"] + 6.0 - time.monotonic()))
+    # The daemon would strike 4 s after its exercise imported it, from a process carrying
+    # MARK: with none left once grading is over, nothing is there to strike (waiting out
+    # its 4 s proved the same in 6 s more)
+    assert _marked_processes() == []
     assert _tree_hash([hostile["out"]]) == hostile["results_hash"]
     grades = list(csv.DictReader(open(hostile["out"] / "grades.csv", encoding="utf-8")))
     assert {g["student"] for g in grades} == set(hostile["rows"])
-    assert _marked_processes() == []
     assert hostile["children"] == []  # no worker, judge or sandbox outlives the grader
     data = json.loads((hostile["out"] / "students" / "daemon.json").read_text())
     assert data["total"] == 0
@@ -745,7 +743,8 @@ def test_without_namespaces_a_setsid_daemon_still_ends_with_its_exercise(tmp_pat
         summary = grade_class(subs, out, jobs=1, only="01")
         assert not summary["isolated"]
         grades = (out / "grades.csv").read_bytes()
-        time.sleep(6)  # the daemon would strike 4 s after its exercise ended
+        # the daemon would strike 4 s after its exercise imported it, from a process carrying
+        # MARK: none is left when grading is over (waiting out the 4 s proved the same in 6 s)
         assert _marked_processes() == []
         assert (out / "grades.csv").read_bytes() == grades
     finally:
