@@ -102,6 +102,17 @@ def proc(monkeypatch):
     os.close(fd)
 
 
+@pytest.fixture
+def idle_s(monkeypatch) -> float:
+    """The idle rule judged over 1 s of wall clock instead of IDLE_S (2 s): the same rule
+    (checker.IdleWindow, the share of IDLE_SHARE) in half the wait. Returns the window."""
+    from imukit.course import checker
+
+    assert checker.IDLE_S == 2.0  # what the rule holds in use (docs/DESIGN.md says 2 s)
+    monkeypatch.setattr(checker, "IDLE_S", 1.0)
+    return 1.0
+
+
 def _call(start, budget: float = 20.0, wall: float = 60.0):
     from imukit.course import sandbox
 
@@ -114,32 +125,25 @@ def _call(start, budget: float = 20.0, wall: float = 60.0):
     return verdict, answer, time.monotonic() - t0
 
 
-def test_a_call_that_waits_instead_of_computing_is_ended_after_idle_s(proc):
-    from imukit.course import sandbox
-
-    IDLE_S = getattr(sandbox, "IDLE_S", 2.0)  # noqa: N806 - the sandbox's constant
+def test_a_call_that_waits_instead_of_computing_is_ended_after_idle_s(proc, idle_s):
     # 1 ms of computing in every 50 ms (a loop of short sleeps, or a wait that polls)
     verdict, answer, waited = _call(_computes_in_bursts(0.001, 0.05, 30.0), wall=8.0)
-    assert (verdict, answer) == ("idle", b"") and IDLE_S <= waited < IDLE_S + 1.5, waited
+    assert (verdict, answer) == ("idle", b"") and idle_s <= waited < idle_s + 1.5, waited
 
 
-def test_a_slow_call_that_computes_is_not_idle_however_long_it_takes(proc):
-    from imukit.course import sandbox
-
-    IDLE_S = getattr(sandbox, "IDLE_S", 2.0)  # noqa: N806 - the sandbox's constant
-    # a computing call the machine gives a third of a processor, for twice IDLE_S
-    verdict, answer, took = _call(_computes_in_bursts(0.01, 0.02, 2 * IDLE_S))
+def test_a_slow_call_that_computes_is_not_idle_however_long_it_takes(proc, idle_s):
+    # a computing call the machine gives a third of a processor, for twice the idle window
+    verdict, answer, took = _call(_computes_in_bursts(0.01, 0.02, 2 * idle_s))
     assert (verdict, answer) == ("ok", struct.pack(">Q", 2) + b"ok"), (verdict, took)
-    assert took >= 2 * IDLE_S
+    assert took >= 2 * idle_s
 
 
 @pytest.mark.slow
-def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
+def test_a_call_starved_of_processor_time_is_computing_not_idle(proc, idle_s):
     # S and 15 busy processes on one processor, all at nice 19: S gets ~1/16 of it, less
     # than IDLE_SHARE, but it waits for the processor, not for something else
     import subprocess
 
-    from imukit.course import sandbox
 
     cpu = sorted(os.sched_getaffinity(0))[-1]
     pin = f"import os; os.sched_setaffinity(0, {{{cpu}}}); os.nice(19)\n"
@@ -150,7 +154,7 @@ def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
         os.nice(19)
         struct.unpack(">Q", sock.recv(8))
         t = time.process_time()
-        while time.process_time() - t < 0.2:
+        while time.process_time() - t < 0.1:  # ~1.6 s of wall clock at 1/16 of a processor
             pass
         sock.sendall(struct.pack(">Q", 2) + b"ok")
         sock.recv(1)
@@ -162,5 +166,5 @@ def test_a_call_starved_of_processor_time_is_computing_not_idle(proc):
         for h in hogs:
             h.kill()
             h.wait()
-    assert took > sandbox.IDLE_S, took  # slow enough to be judged
+    assert took > idle_s, took  # slow enough to be judged
     assert (verdict, answer) == ("ok", struct.pack(">Q", 2) + b"ok"), (verdict, took)
