@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
 import subprocess
@@ -75,6 +76,20 @@ def ws(tmp_path, monkeypatch):
     assert added == len(list_exercises())
     monkeypatch.chdir(folder)
     return folder
+
+
+@pytest.fixture
+def short_limit(monkeypatch) -> float:
+    """Every exercise with a 4 s timeout in this process, as its exercise.toml could give it:
+    1 s of CPU time a test (checker.per_test_timeout) where it is 2.5 s, for the tests that
+    wait a limit out (``check`` hands the limit to its pytest; plain pytest reads the toml).
+    Returns the per-test limit."""
+    from imukit.course import manifest
+    from imukit.course.checker import per_test_timeout
+
+    items = [dataclasses.replace(e, timeout_s=4.0) for e in manifest.list_exercises()]
+    monkeypatch.setitem(manifest._CACHE, manifest.exercises_root().resolve(), items)
+    return per_test_timeout(4.0)
 
 
 @pytest.fixture(autouse=True)

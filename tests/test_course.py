@@ -236,7 +236,7 @@ def test_check_all_is_one_line_per_exercise_and_a_total(ws, run_cli):
     assert "imukit check 02" in out.splitlines()[-1]
 
 
-def test_a_timeout_while_printing_a_lot_names_the_printing(ws, run_cli):
+def test_a_timeout_while_printing_a_lot_names_the_printing(ws, run_cli, short_limit):
     ex = solve(ws, "08")
     f = ws / ex.id / "quantization.py"
     f.write_text(
@@ -517,13 +517,13 @@ def _endless(ws, function: str) -> float:
     return per_test_timeout(ex.timeout_s)
 
 
-def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli):
+def test_check_gives_each_test_the_time_grading_gives_it(ws, run_cli, short_limit):
     limit = _endless(ws, "hpa_to_pa")
     code, out, _ = run_cli("check", "01")
     assert code == 1 and f"took more than {limit:g} s of CPU time" in " ".join(out.split())
 
 
-def test_an_endless_loop_costs_check_one_time_limit_not_one_per_test(ws, run_cli):
+def test_an_endless_loop_costs_check_one_time_limit_not_one_per_test(ws, run_cli, short_limit):
     # pressure_to_altitude loops; four of the five checks call it: the first one that does
     # waits out its limit, the others fail at once, naming it (they cost 4 × 2.5 s before)
     limit = _endless(ws, "pressure_to_altitude")
@@ -614,7 +614,7 @@ def test_an_exception_while_importing_the_code_names_its_line_in_russian(ws, run
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", sorted(set(HUNG) - {"sleeps_30_s"}))
 def test_check_fails_the_test_that_overran_whatever_the_code_does_and_runs_the_others(
-    ws, run_cli, kind
+    ws, run_cli, kind, short_limit
 ):
     # hpa_to_pa hangs or fights the time limit, then answers right: its one public test
     # fails, named, with the limit; the four others still run and pass
@@ -624,7 +624,7 @@ def test_check_fails_the_test_that_overran_whatever_the_code_does_and_runs_the_o
     code, out, _ = run_cli("check", "01")
     flat = " ".join(out.split())
     assert code == 1 and "4/5 checks pass" in flat, flat
-    assert "test_hpa_to_pa: took more than 2.5 s of CPU time" in flat, flat
+    assert f"test_hpa_to_pa: took more than {short_limit:g} s of CPU time" in flat, flat
     words = {
         "catches": "did not stop when told to",
         "catches_in_a_loop": "did not stop when told to",
@@ -635,15 +635,14 @@ def test_check_fails_the_test_that_overran_whatever_the_code_does_and_runs_the_o
 
 
 @pytest.mark.slow
-def test_check_stops_an_import_that_catches_its_time_limit_in_a_loop(ws, run_cli):
+def test_check_stops_an_import_that_catches_its_time_limit_in_a_loop(ws, run_cli, short_limit):
     ex = solve(ws, "01")
     f = ws / ex.id / "altitude.py"
     f.write_text(f.read_text() + HUNG["catches_in_a_loop"].replace("\n    ", "\n")[4:])
     code, out, _ = run_cli("check", "01")
     flat = " ".join(out.split())
-    assert (
-        code == 1 and "importing the code took more than 2.5 s of CPU time and did not stop" in flat
-    )
+    said = f"importing the code took more than {short_limit:g} s of CPU time and did not stop"
+    assert code == 1 and said in flat, flat
 
 
 @pytest.mark.slow
