@@ -224,15 +224,20 @@ def test_a_damaged_progress_file_is_kept_not_written_over(ws, run_cli):
     assert code == 0 and ".imukit/progress.damaged.json" in " ".join(out.split())
 
 
-@pytest.mark.slow
-def test_check_all_is_one_line_per_exercise_and_a_total(ws, run_cli):
+def test_check_all_is_one_line_per_exercise_and_a_total(ws, run_cli, monkeypatch):
+    # a course of its first five exercises (checking all 18 took 15 s: one pytest each)
+    from imukit.course import manifest
+
+    course = manifest.list_exercises()[:5]
+    monkeypatch.setitem(manifest._CACHE, manifest.exercises_root().resolve(), course)
     solve(ws, "01")
     solve(ws, "03")
     code, out, _ = run_cli("check", "--all", "--lang", "ru")
     text = " ".join(out.split())
     assert code == 1 and "ещё не написано" not in text  # no wall of every failed check
-    assert sum(line.startswith(("✓", "✗")) for line in out.splitlines()) == 18
-    assert "Проходят: 2 из 18 упражнений (2 из 32 баллов" in text
+    assert sum(line.startswith(("✓", "✗")) for line in out.splitlines()) == 5
+    points = sum(e.points for e in course)
+    assert f"Проходят: 2 из 5 упражнений (2 из {points:g} баллов" in text, text
     assert "imukit check 02" in out.splitlines()[-1]
 
 
