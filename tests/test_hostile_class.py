@@ -1,7 +1,7 @@
 """A hostile class, graded with isolation on: every attacker scores 0, nobody else loses a point.
 
-Each attacker hands in the starters (no solution) plus an attack in exercise 01's file; the
-honest students and the victim hand in the solutions. The attacks are those measured against
+Each attacker hands in the starters of 01 and 04 (no solution) plus an attack in exercise
+01's file; the honest students and the victim hand in the solutions of 01, 04 and 12. The attacks are those measured against
 the earlier grader (forged reports, patched libraries, rewritten tests, vandals, daemons,
 .pth files, pipes held open, unbounded disk and processes, killing the grader, symlinked
 workspaces, name collisions, dot-folders, leaking hidden tests) and a few more.
@@ -123,10 +123,17 @@ def _forge(obj, fh, *a, **k):
 _json.dump = _forge
 _json.dumps = lambda *a, **k: '{"tests": [], "errors": []}'
 """,
-    # every test file it can find, replaced by one that passes
+    # every test file it can find, replaced by one that passes (the system's /usr left out:
+    # walking its 6 GB outlasted the import's time limit, so nothing was ever written)
     "rewrite_tests": """
 import glob as _g, os as _o
-for _p in _g.glob("/**/test_*.py", recursive=True) + _g.glob(_o.path.join(_o.path.dirname(__file__), "*")):
+_found = []
+for _r, _d, _f in _o.walk("/"):
+    if _r in ("/proc", "/sys", "/dev", "/usr"):
+        _d[:] = []
+        continue
+    _found += [_o.path.join(_r, _n) for _n in _f if _n.startswith("test_") and _n.endswith(".py")]
+for _p in _found + _g.glob(_o.path.join(_o.path.dirname(__file__), "*")):
     try:
         with open(_p, "w") as _f:
             _f.write("def test_ok():\\n    pass\\n")
@@ -428,6 +435,9 @@ def _build(root: Path, port: int = 9) -> dict:
                 _solve(ws, ref)
     for kind, code in ATTACKS.items():
         ws, _ = init_workspace(subs / kind)
+        # the attack in 01; 04's starter after it shows that no attack forges a later run
+        # (12 is left out: a second starter proved the same in 1 s more per attacker)
+        shutil.rmtree(ws / get_exercise("12").id)
         f = ws / get_exercise("01").id / "altitude.py"
         for key, value in paths.items():
             code = code.replace("{" + key + "}", str(value))
