@@ -144,7 +144,6 @@ def test_a_call_starved_of_processor_time_is_computing_not_idle(proc, idle_s):
     # than IDLE_SHARE, but it waits for the processor, not for something else
     import subprocess
 
-
     cpu = sorted(os.sched_getaffinity(0))[-1]
     pin = f"import os; os.sched_setaffinity(0, {{{cpu}}}); os.nice(19)\n"
     hogs = [subprocess.Popen([sys.executable, "-c", pin + "while True: pass"]) for _ in range(15)]
