@@ -27,8 +27,9 @@ pytestmark = [
 
 
 def _class(root: Path) -> Path:
-    """Two students whose exercise 01 waits (so a grading of it is still running)."""
-    for name in ("ann", "bob"):
+    """Eight students whose exercise 01 waits (2 s a call: a grader of them runs for 20 s or
+    more, however long the test's own grading, of the next student, takes)."""
+    for name in ("ann", "bob", "cat", "dan", "eve", "fay", "gus", "hal"):
         ws, _ = init_workspace(root / name)
         ex = solve(ws, "01")
         f = ws / ex.id / "altitude.py"
@@ -54,13 +55,15 @@ def _folders(tmp: Path) -> list[str]:
 
 def _started(proc: subprocess.Popen, tmp: Path, known=()) -> list[str]:
     """Wait until the grader's two workers are there (their folders, not in ``known``, made
-    to the end); returns its folders."""
+    to the end) and each grades an exercise (its files staged, ``stage/jN``: a run in
+    flight); returns its folders."""
     end = time.monotonic() + 120
     while time.monotonic() < end and proc.poll() is None:
         new = [n for n in _folders(tmp) if n not in known]
         workers = [n for n in new if n.startswith("imukit-w")]
-        if len(workers) == 2 and all((tmp / n / "home").exists() for n in workers):
-            time.sleep(1.0)  # the workers started: grading is under way
+        if len(workers) == 2 and all(
+            (tmp / n / "home").exists() and any((tmp / n / "stage").glob("j*")) for n in workers
+        ):
             return new
         time.sleep(0.1)
     pytest.fail(f"the grader did not start its workers: {proc.poll()}, {_folders(tmp)}")
