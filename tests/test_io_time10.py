@@ -251,3 +251,15 @@ def test_a_time_s_decimal_comma_only_inside_quotes_of_a_comma_file():
     assert clock_seconds('"20:06:21,120","0,5"\n', Clock(), ",") == '"72381.12","0,5"\n'
     assert clock_seconds("20:06:21,0.5\n", Clock(), ",") == "72381.0,0.5\n"  # two cells
     assert clock_seconds("20:06:21,120;0,5\n", Clock(), ";") == "72381.12;0,5\n"
+
+
+@pytest.mark.parametrize("head, sep", [("time (ticks)", ","), ("Время, тики", ";")])
+def test_a_time_column_in_a_unit_not_read_is_named(tmp_path, head, sep):
+    # it was "no time column in the header (found: time (ticks), …)"
+    path = _log(tmp_path, head, range(50), sep)
+    with pytest.raises(DataFormatError) as err:
+        load(path)
+    unit = head.rsplit(" ", 1)[1].strip("()")
+    assert f"the time column '{head}' is in '{unit}', a unit imukit does not read" in str(err.value)
+    assert "запишите его в с, мс, мкс, нс, мин или ч" in err.value.message("ru")
+    assert len(load(path, rate=100.0)) == 50  # or the rate given, the column kept as it is

@@ -196,6 +196,22 @@ def parse_column(cell: str) -> Column | None:
     return None
 
 
+def unknown_time_unit(cell: str) -> str | None:
+    """The unit of a header cell that names time in a unit imukit does not know
+    (``Time (ticks)`` -> ``ticks``), else None."""
+    text = cell.strip().strip('"').strip("'").strip()
+    m = _BRACKETS.match(text)
+    if m and m.group(2):
+        text, unit_text = m.group(1), m.group(2)
+    elif "," in text:
+        text, unit_text = (p.strip() for p in text.rsplit(",", 1))
+    else:
+        return None
+    if unit_key(unit_text) is not None or _name_part(text)[0] != "t":
+        return None
+    return unit_text
+
+
 def _checked(channel: str, axis: str | None, unit: str) -> Column | None:
     if channel == "mag" and unit in ("g", "mg"):  # a field in g or mg: gauss, milligauss
         unit = {"g": "G", "mg": "mG"}[unit]

@@ -41,6 +41,7 @@ from imukit.io.columns import (
     grouped,
     parse_column,
     parse_units,
+    unknown_time_unit,
 )
 from imukit.io.dialect import (
     HEAD_BYTES,
@@ -727,6 +728,23 @@ def _plan(
                 path=path,
                 line=line,
             )
+        for name in d.names:
+            odd = unknown_time_unit(name)
+            if odd is not None:  # a time column after all, in a unit not read
+                raise DataFormatError(
+                    Text(
+                        "the time column '{c}' is in '{u}', a unit imukit does not read; write "
+                        "it in s, ms, us, ns, min or h (e.g. 'time (s)'), or give the sample rate "
+                        "with --rate HZ",
+                        "столбец времени «{c}» записан в «{u}» — этих единиц imukit не знает; "
+                        "запишите его в с, мс, мкс, нс, мин или ч (например «Время, с») либо "
+                        "укажите частоту отсчётов: --rate ГЦ",
+                        c=name.strip(),
+                        u=odd,
+                    ),
+                    path=path,
+                    line=line,
+                )
         said = said_ru = ""
         if d.rate_comment:  # offered, not taken: the user says whether the comment is right
             hz = f"{d.rate_comment[1]:g}"  # an option's value: a decimal point in Russian too
