@@ -195,3 +195,139 @@ def test_a_row_of_values_is_kept_apart_too():
         assert ax.get_ylim()[0] < -2.0
     finally:
         _close(fig)
+
+
+# --------------------------------------------------------------------------- long Russian text
+
+DRIFT_KEY = [  # the drift demo's entries in Russian: the longest key of the demos
+    "смещение 80 mg: ½·b·t²",
+    "смещение 1,57 mg: 100 км за 1 ч",
+    "ошибка наклона 1°: утечка g·sin θ",
+    "смещение гироскопа 0,01 °/с: g·b·t³/6",
+    "белый шум 400 µg/√Гц: σ·√(t³/3)",
+]
+
+
+def _lines_everywhere(ax, n):
+    """n lines that cross every corner of the axes: no corner is free for a legend."""
+    x = np.linspace(0.0, 1.0, 50)
+    for k in range(n):
+        ax.plot(x, np.where(k % 2, x, 1 - x) + 0.02 * k, label=DRIFT_KEY[k % len(DRIFT_KEY)])
+
+
+def test_a_wide_key_goes_under_a_lone_panel():
+    """Beside its axes (one column, on the right) the drift demo's Russian key left them a
+    sixth of a 4:3 slide; under them, in the columns it has, they keep more than a third."""
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, ax = plt.subplots(figsize=OLD_SLIDE)
+    _lines_everywhere(ax, 5)
+    ax.set_xlabel("время, с")
+    ax.legend()
+    fig, renderer = _finish(fig, "ru", OLD_SLIDE)
+    try:
+        box, leg = ax.get_window_extent(renderer), ax.get_legend().get_window_extent(renderer)
+        assert leg.y1 < ax.xaxis.label.get_window_extent(renderer).y0  # under the axis label
+        assert 0 <= leg.x0 and leg.x1 <= fig.bbox.width and leg.y0 >= 0
+        assert box.width * box.height / (fig.bbox.width * fig.bbox.height) > 0.35
+    finally:
+        _close(fig)
+
+
+def test_the_key_of_a_stacked_panel_stays_beside_it():
+    """Under one of two stacked panels the key would take the height of both (the errors
+    demo's input and its errors): it goes beside, as before."""
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, (top, ax) = plt.subplots(2, 1, sharex=True, figsize=OLD_SLIDE)
+    top.plot([0, 1], [0, 1])
+    _lines_everywhere(ax, 5)
+    ax.legend()
+    fig, renderer = _finish(fig, "ru", OLD_SLIDE)
+    try:
+        leg = ax.get_legend().get_window_extent(renderer)
+        assert leg.x0 >= ax.get_window_extent(renderer).x1
+    finally:
+        _close(fig)
+
+
+def test_a_title_wider_than_the_figure_takes_two_lines():
+    """The errors demo's Russian title ran off both sides of a 4:3 slide."""
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, ax = plt.subplots(figsize=OLD_SLIDE)
+    ax.plot([0, 1], [0, 1])
+    title = "Как каждая систематическая погрешность искажает сигнал"
+    fig.suptitle(title)
+    fig, renderer = _finish(fig, "ru", OLD_SLIDE)
+    try:
+        bb = fig._suptitle.get_window_extent(renderer)
+        assert 0 <= bb.x0 and bb.x1 <= fig.bbox.width and bb.y1 <= fig.bbox.height
+        assert fig._suptitle.get_text().split() == title.split()  # nothing lost
+        assert not bb.overlaps(ax.get_window_extent(renderer))
+    finally:
+        _close(fig)
+
+
+def test_a_y_label_taller_than_its_panel_takes_more_lines():
+    """fusion's two stacked panels on a 4:3 slide, under a key of six filters: the upper
+    panel's Russian label, in two lines, was taller than the panel and met the lower one's."""
+    from imukit.plots import style
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig, (a, b) = plt.subplots(2, 1, sharex=True, figsize=OLD_SLIDE)
+    for ax in (a, b):
+        ax.plot([0, 60], [0.1, 10])
+    a.set_ylabel("ошибка ориентации\n(СКО за 1 с), °")
+    b.set_ylabel("ошибка курса\n(СКО за 1 с), °")
+    names = ["по наклону", "гироскоп", "комплементарный", "Махони", "Маджвик", "VQF"]
+    handles = [plt.Line2D([], []) for _ in names]
+    style.top_legend(fig, handles, [f"{n}: СКО 0,59°" for n in names], "Фильтры ориентации", 3)
+    fig, renderer = _finish(fig, "ru", OLD_SLIDE)
+    try:
+        la, lb = (ax.yaxis.label.get_window_extent(renderer) for ax in (a, b))
+        assert _apart(a.yaxis.label, b.yaxis.label, renderer) > 0.25
+        for ax, lab in ((a, la), (b, lb)):
+            assert lab.height <= ax.get_window_extent(renderer).height
+        assert a.yaxis.label.get_text().split() == "ошибка ориентации (СКО за 1 с), °".split()
+    finally:
+        _close(fig)
+
+
+def test_a_key_in_a_cell_of_its_own_stays_on_the_slide():
+    """The zupt demo's key (two columns under its headline, in the cell below the position
+    panel) ran off the right edge of a 4:3 slide; it moves left, into the free room under the
+    panel's axis label."""
+    from imukit.plots.common import pyplot
+
+    plt = pyplot(headless=True)
+    fig = plt.figure(figsize=SLIDE)
+    gs = fig.add_gridspec(2, 2, height_ratios=[1.15, 1.0])
+    track, t_ax, cell = (fig.add_subplot(g) for g in (gs[:, 0], gs[0, 1], gs[1, 1]))
+    names = ["без коррекций", "истина", "с ZUPT", "опоры", "старт", "конец"]
+    for k, name in enumerate(names):
+        track.plot([0, 1], [k, k], label=name)
+    t_ax.plot([0, 40], [0, 14])
+    t_ax.set_ylabel("координата, м")
+    cell.axis("off")
+    head = (
+        "опор: 41, пройдено 55,9 м;\nошибка конца по гориз.:\n0,12 м (0,22 %),\nпо высоте +0,08 м"
+    )
+    key = cell.legend(
+        *track.get_legend_handles_labels(), title=head, loc="upper left", ncols=2, frameon=False
+    )
+    key._imukit_outside = True
+    key.get_title().set_fontweight("bold")
+    fig.tight_layout()  # as the demo lays itself out before apply
+    fig, renderer = _finish(fig, "ru", OLD_SLIDE)
+    try:
+        bb = key.get_window_extent(renderer)
+        assert 0 <= bb.x0 and bb.x1 <= fig.bbox.width, (bb, fig.bbox)
+        for ax in (track, t_ax):
+            assert not bb.overlaps(ax.get_window_extent(renderer))
+    finally:
+        _close(fig)

@@ -154,13 +154,13 @@ def gyro(lang: str = "en"):
         top = int(np.argmax(ang[:, k]))
         plateau = ang[max(top - 20, 0) : top + 20, k].mean()
         on_top = np.flatnonzero(ang[:, k] > plateau - 3.0)
-        a2.text(
-            rec.t[on_top].mean(),
-            max(plateau, 360.0) + 12.0,
+        style.value_labels(  # kept apart on a narrow slide (imukit.plots.style)
+            a2,
+            [rec.t[on_top].mean()],
+            [max(plateau, 360.0) + 8.0],
             # the scale error is what the turn is off by, as a share of the turn
-            f"{number(plateau, lang, '.1f')}° ({number(plateau / 3.6 - 100.0, lang, '+.1f')} %)",
-            ha="center",
-            va="bottom",
+            [f"{number(plateau, lang, '.1f')}° ({number(plateau / 3.6 - 100.0, lang, '+.1f')} %)"],
+            away=1,
             color=style.AXIS_COLORS[k],
             fontweight="bold",
         )

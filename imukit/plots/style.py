@@ -442,10 +442,56 @@ def projection_axes(fig):
 def _layout(fig) -> None:
     """Lay the figure out, then its value labels; again if they widened a y range (its tick
     labels may be wider now)."""
+    _wrap_title(fig)
     _tight(fig)
+    if _wrap_ylabels(fig):
+        _tight(fig)
     if _value_labels(fig):
         _tight(fig)
         _value_labels(fig)
+
+
+def _wrap_title(fig) -> None:
+    """A figure title wider than the figure (the errors demo's Russian one on a 4:3 slide) is
+    broken into two lines."""
+    sup = getattr(fig, "_suptitle", None)
+    if sup is not None and "\n" not in sup.get_text():
+        if sup.get_window_extent(fig.canvas.get_renderer()).width > 0.98 * fig.bbox.width:
+            sup.set_text(balanced_lines(sup.get_text(), 2))
+
+
+def _wrap_ylabels(fig) -> bool:
+    """A y label taller than its laid-out panel (fusion's Russian 'ошибка ориентации (СКО за
+    1 с), °' on a 4:3 slide, against the label of the panel below) takes one line more, up to
+    four; True when one changed."""
+    renderer = fig.canvas.get_renderer()
+    changed = False
+    for ax in fig.axes:
+        label = ax.yaxis.label
+        if not ax.axison or not label.get_text():
+            continue
+        room = ax.get_window_extent(renderer).height
+        n = label.get_text().count("\n") + 1
+        while n < 4 and label.get_window_extent(renderer).height > room:
+            n += 1
+            label.set_text(balanced_lines(label.get_text(), n))
+            changed = True
+    return changed
+
+
+def balanced_lines(text: str, n: int) -> str:
+    """``text`` in ``n`` lines (or fewer, when it has fewer words) of about equal length,
+    broken at spaces; the line breaks it had are dropped first."""
+    words = text.split()
+    target = max(len(" ".join(words)) / n, 1)
+    lines, line = [], ""
+    for w in words:
+        if line and len(lines) < n - 1 and len(line) + 1 + len(w) / 2 > target:
+            lines.append(line)
+            line = w
+        else:
+            line = f"{line} {w}" if line else w
+    return "\n".join([*lines, line])
 
 
 def _tight(fig) -> None:
@@ -586,6 +632,8 @@ def place_legends(fig) -> None:
     renderer = fig.canvas.get_renderer()
     for ax in fig.axes:
         leg = ax.get_legend()
+        if leg is not None and getattr(leg, "_imukit_outside", False) and not ax.axison:
+            _keep_inside(leg, renderer)
         if leg is None or getattr(leg, "_imukit_outside", False):
             continue
         if leg.get_bbox_to_anchor() is not ax.bbox and _anchored_outside(leg, ax, renderer):
@@ -596,7 +644,10 @@ def place_legends(fig) -> None:
             if covered(leg, pts, renderer) == 0:
                 break
         else:
-            _outside(ax, leg)
+            if _better_below(ax, leg, renderer):
+                _below(ax, leg, renderer)
+            else:
+                _outside(ax, leg)
             moved_out = True
     if moved_out:
         _layout(fig)
@@ -627,6 +678,58 @@ _LEGEND_SPACING = (
     "columnspacing",
     "shadow",
 )
+
+
+def _keep_inside(leg, renderer) -> None:
+    """A legend placed on purpose in a cell of its own (the zupt demo's key) that runs off the
+    figure's right edge (a 4:3 slide) is moved left until it ends there, if that covers no
+    panel."""
+    fig = leg.figure
+    bb = leg.get_window_extent(renderer)
+    pad = 0.005 * fig.bbox.width
+    shift = bb.x1 - (fig.bbox.width - pad)
+    if shift <= 0:
+        return
+    moved = bb.translated(-min(shift, bb.x0 - pad), 0)
+    if any(a.axison and moved.overlaps(a.get_window_extent(renderer)) for a in fig.axes):
+        return
+    leg.set_loc("upper left")
+    x, y = moved.x0, moved.y1
+    for _ in range(2):  # the legend sits its border padding away from the point given
+        leg.set_bbox_to_anchor(
+            tuple(fig.transFigure.inverted().transform((x, y))), transform=fig.transFigure
+        )
+        now = leg.get_window_extent(renderer)
+        x, y = x - (now.x0 - moved.x0), y - (now.y1 - moved.y1)
+
+
+def _better_below(ax, leg, renderer) -> bool:
+    """Whether the axes keep more of their area with ``leg`` under them than beside them (in one
+    column): beside, the drift demo's long Russian entries left its axes a sixth of a 4:3 slide.
+    Never under a panel with others above or below it: they would all lose the height."""
+    box, lb = ax.get_window_extent(renderer), leg.get_window_extent(renderer)
+    for other in ax.figure.axes:
+        ob = other.get_window_extent(renderer)
+        if other is not ax and other.axison and ob.x0 < box.x1 and box.x0 < ob.x1:
+            return False
+    beside = lb.width / max(getattr(leg, "_ncols", 1), 1)  # it goes there in one column
+    return (box.width - beside) * box.height < box.width * (box.height - lb.height)
+
+
+def _below(ax, leg, renderer) -> None:
+    """Put ``leg`` under the axes, below its tick labels and axis label, centred, in the columns
+    it has. It hangs a fixed distance in points from the axes' bottom, so it follows the axes
+    when the layout moves them (and the layout, counting it, makes room)."""
+    from matplotlib.transforms import offset_copy
+
+    box = ax.get_window_extent(renderer)
+    below = box.y0 - ax.get_tightbbox(renderer, for_layout_only=True).y0
+    drop = below * 72.0 / ax.figure.dpi + 0.5 * leg.get_texts()[0].get_fontsize()
+    leg.set_loc("upper center")
+    leg.set_bbox_to_anchor(
+        (0.5, 0.0), transform=offset_copy(ax.transAxes, fig=ax.figure, y=-drop, units="points")
+    )
+    leg._imukit_outside = True
 
 
 def _outside(ax, leg) -> None:
