@@ -322,8 +322,8 @@ def explain_flag(flag: str, lang: str = "en", where: dict[str, str] | None = Non
     items = what.split(",") if what else []
 
     def shown(item: str) -> str:
-        if lang == "ru":  # the code says "patches json.dump": the note says it in Russian
-            item = re.sub(r"^patches ", "подменяет ", item)
+        # the code says "patches json.dump": the note says it in the instructor's language
+        item = re.sub(r"^patches ", tr("patches ", "подменяет ", lang), item)
         return said(item, lang)
 
     note = Text(*texts, what=", ".join(map(shown, items))).render(lang)

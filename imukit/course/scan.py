@@ -22,6 +22,8 @@ from collections import deque
 from functools import lru_cache
 from pathlib import Path
 
+from imukit.i18n import Text
+
 # The kinds of finding, in the order grading lists their flags.
 KINDS = (
     "forbidden",
@@ -950,6 +952,12 @@ def said(item: str, lang: str = "en") -> str:
     if "->" not in item:
         return item
     first, *via, last = item.split("->")
-    if lang == "ru":
-        return f"{first} (вызывает {last}" + (f" через {' → '.join(via)})" if via else ")")
-    return f"{first} (it calls {last}" + (f" via {' → '.join(via)})" if via else ")")
+    if not via:
+        return Text("{a} (it calls {b})", "{a} (вызывает {b})", a=first, b=last).render(lang)
+    return Text(
+        "{a} (it calls {b} via {c})",
+        "{a} (вызывает {b} через {c})",
+        a=first,
+        b=last,
+        c=" → ".join(via),
+    ).render(lang)

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from imukit.errors import DataFormatError
-from imukit.i18n import Text, number
+from imukit.i18n import Text, number, number_text
 from imukit.importers import NoInertialData, is_phone_file, load_phone
 from imukit.io import timebase
 from imukit.io.columns import (
@@ -1456,7 +1456,7 @@ def _read_rows(
                 "t = 0 с в первой метке времени, {when_ru} (часы регистратора; часовой пояс не "
                 "указан)",
                 when=meta["start_local"].replace("T", " "),
-                when_ru=meta["start_local"].replace("T", " ").replace(".", ","),
+                when_ru=number_text(meta["start_local"].replace("T", " "), "ru"),  # 58,500 s
             ).pair()
         )
     elif abs(t0) >= EPOCH_S:
