@@ -30,8 +30,8 @@ DEMOS: tuple[Demo, ...] = (
         "signals",
         0,
         "imukit.plots.sensors:signals",
-        "A 9-axis IMU and a barometer during a walk",
-        "9-осевой ИИМ и барометр во время ходьбы",
+        "A 9-axis IMU and a barometer up a flight of stairs",
+        "9-осевой ИИМ и барометр на подъёме по лестнице",
     ),
     Demo(
         "altitude",
