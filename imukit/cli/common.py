@@ -149,7 +149,7 @@ SKIP_BAD_OPTION = typer.Option(
 RATE_OPTION = typer.Option(
     None,
     "--rate",
-    help="The sample rate, Hz, of a CSV without a time column: row k is placed at k/HZ s "
+    help="The sample rate, Hz, of a CSV without a time column: row k is placed at k/rate s "
     "(refused for a file that has its own time stamps).",
 )
 SENSOR_OPTION = typer.Option(
