@@ -367,6 +367,12 @@ def test_an_orientation_file_keeps_the_recordings_clock_start(tmp_path):
     back = load_orientation(run(rec, "madgwick").save(tmp_path / "o.csv"))
     assert back.meta["time_origin_s"] == 1679068247.616
     assert back.meta["start_utc"] == "2023-03-17T15:50:47.616Z"
+    # a logger's own clock, in no stated zone, is kept as such (and not passed off as UTC)
+    local = {"local_origin_s": 1787080932.5, "start_local": "2026-08-18T21:22:12.500"}
+    rec = _still(rotations.IDENTITY, n=30)
+    rec = rec.replace(meta={**rec.meta, **local})
+    back = load_orientation(run(rec, "madgwick").save(tmp_path / "l.csv"))
+    assert {k: back.meta[k] for k in local} == local and "start_utc" not in back.meta
 
 
 def test_gravity_reference_is_the_accelerometers_own_rest_norm():

@@ -24,6 +24,7 @@ from imukit.fusion.mahony import Mahony
 from imukit.fusion.tilt import TiltFilter
 from imukit.fusion.vqf import VQF
 from imukit.i18n import tr
+from imukit.io.timebase import CLOCK_KEYS
 
 FILTERS = ("tilt", "gyro", "complementary", "mahony", "madgwick", "vqf")
 """Filter names ``run`` and ``imukit fuse --filter`` accept."""
@@ -190,7 +191,7 @@ def run(
             "the filter diverged (non-finite orientation); check the units of the input (rad/s, m/s², µT)",
             ru="фильтр разошёлся (ориентация не конечна); проверьте единицы входных данных (рад/с, м/с², мкТл)",
         )
-    clock = {k: rec.meta[k] for k in ("time_origin_s", "start_utc") if k in rec.meta}  # t's zero
+    clock = {k: rec.meta[k] for k in CLOCK_KEYS if k in rec.meta}  # t's zero
     return Orientation(
         t=rec.t.copy(), q=q, flags=flags, bias=f.bias, filter=f.describe(), meta=clock
     )

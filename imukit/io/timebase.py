@@ -37,6 +37,11 @@ MAX_REPAIR_FRACTION = 0.25
 """More bad stamps than this fraction of the samples: the stamps are not usable as they are."""
 
 
+CLOCK_KEYS = ("time_origin_s", "start_utc", "local_origin_s", "start_local")
+"""The metadata that say what t = 0 was (origin, local_origin): a result computed on a recording's
+own times (an orientation, a track) carries them over."""
+
+
 def origin(unix_s: float) -> dict:
     """The metadata of a recording whose t = 0 is the Unix time ``unix_s``: the number
     (``time_origin_s``) and, for a reader, the same instant in UTC, ISO 8601 (``start_utc``)."""
