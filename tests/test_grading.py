@@ -218,29 +218,73 @@ def test_a_submission_handed_in_as_an_archive_is_named_not_dropped(tmp_path, run
     assert err.strip().count("\n") == 0 and not (tmp_path / "res2").exists()
 
 
-def test_a_renamed_exercise_file_is_named_not_left_as_an_import_error(tmp_path):
-    ws, _ = init_workspace(tmp_path / "subs" / "ren")
+def _first_line(ws, line: str) -> int:
+    """Exercise 01 solved in ``ws`` with ``line`` put first in hpa_to_pa; the line's number."""
     _solve(ws, "01")
-    d = ws / "01-hpa-to-altitude"
-    (d / "altitude.py").rename(d / "altitude_final.py")
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang="ru")
-    (msg,) = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]["messages"]
+    f = ws / "01-hpa-to-altitude" / "altitude.py"
+    lines = f.read_text().splitlines()
+    n = next(i for i, t in enumerate(lines, 1) if t.startswith("def hpa_to_pa")) + 1
+    lines.insert(n - 1, line)
+    f.write_text("\n".join(lines) + "\n")
+    return n
+
+
+@pytest.fixture(scope="module")
+def one_each(tmp_path_factory):
+    """One class, graded once, of the students whose one mistake a test below reads: each
+    hands in only the exercises of that mistake and notes the language it worked in, as
+    `imukit init` and `check` do (was a grading each). Their rows, and lines."""
+    from imukit.course.progress import load_progress, note_lang, save_progress
+
+    subs = tmp_path_factory.mktemp("one_each") / "subs"
+    keep = {"ren": "01", "typo": "01,02", "inplace": "05", "keyerror": "01"}
+    keep |= {"input_en": "01", "input_ru": "01"}
+    lines = {}
+    for name, refs in keep.items():
+        ws, _ = init_workspace(subs / name)
+        for ex in (get_exercise(r) for r in ONLY.split(",") + ["05"]):
+            if ex.id[:2] not in refs.split(","):
+                shutil.rmtree(ws / ex.id)
+        data = load_progress(ws)
+        note_lang(data, "en" if name in ("inplace", "input_en") else "ru")
+        save_progress(ws, data)
+        if name == "ren":
+            _solve(ws, "01")
+            d = ws / "01-hpa-to-altitude"
+            (d / "altitude.py").rename(d / "altitude_final.py")
+        elif name == "typo":
+            for ref in ("01", "02"):
+                _solve(ws, ref)
+            f = ws / "01-hpa-to-altitude" / "altitude.py"
+            f.write_text(
+                f.read_text().replace("def pressure_to_altitude(", "def pressure_to_altitud(")
+            )
+            g = ws / "02-bmp280-temperature" / "bmp280.py"
+            text = "# температура\n" + g.read_text(encoding="utf-8")
+            g.write_bytes(text.encode("cp1251", "replace"))
+        elif name == "inplace":
+            _solve(ws, "05")
+            f = ws / "05-gyro-angle" / "gyro_angle.py"
+            line = "    steps = (rate[1:] + rate[:-1]) * 0.5 * dt\n"
+            f.write_text(f.read_text().replace(line, line + "    rate[:] = 0.0\n", 1))
+        elif name == "keyerror":
+            lines[name] = _first_line(ws, '    return {"hpa": 100.0}["pa"]')
+        else:
+            lines[name] = _first_line(ws, '    p_hpa = float(input("pressure, hPa? "))')
+    summary = grade_class(subs, subs.parent / "out", jobs=2, only="01,02,05", lang="en")
+    return {r["student"]: r["exercises"] for r in summary["rows"]}, lines
+
+
+def test_a_renamed_exercise_file_is_named_not_left_as_an_import_error(one_each):
+    (msg,) = one_each[0]["ren"]["01-hpa-to-altitude"]["messages"]
     assert (
         msg
         == "в 01-hpa-to-altitude/ нет altitude.py (есть: altitude_final.py): сдайте файл под этим именем"
     )
 
 
-def test_a_misspelled_function_and_a_cp1251_file_are_named_when_graded(tmp_path):
-    ws, _ = init_workspace(tmp_path / "subs" / "typo")
-    for ref in ("01", "02"):
-        _solve(ws, ref)
-    f = ws / "01-hpa-to-altitude" / "altitude.py"
-    f.write_text(f.read_text().replace("def pressure_to_altitude(", "def pressure_to_altitud("))
-    g = ws / "02-bmp280-temperature" / "bmp280.py"
-    g.write_bytes(("# температура\n" + g.read_text(encoding="utf-8")).encode("cp1251", "replace"))
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01,02", lang="ru")
-    row = summary["rows"][0]["exercises"]
+def test_a_misspelled_function_and_a_cp1251_file_are_named_when_graded(one_each):
+    row = one_each[0]["typo"]
     msgs = row["01-hpa-to-altitude"]["messages"]
     assert msgs and all(
         "в altitude.py нет функции pressure_to_altitude: тесты вызывают её по этому имени" in m
@@ -250,14 +294,8 @@ def test_a_misspelled_function_and_a_cp1251_file_are_named_when_graded(tmp_path)
     assert msg.startswith("bmp280.py сохранён не в кодировке UTF-8"), msg
 
 
-def test_a_function_that_changes_its_argument_in_place_is_named_when_graded(tmp_path):
-    ws, _ = init_workspace(tmp_path / "subs" / "inplace")
-    _solve(ws, "05")
-    f = ws / "05-gyro-angle" / "gyro_angle.py"
-    line = "    steps = (rate[1:] + rate[:-1]) * 0.5 * dt\n"
-    f.write_text(f.read_text().replace(line, line + "    rate[:] = 0.0\n", 1))
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="05", lang="en")
-    row = summary["rows"][0]["exercises"]["05-gyro-angle"]
+def test_a_function_that_changes_its_argument_in_place_is_named_when_graded(one_each):
+    row = one_each[0]["inplace"]["05-gyro-angle"]
     said = [m for m in row["messages"] if "integrate_angle changed its argument rate in place" in m]
     # every test that calls integrate_angle, said once
     assert len(said) == 1 and said[0].startswith("in 4 checks: "), row["messages"]
@@ -421,24 +459,10 @@ def test_a_new_run_into_the_same_folder_drops_students_no_longer_there(tmp_path)
     assert sorted(p.name for p in (tmp_path / "res" / "gradescope").iterdir()) == ["ann"]
 
 
-def _graded_with_a_first_line(tmp_path, line: str, lang: str):
-    """Exercise 01 solved, ``line`` put first in hpa_to_pa, graded in ``lang``: its row and
-    the line's number in altitude.py."""
-    ws, _ = init_workspace(tmp_path / "subs" / "student")
-    _solve(ws, "01")
-    f = ws / "01-hpa-to-altitude" / "altitude.py"
-    lines = f.read_text().splitlines()
-    n = next(i for i, t in enumerate(lines, 1) if t.startswith("def hpa_to_pa")) + 1
-    lines.insert(n - 1, line)
-    f.write_text("\n".join(lines) + "\n")
-    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang=lang)
-    return summary["rows"][0]["exercises"]["01-hpa-to-altitude"], n
-
-
-def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
+def test_an_exception_of_the_code_is_said_in_russian_when_graded(one_each):
     # the same words as check gives: the kit says what happened, Python's text as it was
     # sent (a KeyError's key quoted once), the place from the student's process
-    row, n = _graded_with_a_first_line(tmp_path, '    return {"hpa": 100.0}["pa"]', "ru")
+    row, n = one_each[0]["keyerror"]["01-hpa-to-altitude"], one_each[1]["keyerror"]
     want = (
         "в функции hpa_to_pa возникла ошибка KeyError (в словаре нет такого ключа): 'pa' "
         f"(в altitude.py, строка {n})"
@@ -453,12 +477,10 @@ def test_an_exception_of_the_code_is_said_in_russian_when_graded(tmp_path):
         ("ru", "код вызывает input(): проверяемые функции получают данные через аргументы"),
     ],
 )
-def test_input_in_the_code_is_said_as_check_says_it_when_graded(tmp_path, lang, said):
+def test_input_in_the_code_is_said_as_check_says_it_when_graded(one_each, lang, said):
     # the grader gives the student no stdin, so input() raises EOFError there (check: pytest's
     # capture refuses the read); once "hpa_to_pa raised EOFError: EOF when reading a line"
-    row, n = _graded_with_a_first_line(
-        tmp_path, '    p_hpa = float(input("pressure, hPa? "))', lang
-    )
+    row = one_each[0][f"input_{lang}"]["01-hpa-to-altitude"]
     assert row["points"] == 0.8, row  # the two tests that call hpa_to_pa
     (message,) = row["messages"]  # the two tests' one error, said once
     assert said in message and message.startswith(("in 2 checks", "в 2 проверках")), message
