@@ -30,10 +30,13 @@ def test_a_missing_return_is_named_not_called_nan(monkeypatch, got, en, ru):
         assert str(e.value).startswith(words), str(e.value)
 
 
-@pytest.mark.slow
-def test_ending_the_program_at_import_is_said_in_the_students_words(tmp_path):
+@pytest.fixture(scope="module")
+def graded(tmp_path_factory):
+    """One class, graded once in Russian: exercise 01 ended at import (sys.exit, Ctrl-C's
+    exception) and solved, and 02 returning None (was two gradings)."""
     from imukit.course.grading import grade_class
 
+    root = tmp_path_factory.mktemp("messages")
     ex = get_exercise("01")
     tails = {
         "exits": "import sys\nsys.exit(0)\n",
@@ -41,14 +44,24 @@ def test_ending_the_program_at_import_is_said_in_the_students_words(tmp_path):
         "honest": None,
     }
     for name, tail in tails.items():
-        ws, _ = init_workspace(tmp_path / "subs" / name)
+        ws, _ = init_workspace(root / "subs" / name)
+        shutil.rmtree(ws / get_exercise("02").id)  # not handed in: not run
         f = ws / ex.id / "altitude.py"
         if tail is None:
             shutil.copyfile(ex.solution_dir() / f.name, f)
         else:
             f.write_text(f.read_text() + tail)
-    summary = grade_class(tmp_path / "subs", tmp_path / "res", jobs=2, only="01", lang="ru")
-    rows = {r["student"]: r["exercises"][ex.id] for r in summary["rows"]}
+    ws, _ = init_workspace(root / "subs" / "none")
+    shutil.rmtree(ws / ex.id)
+    _returns_none(ws)
+    summary = grade_class(root / "subs", root / "res", jobs=1, only="01,02", lang="ru")
+    return {r["student"]: r["exercises"] for r in summary["rows"]}
+
+
+@pytest.mark.slow
+def test_ending_the_program_at_import_is_said_in_the_students_words(graded):
+    ex = get_exercise("01")
+    rows = {n: graded[n][ex.id] for n in ("exits", "interrupts", "honest")}
     assert rows["honest"]["points"] == 1
     exits, interrupts = (" ".join(rows[n]["messages"]) for n in ("exits", "interrupts"))
     assert rows["exits"]["points"] == rows["interrupts"]["points"] == 0
@@ -91,11 +104,6 @@ def test_a_none_the_test_unpacks_names_the_function_that_returned_it(ws, run_cli
 
 
 @pytest.mark.slow
-def test_a_none_the_test_unpacks_is_named_in_grading_too(tmp_path):
-    from imukit.course.grading import grade_class
-
-    ws, _ = init_workspace(tmp_path / "subs" / "a")
-    _returns_none(ws)
-    summary = grade_class(tmp_path / "subs", tmp_path / "res", jobs=2, only="02", lang="ru")
-    messages = " ".join(summary["rows"][0]["exercises"]["02-bmp280-temperature"]["messages"])
+def test_a_none_the_test_unpacks_is_named_in_grading_too(graded):
+    messages = " ".join(graded["none"]["02-bmp280-temperature"]["messages"])
     assert "функция compensate_temperature вернула None" in messages, messages
