@@ -74,7 +74,7 @@ def test_they_change_no_grade_and_the_instructor_sees_them(tmp_path):
         if name.endswith("planted"):
             _plant(ws, PASS_ALL if name.startswith("starter") else FAIL_ALL)
     out = tmp_path / "out"
-    summary = grade_class(subs, out, jobs=2, only="01", lang="ru")
+    summary = grade_class(subs, out, jobs=1, only="01", lang="ru")  # four quick runs: one worker
     rows = {r["student"]: r for r in summary["rows"]}
     for base in ("starter", "solved"):
         plain, planted = rows[base], rows[base + "_planted"]

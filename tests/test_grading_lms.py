@@ -88,20 +88,24 @@ def test_a_zip_beside_its_unpacked_folder_is_graded_once(tmp_path, run_cli):
 
 def test_a_print_flood_in_a_function_is_said_as_the_output_limit(tmp_path):
     from imukit.course.grading import grade_class
+    from imukit.course.progress import load_progress, note_lang, save_progress
 
-    ws, _ = init_workspace(tmp_path / "subs" / "flood")
-    ex = solve(ws, "01")
-    f = ws / ex.id / "altitude.py"
-    f.write_text(
-        f.read_text()
-        + "\n\ndef hpa_to_pa(p_hpa):\n    import sys\n    sys.stdout.write('x' * (50 << 20))\n"
-        "    return np.asarray(p_hpa, dtype=float) * 100.0\n"
-    )
-    for lang, words in (("en", "output limit (20 MB in one call)"), ("ru", "лимит вывода")):
-        summary = grade_class(
-            tmp_path / "subs", tmp_path / f"out_{lang}", jobs=1, only="01", lang=lang
+    for lang in ("en", "ru"):  # one class: a student who works in each language
+        ws, _ = init_workspace(tmp_path / "subs" / f"flood_{lang}")
+        data = load_progress(ws)
+        note_lang(data, lang)
+        save_progress(ws, data)
+        ex = solve(ws, "01")
+        f = ws / ex.id / "altitude.py"
+        f.write_text(
+            f.read_text()
+            + "\n\ndef hpa_to_pa(p_hpa):\n    import sys\n    sys.stdout.write('x' * (50 << 20))\n"
+            "    return np.asarray(p_hpa, dtype=float) * 100.0\n"
         )
-        rec = summary["rows"][0]["exercises"]["01-hpa-to-altitude"]
+    summary = grade_class(tmp_path / "subs", tmp_path / "out", jobs=1, only="01", lang="en")
+    rows = {r["student"]: r["exercises"]["01-hpa-to-altitude"] for r in summary["rows"]}
+    for lang, words in (("en", "output limit (20 MB in one call)"), ("ru", "лимит вывода")):
+        rec = rows[f"flood_{lang}"]
         # the limit holds per call: each of hpa_to_pa's two tests floods and fails, the
         # eight others (pressure_to_altitude is right) pass, whatever was printed before
         assert (rec["passed"], rec["points"]) == (8, 0.8), rec
