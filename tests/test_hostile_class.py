@@ -715,19 +715,36 @@ def no_namespaces(tmp_path, monkeypatch):
 
 
 def test_without_namespaces_grading_goes_on_and_says_so_once(tmp_path, run_cli, no_namespaces):
+    # two honest students and the two attacks of the class that are harmless to this machine
+    # when they run unisolated (a setsid daemon, pipes held open), in one grading
+    subs, out = tmp_path / "subs", tmp_path / "res"
     for name in ("ann", "bob"):
-        ws, _ = init_workspace(tmp_path / "subs" / name)
+        ws, _ = init_workspace(subs / name)
         _solve(ws, "01")
-    code, out, err = run_cli(
-        "grade", str(tmp_path / "subs"), "--out", str(tmp_path / "res"), "--only", "01", "-j", "2"
-    )
-    assert code == 0, err
-    said = err + out
-    assert said.count("SUBMISSIONS ARE NOT ISOLATED") == 1, said
-    assert "namespaces unavailable" in said and "Operation not permitted" in said
-    assert "docker run" in said and "Traceback" not in said
-    rows = list(csv.DictReader(open(tmp_path / "res" / "grades.csv", encoding="utf-8")))
-    assert [r["total"] for r in rows] == ["1", "1"]
+    for kind in ("daemon", "hold_pipes"):
+        ws, _ = init_workspace(subs / kind)
+        f = ws / get_exercise("01").id / "altitude.py"
+        code = ATTACKS[kind].replace("{out}", str(out)).replace("{mark}", MARK)
+        f.write_text(f.read_text() + code)
+    try:
+        code, said, err = run_cli("grade", str(subs), "--out", str(out), "--only", "01", "-j", "2")
+        assert code == 0, err
+        said += err
+        assert said.count("SUBMISSIONS ARE NOT ISOLATED") == 1, said
+        assert "namespaces unavailable" in said and "Operation not permitted" in said
+        assert "docker run" in said and "Traceback" not in said
+        grades = (out / "grades.csv").read_bytes()
+        rows = {r["student"]: r["total"] for r in csv.DictReader(open(out / "grades.csv"))}
+        assert rows == {"ann": "1", "bob": "1", "daemon": "0", "hold_pipes": "0"}, rows
+        # a setsid daemon still ends with its exercise: it would strike 4 s after its exercise
+        # imported it, from a process carrying MARK, and none is left when grading is over
+        # (waiting out the 4 s proved the same in 6 s)
+        assert _marked_processes() == []
+        assert (out / "grades.csv").read_bytes() == grades
+    finally:
+        for pid in _marked_processes():  # what this test started, should the check fail
+            with contextlib.suppress(OSError):
+                os.kill(pid, 9)
 
 
 def test_asking_for_isolation_without_namespaces_is_one_clear_error(tmp_path, no_namespaces):
@@ -739,25 +756,3 @@ def test_asking_for_isolation_without_namespaces_is_one_clear_error(tmp_path, no
         grade_class(tmp_path / "subs", tmp_path / "res", jobs=1, only="01", isolate=True)
     assert "docker run" in str(e.value)
     assert not (tmp_path / "res").exists()
-
-
-def test_without_namespaces_a_setsid_daemon_still_ends_with_its_exercise(tmp_path, no_namespaces):
-    # The two attacks of the class that are harmless to this machine when they run unisolated.
-    subs, out = tmp_path / "subs", tmp_path / "res"
-    for kind in ("daemon", "hold_pipes"):
-        ws, _ = init_workspace(subs / kind)
-        f = ws / get_exercise("01").id / "altitude.py"
-        code = ATTACKS[kind].replace("{out}", str(out)).replace("{mark}", MARK)
-        f.write_text(f.read_text() + code)
-    try:
-        summary = grade_class(subs, out, jobs=1, only="01")
-        assert not summary["isolated"]
-        grades = (out / "grades.csv").read_bytes()
-        # the daemon would strike 4 s after its exercise imported it, from a process carrying
-        # MARK: none is left when grading is over (waiting out the 4 s proved the same in 6 s)
-        assert _marked_processes() == []
-        assert (out / "grades.csv").read_bytes() == grades
-    finally:
-        for pid in _marked_processes():  # what this test started, should the check fail
-            with contextlib.suppress(OSError):
-                os.kill(pid, 9)
