@@ -112,13 +112,17 @@ def _svg_problems(root, lang: str) -> list[str]:
 
 @pytest.fixture(scope="module")
 def drawn(tmp_path_factory):
-    """One drawing per demo and language serves the three rules: the figure as ``finish`` leaves
-    it (the look applied, saved as SVG with its text kept as text), and that SVG's root."""
+    """One drawing per demo and language serves every rule: the figure as ``finish`` leaves it
+    (the look applied, saved as SVG with its text kept as text), and what each rule finds in it,
+    found once: {"svg": …, "legend": …, "crowded": …} (the problems) and "labels" (the suptitle,
+    then each axes' title, x and y labels and whether its axes are on). No figure is kept: 30 of
+    them took 900 MB."""
     cache = {}
 
     def get(name: str, lang: str):
         if (name, lang) not in cache:
             import matplotlib
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
 
             from imukit.plots import style
             from imukit.plots.common import finish
@@ -128,11 +132,19 @@ def drawn(tmp_path_factory):
             with matplotlib.rc_context({"svg.fonttype": "none"}):
                 fig = draw(name, lang=lang)
                 path = finish(fig, tmp_path_factory.mktemp("svg") / f"{name}-{lang}.svg", lang=lang)
-            # closing it in finish left the figure a bare canvas: the checks draw it with Agg
-            from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-            FigureCanvasAgg(fig)
-            cache[name, lang] = (fig, ET.parse(path).getroot())
+            FigureCanvasAgg(fig).draw()  # finish closed it: one Agg drawing for the two below
+            cache[name, lang] = {
+                "svg": _svg_problems(ET.parse(path).getroot(), lang),
+                "legend": _covered(fig, draw=False),
+                "crowded": _crowded(fig, draw=False),
+                "labels": (
+                    fig._suptitle.get_text() if fig._suptitle else "",
+                    [
+                        (ax.get_title(), ax.get_xlabel(), ax.get_ylabel(), ax.axison)
+                        for ax in fig.axes
+                    ],
+                ),
+            }
         return cache[name, lang]
 
     return get
@@ -142,7 +154,7 @@ def drawn(tmp_path_factory):
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
 def test_demo_text_is_readable_from_the_back_row(name, lang, drawn):
-    assert _svg_problems(drawn(name, lang)[1], lang) == [], name
+    assert drawn(name, lang)["svg"] == [], name
 
 
 @pytest.mark.slow
@@ -151,17 +163,14 @@ def test_demo_text_is_readable_from_the_back_row(name, lang, drawn):
 def test_noise_demos_draw_labelled_figures(name, lang, drawn):
     from imukit.plots.registry import get
 
-    fig = drawn(name, lang)[0]
-    titles = [fig._suptitle.get_text() if fig._suptitle else ""] + [
-        ax.get_title() for ax in fig.axes
-    ]
-    assert get(name).title(lang) in titles
-    for ax in fig.axes:  # a panel with its axes off holds a legend, not data
-        assert ax.get_xlabel() or ax.get_ylabel() or ax.get_title() or not ax.axison
-    labelled = [ax for ax in fig.axes if "," in ax.get_ylabel() or "σ" in ax.get_ylabel()]
+    suptitle, axes = drawn(name, lang)["labels"]
+    assert get(name).title(lang) in [suptitle] + [title for title, *_ in axes]
+    for title, xlabel, ylabel, on in axes:  # a panel with its axes off holds a legend, not data
+        assert xlabel or ylabel or title or not on
+    labelled = [ylabel for _, _, ylabel, _ in axes if "," in ylabel or "σ" in ylabel]
     assert labelled, "at least one axis states its unit"
     if lang == "ru":
-        assert any(ch in "".join(ax.get_xlabel() for ax in fig.axes) for ch in "вмτ")
+        assert any(ch in "".join(xlabel for _, xlabel, _, _ in axes) for ch in "вмτ")
 
 
 def test_the_svg_checks_can_fail(tmp_path):
@@ -186,10 +195,11 @@ def test_the_svg_checks_can_fail(tmp_path):
     assert any("2 pt" in b for b in _svg_problems(root, "en"))
 
 
-def _covered(fig) -> list[str]:
+def _covered(fig, draw: bool = True) -> list[str]:
     import numpy as np
 
-    fig.canvas.draw()
+    if draw:  # the shared drawings are drawn once, in their fixture
+        fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     bad = []
     for k, ax in enumerate(fig.axes):
@@ -260,9 +270,10 @@ def _drawn_texts(fig, renderer):
     ]
 
 
-def _crowded(fig) -> list[str]:
+def _crowded(fig, draw: bool = True) -> list[str]:
     """Texts that overlap each other, or reach into a panel that is not their own."""
-    fig.canvas.draw()
+    if draw:
+        fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
     boxes = [(t, t.get_window_extent(renderer)) for t in _drawn_texts(fig, renderer)]
     bad = []
@@ -280,14 +291,14 @@ def _crowded(fig) -> list[str]:
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
 def test_no_legend_covers_the_data(name, lang, drawn):
-    assert _covered(drawn(name, lang)[0]) == []
+    assert drawn(name, lang)["legend"] == []
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("lang", ["en", "ru"])
 @pytest.mark.parametrize("name", NAMES)
 def test_no_text_overlaps_another(name, lang, drawn):
-    assert _crowded(drawn(name, lang)[0]) == []
+    assert drawn(name, lang)["crowded"] == []
 
 
 def test_the_crowding_check_can_fail():
@@ -436,7 +447,7 @@ def test_russian_ticks_have_decimal_commas():
 
 
 @pytest.mark.parametrize("size", [None, (13.33, 7.5), (10.0, 7.5)])
-def test_a_short_log_panel_labels_every_decade(size, drawn):
+def test_a_short_log_panel_labels_every_decade(size):
     # the noise demo's Allan panels span 4.4 decades each in about 100 pt of height: with
     # matplotlib's own spacing the first was labelled only at 10 and 0,001
     import math
@@ -448,11 +459,8 @@ def test_a_short_log_panel_labels_every_decade(size, drawn):
 
     style.configure(size=size)
     try:
-        if size is None:  # its own size: the figure the checks above drew
-            fig = drawn("noise", "ru")[0]
-        else:
-            fig = draw("noise", lang="ru")
-            style.apply(fig, "ru")
+        fig = draw("noise", lang="ru")
+        style.apply(fig, "ru")
         fig.canvas.draw()
         for ax in fig.axes:
             if ax.get_yscale() != "log":
