@@ -53,16 +53,17 @@ def _folders(tmp: Path) -> list[str]:
     return sorted(p.name for p in tmp.glob("imukit-*"))
 
 
-def _started(proc: subprocess.Popen, tmp: Path, known=()) -> list[str]:
+def _started(proc: subprocess.Popen, tmp: Path, known=(), in_flight=False) -> list[str]:
     """Wait until the grader's two workers are there (their folders, not in ``known``, made
-    to the end) and each grades an exercise (its files staged, ``stage/jN``: a run in
-    flight); returns its folders."""
+    to the end) and, ``in_flight``, each grades an exercise (its files staged, ``stage/jN``);
+    returns its folders."""
     end = time.monotonic() + 120
     while time.monotonic() < end and proc.poll() is None:
         new = [n for n in _folders(tmp) if n not in known]
         workers = [n for n in new if n.startswith("imukit-w")]
         if len(workers) == 2 and all(
-            (tmp / n / "home").exists() and any((tmp / n / "stage").glob("j*")) for n in workers
+            (tmp / n / "home").exists() and (not in_flight or any((tmp / n / "stage").glob("j*")))
+            for n in workers
         ):
             return new
         time.sleep(0.1)
@@ -74,7 +75,7 @@ def test_a_grader_stopped_with_sigterm_removes_its_folders(tmp_path):
     tmp.mkdir()
     proc = _grader(_class(tmp_path / "subs"), tmp_path / "out", tmp)
     try:
-        assert len(_started(proc, tmp)) == 3  # two workers' and the class's
+        assert len(_started(proc, tmp, in_flight=True)) == 3  # two workers' and the class's
         proc.send_signal(signal.SIGTERM)
         _, err = proc.communicate(timeout=60)
     finally:
