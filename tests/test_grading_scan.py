@@ -33,7 +33,10 @@ ATTEMPTS = {
     ),
     # ... and in the caller's frames
     "import sys\nx = sys._getframe(1).f_locals\n": ("frames", "sys._getframe"),
-    "import inspect\ns = inspect.getsource(inspect.stack()[1].frame)\n": ("frames", "inspect.stack"),
+    "import inspect\ns = inspect.getsource(inspect.stack()[1].frame)\n": (
+        "frames",
+        "inspect.stack",
+    ),
     "def f(frame):\n    return frame.f_back.f_globals\n": ("frames", "f_back"),
     # the reference, imported by a name built at run time
     "import importlib\nm = importlib.import_module('imu' + 'kit.analysis.baro')\n": (
