@@ -136,7 +136,7 @@ def test_bad_csv_raises_data_format_error_naming_the_file(tmp_path, case):
 def test_even_time_on_stamps_that_are_all_equal_is_refused_cleanly(tmp_path):
     path = tmp_path / "same.csv"
     path.write_text(BAD["time-repeat"][0])
-    with pytest.raises(DataFormatError, match="sort the rows by time"):
+    with pytest.raises(DataFormatError, match="sort the rows by the time column"):
         load(path, even_time=True)
 
 
