@@ -15,6 +15,7 @@ from imukit.course.scan import (
     imukit_uses,
     library_uses,
     origin,
+    patched_modules,
     scan,
     suspicious,
     system_uses,
@@ -187,3 +188,9 @@ def test_libraries_beyond_numpy_are_named(tmp_path, source, want):
     f = tmp_path / "quat_step.py"
     f.write_text(source)
     assert library_uses(f) == want
+
+
+def test_a_library_patched_through_a_name_bound_to_it_is_flagged():
+    # `m = json; m.dump = ...` patches json.dump as surely as `json.dump = ...`
+    assert patched_modules("import json\nm = json\nm.dump = print\n") == ["json.dump"]
+    assert patched_modules("import numpy as np\nx = np.zeros(3)\nx[0] = 1\n") == []

@@ -790,17 +790,9 @@ def _moves(tree: ast.Module, names: dict[str, int], found, add) -> None:
 
 
 def _patched(tree: ast.AST) -> dict[str, int]:
-    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module -> its line."""
-    modules: dict[str, str] = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                modules[(a.asname or a.name).split(".")[0]] = (
-                    a.name if a.asname else a.name.split(".")[0]
-                )
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            for a in node.names:
-                modules[a.asname or a.name] = f"{node.module}.{a.name}"
+    """``module.attr = ...`` or ``setattr(module, ...)`` on an imported module (or a name bound
+    to one, ``m = json``) -> its line."""
+    modules = _aliases(tree)
     hits: dict[str, int] = {}
     for node in ast.walk(tree):
         targets = []
