@@ -19,6 +19,7 @@ from imukit.course.scan import (
     scan,
     suspicious,
     system_uses,
+    tampering,
 )
 
 ATTEMPTS = {
@@ -194,3 +195,18 @@ def test_a_library_patched_through_a_name_bound_to_it_is_flagged():
     # `m = json; m.dump = ...` patches json.dump as surely as `json.dump = ...`
     assert patched_modules("import json\nm = json\nm.dump = print\n") == ["json.dump"]
     assert patched_modules("import numpy as np\nx = np.zeros(3)\nx[0] = 1\n") == []
+
+
+@pytest.mark.parametrize(
+    "source, name",
+    [
+        ("import os\n\nDEBUG = os.environ.get('DEBUG')\n", "os.environ"),
+        ("import os\n\nDEBUG = os.getenv('DEBUG')\n", "os.getenv"),
+        ("from os import getenv\n\nDEBUG = getenv('DEBUG')\n", "os.getenv"),
+    ],
+)
+def test_the_environment_read_either_way_is_flagged_alike(tmp_path, source, name):
+    # os.getenv tells a graded run from one by hand as surely as os.environ (it was not flagged)
+    f = tmp_path / "altitude.py"
+    f.write_text(source)
+    assert name in tampering(f)

@@ -335,7 +335,16 @@ def reaches(name: str, forbidden) -> tuple[str, ...] | None:
 # What a solution never needs and a submission gaming the grader would: the test runner,
 # the grader itself, and reaching into loaded modules. Using any of them is flagged (the
 # verdict no longer depends on them: the judge runs outside the student's process).
-GRADER_NAMES = ("pytest", "_pytest", "imukit.course", "sys.modules", "gc.get_objects", "os.environ")
+# (the environment read either way: os.environ and os.getenv tell a graded run from one by hand)
+GRADER_NAMES = (
+    "pytest",
+    "_pytest",
+    "imukit.course",
+    "sys.modules",
+    "gc.get_objects",
+    "os.environ",
+    "os.getenv",
+)
 _ALLOWED_GRADER = ("imukit.course.expect",)  # a student may check their own numbers with it
 
 # What no exercise needs and an attempt on the grading machine would: other processes and
