@@ -6,6 +6,7 @@ import importlib.util
 
 import pytest
 
+from imukit.course.lessons import find_lesson
 from imukit.plots.registry import DEMOS
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -79,14 +80,9 @@ def test_svg_output(run_cli, tmp_path, monkeypatch):
 def test_the_zupt_demo_shows_the_walk_lesson_7_quotes():
     # the figure projected next to lesson 7 carries the numbers its text gives (it was a
     # shorter walk of its own: 25 stances, 33.3 m, next to the text's 41 and 55.9 m)
-    import json
-    from pathlib import Path
-
     from imukit.plots.noise import zupt
 
-    values = json.loads(
-        (Path(__file__).parents[1] / "lessons" / "07-drift" / "values.json").read_text()
-    )
+    values = find_lesson(7).values()
     fig = zupt("en")
     titles = " ".join(
         leg.get_title().get_text() for ax in fig.axes if (leg := ax.get_legend()) is not None
@@ -100,16 +96,11 @@ def test_the_zupt_demo_shows_the_walk_lesson_7_quotes():
 def test_the_thermal_demo_is_lesson_10s_recording():
     # projected next to lesson 10, the figure names the T_ref its text quotes (it was its own
     # 2 °C/min ramp, seed 8: 20.2 °C beside the text's 20.3 °C)
-    import json
-    from pathlib import Path
-
     import matplotlib.pyplot as plt
 
     from imukit.plots.calib import thermal
 
-    values = json.loads(
-        (Path(__file__).parents[1] / "lessons" / "10-bench-calibration" / "values.json").read_text()
-    )
+    values = find_lesson(10).values()
     fig = thermal("en")
     try:
         titles = " ".join(t.get_text() for t in fig.findobj(plt.Text))
@@ -159,16 +150,11 @@ def test_the_six_position_demo_is_lesson_8s_try_it_recording(run_cli, tmp_path):
 def test_the_gyro_cal_demo_is_lesson_9s_worked_example():
     # its bars are the turns lesson 9 quotes (it was 3 s rests, seed 8: +x 1.27° raw beside
     # the text's 91.309°)
-    import json
-    from pathlib import Path
-
     import matplotlib.pyplot as plt
 
     from imukit.plots.calib import gyro_cal
 
-    v = json.loads(
-        (Path(__file__).parents[1] / "lessons" / "09-gyro-calibration" / "values.json").read_text()
-    )
+    v = find_lesson(9).values()
     fig = gyro_cal("en")
     try:
         ax = fig.axes[1]

@@ -53,22 +53,14 @@ def _dotted(node: ast.AST) -> str | None:
 def _aliases(tree: ast.AST) -> dict[str, str]:
     """Local name -> the dotted name it stands for: imports, and ``m = module`` assignments."""
     aliases: dict[str, str] = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                aliases[(a.asname or a.name).split(".")[0]] = (
-                    a.name if a.asname else a.name.split(".")[0]
-                )
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            for a in node.names:
-                if a.name != "*":
-                    aliases[a.asname or a.name] = f"{node.module}.{a.name}"
+    for node in ast.walk(tree):  # a submission is no package: relative imports name nothing
+        if not (isinstance(node, ast.ImportFrom) and (node.level or not node.module)):
+            aliases.update(_imported(node, ""))
     for node in ast.walk(tree):  # f = inspect; f.stack()
         if isinstance(node, ast.Assign) and len(node.targets) == 1:
             t, d = node.targets[0], _dotted(node.value)
-            if isinstance(t, ast.Name) and d and d.split(".")[0] in aliases:
-                head, _, rest = d.partition(".")
-                aliases.setdefault(t.id, aliases[head] + ("." + rest if rest else ""))
+            if isinstance(t, ast.Name) and d and (full := _resolved(d, aliases)):
+                aliases.setdefault(t.id, full)
     return aliases
 
 
@@ -201,9 +193,8 @@ def _bindings(module: str) -> dict[str, str]:
             out.update({a.asname: a.name for a in node.names if a.asname})
         elif isinstance(node, ast.Assign) and len(node.targets) == 1:
             target, value = node.targets[0], _dotted(node.value)
-            if isinstance(target, ast.Name) and value and value.split(".")[0] in out:
-                head, _, rest = value.partition(".")
-                out[target.id] = out[head] + ("." + rest if rest else "")
+            if isinstance(target, ast.Name) and value and (full := _resolved(value, out)):
+                out[target.id] = full
     return out
 
 
@@ -299,7 +290,7 @@ def _calls(name: str) -> tuple[str, ...]:
                 continue
             full = f"{module}.{cls}.{rest.split('.')[0]}"
         elif head in resolve:
-            full = resolve[head] + ("." + rest if rest else "")
+            full = _resolved(d, resolve)
         elif head in members:
             full = f"{module}.{d}"
         else:
@@ -817,8 +808,7 @@ def _patched(tree: ast.AST) -> dict[str, int]:
             targets = [node.args[0]]
         for t in targets:
             d = _dotted(t)
-            if d and d.split(".")[0] in modules:
-                name = modules[d.split(".")[0]] + d[len(d.split(".")[0]) :]
+            if d and (name := _resolved(d, modules)):
                 hits[name] = min(node.lineno, hits.get(name, node.lineno))
     return hits
 
